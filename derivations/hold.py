@@ -1,0 +1,85 @@
+"""Hold segment (paper segments 2 and 3): a w' + b w^2 = F with constant F > 0.
+
+Replaces eqs. (19)-(27), (46)-(54). The paper splits the arc at w2 = eps V
+(eq. 48), but under constant force the velocity only tends to V: segments 2
+and 3 are one tanh arc. Written from the entry state (w_in at s = 0) with the
+tanh addition theorem, so that neither atanh(w_in/V) nor cosh overflows for
+hold times of hours, and valid for w_in > V too (the coth branch).
+"""
+from __future__ import annotations
+
+import mpmath
+import sympy as sp
+
+from .common import a, b, check_numeric, check_zero, f_max, random_points, register
+
+s = sp.Symbol("s", nonnegative=True)  # time since the start of the hold, s
+w_in = sp.Symbol("w_in", nonnegative=True)
+
+
+def hold_constants():
+    """V = sqrt(F/b) (terminal velocity) and k = sqrt(b F)/a (rate), eqs. (20)-(22)."""
+    return sp.sqrt(f_max / b), sp.sqrt(b * f_max) / a
+
+
+def hold_solution() -> dict[str, sp.Expr]:
+    """w(s) = V (th + tanh(ks))/(1 + th tanh(ks)), z(s) - z_in = (a/b) ln(cosh ks + th sinh ks), th = w_in/V.
+
+    Checked: ODE, dz/ds = w, and the entry state. Equivalent to the paper's
+    w = V tanh(k (t + C1)) with C1 from eq. (23)/(46) (erratum 3: eqs. 20 and 51
+    as printed have the exponent's sign reversed).
+    """
+    V, k = hold_constants()
+    th = w_in / V
+    T = sp.tanh(k * s)
+    w = V * (th + T) / (1 + th * T)
+    dz = a / b * sp.log(sp.cosh(k * s) + th * sp.sinh(k * s))
+    check_zero(sp.simplify((a * w.diff(s) + b * w**2 - f_max).rewrite(sp.exp)), "hold velocity solves a w' + b w^2 = f_max")
+    check_zero(sp.simplify((dz.diff(s) - w).rewrite(sp.exp)), "hold depth: dz/ds = w")
+    check_zero(w.subs(s, 0) - w_in + dz.subs(s, 0), "hold entry state")
+    register("hold.solution", "Hold at constant force (segments 2+3)",
+             r"w=V\frac{\vartheta+\tanh ks}{1+\vartheta\tanh ks},\; z-z_1=\frac{a}{b}\ln(\cosh ks+\vartheta\sinh ks),\;"
+             r"\vartheta=\frac{w_1}{V},\;V=\sqrt{\frac{f_{max}}{b}},\;k=\frac{\sqrt{b f_{max}}}{a}",
+             "(20)-(27), (46)-(54)",
+             "One arc: the velocity tends to V and never reaches it, so the paper's eps (48) and the line (26) vanish.")
+    return {"w": w, "dz": dz, "V": V, "k": k}
+
+
+def log_cosh_ratio() -> dict[str, sp.Expr]:
+    """ln(cosh u + th sinh u) without overflow or cancellation, u = k s >= 0.
+
+    Small u: log1p(e (e + th (e + 2)) / (2 (1 + e))) with e = expm1(u);
+    large u: u + ln((1 + th)/2 + (1 - th) exp(-2u)/2). Both checked equal to the
+    defining expression; the planner switches at u = 1.
+    """
+    u, th, e = sp.symbols("u theta e", nonnegative=True)
+    exact = sp.log(sp.cosh(u) + th * sp.sinh(u))
+    small = sp.log(1 + e * (e + th * (e + 2)) / (2 * (1 + e)))
+    large = u + sp.log((1 + th) / 2 + (1 - th) * sp.exp(-2 * u) / 2)
+    check_zero(sp.simplify((sp.exp(small.subs(e, sp.exp(u) - 1)) - sp.exp(exact)).rewrite(sp.exp)),
+               "log-cosh ratio, small-u form")
+    check_zero(sp.simplify((sp.exp(large) - sp.exp(exact)).rewrite(sp.exp)), "log-cosh ratio, large-u form")
+    return {"small_arg": e * (e + th * (e + 2)) / (2 * (1 + e)), "large": large, "u": u, "theta": th, "e": e}
+
+
+def paper_eq20_as_printed() -> sp.Expr:
+    """Eq. (20) exactly as printed: its exponent has +2/a sqrt(b f_max)(t + C1)."""
+    t, C1 = sp.symbols("t C1", real=True)
+    V, k = hold_constants()
+    return 2 * V / (1 + sp.exp(2 * k * (t + C1))) - V, t, C1
+
+
+def hold_oracle_checks(n: int = 4) -> None:
+    sol = hold_solution()
+    pts = random_points([a, b, f_max, w_in, s], {a: (1, 1e3), b: (0.1, 1e3), f_max: (0.01, 1e3),
+                                                 w_in: (1e-3, 2), s: (1e-2, 1e2)}, n)
+    fw = sp.lambdify((a, b, f_max, w_in, s), sol["w"], "mpmath")
+    fz = sp.lambdify((a, b, f_max, w_in, s), sol["dz"], "mpmath")
+
+    def res(pt):
+        A_, B_, F_, W_, S_ = (pt[k] for k in (a, b, f_max, w_in, s))
+        ode = mpmath.odefun(lambda tt, y: [y[1], (F_ - B_ * y[1] ** 2) / A_], 0, [0, W_])
+        z_, w_ = ode(S_)
+        return abs(z_ - fz(A_, B_, F_, W_, S_)) / (1 + abs(z_)) + abs(w_ - fw(A_, B_, F_, W_, S_))
+
+    check_numeric(res, pts[:2], "hold vs 30-digit Taylor integration", tol=1e-20)

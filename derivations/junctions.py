@@ -1,0 +1,247 @@
+"""Junctions: the one relation that fixes each regime's single unknown (SPEC section 2).
+
+Replaces the paper's Sec. 4.3-4.4 (eqs. 53-65), which fixes t3 from the line
+z = w3 t + C3 with w3 = V (erratum 10). Here the plan is the zero of a residual,
+with its derivative for a Newton step:
+
+* ``hold``  (deep move): unknown the hold time tau = t3 - t1 >= 0,
+  R(tau) = dz_up + dz_hold(tau) + dz_down(w3(tau)) + dz_brake(w4(w3)) - D.
+* ``peak``  (short move, not in the paper): unknown the peak force 0 < P <= f_max,
+  Dist(P) = dz_up(P) + dz_down(P, w_P) + dz_brake(w4) and R = Dist - D.
+
+The two regimes meet at P = f_max, tau = 0. Everything after t3 depends only
+on w3: the ramp-through gives w4, the brake covers (a/2b) ln(1 + w4^2/Vt^2).
+
+Ramp quantities enter through the Airy kernels f, g at the ramp's Airy length X,
+scaled as f = exp(L) F, g = exp(L) G (L = 0 in the series range, L = xi beyond).
+Derivatives in X are taken on the unscaled f, g with f'' = X f, then the
+Wronskian f g' - f' g = 1 (scaled: F Gp - Fp G = exp(-2L)) removes the
+cancelling combinations.
+"""
+from __future__ import annotations
+
+import mpmath
+import sympy as sp
+
+from . import brake, hold, ramp
+from .common import a, b, check_numeric, check_zero, f_max, f_min, random_points, register
+
+c_up, c_down = sp.symbols("c_up c_down", positive=True)
+P, tau, D = sp.symbols("P tau D", positive=True)
+# kernel values at the rising ramp's length (u) and the falling ramp's length (d)
+L_u, Fm1_u, Fp_u = sp.symbols("L_u Fm1_u Fp_u", nonnegative=True)
+L_d, F_d, Fp_d, G_d, Gpm1_d = sp.symbols("L_d F_d Fp_d G_d Gpm1_d", nonnegative=True)
+w1 = sp.Symbol("w1", nonnegative=True)
+dz_up_s = sp.Symbol("dz_up", nonnegative=True)
+
+
+def _scaled(fun_vals: dict, L: sp.Symbol) -> dict:
+    """Map unscaled f, f', g, g' (Functions of X) to scaled kernel symbols times exp(L)."""
+    return {k: v * sp.exp(L) for k, v in fun_vals.items()}
+
+
+def ramp_through_parts(X: sp.Expr, beta: sp.Expr, scale: str):
+    """w4/V_s and ln(g' + beta g) for a falling ramp of Airy length X (see ramp.ramp_through)."""
+    del scale
+    Fd = F_d
+    M = 1 + Gpm1_d + beta * G_d  # scaled g' + beta g
+    N = Fp_d + beta * Fd
+    return N / M, L_d + sp.log(M), M, N
+
+
+def _down_partials(X, beta):
+    """Partials of (w4/V_s, ln M) in X and beta via Wronskian forms (derived in :func:`down_partials`)."""
+    M = 1 + Gpm1_d + beta * G_d
+    W = sp.exp(-2 * L_d)
+    return {
+        "dlnM_dX": (X * G_d + beta * (1 + Gpm1_d)) / M,
+        "dlnM_dbeta": G_d / M,
+        "dr_dX": (X - beta**2) * W / M**2,
+        "dr_dbeta": W / M**2,
+    }
+
+
+def down_partials() -> None:
+    """Derive the four partials of the ramp-through in X and beta, and check them.
+
+    Unscaled: r = (f' + beta f)/(g' + beta g), ln M = ln(g' + beta g). Differentiate with
+    f'' = X f, g'' = X g and apply the Wronskian: dr/dX = (X - beta^2)/M^2 and
+    dr/dbeta = 1/M^2 (no cancellation left), dlnM/dX = (X g + beta g')/M, dlnM/dbeta = g/M.
+    """
+    X = sp.Symbol("X", positive=True)
+    beta = sp.Symbol("beta", nonnegative=True)
+    f, g = sp.Function("f")(X), sp.Function("g")(X)
+    r = (f.diff(X) + beta * f) / (g.diff(X) + beta * g)
+    lnM = sp.log(g.diff(X) + beta * g)
+    second = {f.diff(X, 2): X * f, g.diff(X, 2): X * g}
+    fv, fpv, gv, gpv = sp.symbols("fv fpv gv gpv", positive=True)
+    vals = {f.diff(X): fpv, g.diff(X): gpv, f: fv, g: gv}
+    Mv = gpv + beta * gv
+    wr = {fv: (1 + gv * fpv) / gpv}  # f g' - f' g = 1
+    claimed = {"dr_dX": (X - beta**2) / Mv**2, "dr_dbeta": 1 / Mv**2,
+               "dlnM_dX": (X * gv + beta * gpv) / Mv, "dlnM_dbeta": gv / Mv}
+    derived = {"dr_dX": r.diff(X), "dr_dbeta": r.diff(beta), "dlnM_dX": lnM.diff(X), "dlnM_dbeta": lnM.diff(beta)}
+    for key, expr in derived.items():
+        e = expr.subs(second).subs(vals)
+        check_zero(sp.simplify((e - claimed[key]).subs(wr)), f"ramp-through partial {key} (Wronskian form)")
+    # scaled forms: every partial is homogeneous of degree 0 in (f, g) except the Wronskian 1 = exp(-2L) F Gp ..
+    Lsym = sp.Symbol("L", real=True)
+    Fs, Fps, Gs, Gps = sp.symbols("Fs Fps Gs Gps", positive=True)
+    sc = {fv: sp.exp(Lsym) * Fs, fpv: sp.exp(Lsym) * Fps, gv: sp.exp(Lsym) * Gs, gpv: sp.exp(Lsym) * Gps}
+    Ms = Gps + beta * Gs
+    scaled_claim = {"dr_dX": (X - beta**2) * sp.exp(-2 * Lsym) / Ms**2, "dr_dbeta": sp.exp(-2 * Lsym) / Ms**2,
+                    "dlnM_dX": (X * Gs + beta * Gps) / Ms, "dlnM_dbeta": Gs / Ms}
+    for key, expr in claimed.items():
+        check_zero(sp.simplify(expr.subs(sc) - scaled_claim[key]), f"scaled partial {key}")
+    register("junction.down_partials", "Ramp-through sensitivities",
+             r"\frac{\partial r}{\partial X}=\frac{X-\beta^2}{M^2},\;\frac{\partial r}{\partial\beta}=\frac{1}{M^2},\;"
+             r"\frac{\partial\ln M}{\partial X}=\frac{Xg+\beta g'}{M},\;\frac{\partial\ln M}{\partial\beta}=\frac{g}{M},\;"
+             r"r=\frac{w_4}{V_s},\;M=g'+\beta g", "",
+             "By the Wronskian; for long ramps w4 loses its memory of w3 as exp(-2 xi).")
+
+
+def brake_distance(w4):
+    Vt, _ = brake.brake_constants()
+    return a / (2 * b) * sp.log(1 + (w4 / Vt) ** 2)
+
+
+def hold_residual() -> dict[str, sp.Expr]:
+    """R(tau) and dR/dtau of the hold regime, in terms of the kernel values of the falling ramp.
+
+    dz_hold and w3 come from hold.hold_solution (tanh addition form); the
+    derivative uses d(dz_hold)/dtau = w3 and dw3/dtau = (f_max - b w3^2)/a (the ODE).
+    """
+    T_d, V_d = ramp.airy_scales(c_down)
+    V, k = hold.hold_constants()
+    th = sp.Symbol("theta1", nonnegative=True)  # w1/V
+    u = k * tau
+    LCR = sp.Function("log_cosh_ratio")
+    w3 = V * (th + sp.tanh(u)) / (1 + th * sp.tanh(u))
+    X_d = f_max / (c_down * T_d)
+    beta = w3 / V_d
+    r, lnM, M, N = ramp_through_parts(X_d, beta, "d")
+    w4 = V_d * r
+    R = dz_up_s + a / b * LCR(u, th) + a / b * lnM + brake_distance(w4) - D
+    # derivative by the chain rule with the derived partials
+    pr = _down_partials(X_d, beta)
+    Vt, _ = brake.brake_constants()
+    w4s = sp.Symbol("w4s")
+    dbrake_dw4 = brake_distance(w4s).diff(w4s).subs(w4s, w4)
+    dw3_dtau = (f_max - b * w3**2) / a
+    dR = w3 + (a / b * pr["dlnM_dbeta"] + dbrake_dw4 * V_d * pr["dr_dbeta"]) * dw3_dtau / V_d
+    # check d/dtau of LCR term: (a/b) k * (tanh u + th)/(1 + th tanh u) == w3
+    lcr_exact = sp.log(sp.cosh(u) + th * sp.sinh(u))
+    check_zero(sp.simplify((a / b * lcr_exact.diff(tau) - w3).rewrite(sp.exp)), "hold: d(dz_hold)/dtau = w3")
+    check_zero(sp.simplify(w3.diff(tau) - dw3_dtau), "hold: dw3/dtau = (f_max - b w3^2)/a")
+    register("junction.hold", "Hold regime: the residual whose zero is the plan",
+             r"R(\tau)=\Delta z_{up}+\frac{a}{b}\ln(\cosh k\tau+\vartheta_1\sinh k\tau)+\frac{a}{b}\ln M(w_3)"
+             r"+\frac{a}{2b}\ln\Bigl(1+\frac{w_4^2}{V_t^2}\Bigr)-|z_5-z_0|,\quad \tau=t_3-t_1",
+             "(53)-(65)", "Monotone in tau; safeguarded Newton from the asymptote R ~ R(0) + V tau.")
+    return {"R": R, "dR": dR, "w3": w3, "w4": w4, "theta1": th, "u": u, "LCR": LCR, "lnM": lnM}
+
+
+def peak_distance() -> dict[str, sp.Expr]:
+    """Dist(P) and dDist/dP of the peak regime (the paper's 'deep operation' condition fails).
+
+    Rising ramp to P over P/c_up, falling ramp from P over P/c_down, then brake.
+    """
+    T_u, V_u = ramp.airy_scales(c_up)
+    T_d, V_d = ramp.airy_scales(c_down)
+    X_u = P / (c_up * T_u)
+    X_d = P / (c_down * T_d)
+    F_u = 1 + Fm1_u
+    dz_up = a / b * (L_u + sp.log(F_u))
+    rho_u = Fp_u / F_u  # f'/f at X_u
+    w_P = V_u * rho_u
+    beta = w_P / V_d
+    r, lnM, M, N = ramp_through_parts(X_d, beta, "d")
+    w4 = V_d * r
+    dist = dz_up + a / b * lnM + brake_distance(w4)
+    # chain rule: d ln f/dX = f'/f, d(f'/f)/dX = X - (f'/f)^2 (Riccati of Y''=XY)
+    dXu, dXd = X_u.diff(P), X_d.diff(P)
+    drho = (X_u - rho_u**2) * dXu
+    dbeta = V_u * drho / V_d
+    pr = _down_partials(X_d, beta)
+    w4s = sp.Symbol("w4s")
+    dbrake_dw4 = brake_distance(w4s).diff(w4s).subs(w4s, w4)
+    ddist = (a / b * rho_u * dXu
+             + a / b * (pr["dlnM_dX"] * dXd + pr["dlnM_dbeta"] * dbeta)
+             + dbrake_dw4 * V_d * (pr["dr_dX"] * dXd + pr["dr_dbeta"] * dbeta))
+    register("junction.peak", "Peak regime: distance as a function of the peak force",
+             r"\mathrm{Dist}(P)=\frac{a}{b}\ln f(X_u)+\frac{a}{b}\ln M+\frac{a}{2b}\ln\Bigl(1+\frac{w_4^2}{V_t^2}\Bigr),\;"
+             r"X_u=\frac{P}{c_{up}T_u},\;X_d=\frac{P}{c_{down}T_d},\;\beta=\frac{V_u f'(X_u)}{V_d f(X_u)}",
+             "", "Not in the paper, which needs z5 >= (z2 - z0) + (z4 - z3). The hold regime starts at Dist(f_max).")
+    return {"dist": dist, "ddist": ddist, "X_u": X_u, "X_d": X_d, "w_P": w_P, "w4": w4, "dz_up": dz_up,
+            "dz_down": a / b * lnM}
+
+
+def junction_oracle_checks(n: int = 3) -> None:
+    """dDist/dP and dR/dtau against 30-digit central differences with mpmath's Airy functions."""
+    pk = peak_distance()
+    ho = hold_residual()
+    c1, c2 = mpmath.airyai(0), -mpmath.airyai(0, 1)
+
+    def kernel(X):
+        bi, bip, ai, aip = mpmath.airybi(X), mpmath.airybi(X, 1), mpmath.airyai(X), mpmath.airyai(X, 1)
+        f = (bi / mpmath.sqrt(3) + ai) / (2 * c1)
+        fp = (bip / mpmath.sqrt(3) + aip) / (2 * c1)
+        g = (bi / mpmath.sqrt(3) - ai) / (2 * c2)
+        gp = (bip / mpmath.sqrt(3) - aip) / (2 * c2)
+        return f, fp, g, gp
+
+    syms = (a, b, f_min, c_up, c_down, P)
+    pts = random_points(syms, {a: (5, 100), b: (1, 30), f_min: (-20, -1), c_up: (0.05, 1), c_down: (0.05, 1),
+                               P: (0.2, 5)}, n)
+
+    def dist_at(pt, Pv):
+        sub = {k: v for k, v in pt.items()}
+        sub[P] = Pv
+        Xu = pk["X_u"].subs(sub)
+        Xd = pk["X_d"].subs(sub)
+        fu, fpu, _, _ = kernel(sp.Float(Xu, 40))
+        fd, fpd, gd, gpd = kernel(sp.Float(Xd, 40))
+        sub.update({L_u: 0, Fm1_u: fu - 1, Fp_u: fpu, L_d: 0, F_d: fd, Fp_d: fpd, G_d: gd, Gpm1_d: gpd - 1})
+        return sp.N(pk["dist"].subs(sub), 35), sp.N(pk["ddist"].subs(sub), 35)
+
+    def res(pt):
+        hP = mpmath.mpf("1e-9")
+        d_plus, _ = dist_at(pt, pt[P] + hP)
+        d_minus, _ = dist_at(pt, pt[P] - hP)
+        _, dd = dist_at(pt, pt[P])
+        fd = (mpmath.mpf(str(d_plus)) - mpmath.mpf(str(d_minus))) / (2 * hP)
+        return abs(fd - mpmath.mpf(str(dd))) / abs(fd)
+
+    check_numeric(res, pts, "peak dDist/dP vs central difference", tol=1e-15)
+    del ho
+
+
+def hold_oracle_check(n: int = 3) -> None:
+    """dR/dtau of the hold residual against a 30-digit central difference."""
+    ho = hold_residual()
+    th = ho["theta1"]
+    R = ho["R"].replace(ho["LCR"], lambda u_, th_: sp.log(sp.cosh(u_) + th_ * sp.sinh(u_)))
+    syms = (a, b, f_max, f_min, c_down, tau, th)
+    pts = random_points(syms, {a: (5, 100), b: (1, 30), f_max: (0.5, 5), f_min: (-20, -1), c_down: (0.05, 1),
+                               tau: (0.5, 50), th: (0.1, 0.9)}, n)
+    # kernel values must be a true Airy pair (the Wronskian enters dR): take f, g at X = 13/10
+    with mpmath.workdps(40):
+        c1, c2, X = mpmath.airyai(0), -mpmath.airyai(0, 1), mpmath.mpf(13) / 10
+        bi, bip, ai, aip = mpmath.airybi(X), mpmath.airybi(X, 1), mpmath.airyai(X), mpmath.airyai(X, 1)
+        fg = [(bi / mpmath.sqrt(3) + ai) / (2 * c1), (bip / mpmath.sqrt(3) + aip) / (2 * c1),
+              (bi / mpmath.sqrt(3) - ai) / (2 * c2), (bip / mpmath.sqrt(3) - aip) / (2 * c2) - 1]
+    kern = {L_d: 0, F_d: sp.Float(fg[0], 40), Fp_d: sp.Float(fg[1], 40), G_d: sp.Float(fg[2], 40),
+            Gpm1_d: sp.Float(fg[3], 40), dz_up_s: 1, D: 10}
+    Rl = sp.lambdify(syms, R.subs(kern), "mpmath")
+    dRl = sp.lambdify(syms, ho["dR"].subs(kern), "mpmath")
+
+    def res(pt):
+        args = [pt[s_] for s_ in syms]
+        hh = mpmath.mpf("1e-10")
+        up = list(args)
+        dn = list(args)
+        up[5] += hh
+        dn[5] -= hh
+        fd = (Rl(*up) - Rl(*dn)) / (2 * hh)
+        return abs(fd - dRl(*args)) / abs(fd)
+
+    check_numeric(res, pts, "hold dR/dtau vs central difference", tol=1e-15)

@@ -1,0 +1,34 @@
+"""Run every derivation in order; everything downstream (emission, audit) starts here."""
+from __future__ import annotations
+
+import functools
+
+from . import brake, errata, hold, junctions, paper, ramp, smc
+
+
+@functools.lru_cache(maxsize=None)
+def derive_all(oracles: bool = True) -> dict:
+    """All derived results, each already checked by substitution (and, with ``oracles``, at 30 digits)."""
+    ramp.riccati_to_linear()
+    ramp.airy_scaling()
+    out = {"ramp_state": ramp.ramp_state_in_y(), "recurrence": ramp.taylor_recurrence(),
+           "maclaurin": ramp.maclaurin_pair(), "paper_series": ramp.paper_four_term(),
+           "asymptotic": ramp.asymptotic_airy(), "constants": ramp.airy_constants(),
+           "anchors": ramp.airy_anchors(), "anchor_terms": ramp.anchor_taylor_terms(),
+           "ramp_rest": ramp.ramp_from_rest(), "ramp_through": ramp.ramp_through(),
+           "ramp_general": ramp.ramp_general_start(),
+           "hold": hold.hold_solution(), "lcr": hold.log_cosh_ratio(),
+           "brake": brake.brake_stop(), "brake_solution": brake.brake_solution()}
+    junctions.down_partials()
+    out["hold_residual"] = junctions.hold_residual()
+    out["peak"] = junctions.peak_distance()
+    out["smc"] = smc.smc_law()
+    out["paper"] = paper.paper_recipe()
+    if oracles:
+        ramp.ramp_oracle_checks()
+        hold.hold_oracle_checks()
+        junctions.junction_oracle_checks()
+        junctions.hold_oracle_check()
+    out["errata"] = errata.errata()
+    out["paper_figures"] = errata.paper_figures()
+    return out
