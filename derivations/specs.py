@@ -1,0 +1,316 @@
+"""What to emit: named expression blocks with explicit inputs and named outputs.
+
+Only declarations live here (the SymForce split): the math is in the segment
+modules, the printing in :mod:`derivations.emit`. Each block lists its inputs in
+the order the generated code passes them; the emitter refuses a block whose
+expressions use a symbol not in that list.
+"""
+from __future__ import annotations
+
+import dataclasses
+import functools
+from fractions import Fraction
+
+import mpmath
+import sympy as sp
+from sympy.codegen.cfunctions import log1p
+
+from . import junctions, paper, pipeline, ramp, smc
+from .common import DerivationError, a, b, check_zero, f_max, f_min, x
+
+
+@dataclasses.dataclass(frozen=True)
+class Block:
+    name: str
+    doc: str
+    inputs: tuple[sp.Symbol, ...]
+    outputs: tuple[tuple[str, sp.Expr], ...]
+
+
+def to_log1p(expr: sp.Expr) -> sp.Expr:
+    """Rewrite every ln(1 + X) as log1p(X): exact for the millimetre moves where X ~ 1e-12."""
+    def is_l1(e):
+        return isinstance(e, sp.log) and e.args[0].is_Add and sp.S.One in e.args[0].args
+
+    return expr.replace(is_l1, lambda e: log1p(e.args[0] - 1))
+
+
+def _q(fr: Fraction) -> sp.Rational:
+    return sp.Rational(fr.numerator, fr.denominator)
+
+
+def horner(coeffs, var) -> sp.Expr:
+    """c0 + var*(c1 + var*(c2 + ...)), kept nested (SymPy does not distribute a symbol over a sum)."""
+    expr = coeffs[-1]
+    for c_ in reversed(coeffs[:-1]):
+        expr = c_ + var * expr
+    return expr
+
+
+def _float(v: mpmath.mpf) -> sp.Float:
+    return sp.Float(mpmath.nstr(v, 30, strip_zeros=False), 30)
+
+
+@functools.lru_cache(maxsize=None)
+def constants() -> dict[str, sp.Float]:
+    k = ramp.airy_constants()
+    return {"c1": _float(k["c1"]), "c2": _float(k["c2"])}
+
+
+def airy_series_block() -> Block:
+    """f-1, f', g, g'-1 of the Maclaurin pair as Horner polynomials in u = x^3 (all coefficients positive)."""
+    res = pipeline.derive_all()["maclaurin"]
+    K = res["K"]
+    fk, gk = ramp.maclaurin_coefficients(K)
+    u = sp.Symbol("u", nonnegative=True)
+    fm1 = u * horner([_q(fk[k]) for k in range(1, K)], u)
+    fp = x**2 * horner([_q(3 * k * fk[k]) for k in range(1, K)], u)
+    g = x * horner([_q(gk[k]) for k in range(K)], u)
+    gpm1 = u * horner([_q((3 * k + 1) * gk[k]) for k in range(1, K)], u)
+    for name, expr in (("fm1", fm1), ("fp", fp), ("g", g), ("gpm1", gpm1)):
+        check_zero(sp.expand(expr.subs(u, x**3)) - sp.expand(res[name]), f"Horner form of the series {name}")
+    return Block("airy_series", f"Maclaurin pair, {K} terms, for 0 <= x <= {ramp.X_SWITCH}", (x, u),
+                 (("fm1", fm1), ("fp", fp), ("g", g), ("gpm1", gpm1)))
+
+
+def airy_asymptotic_block() -> Block:
+    """Scaled Ai, Ai', Bi, Bi' for x > X_SWITCH: Ai = exp(-xi) ai_s, Bi = exp(xi) bi_s."""
+    res = pipeline.derive_all()["asymptotic"]
+    zeta = res["zeta"]
+    q = sp.Symbol("q", positive=True)  # x^(1/4)
+    xi_ = sp.Symbol("xi", positive=True)
+    zs = sp.Symbol("zeta", positive=True)
+
+    def hz(poly):
+        cs = sp.Poly(poly, zeta).all_coeffs()[::-1]
+        return horner(cs, zs)
+
+    rpi = 1 / sp.sqrt(sp.pi)
+    outs = (("ai_s", hz(res["S_ai"]) * rpi / (2 * q)), ("aip_s", -q * hz(res["T_ai"]) * rpi / 2),
+            ("bi_s", hz(res["S_bi"]) * rpi / q), ("bip_s", q * hz(res["T_bi"]) * rpi))
+    return Block("airy_asymptotic", f"asymptotic expansions, {res['K']} terms, for x > {ramp.X_SWITCH}",
+                 (q, zs), outs)
+
+
+def airy_asymptotic_args_block() -> Block:
+    q = sp.sqrt(sp.sqrt(x))
+    xi_ = sp.Rational(2, 3) * x * sp.sqrt(x)
+    return Block("airy_asymptotic_args", "x^(1/4), xi = 2/3 x^(3/2) and zeta = 1/xi", (x,),
+                 (("q", q), ("xi", xi_), ("zeta", 1 / xi_)))
+
+
+def fg_from_airy_block() -> Block:
+    """f = (Bi/sqrt3 + Ai)/(2 c1), g = (Bi/sqrt3 - Ai)/(2 c2), scaled by exp(-xi)."""
+    k = constants()
+    xi_, ai, aip, bi, bip = sp.symbols("xi ai_s aip_s bi_s bip_s", real=True)
+    E = sp.exp(-2 * xi_)
+    s3 = sp.sqrt(3)
+    F = (bi / s3 + E * ai) / (2 * k["c1"])
+    Fp = (bip / s3 + E * aip) / (2 * k["c1"])
+    G = (bi / s3 - E * ai) / (2 * k["c2"])
+    Gp = (bip / s3 - E * aip) / (2 * k["c2"])
+    return Block("fg_from_airy", "scaled Maclaurin pair from scaled Ai, Bi (x > X_SWITCH)",
+                 (xi_, ai, aip, bi, bip), (("fm1", F - 1), ("fp", Fp), ("g", G), ("gpm1", Gp - 1)))
+
+
+def bi_from_series_block() -> Block:
+    k = constants()
+    fm1, fp, g, gpm1 = sp.symbols("fm1 fp g gpm1", real=True)
+    s3 = sp.sqrt(3)
+    return Block("bi_from_series", "Bi = sqrt3 (c1 f + c2 g) (x <= X_SWITCH; positive terms)", (fm1, fp, g, gpm1),
+                 (("bi", s3 * (k["c1"] * (1 + fm1) + k["c2"] * g)), ("bip", s3 * (k["c1"] * fp + k["c2"] * (1 + gpm1)))))
+
+
+def taylor_step_block() -> Block:
+    rec = pipeline.derive_all()["recurrence"]
+    n, cn, cnm1 = sp.symbols("n c_n c_nm1")
+    x0 = ramp.x0
+    return Block("taylor_step", "(n+2)(n+1) c_{n+2} = x0 c_n + c_{n-1}", (n, x0, cn, cnm1), (("c_next", rec),))
+
+
+def ramp_scales_block() -> Block:
+    c = sp.Symbol("c", positive=True)
+    T_s, V_s = ramp.airy_scales(c)
+    return Block("ramp_scales", "time and velocity scales of a ramp of rate c", (a, b, c),
+                 (("T_s", T_s), ("V_s", V_s)))
+
+
+def ramp_rest_block() -> Block:
+    """Depth gain, velocity and acceleration at Airy argument x of a ramp from rest (segment 1)."""
+    c = sp.Symbol("c", positive=True)
+    T_s, V_s = sp.symbols("T_s V_s", positive=True)
+    L, fm1, fp = sp.symbols("L fm1 fp", real=True)
+    w = V_s * fp / (1 + fm1)
+    F = c * T_s * x
+    return Block("ramp_rest", "segment 1 state in terms of f (eqs. 15-17)", (a, b, c, T_s, V_s, x, L, fm1, fp),
+                 (("dz", a / b * (L + sp.log(1 + fm1))), ("w", w), ("wdot", (F - b * w**2) / a)))
+
+
+def ramp_through_block() -> Block:
+    T_s, V_s = sp.symbols("T_s V_s", positive=True)
+    w_in = sp.Symbol("w_in", nonnegative=True)
+    L, fm1, fp, g, gpm1 = sp.symbols("L fm1 fp g gpm1", real=True)
+    beta = w_in / V_s
+    M = 1 + gpm1 + beta * g
+    return Block("ramp_through", "segment 4 end state from its entry velocity (eqs. 55-59)",
+                 (a, b, V_s, w_in, L, fm1, fp, g, gpm1),
+                 (("dz", a / b * (L + sp.log(1 + (gpm1 + beta * g)))), ("w_out", V_s * (fp + beta * (1 + fm1)) / M)))
+
+
+def ramp_down_coeffs_block() -> Block:
+    """P = Bi'(X) + beta3 Bi(X), Q = Ai'(X) + beta3 Ai(X) (scaled): Y = pi (P Ai(x) - Q Bi(x)), Y(X) = 1."""
+    V_s, w3 = sp.symbols("V_s w3", positive=True)
+    ai, aip, bi, bip = sp.symbols("ai aip bi bip", real=True)
+    beta = w3 / V_s
+    return Block("ramp_down_coeffs", "segment 4 sampled from its t3 end (the stable direction)",
+                 (V_s, w3, ai, aip, bi, bip), (("P", bip + beta * bi), ("Q", aip + beta * ai)))
+
+
+def ramp_down_state_block() -> Block:
+    """ln Y(x), velocity and acceleration inside segment 4; dL = L(X) - L(x) >= 0 carries the scaling."""
+    c = sp.Symbol("c", positive=True)
+    T_s, V_s = sp.symbols("T_s V_s", positive=True)
+    P, Q, dL = sp.symbols("P Q dL", real=True)
+    ai, aip, bi, bip = sp.symbols("ai aip bi bip", real=True)
+    E = sp.exp(-2 * dL)
+    Yn = P * ai - E * Q * bi
+    Ydn = P * aip - E * Q * bip
+    w = -V_s * Ydn / Yn
+    F = c * T_s * x
+    return Block("ramp_down_state", "segment 4 state at Airy argument x (force c T_s x)",
+                 (a, b, c, T_s, V_s, x, P, Q, dL, ai, aip, bi, bip),
+                 (("dz", a / b * (sp.log(sp.pi) + dL + sp.log(Yn))), ("w", w), ("wdot", (F - b * w**2) / a)))
+
+
+def log_cosh_ratio_blocks() -> tuple[Block, Block]:
+    lc = pipeline.derive_all()["lcr"]
+    u, th, e = lc["u"], lc["theta"], lc["e"]
+    em1 = sp.Symbol("em1")  # expm1(u), computed by the caller
+    small = Block("lcr_small", "ln(cosh u + theta sinh u) for u <= 1, from em1 = expm1(u)", (th, em1),
+                  (("r", log1p(lc["small_arg"].subs(e, em1))),))
+    large = Block("lcr_large", "ln(cosh u + theta sinh u) for u > 1", (u, th), (("r", lc["large"]),))
+    return small, large
+
+
+def hold_state_block() -> Block:
+    F = sp.Symbol("F", positive=True)
+    w_in, s_, lcr = sp.symbols("w_in s lcr", nonnegative=True)
+    V, k = sp.sqrt(F / b), sp.sqrt(b * F) / a
+    th = w_in / V
+    T = sp.tanh(k * s_)
+    w = V * (th + T) / (1 + th * T)
+    return Block("hold_state", "segment 2+3 state s seconds after its start (eqs. 20-22)", (a, b, F, w_in, s_, lcr),
+                 (("dz", a / b * lcr), ("w", w), ("wdot", (F - b * w**2) / a)))
+
+
+def hold_args_block() -> Block:
+    F = sp.Symbol("F", positive=True)
+    w_in, s_ = sp.symbols("w_in s", nonnegative=True)
+    return Block("hold_args", "u = k s and theta = w_in/V of the hold", (a, b, F, w_in, s_),
+                 (("u", sp.sqrt(b * F) / a * s_), ("theta", w_in / sp.sqrt(F / b))))
+
+
+def brake_blocks() -> tuple[Block, Block]:
+    res = pipeline.derive_all()
+    br, sol = res["brake"], res["brake_solution"]
+    from .brake import r, w4
+    stop = Block("brake_stop", "stopping time and distance from w4 (eqs. 60, 67-69)", (a, b, f_min, w4),
+                 (("T", br["T"]), ("D", a / (2 * b) * sp.log(1 + (w4 / br["Vt"]) ** 2))))
+    state = Block("brake_state", "segment 5 state r = t5 - t seconds before arrival (eqs. 35-37)", (a, b, f_min, r),
+                  (("dz_to_go", sol["dz_to_go"]), ("w", sol["w"]), ("wdot", sol["wdot"])))
+    return stop, state
+
+
+def hold_residual_block() -> Block:
+    ho = pipeline.derive_all()["hold_residual"]
+    J = junctions
+    ins = (a, b, f_max, f_min, J.c_down, J.dz_up_s, ho["theta1"], J.tau, sp.Symbol("lcr"),
+           J.L_d, J.F_d, J.Fp_d, J.G_d, J.Gpm1_d, J.D)
+    LCR = ho["LCR"]
+    R = ho["R"].replace(LCR, lambda *args: sp.Symbol("lcr"))
+    outs = (("R", R), ("dR", ho["dR"]), ("w3", ho["w3"]), ("w4", ho["w4"]))
+    return Block("hold_residual", "hold regime residual R(tau) and dR/dtau (junction)", ins, outs)
+
+
+def peak_blocks() -> tuple[Block, Block]:
+    pk = pipeline.derive_all()["peak"]
+    J = junctions
+    lengths = Block("peak_lengths", "Airy lengths of the two ramps for a peak force P", (a, b, J.c_up, J.c_down, J.P),
+                    (("X_u", pk["X_u"]), ("X_d", pk["X_d"])))
+    ins = (a, b, f_min, J.c_up, J.c_down, J.P, J.L_u, J.Fm1_u, J.Fp_u, J.L_d, J.F_d, J.Fp_d, J.G_d, J.Gpm1_d)
+    outs = (("dist", pk["dist"]), ("ddist", pk["ddist"]), ("w_P", pk["w_P"]), ("w4", pk["w4"]),
+            ("dz_up", pk["dz_up"]), ("dz_down", pk["dz_down"]))
+    return lengths, Block("peak_distance", "peak regime distance Dist(P) and dDist/dP (junction)", ins, outs)
+
+
+def smc_block() -> Block:
+    law = pipeline.derive_all()["smc"]
+    S = smc
+    lam = sp.Symbol("lam", positive=True)
+    f = law["f"].subs(S.lam, lam)
+    ins = (S.a_hat, S.b_hat, lam, S.phi, S.D, S.eta, S.a_max, S.Delta_a, S.Delta_b, S.z, S.w, S.z_d, S.w_d, S.wdot_d)
+    return Block("smc_force", "sliding mode control force, eqs. (71)-(73)", ins,
+                 (("f", f), ("s", law["s"].subs(S.lam, lam))))
+
+
+def paper_block() -> Block:
+    rec = pipeline.derive_all()["paper"]
+    ins = (a, b, f_max, f_min, paper.c_up, paper.c_down, paper.D)
+    keys = ("t1", "t2", "t3", "t4", "t5", "z1", "z3", "z4", "w1", "w3", "w4")
+    return Block("paper_recipe", "the paper's recipe, eqs. (40)-(69), distances from z0", ins,
+                 tuple((k, rec[k]) for k in keys))
+
+
+@functools.lru_cache(maxsize=None)
+def blocks() -> dict[str, Block]:
+    out = [airy_series_block(), airy_asymptotic_args_block(), airy_asymptotic_block(), fg_from_airy_block(),
+           bi_from_series_block(), taylor_step_block(), ramp_scales_block(), ramp_rest_block(),
+           ramp_through_block(), ramp_down_coeffs_block(), ramp_down_state_block(), *log_cosh_ratio_blocks(),
+           hold_args_block(), hold_state_block(), *brake_blocks(), hold_residual_block(), *peak_blocks(),
+           smc_block(), paper_block()]
+    for blk in out:
+        allowed = set(blk.inputs)
+        for name, expr in blk.outputs:
+            extra = expr.free_symbols - allowed
+            if extra:
+                raise DerivationError(f"block {blk.name}: output {name} uses undeclared {sorted(map(str, extra))}")
+        used = set().union(*(e.free_symbols for _, e in blk.outputs))
+        if allowed - used:
+            raise DerivationError(f"block {blk.name}: inputs {sorted(map(str, allowed - used))} are not used")
+    return {blk.name: blk for blk in out}
+
+
+#: Error codes shared by every target: (code, name, message naming the parameter and its valid range).
+ERRORS = (
+    (-1, "A", "a (mass plus added mass) must be finite and > 0 kg"),
+    (-2, "B", "b (quadratic damping) must be finite and > 0 kg/m"),
+    (-3, "F_MAX", "f_max (largest net buoyancy force) must be finite and > 0 N"),
+    (-4, "F_MIN", "f_min (thruster braking force) must be finite and < 0 N"),
+    (-5, "C_UP", "c_up (rate at which buoyancy may rise) must be finite and > 0 N/s"),
+    (-6, "C_DOWN", "c_down (rate at which buoyancy may fall) must be finite and > 0 N/s"),
+    (-7, "Z0", "z0 (start depth) must be finite, m"),
+    (-8, "Z5", "z5 (target depth) must be finite, m"),
+    (-9, "NO_CONVERGENCE", "the junction solve did not converge (parameters far outside the tested range)"),
+    (-10, "PAPER_SHORT", "the paper's recipe covers only deep moves (its t3 < t2); use the exact method"),
+    (-11, "NULL", "a required pointer argument is NULL"),
+)
+
+
+@functools.lru_cache(maxsize=None)
+def tables() -> dict:
+    """Numerical constants the templates need (all from the derivations)."""
+    res = pipeline.derive_all()
+    k = constants()
+    anchors = res["anchors"]
+    return {
+        "X_SWITCH": float(ramp.X_SWITCH),
+        "ANCHOR_STEP": float(ramp.ANCHOR_STEP),
+        "ANCHOR_TERMS": res["anchor_terms"],
+        "ANCHOR_X": [float(xj) for xj, _, _ in anchors],
+        "ANCHOR_AI": [float(ai) for _, ai, _ in anchors],
+        "ANCHOR_AIP": [float(aip) for _, _, aip in anchors],
+        "AIRY_C1": float(k["c1"]),
+        "AIRY_C2": float(k["c2"]),
+        "PAPER_EPS": float(paper.EPS),
+    }
+
