@@ -20,16 +20,30 @@ class sat(sp.Function):
         return sp.Piecewise((sp.Integer(-1), y < -1), (sp.Integer(1), y > 1), (y, True))
 
 
+def sliding_variable() -> sp.Expr:
+    """Eq. (71)."""
+    return (w - w_d) + lam * (z - z_d)
+
+
+def gain() -> sp.Expr:
+    """Eq. (73)."""
+    return Delta_b * w**2 + Delta_a * sp.Abs(wdot_d - lam * (w - w_d)) + D + eta * a_max
+
+
+def closed_loop_residual(f: sp.Expr) -> sp.Expr:
+    """a s' - (d - K sat(s/phi)) under the plant (70) with a_hat = a, b_hat = b; zero for the law (72)."""
+    s = sliding_variable()
+    wdot = (f + d - b * sp.Abs(w) * w) / a  # plant (70): a w' = f + d - b |w| w
+    sdot = wdot - wdot_d + lam * (w - w_d)
+    return (a * sdot - (d - gain() * sat(s / phi))).subs({a_hat: a, b_hat: b})
+
+
 def smc_law() -> dict[str, sp.Expr]:
     """s (71), f (72) and K (73). Checked: with a_hat = a, b_hat = b the closed loop is a s' = d - K sat(s/phi)."""
-    s = (w - w_d) + lam * (z - z_d)
-    K = Delta_b * w**2 + Delta_a * sp.Abs(wdot_d - lam * (w - w_d)) + D + eta * a_max
+    s = sliding_variable()
+    K = gain()
     f = b_hat * w * sp.Abs(w) + a_hat * wdot_d - lam * a_hat * (w - w_d) - K * sat(s / phi)
-    # plant (70): a w' = f + d - b |w| w ;  s' = (w' - wdot_d) + lambda (w - w_d)
-    wdot = (f + d - b * sp.Abs(w) * w) / a
-    sdot = wdot - wdot_d + lam * (w - w_d)
-    check_zero(sp.expand((a * sdot - (d - K * sat(s / phi))).subs({a_hat: a, b_hat: b})),
-               "SMC closed loop: a s' = d - K sat(s/phi) with exact model")
+    check_zero(closed_loop_residual(f), "SMC closed loop: a s' = d - K sat(s/phi) with exact model")
     register("smc.law", "Sliding mode controller",
              r"s=(w-w_d)+\lambda(z-z_d),\; f=\hat b w|w|+\hat a\dot w_d-\lambda\hat a(w-w_d)-K\,\mathrm{sat}(s/\phi),\;"
              r"K=\Delta_b w^2+\Delta_a|\dot w_d-\lambda(w-w_d)|+D+\eta a_{max}",

@@ -1,0 +1,46 @@
+# hugtot: two commands for a newcomer (`make demo`, `make test`); the rest are for developers.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+# byte-stable generation and reproducible hypothesis/pytest order
+export PYTHONHASHSEED := 0
+
+.PHONY: demo test derive check-generated audit bench clean venv
+
+$(STAMP): pyproject.toml setup.py src/hugtot/_build_cffi.py generated/c/hugtot.c generated/c/hugtot.h
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e '.[test,plot]'
+	touch $@
+
+venv: $(STAMP)
+
+## demo: the paper's 0 -> 40 m dive with the paper vehicle, then the derivation audit
+demo: $(STAMP)
+	$(VENV)/bin/hugtot plan --from 0 --to 40
+	$(VENV)/bin/hugtot plan --from 0 --to 40 --method paper
+	$(PY) -m derivations audit --out build/audit/derivations.tex
+
+## test: the whole suite (derivations, drift check, generated C under sanitizers, planner)
+test: $(STAMP)
+	$(PY) -m pytest
+
+## derive: regenerate generated/ from derivations/ and templates/
+derive: $(STAMP)
+	$(PY) -m derivations derive
+
+## check-generated: fail with a diff when generated/ does not match the derivations
+check-generated: $(STAMP)
+	$(PY) -m derivations derive --check
+
+## audit: the LaTeX audit of every derivation and the errata
+audit: $(STAMP)
+	$(PY) -m derivations audit --out build/audit/derivations.tex
+
+## bench: speed of the C and Python planners (a script, not a test)
+bench: $(STAMP)
+	$(PY) scripts/bench.py
+
+clean:
+	rm -rf build .pytest_cache .hypothesis src/hugtot/_cbackend*.so

@@ -1,0 +1,15 @@
+"""hugtot: exact time-optimal depth control of hybrid underwater gliders.
+
+    >>> import hugtot
+    >>> traj = hugtot.plan(hugtot.PAPER_VEHICLE, 0.0, 40.0)
+    >>> round(traj.t5, 4)
+    87.7105
+"""
+from .errors import HugtotError, ParameterError, PlanningError
+from .planner import plan, plan_many
+from .trajectory import Sample, Trajectory
+from .vehicle import PAPER_VEHICLE, Vehicle
+
+__version__ = "0.1.0"
+__all__ = ["HugtotError", "PAPER_VEHICLE", "ParameterError", "PlanningError", "Sample", "Trajectory", "Vehicle",
+           "plan", "plan_many"]

@@ -1,0 +1,53 @@
+"""plan() and plan_many(): thin validation over the generated planner."""
+from __future__ import annotations
+
+import numpy as np
+
+from . import backends
+from .errors import ParameterError, PlanningError
+from .trajectory import REGIMES, Trajectory
+from .vehicle import Vehicle, check_number
+
+METHODS = ("exact", "paper")
+
+
+def _check_vehicle(vehicle) -> Vehicle:
+    if not isinstance(vehicle, Vehicle):
+        raise ParameterError("vehicle", "a hugtot.Vehicle", vehicle)
+    return vehicle
+
+
+def plan(vehicle: Vehicle, z_from: float, z_to: float, method: str = "exact", backend: str = "numpy") -> Trajectory:
+    """Time-optimal plan from rest at depth z_from to rest at depth z_to (m, positive down).
+
+    method: 'exact' (this toolkit's closed form) or 'paper' (the paper's recipe, eqs. 40-69).
+    backend: 'numpy' (generated Python) or 'c' (generated C).
+    """
+    v = _check_vehicle(vehicle)
+    z0 = check_number("z_from", z_from, 0, "m")
+    z5 = check_number("z_to", z_to, 0, "m")
+    if method not in METHODS:
+        raise ParameterError("method", "one of 'exact', 'paper'", method)
+    be = backends.get(backend)
+    code, fields = (be.plan if method == "exact" else be.plan_paper)(v.astuple(), z0, z5)
+    if code:
+        raise PlanningError(code, backends.MESSAGES.get(code, f"error {code}"))
+    return Trajectory.from_fields(v, method, backend, fields)
+
+
+def plan_many(vehicle: Vehicle, z_from, z_to, backend: str = "c") -> dict:
+    """Plans for arrays of moves (broadcast together): a dict of arrays with the Trajectory fields."""
+    v = _check_vehicle(vehicle)
+    z0 = np.asarray(z_from, dtype=float)
+    z5 = np.asarray(z_to, dtype=float)
+    for name, arr in (("z_from", z0), ("z_to", z5)):
+        if not np.all(np.isfinite(arr)):
+            raise ParameterError(name, "finite depths, m")
+    codes, fields = backends.get(backend).plan_many(v.astuple(), z0, z5)
+    bad = np.nonzero(np.asarray(codes).ravel())[0]
+    if bad.size:
+        code = int(np.asarray(codes).ravel()[bad[0]])
+        raise PlanningError(code, f"move {int(bad[0])}: " + backends.MESSAGES.get(code, f"error {code}"))
+    out = dict(fields)
+    out["regime"] = np.vectorize(REGIMES.get, otypes=[object])(fields["regime"]).astype(str)
+    return out

@@ -1,0 +1,81 @@
+"""Trajectory: the fields of the C hugtot_trajectory, with a sampler."""
+from __future__ import annotations
+
+import dataclasses
+from typing import NamedTuple
+
+import numpy as np
+
+from . import backends
+from .vehicle import Vehicle
+
+REGIMES = {0: "none", 1: "hold", 2: "peak"}
+JSON_KEYS = ("regime", "direction", "z0", "z5", "t1", "t3", "t4", "t5", "z1", "z3", "z4", "w1", "w3", "w4",
+             "peak_force")
+
+
+class Sample(NamedTuple):
+    z: np.ndarray  # depth, m (positive down)
+    w: np.ndarray  # heave velocity, m/s
+    w_dot: np.ndarray  # heave acceleration, m/s^2
+    f_buoyancy: np.ndarray  # net buoyancy force, N
+    f_thrust: np.ndarray  # thruster force, N
+
+
+@dataclasses.dataclass(frozen=True)
+class Trajectory:
+    """A planned move (t0 = 0). Times in s, depths in m (down positive), velocities in m/s, forces in N."""
+
+    vehicle: Vehicle
+    method: str
+    backend: str
+    regime: str
+    direction: int
+    z0: float
+    z5: float
+    t1: float
+    t3: float
+    t4: float
+    t5: float
+    z1: float
+    z3: float
+    z4: float
+    w1: float
+    w3: float
+    w4: float
+    peak_force: float
+    t2: float | None = None  # paper method only: end of its segment 2 (eq. 49)
+    z5_exact_dynamics: float | None = None  # paper method only: where its plan stops under the exact dynamics
+    t5_exact_dynamics: float | None = None  # paper method only: when it stops there
+
+    @classmethod
+    def from_fields(cls, vehicle, method, backend, fields: dict) -> "Trajectory":
+        kw = {k: float(fields[k]) for k in JSON_KEYS[2:]}
+        extra = {k: float(fields[k]) for k in ("t2", "z5_exact_dynamics", "t5_exact_dynamics") if k in fields}
+        return cls(vehicle, method, backend, REGIMES[int(fields["regime"])], int(fields["direction"]), **kw, **extra)
+
+    @property
+    def duration(self) -> float:
+        """Arrival time t5, s."""
+        return self.t5
+
+    def as_dict(self) -> dict:
+        d = {k: getattr(self, k) for k in JSON_KEYS}
+        if self.method == "paper":
+            d["t2"] = self.t2
+            d["z5_exact_dynamics"] = self.z5_exact_dynamics
+        return d
+
+    def _gen_fields(self) -> dict:
+        d = {k: getattr(self, k) for k in JSON_KEYS}
+        d["regime"] = {v: k for k, v in REGIMES.items()}[self.regime]
+        return d
+
+    def sample(self, t) -> Sample:
+        """State at time(s) t, s: scalar or array. At rest at z0 before 0 and at z5 after t5."""
+        if self.method != "exact":
+            raise NotImplementedError("sampling the paper's approximate trajectory is not available yet; "
+                                      "sample the exact plan (method='exact')")
+        arr = np.asarray(t, dtype=float)
+        out = backends.get(self.backend).sample(self.vehicle.astuple(), self._gen_fields(), np.atleast_1d(arr))
+        return Sample(*(o.reshape(arr.shape) for o in out))

@@ -1,0 +1,93 @@
+"""The vehicle: heave parameters of eq. (2) and the actuator limits (SPEC section 1). SI units."""
+from __future__ import annotations
+
+import dataclasses
+import math
+import pathlib
+
+from .errors import ParameterError
+
+#: name -> (description with unit, sign the value must have)
+PARAMETERS = {
+    "a": ("mass plus added mass, kg", +1),
+    "b": ("quadratic heave damping, kg/m", +1),
+    "f_max": ("largest net buoyancy force, N", +1),
+    "f_min": ("thruster braking force, N", -1),
+    "c_up": ("rate at which the buoyancy force may rise, N/s", +1),
+    "c_down": ("rate at which the buoyancy force may fall, N/s", +1),
+}
+#: The range over which the planner is tested (property tests and the reference set).
+TESTED_RANGE = {"a": (1.0, 1e4), "b": (0.1, 1e4), "f_max": (0.01, 1e4), "f_min": (-1e4, -0.01),
+                "ramp_time": (0.1, 3600.0), "distance": (1e-3, 11000.0)}
+
+
+def check_number(name: str, value, sign: int = 0, unit: str = "") -> float:
+    """A finite float of the given sign (+1: > 0, -1: < 0, 0: any), else ParameterError."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        v = math.nan
+    valid = {1: "a finite number > 0", -1: "a finite number < 0", 0: "a finite number"}[sign]
+    if unit:
+        valid += f" {unit}"
+    if not math.isfinite(v) or (sign > 0 and not v > 0) or (sign < 0 and not v < 0):
+        raise ParameterError(name, valid, value)
+    return v
+
+
+@dataclasses.dataclass(frozen=True)
+class Vehicle:
+    """Heave model a w' + b |w| w = f + d with actuator limits; every field SI and validated."""
+
+    a: float
+    b: float
+    f_max: float
+    f_min: float
+    c_up: float
+    c_down: float
+
+    def __post_init__(self):
+        for name, (desc, sign) in PARAMETERS.items():
+            unit = desc.rsplit(", ", 1)[1]
+            object.__setattr__(self, name, check_number(name, getattr(self, name), sign, unit))
+
+    def astuple(self) -> tuple[float, ...]:
+        return (self.a, self.b, self.f_max, self.f_min, self.c_up, self.c_down)
+
+    def replace(self, **changes) -> "Vehicle":
+        return dataclasses.replace(self, **{k: v for k, v in changes.items() if v is not None})
+
+    @property
+    def ramp_up_time(self) -> float:
+        return self.f_max / self.c_up
+
+    @property
+    def ramp_down_time(self) -> float:
+        return self.f_max / self.c_down
+
+    @classmethod
+    def from_toml(cls, path) -> "Vehicle":
+        """Read the six keys under [vehicle] of a TOML file."""
+        import tomllib
+
+        p = pathlib.Path(path)
+        try:
+            data = tomllib.loads(p.read_text())
+        except FileNotFoundError:
+            raise ParameterError("vehicle", "a readable TOML file", str(path)) from None
+        except tomllib.TOMLDecodeError as exc:
+            raise ParameterError("vehicle", f"valid TOML ({exc})", str(path)) from None
+        table = data.get("vehicle")
+        if not isinstance(table, dict):
+            raise ParameterError("vehicle", "a TOML file with a [vehicle] table", str(path))
+        unknown = set(table) - set(PARAMETERS)
+        if unknown:
+            raise ParameterError(f"vehicle.{sorted(unknown)[0]}", f"one of {', '.join(PARAMETERS)}")
+        missing = [k for k in PARAMETERS if k not in table]
+        if missing:
+            raise ParameterError(f"vehicle.{missing[0]}", "given in the [vehicle] table")
+        return cls(**{k: table[k] for k in PARAMETERS})
+
+
+#: The paper's vehicle (Table 2, Sec. 6): c_up = c_down = f_max/20.
+PAPER_VEHICLE = Vehicle(a=50.5, b=10.0, f_max=3.43, f_min=-10.0, c_up=0.1715, c_down=0.1715)
