@@ -82,7 +82,7 @@ class _LiteralMixin:
         if expr.is_number:  # sqrt(3), sqrt(pi), ...: fold to one correctly rounded literal
             return repr(float(expr))
         base, ex = expr.as_base_exp()
-        if ex.is_Integer and 1 <= abs(int(ex)) <= 8:
+        if ex.is_Integer and 1 <= abs(int(ex)) <= 16:
             text = "*".join([self._paren(base)] * abs(int(ex)))
             text = text if abs(int(ex)) == 1 else f"({text})"  # a Mul printer may put it after '/'
 

@@ -312,8 +312,13 @@ def asymptotic_airy() -> dict[str, sp.Expr]:
         dY_xi = dY.subs(xx, (sp.Rational(3, 2) * xi) ** sp.Rational(2, 3))
         check_zero(sp.simplify(dY_xi.doit() - sign * Tfun),
                    f"derivative of the WKB ansatz, sign {sign:+d}")
+        # the gap to the quasi-static slope, sqrt(x) Y - sign Y', is x^(1/4) e^(sign xi) (S - T):
+        # written term by term (each coefficient one rational) so that it never cancels
+        G = sp.expand(sign * (S / (6 * xi) - S.diff(xi)))
+        check_zero(G - (S - T), f"gap series S - T, sign {sign:+d}")
         out[f"S_{name}"] = sp.expand(S.subs(xi, 1 / zeta))
         out[f"T_{name}"] = sp.expand(T.subs(xi, 1 / zeta))
+        out[f"G_{name}"] = sp.expand(G.subs(xi, 1 / zeta))
     out["K"] = K
     out["zeta"] = zeta
     register("ramp.asymptotic", f"Asymptotic Ai, Bi ({K} terms) for x > {X_SWITCH}",

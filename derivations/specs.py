@@ -86,8 +86,10 @@ def airy_asymptotic_block() -> Block:
         return horner(cs, zs)
 
     rpi = 1 / sp.sqrt(sp.pi)
+    # agap = sqrt(x) Ai + Ai', bgap = sqrt(x) Bi - Bi' (scaled): the distance to the quasi-static slope
     outs = (("ai_s", hz(res["S_ai"]) * rpi / (2 * q)), ("aip_s", -q * hz(res["T_ai"]) * rpi / 2),
-            ("bi_s", hz(res["S_bi"]) * rpi / q), ("bip_s", q * hz(res["T_bi"]) * rpi))
+            ("bi_s", hz(res["S_bi"]) * rpi / q), ("bip_s", q * hz(res["T_bi"]) * rpi),
+            ("agap_s", q * hz(res["G_ai"]) * rpi / 2), ("bgap_s", q * hz(res["G_bi"]) * rpi))
     return Block("airy_asymptotic", f"asymptotic expansions, {res['K']} terms, for x > {ramp.X_SWITCH}",
                  (q, zs), outs)
 
@@ -102,15 +104,35 @@ def airy_asymptotic_args_block() -> Block:
 def fg_from_airy_block() -> Block:
     """f = (Bi/sqrt3 + Ai)/(2 c1), g = (Bi/sqrt3 - Ai)/(2 c2), scaled by exp(-xi)."""
     k = constants()
-    xi_, ai, aip, bi, bip = sp.symbols("xi ai_s aip_s bi_s bip_s", real=True)
+    xi_, ai, aip, bi, bip, bgap = sp.symbols("xi ai_s aip_s bi_s bip_s bgap_s", real=True)
     E = sp.exp(-2 * xi_)
     s3 = sp.sqrt(3)
     F = (bi / s3 + E * ai) / (2 * k["c1"])
     Fp = (bip / s3 + E * aip) / (2 * k["c1"])
     G = (bi / s3 - E * ai) / (2 * k["c2"])
     Gp = (bip / s3 - E * aip) / (2 * k["c2"])
-    return Block("fg_from_airy", "scaled Maclaurin pair from scaled Ai, Bi (x > X_SWITCH)",
-                 (xi_, ai, aip, bi, bip), (("fm1", F - 1), ("fp", Fp), ("g", G), ("gpm1", Gp - 1)))
+    # rgap = sqrt(x) - f'/f = (sqrt(x) f - f')/f with sqrt(x) Bi - Bi' from the gap series: no cancellation
+    # in the quasi-static limit f'/f -> sqrt(x) (the Ai part, sqrt(x) Ai - Ai' ~ 2 sqrt(x) Ai, is benign)
+    q = sp.Symbol("q", positive=True)
+    sqx = q * q
+    check_zero(((sqx * F - Fp) - (bgap / s3 + E * (sqx * ai - aip)) / (2 * k["c1"])).subs(bgap, sqx * bi - bip),
+               "f gap sqrt(x) f - f' from the Bi gap")
+    rgap = (bgap / s3 + E * (sqx * ai - aip)) / (2 * k["c1"]) / F
+    return Block("fg_from_airy", "scaled Maclaurin pair and sqrt(x) - f'/f from scaled Ai, Bi (x > X_SWITCH)",
+                 (q, xi_, ai, aip, bi, bip, bgap),
+                 (("fm1", F - 1), ("fp", Fp), ("g", G), ("gpm1", Gp - 1), ("rgap", rgap)))
+
+
+def series_gap_block() -> Block:
+    """sqrt(x) - f'/f in the series range (at most 1.6 digits lost at x = X_SWITCH)."""
+    fm1, fp = sp.symbols("fm1 fp", real=True)
+    return Block("series_gap", "sqrt(x) - f'/f for x <= X_SWITCH", (x, fm1, fp), (("rgap", sp.sqrt(x) - fp / (1 + fm1)),))
+
+
+def ai_gap_block() -> Block:
+    """sqrt(x) Ai + Ai' in the anchor range (Ai' ~ -sqrt(x) Ai; at most 1.6 digits lost at x = X_SWITCH)."""
+    ai, aip = sp.symbols("ai aip", real=True)
+    return Block("ai_gap", "sqrt(x) Ai + Ai' for x <= X_SWITCH", (x, ai, aip), (("agap", sp.sqrt(x) * ai + aip),))
 
 
 def bi_from_series_block() -> Block:
@@ -136,14 +158,25 @@ def ramp_scales_block() -> Block:
 
 
 def ramp_rest_block() -> Block:
-    """Depth gain, velocity and acceleration at Airy argument x of a ramp from rest (segment 1)."""
+    """Depth gain, velocity, acceleration and the gap to terminal velocity of a ramp from rest (segment 1).
+
+    a w' = F - b w^2 = (a^2/(b T_s^2)) (x - rho^2), rho = f'/f: written as (sqrt(x) - rho)(sqrt(x) + rho)
+    with the gap sqrt(x) - rho from the kernel, so the quasi-static limit of a long ramp does not cancel.
+    """
     c = sp.Symbol("c", positive=True)
     T_s, V_s = sp.symbols("T_s V_s", positive=True)
-    L, fm1, fp = sp.symbols("L fm1 fp", real=True)
-    w = V_s * fp / (1 + fm1)
+    L, fm1, fp, rgap = sp.symbols("L fm1 fp rgap", real=True)
+    rho = fp / (1 + fm1)
+    w = V_s * rho
     F = c * T_s * x
-    return Block("ramp_rest", "segment 1 state in terms of f (eqs. 15-17)", (a, b, c, T_s, V_s, x, L, fm1, fp),
-                 (("dz", a / b * (L + sp.log(1 + fm1))), ("w", w), ("wdot", (F - b * w**2) / a)))
+    wdot = a / (b * T_s**2) * rgap * (sp.sqrt(x) + rho)
+    T_true, V_true = ramp.airy_scales(c)
+    check_zero(((F - b * w**2) / a - wdot).subs(rgap, sp.sqrt(x) - rho).subs({T_s: T_true, V_s: V_true}),
+               "ramp acceleration in gap form")
+    check_zero((sp.sqrt(F / b) - w - V_s * rgap).subs(rgap, sp.sqrt(x) - rho).subs({T_s: T_true, V_s: V_true}),
+               "ramp velocity gap to sqrt(F/b)")
+    return Block("ramp_rest", "segment 1 state in terms of f (eqs. 15-17)", (a, b, T_s, V_s, x, L, fm1, fp, rgap),
+                 (("dz", a / b * (L + sp.log(1 + fm1))), ("w", w), ("wdot", wdot), ("w_gap", V_s * rgap)))
 
 
 def ramp_through_block() -> Block:
@@ -167,19 +200,29 @@ def ramp_down_coeffs_block() -> Block:
 
 
 def ramp_down_state_block() -> Block:
-    """ln Y(x), velocity and acceleration inside segment 4; dL = L(X) - L(x) >= 0 carries the scaling."""
+    """ln Y(x), velocity and acceleration inside segment 4; dL = L(X) - L(x) >= 0 carries the scaling.
+
+    Y = pi (P Ai - E Q Bi), r = Y'/Y, w = -V_s r; a w' = (a^2/(b T_s^2)) (sqrt(x) - r)(sqrt(x) + r) with
+    sqrt(x) Y + Y' = pi (P agap - E Q (sqrt(x) Bi + Bi')), agap = sqrt(x) Ai + Ai' from the kernel.
+    """
     c = sp.Symbol("c", positive=True)
     T_s, V_s = sp.symbols("T_s V_s", positive=True)
     P, Q, dL = sp.symbols("P Q dL", real=True)
-    ai, aip, bi, bip = sp.symbols("ai aip bi bip", real=True)
+    ai, aip, bi, bip, agap = sp.symbols("ai aip bi bip agap", real=True)
     E = sp.exp(-2 * dL)
     Yn = P * ai - E * Q * bi
     Ydn = P * aip - E * Q * bip
-    w = -V_s * Ydn / Yn
+    r = Ydn / Yn
+    w = -V_s * r
     F = c * T_s * x
+    plus = (P * agap - E * Q * (sp.sqrt(x) * bi + bip)) / Yn  # sqrt(x) + r
+    wdot = a / (b * T_s**2) * (sp.sqrt(x) - r) * plus
+    T_true, V_true = ramp.airy_scales(c)
+    check_zero(((F - b * w**2) / a - wdot).subs(agap, sp.sqrt(x) * ai + aip).subs({T_s: T_true, V_s: V_true}),
+               "falling ramp acceleration in gap form")
     return Block("ramp_down_state", "segment 4 state at Airy argument x (force c T_s x)",
-                 (a, b, c, T_s, V_s, x, P, Q, dL, ai, aip, bi, bip),
-                 (("dz", a / b * (sp.log(sp.pi) + dL + sp.log(Yn))), ("w", w), ("wdot", (F - b * w**2) / a)))
+                 (a, b, T_s, V_s, x, P, Q, dL, ai, aip, bi, bip, agap),
+                 (("dz", a / b * (sp.log(sp.pi) + dL + sp.log(Yn))), ("w", w), ("wdot", wdot)))
 
 
 def log_cosh_ratio_blocks() -> tuple[Block, Block]:
@@ -193,14 +236,20 @@ def log_cosh_ratio_blocks() -> tuple[Block, Block]:
 
 
 def hold_state_block() -> Block:
+    """Segment 2+3 state; a w' = F (1 - th^2) sech^2(u) / (1 + th tanh u)^2 with 1 - th = w_gap/V (no cancellation)."""
     F = sp.Symbol("F", positive=True)
-    w_in, s_, lcr = sp.symbols("w_in s lcr", nonnegative=True)
+    w_in, s_, lcr, w_gap = sp.symbols("w_in s lcr w_gap", nonnegative=True)
     V, k = sp.sqrt(F / b), sp.sqrt(b * F) / a
     th = w_in / V
-    T = sp.tanh(k * s_)
+    u = k * s_
+    T = sp.tanh(u)
     w = V * (th + T) / (1 + th * T)
-    return Block("hold_state", "segment 2+3 state s seconds after its start (eqs. 20-22)", (a, b, F, w_in, s_, lcr),
-                 (("dz", a / b * lcr), ("w", w), ("wdot", (F - b * w**2) / a)))
+    e2 = sp.exp(-2 * u)
+    sech2 = 4 * e2 / (1 + e2) ** 2
+    wdot = F / a * (w_gap / V) * (1 + th) * sech2 / (1 + th * T) ** 2
+    check_zero(((F - b * w**2) / a - wdot).subs(w_gap, V - w_in).rewrite(sp.exp), "hold acceleration in gap form")
+    return Block("hold_state", "segment 2+3 state s seconds after its start (eqs. 20-22)",
+                 (a, b, F, w_in, s_, lcr, w_gap), (("dz", a / b * lcr), ("w", w), ("wdot", wdot)))
 
 
 def hold_args_block() -> Block:
@@ -264,7 +313,7 @@ def paper_block() -> Block:
 @functools.lru_cache(maxsize=None)
 def blocks() -> dict[str, Block]:
     out = [airy_series_block(), airy_asymptotic_args_block(), airy_asymptotic_block(), fg_from_airy_block(),
-           bi_from_series_block(), taylor_step_block(), ramp_scales_block(), ramp_rest_block(),
+           bi_from_series_block(), series_gap_block(), ai_gap_block(), taylor_step_block(), ramp_scales_block(), ramp_rest_block(),
            ramp_through_block(), ramp_down_coeffs_block(), ramp_down_state_block(), *log_cosh_ratio_blocks(),
            hold_args_block(), hold_state_block(), *brake_blocks(), hold_residual_block(), *peak_blocks(),
            smc_block(), paper_block()]

@@ -19,18 +19,27 @@ static const double ANCHOR_AI[N_ANCHORS] = { 0.3550280538878172, 0.2316936064808
 static const double ANCHOR_AIP[N_ANCHORS] = { -0.2588194037928068, -0.2249105326646839, -0.1591474412967932, -0.09738201284230132, -0.05309038443365363, -0.026250881035903232, -0.011912976705951319, -0.005004413967952583, -0.001958640950204179, -0.0007178665675575089, -0.0002474138908684625, -8.046339130556515e-05, -2.4765200397034955e-05, -7.231931466601793e-06, -2.008150894738792e-06, -5.312713959720545e-07, -1.3414392979067865e-07, -3.237725440447602e-08, -7.480641389658946e-09, -1.6566394593740667e-09, -3.5206336767389237e-10, -7.187696781451567e-11, -1.4111441246628517e-11 };
 
 /* ------------------------------------------------------------------ derived blocks */
-/* asymptotic expansions, 19 terms, for x > 11 (5 temporaries, 243 operations). */
-static void airy_asymptotic(const double q, const double zeta, double *out_ai_s, double *out_aip_s, double *out_bi_s, double *out_bip_s)
+/* sqrt(x) Ai + Ai' for x <= X_SWITCH (0 temporaries, 4 operations). */
+static double ai_gap(const double x, const double ai, const double aip)
+{
+    return ai*sqrt(x) + aip;
+}
+
+/* asymptotic expansions, 19 terms, for x > 11 (6 temporaries, 359 operations). */
+static void airy_asymptotic(const double q, const double zeta, double *out_ai_s, double *out_aip_s, double *out_bi_s, double *out_bip_s, double *out_agap_s, double *out_bgap_s)
 {
     const double _tmp0 = (1929375549.182493)*zeta;
     const double _tmp1 = 0.5641895835477563;
     const double _tmp2 = _tmp1/q;
     const double _tmp3 = (36979698025.99778)*zeta;
     const double _tmp4 = _tmp1*q;
+    const double _tmp5 = (0.5)*_tmp4;
     *out_ai_s = (0.5)*_tmp2*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(214288036.96368033 - _tmp0) - 25198919.871602368) + 3148257.4178668265) - 419524.87511655106) + 59892.51356587907) - 9207.206599726414) + 1533.1694320127956) - 278.46508077760257) + 55.62278536591708) - 12.341573332345238) + 3.079453030173167) - 0.8776669695100169) + 0.2915913992307505) - 0.11609906402551541) + 0.05764919041266972) - 0.03799305912780064) + 0.037133487654320986) - 0.06944444444444445) + 1.0);
-    *out_aip_s = -0.5*_tmp4*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(1963523788.9910328 - _tmp3) - 218293420.83216032) + 25697908.383911327) - 3214536.5214008647) + 428952.4004000691) - 61335.706663852055) + 9446.354823095931) - 1576.3573033370997) + 287.0332371092211) - 57.50830351391427) + 12.807293080735626) - 3.210493584648621) + 0.9204799924129445) - 0.3082537649010791) + 0.12410589602727509) - 0.06266216349203231) + 0.04246283078989483) - 0.04388503086419753) + 0.09722222222222222) + 1.0);
+    *out_aip_s = -_tmp5*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(1963523788.9910328 - _tmp3) - 218293420.83216032) + 25697908.383911327) - 3214536.5214008647) + 428952.4004000691) - 61335.706663852055) + 9446.354823095931) - 1576.3573033370997) + 287.0332371092211) - 57.50830351391427) + 12.807293080735626) - 3.210493584648621) + 0.9204799924129445) - 0.3082537649010791) + 0.12410589602727509) - 0.06266216349203231) + 0.04246283078989483) - 0.04388503086419753) + 0.09722222222222222) + 1.0);
     *out_bi_s = _tmp2*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(_tmp0 + 214288036.96368033) + 25198919.871602368) + 3148257.4178668265) + 419524.87511655106) + 59892.51356587907) + 9207.206599726414) + 1533.1694320127956) + 278.46508077760257) + 55.62278536591708) + 12.341573332345238) + 3.079453030173167) + 0.8776669695100169) + 0.2915913992307505) + 0.11609906402551541) + 0.05764919041266972) + 0.03799305912780064) + 0.037133487654320986) + 0.06944444444444445) + 1.0);
     *out_bip_s = _tmp4*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(-_tmp3 - 1963523788.9910328) - 218293420.83216032) - 25697908.383911327) - 3214536.5214008647) - 428952.4004000691) - 61335.706663852055) - 9446.354823095931) - 1576.3573033370997) - 287.0332371092211) - 57.50830351391427) - 12.807293080735626) - 3.210493584648621) - 0.9204799924129445) - 0.3082537649010791) - 0.12410589602727509) - 0.06266216349203231) - 0.04246283078989483) - 0.04388503086419753) - 0.09722222222222222) + 1.0);
+    *out_agap_s = _tmp5*zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(_tmp3 - 3892899338.173526) + 432581457.7958406) - 50896828.25551369) + 6362793.939267691) - 848477.2755166201) + 121228.22022973113) - 18653.561422822346) + 3109.5267353498953) - 565.4983178868237) + 113.13108887983135) - 25.148866413080864) + 6.289946614821788) - 1.7981469619229615) + 0.5998451641318296) - 0.24020496005279052) + 0.12031135390470203) - 0.08045588991769548) + 0.08101851851851852) - 0.16666666666666666);
+    *out_bgap_s = _tmp4*zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(_tmp3 + 3892899338.173526) + 432581457.7958406) + 50896828.25551369) + 6362793.939267691) + 848477.2755166201) + 121228.22022973113) + 18653.561422822346) + 3109.5267353498953) + 565.4983178868237) + 113.13108887983135) + 25.148866413080864) + 6.289946614821788) + 1.7981469619229615) + 0.5998451641318296) + 0.24020496005279052) + 0.12031135390470203) + 0.08045588991769548) + 0.08101851851851852) + 0.16666666666666666);
 }
 
 /* x^(1/4), xi = 2/3 x^(3/2) and zeta = 1/xi (1 temporaries, 8 operations). */
@@ -81,18 +90,20 @@ static void brake_stop(const double a, const double b, const double f_min, const
     *out_D = (0.5)*a*log1p(-b*(w4*w4)/f_min)/b;
 }
 
-/* scaled Maclaurin pair from scaled Ai, Bi (x > X_SWITCH) (5 temporaries, 24 operations). */
-static void fg_from_airy(const double xi, const double ai_s, const double aip_s, const double bi_s, const double bip_s, double *out_fm1, double *out_fp, double *out_g, double *out_gpm1)
+/* scaled Maclaurin pair and sqrt(x) - f'/f from scaled Ai, Bi (x > X_SWITCH) (6 temporaries, 31 operations). */
+static void fg_from_airy(const double q, const double xi, const double ai_s, const double aip_s, const double bi_s, const double bip_s, const double bgap_s, double *out_fm1, double *out_fp, double *out_g, double *out_gpm1, double *out_rgap)
 {
     const double _tmp0 = 1.7320508075688772;
     const double _tmp1 = 0.46944647005087226*_tmp0;
     const double _tmp2 = exp(-2.0*xi);
     const double _tmp3 = 1.4083394101526168*_tmp2;
-    const double _tmp4 = 1.9318489752811037*_tmp2;
-    *out_fm1 = _tmp1*bi_s + _tmp3*ai_s - 1.0;
+    const double _tmp4 = _tmp1*bi_s + _tmp3*ai_s;
+    const double _tmp5 = 1.9318489752811037*_tmp2;
+    *out_fm1 = _tmp4 - 1.0;
     *out_fp = _tmp1*bip_s + _tmp3*aip_s;
-    *out_g = 0.6439496584270346*_tmp0*bi_s - _tmp4*ai_s;
-    *out_gpm1 = 0.6439496584270346*_tmp0*bip_s - _tmp4*aip_s - 1.0;
+    *out_g = 0.6439496584270346*_tmp0*bi_s - _tmp5*ai_s;
+    *out_gpm1 = 0.6439496584270346*_tmp0*bip_s - _tmp5*aip_s - 1.0;
+    *out_rgap = (_tmp1*bgap_s + _tmp3*(ai_s*(q*q) - aip_s))/_tmp4;
 }
 
 /* u = k s and theta = w_in/V of the hold (2 temporaries, 9 operations). */
@@ -131,19 +142,20 @@ static void hold_residual(const double a, const double b, const double f_max, co
     *out_w4 = _tmp1*_tmp12*_tmp17*_tmp3/_tmp16;
 }
 
-/* segment 2+3 state s seconds after its start (eqs. 20-22) (7 temporaries, 25 operations). */
-static void hold_state(const double a, const double b, const double F, const double w_in, const double s, const double lcr, double *out_dz, double *out_w, double *out_wdot)
+/* segment 2+3 state s seconds after its start (eqs. 20-22) (8 temporaries, 31 operations). */
+static void hold_state(const double a, const double b, const double F, const double w_in, const double s, const double lcr, const double w_gap, double *out_dz, double *out_w, double *out_wdot)
 {
     const double _tmp0 = sqrt(F);
     const double _tmp1 = sqrt(b);
     const double _tmp2 = _tmp1*w_in/_tmp0;
-    const double _tmp3 = 1.0/(a);
-    const double _tmp4 = tanh(_tmp0*_tmp1*_tmp3*s);
-    const double _tmp5 = _tmp2 + _tmp4;
-    const double _tmp6 = _tmp2*_tmp4 + 1.0;
+    const double _tmp3 = _tmp0*_tmp1/a;
+    const double _tmp4 = _tmp3*s;
+    const double _tmp5 = tanh(_tmp4);
+    const double _tmp6 = _tmp2*_tmp5 + 1.0;
+    const double _tmp7 = exp(-2.0*_tmp4);
     *out_dz = a*lcr/b;
-    *out_w = _tmp0*_tmp5/(_tmp1*_tmp6);
-    *out_wdot = _tmp3*(-F*(_tmp5*_tmp5)/(_tmp6*_tmp6) + F);
+    *out_w = _tmp0*(_tmp2 + _tmp5)/(_tmp1*_tmp6);
+    *out_wdot = 4.0*_tmp3*_tmp7*w_gap*(_tmp2 + 1.0)/((_tmp6*_tmp6)*((_tmp7 + 1.0)*(_tmp7 + 1.0)));
 }
 
 /* ln(cosh u + theta sinh u) for u > 1 (0 temporaries, 11 operations). */
@@ -174,7 +186,7 @@ static void paper_recipe(const double a, const double b, const double f_max, con
     const double _tmp10 = _tmp9*(f_max*f_max*f_max);
     const double _tmp11 = (0.16666666666666666)*_tmp10;
     const double _tmp12 = (b*b*b)/(a*a*a*a*a*a);
-    const double _tmp13 = _tmp12*pow(f_max, 9.0);
+    const double _tmp13 = _tmp12*(f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max);
     const double _tmp14 = (7.716049382716049e-05)*_tmp13;
     const double _tmp15 = (b*b)/(a*a*a*a);
     const double _tmp16 = _tmp15*(f_max*f_max*f_max*f_max*f_max*f_max);
@@ -198,7 +210,7 @@ static void paper_recipe(const double a, const double b, const double f_max, con
     const double _tmp34 = _tmp11*_tmp31 + _tmp14*_tmp32 + _tmp17*_tmp33 + 1.0;
     const double _tmp35 = _tmp2*_tmp34*_tmp5 - _tmp23*(-_tmp19*_tmp28 - _tmp20*_tmp29 - _tmp21*_tmp30);
     const double _tmp36 = _tmp28*f_max;
-    const double _tmp37 = (-2.2045855379188714e-05*_tmp12*pow(f_max, 10.0)/(c_down*c_down*c_down*c_down*c_down*c_down*c_down) - 0.001984126984126984*_tmp15*_tmp29*(f_max*f_max*f_max*f_max*f_max*f_max*f_max) - 0.08333333333333333*_tmp30*_tmp9*(f_max*f_max*f_max*f_max) - _tmp36)/a;
+    const double _tmp37 = (-2.2045855379188714e-05*_tmp12*(f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max)/(c_down*c_down*c_down*c_down*c_down*c_down*c_down) - 0.001984126984126984*_tmp15*_tmp29*(f_max*f_max*f_max*f_max*f_max*f_max*f_max) - 0.08333333333333333*_tmp30*_tmp9*(f_max*f_max*f_max*f_max) - _tmp36)/a;
     const double _tmp38 = (0.3333333333333333)*_tmp10*_tmp31 + (0.0002204585537918871)*_tmp13*_tmp32 + (0.013888888888888888)*_tmp16*_tmp33 - _tmp2*_tmp37*_tmp4 + 1.0;
     const double _tmp39 = _tmp23*log(sqrt(-(_tmp35*_tmp35)*b/((_tmp38*_tmp38)*f_min) + 1.0));
     const double _tmp40 = _tmp35/_tmp38;
@@ -278,24 +290,30 @@ static void ramp_down_coeffs(const double V_s, const double w3, const double ai,
     *out_Q = _tmp0*ai + aip;
 }
 
-/* segment 4 state at Airy argument x (force c T_s x) (3 temporaries, 28 operations). */
-static void ramp_down_state(const double a, const double b, const double c, const double T_s, const double V_s, const double x, const double P, const double Q, const double dL, const double ai, const double aip, const double bi, const double bip, double *out_dz, double *out_w, double *out_wdot)
+/* segment 4 state at Airy argument x (force c T_s x) (6 temporaries, 32 operations). */
+static void ramp_down_state(const double a, const double b, const double T_s, const double V_s, const double x, const double P, const double Q, const double dL, const double ai, const double aip, const double bi, const double bip, const double agap, double *out_dz, double *out_w, double *out_wdot)
 {
     const double _tmp0 = Q*exp(-2.0*dL);
     const double _tmp1 = P*ai - _tmp0*bi;
-    const double _tmp2 = P*aip - _tmp0*bip;
-    *out_dz = a*(dL + log(_tmp1) + log(3.141592653589793))/b;
-    *out_w = -V_s*_tmp2/_tmp1;
-    *out_wdot = (T_s*c*x - (V_s*V_s)*(_tmp2*_tmp2)*b/(_tmp1*_tmp1))/a;
+    const double _tmp2 = a/b;
+    const double _tmp3 = 1.0/(_tmp1);
+    const double _tmp4 = _tmp3*(P*aip - _tmp0*bip);
+    const double _tmp5 = sqrt(x);
+    *out_dz = _tmp2*(dL + log(_tmp1) + log(3.141592653589793));
+    *out_w = -V_s*_tmp4;
+    *out_wdot = _tmp2*_tmp3*(-_tmp4 + _tmp5)*(P*agap - _tmp0*(_tmp5*bi + bip))/(T_s*T_s);
 }
 
-/* segment 1 state in terms of f (eqs. 15-17) (1 temporaries, 17 operations). */
-static void ramp_rest(const double a, const double b, const double c, const double T_s, const double V_s, const double x, const double L, const double fm1, const double fp, double *out_dz, double *out_w, double *out_wdot)
+/* segment 1 state in terms of f (eqs. 15-17) (3 temporaries, 15 operations). */
+static void ramp_rest(const double a, const double b, const double T_s, const double V_s, const double x, const double L, const double fm1, const double fp, const double rgap, double *out_dz, double *out_w, double *out_wdot, double *out_w_gap)
 {
     const double _tmp0 = fm1 + 1.0;
-    *out_dz = a*(L + log(_tmp0))/b;
-    *out_w = V_s*fp/_tmp0;
-    *out_wdot = (T_s*c*x - (V_s*V_s)*b*(fp*fp)/(_tmp0*_tmp0))/a;
+    const double _tmp1 = a/b;
+    const double _tmp2 = fp/_tmp0;
+    *out_dz = _tmp1*(L + log(_tmp0));
+    *out_w = V_s*_tmp2;
+    *out_wdot = _tmp1*rgap*(_tmp2 + sqrt(x))/(T_s*T_s);
+    *out_w_gap = V_s*rgap;
 }
 
 /* time and velocity scales of a ramp of rate c (1 temporaries, 14 operations). */
@@ -315,6 +333,12 @@ static void ramp_through(const double a, const double b, const double V_s, const
     *out_w_out = V_s*(_tmp0*(fm1 + 1.0) + fp)/_tmp1;
 }
 
+/* sqrt(x) - f'/f for x <= X_SWITCH (0 temporaries, 5 operations). */
+static double series_gap(const double x, const double fm1, const double fp)
+{
+    return -fp/(fm1 + 1.0) + sqrt(x);
+}
+
 /* sliding mode control force, eqs. (71)-(73) (3 temporaries, 25 operations). */
 static void smc_force(const double a_hat, const double b_hat, const double lam, const double phi, const double D, const double eta, const double a_max, const double Delta_a, const double Delta_b, const double z, const double w, const double z_d, const double w_d, const double wdot_d, double *out_f, double *out_s)
 {
@@ -332,7 +356,8 @@ static double taylor_step(const double n, const double x0, const double c_n, con
 }
 
 /* ------------------------------------------------------------------ kernels */
-typedef struct { double L, fm1, fp, g, gpm1; } fg_t; /* f = exp(L) (1 + fm1), g = exp(L) g, ... */
+/* f = exp(L) (1 + fm1), g = exp(L) g, ..., rgap = sqrt(x) - f'/f */
+typedef struct { double L, fm1, fp, g, gpm1, rgap; } fg_t;
 
 static fg_t airy_fg(const double x)
 {
@@ -340,23 +365,24 @@ static fg_t airy_fg(const double x)
     if (x <= X_SWITCH) {
         k.L = 0.0;
         airy_series(x, x * x * x, &k.fm1, &k.fp, &k.g, &k.gpm1);
+        k.rgap = series_gap(x, k.fm1, k.fp);
     } else {
-        double q, xi, zeta, ai, aip, bi, bip;
+        double q, xi, zeta, ai, aip, bi, bip, agap, bgap;
         airy_asymptotic_args(x, &q, &xi, &zeta);
-        airy_asymptotic(q, zeta, &ai, &aip, &bi, &bip);
+        airy_asymptotic(q, zeta, &ai, &aip, &bi, &bip, &agap, &bgap);
         k.L = xi;
-        fg_from_airy(xi, ai, aip, bi, bip, &k.fm1, &k.fp, &k.g, &k.gpm1);
+        fg_from_airy(q, xi, ai, aip, bi, bip, bgap, &k.fm1, &k.fp, &k.g, &k.gpm1, &k.rgap);
     }
     return k;
 }
 
-/* Ai = exp(-L) ai: Taylor series about the nearest anchor, asymptotic beyond X_SWITCH. */
-static void airy_ai(const double x, double *L, double *ai, double *aip)
+/* Ai = exp(-L) ai and agap = sqrt(x) ai + ai': Taylor series about the nearest anchor, asymptotic beyond X_SWITCH. */
+static void airy_ai(const double x, double *L, double *ai, double *aip, double *agap)
 {
     if (x > X_SWITCH) {
-        double q, xi, zeta, bi, bip;
+        double q, xi, zeta, bi, bip, bgap;
         airy_asymptotic_args(x, &q, &xi, &zeta);
-        airy_asymptotic(q, zeta, ai, aip, &bi, &bip);
+        airy_asymptotic(q, zeta, ai, aip, &bi, &bip, agap, &bgap);
         *L = xi;
         return;
     }
@@ -378,6 +404,7 @@ static void airy_ai(const double x, double *L, double *ai, double *aip)
         *L = 0.0;
         *ai = y;
         *aip = yp;
+        *agap = ai_gap(x, y, yp);
     }
 }
 
@@ -385,9 +412,9 @@ static void airy_ai(const double x, double *L, double *ai, double *aip)
 static void airy_bi(const double x, double *L, double *bi, double *bip)
 {
     if (x > X_SWITCH) {
-        double q, xi, zeta, ai, aip;
+        double q, xi, zeta, ai, aip, agap, bgap;
         airy_asymptotic_args(x, &q, &xi, &zeta);
-        airy_asymptotic(q, zeta, &ai, &aip, bi, bip);
+        airy_asymptotic(q, zeta, &ai, &aip, bi, bip, &agap, &bgap);
         *L = xi;
     } else {
         double fm1, fp, g, gpm1;
@@ -487,6 +514,17 @@ static int solve(const solve_ctx *c, const int hold, double lo, double hi, const
     return HUGTOT_E_NO_CONVERGENCE;
 }
 
+/* Velocity at the end of a full ramp from rest to F, and its gap V - w1 to the terminal velocity. */
+static void hold_entry(const hugtot_vehicle *v, const double F, double *w1, double *w_gap)
+{
+    double T_u, V_u, X_u, dz, wdot;
+    fg_t k;
+    ramp_scales(v->a, v->b, v->c_up, &T_u, &V_u);
+    X_u = F / (v->c_up * T_u);
+    k = airy_fg(X_u);
+    ramp_rest(v->a, v->b, T_u, V_u, X_u, k.L, k.fm1, k.fp, k.rgap, &dz, w1, &wdot, w_gap);
+}
+
 int hugtot_plan(const hugtot_vehicle *v, double z0, double z5, hugtot_trajectory *out)
 {
     solve_ctx c;
@@ -524,8 +562,9 @@ int hugtot_plan(const hugtot_vehicle *v, double z0, double z5, hugtot_trajectory
         hold_eval(&c, tau, &R, &dR, &w3, &w4);
         hold_args(v->a, v->b, v->f_max, full.w_P, tau, &u, &theta);
         {
-            double wh, wdh;
-            hold_state(v->a, v->b, v->f_max, full.w_P, tau, log_cosh_ratio(u, theta), &dz_hold, &wh, &wdh);
+            double w1e, w_gap, wh, wdh;
+            hold_entry(v, v->f_max, &w1e, &w_gap);
+            hold_state(v->a, v->b, v->f_max, full.w_P, tau, log_cosh_ratio(u, theta), w_gap, &dz_hold, &wh, &wdh);
         }
         ramp_through(v->a, v->b, V_d, w3, c.kd.L, c.kd.fm1, c.kd.fp, c.kd.g, c.kd.gpm1, &dz_down, &w4);
         dz_up = full.dz_up;
@@ -590,28 +629,30 @@ int hugtot_sample(const hugtot_vehicle *v, const hugtot_trajectory *p, double t,
         double T_u, V_u;
         fg_t k;
         ramp_scales(v->a, v->b, v->c_up, &T_u, &V_u);
+        double w_gap;
         k = airy_fg(t / T_u);
-        ramp_rest(v->a, v->b, v->c_up, T_u, V_u, t / T_u, k.L, k.fm1, k.fp, &dz, &w, &wdot);
+        ramp_rest(v->a, v->b, T_u, V_u, t / T_u, k.L, k.fm1, k.fp, k.rgap, &dz, &w, &wdot, &w_gap);
         out->z = p->z0 + s * dz;
         out->f_buoyancy = s * v->c_up * t;
     } else if (t < p->t3) {
         const double w1 = fabs(p->w1);
-        double u, theta;
+        double u, theta, w1e, w_gap;
+        hold_entry(v, p->peak_force, &w1e, &w_gap);
         hold_args(v->a, v->b, p->peak_force, w1, t - p->t1, &u, &theta);
-        hold_state(v->a, v->b, p->peak_force, w1, t - p->t1, log_cosh_ratio(u, theta), &dz, &w, &wdot);
+        hold_state(v->a, v->b, p->peak_force, w1, t - p->t1, log_cosh_ratio(u, theta), w_gap, &dz, &w, &wdot);
         out->z = p->z1 + s * dz;
         out->f_buoyancy = s * p->peak_force;
     } else if (t < p->t4) {
-        double T_d, V_d, X, x, LX, aiX, aipX, LbX, biX, bipX, P, Q, Lx, ai, aip, Lbx, bi, bip;
+        double T_d, V_d, X, x, LX, aiX, aipX, agX, LbX, biX, bipX, P, Q, Lx, ai, aip, agap, Lbx, bi, bip;
         ramp_scales(v->a, v->b, v->c_down, &T_d, &V_d);
         X = p->peak_force / (v->c_down * T_d);
         x = (p->t4 - t) / T_d;
-        airy_ai(X, &LX, &aiX, &aipX);
+        airy_ai(X, &LX, &aiX, &aipX, &agX);
         airy_bi(X, &LbX, &biX, &bipX);
         ramp_down_coeffs(V_d, fabs(p->w3), aiX, aipX, biX, bipX, &P, &Q);
-        airy_ai(x, &Lx, &ai, &aip);
+        airy_ai(x, &Lx, &ai, &aip, &agap);
         airy_bi(x, &Lbx, &bi, &bip);
-        ramp_down_state(v->a, v->b, v->c_down, T_d, V_d, x, P, Q, LX - Lx, ai, aip, bi, bip, &dz, &w, &wdot);
+        ramp_down_state(v->a, v->b, T_d, V_d, x, P, Q, LX - Lx, ai, aip, bi, bip, agap, &dz, &w, &wdot);
         out->z = p->z3 + s * dz;
         out->f_buoyancy = s * v->c_down * (p->t4 - t);
     } else {
@@ -627,13 +668,14 @@ int hugtot_sample(const hugtot_vehicle *v, const hugtot_trajectory *p, double t,
 /* ------------------------------------------------------------------ the paper's recipe */
 static void follow(const hugtot_vehicle *v, const double t3, double *dist, double *t_stop)
 {
-    double T_u, V_u, T_d, V_d, dz_up, w1, wd, u, theta, dz_hold, w3, dz_down, w4, T_brake, D_brake;
+    double T_u, V_u, T_d, V_d, dz_up, w1, wd, w_gap, u, theta, dz_hold, w3, dz_down, w4, T_brake, D_brake;
     fg_t k;
     ramp_scales(v->a, v->b, v->c_up, &T_u, &V_u);
     k = airy_fg(v->f_max / (v->c_up * T_u));
-    ramp_rest(v->a, v->b, v->c_up, T_u, V_u, v->f_max / (v->c_up * T_u), k.L, k.fm1, k.fp, &dz_up, &w1, &wd);
+    ramp_rest(v->a, v->b, T_u, V_u, v->f_max / (v->c_up * T_u), k.L, k.fm1, k.fp, k.rgap, &dz_up, &w1, &wd, &w_gap);
     hold_args(v->a, v->b, v->f_max, w1, t3 - v->f_max / v->c_up, &u, &theta);
-    hold_state(v->a, v->b, v->f_max, w1, t3 - v->f_max / v->c_up, log_cosh_ratio(u, theta), &dz_hold, &w3, &wd);
+    hold_state(v->a, v->b, v->f_max, w1, t3 - v->f_max / v->c_up, log_cosh_ratio(u, theta), w_gap, &dz_hold, &w3,
+               &wd);
     ramp_scales(v->a, v->b, v->c_down, &T_d, &V_d);
     k = airy_fg(v->f_max / (v->c_down * T_d));
     ramp_through(v->a, v->b, V_d, w3, k.L, k.fm1, k.fp, k.g, k.gpm1, &dz_down, &w4);

@@ -7,18 +7,26 @@ One function per block of derivations/specs.py, with its explicit argument order
 import numpy
 
 
+def ai_gap(x, ai, aip):
+    """sqrt(x) Ai + Ai' for x <= X_SWITCH (0 temporaries, 4 operations)."""
+    return ai*numpy.sqrt(x) + aip
+
+
 def airy_asymptotic(q, zeta):
-    """asymptotic expansions, 19 terms, for x > 11 (5 temporaries, 243 operations)."""
+    """asymptotic expansions, 19 terms, for x > 11 (6 temporaries, 359 operations)."""
     _tmp0 = (1929375549.182493)*zeta
     _tmp1 = 0.5641895835477563
     _tmp2 = _tmp1/q
     _tmp3 = (36979698025.99778)*zeta
     _tmp4 = _tmp1*q
+    _tmp5 = (0.5)*_tmp4
     _ai_s = (0.5)*_tmp2*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(214288036.96368033 - _tmp0) - 25198919.871602368) + 3148257.4178668265) - 419524.87511655106) + 59892.51356587907) - 9207.206599726414) + 1533.1694320127956) - 278.46508077760257) + 55.62278536591708) - 12.341573332345238) + 3.079453030173167) - 0.8776669695100169) + 0.2915913992307505) - 0.11609906402551541) + 0.05764919041266972) - 0.03799305912780064) + 0.037133487654320986) - 0.06944444444444445) + 1.0)
-    _aip_s = -0.5*_tmp4*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(1963523788.9910328 - _tmp3) - 218293420.83216032) + 25697908.383911327) - 3214536.5214008647) + 428952.4004000691) - 61335.706663852055) + 9446.354823095931) - 1576.3573033370997) + 287.0332371092211) - 57.50830351391427) + 12.807293080735626) - 3.210493584648621) + 0.9204799924129445) - 0.3082537649010791) + 0.12410589602727509) - 0.06266216349203231) + 0.04246283078989483) - 0.04388503086419753) + 0.09722222222222222) + 1.0)
+    _aip_s = -_tmp5*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(1963523788.9910328 - _tmp3) - 218293420.83216032) + 25697908.383911327) - 3214536.5214008647) + 428952.4004000691) - 61335.706663852055) + 9446.354823095931) - 1576.3573033370997) + 287.0332371092211) - 57.50830351391427) + 12.807293080735626) - 3.210493584648621) + 0.9204799924129445) - 0.3082537649010791) + 0.12410589602727509) - 0.06266216349203231) + 0.04246283078989483) - 0.04388503086419753) + 0.09722222222222222) + 1.0)
     _bi_s = _tmp2*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(_tmp0 + 214288036.96368033) + 25198919.871602368) + 3148257.4178668265) + 419524.87511655106) + 59892.51356587907) + 9207.206599726414) + 1533.1694320127956) + 278.46508077760257) + 55.62278536591708) + 12.341573332345238) + 3.079453030173167) + 0.8776669695100169) + 0.2915913992307505) + 0.11609906402551541) + 0.05764919041266972) + 0.03799305912780064) + 0.037133487654320986) + 0.06944444444444445) + 1.0)
     _bip_s = _tmp4*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(-_tmp3 - 1963523788.9910328) - 218293420.83216032) - 25697908.383911327) - 3214536.5214008647) - 428952.4004000691) - 61335.706663852055) - 9446.354823095931) - 1576.3573033370997) - 287.0332371092211) - 57.50830351391427) - 12.807293080735626) - 3.210493584648621) - 0.9204799924129445) - 0.3082537649010791) - 0.12410589602727509) - 0.06266216349203231) - 0.04246283078989483) - 0.04388503086419753) - 0.09722222222222222) + 1.0)
-    return _ai_s, _aip_s, _bi_s, _bip_s
+    _agap_s = _tmp5*zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(_tmp3 - 3892899338.173526) + 432581457.7958406) - 50896828.25551369) + 6362793.939267691) - 848477.2755166201) + 121228.22022973113) - 18653.561422822346) + 3109.5267353498953) - 565.4983178868237) + 113.13108887983135) - 25.148866413080864) + 6.289946614821788) - 1.7981469619229615) + 0.5998451641318296) - 0.24020496005279052) + 0.12031135390470203) - 0.08045588991769548) + 0.08101851851851852) - 0.16666666666666666)
+    _bgap_s = _tmp4*zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(zeta*(_tmp3 + 3892899338.173526) + 432581457.7958406) + 50896828.25551369) + 6362793.939267691) + 848477.2755166201) + 121228.22022973113) + 18653.561422822346) + 3109.5267353498953) + 565.4983178868237) + 113.13108887983135) + 25.148866413080864) + 6.289946614821788) + 1.7981469619229615) + 0.5998451641318296) + 0.24020496005279052) + 0.12031135390470203) + 0.08045588991769548) + 0.08101851851851852) + 0.16666666666666666)
+    return _ai_s, _aip_s, _bi_s, _bip_s, _agap_s, _bgap_s
 
 
 def airy_asymptotic_args(x):
@@ -69,18 +77,20 @@ def brake_stop(a, b, f_min, w4):
     return _T, _D
 
 
-def fg_from_airy(xi, ai_s, aip_s, bi_s, bip_s):
-    """scaled Maclaurin pair from scaled Ai, Bi (x > X_SWITCH) (5 temporaries, 24 operations)."""
+def fg_from_airy(q, xi, ai_s, aip_s, bi_s, bip_s, bgap_s):
+    """scaled Maclaurin pair and sqrt(x) - f'/f from scaled Ai, Bi (x > X_SWITCH) (6 temporaries, 31 operations)."""
     _tmp0 = 1.7320508075688772
     _tmp1 = 0.46944647005087226*_tmp0
     _tmp2 = numpy.exp(-2.0*xi)
     _tmp3 = 1.4083394101526168*_tmp2
-    _tmp4 = 1.9318489752811037*_tmp2
-    _fm1 = _tmp1*bi_s + _tmp3*ai_s - 1.0
+    _tmp4 = _tmp1*bi_s + _tmp3*ai_s
+    _tmp5 = 1.9318489752811037*_tmp2
+    _fm1 = _tmp4 - 1.0
     _fp = _tmp1*bip_s + _tmp3*aip_s
-    _g = 0.6439496584270346*_tmp0*bi_s - _tmp4*ai_s
-    _gpm1 = 0.6439496584270346*_tmp0*bip_s - _tmp4*aip_s - 1.0
-    return _fm1, _fp, _g, _gpm1
+    _g = 0.6439496584270346*_tmp0*bi_s - _tmp5*ai_s
+    _gpm1 = 0.6439496584270346*_tmp0*bip_s - _tmp5*aip_s - 1.0
+    _rgap = (_tmp1*bgap_s + _tmp3*(ai_s*(q*q) - aip_s))/_tmp4
+    return _fm1, _fp, _g, _gpm1, _rgap
 
 
 def hold_args(a, b, F, w_in, s):
@@ -119,18 +129,19 @@ def hold_residual(a, b, f_max, f_min, c_down, dz_up, theta1, tau, lcr, L_d, F_d,
     return _R, _dR, _w3, _w4
 
 
-def hold_state(a, b, F, w_in, s, lcr):
-    """segment 2+3 state s seconds after its start (eqs. 20-22) (7 temporaries, 25 operations)."""
+def hold_state(a, b, F, w_in, s, lcr, w_gap):
+    """segment 2+3 state s seconds after its start (eqs. 20-22) (8 temporaries, 31 operations)."""
     _tmp0 = numpy.sqrt(F)
     _tmp1 = numpy.sqrt(b)
     _tmp2 = _tmp1*w_in/_tmp0
-    _tmp3 = 1.0/(a)
-    _tmp4 = numpy.tanh(_tmp0*_tmp1*_tmp3*s)
-    _tmp5 = _tmp2 + _tmp4
-    _tmp6 = _tmp2*_tmp4 + 1.0
+    _tmp3 = _tmp0*_tmp1/a
+    _tmp4 = _tmp3*s
+    _tmp5 = numpy.tanh(_tmp4)
+    _tmp6 = _tmp2*_tmp5 + 1.0
+    _tmp7 = numpy.exp(-2.0*_tmp4)
     _dz = a*lcr/b
-    _w = _tmp0*_tmp5/(_tmp1*_tmp6)
-    _wdot = _tmp3*(-F*(_tmp5*_tmp5)/(_tmp6*_tmp6) + F)
+    _w = _tmp0*(_tmp2 + _tmp5)/(_tmp1*_tmp6)
+    _wdot = 4.0*_tmp3*_tmp7*w_gap*(_tmp2 + 1.0)/((_tmp6*_tmp6)*((_tmp7 + 1.0)*(_tmp7 + 1.0)))
     return _dz, _w, _wdot
 
 
@@ -159,7 +170,7 @@ def paper_recipe(a, b, f_max, f_min, c_up, c_down, D):
     _tmp10 = _tmp9*(f_max*f_max*f_max)
     _tmp11 = (0.16666666666666666)*_tmp10
     _tmp12 = (b*b*b)/(a*a*a*a*a*a)
-    _tmp13 = _tmp12*numpy.power(f_max, 9.0)
+    _tmp13 = _tmp12*(f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max)
     _tmp14 = (7.716049382716049e-05)*_tmp13
     _tmp15 = (b*b)/(a*a*a*a)
     _tmp16 = _tmp15*(f_max*f_max*f_max*f_max*f_max*f_max)
@@ -183,7 +194,7 @@ def paper_recipe(a, b, f_max, f_min, c_up, c_down, D):
     _tmp34 = _tmp11*_tmp31 + _tmp14*_tmp32 + _tmp17*_tmp33 + 1.0
     _tmp35 = _tmp2*_tmp34*_tmp5 - _tmp23*(-_tmp19*_tmp28 - _tmp20*_tmp29 - _tmp21*_tmp30)
     _tmp36 = _tmp28*f_max
-    _tmp37 = (-2.2045855379188714e-05*_tmp12*numpy.power(f_max, 10.0)/(c_down*c_down*c_down*c_down*c_down*c_down*c_down) - 0.001984126984126984*_tmp15*_tmp29*(f_max*f_max*f_max*f_max*f_max*f_max*f_max) - 0.08333333333333333*_tmp30*_tmp9*(f_max*f_max*f_max*f_max) - _tmp36)/a
+    _tmp37 = (-2.2045855379188714e-05*_tmp12*(f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max)/(c_down*c_down*c_down*c_down*c_down*c_down*c_down) - 0.001984126984126984*_tmp15*_tmp29*(f_max*f_max*f_max*f_max*f_max*f_max*f_max) - 0.08333333333333333*_tmp30*_tmp9*(f_max*f_max*f_max*f_max) - _tmp36)/a
     _tmp38 = (0.3333333333333333)*_tmp10*_tmp31 + (0.0002204585537918871)*_tmp13*_tmp32 + (0.013888888888888888)*_tmp16*_tmp33 - _tmp2*_tmp37*_tmp4 + 1.0
     _tmp39 = _tmp23*numpy.log(numpy.sqrt(-(_tmp35*_tmp35)*b/((_tmp38*_tmp38)*f_min) + 1.0))
     _tmp40 = _tmp35/_tmp38
@@ -264,24 +275,30 @@ def ramp_down_coeffs(V_s, w3, ai, aip, bi, bip):
     return _P, _Q
 
 
-def ramp_down_state(a, b, c, T_s, V_s, x, P, Q, dL, ai, aip, bi, bip):
-    """segment 4 state at Airy argument x (force c T_s x) (3 temporaries, 28 operations)."""
+def ramp_down_state(a, b, T_s, V_s, x, P, Q, dL, ai, aip, bi, bip, agap):
+    """segment 4 state at Airy argument x (force c T_s x) (6 temporaries, 32 operations)."""
     _tmp0 = Q*numpy.exp(-2.0*dL)
     _tmp1 = P*ai - _tmp0*bi
-    _tmp2 = P*aip - _tmp0*bip
-    _dz = a*(dL + numpy.log(_tmp1) + numpy.log(3.141592653589793))/b
-    _w = -V_s*_tmp2/_tmp1
-    _wdot = (T_s*c*x - (V_s*V_s)*(_tmp2*_tmp2)*b/(_tmp1*_tmp1))/a
+    _tmp2 = a/b
+    _tmp3 = 1.0/(_tmp1)
+    _tmp4 = _tmp3*(P*aip - _tmp0*bip)
+    _tmp5 = numpy.sqrt(x)
+    _dz = _tmp2*(dL + numpy.log(_tmp1) + numpy.log(3.141592653589793))
+    _w = -V_s*_tmp4
+    _wdot = _tmp2*_tmp3*(-_tmp4 + _tmp5)*(P*agap - _tmp0*(_tmp5*bi + bip))/(T_s*T_s)
     return _dz, _w, _wdot
 
 
-def ramp_rest(a, b, c, T_s, V_s, x, L, fm1, fp):
-    """segment 1 state in terms of f (eqs. 15-17) (1 temporaries, 17 operations)."""
+def ramp_rest(a, b, T_s, V_s, x, L, fm1, fp, rgap):
+    """segment 1 state in terms of f (eqs. 15-17) (3 temporaries, 15 operations)."""
     _tmp0 = fm1 + 1.0
-    _dz = a*(L + numpy.log(_tmp0))/b
-    _w = V_s*fp/_tmp0
-    _wdot = (T_s*c*x - (V_s*V_s)*b*(fp*fp)/(_tmp0*_tmp0))/a
-    return _dz, _w, _wdot
+    _tmp1 = a/b
+    _tmp2 = fp/_tmp0
+    _dz = _tmp1*(L + numpy.log(_tmp0))
+    _w = V_s*_tmp2
+    _wdot = _tmp1*rgap*(_tmp2 + numpy.sqrt(x))/(T_s*T_s)
+    _w_gap = V_s*rgap
+    return _dz, _w, _wdot, _w_gap
 
 
 def ramp_scales(a, b, c):
@@ -299,6 +316,11 @@ def ramp_through(a, b, V_s, w_in, L, fm1, fp, g, gpm1):
     _dz = a*(L + numpy.log(_tmp1))/b
     _w_out = V_s*(_tmp0*(fm1 + 1.0) + fp)/_tmp1
     return _dz, _w_out
+
+
+def series_gap(x, fm1, fp):
+    """sqrt(x) - f'/f for x <= X_SWITCH (0 temporaries, 5 operations)."""
+    return -fp/(fm1 + 1.0) + numpy.sqrt(x)
 
 
 def smc_force(a_hat, b_hat, lam, phi, D, eta, a_max, Delta_a, Delta_b, z, w, z_d, w_d, wdot_d):

@@ -50,22 +50,21 @@ MESSAGES = {
 
 
 def airy_fg(x):
-    """(L, f-1, f', g, g'-1) with f = exp(L) (1 + fm1): series up to X_SWITCH, asymptotic beyond."""
+    """(L, f-1, f', g, g'-1, sqrt(x) - f'/f) with f = exp(L) (1 + fm1): series up to X_SWITCH, asymptotic beyond."""
     if x <= X_SWITCH:
         fm1, fp, g, gpm1 = B.airy_series(x, x * x * x)
-        return 0.0, fm1, fp, g, gpm1
+        return 0.0, fm1, fp, g, gpm1, B.series_gap(x, fm1, fp)
     q, xi, zeta = B.airy_asymptotic_args(x)
-    ai, aip, bi, bip = B.airy_asymptotic(q, zeta)
-    fm1, fp, g, gpm1 = B.fg_from_airy(xi, ai, aip, bi, bip)
-    return xi, fm1, fp, g, gpm1
+    ai, aip, bi, bip, _, bgap = B.airy_asymptotic(q, zeta)
+    return (xi,) + B.fg_from_airy(q, xi, ai, aip, bi, bip, bgap)
 
 
 def airy_ai(x):
-    """(L, ai, ai') with Ai = exp(-L) ai: Taylor about the nearest anchor, asymptotic beyond X_SWITCH."""
+    """(L, ai, ai', sqrt(x) ai + ai') with Ai = exp(-L) ai: Taylor about the nearest anchor, asymptotic beyond X_SWITCH."""
     if x > X_SWITCH:
         q, xi, zeta = B.airy_asymptotic_args(x)
-        ai, aip, _, _ = B.airy_asymptotic(q, zeta)
-        return xi, ai, aip
+        ai, aip, _, _, agap, _ = B.airy_asymptotic(q, zeta)
+        return xi, ai, aip, agap
     j = int(x / ANCHOR_STEP + 0.5)
     x0 = ANCHOR_X[j]
     h = x - x0
@@ -79,14 +78,14 @@ def airy_ai(x):
         hp *= h
         y += c_n2 * hp
         c_prev, c_n, c_n1 = c_n, c_n1, c_n2
-    return 0.0, y, yp
+    return 0.0, y, yp, B.ai_gap(x, y, yp)
 
 
 def airy_bi(x):
     """(L, bi, bi') with Bi = exp(L) bi (positive terms only)."""
     if x > X_SWITCH:
         q, xi, zeta = B.airy_asymptotic_args(x)
-        _, _, bi, bip = B.airy_asymptotic(q, zeta)
+        _, _, bi, bip, _, _ = B.airy_asymptotic(q, zeta)
         return xi, bi, bip
     bi, bip = B.bi_from_series(*B.airy_series(x, x * x * x))
     return 0.0, bi, bip
@@ -135,8 +134,8 @@ def _solve(fun, lo, hi, guess, scale):
 
 def _peak_parts(a, b, f_min, c_up, c_down, P):
     X_u, X_d = B.peak_lengths(a, b, c_up, c_down, P)
-    L_u, fm1_u, fp_u, _, _ = airy_fg(X_u)
-    L_d, fm1_d, fp_d, g_d, gpm1_d = airy_fg(X_d)
+    L_u, fm1_u, fp_u, _, _, _ = airy_fg(X_u)
+    L_d, fm1_d, fp_d, g_d, gpm1_d, _ = airy_fg(X_d)
     return B.peak_distance(a, b, f_min, c_up, c_down, P, L_u, fm1_u, fp_u, L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d)
 
 
@@ -154,7 +153,7 @@ def plan(a, b, f_max, f_min, c_up, c_down, z0, z5):
     if D >= dist_full:
         regime, peak = HOLD, f_max
         T_d, V_d = B.ramp_scales(a, b, c_down)
-        L_d, fm1_d, fp_d, g_d, gpm1_d = airy_fg(f_max / (c_down * T_d))
+        L_d, fm1_d, fp_d, g_d, gpm1_d, _ = airy_fg(f_max / (c_down * T_d))
         theta1 = w_P / math.sqrt(f_max / b)
 
         def residual(tau):
@@ -170,7 +169,7 @@ def plan(a, b, f_max, f_min, c_up, c_down, z0, z5):
         lcr = log_cosh_ratio(u, theta1)
         _, _, w3, w4 = B.hold_residual(a, b, f_max, f_min, c_down, dz_up, theta1, tau, lcr,
                                        L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d, D)
-        dz_hold, _, _ = B.hold_state(a, b, f_max, w_P, tau, lcr)
+        dz_hold, _, _ = B.hold_state(a, b, f_max, w_P, tau, lcr, _hold_entry(a, b, c_up, f_max)[1])
         dz_down, w4 = B.ramp_through(a, b, V_d, w3, L_d, fm1_d, fp_d, g_d, gpm1_d)
         t1 = f_max / c_up
         t3 = t1 + tau
@@ -211,40 +210,49 @@ def sample(a, b, f_max, f_min, c_up, c_down, traj, t):
     if t < t1:
         T_u, V_u = B.ramp_scales(a, b, c_up)
         x = t / T_u
-        L, fm1, fp, _, _ = airy_fg(x)
-        dz, w, wdot = B.ramp_rest(a, b, c_up, T_u, V_u, x, L, fm1, fp)
+        L, fm1, fp, _, _, rgap = airy_fg(x)
+        dz, w, wdot, _ = B.ramp_rest(a, b, T_u, V_u, x, L, fm1, fp, rgap)
         return traj["z0"] + s * dz, s * w, s * wdot, s * c_up * t, 0.0
     if t < t3:
-        w1 = abs(traj["w1"])
+        w1, w_gap = abs(traj["w1"]), _hold_entry(a, b, c_up, traj["peak_force"])[1]
         u, theta = B.hold_args(a, b, f_max, w1, t - t1)
-        dz, w, wdot = B.hold_state(a, b, f_max, w1, t - t1, log_cosh_ratio(u, theta))
+        dz, w, wdot = B.hold_state(a, b, f_max, w1, t - t1, log_cosh_ratio(u, theta), w_gap)
         return traj["z1"] + s * dz, s * w, s * wdot, s * traj["peak_force"], 0.0
     if t < t4:
         T_d, V_d = B.ramp_scales(a, b, c_down)
         X = traj["peak_force"] / (c_down * T_d)
         x = (t4 - t) / T_d
-        LX, aiX, aipX = airy_ai(X)
+        LX, aiX, aipX, _ = airy_ai(X)
         _, biX, bipX = airy_bi(X)
         P, Q = B.ramp_down_coeffs(V_d, abs(traj["w3"]), aiX, aipX, biX, bipX)
-        Lx, ai, aip = airy_ai(x)
+        Lx, ai, aip, agap = airy_ai(x)
         _, bi, bip = airy_bi(x)
-        dz, w, wdot = B.ramp_down_state(a, b, c_down, T_d, V_d, x, P, Q, LX - Lx, ai, aip, bi, bip)
+        dz, w, wdot = B.ramp_down_state(a, b, T_d, V_d, x, P, Q, LX - Lx, ai, aip, bi, bip, agap)
         return traj["z3"] + s * dz, s * w, s * wdot, s * c_down * (t4 - t), 0.0
     dz_to_go, w, wdot = B.brake_state(a, b, f_min, traj["t5"] - t)
     return traj["z5"] - s * dz_to_go, s * w, s * wdot, 0.0, s * f_min
+
+
+def _hold_entry(a, b, c_up, F):
+    """Velocity at the end of a full ramp from rest to F, and its gap V - w1 to the terminal velocity."""
+    T_u, V_u = B.ramp_scales(a, b, c_up)
+    X_u = F / (c_up * T_u)
+    L, fm1, fp, _, _, rgap = airy_fg(X_u)
+    _, w1, _, w_gap = B.ramp_rest(a, b, T_u, V_u, X_u, L, fm1, fp, rgap)
+    return w1, w_gap
 
 
 def follow(a, b, f_max, f_min, c_up, c_down, t3):
     """Exact dynamics under given switching (full ramp up, reverse at t3): (stop distance, stop time)."""
     T_u, V_u = B.ramp_scales(a, b, c_up)
     X_u = f_max / (c_up * T_u)
-    L, fm1, fp, _, _ = airy_fg(X_u)
-    dz_up, w1, _ = B.ramp_rest(a, b, c_up, T_u, V_u, X_u, L, fm1, fp)
+    L, fm1, fp, _, _, rgap = airy_fg(X_u)
+    dz_up, w1, _, w_gap = B.ramp_rest(a, b, T_u, V_u, X_u, L, fm1, fp, rgap)
     tau = t3 - f_max / c_up
     u, theta = B.hold_args(a, b, f_max, w1, tau)
-    dz_hold, w3, _ = B.hold_state(a, b, f_max, w1, tau, log_cosh_ratio(u, theta))
+    dz_hold, w3, _ = B.hold_state(a, b, f_max, w1, tau, log_cosh_ratio(u, theta), w_gap)
     T_d, V_d = B.ramp_scales(a, b, c_down)
-    L_d, fm1_d, fp_d, g_d, gpm1_d = airy_fg(f_max / (c_down * T_d))
+    L_d, fm1_d, fp_d, g_d, gpm1_d, _ = airy_fg(f_max / (c_down * T_d))
     dz_down, w4 = B.ramp_through(a, b, V_d, w3, L_d, fm1_d, fp_d, g_d, gpm1_d)
     T_brake, D_brake = B.brake_stop(a, b, f_min, w4)
     return dz_up + dz_hold + dz_down + D_brake, t3 + f_max / c_down + T_brake

@@ -24,17 +24,19 @@ def _split(x):
 
 
 def airy_fg(x):
-    """(L, f-1, f', g, g'-1) with f = exp(L) (1 + fm1), elementwise."""
+    """(L, f-1, f', g, g'-1, sqrt(x) - f'/f) with f = exp(L) (1 + fm1), elementwise."""
     x = numpy.asarray(x, dtype=float)
     ser, xs, xa = _split(x)
     s = B.airy_series(xs, xs * xs * xs)
+    s = s + (B.series_gap(xs, s[0], s[1]),)
     q, xi, zeta = B.airy_asymptotic_args(xa)
-    asy = B.fg_from_airy(xi, *B.airy_asymptotic(q, zeta))
+    ai, aip, bi, bip, _, bgap = B.airy_asymptotic(q, zeta)
+    asy = B.fg_from_airy(q, xi, ai, aip, bi, bip, bgap)
     return (numpy.where(ser, 0.0, xi),) + tuple(numpy.where(ser, u, v) for u, v in zip(s, asy))
 
 
 def airy_ai(x):
-    """(L, ai, ai') with Ai = exp(-L) ai, elementwise."""
+    """(L, ai, ai', sqrt(x) ai + ai') with Ai = exp(-L) ai, elementwise."""
     x = numpy.asarray(x, dtype=float)
     ser, xs, xa = _split(x)
     j = numpy.clip(numpy.floor(xs / ANCHOR_STEP + 0.5).astype(int), 0, _AX.size - 1)
@@ -51,8 +53,9 @@ def airy_ai(x):
         y = y + c_n2 * hp
         c_prev, c_n, c_n1 = c_n, c_n1, c_n2
     q, xi, zeta = B.airy_asymptotic_args(xa)
-    ai, aip, _, _ = B.airy_asymptotic(q, zeta)
-    return numpy.where(ser, 0.0, xi), numpy.where(ser, y, ai), numpy.where(ser, yp, aip)
+    ai, aip, _, _, agap, _ = B.airy_asymptotic(q, zeta)
+    return (numpy.where(ser, 0.0, xi), numpy.where(ser, y, ai), numpy.where(ser, yp, aip),
+            numpy.where(ser, B.ai_gap(xs, y, yp), agap))
 
 
 def airy_bi(x):
@@ -61,7 +64,7 @@ def airy_bi(x):
     ser, xs, xa = _split(x)
     bi_s, bip_s = B.bi_from_series(*B.airy_series(xs, xs * xs * xs))
     q, xi, zeta = B.airy_asymptotic_args(xa)
-    _, _, bi, bip = B.airy_asymptotic(q, zeta)
+    _, _, bi, bip, _, _ = B.airy_asymptotic(q, zeta)
     return numpy.where(ser, 0.0, xi), numpy.where(ser, bi_s, bi), numpy.where(ser, bip_s, bip)
 
 
@@ -75,17 +78,17 @@ def log_cosh_ratio(u, theta):
 
 
 def ramp_rest(a, b, c, t):
-    """Segment 1 from rest: (depth gain, w, w_dot) at times t since its start."""
+    """Segment 1 from rest: (depth gain, w, w_dot, gap to sqrt(F/b)) at times t since its start."""
     T_s, V_s = B.ramp_scales(a, b, c)
     x = numpy.asarray(t, dtype=float) / T_s
-    L, fm1, fp, _, _ = airy_fg(x)
-    return B.ramp_rest(a, b, c, T_s, V_s, x, L, fm1, fp)
+    L, fm1, fp, _, _, rgap = airy_fg(x)
+    return B.ramp_rest(a, b, T_s, V_s, x, L, fm1, fp, rgap)
 
 
 def ramp_through(a, b, c, F0, w_in):
     """Segment 4 end: (depth gain, exit velocity) of a ramp from F0 to 0 at rate c entered at w_in."""
     T_s, V_s = B.ramp_scales(a, b, c)
-    L, fm1, fp, g, gpm1 = airy_fg(F0 / (c * T_s))
+    L, fm1, fp, g, gpm1, _ = airy_fg(F0 / (c * T_s))
     return B.ramp_through(a, b, V_s, w_in, L, fm1, fp, g, gpm1)
 
 
@@ -93,19 +96,19 @@ def ramp_down(a, b, c, F0, w3, r):
     """Segment 4 inside: (depth gain since t3, w, w_dot) with r = t4 - t seconds to neutral."""
     T_s, V_s = B.ramp_scales(a, b, c)
     X = F0 / (c * T_s)
-    LX, aiX, aipX = airy_ai(X)
+    LX, aiX, aipX, _ = airy_ai(X)
     _, biX, bipX = airy_bi(X)
     P, Q = B.ramp_down_coeffs(V_s, w3, aiX, aipX, biX, bipX)
     x = numpy.asarray(r, dtype=float) / T_s
-    Lx, ai, aip = airy_ai(x)
+    Lx, ai, aip, agap = airy_ai(x)
     _, bi, bip = airy_bi(x)
-    return B.ramp_down_state(a, b, c, T_s, V_s, x, P, Q, LX - Lx, ai, aip, bi, bip)
+    return B.ramp_down_state(a, b, T_s, V_s, x, P, Q, LX - Lx, ai, aip, bi, bip, agap)
 
 
-def hold(a, b, F, w_in, s):
-    """Segments 2+3: (depth gain, w, w_dot) s seconds after the start of the hold."""
+def hold(a, b, F, w_in, w_gap, s):
+    """Segments 2+3: (depth gain, w, w_dot) s seconds after the start of the hold; w_gap = V - w_in."""
     u, theta = B.hold_args(a, b, F, w_in, s)
-    return B.hold_state(a, b, F, w_in, s, log_cosh_ratio(u, theta))
+    return B.hold_state(a, b, F, w_in, s, log_cosh_ratio(u, theta), w_gap)
 
 
 def brake(a, b, f_min, r):
@@ -128,12 +131,13 @@ def sample(a, b, f_max, f_min, c_up, c_down, traj, t):
     segs = (t > 0.0) & (t < t1), (t >= t1) & (t < t3), (t >= t3) & (t < t4), (t >= t4) & (t < t5)
     k = segs[0]
     if k.any():
-        dz, w[k], wdot[k] = ramp_rest(a, b, c_up, t[k])
+        dz, w[k], wdot[k], _ = ramp_rest(a, b, c_up, t[k])
         z[k] = traj["z0"] + s * dz
         fb[k] = c_up * t[k]
     k = segs[1]
     if k.any():
-        dz, w[k], wdot[k] = hold(a, b, traj["peak_force"], abs(traj["w1"]), t[k] - t1)
+        w_gap = float(ramp_rest(a, b, c_up, traj["peak_force"] / c_up)[3])
+        dz, w[k], wdot[k] = hold(a, b, traj["peak_force"], abs(traj["w1"]), w_gap, t[k] - t1)
         z[k] = traj["z1"] + s * dz
         fb[k] = traj["peak_force"]
     k = segs[2]
@@ -158,8 +162,8 @@ def smc_force(a_hat, b_hat, lam, phi, D, eta, a_max, z, w, z_d, w_d, wdot_d):
 
 def _peak_parts(a, b, f_min, c_up, c_down, P):
     X_u, X_d = B.peak_lengths(a, b, c_up, c_down, P)
-    L_u, fm1_u, fp_u, _, _ = airy_fg(X_u)
-    L_d, fm1_d, fp_d, g_d, gpm1_d = airy_fg(X_d)
+    L_u, fm1_u, fp_u, _, _, _ = airy_fg(X_u)
+    L_d, fm1_d, fp_d, g_d, gpm1_d, _ = airy_fg(X_d)
     return B.peak_distance(a, b, f_min, c_up, c_down, P, L_u, fm1_u, fp_u, L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d)
 
 
@@ -203,7 +207,8 @@ def plan_many(a, b, f_max, f_min, c_up, c_down, z0, z5):
     conv = numpy.ones(n, dtype=bool)
     V = numpy.sqrt(f_max / b)
     T_d, V_d = B.ramp_scales(a, b, c_down)
-    L_d, fm1_d, fp_d, g_d, gpm1_d = (float(v) for v in airy_fg(f_max / (c_down * T_d)))
+    L_d, fm1_d, fp_d, g_d, gpm1_d, _ = (float(v) for v in airy_fg(f_max / (c_down * T_d)))
+    w_gap = float(ramp_rest(a, b, c_up, f_max / c_up)[3])
     theta1 = w_P_full / V
     ih = numpy.nonzero(regime == HOLD)[0]
     if ih.size:
@@ -232,7 +237,7 @@ def plan_many(a, b, f_max, f_min, c_up, c_down, z0, z5):
     Pn = numpy.where(regime == NONE, f_max, peak)
     _, _, w_P, w4_p, dz_up, dz_down_p = _peak_parts(a, b, f_min, c_up, c_down, Pn)
     u, _ = B.hold_args(a, b, f_max, w_P_full, tau)
-    dz_hold, w3_h, _ = B.hold_state(a, b, f_max, w_P_full, tau, log_cosh_ratio(u, theta1))
+    dz_hold, w3_h, _ = B.hold_state(a, b, f_max, w_P_full, tau, log_cosh_ratio(u, theta1), w_gap)
     dz_down_h, w4_h = B.ramp_through(a, b, V_d, w3_h, L_d, fm1_d, fp_d, g_d, gpm1_d)
     is_hold = regime == HOLD
     w3 = numpy.where(is_hold, w3_h, w_P)
