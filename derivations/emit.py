@@ -170,7 +170,8 @@ def print_block(block: specs.Block, lang: str) -> PrintedBlock:
     """cse the block's outputs jointly and print temporaries and results in one language."""
     printer = PRINTERS[lang]({} if lang == "c" else {"fully_qualified_modules": True})
     names = [n for n, _ in block.outputs]
-    exprs = [e for _, e in block.outputs]
+    # ln(1 + X) -> log1p(X) before cse, which would otherwise hide the 1 + X in a temporary
+    exprs = [specs.to_log1p(e) for _, e in block.outputs]
     reps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("_tmp"), optimizations=None, order="canonical")
     temps = [(str(s), printer.doprint(e)) for s, e in reps]
     results = [(n, printer.doprint(e)) for n, e in zip(names, reduced)]

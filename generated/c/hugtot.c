@@ -115,7 +115,7 @@ static void hold_args(const double a, const double b, const double F, const doub
     *out_theta = _tmp1*w_in/_tmp0;
 }
 
-/* hold regime residual R(tau) and dR/dtau (junction) (18 temporaries, 90 operations). */
+/* hold regime residual R(tau) and dR/dtau (junction) (19 temporaries, 91 operations). */
 static void hold_residual(const double a, const double b, const double f_max, const double f_min, const double c_down, const double dz_up, const double theta1, const double tau, const double lcr, const double L_d, const double F_d, const double Fp_d, const double G_d, const double Gpm1_d, const double D, double *out_R, double *out_dR, double *out_w3, double *out_w4)
 {
     const double _tmp0 = a/b;
@@ -129,17 +129,18 @@ static void hold_residual(const double a, const double b, const double f_max, co
     const double _tmp8 = _tmp6 + theta1;
     const double _tmp9 = _tmp4*_tmp8/_tmp7;
     const double _tmp10 = _tmp2*_tmp9*pow(b, 0.16666666666666666)/_tmp3;
-    const double _tmp11 = G_d*_tmp10 + Gpm1_d + 1.0;
+    const double _tmp11 = G_d*_tmp10 + Gpm1_d;
     const double _tmp12 = F_d*_tmp10 + Fp_d;
-    const double _tmp13 = pow(c_down, 0.6666666666666666)/f_min;
-    const double _tmp14 = 1.0 - (_tmp12*_tmp12)*_tmp13*pow(a, 0.6666666666666666)/((_tmp11*_tmp11)*cbrt(b));
-    const double _tmp15 = _tmp9/_tmp5;
-    const double _tmp16 = pow(b, 0.6666666666666666);
-    const double _tmp17 = 1.0/(_tmp11);
-    *out_R = -D + _tmp0*lcr + _tmp0*(L_d + log(_tmp11)) + (0.5)*_tmp0*log(_tmp14) + dz_up;
-    *out_dR = _tmp15 + _tmp16*_tmp2*(f_max - (_tmp8*_tmp8)*f_max/(_tmp7*_tmp7))*(G_d*_tmp0*_tmp17 - _tmp12*_tmp13*pow(a, 1.6666666666666667)*exp(-2.0*L_d)/((_tmp11*_tmp11*_tmp11)*_tmp14*pow(b, 1.3333333333333333)))/pow(a, 1.3333333333333333);
-    *out_w3 = _tmp15;
-    *out_w4 = _tmp1*_tmp12*_tmp17*_tmp3/_tmp16;
+    const double _tmp13 = _tmp11 + 1.0;
+    const double _tmp14 = pow(c_down, 0.6666666666666666)/f_min;
+    const double _tmp15 = (_tmp12*_tmp12)*_tmp14*pow(a, 0.6666666666666666)/((_tmp13*_tmp13)*cbrt(b));
+    const double _tmp16 = _tmp9/_tmp5;
+    const double _tmp17 = pow(b, 0.6666666666666666);
+    const double _tmp18 = 1.0/(_tmp13);
+    *out_R = -D + _tmp0*lcr + _tmp0*(L_d + log1p(_tmp11)) + (0.5)*_tmp0*log1p(-_tmp15) + dz_up;
+    *out_dR = _tmp16 + _tmp17*_tmp2*(f_max - (_tmp8*_tmp8)*f_max/(_tmp7*_tmp7))*(G_d*_tmp0*_tmp18 - _tmp12*_tmp14*pow(a, 1.6666666666666667)*exp(-2.0*L_d)/((_tmp13*_tmp13*_tmp13)*pow(b, 1.3333333333333333)*(1.0 - _tmp15)))/pow(a, 1.3333333333333333);
+    *out_w3 = _tmp16;
+    *out_w4 = _tmp1*_tmp12*_tmp18*_tmp3/_tmp17;
 }
 
 /* segment 2+3 state s seconds after its start (eqs. 20-22) (8 temporaries, 31 operations). */
@@ -170,7 +171,7 @@ static double lcr_small(const double theta, const double em1)
     return log1p(em1*(em1 + theta*(em1 + 2.0))/(2.0*em1 + 2.0));
 }
 
-/* the paper's recipe, eqs. (40)-(69), distances from z0 (45 temporaries, 183 operations). */
+/* the paper's recipe, eqs. (40)-(69), distances from z0 (45 temporaries, 182 operations). */
 static void paper_recipe(const double a, const double b, const double f_max, const double f_min, const double c_up, const double c_down, const double D, double *out_t1, double *out_t2, double *out_t3, double *out_t4, double *out_t5, double *out_z1, double *out_z3, double *out_z4, double *out_w1, double *out_w3, double *out_w4)
 {
     const double _tmp0 = 1.0/(c_up);
@@ -191,16 +192,16 @@ static void paper_recipe(const double a, const double b, const double f_max, con
     const double _tmp15 = (b*b)/(a*a*a*a);
     const double _tmp16 = _tmp15*(f_max*f_max*f_max*f_max*f_max*f_max);
     const double _tmp17 = (0.005555555555555556)*_tmp16;
-    const double _tmp18 = _tmp11/(c_up*c_up) + _tmp14/(c_up*c_up*c_up*c_up*c_up*c_up) + _tmp17/(c_up*c_up*c_up*c_up) + 1.0;
+    const double _tmp18 = _tmp11/(c_up*c_up) + _tmp14/(c_up*c_up*c_up*c_up*c_up*c_up) + _tmp17/(c_up*c_up*c_up*c_up);
     const double _tmp19 = (0.5)*_tmp9*(f_max*f_max);
     const double _tmp20 = (0.0006944444444444445)*_tmp12*(f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max);
     const double _tmp21 = (0.03333333333333333)*_tmp15*(f_max*f_max*f_max*f_max*f_max);
     const double _tmp22 = 1.0/(b);
     const double _tmp23 = _tmp22*a;
-    const double _tmp24 = _tmp23*(_tmp0*_tmp19 + _tmp20/(c_up*c_up*c_up*c_up*c_up) + _tmp21/(c_up*c_up*c_up))/_tmp18;
+    const double _tmp24 = _tmp23*(_tmp0*_tmp19 + _tmp20/(c_up*c_up*c_up*c_up*c_up) + _tmp21/(c_up*c_up*c_up))/(_tmp18 + 1.0);
     const double _tmp25 = 2.0*_tmp2*_tmp5/(_tmp24 + _tmp8) - 1.0;
     const double _tmp26 = _tmp1 + _tmp7*log(_tmp25) + _tmp7*log(199999.0);
-    const double _tmp27 = _tmp23*log(_tmp18);
+    const double _tmp27 = _tmp23*log1p(_tmp18);
     const double _tmp28 = 1.0/(c_down);
     const double _tmp29 = 1.0/((c_down*c_down*c_down*c_down*c_down));
     const double _tmp30 = 1.0/((c_down*c_down*c_down));
@@ -231,47 +232,47 @@ static void paper_recipe(const double a, const double b, const double f_max, con
     *out_w4 = _tmp40;
 }
 
-/* peak regime distance Dist(P) and dDist/dP (junction) (32 temporaries, 106 operations). */
+/* peak regime distance Dist(P) and dDist/dP (junction) (32 temporaries, 108 operations). */
 static void peak_distance(const double a, const double b, const double f_min, const double c_up, const double c_down, const double P, const double L_u, const double Fm1_u, const double Fp_u, const double L_d, const double F_d, const double Fp_d, const double G_d, const double Gpm1_d, double *out_dist, double *out_ddist, double *out_w_P, double *out_w4, double *out_dz_up, double *out_dz_down)
 {
-    const double _tmp0 = Fm1_u + 1.0;
-    const double _tmp1 = a/b;
-    const double _tmp2 = _tmp1*(L_u + log(_tmp0));
-    const double _tmp3 = cbrt(c_down);
-    const double _tmp4 = 1.0/(_tmp3);
-    const double _tmp5 = G_d*_tmp4;
-    const double _tmp6 = cbrt(c_up);
-    const double _tmp7 = Fp_u/_tmp0;
-    const double _tmp8 = _tmp6*_tmp7;
-    const double _tmp9 = Gpm1_d + 1.0;
-    const double _tmp10 = _tmp5*_tmp8 + _tmp9;
-    const double _tmp11 = _tmp1*(L_d + log(_tmp10));
-    const double _tmp12 = pow(a, 0.6666666666666666);
-    const double _tmp13 = cbrt(b);
-    const double _tmp14 = _tmp4*_tmp8;
-    const double _tmp15 = F_d*_tmp14 + Fp_d;
-    const double _tmp16 = 1.0/((_tmp10*_tmp10));
+    const double _tmp0 = a/b;
+    const double _tmp1 = _tmp0*(L_u + log1p(Fm1_u));
+    const double _tmp2 = cbrt(c_down);
+    const double _tmp3 = 1.0/(_tmp2);
+    const double _tmp4 = G_d*_tmp3;
+    const double _tmp5 = cbrt(c_up);
+    const double _tmp6 = Fm1_u + 1.0;
+    const double _tmp7 = Fp_u/_tmp6;
+    const double _tmp8 = _tmp5*_tmp7;
+    const double _tmp9 = Gpm1_d + _tmp4*_tmp8;
+    const double _tmp10 = _tmp0*(L_d + log1p(_tmp9));
+    const double _tmp11 = pow(a, 0.6666666666666666);
+    const double _tmp12 = cbrt(b);
+    const double _tmp13 = _tmp3*_tmp8;
+    const double _tmp14 = F_d*_tmp13 + Fp_d;
+    const double _tmp15 = _tmp9 + 1.0;
+    const double _tmp16 = 1.0/((_tmp15*_tmp15));
     const double _tmp17 = pow(c_down, 0.6666666666666666);
     const double _tmp18 = _tmp17/f_min;
-    const double _tmp19 = -_tmp12*(_tmp15*_tmp15)*_tmp16*_tmp18/_tmp13 + 1.0;
+    const double _tmp19 = _tmp11*(_tmp14*_tmp14)*_tmp16*_tmp18/_tmp12;
     const double _tmp20 = pow(c_up, 0.6666666666666666);
     const double _tmp21 = 1.0/(_tmp20);
     const double _tmp22 = cbrt(a)/pow(b, 0.6666666666666666);
-    const double _tmp23 = 1.0/(_tmp10);
-    const double _tmp24 = (Fp_u*Fp_u)/(_tmp0*_tmp0);
-    const double _tmp25 = 1.0/(_tmp12);
-    const double _tmp26 = _tmp13*_tmp25;
-    const double _tmp27 = _tmp26*(P*_tmp13*_tmp21*_tmp25 - _tmp24)/_tmp6;
+    const double _tmp23 = 1.0/(_tmp15);
+    const double _tmp24 = (Fp_u*Fp_u)/(_tmp6*_tmp6);
+    const double _tmp25 = 1.0/(_tmp11);
+    const double _tmp26 = _tmp12*_tmp25;
+    const double _tmp27 = _tmp26*(P*_tmp12*_tmp21*_tmp25 - _tmp24)/_tmp5;
     const double _tmp28 = 1.0/(_tmp17);
     const double _tmp29 = _tmp26*_tmp28;
     const double _tmp30 = _tmp16*exp(-2.0*L_d);
-    const double _tmp31 = _tmp15*_tmp23;
-    *out_dist = (0.5)*_tmp1*log(_tmp19) + _tmp11 + _tmp2;
-    *out_ddist = _tmp1*(_tmp23*_tmp27*_tmp5 + _tmp23*_tmp29*(G_d*P*_tmp26*_tmp28 + _tmp14*_tmp9)) - _tmp18*_tmp31*pow(a, 1.6666666666666667)*(_tmp27*_tmp30*_tmp4 + _tmp29*_tmp30*(P*_tmp13*_tmp25*_tmp28 - _tmp20*_tmp24*_tmp28))/(_tmp19*pow(b, 1.3333333333333333)) + _tmp21*_tmp22*_tmp7;
+    const double _tmp31 = _tmp14*_tmp23;
+    *out_dist = (0.5)*_tmp0*log1p(-_tmp19) + _tmp1 + _tmp10;
+    *out_ddist = _tmp0*(_tmp23*_tmp27*_tmp4 + _tmp23*_tmp29*(G_d*P*_tmp26*_tmp28 + _tmp13*(Gpm1_d + 1.0))) - _tmp18*_tmp31*pow(a, 1.6666666666666667)*(_tmp27*_tmp3*_tmp30 + _tmp29*_tmp30*(P*_tmp12*_tmp25*_tmp28 - _tmp20*_tmp24*_tmp28))/(pow(b, 1.3333333333333333)*(1.0 - _tmp19)) + _tmp21*_tmp22*_tmp7;
     *out_w_P = _tmp22*_tmp8;
-    *out_w4 = _tmp22*_tmp3*_tmp31;
-    *out_dz_up = _tmp2;
-    *out_dz_down = _tmp11;
+    *out_w4 = _tmp2*_tmp22*_tmp31;
+    *out_dz_up = _tmp1;
+    *out_dz_down = _tmp10;
 }
 
 /* Airy lengths of the two ramps for a peak force P (1 temporaries, 12 operations). */
@@ -304,15 +305,14 @@ static void ramp_down_state(const double a, const double b, const double T_s, co
     *out_wdot = _tmp2*_tmp3*(-_tmp4 + _tmp5)*(P*agap - _tmp0*(_tmp5*bi + bip))/(T_s*T_s);
 }
 
-/* segment 1 state in terms of f (eqs. 15-17) (3 temporaries, 15 operations). */
+/* segment 1 state in terms of f (eqs. 15-17) (2 temporaries, 15 operations). */
 static void ramp_rest(const double a, const double b, const double T_s, const double V_s, const double x, const double L, const double fm1, const double fp, const double rgap, double *out_dz, double *out_w, double *out_wdot, double *out_w_gap)
 {
-    const double _tmp0 = fm1 + 1.0;
-    const double _tmp1 = a/b;
-    const double _tmp2 = fp/_tmp0;
-    *out_dz = _tmp1*(L + log(_tmp0));
-    *out_w = V_s*_tmp2;
-    *out_wdot = _tmp1*rgap*(_tmp2 + sqrt(x))/(T_s*T_s);
+    const double _tmp0 = a/b;
+    const double _tmp1 = fp/(fm1 + 1.0);
+    *out_dz = _tmp0*(L + log1p(fm1));
+    *out_w = V_s*_tmp1;
+    *out_wdot = _tmp0*rgap*(_tmp1 + sqrt(x))/(T_s*T_s);
     *out_w_gap = V_s*rgap;
 }
 
@@ -328,9 +328,9 @@ static void ramp_scales(const double a, const double b, const double c, double *
 static void ramp_through(const double a, const double b, const double V_s, const double w_in, const double L, const double fm1, const double fp, const double g, const double gpm1, double *out_dz, double *out_w_out)
 {
     const double _tmp0 = w_in/V_s;
-    const double _tmp1 = _tmp0*g + gpm1 + 1.0;
-    *out_dz = a*(L + log(_tmp1))/b;
-    *out_w_out = V_s*(_tmp0*(fm1 + 1.0) + fp)/_tmp1;
+    const double _tmp1 = _tmp0*g + gpm1;
+    *out_dz = a*(L + log1p(_tmp1))/b;
+    *out_w_out = V_s*(_tmp0*(fm1 + 1.0) + fp)/(_tmp1 + 1.0);
 }
 
 /* sqrt(x) - f'/f for x <= X_SWITCH (0 temporaries, 5 operations). */

@@ -103,7 +103,7 @@ def hold_args(a, b, F, w_in, s):
 
 
 def hold_residual(a, b, f_max, f_min, c_down, dz_up, theta1, tau, lcr, L_d, F_d, Fp_d, G_d, Gpm1_d, D):
-    """hold regime residual R(tau) and dR/dtau (junction) (18 temporaries, 90 operations)."""
+    """hold regime residual R(tau) and dR/dtau (junction) (19 temporaries, 91 operations)."""
     _tmp0 = a/b
     _tmp1 = numpy.cbrt(c_down)
     _tmp2 = 1.0/(_tmp1)
@@ -115,17 +115,18 @@ def hold_residual(a, b, f_max, f_min, c_down, dz_up, theta1, tau, lcr, L_d, F_d,
     _tmp8 = _tmp6 + theta1
     _tmp9 = _tmp4*_tmp8/_tmp7
     _tmp10 = _tmp2*_tmp9*numpy.power(b, 0.16666666666666666)/_tmp3
-    _tmp11 = G_d*_tmp10 + Gpm1_d + 1.0
+    _tmp11 = G_d*_tmp10 + Gpm1_d
     _tmp12 = F_d*_tmp10 + Fp_d
-    _tmp13 = numpy.power(c_down, 0.6666666666666666)/f_min
-    _tmp14 = 1.0 - (_tmp12*_tmp12)*_tmp13*numpy.power(a, 0.6666666666666666)/((_tmp11*_tmp11)*numpy.cbrt(b))
-    _tmp15 = _tmp9/_tmp5
-    _tmp16 = numpy.power(b, 0.6666666666666666)
-    _tmp17 = 1.0/(_tmp11)
-    _R = -D + _tmp0*lcr + _tmp0*(L_d + numpy.log(_tmp11)) + (0.5)*_tmp0*numpy.log(_tmp14) + dz_up
-    _dR = _tmp15 + _tmp16*_tmp2*(f_max - (_tmp8*_tmp8)*f_max/(_tmp7*_tmp7))*(G_d*_tmp0*_tmp17 - _tmp12*_tmp13*numpy.power(a, 1.6666666666666667)*numpy.exp(-2.0*L_d)/((_tmp11*_tmp11*_tmp11)*_tmp14*numpy.power(b, 1.3333333333333333)))/numpy.power(a, 1.3333333333333333)
-    _w3 = _tmp15
-    _w4 = _tmp1*_tmp12*_tmp17*_tmp3/_tmp16
+    _tmp13 = _tmp11 + 1.0
+    _tmp14 = numpy.power(c_down, 0.6666666666666666)/f_min
+    _tmp15 = (_tmp12*_tmp12)*_tmp14*numpy.power(a, 0.6666666666666666)/((_tmp13*_tmp13)*numpy.cbrt(b))
+    _tmp16 = _tmp9/_tmp5
+    _tmp17 = numpy.power(b, 0.6666666666666666)
+    _tmp18 = 1.0/(_tmp13)
+    _R = -D + _tmp0*lcr + _tmp0*(L_d + numpy.log1p(_tmp11)) + (0.5)*_tmp0*numpy.log1p(-_tmp15) + dz_up
+    _dR = _tmp16 + _tmp17*_tmp2*(f_max - (_tmp8*_tmp8)*f_max/(_tmp7*_tmp7))*(G_d*_tmp0*_tmp18 - _tmp12*_tmp14*numpy.power(a, 1.6666666666666667)*numpy.exp(-2.0*L_d)/((_tmp13*_tmp13*_tmp13)*numpy.power(b, 1.3333333333333333)*(1.0 - _tmp15)))/numpy.power(a, 1.3333333333333333)
+    _w3 = _tmp16
+    _w4 = _tmp1*_tmp12*_tmp18*_tmp3/_tmp17
     return _R, _dR, _w3, _w4
 
 
@@ -156,7 +157,7 @@ def lcr_small(theta, em1):
 
 
 def paper_recipe(a, b, f_max, f_min, c_up, c_down, D):
-    """the paper's recipe, eqs. (40)-(69), distances from z0 (45 temporaries, 183 operations)."""
+    """the paper's recipe, eqs. (40)-(69), distances from z0 (45 temporaries, 182 operations)."""
     _tmp0 = 1.0/(c_up)
     _tmp1 = _tmp0*f_max
     _tmp2 = numpy.sqrt(f_max)
@@ -175,16 +176,16 @@ def paper_recipe(a, b, f_max, f_min, c_up, c_down, D):
     _tmp15 = (b*b)/(a*a*a*a)
     _tmp16 = _tmp15*(f_max*f_max*f_max*f_max*f_max*f_max)
     _tmp17 = (0.005555555555555556)*_tmp16
-    _tmp18 = _tmp11/(c_up*c_up) + _tmp14/(c_up*c_up*c_up*c_up*c_up*c_up) + _tmp17/(c_up*c_up*c_up*c_up) + 1.0
+    _tmp18 = _tmp11/(c_up*c_up) + _tmp14/(c_up*c_up*c_up*c_up*c_up*c_up) + _tmp17/(c_up*c_up*c_up*c_up)
     _tmp19 = (0.5)*_tmp9*(f_max*f_max)
     _tmp20 = (0.0006944444444444445)*_tmp12*(f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max)
     _tmp21 = (0.03333333333333333)*_tmp15*(f_max*f_max*f_max*f_max*f_max)
     _tmp22 = 1.0/(b)
     _tmp23 = _tmp22*a
-    _tmp24 = _tmp23*(_tmp0*_tmp19 + _tmp20/(c_up*c_up*c_up*c_up*c_up) + _tmp21/(c_up*c_up*c_up))/_tmp18
+    _tmp24 = _tmp23*(_tmp0*_tmp19 + _tmp20/(c_up*c_up*c_up*c_up*c_up) + _tmp21/(c_up*c_up*c_up))/(_tmp18 + 1.0)
     _tmp25 = 2.0*_tmp2*_tmp5/(_tmp24 + _tmp8) - 1.0
     _tmp26 = _tmp1 + _tmp7*numpy.log(_tmp25) + _tmp7*numpy.log(199999.0)
-    _tmp27 = _tmp23*numpy.log(_tmp18)
+    _tmp27 = _tmp23*numpy.log1p(_tmp18)
     _tmp28 = 1.0/(c_down)
     _tmp29 = 1.0/((c_down*c_down*c_down*c_down*c_down))
     _tmp30 = 1.0/((c_down*c_down*c_down))
@@ -217,45 +218,45 @@ def paper_recipe(a, b, f_max, f_min, c_up, c_down, D):
 
 
 def peak_distance(a, b, f_min, c_up, c_down, P, L_u, Fm1_u, Fp_u, L_d, F_d, Fp_d, G_d, Gpm1_d):
-    """peak regime distance Dist(P) and dDist/dP (junction) (32 temporaries, 106 operations)."""
-    _tmp0 = Fm1_u + 1.0
-    _tmp1 = a/b
-    _tmp2 = _tmp1*(L_u + numpy.log(_tmp0))
-    _tmp3 = numpy.cbrt(c_down)
-    _tmp4 = 1.0/(_tmp3)
-    _tmp5 = G_d*_tmp4
-    _tmp6 = numpy.cbrt(c_up)
-    _tmp7 = Fp_u/_tmp0
-    _tmp8 = _tmp6*_tmp7
-    _tmp9 = Gpm1_d + 1.0
-    _tmp10 = _tmp5*_tmp8 + _tmp9
-    _tmp11 = _tmp1*(L_d + numpy.log(_tmp10))
-    _tmp12 = numpy.power(a, 0.6666666666666666)
-    _tmp13 = numpy.cbrt(b)
-    _tmp14 = _tmp4*_tmp8
-    _tmp15 = F_d*_tmp14 + Fp_d
-    _tmp16 = 1.0/((_tmp10*_tmp10))
+    """peak regime distance Dist(P) and dDist/dP (junction) (32 temporaries, 108 operations)."""
+    _tmp0 = a/b
+    _tmp1 = _tmp0*(L_u + numpy.log1p(Fm1_u))
+    _tmp2 = numpy.cbrt(c_down)
+    _tmp3 = 1.0/(_tmp2)
+    _tmp4 = G_d*_tmp3
+    _tmp5 = numpy.cbrt(c_up)
+    _tmp6 = Fm1_u + 1.0
+    _tmp7 = Fp_u/_tmp6
+    _tmp8 = _tmp5*_tmp7
+    _tmp9 = Gpm1_d + _tmp4*_tmp8
+    _tmp10 = _tmp0*(L_d + numpy.log1p(_tmp9))
+    _tmp11 = numpy.power(a, 0.6666666666666666)
+    _tmp12 = numpy.cbrt(b)
+    _tmp13 = _tmp3*_tmp8
+    _tmp14 = F_d*_tmp13 + Fp_d
+    _tmp15 = _tmp9 + 1.0
+    _tmp16 = 1.0/((_tmp15*_tmp15))
     _tmp17 = numpy.power(c_down, 0.6666666666666666)
     _tmp18 = _tmp17/f_min
-    _tmp19 = -_tmp12*(_tmp15*_tmp15)*_tmp16*_tmp18/_tmp13 + 1.0
+    _tmp19 = _tmp11*(_tmp14*_tmp14)*_tmp16*_tmp18/_tmp12
     _tmp20 = numpy.power(c_up, 0.6666666666666666)
     _tmp21 = 1.0/(_tmp20)
     _tmp22 = numpy.cbrt(a)/numpy.power(b, 0.6666666666666666)
-    _tmp23 = 1.0/(_tmp10)
-    _tmp24 = (Fp_u*Fp_u)/(_tmp0*_tmp0)
-    _tmp25 = 1.0/(_tmp12)
-    _tmp26 = _tmp13*_tmp25
-    _tmp27 = _tmp26*(P*_tmp13*_tmp21*_tmp25 - _tmp24)/_tmp6
+    _tmp23 = 1.0/(_tmp15)
+    _tmp24 = (Fp_u*Fp_u)/(_tmp6*_tmp6)
+    _tmp25 = 1.0/(_tmp11)
+    _tmp26 = _tmp12*_tmp25
+    _tmp27 = _tmp26*(P*_tmp12*_tmp21*_tmp25 - _tmp24)/_tmp5
     _tmp28 = 1.0/(_tmp17)
     _tmp29 = _tmp26*_tmp28
     _tmp30 = _tmp16*numpy.exp(-2.0*L_d)
-    _tmp31 = _tmp15*_tmp23
-    _dist = (0.5)*_tmp1*numpy.log(_tmp19) + _tmp11 + _tmp2
-    _ddist = _tmp1*(_tmp23*_tmp27*_tmp5 + _tmp23*_tmp29*(G_d*P*_tmp26*_tmp28 + _tmp14*_tmp9)) - _tmp18*_tmp31*numpy.power(a, 1.6666666666666667)*(_tmp27*_tmp30*_tmp4 + _tmp29*_tmp30*(P*_tmp13*_tmp25*_tmp28 - _tmp20*_tmp24*_tmp28))/(_tmp19*numpy.power(b, 1.3333333333333333)) + _tmp21*_tmp22*_tmp7
+    _tmp31 = _tmp14*_tmp23
+    _dist = (0.5)*_tmp0*numpy.log1p(-_tmp19) + _tmp1 + _tmp10
+    _ddist = _tmp0*(_tmp23*_tmp27*_tmp4 + _tmp23*_tmp29*(G_d*P*_tmp26*_tmp28 + _tmp13*(Gpm1_d + 1.0))) - _tmp18*_tmp31*numpy.power(a, 1.6666666666666667)*(_tmp27*_tmp3*_tmp30 + _tmp29*_tmp30*(P*_tmp12*_tmp25*_tmp28 - _tmp20*_tmp24*_tmp28))/(numpy.power(b, 1.3333333333333333)*(1.0 - _tmp19)) + _tmp21*_tmp22*_tmp7
     _w_P = _tmp22*_tmp8
-    _w4 = _tmp22*_tmp3*_tmp31
-    _dz_up = _tmp2
-    _dz_down = _tmp11
+    _w4 = _tmp2*_tmp22*_tmp31
+    _dz_up = _tmp1
+    _dz_down = _tmp10
     return _dist, _ddist, _w_P, _w4, _dz_up, _dz_down
 
 
@@ -290,13 +291,12 @@ def ramp_down_state(a, b, T_s, V_s, x, P, Q, dL, ai, aip, bi, bip, agap):
 
 
 def ramp_rest(a, b, T_s, V_s, x, L, fm1, fp, rgap):
-    """segment 1 state in terms of f (eqs. 15-17) (3 temporaries, 15 operations)."""
-    _tmp0 = fm1 + 1.0
-    _tmp1 = a/b
-    _tmp2 = fp/_tmp0
-    _dz = _tmp1*(L + numpy.log(_tmp0))
-    _w = V_s*_tmp2
-    _wdot = _tmp1*rgap*(_tmp2 + numpy.sqrt(x))/(T_s*T_s)
+    """segment 1 state in terms of f (eqs. 15-17) (2 temporaries, 15 operations)."""
+    _tmp0 = a/b
+    _tmp1 = fp/(fm1 + 1.0)
+    _dz = _tmp0*(L + numpy.log1p(fm1))
+    _w = V_s*_tmp1
+    _wdot = _tmp0*rgap*(_tmp1 + numpy.sqrt(x))/(T_s*T_s)
     _w_gap = V_s*rgap
     return _dz, _w, _wdot, _w_gap
 
@@ -312,9 +312,9 @@ def ramp_scales(a, b, c):
 def ramp_through(a, b, V_s, w_in, L, fm1, fp, g, gpm1):
     """segment 4 end state from its entry velocity (eqs. 55-59) (2 temporaries, 13 operations)."""
     _tmp0 = w_in/V_s
-    _tmp1 = _tmp0*g + gpm1 + 1.0
-    _dz = a*(L + numpy.log(_tmp1))/b
-    _w_out = V_s*(_tmp0*(fm1 + 1.0) + fp)/_tmp1
+    _tmp1 = _tmp0*g + gpm1
+    _dz = a*(L + numpy.log1p(_tmp1))/b
+    _w_out = V_s*(_tmp0*(fm1 + 1.0) + fp)/(_tmp1 + 1.0)
     return _dz, _w_out
 
 
