@@ -100,9 +100,23 @@ def down_partials() -> None:
              "By the Wronskian; for long ramps w4 loses its memory of w3 as exp(-2 xi).")
 
 
-def brake_distance(w4):
+# Constants of a move that depend on the vehicle only: computed once per plan, outside the Newton
+# loop (the residuals are written in these symbols; constant_values() gives their definitions).
+T_u, V_u, T_d, V_d, V_h, k_h, V_t = sp.symbols("T_u V_u T_d V_d V_h k_h V_t", positive=True)
+X_u, X_d = sp.symbols("X_u X_d", positive=True)
+
+
+def constant_values() -> dict:
+    """The move constants: Airy scales of both ramps, hold velocity and rate, brake velocity."""
+    Tu, Vu = ramp.airy_scales(c_up)
+    Td, Vd = ramp.airy_scales(c_down)
+    V, k = hold.hold_constants()
     Vt, _ = brake.brake_constants()
-    return a / (2 * b) * sp.log(1 + (w4 / Vt) ** 2)
+    return {T_u: Tu, V_u: Vu, T_d: Td, V_d: Vd, V_h: V, k_h: k, V_t: Vt}
+
+
+def brake_distance(w4):
+    return a / (2 * b) * sp.log(1 + (w4 / V_t) ** 2)
 
 
 def hold_residual() -> dict[str, sp.Expr]:
@@ -111,28 +125,26 @@ def hold_residual() -> dict[str, sp.Expr]:
     dz_hold and w3 come from hold.hold_solution (tanh addition form); the
     derivative uses d(dz_hold)/dtau = w3 and dw3/dtau = (f_max - b w3^2)/a (the ODE).
     """
-    T_d, V_d = ramp.airy_scales(c_down)
-    V, k = hold.hold_constants()
+    V, k = V_h, k_h
     th = sp.Symbol("theta1", nonnegative=True)  # w1/V
     u = k * tau
     LCR = sp.Function("log_cosh_ratio")
     w3 = V * (th + sp.tanh(u)) / (1 + th * sp.tanh(u))
-    X_d = f_max / (c_down * T_d)
     beta = w3 / V_d
     r, lnM, M, N = ramp_through_parts(X_d, beta, "d")
     w4 = V_d * r
     R = dz_up_s + a / b * LCR(u, th) + a / b * lnM + brake_distance(w4) - D
     # derivative by the chain rule with the derived partials
     pr = _down_partials(X_d, beta)
-    Vt, _ = brake.brake_constants()
     w4s = sp.Symbol("w4s")
     dbrake_dw4 = brake_distance(w4s).diff(w4s).subs(w4s, w4)
     dw3_dtau = (f_max - b * w3**2) / a
     dR = w3 + (a / b * pr["dlnM_dbeta"] + dbrake_dw4 * V_d * pr["dr_dbeta"]) * dw3_dtau / V_d
     # check d/dtau of LCR term: (a/b) k * (tanh u + th)/(1 + th tanh u) == w3
-    lcr_exact = sp.log(sp.cosh(u) + th * sp.sinh(u))
-    check_zero(sp.simplify((a / b * lcr_exact.diff(tau) - w3).rewrite(sp.exp)), "hold: d(dz_hold)/dtau = w3")
-    check_zero(sp.simplify(w3.diff(tau) - dw3_dtau), "hold: dw3/dtau = (f_max - b w3^2)/a")
+    cv = constant_values()
+    lcr_exact = sp.log(sp.cosh(u) + th * sp.sinh(u)).subs(cv)
+    check_zero(sp.simplify((a / b * lcr_exact.diff(tau) - w3.subs(cv)).rewrite(sp.exp)), "hold: d(dz_hold)/dtau = w3")
+    check_zero(sp.simplify((w3.diff(tau) - dw3_dtau).subs(cv)), "hold: dw3/dtau = (f_max - b w3^2)/a")
     register("junction.hold", "Hold regime: the residual whose zero is the plan",
              r"R(\tau)=\Delta z_{up}+\frac{a}{b}\ln(\cosh k\tau+\vartheta_1\sinh k\tau)+\frac{a}{b}\ln M(w_3)"
              r"+\frac{a}{2b}\ln\Bigl(1+\frac{w_4^2}{V_t^2}\Bigr)-|z_5-z_0|,\quad \tau=t_3-t_1",
@@ -145,10 +157,7 @@ def peak_distance() -> dict[str, sp.Expr]:
 
     Rising ramp to P over P/c_up, falling ramp from P over P/c_down, then brake.
     """
-    T_u, V_u = ramp.airy_scales(c_up)
-    T_d, V_d = ramp.airy_scales(c_down)
-    X_u = P / (c_up * T_u)
-    X_d = P / (c_down * T_d)
+    # X_u = P/(c_up T_u) and X_d = P/(c_down T_d) are proportional to P: dX/dP = X/P
     F_u = 1 + Fm1_u
     dz_up = a / b * (L_u + sp.log(F_u))
     rho_u = Fp_u / F_u  # f'/f at X_u
@@ -158,7 +167,7 @@ def peak_distance() -> dict[str, sp.Expr]:
     w4 = V_d * r
     dist = dz_up + a / b * lnM + brake_distance(w4)
     # chain rule: d ln f/dX = f'/f, d(f'/f)/dX = X - (f'/f)^2 (Riccati of Y''=XY)
-    dXu, dXd = X_u.diff(P), X_d.diff(P)
+    dXu, dXd = X_u / P, X_d / P
     drho = (X_u - rho_u**2) * dXu
     dbeta = V_u * drho / V_d
     pr = _down_partials(X_d, beta)
@@ -167,12 +176,13 @@ def peak_distance() -> dict[str, sp.Expr]:
     ddist = (a / b * rho_u * dXu
              + a / b * (pr["dlnM_dX"] * dXd + pr["dlnM_dbeta"] * dbeta)
              + dbrake_dw4 * V_d * (pr["dr_dX"] * dXd + pr["dr_dbeta"] * dbeta))
+    check_zero(((P / (c_up * T_u)).diff(P) - X_u / P).subs(X_u, P / (c_up * T_u)), "dX_u/dP = X_u/P")
     register("junction.peak", "Peak regime: distance as a function of the peak force",
              r"\mathrm{Dist}(P)=\frac{a}{b}\ln f(X_u)+\frac{a}{b}\ln M+\frac{a}{2b}\ln\Bigl(1+\frac{w_4^2}{V_t^2}\Bigr),\;"
              r"X_u=\frac{P}{c_{up}T_u},\;X_d=\frac{P}{c_{down}T_d},\;\beta=\frac{V_u f'(X_u)}{V_d f(X_u)}",
              "", "Not in the paper, which needs z5 >= (z2 - z0) + (z4 - z3). The hold regime starts at Dist(f_max).")
-    return {"dist": dist, "ddist": ddist, "X_u": X_u, "X_d": X_d, "w_P": w_P, "w4": w4, "dz_up": dz_up,
-            "dz_down": a / b * lnM}
+    return {"dist": dist, "ddist": ddist, "X_u": P / (c_up * T_u), "X_d": P / (c_down * T_d), "w_P": w_P, "w4": w4,
+            "dz_up": dz_up, "dz_down": a / b * lnM}
 
 
 def junction_oracle_checks(n: int = 3) -> None:
@@ -196,8 +206,11 @@ def junction_oracle_checks(n: int = 3) -> None:
     def dist_at(pt, Pv):
         sub = {k: v for k, v in pt.items()}
         sub[P] = Pv
+        cv = {k_: v_.subs(sub) for k_, v_ in constant_values().items()}
+        sub.update(cv)
         Xu = pk["X_u"].subs(sub)
         Xd = pk["X_d"].subs(sub)
+        sub.update({X_u: Xu, X_d: Xd})
         fu, fpu, _, _ = kernel(sp.Float(Xu, 40))
         fd, fpd, gd, gpd = kernel(sp.Float(Xd, 40))
         sub.update({L_u: 0, Fm1_u: fu - 1, Fp_u: fpu, L_d: 0, F_d: fd, Fp_d: fpd, G_d: gd, Gpm1_d: gpd - 1})
@@ -219,7 +232,9 @@ def hold_oracle_check(n: int = 3) -> None:
     """dR/dtau of the hold residual against a 30-digit central difference."""
     ho = hold_residual()
     th = ho["theta1"]
-    R = ho["R"].replace(ho["LCR"], lambda u_, th_: sp.log(sp.cosh(u_) + th_ * sp.sinh(u_)))
+    cv = constant_values()
+    R = ho["R"].replace(ho["LCR"], lambda u_, th_: sp.log(sp.cosh(u_) + th_ * sp.sinh(u_))).subs(cv)
+    R = R.subs(X_d, f_max / (c_down * cv[T_d]))
     syms = (a, b, f_max, f_min, c_down, tau, th)
     pts = random_points(syms, {a: (5, 100), b: (1, 30), f_max: (0.5, 5), f_min: (-20, -1), c_down: (0.05, 1),
                                tau: (0.5, 50), th: (0.1, 0.9)}, n)
@@ -231,8 +246,9 @@ def hold_oracle_check(n: int = 3) -> None:
               (bi / mpmath.sqrt(3) - ai) / (2 * c2), (bip / mpmath.sqrt(3) - aip) / (2 * c2) - 1]
     kern = {L_d: 0, F_d: sp.Float(fg[0], 40), Fp_d: sp.Float(fg[1], 40), G_d: sp.Float(fg[2], 40),
             Gpm1_d: sp.Float(fg[3], 40), dz_up_s: 1, D: 10}
+    dR = ho["dR"].subs(cv).subs(X_d, f_max / (c_down * cv[T_d]))
     Rl = sp.lambdify(syms, R.subs(kern), "mpmath")
-    dRl = sp.lambdify(syms, ho["dR"].subs(kern), "mpmath")
+    dRl = sp.lambdify(syms, dR.subs(kern), "mpmath")
 
     def res(pt):
         args = [pt[s_] for s_ in syms]

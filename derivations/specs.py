@@ -270,10 +270,18 @@ def brake_blocks() -> tuple[Block, Block]:
     return stop, state
 
 
+def move_constants_block() -> Block:
+    J = junctions
+    cv = J.constant_values()
+    names = (J.T_u, J.V_u, J.T_d, J.V_d, J.V_h, J.k_h, J.V_t)
+    return Block("move_constants", "vehicle-only constants of a move, computed once per plan",
+                 (a, b, f_max, f_min, J.c_up, J.c_down), tuple((str(n), cv[n]) for n in names))
+
+
 def hold_residual_block() -> Block:
     ho = pipeline.derive_all()["hold_residual"]
     J = junctions
-    ins = (a, b, f_max, f_min, J.c_down, J.dz_up_s, ho["theta1"], J.tau, sp.Symbol("lcr"),
+    ins = (a, b, f_max, J.V_h, J.k_h, J.V_d, J.V_t, J.dz_up_s, ho["theta1"], J.tau, sp.Symbol("lcr"),
            J.L_d, J.F_d, J.Fp_d, J.G_d, J.Gpm1_d, J.D)
     LCR = ho["LCR"]
     R = ho["R"].replace(LCR, lambda *args: sp.Symbol("lcr"))
@@ -284,9 +292,9 @@ def hold_residual_block() -> Block:
 def peak_blocks() -> tuple[Block, Block]:
     pk = pipeline.derive_all()["peak"]
     J = junctions
-    lengths = Block("peak_lengths", "Airy lengths of the two ramps for a peak force P", (a, b, J.c_up, J.c_down, J.P),
+    lengths = Block("peak_lengths", "Airy lengths of the two ramps for a peak force P", (J.c_up, J.c_down, J.T_u, J.T_d, J.P),
                     (("X_u", pk["X_u"]), ("X_d", pk["X_d"])))
-    ins = (a, b, f_min, J.c_up, J.c_down, J.P, J.L_u, J.Fm1_u, J.Fp_u, J.L_d, J.F_d, J.Fp_d, J.G_d, J.Gpm1_d)
+    ins = (a, b, J.V_u, J.V_d, J.V_t, J.P, J.X_u, J.X_d, J.L_u, J.Fm1_u, J.Fp_u, J.L_d, J.F_d, J.Fp_d, J.G_d, J.Gpm1_d)
     outs = (("dist", pk["dist"]), ("ddist", pk["ddist"]), ("w_P", pk["w_P"]), ("w4", pk["w4"]),
             ("dz_up", pk["dz_up"]), ("dz_down", pk["dz_down"]))
     return lengths, Block("peak_distance", "peak regime distance Dist(P) and dDist/dP (junction)", ins, outs)
@@ -315,7 +323,7 @@ def blocks() -> dict[str, Block]:
     out = [airy_series_block(), airy_asymptotic_args_block(), airy_asymptotic_block(), fg_from_airy_block(),
            bi_from_series_block(), series_gap_block(), ai_gap_block(), taylor_step_block(), ramp_scales_block(), ramp_rest_block(),
            ramp_through_block(), ramp_down_coeffs_block(), ramp_down_state_block(), *log_cosh_ratio_blocks(),
-           hold_args_block(), hold_state_block(), *brake_blocks(), hold_residual_block(), *peak_blocks(),
+           hold_args_block(), hold_state_block(), *brake_blocks(), move_constants_block(), hold_residual_block(), *peak_blocks(),
            smc_block(), paper_block()]
     for blk in out:
         allowed = set(blk.inputs)

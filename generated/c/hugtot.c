@@ -115,32 +115,26 @@ static void hold_args(const double a, const double b, const double F, const doub
     *out_theta = _tmp1*w_in/_tmp0;
 }
 
-/* hold regime residual R(tau) and dR/dtau (junction) (19 temporaries, 91 operations). */
-static void hold_residual(const double a, const double b, const double f_max, const double f_min, const double c_down, const double dz_up, const double theta1, const double tau, const double lcr, const double L_d, const double F_d, const double Fp_d, const double G_d, const double Gpm1_d, const double D, double *out_R, double *out_dR, double *out_w3, double *out_w4)
+/* hold regime residual R(tau) and dR/dtau (junction) (13 temporaries, 59 operations). */
+static void hold_residual(const double a, const double b, const double f_max, const double V_h, const double k_h, const double V_d, const double V_t, const double dz_up, const double theta1, const double tau, const double lcr, const double L_d, const double F_d, const double Fp_d, const double G_d, const double Gpm1_d, const double D, double *out_R, double *out_dR, double *out_w3, double *out_w4)
 {
     const double _tmp0 = a/b;
-    const double _tmp1 = cbrt(c_down);
-    const double _tmp2 = 1.0/(_tmp1);
-    const double _tmp3 = cbrt(a);
-    const double _tmp4 = sqrt(f_max);
-    const double _tmp5 = sqrt(b);
-    const double _tmp6 = tanh(_tmp4*_tmp5*tau/a);
-    const double _tmp7 = _tmp6*theta1 + 1.0;
-    const double _tmp8 = _tmp6 + theta1;
-    const double _tmp9 = _tmp4*_tmp8/_tmp7;
-    const double _tmp10 = _tmp2*_tmp9*pow(b, 0.16666666666666666)/_tmp3;
-    const double _tmp11 = G_d*_tmp10 + Gpm1_d;
-    const double _tmp12 = F_d*_tmp10 + Fp_d;
-    const double _tmp13 = _tmp11 + 1.0;
-    const double _tmp14 = pow(c_down, 0.6666666666666666)/f_min;
-    const double _tmp15 = (_tmp12*_tmp12)*_tmp14*pow(a, 0.6666666666666666)/((_tmp13*_tmp13)*cbrt(b));
-    const double _tmp16 = _tmp9/_tmp5;
-    const double _tmp17 = pow(b, 0.6666666666666666);
-    const double _tmp18 = 1.0/(_tmp13);
-    *out_R = -D + _tmp0*lcr + _tmp0*(L_d + log1p(_tmp11)) + (0.5)*_tmp0*log1p(-_tmp15) + dz_up;
-    *out_dR = _tmp16 + _tmp17*_tmp2*(f_max - (_tmp8*_tmp8)*f_max/(_tmp7*_tmp7))*(G_d*_tmp0*_tmp18 - _tmp12*_tmp14*pow(a, 1.6666666666666667)*exp(-2.0*L_d)/((_tmp13*_tmp13*_tmp13)*pow(b, 1.3333333333333333)*(1.0 - _tmp15)))/pow(a, 1.3333333333333333);
-    *out_w3 = _tmp16;
-    *out_w4 = _tmp1*_tmp12*_tmp18*_tmp3/_tmp17;
+    const double _tmp1 = 1.0/(V_d);
+    const double _tmp2 = tanh(k_h*tau);
+    const double _tmp3 = _tmp2 + theta1;
+    const double _tmp4 = _tmp2*theta1 + 1.0;
+    const double _tmp5 = V_h*_tmp3/_tmp4;
+    const double _tmp6 = _tmp1*_tmp5;
+    const double _tmp7 = G_d*_tmp6 + Gpm1_d;
+    const double _tmp8 = F_d*_tmp6 + Fp_d;
+    const double _tmp9 = _tmp7 + 1.0;
+    const double _tmp10 = (V_d*V_d)/(V_t*V_t);
+    const double _tmp11 = _tmp10*(_tmp8*_tmp8)/(_tmp9*_tmp9);
+    const double _tmp12 = 1.0/(_tmp9);
+    *out_R = -D + _tmp0*lcr + _tmp0*(L_d + log1p(_tmp7)) + (0.5)*_tmp0*log1p(_tmp11) + dz_up;
+    *out_dR = _tmp1*(G_d*_tmp0*_tmp12 + _tmp0*_tmp10*_tmp8*exp(-2.0*L_d)/((_tmp9*_tmp9*_tmp9)*(_tmp11 + 1.0)))*(-(V_h*V_h)*(_tmp3*_tmp3)*b/(_tmp4*_tmp4) + f_max)/a + _tmp5;
+    *out_w3 = _tmp5;
+    *out_w4 = V_d*_tmp12*_tmp8;
 }
 
 /* segment 2+3 state s seconds after its start (eqs. 20-22) (8 temporaries, 31 operations). */
@@ -169,6 +163,25 @@ static double lcr_large(const double u, const double theta)
 static double lcr_small(const double theta, const double em1)
 {
     return log1p(em1*(em1 + theta*(em1 + 2.0))/(2.0*em1 + 2.0));
+}
+
+/* vehicle-only constants of a move, computed once per plan (7 temporaries, 30 operations). */
+static void move_constants(const double a, const double b, const double f_max, const double f_min, const double c_up, const double c_down, double *out_T_u, double *out_V_u, double *out_T_d, double *out_V_d, double *out_V_h, double *out_k_h, double *out_V_t)
+{
+    const double _tmp0 = cbrt(c_up);
+    const double _tmp1 = pow(a, 0.6666666666666666)/cbrt(b);
+    const double _tmp2 = cbrt(a)/pow(b, 0.6666666666666666);
+    const double _tmp3 = cbrt(c_down);
+    const double _tmp4 = sqrt(b);
+    const double _tmp5 = 1.0/(_tmp4);
+    const double _tmp6 = sqrt(f_max);
+    *out_T_u = _tmp1/_tmp0;
+    *out_V_u = _tmp0*_tmp2;
+    *out_T_d = _tmp1/_tmp3;
+    *out_V_d = _tmp2*_tmp3;
+    *out_V_h = _tmp5*_tmp6;
+    *out_k_h = _tmp4*_tmp6/a;
+    *out_V_t = _tmp5*sqrt(-f_min);
 }
 
 /* the paper's recipe, eqs. (40)-(69), distances from z0 (45 temporaries, 182 operations). */
@@ -232,55 +245,45 @@ static void paper_recipe(const double a, const double b, const double f_max, con
     *out_w4 = _tmp40;
 }
 
-/* peak regime distance Dist(P) and dDist/dP (junction) (32 temporaries, 108 operations). */
-static void peak_distance(const double a, const double b, const double f_min, const double c_up, const double c_down, const double P, const double L_u, const double Fm1_u, const double Fp_u, const double L_d, const double F_d, const double Fp_d, const double G_d, const double Gpm1_d, double *out_dist, double *out_ddist, double *out_w_P, double *out_w4, double *out_dz_up, double *out_dz_down)
+/* peak regime distance Dist(P) and dDist/dP (junction) (23 temporaries, 73 operations). */
+static void peak_distance(const double a, const double b, const double V_u, const double V_d, const double V_t, const double P, const double X_u, const double X_d, const double L_u, const double Fm1_u, const double Fp_u, const double L_d, const double F_d, const double Fp_d, const double G_d, const double Gpm1_d, double *out_dist, double *out_ddist, double *out_w_P, double *out_w4, double *out_dz_up, double *out_dz_down)
 {
     const double _tmp0 = a/b;
     const double _tmp1 = _tmp0*(L_u + log1p(Fm1_u));
-    const double _tmp2 = cbrt(c_down);
-    const double _tmp3 = 1.0/(_tmp2);
-    const double _tmp4 = G_d*_tmp3;
-    const double _tmp5 = cbrt(c_up);
-    const double _tmp6 = Fm1_u + 1.0;
-    const double _tmp7 = Fp_u/_tmp6;
-    const double _tmp8 = _tmp5*_tmp7;
-    const double _tmp9 = Gpm1_d + _tmp4*_tmp8;
-    const double _tmp10 = _tmp0*(L_d + log1p(_tmp9));
-    const double _tmp11 = pow(a, 0.6666666666666666);
-    const double _tmp12 = cbrt(b);
-    const double _tmp13 = _tmp3*_tmp8;
-    const double _tmp14 = F_d*_tmp13 + Fp_d;
-    const double _tmp15 = _tmp9 + 1.0;
-    const double _tmp16 = 1.0/((_tmp15*_tmp15));
-    const double _tmp17 = pow(c_down, 0.6666666666666666);
-    const double _tmp18 = _tmp17/f_min;
-    const double _tmp19 = _tmp11*(_tmp14*_tmp14)*_tmp16*_tmp18/_tmp12;
-    const double _tmp20 = pow(c_up, 0.6666666666666666);
-    const double _tmp21 = 1.0/(_tmp20);
-    const double _tmp22 = cbrt(a)/pow(b, 0.6666666666666666);
-    const double _tmp23 = 1.0/(_tmp15);
-    const double _tmp24 = (Fp_u*Fp_u)/(_tmp6*_tmp6);
-    const double _tmp25 = 1.0/(_tmp11);
-    const double _tmp26 = _tmp12*_tmp25;
-    const double _tmp27 = _tmp26*(P*_tmp12*_tmp21*_tmp25 - _tmp24)/_tmp5;
-    const double _tmp28 = 1.0/(_tmp17);
-    const double _tmp29 = _tmp26*_tmp28;
-    const double _tmp30 = _tmp16*exp(-2.0*L_d);
-    const double _tmp31 = _tmp14*_tmp23;
-    *out_dist = (0.5)*_tmp0*log1p(-_tmp19) + _tmp1 + _tmp10;
-    *out_ddist = _tmp0*(_tmp23*_tmp27*_tmp4 + _tmp23*_tmp29*(G_d*P*_tmp26*_tmp28 + _tmp13*(Gpm1_d + 1.0))) - _tmp18*_tmp31*pow(a, 1.6666666666666667)*(_tmp27*_tmp3*_tmp30 + _tmp29*_tmp30*(P*_tmp12*_tmp25*_tmp28 - _tmp20*_tmp24*_tmp28))/(pow(b, 1.3333333333333333)*(1.0 - _tmp19)) + _tmp21*_tmp22*_tmp7;
-    *out_w_P = _tmp22*_tmp8;
-    *out_w4 = _tmp2*_tmp22*_tmp31;
+    const double _tmp2 = 1.0/(V_d);
+    const double _tmp3 = Fm1_u + 1.0;
+    const double _tmp4 = Fp_u/_tmp3;
+    const double _tmp5 = V_u*_tmp4;
+    const double _tmp6 = _tmp2*_tmp5;
+    const double _tmp7 = G_d*_tmp6 + Gpm1_d;
+    const double _tmp8 = _tmp0*(L_d + log1p(_tmp7));
+    const double _tmp9 = F_d*_tmp6 + Fp_d;
+    const double _tmp10 = _tmp7 + 1.0;
+    const double _tmp11 = 1.0/((_tmp10*_tmp10));
+    const double _tmp12 = (V_d*V_d);
+    const double _tmp13 = _tmp12/(V_t*V_t);
+    const double _tmp14 = _tmp11*_tmp13*(_tmp9*_tmp9);
+    const double _tmp15 = 1.0/(P);
+    const double _tmp16 = X_u*_tmp15;
+    const double _tmp17 = 1.0/(_tmp10);
+    const double _tmp18 = (Fp_u*Fp_u)/(_tmp3*_tmp3);
+    const double _tmp19 = V_u*_tmp16*_tmp2*(X_u - _tmp18);
+    const double _tmp20 = X_d*_tmp15;
+    const double _tmp21 = _tmp11*exp(-2.0*L_d);
+    const double _tmp22 = _tmp17*_tmp9;
+    *out_dist = (0.5)*_tmp0*log1p(_tmp14) + _tmp1 + _tmp8;
+    *out_ddist = _tmp0*_tmp13*_tmp22*(_tmp19*_tmp21 + _tmp20*_tmp21*(-(V_u*V_u)*_tmp18/_tmp12 + X_d))/(_tmp14 + 1.0) + _tmp0*_tmp16*_tmp4 + _tmp0*(G_d*_tmp17*_tmp19 + _tmp17*_tmp20*(G_d*X_d + _tmp6*(Gpm1_d + 1.0)));
+    *out_w_P = _tmp5;
+    *out_w4 = V_d*_tmp22;
     *out_dz_up = _tmp1;
-    *out_dz_down = _tmp10;
+    *out_dz_down = _tmp8;
 }
 
-/* Airy lengths of the two ramps for a peak force P (1 temporaries, 12 operations). */
-static void peak_lengths(const double a, const double b, const double c_up, const double c_down, const double P, double *out_X_u, double *out_X_d)
+/* Airy lengths of the two ramps for a peak force P (0 temporaries, 4 operations). */
+static void peak_lengths(const double c_up, const double c_down, const double T_u, const double T_d, const double P, double *out_X_u, double *out_X_d)
 {
-    const double _tmp0 = P*cbrt(b)/pow(a, 0.6666666666666666);
-    *out_X_u = _tmp0/pow(c_up, 0.6666666666666666);
-    *out_X_d = _tmp0/pow(c_down, 0.6666666666666666);
+    *out_X_u = P/(T_u*c_up);
+    *out_X_d = P/(T_d*c_down);
 }
 
 /* segment 4 sampled from its t3 end (the stable direction) (1 temporaries, 5 operations). */
@@ -443,24 +446,35 @@ static int validate(const hugtot_vehicle *v, const double z0, const double z5)
     return 0;
 }
 
-typedef struct { double dist, ddist, w_P, w4, dz_up, dz_down; } peak_t;
+/* vehicle-only constants of a move (block move_constants) */
+typedef struct { double T_u, V_u, T_d, V_d, V_h, k_h, V_t; } consts_t;
 
-static peak_t peak_parts(const hugtot_vehicle *v, const double P)
+static consts_t move_consts(const hugtot_vehicle *v)
+{
+    consts_t k;
+    move_constants(v->a, v->b, v->f_max, v->f_min, v->c_up, v->c_down, &k.T_u, &k.V_u, &k.T_d, &k.V_d, &k.V_h, &k.k_h,
+                   &k.V_t);
+    return k;
+}
+
+typedef struct { double dist, ddist, w_P, w4, dz_up, dz_down, X_u; fg_t ku, kd; } peak_t;
+
+static peak_t peak_parts(const hugtot_vehicle *v, const consts_t *k, const double P)
 {
     peak_t r;
-    double X_u, X_d;
-    fg_t ku, kd;
-    peak_lengths(v->a, v->b, v->c_up, v->c_down, P, &X_u, &X_d);
-    ku = airy_fg(X_u);
-    kd = airy_fg(X_d);
-    peak_distance(v->a, v->b, v->f_min, v->c_up, v->c_down, P, ku.L, ku.fm1, ku.fp, kd.L, 1.0 + kd.fm1, kd.fp, kd.g,
-                  kd.gpm1, &r.dist, &r.ddist, &r.w_P, &r.w4, &r.dz_up, &r.dz_down);
+    double X_d;
+    peak_lengths(v->c_up, v->c_down, k->T_u, k->T_d, P, &r.X_u, &X_d);
+    r.ku = airy_fg(r.X_u);
+    r.kd = airy_fg(X_d);
+    peak_distance(v->a, v->b, k->V_u, k->V_d, k->V_t, P, r.X_u, X_d, r.ku.L, r.ku.fm1, r.ku.fp, r.kd.L, 1.0 + r.kd.fm1,
+                  r.kd.fp, r.kd.g, r.kd.gpm1, &r.dist, &r.ddist, &r.w_P, &r.w4, &r.dz_up, &r.dz_down);
     return r;
 }
 
 /* What a residual needs besides its unknown. */
 typedef struct {
     const hugtot_vehicle *v;
+    consts_t k;
     double D, dz_up, theta1, w1;
     fg_t kd;
 } solve_ctx;
@@ -470,8 +484,9 @@ static void hold_eval(const solve_ctx *c, const double tau, double *R, double *d
     const hugtot_vehicle *v = c->v;
     double u, theta;
     hold_args(v->a, v->b, v->f_max, c->w1, tau, &u, &theta);
-    hold_residual(v->a, v->b, v->f_max, v->f_min, v->c_down, c->dz_up, c->theta1, tau, log_cosh_ratio(u, c->theta1),
-                  c->kd.L, 1.0 + c->kd.fm1, c->kd.fp, c->kd.g, c->kd.gpm1, c->D, R, dR, w3, w4);
+    hold_residual(v->a, v->b, v->f_max, c->k.V_h, c->k.k_h, c->k.V_d, c->k.V_t, c->dz_up, c->theta1, tau,
+                  log_cosh_ratio(u, c->theta1), c->kd.L, 1.0 + c->kd.fm1, c->kd.fp, c->kd.g, c->kd.gpm1, c->D, R, dR, w3,
+                  w4);
 }
 
 static void residual(const solve_ctx *c, const int hold, const double xk, double *r, double *dr)
@@ -480,7 +495,7 @@ static void residual(const solve_ctx *c, const int hold, const double xk, double
         double w3, w4;
         hold_eval(c, xk, r, dr, &w3, &w4);
     } else {
-        const peak_t p = peak_parts(c->v, xk);
+        const peak_t p = peak_parts(c->v, &c->k, xk);
         const double cr = cbrt(p.dist);
         *r = cr - cbrt(c->D);
         *dr = p.ddist / (3.0 * cr * cr);
@@ -514,17 +529,6 @@ static int solve(const solve_ctx *c, const int hold, double lo, double hi, const
     return HUGTOT_E_NO_CONVERGENCE;
 }
 
-/* Velocity at the end of a full ramp from rest to F, and its gap V - w1 to the terminal velocity. */
-static void hold_entry(const hugtot_vehicle *v, const double F, double *w1, double *w_gap)
-{
-    double T_u, V_u, X_u, dz, wdot;
-    fg_t k;
-    ramp_scales(v->a, v->b, v->c_up, &T_u, &V_u);
-    X_u = F / (v->c_up * T_u);
-    k = airy_fg(X_u);
-    ramp_rest(v->a, v->b, T_u, V_u, X_u, k.L, k.fm1, k.fp, k.rgap, &dz, w1, &wdot, w_gap);
-}
-
 int hugtot_plan(const hugtot_vehicle *v, double z0, double z5, hugtot_trajectory *out)
 {
     solve_ctx c;
@@ -547,26 +551,24 @@ int hugtot_plan(const hugtot_vehicle *v, double z0, double z5, hugtot_trajectory
         out->w1 = out->w3 = out->w4 = out->peak_force = 0.0;
         return 0;
     }
+    c.k = move_consts(v);
     /* the two regimes meet at P = f_max with no hold */
-    full = peak_parts(v, v->f_max);
+    full = peak_parts(v, &c.k, v->f_max);
     if (c.D >= full.dist) {
-        double T_d, V_d, tau, R, dR, V = sqrt(v->f_max / v->b), R0 = full.dist - c.D, u, theta;
+        double tau, R, dR, R0 = full.dist - c.D, u, theta, dz, w, wdot, w_gap, wh, wdh;
         regime = HUGTOT_HOLD;
         peak = v->f_max;
-        ramp_scales(v->a, v->b, v->c_down, &T_d, &V_d);
-        c.kd = airy_fg(v->f_max / (v->c_down * T_d));
+        c.kd = full.kd;
         c.dz_up = full.dz_up;
         c.w1 = full.w_P;
-        c.theta1 = full.w_P / V;
-        code = solve(&c, 1, 0.0, -R0 / full.w_P, -R0 / V, v->f_max / v->c_up, &tau);
+        c.theta1 = full.w_P / c.k.V_h;
+        code = solve(&c, 1, 0.0, -R0 / full.w_P, -R0 / c.k.V_h, v->f_max / v->c_up, &tau);
         hold_eval(&c, tau, &R, &dR, &w3, &w4);
         hold_args(v->a, v->b, v->f_max, full.w_P, tau, &u, &theta);
-        {
-            double w1e, w_gap, wh, wdh;
-            hold_entry(v, v->f_max, &w1e, &w_gap);
-            hold_state(v->a, v->b, v->f_max, full.w_P, tau, log_cosh_ratio(u, theta), w_gap, &dz_hold, &wh, &wdh);
-        }
-        ramp_through(v->a, v->b, V_d, w3, c.kd.L, c.kd.fm1, c.kd.fp, c.kd.g, c.kd.gpm1, &dz_down, &w4);
+        ramp_rest(v->a, v->b, c.k.T_u, c.k.V_u, full.X_u, full.ku.L, full.ku.fm1, full.ku.fp, full.ku.rgap, &dz, &w,
+                  &wdot, &w_gap);
+        hold_state(v->a, v->b, v->f_max, full.w_P, tau, log_cosh_ratio(u, theta), w_gap, &dz_hold, &wh, &wdh);
+        ramp_through(v->a, v->b, c.k.V_d, w3, c.kd.L, c.kd.fm1, c.kd.fp, c.kd.g, c.kd.gpm1, &dz_down, &w4);
         dz_up = full.dz_up;
         t1 = v->f_max / v->c_up;
         t3 = t1 + tau;
@@ -575,7 +577,7 @@ int hugtot_plan(const hugtot_vehicle *v, double z0, double z5, hugtot_trajectory
         peak_t p;
         regime = HUGTOT_PEAK;
         code = solve(&c, 0, 0.0, v->f_max, v->f_max * cbrt(c.D / full.dist), v->f_max, &peak);
-        p = peak_parts(v, peak);
+        p = peak_parts(v, &c.k, peak);
         dz_up = p.dz_up;
         dz_down = p.dz_down;
         dz_hold = 0.0;
@@ -613,46 +615,64 @@ size_t hugtot_plan_many(const hugtot_vehicle *v, size_t n, const double *z0, con
 }
 
 /* ------------------------------------------------------------------ sampler */
-int hugtot_sample(const hugtot_vehicle *v, const hugtot_trajectory *p, double t, hugtot_state *out)
+/* What sampling a plan needs besides t, computed once per plan (the falling ramp's P, Q and the
+ * hold's entry gap cost kernel evaluations). */
+typedef struct { double T_u, V_u, T_d, V_d, w_gap, P, Q, LX; } prep_t;
+
+static prep_t prepare(const hugtot_vehicle *v, const hugtot_trajectory *p)
 {
-    const double s = p ? (double)p->direction : 0.0;
+    prep_t k;
+    double X, aiX, aipX, agX, LbX, biX, bipX;
+    ramp_scales(v->a, v->b, v->c_up, &k.T_u, &k.V_u);
+    ramp_scales(v->a, v->b, v->c_down, &k.T_d, &k.V_d);
+    k.w_gap = 0.0;
+    k.P = k.Q = k.LX = 0.0;
+    if (p->regime == HUGTOT_NONE) return k;
+    if (p->t3 > p->t1) {
+        const double X_u = p->peak_force / (v->c_up * k.T_u);
+        const fg_t f = airy_fg(X_u);
+        double dz, w, wdot;
+        ramp_rest(v->a, v->b, k.T_u, k.V_u, X_u, f.L, f.fm1, f.fp, f.rgap, &dz, &w, &wdot, &k.w_gap);
+    }
+    X = p->peak_force / (v->c_down * k.T_d);
+    airy_ai(X, &k.LX, &aiX, &aipX, &agX);
+    airy_bi(X, &LbX, &biX, &bipX);
+    ramp_down_coeffs(k.V_d, fabs(p->w3), aiX, aipX, biX, bipX, &k.P, &k.Q);
+    return k;
+}
+
+static void sample_prepared(const hugtot_vehicle *v, const hugtot_trajectory *p, const prep_t *k, const double t,
+                            hugtot_state *out)
+{
+    const double s = (double)p->direction;
     double dz, w, wdot;
-    if (!v || !p || !out) return HUGTOT_E_NULL;
     out->z = p->z0;
     out->w = out->w_dot = out->f_buoyancy = out->f_thrust = 0.0;
-    if (p->regime == HUGTOT_NONE || t <= 0.0) return 0;
+    if (p->regime == HUGTOT_NONE || t <= 0.0) return;
     if (t >= p->t5) {
         out->z = p->z5;
-        return 0;
+        return;
     }
     if (t < p->t1) {
-        double T_u, V_u;
-        fg_t k;
-        ramp_scales(v->a, v->b, v->c_up, &T_u, &V_u);
+        const double x = t / k->T_u;
+        const fg_t f = airy_fg(x);
         double w_gap;
-        k = airy_fg(t / T_u);
-        ramp_rest(v->a, v->b, T_u, V_u, t / T_u, k.L, k.fm1, k.fp, k.rgap, &dz, &w, &wdot, &w_gap);
+        ramp_rest(v->a, v->b, k->T_u, k->V_u, x, f.L, f.fm1, f.fp, f.rgap, &dz, &w, &wdot, &w_gap);
         out->z = p->z0 + s * dz;
         out->f_buoyancy = s * v->c_up * t;
     } else if (t < p->t3) {
         const double w1 = fabs(p->w1);
-        double u, theta, w1e, w_gap;
-        hold_entry(v, p->peak_force, &w1e, &w_gap);
+        double u, theta;
         hold_args(v->a, v->b, p->peak_force, w1, t - p->t1, &u, &theta);
-        hold_state(v->a, v->b, p->peak_force, w1, t - p->t1, log_cosh_ratio(u, theta), w_gap, &dz, &w, &wdot);
+        hold_state(v->a, v->b, p->peak_force, w1, t - p->t1, log_cosh_ratio(u, theta), k->w_gap, &dz, &w, &wdot);
         out->z = p->z1 + s * dz;
         out->f_buoyancy = s * p->peak_force;
     } else if (t < p->t4) {
-        double T_d, V_d, X, x, LX, aiX, aipX, agX, LbX, biX, bipX, P, Q, Lx, ai, aip, agap, Lbx, bi, bip;
-        ramp_scales(v->a, v->b, v->c_down, &T_d, &V_d);
-        X = p->peak_force / (v->c_down * T_d);
-        x = (p->t4 - t) / T_d;
-        airy_ai(X, &LX, &aiX, &aipX, &agX);
-        airy_bi(X, &LbX, &biX, &bipX);
-        ramp_down_coeffs(V_d, fabs(p->w3), aiX, aipX, biX, bipX, &P, &Q);
+        const double x = (p->t4 - t) / k->T_d;
+        double Lx, ai, aip, agap, Lbx, bi, bip;
         airy_ai(x, &Lx, &ai, &aip, &agap);
         airy_bi(x, &Lbx, &bi, &bip);
-        ramp_down_state(v->a, v->b, T_d, V_d, x, P, Q, LX - Lx, ai, aip, bi, bip, agap, &dz, &w, &wdot);
+        ramp_down_state(v->a, v->b, k->T_d, k->V_d, x, k->P, k->Q, k->LX - Lx, ai, aip, bi, bip, agap, &dz, &w, &wdot);
         out->z = p->z3 + s * dz;
         out->f_buoyancy = s * v->c_down * (p->t4 - t);
     } else {
@@ -662,6 +682,33 @@ int hugtot_sample(const hugtot_vehicle *v, const hugtot_trajectory *p, double t,
     }
     out->w = s * w;
     out->w_dot = s * wdot;
+}
+
+int hugtot_sample(const hugtot_vehicle *v, const hugtot_trajectory *p, double t, hugtot_state *out)
+{
+    prep_t k;
+    if (!v || !p || !out) return HUGTOT_E_NULL;
+    k = prepare(v, p);
+    sample_prepared(v, p, &k, t, out);
+    return 0;
+}
+
+int hugtot_sample_many(const hugtot_vehicle *v, const hugtot_trajectory *p, size_t n, const double *t, double *z,
+                       double *w, double *w_dot, double *f_buoyancy, double *f_thrust)
+{
+    prep_t k;
+    size_t i;
+    hugtot_state st;
+    if (!v || !p || !t || !z || !w || !w_dot || !f_buoyancy || !f_thrust) return HUGTOT_E_NULL;
+    k = prepare(v, p);
+    for (i = 0; i < n; ++i) {
+        sample_prepared(v, p, &k, t[i], &st);
+        z[i] = st.z;
+        w[i] = st.w;
+        w_dot[i] = st.w_dot;
+        f_buoyancy[i] = st.f_buoyancy;
+        f_thrust[i] = st.f_thrust;
+    }
     return 0;
 }
 

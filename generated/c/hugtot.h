@@ -55,6 +55,9 @@ const char *hugtot_strerror(int code);
 /* The paper's recipe (eqs. 40-69); t2 and the stop under the exact dynamics on request (may be NULL). */
 int hugtot_plan_paper(const hugtot_vehicle *v, double z0, double z5, hugtot_trajectory *out,
                       double *t2, double *z5_exact_dynamics, double *t5_exact_dynamics);
+/* The state at n times t[i] into five arrays (one preparation for all points). 0 or HUGTOT_E_NULL. */
+int hugtot_sample_many(const hugtot_vehicle *v, const hugtot_trajectory *p, size_t n, const double *t, double *z,
+                       double *w, double *w_dot, double *f_buoyancy, double *f_thrust);
 /* n plans with one vehicle; codes[i] is each plan's return value. Returns the number of failed plans. */
 size_t hugtot_plan_many(const hugtot_vehicle *v, size_t n, const double *z0, const double *z5,
                         hugtot_trajectory *out, int *codes);

@@ -102,31 +102,25 @@ def hold_args(a, b, F, w_in, s):
     return _u, _theta
 
 
-def hold_residual(a, b, f_max, f_min, c_down, dz_up, theta1, tau, lcr, L_d, F_d, Fp_d, G_d, Gpm1_d, D):
-    """hold regime residual R(tau) and dR/dtau (junction) (19 temporaries, 91 operations)."""
+def hold_residual(a, b, f_max, V_h, k_h, V_d, V_t, dz_up, theta1, tau, lcr, L_d, F_d, Fp_d, G_d, Gpm1_d, D):
+    """hold regime residual R(tau) and dR/dtau (junction) (13 temporaries, 59 operations)."""
     _tmp0 = a/b
-    _tmp1 = math.cbrt(c_down)
-    _tmp2 = 1.0/(_tmp1)
-    _tmp3 = math.cbrt(a)
-    _tmp4 = math.sqrt(f_max)
-    _tmp5 = math.sqrt(b)
-    _tmp6 = math.tanh(_tmp4*_tmp5*tau/a)
-    _tmp7 = _tmp6*theta1 + 1.0
-    _tmp8 = _tmp6 + theta1
-    _tmp9 = _tmp4*_tmp8/_tmp7
-    _tmp10 = _tmp2*_tmp9*b**0.16666666666666666/_tmp3
-    _tmp11 = G_d*_tmp10 + Gpm1_d
-    _tmp12 = F_d*_tmp10 + Fp_d
-    _tmp13 = _tmp11 + 1.0
-    _tmp14 = c_down**0.6666666666666666/f_min
-    _tmp15 = (_tmp12*_tmp12)*_tmp14*a**0.6666666666666666/((_tmp13*_tmp13)*math.cbrt(b))
-    _tmp16 = _tmp9/_tmp5
-    _tmp17 = b**0.6666666666666666
-    _tmp18 = 1.0/(_tmp13)
-    _R = -D + _tmp0*lcr + _tmp0*(L_d + math.log1p(_tmp11)) + (0.5)*_tmp0*math.log1p(-_tmp15) + dz_up
-    _dR = _tmp16 + _tmp17*_tmp2*(f_max - (_tmp8*_tmp8)*f_max/(_tmp7*_tmp7))*(G_d*_tmp0*_tmp18 - _tmp12*_tmp14*a**1.6666666666666667*math.exp(-2.0*L_d)/((_tmp13*_tmp13*_tmp13)*b**1.3333333333333333*(1.0 - _tmp15)))/a**1.3333333333333333
-    _w3 = _tmp16
-    _w4 = _tmp1*_tmp12*_tmp18*_tmp3/_tmp17
+    _tmp1 = 1.0/(V_d)
+    _tmp2 = math.tanh(k_h*tau)
+    _tmp3 = _tmp2 + theta1
+    _tmp4 = _tmp2*theta1 + 1.0
+    _tmp5 = V_h*_tmp3/_tmp4
+    _tmp6 = _tmp1*_tmp5
+    _tmp7 = G_d*_tmp6 + Gpm1_d
+    _tmp8 = F_d*_tmp6 + Fp_d
+    _tmp9 = _tmp7 + 1.0
+    _tmp10 = (V_d*V_d)/(V_t*V_t)
+    _tmp11 = _tmp10*(_tmp8*_tmp8)/(_tmp9*_tmp9)
+    _tmp12 = 1.0/(_tmp9)
+    _R = -D + _tmp0*lcr + _tmp0*(L_d + math.log1p(_tmp7)) + (0.5)*_tmp0*math.log1p(_tmp11) + dz_up
+    _dR = _tmp1*(G_d*_tmp0*_tmp12 + _tmp0*_tmp10*_tmp8*math.exp(-2.0*L_d)/((_tmp9*_tmp9*_tmp9)*(_tmp11 + 1.0)))*(-(V_h*V_h)*(_tmp3*_tmp3)*b/(_tmp4*_tmp4) + f_max)/a + _tmp5
+    _w3 = _tmp5
+    _w4 = V_d*_tmp12*_tmp8
     return _R, _dR, _w3, _w4
 
 
@@ -154,6 +148,25 @@ def lcr_large(u, theta):
 def lcr_small(theta, em1):
     """ln(cosh u + theta sinh u) for u <= 1, from em1 = expm1(u) (0 temporaries, 8 operations)."""
     return math.log1p(em1*(em1 + theta*(em1 + 2.0))/(2.0*em1 + 2.0))
+
+
+def move_constants(a, b, f_max, f_min, c_up, c_down):
+    """vehicle-only constants of a move, computed once per plan (7 temporaries, 30 operations)."""
+    _tmp0 = math.cbrt(c_up)
+    _tmp1 = a**0.6666666666666666/math.cbrt(b)
+    _tmp2 = math.cbrt(a)/b**0.6666666666666666
+    _tmp3 = math.cbrt(c_down)
+    _tmp4 = math.sqrt(b)
+    _tmp5 = 1.0/(_tmp4)
+    _tmp6 = math.sqrt(f_max)
+    _T_u = _tmp1/_tmp0
+    _V_u = _tmp0*_tmp2
+    _T_d = _tmp1/_tmp3
+    _V_d = _tmp2*_tmp3
+    _V_h = _tmp5*_tmp6
+    _k_h = _tmp4*_tmp6/a
+    _V_t = _tmp5*math.sqrt(-f_min)
+    return _T_u, _V_u, _T_d, _V_d, _V_h, _k_h, _V_t
 
 
 def paper_recipe(a, b, f_max, f_min, c_up, c_down, D):
@@ -217,54 +230,44 @@ def paper_recipe(a, b, f_max, f_min, c_up, c_down, D):
     return _t1, _t2, _t3, _t4, _t5, _z1, _z3, _z4, _w1, _w3, _w4
 
 
-def peak_distance(a, b, f_min, c_up, c_down, P, L_u, Fm1_u, Fp_u, L_d, F_d, Fp_d, G_d, Gpm1_d):
-    """peak regime distance Dist(P) and dDist/dP (junction) (32 temporaries, 108 operations)."""
+def peak_distance(a, b, V_u, V_d, V_t, P, X_u, X_d, L_u, Fm1_u, Fp_u, L_d, F_d, Fp_d, G_d, Gpm1_d):
+    """peak regime distance Dist(P) and dDist/dP (junction) (23 temporaries, 73 operations)."""
     _tmp0 = a/b
     _tmp1 = _tmp0*(L_u + math.log1p(Fm1_u))
-    _tmp2 = math.cbrt(c_down)
-    _tmp3 = 1.0/(_tmp2)
-    _tmp4 = G_d*_tmp3
-    _tmp5 = math.cbrt(c_up)
-    _tmp6 = Fm1_u + 1.0
-    _tmp7 = Fp_u/_tmp6
-    _tmp8 = _tmp5*_tmp7
-    _tmp9 = Gpm1_d + _tmp4*_tmp8
-    _tmp10 = _tmp0*(L_d + math.log1p(_tmp9))
-    _tmp11 = a**0.6666666666666666
-    _tmp12 = math.cbrt(b)
-    _tmp13 = _tmp3*_tmp8
-    _tmp14 = F_d*_tmp13 + Fp_d
-    _tmp15 = _tmp9 + 1.0
-    _tmp16 = 1.0/((_tmp15*_tmp15))
-    _tmp17 = c_down**0.6666666666666666
-    _tmp18 = _tmp17/f_min
-    _tmp19 = _tmp11*(_tmp14*_tmp14)*_tmp16*_tmp18/_tmp12
-    _tmp20 = c_up**0.6666666666666666
-    _tmp21 = 1.0/(_tmp20)
-    _tmp22 = math.cbrt(a)/b**0.6666666666666666
-    _tmp23 = 1.0/(_tmp15)
-    _tmp24 = (Fp_u*Fp_u)/(_tmp6*_tmp6)
-    _tmp25 = 1.0/(_tmp11)
-    _tmp26 = _tmp12*_tmp25
-    _tmp27 = _tmp26*(P*_tmp12*_tmp21*_tmp25 - _tmp24)/_tmp5
-    _tmp28 = 1.0/(_tmp17)
-    _tmp29 = _tmp26*_tmp28
-    _tmp30 = _tmp16*math.exp(-2.0*L_d)
-    _tmp31 = _tmp14*_tmp23
-    _dist = (0.5)*_tmp0*math.log1p(-_tmp19) + _tmp1 + _tmp10
-    _ddist = _tmp0*(_tmp23*_tmp27*_tmp4 + _tmp23*_tmp29*(G_d*P*_tmp26*_tmp28 + _tmp13*(Gpm1_d + 1.0))) - _tmp18*_tmp31*a**1.6666666666666667*(_tmp27*_tmp3*_tmp30 + _tmp29*_tmp30*(P*_tmp12*_tmp25*_tmp28 - _tmp20*_tmp24*_tmp28))/(b**1.3333333333333333*(1.0 - _tmp19)) + _tmp21*_tmp22*_tmp7
-    _w_P = _tmp22*_tmp8
-    _w4 = _tmp2*_tmp22*_tmp31
+    _tmp2 = 1.0/(V_d)
+    _tmp3 = Fm1_u + 1.0
+    _tmp4 = Fp_u/_tmp3
+    _tmp5 = V_u*_tmp4
+    _tmp6 = _tmp2*_tmp5
+    _tmp7 = G_d*_tmp6 + Gpm1_d
+    _tmp8 = _tmp0*(L_d + math.log1p(_tmp7))
+    _tmp9 = F_d*_tmp6 + Fp_d
+    _tmp10 = _tmp7 + 1.0
+    _tmp11 = 1.0/((_tmp10*_tmp10))
+    _tmp12 = (V_d*V_d)
+    _tmp13 = _tmp12/(V_t*V_t)
+    _tmp14 = _tmp11*_tmp13*(_tmp9*_tmp9)
+    _tmp15 = 1.0/(P)
+    _tmp16 = X_u*_tmp15
+    _tmp17 = 1.0/(_tmp10)
+    _tmp18 = (Fp_u*Fp_u)/(_tmp3*_tmp3)
+    _tmp19 = V_u*_tmp16*_tmp2*(X_u - _tmp18)
+    _tmp20 = X_d*_tmp15
+    _tmp21 = _tmp11*math.exp(-2.0*L_d)
+    _tmp22 = _tmp17*_tmp9
+    _dist = (0.5)*_tmp0*math.log1p(_tmp14) + _tmp1 + _tmp8
+    _ddist = _tmp0*_tmp13*_tmp22*(_tmp19*_tmp21 + _tmp20*_tmp21*(-(V_u*V_u)*_tmp18/_tmp12 + X_d))/(_tmp14 + 1.0) + _tmp0*_tmp16*_tmp4 + _tmp0*(G_d*_tmp17*_tmp19 + _tmp17*_tmp20*(G_d*X_d + _tmp6*(Gpm1_d + 1.0)))
+    _w_P = _tmp5
+    _w4 = V_d*_tmp22
     _dz_up = _tmp1
-    _dz_down = _tmp10
+    _dz_down = _tmp8
     return _dist, _ddist, _w_P, _w4, _dz_up, _dz_down
 
 
-def peak_lengths(a, b, c_up, c_down, P):
-    """Airy lengths of the two ramps for a peak force P (1 temporaries, 12 operations)."""
-    _tmp0 = P*math.cbrt(b)/a**0.6666666666666666
-    _X_u = _tmp0/c_up**0.6666666666666666
-    _X_d = _tmp0/c_down**0.6666666666666666
+def peak_lengths(c_up, c_down, T_u, T_d, P):
+    """Airy lengths of the two ramps for a peak force P (0 temporaries, 4 operations)."""
+    _X_u = P/(T_u*c_up)
+    _X_d = P/(T_d*c_down)
     return _X_u, _X_d
 
 

@@ -132,11 +132,15 @@ def _solve(fun, lo, hi, guess, scale):
     return xk, E_NO_CONVERGENCE
 
 
-def _peak_parts(a, b, f_min, c_up, c_down, P):
-    X_u, X_d = B.peak_lengths(a, b, c_up, c_down, P)
-    L_u, fm1_u, fp_u, _, _, _ = airy_fg(X_u)
-    L_d, fm1_d, fp_d, g_d, gpm1_d, _ = airy_fg(X_d)
-    return B.peak_distance(a, b, f_min, c_up, c_down, P, L_u, fm1_u, fp_u, L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d)
+def _peak_parts(a, b, K, c_up, c_down, P):
+    """Peak-regime distance and its derivative at peak force P, with the kernels of both ramps."""
+    T_u, V_u, T_d, V_d, _, _, V_t = K
+    X_u, X_d = B.peak_lengths(c_up, c_down, T_u, T_d, P)
+    ku = airy_fg(X_u)
+    kd = airy_fg(X_d)
+    L_d, fm1_d, fp_d, g_d, gpm1_d, _ = kd
+    parts = B.peak_distance(a, b, V_u, V_d, V_t, P, X_u, X_d, ku[0], ku[1], ku[2], L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d)
+    return parts, X_u, ku, kd
 
 
 def plan(a, b, f_max, f_min, c_up, c_down, z0, z5):
@@ -148,28 +152,29 @@ def plan(a, b, f_max, f_min, c_up, c_down, z0, z5):
     direction = 1 if z5 > z0 else (-1 if z5 < z0 else 0)
     if D == 0.0:
         return 0, dict(zip(FIELDS, (NONE, 0, z0, z5, 0.0, 0.0, 0.0, 0.0, z0, z0, z0, 0.0, 0.0, 0.0, 0.0)))
+    K = B.move_constants(a, b, f_max, f_min, c_up, c_down)
+    T_u, V_u, T_d, V_d, V_h, k_h, V_t = K
     # the two regimes meet at P = f_max with no hold
-    dist_full, _, w_P, w4, dz_up, dz_down = _peak_parts(a, b, f_min, c_up, c_down, f_max)
+    (dist_full, _, w_P, w4, dz_up, dz_down), X_u, ku, kd = _peak_parts(a, b, K, c_up, c_down, f_max)
     if D >= dist_full:
         regime, peak = HOLD, f_max
-        T_d, V_d = B.ramp_scales(a, b, c_down)
-        L_d, fm1_d, fp_d, g_d, gpm1_d, _ = airy_fg(f_max / (c_down * T_d))
-        theta1 = w_P / math.sqrt(f_max / b)
+        L_d, fm1_d, fp_d, g_d, gpm1_d, _ = kd
+        theta1 = w_P / V_h
 
         def residual(tau):
             u, _ = B.hold_args(a, b, f_max, w_P, tau)
-            lcr = log_cosh_ratio(u, theta1)
-            R, dR, _, _ = B.hold_residual(a, b, f_max, f_min, c_down, dz_up, theta1, tau, lcr,
-                                          L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d, D)
+            R, dR, _, _ = B.hold_residual(a, b, f_max, V_h, k_h, V_d, V_t, dz_up, theta1, tau,
+                                          log_cosh_ratio(u, theta1), L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d, D)
             return R, dR
 
         R0 = dist_full - D
-        tau, code = _solve(residual, 0.0, -R0 / w_P, -R0 / math.sqrt(f_max / b), f_max / c_up)
+        tau, code = _solve(residual, 0.0, -R0 / w_P, -R0 / V_h, f_max / c_up)
         u, _ = B.hold_args(a, b, f_max, w_P, tau)
         lcr = log_cosh_ratio(u, theta1)
-        _, _, w3, w4 = B.hold_residual(a, b, f_max, f_min, c_down, dz_up, theta1, tau, lcr,
+        _, _, w3, w4 = B.hold_residual(a, b, f_max, V_h, k_h, V_d, V_t, dz_up, theta1, tau, lcr,
                                        L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d, D)
-        dz_hold, _, _ = B.hold_state(a, b, f_max, w_P, tau, lcr, _hold_entry(a, b, c_up, f_max)[1])
+        w_gap = B.ramp_rest(a, b, T_u, V_u, X_u, ku[0], ku[1], ku[2], ku[5])[3]
+        dz_hold, _, _ = B.hold_state(a, b, f_max, w_P, tau, lcr, w_gap)
         dz_down, w4 = B.ramp_through(a, b, V_d, w3, L_d, fm1_d, fp_d, g_d, gpm1_d)
         t1 = f_max / c_up
         t3 = t1 + tau
@@ -178,12 +183,12 @@ def plan(a, b, f_max, f_min, c_up, c_down, z0, z5):
         regime = PEAK
 
         def residual(P):
-            dist, ddist, _, _, _, _ = _peak_parts(a, b, f_min, c_up, c_down, P)
+            dist, ddist, _, _, _, _ = _peak_parts(a, b, K, c_up, c_down, P)[0]
             cr = math.cbrt(dist)
             return cr - math.cbrt(D), ddist / (3.0 * cr * cr)
 
         peak, code = _solve(residual, 0.0, f_max, f_max * math.cbrt(D / dist_full), f_max)
-        _, _, w_P, w4, dz_up, dz_down = _peak_parts(a, b, f_min, c_up, c_down, peak)
+        _, _, w_P, w4, dz_up, dz_down = _peak_parts(a, b, K, c_up, c_down, peak)[0]
         dz_hold, w1, w3 = 0.0, w_P, w_P
         t1 = peak / c_up
         t3 = t1

@@ -160,11 +160,12 @@ def smc_force(a_hat, b_hat, lam, phi, D, eta, a_max, z, w, z_d, w_d, wdot_d):
     return f
 
 
-def _peak_parts(a, b, f_min, c_up, c_down, P):
-    X_u, X_d = B.peak_lengths(a, b, c_up, c_down, P)
+def _peak_parts(a, b, K, c_up, c_down, P):
+    T_u, V_u, T_d, V_d, _, _, V_t = K
+    X_u, X_d = B.peak_lengths(c_up, c_down, T_u, T_d, P)
     L_u, fm1_u, fp_u, _, _, _ = airy_fg(X_u)
     L_d, fm1_d, fp_d, g_d, gpm1_d, _ = airy_fg(X_d)
-    return B.peak_distance(a, b, f_min, c_up, c_down, P, L_u, fm1_u, fp_u, L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d)
+    return B.peak_distance(a, b, V_u, V_d, V_t, P, X_u, X_d, L_u, fm1_u, fp_u, L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d)
 
 
 def _solve(fun, lo, hi, guess, scale):
@@ -200,13 +201,14 @@ def plan_many(a, b, f_max, f_min, c_up, c_down, z0, z5):
     n = z0.size
     D = numpy.abs(z5 - z0)
     direction = numpy.sign(z5 - z0).astype(int)
-    dist_full, _, w_P_full, _, dz_up_full, _ = (float(v) for v in _peak_parts(a, b, f_min, c_up, c_down, f_max))
+    K = B.move_constants(a, b, f_max, f_min, c_up, c_down)
+    T_u, V_u, T_d, V_d, V_h, k_h, V_t = K
+    dist_full, _, w_P_full, _, dz_up_full, _ = (float(v) for v in _peak_parts(a, b, K, c_up, c_down, f_max))
     regime = numpy.where(D == 0.0, NONE, numpy.where(D >= dist_full, HOLD, PEAK))
     peak = numpy.where(regime == HOLD, f_max, 0.0)
     tau = numpy.zeros(n)
     conv = numpy.ones(n, dtype=bool)
-    V = numpy.sqrt(f_max / b)
-    T_d, V_d = B.ramp_scales(a, b, c_down)
+    V = V_h
     L_d, fm1_d, fp_d, g_d, gpm1_d, _ = (float(v) for v in airy_fg(f_max / (c_down * T_d)))
     w_gap = float(ramp_rest(a, b, c_up, f_max / c_up)[3])
     theta1 = w_P_full / V
@@ -216,8 +218,8 @@ def plan_many(a, b, f_max, f_min, c_up, c_down, z0, z5):
 
         def res_hold(idx, tt):
             u, _ = B.hold_args(a, b, f_max, w_P_full, tt)
-            R, dR, _, _ = B.hold_residual(a, b, f_max, f_min, c_down, dz_up_full, theta1, tt, log_cosh_ratio(u, theta1),
-                                          L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d, Dh[idx])
+            R, dR, _, _ = B.hold_residual(a, b, f_max, V_h, k_h, V_d, V_t, dz_up_full, theta1, tt,
+                                          log_cosh_ratio(u, theta1), L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d, Dh[idx])
             return R, dR
 
         R0 = dist_full - Dh
@@ -227,7 +229,7 @@ def plan_many(a, b, f_max, f_min, c_up, c_down, z0, z5):
         Dp = D[ip]
 
         def res_peak(idx, P):
-            dist, ddist, _, _, _, _ = _peak_parts(a, b, f_min, c_up, c_down, P)
+            dist, ddist, _, _, _, _ = _peak_parts(a, b, K, c_up, c_down, P)
             cr = numpy.cbrt(dist)
             return cr - numpy.cbrt(Dp[idx]), ddist / (3.0 * cr * cr)
 
@@ -235,7 +237,7 @@ def plan_many(a, b, f_max, f_min, c_up, c_down, z0, z5):
                                     f_max * numpy.cbrt(Dp / dist_full), f_max)
     # states from the solved unknowns (peak regime: P; hold regime: P = f_max and tau)
     Pn = numpy.where(regime == NONE, f_max, peak)
-    _, _, w_P, w4_p, dz_up, dz_down_p = _peak_parts(a, b, f_min, c_up, c_down, Pn)
+    _, _, w_P, w4_p, dz_up, dz_down_p = _peak_parts(a, b, K, c_up, c_down, Pn)
     u, _ = B.hold_args(a, b, f_max, w_P_full, tau)
     dz_hold, w3_h, _ = B.hold_state(a, b, f_max, w_P_full, tau, log_cosh_ratio(u, theta1), w_gap)
     dz_down_h, w4_h = B.ramp_through(a, b, V_d, w3_h, L_d, fm1_d, fp_d, g_d, gpm1_d)

@@ -18,25 +18,12 @@ int hugtot_plan_paper(const hugtot_vehicle *v, double z0, double z5, hugtot_traj
                       double *t2, double *z5_exact_dynamics, double *t5_exact_dynamics);
 size_t hugtot_plan_many(const hugtot_vehicle *v, size_t n, const double *z0, const double *z5,
                         hugtot_trajectory *out, int *codes);
-void hugtot_sample_many(const hugtot_vehicle *v, const hugtot_trajectory *p, size_t n, const double *t,
-                        double *z, double *w, double *w_dot, double *f_b, double *f_t);
+int hugtot_sample_many(const hugtot_vehicle *v, const hugtot_trajectory *p, size_t n, const double *t,
+                       double *z, double *w, double *w_dot, double *f_buoyancy, double *f_thrust);
 """)
 ffibuilder.set_source(
     "hugtot._cbackend",
-    """
-#include "hugtot.h"
-/* array helper for the Python wrapper (not part of the firmware interface) */
-static void hugtot_sample_many(const hugtot_vehicle *v, const hugtot_trajectory *p, size_t n, const double *t,
-                               double *z, double *w, double *w_dot, double *f_b, double *f_t)
-{
-    size_t i;
-    hugtot_state s;
-    for (i = 0; i < n; ++i) {
-        hugtot_sample(v, p, t[i], &s);
-        z[i] = s.z; w[i] = s.w; w_dot[i] = s.w_dot; f_b[i] = s.f_buoyancy; f_t[i] = s.f_thrust;
-    }
-}
-""",
+    '#include "hugtot.h"\n',
     # relative to the project root, where setuptools runs the build
     sources=["generated/c/hugtot.c"],
     include_dirs=["generated/c"],

@@ -1,6 +1,9 @@
 """The two backends over the generated code: 'numpy' (hugtot_gen) and 'c' (generated C via cffi)."""
 from __future__ import annotations
 
+import functools
+import struct
+
 import numpy as np
 
 import hugtot_gen
@@ -13,20 +16,28 @@ FIELDS = hugtot_gen.FIELDS
 MESSAGES = hugtot_gen.MESSAGES
 
 
+_CMOD = None
+
+
 def _c():
-    try:
-        from . import _cbackend
-    except ImportError as exc:  # pragma: no cover - the package build always compiles it
-        raise ParameterError("backend", "'numpy' (the C extension of this install is missing: "
-                                        f"reinstall hugtot with a C compiler; {exc})", "c") from None
-    return _cbackend
+    global _CMOD
+    if _CMOD is None:
+        try:
+            from . import _cbackend
+        except ImportError as exc:  # pragma: no cover - the package build always compiles it
+            raise ParameterError("backend", "'numpy' (the C extension of this install is missing: "
+                                            f"reinstall hugtot with a C compiler; {exc})", "c") from None
+        _CMOD = _cbackend
+    return _CMOD
 
 
 def check_backend(backend: str) -> str:
-    if backend not in BACKENDS:
+    if backend == "numpy":
+        return backend
+    if backend != "c":
         raise ParameterError("backend", "one of " + ", ".join(repr(b) for b in BACKENDS), backend)
-    if backend == "c":
-        _c()
+    if _c().ffi.sizeof("hugtot_trajectory") != _TRAJ.size:  # pragma: no cover - layout is fixed by the header
+        raise ParameterError("backend", "'numpy' (the C extension's trajectory layout is unexpected)", "c")
     return backend
 
 
@@ -35,11 +46,15 @@ class NumpyBackend:
 
     @staticmethod
     def plan(v, z0, z5):
-        return _scalar.plan(*v, z0, z5)
+        code, d = _scalar.plan(*v, z0, z5)
+        return code, (tuple(d[k] for k in FIELDS) if code == 0 else None), None
 
     @staticmethod
     def plan_paper(v, z0, z5):
-        return _scalar.plan_paper(*v, z0, z5)
+        code, d = _scalar.plan_paper(*v, z0, z5)
+        if code:
+            return code, None, None
+        return code, tuple(d[k] for k in FIELDS), {k: d[k] for k in ("t2", "z5_exact_dynamics", "t5_exact_dynamics")}
 
     @staticmethod
     def plan_many(v, z0, z5):
@@ -50,25 +65,27 @@ class NumpyBackend:
         return _vector.sample(*v, traj, t)
 
 
+_TRAJ = struct.Struct("=ii13d")  # the layout of hugtot_trajectory (checked against ffi.sizeof below)
+
+
 class CBackend:
     name = "c"
 
     @staticmethod
+    @functools.lru_cache(maxsize=64)
     def _vehicle(ffi, v):
+        """The C struct of a vehicle tuple (cached: a planner in a loop reuses its vehicle)."""
         cv = ffi.new("hugtot_vehicle *")
         cv.a, cv.b, cv.f_max, cv.f_min, cv.c_up, cv.c_down = v
         return cv
 
-    @staticmethod
-    def _to_dict(p):
-        return {k: getattr(p, k) for k in FIELDS}
-
     @classmethod
     def plan(cls, v, z0, z5):
-        m = _c()
-        out = m.ffi.new("hugtot_trajectory *")
-        code = m.lib.hugtot_plan(cls._vehicle(m.ffi, v), z0, z5, out)
-        return code, (cls._to_dict(out) if code == 0 else None)
+        m = _CMOD or _c()
+        ffi = m.ffi
+        out = ffi.new("hugtot_trajectory *")
+        code = m.lib.hugtot_plan(cls._vehicle(ffi, v), z0, z5, out)
+        return code, (_TRAJ.unpack(ffi.buffer(out)) if code == 0 else None), None
 
     @classmethod
     def plan_paper(cls, v, z0, z5):
@@ -77,10 +94,9 @@ class CBackend:
         extra = m.ffi.new("double[3]")
         code = m.lib.hugtot_plan_paper(cls._vehicle(m.ffi, v), z0, z5, out, extra, extra + 1, extra + 2)
         if code:
-            return code, None
-        d = cls._to_dict(out)
-        d.update(t2=extra[0], z5_exact_dynamics=extra[1], t5_exact_dynamics=extra[2])
-        return code, d
+            return code, None, None
+        return code, _TRAJ.unpack(m.ffi.buffer(out)), {"t2": extra[0], "z5_exact_dynamics": extra[1],
+                                                        "t5_exact_dynamics": extra[2]}
 
     @classmethod
     def plan_many(cls, v, z0, z5):

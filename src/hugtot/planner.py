@@ -26,13 +26,17 @@ def plan(vehicle: Vehicle, z_from: float, z_to: float, method: str = "exact", ba
     v = _check_vehicle(vehicle)
     z0 = check_number("z_from", z_from, 0, "m")
     z5 = check_number("z_to", z_to, 0, "m")
-    if method not in METHODS:
-        raise ParameterError("method", "one of 'exact', 'paper'", method)
     be = backends.get(backend)
-    code, fields = (be.plan if method == "exact" else be.plan_paper)(v.astuple(), z0, z5)
+    if method == "exact":
+        fn = be.plan
+    elif method == "paper":
+        fn = be.plan_paper
+    else:
+        raise ParameterError("method", "one of 'exact', 'paper'", method)
+    code, values, extra = fn(v.astuple(), z0, z5)
     if code:
         raise PlanningError(code, backends.MESSAGES.get(code, f"error {code}"))
-    return Trajectory.from_fields(v, method, backend, fields)
+    return Trajectory.from_values(v, method, backend, values, extra)
 
 
 def plan_many(vehicle: Vehicle, z_from, z_to, backend: str = "c") -> dict:

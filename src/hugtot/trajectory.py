@@ -10,6 +10,9 @@ from . import backends
 from .vehicle import Vehicle
 
 REGIMES = {0: "none", 1: "hold", 2: "peak"}
+_EXTRA = ("t2", "z5_exact_dynamics", "t5_exact_dynamics")
+_KEYS = ("regime", "direction", "z0", "z5", "t1", "t3", "t4", "t5", "z1", "z3", "z4", "w1", "w3", "w4",
+                      "peak_force", "vehicle", "method", "backend") + _EXTRA
 JSON_KEYS = ("regime", "direction", "z0", "z5", "t1", "t3", "t4", "t5", "z1", "z3", "z4", "w1", "w3", "w4",
              "peak_force")
 
@@ -49,10 +52,15 @@ class Trajectory:
     t5_exact_dynamics: float | None = None  # paper method only: when it stops there
 
     @classmethod
-    def from_fields(cls, vehicle, method, backend, fields: dict) -> "Trajectory":
-        kw = {k: float(fields[k]) for k in JSON_KEYS[2:]}
-        extra = {k: float(fields[k]) for k in ("t2", "z5_exact_dynamics", "t5_exact_dynamics") if k in fields}
-        return cls(vehicle, method, backend, REGIMES[int(fields["regime"])], int(fields["direction"]), **kw, **extra)
+    def from_values(cls, vehicle, method, backend, values, extra=None) -> "Trajectory":
+        """Build from the generated planner's output: values in hugtot_trajectory order, extra for the paper."""
+        d = dict(zip(_KEYS, (*values, vehicle, method, backend, None, None, None)))
+        d["regime"] = REGIMES[d["regime"]]
+        if extra:
+            d.update(extra)
+        obj = object.__new__(cls)
+        object.__setattr__(obj, "__dict__", d)  # frozen: bypass __setattr__, as dataclasses' own __init__ does
+        return obj
 
     @property
     def duration(self) -> float:

@@ -23,6 +23,8 @@ TESTED_RANGE = {"a": (1.0, 1e4), "b": (0.1, 1e4), "f_max": (0.01, 1e4), "f_min":
 
 def check_number(name: str, value, sign: int = 0, unit: str = "") -> float:
     """A finite float of the given sign (+1: > 0, -1: < 0, 0: any), else ParameterError."""
+    if sign == 0 and value.__class__ is float and value - value == 0.0:  # fast path: a finite float
+        return value
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -50,9 +52,11 @@ class Vehicle:
         for name, (desc, sign) in PARAMETERS.items():
             unit = desc.rsplit(", ", 1)[1]
             object.__setattr__(self, name, check_number(name, getattr(self, name), sign, unit))
+        # the argument tuple of the generated planner, built once (plan() runs in control loops)
+        object.__setattr__(self, "_tuple", (self.a, self.b, self.f_max, self.f_min, self.c_up, self.c_down))
 
     def astuple(self) -> tuple[float, ...]:
-        return (self.a, self.b, self.f_max, self.f_min, self.c_up, self.c_down)
+        return self._tuple
 
     def replace(self, **changes) -> "Vehicle":
         return dataclasses.replace(self, **{k: v for k, v in changes.items() if v is not None})
