@@ -31,9 +31,10 @@ def integrate_plan(traj, rtol=1e-12):
         if tb > ta:
             method = "Radau" if (tb - ta) > 300 * tau_c else "DOP853"
             scale = max(abs(traj.z5 - traj.z0), 1e-3)
+            # Radau gets the analytic Jacobian (its finite-difference one overflows on stiff moves)
+            jac = {"jac": lambda t, s: [[0.0, 1.0], [0.0, -2.0 * b * abs(s[1]) / a]]} if method == "Radau" else {}
             sol = solve_ivp(lambda t, s: [s[1], (force(t) - b * abs(s[1]) * s[1]) / a], (ta, tb), y, method=method,
-                            rtol=rtol, atol=[1e-15 * scale, 1e-15 * math.sqrt(v.f_max / b)],
-                            jac=lambda t, s: [[0.0, 1.0], [0.0, -2.0 * b * abs(s[1]) / a]])
+                            rtol=rtol, atol=[1e-15 * scale, 1e-15 * math.sqrt(v.f_max / b)], **jac)
             assert sol.success, sol.message
             y = sol.y[:, -1]
         states.append(tuple(y))
