@@ -47,11 +47,11 @@ def vehicle_from_args(args) -> Vehicle:
 def _table(traj) -> str:
     unit = {"t": "s", "z": "m", "w": "m/s"}
     rows = [("regime", traj.regime, ""), ("direction", {1: "descent", -1: "ascent", 0: "none"}[traj.direction], "")]
-    labels = {"t1": "end of buoyancy ramp-up", "t3": "buoyancy reversal", "t4": "neutral buoyancy, thruster on",
-              "t5": "arrival", "z1": "depth at t1", "z3": "reversal depth", "z4": "depth at t4",
-              "w1": "velocity at t1", "w3": "velocity at t3", "w4": "velocity at t4"}
-    if traj.method == "paper":
-        labels = {"t2": "end of segment 2 (eq. 49)", **labels}
+    labels = {"t1": "end of buoyancy ramp-up", "t2": "end of segment 2 (eq. 49)", "t3": "buoyancy reversal",
+              "t4": "neutral buoyancy, thruster on", "t5": "arrival", "z1": "depth at t1", "z3": "reversal depth",
+              "z4": "depth at t4", "w1": "velocity at t1", "w3": "velocity at t3", "w4": "velocity at t4"}
+    if traj.method != "paper":
+        del labels["t2"]
     for key, label in labels.items():
         rows.append((f"{key}  {label}", f"{getattr(traj, key):.6f}", unit[key[0]]))
     rows.append(("peak buoyancy force", f"{traj.peak_force:.6f}", "N"))
