@@ -28,6 +28,9 @@ from .common import (DerivationError, a, b, c, check_numeric, check_zero, random
 #: series: at x = 11, 2/3 x^(3/2) = 24.3, so exp(-2 xi) = 7.5e-22 (the
 #: recessive/dominant ratio) and the asymptotic series' smallest term is 4e-23.
 X_SWITCH = 11
+#: Below this argument a shorter series meets the same bound (16 terms instead of 40): the paper's
+#: ramps (X = 1.75) and most practical ones, at 2.5 times less work.
+X_SHORT = 3
 #: Spacing of the anchor points of the Taylor expansion of Ai on [0, X_SWITCH].
 ANCHOR_STEP = Fraction(1, 2)
 #: Relative truncation bound every series must meet at the edge of its range.
@@ -167,9 +170,9 @@ def _tail_bound(coeffs: list[Fraction], power0: int, X: Fraction, deriv: bool) -
 
 
 @functools.lru_cache(maxsize=None)
-def maclaurin_terms() -> int:
-    """Smallest number of terms for which f, f', g, g' meet TRUNCATION_BOUND on [0, X_SWITCH]."""
-    X = Fraction(X_SWITCH)
+def maclaurin_terms(edge: int = X_SWITCH) -> int:
+    """Smallest number of terms for which f, f', g, g' meet TRUNCATION_BOUND on [0, edge]."""
+    X = Fraction(edge)
     for K in range(5, 200):
         fk, gk = maclaurin_coefficients(K)
         bounds = [_tail_bound(fk, 0, X, False), _tail_bound(fk, 0, X, True),

@@ -57,19 +57,28 @@ def constants() -> dict[str, sp.Float]:
     return {"c1": _float(k["c1"]), "c2": _float(k["c2"])}
 
 
-def airy_series_block() -> Block:
-    """f-1, f', g, g'-1 of the Maclaurin pair as Horner polynomials in u = x^3 (all coefficients positive)."""
+def airy_series_block(edge: int = ramp.X_SWITCH, name: str = "airy_series") -> Block:
+    """f-1, f', g, g'-1 of the Maclaurin pair as Horner polynomials in u = x^3 (all coefficients positive).
+
+    The number of terms is the proven one for [0, edge] (ramp.maclaurin_terms); every variant is the
+    same truncated series, checked against the derivation's polynomials.
+    """
     res = pipeline.derive_all()["maclaurin"]
-    K = res["K"]
+    K = ramp.maclaurin_terms(edge)
     fk, gk = ramp.maclaurin_coefficients(K)
     u = sp.Symbol("u", nonnegative=True)
     fm1 = u * horner([_q(fk[k]) for k in range(1, K)], u)
     fp = x**2 * horner([_q(3 * k * fk[k]) for k in range(1, K)], u)
     g = x * horner([_q(gk[k]) for k in range(K)], u)
     gpm1 = u * horner([_q((3 * k + 1) * gk[k]) for k in range(1, K)], u)
-    for name, expr in (("fm1", fm1), ("fp", fp), ("g", g), ("gpm1", gpm1)):
-        check_zero(sp.expand(expr.subs(u, x**3)) - sp.expand(res[name]), f"Horner form of the series {name}")
-    return Block("airy_series", f"Maclaurin pair, {K} terms, for 0 <= x <= {ramp.X_SWITCH}", (x, u),
+    for nm, expr in (("fm1", fm1), ("fp", fp), ("g", g), ("gpm1", gpm1)):
+        full = sp.Poly(sp.expand(res[nm]), x)
+        mine = sp.Poly(sp.expand(expr.subs(u, x**3)), x)
+        # the short series is the full one cut at degree 3K: same coefficients below it
+        check_zero(sum((c_ * x**m[0] for m, c_ in zip(full.monoms(), full.coeffs()) if m[0] <= 3 * K - 2), sp.S(0))
+                   - sum((c_ * x**m[0] for m, c_ in zip(mine.monoms(), mine.coeffs())), sp.S(0)),
+                   f"Horner form of the series {nm} ({K} terms)")
+    return Block(name, f"Maclaurin pair, {K} terms, for 0 <= x <= {edge}", (x, u),
                  (("fm1", fm1), ("fp", fp), ("g", g), ("gpm1", gpm1)))
 
 
@@ -320,7 +329,7 @@ def paper_block() -> Block:
 
 @functools.lru_cache(maxsize=None)
 def blocks() -> dict[str, Block]:
-    out = [airy_series_block(), airy_asymptotic_args_block(), airy_asymptotic_block(), fg_from_airy_block(),
+    out = [airy_series_block(), airy_series_block(ramp.X_SHORT, "airy_series_short"), airy_asymptotic_args_block(), airy_asymptotic_block(), fg_from_airy_block(),
            bi_from_series_block(), series_gap_block(), ai_gap_block(), taylor_step_block(), ramp_scales_block(), ramp_rest_block(),
            ramp_through_block(), ramp_down_coeffs_block(), ramp_down_state_block(), *log_cosh_ratio_blocks(),
            hold_args_block(), hold_state_block(), *brake_blocks(), move_constants_block(), hold_residual_block(), *peak_blocks(),
@@ -361,6 +370,7 @@ def tables() -> dict:
     anchors = res["anchors"]
     return {
         "X_SWITCH": float(ramp.X_SWITCH),
+        "X_SHORT": float(ramp.X_SHORT),
         "ANCHOR_STEP": float(ramp.ANCHOR_STEP),
         "ANCHOR_TERMS": res["anchor_terms"],
         "ANCHOR_X": [float(xj) for xj, _, _ in anchors],

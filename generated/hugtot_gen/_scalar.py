@@ -11,6 +11,7 @@ from . import _blocks_py as B
 
 NONE, HOLD, PEAK = 0, 1, 2
 X_SWITCH = 11.0
+X_SHORT = 3.0
 ANCHOR_STEP = 0.5
 ANCHOR_TERMS = 20
 ANCHOR_X = (0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 7.0, 7.5, 8.0, 8.5, 9.0, 9.5, 10.0, 10.5, 11.0,)
@@ -52,7 +53,7 @@ MESSAGES = {
 def airy_fg(x):
     """(L, f-1, f', g, g'-1, sqrt(x) - f'/f) with f = exp(L) (1 + fm1): series up to X_SWITCH, asymptotic beyond."""
     if x <= X_SWITCH:
-        fm1, fp, g, gpm1 = B.airy_series(x, x * x * x)
+        fm1, fp, g, gpm1 = (B.airy_series_short if x <= X_SHORT else B.airy_series)(x, x * x * x)
         return 0.0, fm1, fp, g, gpm1, B.series_gap(x, fm1, fp)
     q, xi, zeta = B.airy_asymptotic_args(x)
     ai, aip, bi, bip, _, bgap = B.airy_asymptotic(q, zeta)
@@ -87,7 +88,7 @@ def airy_bi(x):
         q, xi, zeta = B.airy_asymptotic_args(x)
         _, _, bi, bip, _, _ = B.airy_asymptotic(q, zeta)
         return xi, bi, bip
-    bi, bip = B.bi_from_series(*B.airy_series(x, x * x * x))
+    bi, bip = B.bi_from_series(*(B.airy_series_short if x <= X_SHORT else B.airy_series)(x, x * x * x))
     return 0.0, bi, bip
 
 

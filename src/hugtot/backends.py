@@ -27,6 +27,8 @@ def _c():
         except ImportError as exc:  # pragma: no cover - the package build always compiles it
             raise ParameterError("backend", "'numpy' (the C extension of this install is missing: "
                                             f"reinstall hugtot with a C compiler; {exc})", "c") from None
+        if _cbackend.ffi.sizeof("hugtot_trajectory") != _TRAJ.size:  # pragma: no cover - fixed by the header
+            raise ParameterError("backend", "'numpy' (the C extension's trajectory layout is unexpected)", "c")
         _CMOD = _cbackend
     return _CMOD
 
@@ -36,8 +38,7 @@ def check_backend(backend: str) -> str:
         return backend
     if backend != "c":
         raise ParameterError("backend", "one of " + ", ".join(repr(b) for b in BACKENDS), backend)
-    if _c().ffi.sizeof("hugtot_trajectory") != _TRAJ.size:  # pragma: no cover - layout is fixed by the header
-        raise ParameterError("backend", "'numpy' (the C extension's trajectory layout is unexpected)", "c")
+    _CMOD or _c()
     return backend
 
 

@@ -53,5 +53,5 @@ def plan_many(vehicle: Vehicle, z_from, z_to, backend: str = "c") -> dict:
         code = int(np.asarray(codes).ravel()[bad[0]])
         raise PlanningError(code, f"move {int(bad[0])}: " + backends.MESSAGES.get(code, f"error {code}"))
     out = dict(fields)
-    out["regime"] = np.vectorize(REGIMES.get, otypes=[object])(fields["regime"]).astype(str)
+    out["regime"] = np.array([REGIMES[k] for k in sorted(REGIMES)])[fields["regime"]]
     return out
