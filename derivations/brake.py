@@ -44,6 +44,11 @@ def brake_stop() -> dict[str, sp.Expr]:
     check_zero(sp.simplify(sol["w"].subs(r, T) - w4), "brake: entry velocity at the stopping time")
     check_zero(sp.simplify(sp.exp(2 * b / a * (sol["dz_to_go"].subs(r, T) - D))) - 1,
                "brake: stopping distance")
+    # eqs. (35), (38), (69): w = Vt tan(-kt (t + C5)) with C5 = -t5, and C5 from w4 at t4
+    t, t4 = sp.symbols("t t4", real=True)
+    C5 = -a / sp.sqrt(-b * f_min) * sp.atan(w4 / Vt) - t4
+    check_zero(sp.simplify(Vt * sp.tan(-kt * (t + C5)) - sol["w"].subs(r, t4 + T - t)), "brake: eq. (35) with (38)")
+    check_zero(sp.simplify(-C5 - (t4 + T)), "brake: t5 = -C5 (eq. 69)")
     paper60 = a / b * sp.log(sp.sqrt(1 - w4**2 / (f_min / b)))
     check_zero(sp.simplify(sp.exp(b / a * paper60) - sp.exp(b / a * D)), "paper eq. (60) agrees")
     register("brake.stop", "Brake (segment 5)",

@@ -45,6 +45,34 @@ def hold_solution() -> dict[str, sp.Expr]:
     return {"w": w, "dz": dz, "V": V, "k": k}
 
 
+def hold_constants_paper_form() -> dict[str, sp.Expr]:
+    """The paper's constants (23)-(24)/(46)-(47) from (z1, w1), and the equivalence with the entry-state form.
+
+    C1 = atanh(w1/V)/k - t1 (eq. 23 writes atanh as -1/2 ln(2V/(w1+V) - 1)) and
+    C2 = z1 - (a/b) ln cosh(k (t1 + C1)) + V t1 - V t1 for the depth z = (a/b) ln cosh(k (t + C1)) + C2, which is
+    eq. (22) after ln(1 + e^(2y)) - y = ln(2 cosh y). Checked: both forms give the same w(t) and z(t).
+    """
+    V, k = hold_constants()
+    t, t1, z1 = sp.symbols("t t1 z1", real=True)
+    th = w_in / V
+    C1 = sp.atanh(th) / k - t1
+    C1_paper = -a / (2 * sp.sqrt(b * f_max)) * sp.log(2 * V / (w_in + V) - 1) - t1
+    check_zero(sp.simplify((C1 - C1_paper).rewrite(sp.log)), "hold C1: eq. (23) is atanh(w1/V)/k - t1")
+    C2 = z1 - a / b * sp.log(sp.cosh(k * (t1 + C1)))
+    sol = hold_solution()
+    w_paper = V * sp.tanh(k * (t + C1))
+    z_paper = a / b * sp.log(sp.cosh(k * (t + C1))) + C2
+    # SymPy does not reduce exp(2 atanh(.)): check the equivalence at 30 digits instead
+    syms = (a, b, f_max, w_in, t, t1, z1)
+    diff_w = sp.lambdify(syms, w_paper - sol["w"].subs(s, t - t1), "mpmath")
+    diff_z = sp.lambdify(syms, z_paper - z1 - sol["dz"].subs(s, t - t1), "mpmath")
+    pts = random_points(syms, {a: (1, 1e3), b: (0.1, 10), f_max: (0.1, 1e3), w_in: (1e-4, 5e-2), t: (30, 40),
+                               t1: (1, 20), z1: (0.1, 10)}, 4)
+    check_numeric(lambda p: abs(diff_w(*(p[q] for q in syms))) + abs(diff_z(*(p[q] for q in syms))), pts,
+                  "hold: the paper's tanh / log-cosh form with C1, C2 equals the entry-state form", tol=1e-24)
+    return {"C1": C1, "C2": C2}
+
+
 def log_cosh_ratio() -> dict[str, sp.Expr]:
     """ln(cosh u + th sinh u) without overflow or cancellation, u = k s >= 0.
 

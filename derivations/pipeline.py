@@ -17,7 +17,8 @@ def derive_all(oracles: bool = True) -> dict:
            "anchors": ramp.airy_anchors(), "anchor_terms": ramp.anchor_taylor_terms(),
            "ramp_rest": ramp.ramp_from_rest(), "ramp_through": ramp.ramp_through(),
            "ramp_general": ramp.ramp_general_start(),
-           "hold": hold.hold_solution(), "lcr": hold.log_cosh_ratio(),
+           "hold": hold.hold_solution(), "hold_paper_constants": hold.hold_constants_paper_form(),
+           "lcr": hold.log_cosh_ratio(),
            "brake": brake.brake_stop(), "brake_solution": brake.brake_solution()}
     junctions.down_partials()
     out["hold_residual"] = junctions.hold_residual()

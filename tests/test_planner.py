@@ -98,12 +98,13 @@ EXTREMES = [  # corners of the tested range: (a, b, f_max, f_min, ramp up, ramp 
     (1, 0.1, 1e4, -1e4, 0.1, 0.1, 1e-3), (1e4, 1e4, 0.01, -1e4, 3600, 0.1, 1e-3), (50.5, 10, 3.43, -10, 20, 20, 1e-3)]
 
 
+@pytest.mark.parametrize("backend", BACKENDS)
 @pytest.mark.parametrize("corner", EXTREMES)
-def test_corners_of_the_range(corner):
+def test_corners_of_the_range(corner, backend):
     a, b, fm, fn, tu, td, D = corner
     v = Vehicle(a, b, fm, fn, fm / tu, fm / td)
     for sign in (1, -1):
-        check_by_integration(hugtot.plan(v, 3.0, 3.0 + sign * D))
+        check_by_integration(hugtot.plan(v, 3.0, 3.0 + sign * D, backend=backend))
 
 
 @settings(max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
@@ -127,15 +128,16 @@ def test_any_vehicle_any_move_stops_at_target(v, move):
 
 
 @settings(max_examples=30, deadline=None, derandomize=True)
-@given(vehicles(), st.floats(math.log(1e-3), math.log(11000)).map(math.exp))
-def test_ascent_mirrors_descent_and_time_grows_with_distance(v, D):
-    down = hugtot.plan(v, 10.0, 10.0 + D)
-    up = hugtot.plan(v, 10.0, 10.0 - D)
+@given(vehicles(), st.floats(math.log(1e-3), math.log(11000)).map(math.exp), st.sampled_from(BACKENDS))
+def test_ascent_mirrors_descent_and_time_grows_with_distance(v, D, backend):
+    # from 0 the two distances are the same double, so the mirror must be exact
+    down = hugtot.plan(v, 0.0, D, backend=backend)
+    up = hugtot.plan(v, 0.0, -D, backend=backend)
     for k in ("t1", "t3", "t4", "t5", "peak_force"):
         assert getattr(up, k) == getattr(down, k)
-    for k in ("z1", "z3", "z4"):
-        assert math.isclose(getattr(up, k) - 10.0, -(getattr(down, k) - 10.0), rel_tol=1e-12, abs_tol=1e-12 * D)
-    longer = hugtot.plan(v, 10.0, 10.0 + 1.1 * D)
+    for k in ("z1", "z3", "z4", "w1", "w3", "w4"):
+        assert getattr(up, k) == -getattr(down, k)
+    longer = hugtot.plan(v, 0.0, 1.1 * D, backend=backend)
     assert longer.t5 > down.t5
 
 
