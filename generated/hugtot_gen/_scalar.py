@@ -144,13 +144,16 @@ def _peak_parts(a, b, K, c_up, c_down, P):
     return parts, X_u, ku, kd
 
 
+def _move(a, b, f_max, f_min, c_up, c_down, z0, z5):
+    """(code, distance, direction) of a requested move."""
+    return validate(a, b, f_max, f_min, c_up, c_down, z0, z5), abs(z5 - z0), (z5 > z0) - (z5 < z0)
+
+
 def plan(a, b, f_max, f_min, c_up, c_down, z0, z5):
     """(code, trajectory dict) of the exact time-optimal plan from rest at z0 to rest at z5."""
-    code = validate(a, b, f_max, f_min, c_up, c_down, z0, z5)
+    code, D, direction = _move(a, b, f_max, f_min, c_up, c_down, z0, z5)
     if code:
         return code, None
-    D = abs(z5 - z0)
-    direction = 1 if z5 > z0 else (-1 if z5 < z0 else 0)
     if D == 0.0:
         return 0, dict(zip(FIELDS, (NONE, 0, z0, z5, 0.0, 0.0, 0.0, 0.0, z0, z0, z0, 0.0, 0.0, 0.0, 0.0)))
     K = B.move_constants(a, b, f_max, f_min, c_up, c_down)
@@ -266,11 +269,9 @@ def follow(a, b, f_max, f_min, c_up, c_down, t3):
 
 def plan_paper(a, b, f_max, f_min, c_up, c_down, z0, z5):
     """(code, trajectory dict with t2 and z5_exact_dynamics) of the paper's recipe, eqs. (40)-(69)."""
-    code = validate(a, b, f_max, f_min, c_up, c_down, z0, z5)
+    code, D, direction = _move(a, b, f_max, f_min, c_up, c_down, z0, z5)
     if code:
         return code, None
-    D = abs(z5 - z0)
-    direction = 1 if z5 > z0 else (-1 if z5 < z0 else 0)
     if D == 0.0:
         code, traj = plan(a, b, f_max, f_min, c_up, c_down, z0, z5)
         traj.update(t2=0.0, z5_exact_dynamics=z0, t5_exact_dynamics=0.0)
