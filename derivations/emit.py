@@ -203,7 +203,7 @@ def render_all(out_dir: pathlib.Path) -> list[pathlib.Path]:
     tables = specs.tables()
     written = []
     for template, rel, lang in TARGETS:
-        printed = {name: print_block(blk, lang) for name, blk in blocks.items()}
+        printed = {name: print_block(blk, lang) for name, blk in blocks.items() if lang in blk.targets}
         text = env.get_template(template).render(blocks=printed, tables=tables, lang=lang, errors=specs.ERRORS,
                                                  preamble=preamble(template, "/*" if lang == "c" else "#"))
         path = out_dir / rel

@@ -66,4 +66,43 @@ def paper_recipe(eps=EPS) -> dict[str, sp.Expr]:
              r"\varepsilon=1-10^{-5}", "(40)-(69)",
              "Four-term series, sigma_4 in both k series, sign of (51) and a/b of (62) corrected.")
     return {"t1": t1, "t2": t2, "t3": t3, "t4": t4, "t5": t5, "z1": z1, "z2": z2, "z3": z3, "z4": z4,
-            "w1": w1, "w2": w2, "w3": w3, "w4": w4, "dz43": dz43, "dz54": dz54}
+            "w1": w1, "w2": w2, "w3": w3, "w4": w4, "dz43": dz43, "dz54": dz54, "C1": C1, "C2": C2, "C3": C3}
+
+
+def paper_segments() -> dict[str, tuple[tuple[sp.Symbol, ...], tuple[sp.Expr, sp.Expr, sp.Expr]]]:
+    """The paper's desired trajectory, segment by segment, as it prints it: (inputs, (z, w, w_dot)).
+
+    Segment 1: eqs. (15)-(17) with the four-term y0 (10); 2: eqs. (20)-(22) with the sign of (20)
+    corrected; 3: the line (26); 4: eqs. (30)-(32) with k = k0 + beta k1 (n0 = 1, n1 = beta n0 of
+    eq. 58) in tau = t - t4, the four-term k series with sigma_4, and C4 = z4 (eq. 62 with a/b); 5: eqs.
+    (35)-(37) with C5 = -t5, C6 = z5. Checked: where the paper is exact (segments 2, 3, 5) the
+    expressions solve the ODE; segments 1 and 4 leave the truncation residual the audit quantifies.
+    """
+    pf = ramp.paper_four_term()
+    s_, sig = pf["s"], pf["sigma"]
+    t, C1, C2, C3, beta, C4, t5, z5 = sp.symbols("t C1 C2 C3 beta C4 t5 z5", real=True)
+    tau = sp.Symbol("tau", real=True)
+    V, k = sp.sqrt(f_max / b), sp.sqrt(b * f_max) / a
+    Vt, kt = sp.sqrt(-f_min / b), sp.sqrt(-b * f_min) / a
+    y0 = pf["y0"].subs({s_: t, sig: b * c_up / a**2})
+    seg1 = (a / b * sp.log(y0), a / b * y0.diff(t) / y0, a / b * (y0.diff(t, 2) / y0 - (y0.diff(t) / y0) ** 2))
+    E = sp.exp(-2 * k * (t + C1))
+    seg2 = (a / b * sp.log(1 + sp.exp(2 * k * (t + C1))) - V * t + C2, V * sp.tanh(k * (t + C1)),
+            4 * f_max / a * E / (1 + E) ** 2)
+    seg3 = (V * t + C3, V, sp.Integer(0))
+    sig4 = -b * c_down / a**2
+    kk = pf["y0"].subs({s_: tau, sig: sig4}) + beta * pf["y1"].subs({s_: tau, sig: sig4})
+    seg4 = (a / b * sp.log(kk) + C4, a / b * kk.diff(tau) / kk, a / b * (kk.diff(tau, 2) / kk - (kk.diff(tau) / kk) ** 2))
+    th = kt * (t5 - t)
+    seg5 = (a / b * sp.log(sp.cos(th)) + z5, Vt * sp.tan(th), f_min / a / sp.cos(th) ** 2)
+    for name, (zz, ww, wd), var in (("2", seg2, t), ("3", seg3, t), ("5", seg5, t)):
+        check_zero((zz.diff(var) - ww).rewrite(sp.exp), f"paper segment {name}: dz/dt = w")
+        force = {"2": f_max, "3": f_max, "5": f_min}[name]
+        check_zero((a * ww.diff(var) + b * ww**2 - force).rewrite(sp.exp), f"paper segment {name} solves its ODE")
+        check_zero((ww.diff(var) - wd).rewrite(sp.exp), f"paper segment {name}: w_dot = dw/dt")
+    for name, (zz, ww, wd), var in (("1", seg1, t), ("4", seg4, tau)):
+        check_zero(zz.diff(var) - ww, f"paper segment {name}: dz/dt = w")
+        check_zero(ww.diff(var) - wd, f"paper segment {name}: w_dot = dw/dt")
+    return {"seg1": ((a, b, c_up, t), seg1), "seg2": ((a, b, f_max, C1, C2, t), seg2),
+            "seg3": ((b, f_max, C3, t), seg3), "seg4": ((a, b, c_down, beta, C4, tau), seg4),
+            "seg5": ((a, b, f_min, t5, z5, t), seg5)}

@@ -25,6 +25,7 @@ class Block:
     doc: str
     inputs: tuple[sp.Symbol, ...]
     outputs: tuple[tuple[str, sp.Expr], ...]
+    targets: tuple[str, ...] = ("py", "np", "c")  # languages that emit it (the C has no paper sampler)
 
 
 def to_log1p(expr: sp.Expr) -> sp.Expr:
@@ -322,9 +323,21 @@ def smc_block() -> Block:
 def paper_block() -> Block:
     rec = pipeline.derive_all()["paper"]
     ins = (a, b, f_max, f_min, paper.c_up, paper.c_down, paper.D)
-    keys = ("t1", "t2", "t3", "t4", "t5", "z1", "z3", "z4", "w1", "w3", "w4")
+    keys = ("t1", "t2", "t3", "t4", "t5", "z1", "z3", "z4", "w1", "w3", "w4", "C1", "C2", "C3")
     return Block("paper_recipe", "the paper's recipe, eqs. (40)-(69), distances from z0", ins,
                  tuple((k, rec[k]) for k in keys))
+
+
+def paper_segment_blocks() -> list[Block]:
+    """The paper's desired trajectory per segment (its own approximate formulas), for method='paper'."""
+    docs = {"seg1": "eqs. (15)-(17), four-term series", "seg2": "eqs. (20)-(22), sign of (20) corrected",
+            "seg3": "eq. (26), the line", "seg4": "eqs. (30)-(32), four-term k series, n0 = 1",
+            "seg5": "eqs. (35)-(37), C5 = -t5, C6 = z5"}
+    out = []
+    for name, (ins, (zz, ww, wd)) in paper.paper_segments().items():
+        out.append(Block(f"paper_{name}", f"the paper's segment {name[-1]}: {docs[name]}", ins,
+                         (("z", zz), ("w", ww), ("wdot", wd)), targets=("py", "np")))
+    return out
 
 
 @functools.lru_cache(maxsize=None)
@@ -333,7 +346,7 @@ def blocks() -> dict[str, Block]:
            bi_from_series_block(), series_gap_block(), ai_gap_block(), taylor_step_block(), ramp_scales_block(), ramp_rest_block(),
            ramp_through_block(), ramp_down_coeffs_block(), ramp_down_state_block(), *log_cosh_ratio_blocks(),
            hold_args_block(), hold_state_block(), *brake_blocks(), move_constants_block(), hold_residual_block(), *peak_blocks(),
-           smc_block(), paper_block()]
+           smc_block(), paper_block(), *paper_segment_blocks()]
     for blk in out:
         allowed = set(blk.inputs)
         for name, expr in blk.outputs:

@@ -14,7 +14,7 @@ import pytest
 import sympy as sp
 
 import hugtot_gen
-from hugtot_gen import _blocks_np, _blocks_py, _scalar
+from hugtot_gen import _blocks_np, _blocks_py, _scalar, _vector
 
 import cbuild
 from conftest import ROOT
@@ -35,7 +35,7 @@ def random_vehicle(rng: random.Random):
 
 @pytest.fixture(scope="module")
 def printed_c():
-    return [emit.print_block(b, "c") for b in specs.blocks().values()]
+    return [emit.print_block(b, "c") for b in specs.blocks().values() if "c" in b.targets]
 
 
 @pytest.fixture(scope="module")
@@ -50,21 +50,38 @@ def recorded_calls():
             return originals[name](*args)
         return wrapped
 
+    np_originals = {name: getattr(_blocks_np, name) for name in calls}
+
+    def np_recorder(name):
+        def wrapped(*args):
+            arrays = np.broadcast_arrays(*[np.asarray(x, dtype=float) for x in args])
+            for j in range(min(arrays[0].size, 5)):
+                calls[name].append(tuple(float(x.ravel()[j]) for x in arrays))
+            return np_originals[name](*args)
+        return wrapped
+
     rng = random.Random(7)
     try:
         for name in calls:
             setattr(_blocks_py, name, recorder(name))
+        for name, blk in specs.blocks().items():
+            if "c" not in blk.targets:  # Python-only blocks (the paper's sampler) run in the NumPy module
+                setattr(_blocks_np, name, np_recorder(name))
         moves = [((50.5, 10.0, 3.43, -10.0, 0.1715, 0.1715), 0.0, 40.0)] + [random_vehicle(rng) for _ in range(40)]
         for v, z0, z5 in moves:
             code, traj = _scalar.plan(*v, z0, z5)
             assert code == 0, (v, z0, z5)
             for t in np.linspace(0, traj["t5"], 9)[1:]:
                 _scalar.sample(*v, traj, float(t))
-            _scalar.plan_paper(*v, z0, z5)
+            code_p, traj_p = _scalar.plan_paper(*v, z0, z5)
+            if code_p == 0:
+                _vector.sample_paper(*v, z0, z5, np.linspace(0, traj_p["t5"], 23))
             _scalar.smc_force(v[0], v[1], 2.0, 0.1, 2.0, 0.01, v[0], z0 + 0.01, 0.1, z0, 0.05, 0.001)
     finally:
         for name, f in originals.items():
             setattr(_blocks_py, name, f)
+        for name, f in np_originals.items():
+            setattr(_blocks_np, name, f)
     sample = random.Random(11)
     return {k: (v if len(v) <= 60 else sample.sample(v, 60)) for k, v in calls.items()}
 
@@ -164,7 +181,7 @@ def _mp_modules():
              "sat": lambda v: max(mpmath.mpf(-1), min(mpmath.mpf(1), v)), "cbrt": mpmath.cbrt}, "mpmath"]
 
 
-def test_blocks_agree_c_numpy_python_and_30_digit_symbolic(c_results):
+def test_blocks_agree_c_numpy_python_and_30_digit_symbolic(c_results, recorded_calls):
     keys, plain, _ = c_results
     blocks = specs.blocks()
     lam = {name: sp.lambdify(b.inputs, [e for _, e in b.outputs], modules=_mp_modules()) for name, b in blocks.items()}
@@ -172,6 +189,9 @@ def test_blocks_agree_c_numpy_python_and_30_digit_symbolic(c_results):
     by_block = {}
     for (name, args), c_out in zip(keys, plain):
         by_block.setdefault(name, []).append((args, c_out))
+    for name, blk in blocks.items():  # Python-only blocks: compare Python, NumPy and 30 digits (no C)
+        if "c" not in blk.targets:
+            by_block[name] = [(args, None) for args in recorded_calls[name]]
     for name, rows in by_block.items():
         py_all = [np.atleast_1d(getattr(_blocks_py, name)(*args)).astype(float) for args, _ in rows]
         scale = np.max(np.abs(np.array(py_all)), axis=0)
@@ -179,8 +199,9 @@ def test_blocks_agree_c_numpy_python_and_30_digit_symbolic(c_results):
             npv = np.atleast_1d(getattr(_blocks_np, name)(*[np.float64(a) for a in args])).astype(float)
             with mpmath.workdps(30):
                 sym = [float(v) for v in lam[name](*[mpmath.mpf(a) for a in args])]
-            for k in range(len(c_out)):
-                assert _close(c_out[k], py[k], scale[k]), (name, k, args, c_out[k], py[k])
+            for k in range(len(py)):
+                if c_out is not None:
+                    assert _close(c_out[k], py[k], scale[k]), (name, k, args, c_out[k], py[k])
                 assert _close(npv[k], py[k], scale[k]), (name, k, args, npv[k], py[k])
                 assert _close(py[k], sym[k], scale[k]), (name, k, args, py[k], sym[k])
                 worst[name] = max(worst.get(name, 0.0), abs(py[k] - sym[k]) / max(abs(sym[k]), 1e-300))

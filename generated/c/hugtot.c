@@ -194,8 +194,8 @@ static void move_constants(const double a, const double b, const double f_max, c
     *out_V_t = _tmp5*sqrt(-f_min);
 }
 
-/* the paper's recipe, eqs. (40)-(69), distances from z0 (45 temporaries, 182 operations). */
-static void paper_recipe(const double a, const double b, const double f_max, const double f_min, const double c_up, const double c_down, const double D, double *out_t1, double *out_t2, double *out_t3, double *out_t4, double *out_t5, double *out_z1, double *out_z3, double *out_z4, double *out_w1, double *out_w3, double *out_w4)
+/* the paper's recipe, eqs. (40)-(69), distances from z0 (47 temporaries, 181 operations). */
+static void paper_recipe(const double a, const double b, const double f_max, const double f_min, const double c_up, const double c_down, const double D, double *out_t1, double *out_t2, double *out_t3, double *out_t4, double *out_t5, double *out_z1, double *out_z3, double *out_z4, double *out_w1, double *out_w3, double *out_w4, double *out_C1, double *out_C2, double *out_C3)
 {
     const double _tmp0 = 1.0/(c_up);
     const double _tmp1 = _tmp0*f_max;
@@ -219,40 +219,45 @@ static void paper_recipe(const double a, const double b, const double f_max, con
     const double _tmp19 = (0.5)*_tmp9*(f_max*f_max);
     const double _tmp20 = (0.0006944444444444445)*_tmp12*(f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max);
     const double _tmp21 = (0.03333333333333333)*_tmp15*(f_max*f_max*f_max*f_max*f_max);
-    const double _tmp22 = 1.0/(b);
-    const double _tmp23 = _tmp22*a;
-    const double _tmp24 = _tmp23*(_tmp0*_tmp19 + _tmp20/(c_up*c_up*c_up*c_up*c_up) + _tmp21/(c_up*c_up*c_up))/(_tmp18 + 1.0);
-    const double _tmp25 = 2.0*_tmp2*_tmp5/(_tmp24 + _tmp8) - 1.0;
-    const double _tmp26 = _tmp1 + _tmp7*log(_tmp25) + _tmp7*log(199999.0);
-    const double _tmp27 = _tmp23*log1p(_tmp18);
-    const double _tmp28 = 1.0/(c_down);
-    const double _tmp29 = 1.0/((c_down*c_down*c_down*c_down*c_down));
-    const double _tmp30 = 1.0/((c_down*c_down*c_down));
-    const double _tmp31 = 1.0/((c_down*c_down));
-    const double _tmp32 = 1.0/((c_down*c_down*c_down*c_down*c_down*c_down));
-    const double _tmp33 = 1.0/((c_down*c_down*c_down*c_down));
-    const double _tmp34 = _tmp11*_tmp31 + _tmp14*_tmp32 + _tmp17*_tmp33 + 1.0;
-    const double _tmp35 = _tmp2*_tmp34*_tmp5 - _tmp23*(-_tmp19*_tmp28 - _tmp20*_tmp29 - _tmp21*_tmp30);
-    const double _tmp36 = _tmp28*f_max;
-    const double _tmp37 = (-2.2045855379188714e-05*_tmp12*(f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max)/(c_down*c_down*c_down*c_down*c_down*c_down*c_down) - 0.001984126984126984*_tmp15*_tmp29*(f_max*f_max*f_max*f_max*f_max*f_max*f_max) - 0.08333333333333333*_tmp30*_tmp9*(f_max*f_max*f_max*f_max) - _tmp36)/a;
-    const double _tmp38 = (0.3333333333333333)*_tmp10*_tmp31 + (0.0002204585537918871)*_tmp13*_tmp32 + (0.013888888888888888)*_tmp16*_tmp33 - _tmp2*_tmp37*_tmp4 + 1.0;
-    const double _tmp39 = _tmp23*log(sqrt(-(_tmp35*_tmp35)*b/((_tmp38*_tmp38)*f_min) + 1.0));
-    const double _tmp40 = _tmp35/_tmp38;
-    const double _tmp41 = -D + _tmp23*log(1.0/((_tmp34 + _tmp37*_tmp40*b))) + _tmp39;
-    const double _tmp42 = _tmp3*_tmp4*(-_tmp0*_tmp5*(f_max*sqrt(f_max)) + (1.99999)*_tmp2*_tmp26*_tmp5 + _tmp22*a*log1p(1.0/(_tmp25)) - _tmp23*log(200000.0) - _tmp27 - _tmp41);
-    const double _tmp43 = _tmp36 + _tmp42;
-    const double _tmp44 = 1.0/(sqrt(-f_min));
+    const double _tmp22 = a/b;
+    const double _tmp23 = _tmp22*(_tmp0*_tmp19 + _tmp20/(c_up*c_up*c_up*c_up*c_up) + _tmp21/(c_up*c_up*c_up))/(_tmp18 + 1.0);
+    const double _tmp24 = 2.0*_tmp2*_tmp5/(_tmp23 + _tmp8) - 1.0;
+    const double _tmp25 = _tmp1 + _tmp7*log(_tmp24);
+    const double _tmp26 = _tmp25 + _tmp7*log(199999.0);
+    const double _tmp27 = 1.0/(c_down);
+    const double _tmp28 = 1.0/((c_down*c_down*c_down*c_down*c_down));
+    const double _tmp29 = 1.0/((c_down*c_down*c_down));
+    const double _tmp30 = 1.0/((c_down*c_down));
+    const double _tmp31 = 1.0/((c_down*c_down*c_down*c_down*c_down*c_down));
+    const double _tmp32 = 1.0/((c_down*c_down*c_down*c_down));
+    const double _tmp33 = _tmp11*_tmp30 + _tmp14*_tmp31 + _tmp17*_tmp32 + 1.0;
+    const double _tmp34 = _tmp2*_tmp33*_tmp5 - _tmp22*(-_tmp19*_tmp27 - _tmp20*_tmp28 - _tmp21*_tmp29);
+    const double _tmp35 = _tmp27*f_max;
+    const double _tmp36 = (-2.2045855379188714e-05*_tmp12*(f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max)/(c_down*c_down*c_down*c_down*c_down*c_down*c_down) - 0.001984126984126984*_tmp15*_tmp28*(f_max*f_max*f_max*f_max*f_max*f_max*f_max) - 0.08333333333333333*_tmp29*_tmp9*(f_max*f_max*f_max*f_max) - _tmp35)/a;
+    const double _tmp37 = (0.3333333333333333)*_tmp10*_tmp30 + (0.0002204585537918871)*_tmp13*_tmp31 + (0.013888888888888888)*_tmp16*_tmp32 - _tmp2*_tmp36*_tmp4 + 1.0;
+    const double _tmp38 = _tmp22*log(sqrt(-(_tmp34*_tmp34)*b/((_tmp37*_tmp37)*f_min) + 1.0));
+    const double _tmp39 = _tmp34/_tmp37;
+    const double _tmp40 = -D + _tmp22*log(1.0/((_tmp33 + _tmp36*_tmp39*b))) + _tmp38;
+    const double _tmp41 = _tmp22*log1p(_tmp18);
+    const double _tmp42 = _tmp0*_tmp5*(f_max*sqrt(f_max)) - _tmp22*log1p(1.0/(_tmp24)) + _tmp41;
+    const double _tmp43 = _tmp22*log(200000.0) - 1.99999*_tmp26*_tmp8 + _tmp42;
+    const double _tmp44 = _tmp3*_tmp4*(-_tmp40 - _tmp43);
+    const double _tmp45 = _tmp35 + _tmp44;
+    const double _tmp46 = 1.0/(sqrt(-f_min));
     *out_t1 = _tmp1;
     *out_t2 = _tmp26;
-    *out_t3 = _tmp42;
-    *out_t4 = _tmp43;
-    *out_t5 = _tmp43 + _tmp44*_tmp6*atan(_tmp4*_tmp40*_tmp44);
-    *out_z1 = _tmp27;
-    *out_z3 = -_tmp41;
-    *out_z4 = D - _tmp39;
-    *out_w1 = _tmp24;
+    *out_t3 = _tmp44;
+    *out_t4 = _tmp45;
+    *out_t5 = _tmp45 + _tmp46*_tmp6*atan(_tmp39*_tmp4*_tmp46);
+    *out_z1 = _tmp41;
+    *out_z3 = -_tmp40;
+    *out_z4 = D - _tmp38;
+    *out_w1 = _tmp23;
     *out_w3 = _tmp8;
-    *out_w4 = _tmp40;
+    *out_w4 = _tmp39;
+    *out_C1 = -_tmp25;
+    *out_C2 = _tmp42;
+    *out_C3 = _tmp43;
 }
 
 /* peak regime distance Dist(P) and dDist/dP (junction) (23 temporaries, 73 operations). */
@@ -746,7 +751,7 @@ static void follow(const hugtot_vehicle *v, const double t3, double *dist, doubl
 int hugtot_plan_paper(const hugtot_vehicle *v, double z0, double z5, hugtot_trajectory *out,
                       double *t2, double *z5_exact_dynamics, double *t5_exact_dynamics)
 {
-    double D, s, t1, tt2, t3, t4, t5, z1, z3, z4, w1, w3, w4, d_stop = 0.0, t_stop = 0.0;
+    double D, s, t1, tt2, t3, t4, t5, z1, z3, z4, w1, w3, w4, C1, C2, C3, d_stop = 0.0, t_stop = 0.0;
     int code;
     if (!v || !out) return HUGTOT_E_NULL;
     code = validate(v, z0, z5);
@@ -758,7 +763,7 @@ int hugtot_plan_paper(const hugtot_vehicle *v, double z0, double z5, hugtot_traj
         d_stop = 0.0;
     } else {
         paper_recipe(v->a, v->b, v->f_max, v->f_min, v->c_up, v->c_down, D,
-                     &t1, &tt2, &t3, &t4, &t5, &z1, &z3, &z4, &w1, &w3, &w4);
+                     &t1, &tt2, &t3, &t4, &t5, &z1, &z3, &z4, &w1, &w3, &w4, &C1, &C2, &C3);
         if (!(t3 >= tt2 && tt2 >= t1) || !isfinite(t3) || !isfinite(t5) || !isfinite(z3) || !isfinite(z4))
             return HUGTOT_E_PAPER_SHORT;
         s = z5 > z0 ? 1.0 : -1.0;

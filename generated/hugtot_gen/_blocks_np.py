@@ -179,7 +179,7 @@ def move_constants(a, b, f_max, f_min, c_up, c_down):
 
 
 def paper_recipe(a, b, f_max, f_min, c_up, c_down, D):
-    """the paper's recipe, eqs. (40)-(69), distances from z0 (45 temporaries, 182 operations)."""
+    """the paper's recipe, eqs. (40)-(69), distances from z0 (47 temporaries, 181 operations)."""
     _tmp0 = 1.0/(c_up)
     _tmp1 = _tmp0*f_max
     _tmp2 = numpy.sqrt(f_max)
@@ -202,41 +202,122 @@ def paper_recipe(a, b, f_max, f_min, c_up, c_down, D):
     _tmp19 = (0.5)*_tmp9*(f_max*f_max)
     _tmp20 = (0.0006944444444444445)*_tmp12*(f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max)
     _tmp21 = (0.03333333333333333)*_tmp15*(f_max*f_max*f_max*f_max*f_max)
-    _tmp22 = 1.0/(b)
-    _tmp23 = _tmp22*a
-    _tmp24 = _tmp23*(_tmp0*_tmp19 + _tmp20/(c_up*c_up*c_up*c_up*c_up) + _tmp21/(c_up*c_up*c_up))/(_tmp18 + 1.0)
-    _tmp25 = 2.0*_tmp2*_tmp5/(_tmp24 + _tmp8) - 1.0
-    _tmp26 = _tmp1 + _tmp7*numpy.log(_tmp25) + _tmp7*numpy.log(199999.0)
-    _tmp27 = _tmp23*numpy.log1p(_tmp18)
-    _tmp28 = 1.0/(c_down)
-    _tmp29 = 1.0/((c_down*c_down*c_down*c_down*c_down))
-    _tmp30 = 1.0/((c_down*c_down*c_down))
-    _tmp31 = 1.0/((c_down*c_down))
-    _tmp32 = 1.0/((c_down*c_down*c_down*c_down*c_down*c_down))
-    _tmp33 = 1.0/((c_down*c_down*c_down*c_down))
-    _tmp34 = _tmp11*_tmp31 + _tmp14*_tmp32 + _tmp17*_tmp33 + 1.0
-    _tmp35 = _tmp2*_tmp34*_tmp5 - _tmp23*(-_tmp19*_tmp28 - _tmp20*_tmp29 - _tmp21*_tmp30)
-    _tmp36 = _tmp28*f_max
-    _tmp37 = (-2.2045855379188714e-05*_tmp12*(f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max)/(c_down*c_down*c_down*c_down*c_down*c_down*c_down) - 0.001984126984126984*_tmp15*_tmp29*(f_max*f_max*f_max*f_max*f_max*f_max*f_max) - 0.08333333333333333*_tmp30*_tmp9*(f_max*f_max*f_max*f_max) - _tmp36)/a
-    _tmp38 = (0.3333333333333333)*_tmp10*_tmp31 + (0.0002204585537918871)*_tmp13*_tmp32 + (0.013888888888888888)*_tmp16*_tmp33 - _tmp2*_tmp37*_tmp4 + 1.0
-    _tmp39 = _tmp23*numpy.log(numpy.sqrt(-(_tmp35*_tmp35)*b/((_tmp38*_tmp38)*f_min) + 1.0))
-    _tmp40 = _tmp35/_tmp38
-    _tmp41 = -D + _tmp23*numpy.log(1.0/((_tmp34 + _tmp37*_tmp40*b))) + _tmp39
-    _tmp42 = _tmp3*_tmp4*(-_tmp0*_tmp5*(f_max*numpy.sqrt(f_max)) + (1.99999)*_tmp2*_tmp26*_tmp5 + _tmp22*a*numpy.log1p(1.0/(_tmp25)) - _tmp23*numpy.log(200000.0) - _tmp27 - _tmp41)
-    _tmp43 = _tmp36 + _tmp42
-    _tmp44 = 1.0/(numpy.sqrt(-f_min))
+    _tmp22 = a/b
+    _tmp23 = _tmp22*(_tmp0*_tmp19 + _tmp20/(c_up*c_up*c_up*c_up*c_up) + _tmp21/(c_up*c_up*c_up))/(_tmp18 + 1.0)
+    _tmp24 = 2.0*_tmp2*_tmp5/(_tmp23 + _tmp8) - 1.0
+    _tmp25 = _tmp1 + _tmp7*numpy.log(_tmp24)
+    _tmp26 = _tmp25 + _tmp7*numpy.log(199999.0)
+    _tmp27 = 1.0/(c_down)
+    _tmp28 = 1.0/((c_down*c_down*c_down*c_down*c_down))
+    _tmp29 = 1.0/((c_down*c_down*c_down))
+    _tmp30 = 1.0/((c_down*c_down))
+    _tmp31 = 1.0/((c_down*c_down*c_down*c_down*c_down*c_down))
+    _tmp32 = 1.0/((c_down*c_down*c_down*c_down))
+    _tmp33 = _tmp11*_tmp30 + _tmp14*_tmp31 + _tmp17*_tmp32 + 1.0
+    _tmp34 = _tmp2*_tmp33*_tmp5 - _tmp22*(-_tmp19*_tmp27 - _tmp20*_tmp28 - _tmp21*_tmp29)
+    _tmp35 = _tmp27*f_max
+    _tmp36 = (-2.2045855379188714e-05*_tmp12*(f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max)/(c_down*c_down*c_down*c_down*c_down*c_down*c_down) - 0.001984126984126984*_tmp15*_tmp28*(f_max*f_max*f_max*f_max*f_max*f_max*f_max) - 0.08333333333333333*_tmp29*_tmp9*(f_max*f_max*f_max*f_max) - _tmp35)/a
+    _tmp37 = (0.3333333333333333)*_tmp10*_tmp30 + (0.0002204585537918871)*_tmp13*_tmp31 + (0.013888888888888888)*_tmp16*_tmp32 - _tmp2*_tmp36*_tmp4 + 1.0
+    _tmp38 = _tmp22*numpy.log(numpy.sqrt(-(_tmp34*_tmp34)*b/((_tmp37*_tmp37)*f_min) + 1.0))
+    _tmp39 = _tmp34/_tmp37
+    _tmp40 = -D + _tmp22*numpy.log(1.0/((_tmp33 + _tmp36*_tmp39*b))) + _tmp38
+    _tmp41 = _tmp22*numpy.log1p(_tmp18)
+    _tmp42 = _tmp0*_tmp5*(f_max*numpy.sqrt(f_max)) - _tmp22*numpy.log1p(1.0/(_tmp24)) + _tmp41
+    _tmp43 = _tmp22*numpy.log(200000.0) - 1.99999*_tmp26*_tmp8 + _tmp42
+    _tmp44 = _tmp3*_tmp4*(-_tmp40 - _tmp43)
+    _tmp45 = _tmp35 + _tmp44
+    _tmp46 = 1.0/(numpy.sqrt(-f_min))
     _t1 = _tmp1
     _t2 = _tmp26
-    _t3 = _tmp42
-    _t4 = _tmp43
-    _t5 = _tmp43 + _tmp44*_tmp6*numpy.arctan(_tmp4*_tmp40*_tmp44)
-    _z1 = _tmp27
-    _z3 = -_tmp41
-    _z4 = D - _tmp39
-    _w1 = _tmp24
+    _t3 = _tmp44
+    _t4 = _tmp45
+    _t5 = _tmp45 + _tmp46*_tmp6*numpy.arctan(_tmp39*_tmp4*_tmp46)
+    _z1 = _tmp41
+    _z3 = -_tmp40
+    _z4 = D - _tmp38
+    _w1 = _tmp23
     _w3 = _tmp8
-    _w4 = _tmp40
-    return _t1, _t2, _t3, _t4, _t5, _z1, _z3, _z4, _w1, _w3, _w4
+    _w4 = _tmp39
+    _C1 = -_tmp25
+    _C2 = _tmp42
+    _C3 = _tmp43
+    return _t1, _t2, _t3, _t4, _t5, _z1, _z3, _z4, _w1, _w3, _w4, _C1, _C2, _C3
+
+
+def paper_seg1(a, b, c_up, t):
+    """the paper's segment 1: eqs. (15)-(17), four-term series (10 temporaries, 54 operations)."""
+    _tmp0 = (b*b*b)*(c_up*c_up*c_up)/(a*a*a*a*a*a)
+    _tmp1 = 1.0/((a*a))
+    _tmp2 = _tmp1*b*c_up
+    _tmp3 = (b*b)*(c_up*c_up)/(a*a*a*a)
+    _tmp4 = (0.16666666666666666)*_tmp2*(t*t*t) + (0.005555555555555556)*_tmp3*(t*t*t*t*t*t)
+    _tmp5 = (7.716049382716049e-05)*_tmp0*(t*t*t*t*t*t*t*t*t) + _tmp4
+    _tmp6 = a/b
+    _tmp7 = _tmp5 + 1.0
+    _tmp8 = 1.0/(_tmp7)
+    _tmp9 = (0.0006944444444444445)*_tmp0*(t*t*t*t*t*t*t*t) + (0.5)*_tmp2*(t*t) + (0.03333333333333333)*_tmp3*(t*t*t*t*t)
+    _z = _tmp6*numpy.log1p(_tmp5)
+    _w = _tmp6*_tmp8*_tmp9
+    _wdot = _tmp6*(_tmp1*_tmp8*b*c_up*t*(_tmp4 + 1.0) - (_tmp9*_tmp9)/(_tmp7*_tmp7))
+    return _z, _w, _wdot
+
+
+def paper_seg2(a, b, f_max, C1, C2, t):
+    """the paper's segment 2: eqs. (20)-(22), sign of (20) corrected (7 temporaries, 28 operations)."""
+    _tmp0 = numpy.sqrt(b)
+    _tmp1 = numpy.sqrt(f_max)
+    _tmp2 = _tmp1/_tmp0
+    _tmp3 = 1.0/(a)
+    _tmp4 = _tmp0*_tmp1*_tmp3*(C1 + t)
+    _tmp5 = 2.0*_tmp4
+    _tmp6 = numpy.exp(-_tmp5)
+    _z = C2 - _tmp2*t + a*numpy.log1p(numpy.exp(_tmp5))/b
+    _w = _tmp2*numpy.tanh(_tmp4)
+    _wdot = 4.0*_tmp3*_tmp6*f_max/((_tmp6 + 1.0)*(_tmp6 + 1.0))
+    return _z, _w, _wdot
+
+
+def paper_seg3(b, f_max, C3, t):
+    """the paper's segment 3: eq. (26), the line (1 temporaries, 7 operations)."""
+    _tmp0 = numpy.sqrt(f_max)/numpy.sqrt(b)
+    _z = C3 + _tmp0*t
+    _w = _tmp0
+    _wdot = 0.0
+    return _z, _w, _wdot
+
+
+def paper_seg4(a, b, c_down, beta, C4, tau):
+    """the paper's segment 4: eqs. (30)-(32), four-term k series, n0 = 1 (13 temporaries, 85 operations)."""
+    _tmp0 = 1.0/((a*a))
+    _tmp1 = _tmp0*b*c_down
+    _tmp2 = (b*b*b)*(c_down*c_down*c_down)/(a*a*a*a*a*a)
+    _tmp3 = (b*b)*(c_down*c_down)/(a*a*a*a)
+    _tmp4 = _tmp2*(tau*tau*tau*tau*tau*tau*tau*tau*tau)
+    _tmp5 = _tmp1*(tau*tau*tau)
+    _tmp6 = _tmp3*(tau*tau*tau*tau*tau*tau)
+    _tmp7 = -0.16666666666666666*_tmp5 + (0.005555555555555556)*_tmp6
+    _tmp8 = -7.716049382716049e-05*_tmp4 + _tmp7 + beta*(-0.08333333333333333*_tmp1*(tau*tau*tau*tau) - 2.2045855379188714e-05*_tmp2*(tau*tau*tau*tau*tau*tau*tau*tau*tau*tau) + (0.001984126984126984)*_tmp3*(tau*tau*tau*tau*tau*tau*tau) + tau)
+    _tmp9 = a/b
+    _tmp10 = _tmp8 + 1.0
+    _tmp11 = 1.0/(_tmp10)
+    _tmp12 = -0.5*_tmp1*(tau*tau) - 0.0006944444444444445*_tmp2*(tau*tau*tau*tau*tau*tau*tau*tau) + (0.03333333333333333)*_tmp3*(tau*tau*tau*tau*tau) + beta*(-0.0002204585537918871*_tmp4 - 0.3333333333333333*_tmp5 + (0.013888888888888888)*_tmp6 + 1.0)
+    _z = C4 + _tmp9*numpy.log1p(_tmp8)
+    _w = _tmp11*_tmp12*_tmp9
+    _wdot = _tmp9*(_tmp0*_tmp11*b*c_down*tau*(-_tmp7 - 0.001984126984126984*beta*tau*(-42.0*_tmp5 + _tmp6 + 504.0) - 1.0) - (_tmp12*_tmp12)/(_tmp10*_tmp10))
+    return _z, _w, _wdot
+
+
+def paper_seg5(a, b, f_min, t5, z5, t):
+    """the paper's segment 5: eqs. (35)-(37), C5 = -t5, C6 = z5 (5 temporaries, 21 operations)."""
+    _tmp0 = 1.0/(a)
+    _tmp1 = numpy.sqrt(b)
+    _tmp2 = numpy.sqrt(-f_min)
+    _tmp3 = _tmp0*_tmp1*_tmp2*(-t + t5)
+    _tmp4 = numpy.cos(_tmp3)
+    _z = a*numpy.log(_tmp4)/b + z5
+    _w = _tmp2*numpy.tan(_tmp3)/_tmp1
+    _wdot = _tmp0*f_min/(_tmp4*_tmp4)
+    return _z, _w, _wdot
 
 
 def peak_distance(a, b, V_u, V_d, V_t, P, X_u, X_d, L_u, Fm1_u, Fp_u, L_d, F_d, Fp_d, G_d, Gpm1_d):

@@ -276,7 +276,7 @@ def plan_paper(a, b, f_max, f_min, c_up, c_down, z0, z5):
         code, traj = plan(a, b, f_max, f_min, c_up, c_down, z0, z5)
         traj.update(t2=0.0, z5_exact_dynamics=z0, t5_exact_dynamics=0.0)
         return code, traj
-    t1, t2, t3, t4, t5, z1, z3, z4, w1, w3, w4 = B.paper_recipe(a, b, f_max, f_min, c_up, c_down, D)
+    t1, t2, t3, t4, t5, z1, z3, z4, w1, w3, w4, _, _, _ = B.paper_recipe(a, b, f_max, f_min, c_up, c_down, D)
     if not (t3 >= t2 >= t1) or not all(math.isfinite(v) for v in (t3, t5, z3, z4)):
         return E_PAPER_SHORT, None
     d_stop, t_stop = follow(a, b, f_max, f_min, c_up, c_down, t3)

@@ -154,6 +154,44 @@ def sample(a, b, f_max, f_min, c_up, c_down, traj, t):
     return z, s * w, s * wdot, s * fb, s * ft
 
 
+def sample_paper(a, b, f_max, f_min, c_up, c_down, z0, z5, t):
+    """(z, w, w_dot, f_buoyancy, f_thrust) of the paper's own desired trajectory (method='paper').
+
+    Its five segments as the paper prints them (blocks paper_seg1..5), joined at its t1, t2, t3, t4, t5.
+    Not a solution of the dynamics: segments 1 and 4 are four-term series and t3 comes from a line.
+    """
+    from . import _blocks_py
+
+    t = numpy.asarray(t, dtype=float)
+    D = abs(z5 - z0)
+    s = (z5 > z0) - (z5 < z0)
+    z = numpy.full(t.shape, float(z0))
+    w = numpy.zeros(t.shape)
+    wdot = numpy.zeros(t.shape)
+    fb = numpy.zeros(t.shape)
+    ft = numpy.zeros(t.shape)
+    if D == 0.0:
+        return z, w, wdot, fb, ft
+    t1, t2, t3, t4, t5, _, _, z4, _, _, w4, C1, C2, C3 = _blocks_py.paper_recipe(a, b, f_max, f_min, c_up, c_down, D)
+    beta = b / a * w4  # eq. (56): n1 = beta n0
+    segs = (((t > 0) & (t < t1)), lambda tt: B.paper_seg1(a, b, c_up, tt), lambda tt: c_up * tt, 0.0), \
+        (((t >= t1) & (t < t2)), lambda tt: B.paper_seg2(a, b, f_max, C1, C2, tt), lambda tt: f_max + 0 * tt, 0.0), \
+        (((t >= t2) & (t < t3)), lambda tt: B.paper_seg3(b, f_max, C3, tt), lambda tt: f_max + 0 * tt, 0.0), \
+        (((t >= t3) & (t < t4)), lambda tt: B.paper_seg4(a, b, c_down, beta, z4, tt - t4),
+         lambda tt: c_down * (t4 - tt), 0.0), \
+        (((t >= t4) & (t < t5)), lambda tt: B.paper_seg5(a, b, f_min, t5, D, tt), lambda tt: 0 * tt, f_min)
+    for k, seg, force, thrust in segs:
+        if k.any():
+            zz, ww, wd = seg(t[k])
+            z[k] = z0 + s * zz
+            w[k] = ww
+            wdot[k] = wd
+            fb[k] = force(t[k])
+            ft[k] = thrust
+    z[t >= t5] = z5
+    return z, s * w, s * wdot, s * fb, s * ft
+
+
 def smc_force(a_hat, b_hat, lam, phi, D, eta, a_max, z, w, z_d, w_d, wdot_d):
     """Control force (N) of eqs. (71)-(73), Delta_a = Delta_b = 0, elementwise."""
     f, _ = B.smc_force(a_hat, b_hat, lam, phi, D, eta, a_max, 0.0, 0.0, z, w, z_d, w_d, wdot_d)

@@ -7,9 +7,10 @@
 """
 from .errors import HugtotError, ParameterError, PlanningError
 from .planner import plan, plan_many
+from .closed_loop import PAPER_GAINS, Gains, SimResult, simulate
 from .trajectory import Sample, Trajectory
 from .vehicle import PAPER_VEHICLE, Vehicle
 
 __version__ = "0.1.0"
-__all__ = ["HugtotError", "PAPER_VEHICLE", "ParameterError", "PlanningError", "Sample", "Trajectory", "Vehicle",
-           "plan", "plan_many"]
+__all__ = ["Gains", "HugtotError", "PAPER_GAINS", "PAPER_VEHICLE", "ParameterError", "PlanningError", "Sample",
+           "SimResult", "Trajectory", "Vehicle", "plan", "plan_many", "simulate"]

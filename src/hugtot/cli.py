@@ -89,6 +89,54 @@ def cmd_plan(args) -> int:
     return 0
 
 
+def cmd_simulate(args) -> int:
+    from .planner import plan
+    from .closed_loop import METRIC_KEYS, Gains, simulate
+
+    v = vehicle_from_args(args)
+    gains = Gains(lam=args.lam, phi=args.phi, D=args.D, eta=args.eta)
+    traj = plan(v, args.z_from, args.z_to, method=args.method)
+    res = simulate(v, traj, gains=gains, disturbance=args.disturbance, actuators=args.actuators, t_end=args.t_end,
+                   dt=args.dt)
+    m = res.metrics
+    if args.json:
+        print(json.dumps({k: m[k] for k in METRIC_KEYS}))
+    else:
+        units = {"max_abs_ez": "m", "max_abs_ew": "m/s", "max_abs_ea": "m/s^2", "buoyancy_hold_min": "N",
+                 "buoyancy_hold_max": "N", "thrust_after_min": "N", "thrust_after_max": "N", "final_z": "m",
+                 "settle_time": "s", "thruster_impulse": "N s"}
+        print(f"hugtot simulate {traj.z0:g} m -> {traj.z5:g} m ({args.method} plan, {args.actuators} actuators)")
+        for k in METRIC_KEYS:
+            val = "n/a" if m[k] is None else f"{m[k]:.6g}"
+            print(f"  {k:<20} {val:>14} {units[k]}")
+        for k, secs in res.limits.items():
+            print(f"  {k:<20} {secs:>14.6g} s")
+    if args.csv:
+        import numpy as np
+
+        cols = ("t", "z", "w", "w_dot", "z_d", "w_d", "w_dot_d", "f_buoyancy_cmd", "f_thrust_cmd", "f_buoyancy",
+                "f_thrust", "d", "s")
+        head = ("t_s,z_m,w_m_per_s,w_dot_m_per_s2,z_d_m,w_d_m_per_s,w_dot_d_m_per_s2,f_buoyancy_cmd_N,"
+                "f_thrust_cmd_N,f_buoyancy_N,f_thrust_N,d_N,s_m_per_s")
+        np.savetxt(args.csv, np.column_stack([getattr(res, c) for c in cols]), delimiter=",", fmt="%.12g",
+                   comments="", header=head)
+    if args.plot:
+        from . import figures
+
+        for p in figures.tracking_figures(res, traj, args.plot, "", (5, 6, 7), f"({args.actuators} actuators)"):
+            print(f"wrote {p}")
+    return 0
+
+
+def cmd_figures(args) -> int:
+    from . import figures
+
+    v = vehicle_from_args(args)
+    paths = figures.paper_figures(args.out, v, args.z_from, args.z_to)
+    print(f"wrote {len(paths)} figures to {args.out}/: " + ", ".join(p.name for p in paths))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = _Parser(prog="hugtot", description="Exact time-optimal depth control of hybrid underwater gliders (SI units).")
     sub = ap.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
@@ -104,6 +152,34 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--dt", type=_finite, default=0.1, metavar="DT", help="sampling step of --csv, s (default 0.1)")
     p.add_argument("--plot", type=pathlib.Path, metavar="FILE.png", help="draw force, depth, velocity, acceleration")
     p.set_defaults(func=cmd_plan)
+
+    p = sub.add_parser("simulate", help="track the plan with the sliding mode controller in closed loop")
+    p.add_argument("--from", dest="z_from", type=_finite, required=True, metavar="Z0", help="start depth, m")
+    p.add_argument("--to", dest="z_to", type=_finite, required=True, metavar="Z5", help="target depth, m")
+    _add_vehicle_options(p)
+    p.add_argument("--method", choices=("exact", "paper"), default="exact", help="which plan to track")
+    p.add_argument("--disturbance", metavar="EXPR", help="disturbance force in N as an expression of t in s, "
+                                                          "e.g. '0.2*sin(2*t/pi)' (the paper's Simulation 2)")
+    p.add_argument("--actuators", choices=("ideal", "limited"), default="ideal",
+                   help="ideal as in the paper, or with saturation and the buoyancy engine's rate limits")
+    p.add_argument("--lambda", dest="lam", type=_finite, default=2.0, metavar="L", help="SMC lambda, 1/s (default 2)")
+    p.add_argument("--phi", type=_finite, default=0.1, help="SMC boundary layer, m/s (default 0.1)")
+    p.add_argument("--D", type=_finite, default=2.0, help="disturbance bound in the SMC gain, N (default 2)")
+    p.add_argument("--eta", type=_finite, default=0.01, help="SMC reaching margin, m/s^2 (default 0.01)")
+    p.add_argument("--t-end", dest="t_end", type=_finite, metavar="T", help="end of the simulation, s "
+                                                                             "(default t5 + max(10 s, 20 %%))")
+    p.add_argument("--dt", type=_finite, default=0.01, help="integration step, s (default 0.01)")
+    p.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
+    p.add_argument("--csv", type=pathlib.Path, metavar="FILE", help="write the time series")
+    p.add_argument("--plot", type=pathlib.Path, metavar="DIR", help="write tracking, error and input figures")
+    p.set_defaults(func=cmd_simulate)
+
+    p = sub.add_parser("figures", help="write the paper's figures (2, 5-10) and the exact-vs-paper comparison")
+    p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR", help="output directory")
+    p.add_argument("--from", dest="z_from", type=_finite, default=0.0, metavar="Z0", help="start depth, m (default 0)")
+    p.add_argument("--to", dest="z_to", type=_finite, default=40.0, metavar="Z5", help="target depth, m (default 40)")
+    _add_vehicle_options(p)
+    p.set_defaults(func=cmd_figures)
     return ap
 
 

@@ -80,10 +80,17 @@ class Trajectory:
         return d
 
     def sample(self, t) -> Sample:
-        """State at time(s) t, s: scalar or array. At rest at z0 before 0 and at z5 after t5."""
-        if self.method != "exact":
-            raise NotImplementedError("sampling the paper's approximate trajectory is not available yet; "
-                                      "sample the exact plan (method='exact')")
+        """State at time(s) t, s: scalar or array. At rest at z0 before 0 and at z5 after t5.
+
+        For method='paper' this is the paper's own desired trajectory (its approximate segment
+        formulas, NumPy only), which is what its controller tracks; it is not a solution of the dynamics.
+        """
         arr = np.asarray(t, dtype=float)
-        out = backends.get(self.backend).sample(self.vehicle.astuple(), self._gen_fields(), np.atleast_1d(arr))
+        flat = np.atleast_1d(arr)
+        if self.method == "paper":
+            from hugtot_gen import _vector
+
+            out = _vector.sample_paper(*self.vehicle.astuple(), self.z0, self.z5, flat)
+        else:
+            out = backends.get(self.backend).sample(self.vehicle.astuple(), self._gen_fields(), flat)
         return Sample(*(o.reshape(arr.shape) for o in out))
