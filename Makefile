@@ -11,7 +11,7 @@ export PYTHONHASHSEED := 0
 $(STAMP): pyproject.toml setup.py src/hugtot/_build_cffi.py generated/c/hugtot.c generated/c/hugtot.h
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[test,plot]'
+	$(PY) -m pip install --quiet -e '.[test,plot,verify]'
 	touch $@
 
 venv: $(STAMP)

@@ -121,6 +121,15 @@ def main() -> int:
         rows.append((f"plan_many, backend='{backend}', per move of 1e6", per, per))
     rows.append(("scipy shooting (solve_ivp rtol 1e-10 + brentq)", *timeit(lambda: scipy_shooting(v, 40.0), reps=5,
                                                                            inner=1)))
+    try:
+        from hugtot import verify
+
+        for nodes, reps in ((100, 7), (400, 3)):
+            secs = sorted(verify.solve(v, 0.0, 40.0, nodes).solve_seconds * 1e6 for _ in range(reps))
+            rows.append((f"CasADi + IPOPT, N = {nodes} (solve only)", statistics.median(secs),
+                         secs[int(0.9 * (len(secs) - 1))]))
+    except hugtot.ParameterError as exc:  # CasADi is the optional 'verify' extra
+        print(f"(no CasADi rows: {exc})")
     tr = hugtot.plan(v, 0.0, 40.0, backend="c")
     t = np.linspace(0, tr.t5, 10**6)
     t0 = time.perf_counter()

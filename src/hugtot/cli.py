@@ -137,6 +137,29 @@ def cmd_figures(args) -> int:
     return 0
 
 
+def cmd_verify(args) -> int:
+    from . import verify
+    from .planner import plan
+
+    v = vehicle_from_args(args)
+    ref = plan(v, args.z_from, args.z_to)
+    print(f"hugtot verify {args.z_from:g} m -> {args.z_to:g} m: CasADi + IPOPT, RK4 multiple shooting "
+          f"(N in the buoyancy phase, N/4 in the thruster phase)")
+    print(f"  closed form: t3 = {ref.t3:.6f} s, t4 = {ref.t4:.6f} s, t5 = {ref.t5:.9f} s")
+    print(f"  {'N':>6} {'T numeric (s)':>16} {'T - t5 (s)':>12} {'t3 numeric':>12} {'t4 numeric':>12} {'solve (s)':>10}")
+    faster = False
+    for n in args.nodes:
+        r = verify.solve(v, args.z_from, args.z_to, n)
+        flag = "" if r.status == "solved" else f"  ({r.status})"
+        print(f"  {n:>6} {r.t_numeric:>16.9f} {r.difference:>12.3e} {r.t3_numeric:>12.6f} {r.t4_numeric:>12.6f} "
+              f"{r.solve_seconds:>10.2f}{flag}")
+        faster |= r.status == "solved" and r.difference < -1e-6
+    if faster:
+        print("  a numerical solution is faster than the closed form: the policy would not be optimal", file=sys.stderr)
+        return 1
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = _Parser(prog="hugtot", description="Exact time-optimal depth control of hybrid underwater gliders (SI units).")
     sub = ap.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
@@ -173,6 +196,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--csv", type=pathlib.Path, metavar="FILE", help="write the time series")
     p.add_argument("--plot", type=pathlib.Path, metavar="DIR", help="write tracking, error and input figures")
     p.set_defaults(func=cmd_simulate)
+
+    p = sub.add_parser("verify", help="solve the minimum-time problem numerically (CasADi) beside the closed form")
+    p.add_argument("--from", dest="z_from", type=_finite, required=True, metavar="Z0", help="start depth, m")
+    p.add_argument("--to", dest="z_to", type=_finite, required=True, metavar="Z5", help="target depth, m")
+    _add_vehicle_options(p)
+    p.add_argument("--nodes", type=int, nargs="+", default=[50, 100, 200, 400], metavar="N",
+                   help="shooting intervals in the buoyancy phase (default 50 100 200 400)")
+    p.set_defaults(func=cmd_verify)
 
     p = sub.add_parser("figures", help="write the paper's figures (2, 5-10) and the exact-vs-paper comparison")
     p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR", help="output directory")
