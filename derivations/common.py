@@ -113,11 +113,3 @@ def check_numeric(residual: Callable[[dict], mpmath.mpf], points: list[dict], wh
                 raise DerivationError(f"numerical check failed: {what}: residual {mpmath.nstr(r, 5)} at {pt}")
     _CHECKS.append(what)
     return worst
-
-
-def latex(expr: sp.Expr) -> str:
-    return sp.latex(expr)
-
-
-def eq_latex(lhs: str, rhs: sp.Expr | str) -> str:
-    return f"{lhs} = {rhs if isinstance(rhs, str) else sp.latex(rhs)}"

@@ -35,18 +35,10 @@ w1 = sp.Symbol("w1", nonnegative=True)
 dz_up_s = sp.Symbol("dz_up", nonnegative=True)
 
 
-def _scaled(fun_vals: dict, L: sp.Symbol) -> dict:
-    """Map unscaled f, f', g, g' (Functions of X) to scaled kernel symbols times exp(L)."""
-    return {k: v * sp.exp(L) for k, v in fun_vals.items()}
-
-
-def ramp_through_parts(X: sp.Expr, beta: sp.Expr, scale: str):
-    """w4/V_s and ln(g' + beta g) for a falling ramp of Airy length X (see ramp.ramp_through)."""
-    del scale
-    Fd = F_d
+def ramp_through_parts(beta: sp.Expr):
+    """w4/V_s, ln(g' + beta g) and M = g' + beta g of the falling ramp in its scaled kernel values."""
     M = 1 + Gpm1_d + beta * G_d  # scaled g' + beta g
-    N = Fp_d + beta * Fd
-    return N / M, L_d + sp.log(M), M, N
+    return (Fp_d + beta * F_d) / M, L_d + sp.log(M), M
 
 
 def _down_partials(X, beta):
@@ -131,7 +123,7 @@ def hold_residual() -> dict[str, sp.Expr]:
     LCR = sp.Function("log_cosh_ratio")
     w3 = V * (th + sp.tanh(u)) / (1 + th * sp.tanh(u))
     beta = w3 / V_d
-    r, lnM, M, N = ramp_through_parts(X_d, beta, "d")
+    r, lnM, M = ramp_through_parts(beta)
     w4 = V_d * r
     R = dz_up_s + a / b * LCR(u, th) + a / b * lnM + brake_distance(w4) - D
     # derivative by the chain rule with the derived partials
@@ -163,7 +155,7 @@ def peak_distance() -> dict[str, sp.Expr]:
     rho_u = Fp_u / F_u  # f'/f at X_u
     w_P = V_u * rho_u
     beta = w_P / V_d
-    r, lnM, M, N = ramp_through_parts(X_d, beta, "d")
+    r, lnM, M = ramp_through_parts(beta)
     w4 = V_d * r
     dist = dz_up + a / b * lnM + brake_distance(w4)
     # chain rule: d ln f/dX = f'/f, d(f'/f)/dX = X - (f'/f)^2 (Riccati of Y''=XY)
@@ -188,7 +180,6 @@ def peak_distance() -> dict[str, sp.Expr]:
 def junction_oracle_checks(n: int = 3) -> None:
     """dDist/dP and dR/dtau against 30-digit central differences with mpmath's Airy functions."""
     pk = peak_distance()
-    ho = hold_residual()
     c1, c2 = mpmath.airyai(0), -mpmath.airyai(0, 1)
 
     def kernel(X):
@@ -225,7 +216,6 @@ def junction_oracle_checks(n: int = 3) -> None:
         return abs(fd - mpmath.mpf(str(dd))) / abs(fd)
 
     check_numeric(res, pts, "peak dDist/dP vs central difference", tol=1e-15)
-    del ho
 
 
 def hold_oracle_check(n: int = 3) -> None:

@@ -71,10 +71,13 @@ def airy_scaling() -> tuple[sp.Expr, sp.Expr]:
     T_s, V_s = airy_scales()
     tz = sp.Symbol("t_zero", real=True)
     xt = (t - tz) / T_s
-    # y(t) = Y(x(t)); y_tt = Y''(x)/T_s^2 with Y'' = x Y must equal (b/a^2) F y.
-    ytt = x * Y(x) / T_s**2
-    check_zero((ytt - b / a**2 * c * (t - tz) * Y(x)).subs(t, tz + x * T_s),
-               "Airy scaling: y''=(b c/a^2)(t-t_zero) y becomes Y''=xY")
+    # y(t) = Y(x(t)): SymPy's chain rule gives Y''(x) x'^2; replace Y''(x) by x Y(x) (Airy's equation)
+    ytt = Y(xt).diff(t, 2)
+    ytt = ytt.replace(lambda e: isinstance(e, sp.Subs) and isinstance(e.expr, sp.Derivative)
+                      and e.expr.derivative_count == 2,
+                      lambda e: (e.variables[0] * Y(e.variables[0])).subs(e.variables[0], e.point[0]))
+    check_zero(ytt - b / a**2 * c * (t - tz) * Y(xt),
+               "Airy scaling: y(t) = Y((t - t_zero)/T_s) solves y''=(b c/a^2)(t-t_zero) y when Y''=xY")
     # reversed time: w(t) = -(a/b) k'(tau)/k with tau = t_end - t
     tau = sp.Symbol("tau", real=True)
     k = sp.Function("k")(tau)
@@ -242,12 +245,10 @@ def asymptotic_ode(sign: int) -> sp.Expr:
     res = Yexpr.diff(xx, 2) - xx * Yexpr
     # divide by the common factor and express in xi
     res = sp.simplify(res / (xx ** sp.Rational(3, 4) * sp.exp(sign * xi_x)))
-    u = sp.Function("u")
     res = res.subs(xx, (sp.Rational(3, 2) * xi) ** sp.Rational(2, 3))
     res = sp.simplify(res.doit())
     expected = sp.Function("S")(xi).diff(xi, 2) + 2 * sign * S(xi).diff(xi) + sp.Rational(5, 36) / xi**2 * S(xi)
     check_zero(sp.simplify(res - expected), f"Airy WKB substitution, sign {sign:+d}")
-    del u
     return expected
 
 

@@ -88,7 +88,6 @@ def airy_asymptotic_block() -> Block:
     res = pipeline.derive_all()["asymptotic"]
     zeta = res["zeta"]
     q = sp.Symbol("q", positive=True)  # x^(1/4)
-    xi_ = sp.Symbol("xi", positive=True)
     zs = sp.Symbol("zeta", positive=True)
 
     def hz(poly):

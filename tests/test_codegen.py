@@ -2,7 +2,6 @@
 with the NumPy module and with the symbolic expressions evaluated at 30 digits."""
 import os
 import re
-import pathlib
 import random
 import shutil
 import subprocess
@@ -119,8 +118,9 @@ def test_every_generated_file_has_the_one_preamble():
         text = (GEN / rel).read_text()
         assert text.startswith(emit.preamble(template, "/*" if lang == "c" else "#")), rel
         assert "Do not edit by hand" in text
-        for word in ("2025", "2026", "sympy 1.", "SymPy 1."):
-            assert word not in text.split("\n", 3)[0:3].__str__(), rel
+        head = "".join(text.splitlines(True)[:4])
+        for word in ("2025", "2026", "sympy 1.", "SymPy 1.", "version"):  # no dates, no tool versions
+            assert word not in head, rel
 
 
 # --------------------------------------------------------------------------- the C

@@ -89,7 +89,7 @@ def test_truncation_bound_really_bounds():
     fk, _ = ramp.maclaurin_coefficients(K)
     X = mpmath.mpf(ramp.X_SWITCH)
     with mpmath.workdps(50):
-        c1, c2 = mpmath.airyai(0), -mpmath.airyai(0, 1)
+        c1 = mpmath.airyai(0)
         f_true = (mpmath.airybi(X) / mpmath.sqrt(3) + mpmath.airyai(X)) / (2 * c1)
         f_trunc = sum(mpmath.mpf(q.numerator) / q.denominator * X ** (3 * k) for k, q in enumerate(fk))
         rel = (f_true - f_trunc) / f_true

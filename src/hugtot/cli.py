@@ -160,13 +160,17 @@ def cmd_verify(args) -> int:
     return 0
 
 
+def _add_move_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--from", dest="z_from", type=_finite, required=True, metavar="Z0", help="start depth, m (down positive)")
+    p.add_argument("--to", dest="z_to", type=_finite, required=True, metavar="Z5", help="target depth, m (down positive)")
+    _add_vehicle_options(p)
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = _Parser(prog="hugtot", description="Exact time-optimal depth control of hybrid underwater gliders (SI units).")
     sub = ap.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
     p = sub.add_parser("plan", help="plan the time-optimal move between two depths")
-    p.add_argument("--from", dest="z_from", type=_finite, required=True, metavar="Z0", help="start depth, m (down positive)")
-    p.add_argument("--to", dest="z_to", type=_finite, required=True, metavar="Z5", help="target depth, m (down positive)")
-    _add_vehicle_options(p)
+    _add_move_options(p)
     p.add_argument("--method", choices=("exact", "paper"), default="exact",
                    help="exact closed form (default) or the paper's approximate recipe")
     p.add_argument("--backend", choices=("numpy", "c"), default="numpy", help="generated Python (default) or C")
@@ -177,9 +181,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_plan)
 
     p = sub.add_parser("simulate", help="track the plan with the sliding mode controller in closed loop")
-    p.add_argument("--from", dest="z_from", type=_finite, required=True, metavar="Z0", help="start depth, m")
-    p.add_argument("--to", dest="z_to", type=_finite, required=True, metavar="Z5", help="target depth, m")
-    _add_vehicle_options(p)
+    _add_move_options(p)
     p.add_argument("--method", choices=("exact", "paper"), default="exact", help="which plan to track")
     p.add_argument("--disturbance", metavar="EXPR", help="disturbance force in N as an expression of t in s, "
                                                           "e.g. '0.2*sin(2*t/pi)' (the paper's Simulation 2)")
@@ -198,9 +200,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("verify", help="solve the minimum-time problem numerically (CasADi) beside the closed form")
-    p.add_argument("--from", dest="z_from", type=_finite, required=True, metavar="Z0", help="start depth, m")
-    p.add_argument("--to", dest="z_to", type=_finite, required=True, metavar="Z5", help="target depth, m")
-    _add_vehicle_options(p)
+    _add_move_options(p)
     p.add_argument("--nodes", type=int, nargs="+", default=[50, 100, 200, 400], metavar="N",
                    help="shooting intervals in the buoyancy phase (default 50 100 200 400)")
     p.set_defaults(func=cmd_verify)
