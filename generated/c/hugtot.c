@@ -631,6 +631,18 @@ size_t hugtot_plan_many(const hugtot_vehicle *v, size_t n, const double *z0, con
     return failed;
 }
 
+size_t hugtot_plan_each(size_t n, const hugtot_vehicle *v, const double *z0, const double *z5,
+                        hugtot_trajectory *out, int *codes)
+{
+    size_t i, failed = 0;
+    for (i = 0; i < n; ++i) {
+        const int code = hugtot_plan(&v[i], z0[i], z5[i], &out[i]);
+        if (codes) codes[i] = code;
+        failed += code != 0;
+    }
+    return failed;
+}
+
 /* ------------------------------------------------------------------ sampler */
 /* What sampling a plan needs besides t, computed once per plan (the falling ramp's P, Q and the
  * hold's entry gap cost kernel evaluations). */

@@ -62,6 +62,10 @@ int hugtot_sample_many(const hugtot_vehicle *v, const hugtot_trajectory *p, size
 size_t hugtot_plan_many(const hugtot_vehicle *v, size_t n, const double *z0, const double *z5,
                         hugtot_trajectory *out, int *codes);
 
+/* n plans, each with its own vehicle v[i] (design sweeps); codes[i] as above. Returns the number of failed plans. */
+size_t hugtot_plan_each(size_t n, const hugtot_vehicle *v, const double *z0, const double *z5,
+                        hugtot_trajectory *out, int *codes);
+
 #ifdef __cplusplus
 }
 #endif

@@ -115,6 +115,25 @@ class CBackend:
         return codes.reshape(shape), {k: buf[k].reshape(shape).copy() for k in FIELDS}
 
     @classmethod
+    def plan_each(cls, params, z0, z5):
+        """One plan per element, vehicle parameters as arrays (a, b, f_max, f_min, c_up, c_down broadcast)."""
+        m = _c()
+        ffi = m.ffi
+        arrays = np.broadcast_arrays(*[np.asarray(p, dtype=float) for p in params], z0, z5)
+        shape = arrays[0].shape
+        flat = [np.ascontiguousarray(a_.ravel()) for a_ in arrays]
+        n = flat[0].size
+        veh = np.zeros(n, dtype=np.dtype([(k, "f8") for k in ("a", "b", "f_max", "f_min", "c_up", "c_down")]))
+        for k, col in zip(veh.dtype.names, flat[:6]):
+            veh[k] = col
+        buf = np.zeros(n, dtype=np.dtype([("regime", "i4"), ("direction", "i4")] + [(k, "f8") for k in FIELDS[2:]]))
+        codes = np.zeros(n, dtype=np.intc)
+        m.lib.hugtot_plan_each(n, ffi.cast("hugtot_vehicle *", ffi.from_buffer(veh)), ffi.from_buffer("double[]", flat[6]),
+                               ffi.from_buffer("double[]", flat[7]), ffi.cast("hugtot_trajectory *", ffi.from_buffer(buf)),
+                               ffi.from_buffer("int[]", codes))
+        return codes.reshape(shape), {k: buf[k].reshape(shape).copy() for k in FIELDS}
+
+    @classmethod
     def sample(cls, v, traj, t):
         m = _c()
         ffi = m.ffi

@@ -30,18 +30,20 @@ def _finite(text: str) -> float:
     return v
 
 
-def _add_vehicle_options(p: argparse.ArgumentParser) -> None:
+def _add_vehicle_options(p: argparse.ArgumentParser, skip=()) -> None:
     p.add_argument("--vehicle", default="paper", metavar="paper|FILE.toml",
                    help="the paper's vehicle (default) or a TOML file with a [vehicle] table of a, b, f_max, f_min, "
                         "c_up, c_down (SI units)")
     for name, (desc, _) in PARAMETERS.items():
+        if name in skip:
+            continue
         p.add_argument("--" + name.replace("_", "-"), dest=name, type=_finite, metavar="X",
                        help=f"override {desc}")
 
 
 def vehicle_from_args(args) -> Vehicle:
     base = PAPER_VEHICLE if args.vehicle == "paper" else Vehicle.from_toml(args.vehicle)
-    return base.replace(**{k: getattr(args, k) for k in PARAMETERS})
+    return base.replace(**{k: getattr(args, k, None) for k in PARAMETERS})
 
 
 def _table(traj) -> str:
@@ -160,6 +162,44 @@ def cmd_verify(args) -> int:
     return 0
 
 
+def _range(text: str) -> tuple[float, float]:
+    try:
+        lo, hi = (float(x) for x in text.split(":"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a range A:B: {text!r}") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+        raise argparse.ArgumentTypeError(f"need finite 0 < A < B: {text!r}")
+    return lo, hi
+
+
+def cmd_size(args) -> int:
+    from .sizing import VARY, size
+
+    v = vehicle_from_args(args)
+    r = size(v, args.z_from, args.z_to, args.deadline, args.vary)
+    unit = VARY[args.vary].split(", ")[-1].split(" ")[0]
+    if r.value is None:
+        print(f"no {args.vary} reaches {args.z_to:g} m by {args.deadline:g} s: the fastest arrival over "
+              f"{r.searched[0]:.3g}..{r.searched[1]:.3g} {unit} is {r.best_arrival:.6f} s")
+        return 1
+    print(f"smallest {args.vary} for {args.z_from:g} m -> {args.z_to:g} m by {args.deadline:g} s: "
+          f"{r.value:.6g} {unit} (arrival {r.arrival:.6f} s)")
+    return 0
+
+
+def cmd_sweep(args) -> int:
+    import numpy as np
+
+    from .sizing import sweep_figure
+
+    v = vehicle_from_args(args)
+    F = np.linspace(*args.f_max_range, args.n)
+    T = np.linspace(*args.ramp_time, args.n)
+    path = sweep_figure(v, args.z_from, args.z_to, F, T, args.out, deadline=args.deadline)
+    print(f"wrote {path}")
+    return 0
+
+
 def _add_move_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--from", dest="z_from", type=_finite, required=True, metavar="Z0", help="start depth, m (down positive)")
     p.add_argument("--to", dest="z_to", type=_finite, required=True, metavar="Z5", help="target depth, m (down positive)")
@@ -204,6 +244,28 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--nodes", type=int, nargs="+", default=[50, 100, 200, 400], metavar="N",
                    help="shooting intervals in the buoyancy phase (default 50 100 200 400)")
     p.set_defaults(func=cmd_verify)
+
+    p = sub.add_parser("size", help="smallest f_max, buoyancy rate or thruster force that meets a deadline")
+    p.add_argument("--from", dest="z_from", type=_finite, default=0.0, metavar="Z0", help="start depth, m (default 0)")
+    p.add_argument("--to", dest="z_to", type=_finite, required=True, metavar="Z5", help="target depth, m")
+    p.add_argument("--deadline", type=_finite, required=True, metavar="T", help="arrival deadline, s")
+    p.add_argument("--vary", choices=("f_max", "c", "f_min"), required=True,
+                   help="f_max (N), c (N/s, sets c_up = c_down) or f_min (its magnitude, N)")
+    _add_vehicle_options(p)
+    p.set_defaults(func=cmd_size)
+
+    p = sub.add_parser("sweep", help="contour plot of the arrival time over f_max and ramp time")
+    p.add_argument("--from", dest="z_from", type=_finite, default=0.0, metavar="Z0", help="start depth, m (default 0)")
+    p.add_argument("--to", dest="z_to", type=_finite, required=True, metavar="Z5", help="target depth, m")
+    p.add_argument("--f-max", dest="f_max_range", type=_range, required=True, metavar="A:B",
+                   help="range of the largest net buoyancy force, N")
+    p.add_argument("--ramp-time", type=_range, required=True, metavar="C:D",
+                   help="range of the buoyancy ramp time f_max/c, s (c_up = c_down = c)")
+    p.add_argument("--n", type=int, default=60, help="grid points per axis (default 60)")
+    p.add_argument("--deadline", type=_finite, metavar="T", help="draw the contour of this arrival time, s")
+    p.add_argument("--out", type=pathlib.Path, required=True, metavar="FILE.png", help="output figure")
+    _add_vehicle_options(p, skip=("f_max", "c_up", "c_down"))  # those are the swept axes
+    p.set_defaults(func=cmd_sweep)
 
     p = sub.add_parser("figures", help="write the paper's figures (2, 5-10) and the exact-vs-paper comparison")
     p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR", help="output directory")

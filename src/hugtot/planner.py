@@ -39,15 +39,36 @@ def plan(vehicle: Vehicle, z_from: float, z_to: float, method: str = "exact", ba
     return Trajectory.from_values(v, method, backend, values, extra)
 
 
-def plan_many(vehicle: Vehicle, z_from, z_to, backend: str = "c") -> dict:
-    """Plans for arrays of moves (broadcast together): a dict of arrays with the Trajectory fields."""
+def plan_many(vehicle: Vehicle, z_from, z_to, backend: str = "c", **vary) -> dict:
+    """Plans for arrays of moves (broadcast together): a dict of arrays with the Trajectory fields.
+
+    Vehicle parameters given as keyword arrays (a, b, f_max, f_min, c_up, c_down) override the
+    vehicle's and broadcast with the depths: one plan per element, for design sweeps (C backend).
+    """
     v = _check_vehicle(vehicle)
     z0 = np.asarray(z_from, dtype=float)
     z5 = np.asarray(z_to, dtype=float)
     for name, arr in (("z_from", z0), ("z_to", z5)):
         if not np.all(np.isfinite(arr)):
             raise ParameterError(name, "finite depths, m")
-    codes, fields = backends.get(backend).plan_many(v.astuple(), z0, z5)
+    if vary:
+        from .vehicle import PARAMETERS
+
+        unknown = set(vary) - set(PARAMETERS)
+        if unknown:
+            raise ParameterError(sorted(unknown)[0], "one of " + ", ".join(PARAMETERS))
+        if backends.check_backend(backend) != "c":
+            raise ParameterError("backend", "'c' when vehicle parameters are arrays", backend)
+        params = []
+        for name, (desc, sign) in PARAMETERS.items():
+            arr = np.asarray(vary.get(name, getattr(v, name)), dtype=float)
+            ok = np.isfinite(arr) & ((arr > 0) if sign > 0 else (arr < 0))
+            if not ok.all():
+                raise ParameterError(name, f"finite and {'> 0' if sign > 0 else '< 0'} everywhere ({desc})")
+            params.append(arr)
+        codes, fields = backends.CBackend.plan_each(params, z0, z5)
+    else:
+        codes, fields = backends.get(backend).plan_many(v.astuple(), z0, z5)
     bad = np.nonzero(np.asarray(codes).ravel())[0]
     if bad.size:
         code = int(np.asarray(codes).ravel()[bad[0]])
