@@ -152,6 +152,52 @@ def bi_from_series_block() -> Block:
                  (("bi", s3 * (k["c1"] * (1 + fm1) + k["c2"] * g)), ("bip", s3 * (k["c1"] * fp + k["c2"] * (1 + gpm1)))))
 
 
+def bi_gap_block() -> Block:
+    """sqrt(x) Bi - Bi' in the series range (Bi' ~ sqrt(x) Bi; at most 1.6 digits lost at x = X_SWITCH)."""
+    bi, bip = sp.symbols("bi bip", real=True)
+    return Block("bi_gap", "sqrt(x) Bi - Bi' for x <= X_SWITCH", (x, bi, bip), (("bgap", sp.sqrt(x) * bi - bip),))
+
+
+def ramp_state_block() -> Block:
+    """A rising ramp entered at Airy argument x0 with velocity beta0 V_s, evaluated at x >= x0 (replanning).
+
+    Y = A Ai + B Bi with the constants of ramp.ramp_general_start; in scaled values (Ai = e^-L ai,
+    Bi = e^L bi, dL = L(x) - L(x0) >= 0) Y(x) = pi e^dL [e^-2dL A' ai(x) + B' bi(x)], A' = bi'0 - beta0 bi0,
+    B' = beta0 ai0 - ai'0 > 0. Outputs ln Y (depth gain (a/b) ln Y), rho = Y'/Y (velocity V_s rho) and
+    the gap sqrt(x) - rho without cancellation. Checked against A Ai + B Bi by substitution.
+    """
+    V_s = sp.Symbol("V_s", positive=True)
+    beta0, dL = sp.symbols("beta0 dL", real=True)
+    ai0, aip0, bi0, bip0, ai1, aip1, bi1, bip1, bgap1 = sp.symbols("ai0 aip0 bi0 bip0 ai1 aip1 bi1 bip1 bgap1",
+                                                                    real=True)
+    E = sp.exp(-2 * dL)
+    Ap = bip0 - beta0 * bi0
+    Bp = beta0 * ai0 - aip0
+    den = E * Ap * ai1 + Bp * bi1
+    num = E * Ap * aip1 + Bp * bip1
+    lnY = sp.log(sp.pi) + dL + sp.log(den)
+    rho = num / den
+    rgap = (E * Ap * (sp.sqrt(x) * ai1 - aip1) + Bp * bgap1) / den
+    # substitution check: unscaled Y = A Ai(x) + B Bi(x) with A, B from ramp_general_start
+    gen = pipeline.derive_all()["ramp_general"]
+    L0, L1 = sp.symbols("L0 L1", real=True)
+    Ai0, Aip0, Bi0, Bip0 = sp.symbols("Ai0 Aip0 Bi0 Bip0", real=True)
+    unscaled = {Ai0: sp.exp(-L0) * ai0, Aip0: sp.exp(-L0) * aip0, Bi0: sp.exp(L0) * bi0, Bip0: sp.exp(L0) * bip0}
+    b0 = sp.Symbol("beta0", real=True)
+    A = gen["A"].subs(b0, beta0).subs(unscaled)
+    B = gen["B"].subs(b0, beta0).subs(unscaled)
+    Y = A * sp.exp(-L1) * ai1 + B * sp.exp(L1) * bi1
+    Yp = A * sp.exp(-L1) * aip1 + B * sp.exp(L1) * bip1
+    check_zero(sp.simplify(sp.exp(lnY).subs(dL, L1 - L0) - Y), "ramp from a state: Y in scaled form")
+    check_zero(sp.simplify(rho.subs(dL, L1 - L0) - Yp / Y), "ramp from a state: Y'/Y in scaled form")
+    check_zero(sp.simplify((rgap - (sp.sqrt(x) - rho)).subs(bgap1, sp.sqrt(x) * bi1 - bip1)),
+               "ramp from a state: gap form")
+    del V_s
+    return Block("ramp_state", "a rising ramp from any state (replanning): ln Y, Y'/Y and sqrt(x) - Y'/Y",
+                 (beta0, dL, ai0, aip0, bi0, bip0, x, ai1, aip1, bi1, bip1, bgap1),
+                 (("lnY", lnY), ("rho", rho), ("rgap", rgap)))
+
+
 def taylor_step_block() -> Block:
     rec = pipeline.derive_all()["recurrence"]
     n, cn, cnm1 = sp.symbols("n c_n c_nm1")
@@ -342,7 +388,8 @@ def paper_segment_blocks() -> list[Block]:
 @functools.lru_cache(maxsize=None)
 def blocks() -> dict[str, Block]:
     out = [airy_series_block(), airy_series_block(ramp.X_SHORT, "airy_series_short"), airy_asymptotic_args_block(), airy_asymptotic_block(), fg_from_airy_block(),
-           bi_from_series_block(), series_gap_block(), ai_gap_block(), taylor_step_block(), ramp_scales_block(), ramp_rest_block(),
+           bi_from_series_block(), series_gap_block(), ai_gap_block(), bi_gap_block(), ramp_state_block(),
+           taylor_step_block(), ramp_scales_block(), ramp_rest_block(),
            ramp_through_block(), ramp_down_coeffs_block(), ramp_down_state_block(), *log_cosh_ratio_blocks(),
            hold_args_block(), hold_state_block(), *brake_blocks(), move_constants_block(), hold_residual_block(), *peak_blocks(),
            smc_block(), paper_block(), *paper_segment_blocks()]
@@ -371,6 +418,9 @@ ERRORS = (
     (-9, "NO_CONVERGENCE", "the junction solve did not converge (parameters far outside the tested range)"),
     (-10, "PAPER_SHORT", "the paper's recipe covers only deep moves (its t3 < t2); use the exact method"),
     (-11, "NULL", "a required pointer argument is NULL"),
+    (-12, "STATE", "the state must move toward the target or rest (w >= 0 for a descent) with a buoyancy force "
+                   "between 0 and f_max pushing toward it, all finite"),
+    (-13, "OVERSHOOT", "the target is closer than the minimum stopping distance from this state (overshoot)"),
 )
 
 

@@ -71,7 +71,10 @@ def recorded_calls():
             code, traj = _scalar.plan(*v, z0, z5)
             assert code == 0, (v, z0, z5)
             for t in np.linspace(0, traj["t5"], 9)[1:]:
-                _scalar.sample(*v, traj, float(t))
+                st = _scalar.sample(*v, traj, float(t))
+                code_f, traj_f = _scalar.plan_from(*v, st[0], st[1], st[3], z5)  # replanning from the plan
+                if code_f == 0:
+                    _scalar.sample_from(*v, traj_f, st[1], st[3], 0.25 * traj_f["t1"] + 0.01)
             code_p, traj_p = _scalar.plan_paper(*v, z0, z5)
             if code_p == 0:
                 _vector.sample_paper(*v, z0, z5, np.linspace(0, traj_p["t5"], 23))
@@ -130,7 +133,7 @@ def test_c_compiles_strict_and_needs_only_libm(tmp_path):
     nm = subprocess.run(["nm", str(obj)], capture_output=True, text=True, check=True).stdout.split("\n")
     undefined = {ln.split()[-1] for ln in nm if ln.strip().startswith("U ")}
     libm = {"sqrt", "cbrt", "exp", "expm1", "log", "log1p", "tanh", "tan", "cos", "atan", "fabs", "fmin", "fmax",
-            "pow", "sin", "sinh", "cosh"}
+            "pow", "sin", "sinh", "cosh", "nextafter"}
     assert undefined <= libm, undefined - libm
     writable = [ln for ln in nm if len(ln.split()) == 3 and ln.split()[1] in "BbDdCc"]
     assert writable == [], f"global state: {writable}"

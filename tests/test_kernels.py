@@ -57,11 +57,11 @@ def test_kernels_match_mpmath(module, reference):
         if module == "scalar":
             L, fm1, fp, g, gpm1, rgap = _scalar.airy_fg(x)
             La, ai, aip, agap = _scalar.airy_ai(x)
-            Lb, bi, bip = _scalar.airy_bi(x)
+            Lb, bi, bip, _ = _scalar.airy_bi(x)
         else:
             L, fm1, fp, g, gpm1, rgap = (float(v[0]) for v in _vector.airy_fg(np.array([x])))
             La, ai, aip, agap = (float(v[0]) for v in _vector.airy_ai(np.array([x])))
-            Lb, bi, bip = (float(v[0]) for v in _vector.airy_bi(np.array([x])))
+            Lb, bi, bip, _ = (float(v[0]) for v in _vector.airy_bi(np.array([x])))
         ref = reference[x]
         f = 1.0 + fm1
         vals = {"rho": fp / f, "gp/f": (1.0 + gpm1) / f, "aip/ai": aip / ai, "bip/bi": bip / bi}

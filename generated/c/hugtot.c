@@ -78,6 +78,12 @@ static void bi_from_series(const double fm1, const double fp, const double g, co
     *out_bip = _tmp0*(0.3550280538878172*fp + 0.2588194037928068*gpm1 + 0.2588194037928068);
 }
 
+/* sqrt(x) Bi - Bi' for x <= X_SWITCH (0 temporaries, 4 operations). */
+static double bi_gap(const double x, const double bi, const double bip)
+{
+    return bi*sqrt(x) - bip;
+}
+
 /* segment 5 state r = t5 - t seconds before arrival (eqs. 35-37) (5 temporaries, 20 operations). */
 static void brake_state(const double a, const double b, const double f_min, const double r, double *out_dz_to_go, double *out_w, double *out_wdot)
 {
@@ -342,6 +348,18 @@ static void ramp_scales(const double a, const double b, const double c, double *
     *out_V_s = _tmp0*cbrt(a)/pow(b, 0.6666666666666666);
 }
 
+/* a rising ramp from any state (replanning): ln Y, Y'/Y and sqrt(x) - Y'/Y (4 temporaries, 27 operations). */
+static void ramp_state(const double beta0, const double dL, const double ai0, const double aip0, const double bi0, const double bip0, const double x, const double ai1, const double aip1, const double bi1, const double bip1, const double bgap1, double *out_lnY, double *out_rho, double *out_rgap)
+{
+    const double _tmp0 = ai0*beta0 - aip0;
+    const double _tmp1 = (-beta0*bi0 + bip0)*exp(-2.0*dL);
+    const double _tmp2 = _tmp0*bi1 + _tmp1*ai1;
+    const double _tmp3 = 1.0/(_tmp2);
+    *out_lnY = dL + log(_tmp2) + log(3.141592653589793);
+    *out_rho = _tmp3*(_tmp0*bip1 + _tmp1*aip1);
+    *out_rgap = _tmp3*(_tmp0*bgap1 + _tmp1*(ai1*sqrt(x) - aip1));
+}
+
 /* segment 4 end state from its entry velocity (eqs. 55-59) (2 temporaries, 13 operations). */
 static void ramp_through(const double a, const double b, const double V_s, const double w_in, const double L, const double fm1, const double fp, const double g, const double gpm1, double *out_dz, double *out_w_out)
 {
@@ -427,19 +445,20 @@ static void airy_ai(const double x, double *L, double *ai, double *aip, double *
     }
 }
 
-/* Bi = exp(L) bi, positive terms only. */
-static void airy_bi(const double x, double *L, double *bi, double *bip)
+/* Bi = exp(L) bi and bgap = sqrt(x) bi - bi', positive terms only. */
+static void airy_bi(const double x, double *L, double *bi, double *bip, double *bgap)
 {
     if (x > X_SWITCH) {
-        double q, xi, zeta, ai, aip, agap, bgap;
+        double q, xi, zeta, ai, aip, agap;
         airy_asymptotic_args(x, &q, &xi, &zeta);
-        airy_asymptotic(q, zeta, &ai, &aip, bi, bip, &agap, &bgap);
+        airy_asymptotic(q, zeta, &ai, &aip, bi, bip, &agap, bgap);
         *L = xi;
     } else {
         double fm1, fp, g, gpm1;
         if (x <= X_SHORT) airy_series_short(x, x * x * x, &fm1, &fp, &g, &gpm1);
         else airy_series(x, x * x * x, &fm1, &fp, &g, &gpm1);
         bi_from_series(fm1, fp, g, gpm1, bi, bip);
+        *bgap = bi_gap(x, *bi, *bip);
         *L = 0.0;
     }
 }
@@ -643,6 +662,178 @@ size_t hugtot_plan_each(size_t n, const hugtot_vehicle *v, const double *z0, con
     return failed;
 }
 
+/* ------------------------------------------------------------------ replanning from a moving state */
+typedef struct { double x0, beta0, L0, ai0, aip0, bi0, bip0; } start_t;
+
+static start_t start_of(const consts_t *k, const hugtot_vehicle *v, const double F_, const double w_)
+{
+    start_t st;
+    double agap, Lb, bgap;
+    st.x0 = F_ / (v->c_up * k->T_u);
+    st.beta0 = w_ / k->V_u;
+    airy_ai(st.x0, &st.L0, &st.ai0, &st.aip0, &agap);
+    airy_bi(st.x0, &Lb, &st.bi0, &st.bip0, &bgap);
+    return st;
+}
+
+/* Rising ramp from the start state up to force P: Airy argument, ln Y, Y'/Y, sqrt(x) - Y'/Y. */
+static void ramp_from(const consts_t *k, const hugtot_vehicle *v, const start_t *st, const double P, double *x1,
+                      double *lnY, double *rho, double *rgap)
+{
+    double L1, ai1, aip1, agap1, Lb1, bi1, bip1, bgap1;
+    *x1 = P / (v->c_up * k->T_u);
+    airy_ai(*x1, &L1, &ai1, &aip1, &agap1);
+    airy_bi(*x1, &Lb1, &bi1, &bip1, &bgap1);
+    ramp_state(st->beta0, L1 - st->L0, st->ai0, st->aip0, st->bi0, st->bip0, *x1, ai1, aip1, bi1, bip1, bgap1, lnY, rho,
+               rgap);
+}
+
+typedef struct { double dist, ddist, w_P, w4, dz_up, dz_down, rgap; fg_t kd; } from_t;
+
+static from_t from_parts(const hugtot_vehicle *v, const consts_t *k, const start_t *st, const double P)
+{
+    from_t r;
+    double x1, lnY, rho, X_d = P / (v->c_down * k->T_d);
+    ramp_from(k, v, st, P, &x1, &lnY, &rho, &r.rgap);
+    r.kd = airy_fg(X_d);
+    peak_distance(v->a, v->b, k->V_u, k->V_d, k->V_t, P, x1, X_d, lnY, 0.0, rho, r.kd.L, 1.0 + r.kd.fm1, r.kd.fp, r.kd.g,
+                  r.kd.gpm1, &r.dist, &r.ddist, &r.w_P, &r.w4, &r.dz_up, &r.dz_down);
+    return r;
+}
+
+typedef struct { const hugtot_vehicle *v; consts_t k; start_t st; double D; } from_ctx;
+
+/* Safeguarded Newton on cbrt(Dist(P)) - cbrt(D) over [lo, hi] (as solve(), peak regime from a state). */
+static int solve_from(const from_ctx *c, double lo, double hi, const double guess, double *root)
+{
+    double xk = fmin(fmax(guess, lo), hi);
+    const double scale = c->v->f_max;
+    int it;
+    for (it = 0; it < MAX_ITER; ++it) {
+        const from_t p = from_parts(c->v, &c->k, &c->st, xk);
+        const double cr = cbrt(p.dist), r = cr - cbrt(c->D), dr = p.ddist / (3.0 * cr * cr);
+        double nxt;
+        if (r == 0.0) {
+            *root = xk;
+            return 0;
+        }
+        if (r < 0.0) lo = xk; else hi = xk;
+        nxt = dr > 0.0 ? xk - r / dr : hi + 1.0;
+        if (!(lo < nxt && nxt < hi)) nxt = 0.5 * (lo + hi);
+        if (fabs(nxt - xk) <= 4e-16 * fmax(fabs(nxt), scale) || hi - lo <= 4e-16 * fmax(fabs(hi), scale)) {
+            *root = nxt;
+            return 0;
+        }
+        xk = nxt;
+    }
+    *root = xk;
+    return HUGTOT_E_NO_CONVERGENCE;
+}
+
+int hugtot_plan_from(const hugtot_vehicle *v, const hugtot_state *now, double z5, hugtot_trajectory *out)
+{
+    from_ctx c;
+    from_t rnow, full;
+    double z, w_, F_, d_min, slack, peak, tau = 0.0, w_P, w3, w4, dz_up, dz_hold = 0.0, dz_down, T_brake, D_brake;
+    int code, s, regime;
+    if (!v || !now || !out) return HUGTOT_E_NULL;
+    z = now->z;
+    code = validate(v, z, z5);
+    if (code) return code;
+    if (!isfinite(now->w) || !isfinite(now->f_buoyancy)) return HUGTOT_E_STATE;
+    c.v = v;
+    c.D = fabs(z5 - z);
+    s = z5 > z ? 1 : (z5 < z ? -1 : (now->w > 0 ? 1 : (now->w < 0 ? -1 : (now->f_buoyancy > 0 ? 1
+                                                                                 : (now->f_buoyancy < 0 ? -1 : 0)))));
+    if (s == 0) return hugtot_plan(v, z, z5, out);
+    w_ = s * now->w;
+    F_ = s * now->f_buoyancy;
+    if (!(w_ >= 0.0 && F_ >= 0.0 && F_ <= v->f_max)) return HUGTOT_E_STATE;
+    c.k = move_consts(v);
+    c.st = start_of(&c.k, v, F_, w_);
+    if (F_ == 0.0) { /* no ramp to neutral is left: the brake at once */
+        brake_stop(v->a, v->b, v->f_min, w_, &T_brake, &D_brake);
+        rnow.dist = D_brake;
+        rnow.w_P = rnow.w4 = w_;
+        rnow.dz_up = rnow.dz_down = 0.0;
+    } else {
+        rnow = from_parts(v, &c.k, &c.st, F_);
+    }
+    d_min = rnow.dist;
+    /* the depths are known to an ulp each: a distance within that of the minimum is the minimum */
+    slack = 1e-12 * d_min + 4.0 * ((nextafter(fabs(z), INFINITY) - fabs(z)) + (nextafter(fabs(z5), INFINITY) - fabs(z5)));
+    out->z0 = z;
+    out->z5 = z5;
+    out->direction = s;
+    if (c.D < d_min - slack) {
+        out->regime = HUGTOT_NONE;
+        out->z4 = z + s * d_min; /* where the vehicle stops at the earliest */
+        return HUGTOT_E_OVERSHOOT;
+    }
+    full = from_parts(v, &c.k, &c.st, v->f_max);
+    if (c.D <= d_min + slack || (F_ == v->f_max && c.D <= full.dist)) {
+        regime = HUGTOT_PEAK;
+        peak = F_ + 0.0;
+        w_P = w3 = rnow.w_P;
+        w4 = rnow.w4;
+        dz_up = rnow.dz_up;
+        dz_down = rnow.dz_down;
+    } else if (c.D > full.dist) {
+        solve_ctx h;
+        double R, dR, u, theta, wh, wdh, R0 = full.dist - c.D;
+        regime = HUGTOT_HOLD;
+        peak = v->f_max;
+        h.v = v;
+        h.k = c.k;
+        h.D = c.D;
+        h.kd = full.kd;
+        h.dz_up = full.dz_up;
+        h.w1 = full.w_P;
+        h.theta1 = full.w_P / c.k.V_h;
+        {   /* entered faster than V (theta1 > 1) the residual's slope can dip below V: widen until R(hi) >= 0 */
+            double hi = -R0 / fmin(full.w_P, c.k.V_h), Rh, dRh, w3h, w4h;
+            int k;
+            for (k = 0; k < 64; ++k) {
+                hold_eval(&h, hi, &Rh, &dRh, &w3h, &w4h);
+                if (Rh >= 0.0) break;
+                hi *= 2.0;
+            }
+            code = solve(&h, 1, 0.0, hi, -R0 / c.k.V_h, v->f_max / v->c_up, &tau);
+        }
+        hold_eval(&h, tau, &R, &dR, &w3, &w4);
+        hold_args(v->a, v->b, v->f_max, full.w_P, tau, &u, &theta);
+        hold_state(v->a, v->b, v->f_max, full.w_P, tau, log_cosh_ratio(u, h.theta1), c.k.V_u * full.rgap, &dz_hold, &wh,
+                   &wdh);
+        ramp_through(v->a, v->b, c.k.V_d, w3, full.kd.L, full.kd.fm1, full.kd.fp, full.kd.g, full.kd.gpm1, &dz_down, &w4);
+        w_P = full.w_P;
+        dz_up = full.dz_up;
+    } else {
+        from_t p;
+        regime = HUGTOT_PEAK;
+        code = solve_from(&c, F_, v->f_max, F_ + (v->f_max - F_) * cbrt((c.D - d_min) / (full.dist - d_min)), &peak);
+        p = from_parts(v, &c.k, &c.st, peak);
+        w_P = w3 = p.w_P;
+        w4 = p.w4;
+        dz_up = p.dz_up;
+        dz_down = p.dz_down;
+    }
+    if (code) return code;
+    brake_stop(v->a, v->b, v->f_min, w4, &T_brake, &D_brake);
+    out->regime = regime;
+    out->t1 = (peak - F_) / v->c_up;
+    out->t3 = out->t1 + tau;
+    out->t4 = out->t3 + peak / v->c_down;
+    out->t5 = out->t4 + T_brake;
+    out->z1 = z + s * dz_up;
+    out->z3 = out->z1 + s * dz_hold;
+    out->z4 = out->z3 + s * dz_down;
+    out->w1 = s * w_P;
+    out->w3 = s * w3;
+    out->w4 = s * w4;
+    out->peak_force = peak;
+    return 0;
+}
+
 /* ------------------------------------------------------------------ sampler */
 /* What sampling a plan needs besides t, computed once per plan (the falling ramp's P, Q and the
  * hold's entry gap cost kernel evaluations). */
@@ -651,7 +842,7 @@ typedef struct { double T_u, V_u, T_d, V_d, w_gap, P, Q, LX; } prep_t;
 static prep_t prepare(const hugtot_vehicle *v, const hugtot_trajectory *p)
 {
     prep_t k;
-    double X, aiX, aipX, agX, LbX, biX, bipX;
+    double X, aiX, aipX, agX, LbX, biX, bipX, bgX;
     ramp_scales(v->a, v->b, v->c_up, &k.T_u, &k.V_u);
     ramp_scales(v->a, v->b, v->c_down, &k.T_d, &k.V_d);
     k.w_gap = 0.0;
@@ -665,19 +856,20 @@ static prep_t prepare(const hugtot_vehicle *v, const hugtot_trajectory *p)
     }
     X = p->peak_force / (v->c_down * k.T_d);
     airy_ai(X, &k.LX, &aiX, &aipX, &agX);
-    airy_bi(X, &LbX, &biX, &bipX);
+    airy_bi(X, &LbX, &biX, &bipX, &bgX);
     ramp_down_coeffs(k.V_d, fabs(p->w3), aiX, aipX, biX, bipX, &k.P, &k.Q);
     return k;
 }
 
+/* from_rest: before 0 the vehicle rests at z0 (hugtot_sample); otherwise t >= 0 is in a segment. */
 static void sample_prepared(const hugtot_vehicle *v, const hugtot_trajectory *p, const prep_t *k, const double t,
-                            hugtot_state *out)
+                            hugtot_state *out, const int from_rest)
 {
     const double s = (double)p->direction;
     double dz, w, wdot;
     out->z = p->z0;
     out->w = out->w_dot = out->f_buoyancy = out->f_thrust = 0.0;
-    if (p->regime == HUGTOT_NONE || t <= 0.0) return;
+    if (p->regime == HUGTOT_NONE || (from_rest && t <= 0.0)) return;
     if (t >= p->t5) {
         out->z = p->z5;
         return;
@@ -698,9 +890,9 @@ static void sample_prepared(const hugtot_vehicle *v, const hugtot_trajectory *p,
         out->f_buoyancy = s * p->peak_force;
     } else if (t < p->t4) {
         const double x = (p->t4 - t) / k->T_d;
-        double Lx, ai, aip, agap, Lbx, bi, bip;
+        double Lx, ai, aip, agap, Lbx, bi, bip, bgap;
         airy_ai(x, &Lx, &ai, &aip, &agap);
-        airy_bi(x, &Lbx, &bi, &bip);
+        airy_bi(x, &Lbx, &bi, &bip, &bgap);
         ramp_down_state(v->a, v->b, k->T_d, k->V_d, x, k->P, k->Q, k->LX - Lx, ai, aip, bi, bip, agap, &dz, &w, &wdot);
         out->z = p->z3 + s * dz;
         out->f_buoyancy = s * v->c_down * (p->t4 - t);
@@ -718,7 +910,7 @@ int hugtot_sample(const hugtot_vehicle *v, const hugtot_trajectory *p, double t,
     prep_t k;
     if (!v || !p || !out) return HUGTOT_E_NULL;
     k = prepare(v, p);
-    sample_prepared(v, p, &k, t, out);
+    sample_prepared(v, p, &k, t, out, 1);
     return 0;
 }
 
@@ -731,13 +923,51 @@ int hugtot_sample_many(const hugtot_vehicle *v, const hugtot_trajectory *p, size
     if (!v || !p || !t || !z || !w || !w_dot || !f_buoyancy || !f_thrust) return HUGTOT_E_NULL;
     k = prepare(v, p);
     for (i = 0; i < n; ++i) {
-        sample_prepared(v, p, &k, t[i], &st);
+        sample_prepared(v, p, &k, t[i], &st, 1);
         z[i] = st.z;
         w[i] = st.w;
         w_dot[i] = st.w_dot;
         f_buoyancy[i] = st.f_buoyancy;
         f_thrust[i] = st.f_thrust;
     }
+    return 0;
+}
+
+int hugtot_sample_from(const hugtot_vehicle *v, const hugtot_state *start, const hugtot_trajectory *p, double t,
+                       hugtot_state *out)
+{
+    consts_t k;
+    start_t st;
+    double x1, lnY, rho, rgap, dz, w, wdot, w_gap;
+    const double s = p ? (double)p->direction : 0.0;
+    if (!v || !start || !p || !out) return HUGTOT_E_NULL;
+    if (p->regime == HUGTOT_NONE) return hugtot_sample(v, p, t, out);
+    t = fmax(t, 0.0); /* before t0 = 0: the state the plan starts from */
+    if (t >= p->t3) { /* ramp down, brake and rest depend on w3 only */
+        const prep_t pr = prepare(v, p);
+        sample_prepared(v, p, &pr, t, out, 0);
+        return 0;
+    }
+    k = move_consts(v);
+    st = start_of(&k, v, s * start->f_buoyancy, s * start->w);
+    out->f_thrust = 0.0;
+    if (t < p->t1) {
+        const double F = s * start->f_buoyancy + v->c_up * t;
+        ramp_from(&k, v, &st, F, &x1, &lnY, &rho, &rgap);
+        ramp_rest(v->a, v->b, k.T_u, k.V_u, x1, lnY, 0.0, rho, rgap, &dz, &w, &wdot, &w_gap);
+        out->z = p->z0 + s * dz;
+        out->f_buoyancy = s * F;
+    } else {
+        const double w1 = fabs(p->w1);
+        double u, theta;
+        ramp_from(&k, v, &st, p->peak_force, &x1, &lnY, &rho, &rgap);
+        hold_args(v->a, v->b, v->f_max, w1, t - p->t1, &u, &theta);
+        hold_state(v->a, v->b, v->f_max, w1, t - p->t1, log_cosh_ratio(u, theta), k.V_u * rgap, &dz, &w, &wdot);
+        out->z = p->z1 + s * dz;
+        out->f_buoyancy = s * p->peak_force;
+    }
+    out->w = s * w;
+    out->w_dot = s * wdot;
     return 0;
 }
 
@@ -827,6 +1057,8 @@ const char *hugtot_strerror(int code)
     case HUGTOT_E_NO_CONVERGENCE: return "the junction solve did not converge (parameters far outside the tested range)";
     case HUGTOT_E_PAPER_SHORT: return "the paper's recipe covers only deep moves (its t3 < t2); use the exact method";
     case HUGTOT_E_NULL: return "a required pointer argument is NULL";
+    case HUGTOT_E_STATE: return "the state must move toward the target or rest (w >= 0 for a descent) with a buoyancy force between 0 and f_max pushing toward it, all finite";
+    case HUGTOT_E_OVERSHOOT: return "the target is closer than the minimum stopping distance from this state (overshoot)";
     default: return "unknown hugtot error code";
     }
 }

@@ -28,6 +28,8 @@ extern "C" {
 #define HUGTOT_E_NO_CONVERGENCE (-9) /* the junction solve did not converge (parameters far outside the tested range) */
 #define HUGTOT_E_PAPER_SHORT (-10) /* the paper's recipe covers only deep moves (its t3 < t2); use the exact method */
 #define HUGTOT_E_NULL (-11) /* a required pointer argument is NULL */
+#define HUGTOT_E_STATE (-12) /* the state must move toward the target or rest (w >= 0 for a descent) with a buoyancy force between 0 and f_max pushing toward it, all finite */
+#define HUGTOT_E_OVERSHOOT (-13) /* the target is closer than the minimum stopping distance from this state (overshoot) */
 
 typedef struct { double a, b, f_max, f_min, c_up, c_down; } hugtot_vehicle;
 typedef struct {
@@ -62,6 +64,13 @@ int hugtot_sample_many(const hugtot_vehicle *v, const hugtot_trajectory *p, size
 size_t hugtot_plan_many(const hugtot_vehicle *v, size_t n, const double *z0, const double *z5,
                         hugtot_trajectory *out, int *codes);
 
+/* The same policy from a moving state (depth now->z, velocity now->w, net buoyancy now->f_buoyancy), times
+ * counted from that state. HUGTOT_E_OVERSHOOT when z5 is closer than the minimum stopping distance; then
+ * out->z4 is the depth where the vehicle stops at the earliest. */
+int hugtot_plan_from(const hugtot_vehicle *v, const hugtot_state *now, double z5, hugtot_trajectory *out);
+/* hugtot_sample of a plan made by hugtot_plan_from from the state `start`. */
+int hugtot_sample_from(const hugtot_vehicle *v, const hugtot_state *start, const hugtot_trajectory *p, double t,
+                       hugtot_state *out);
 /* n plans, each with its own vehicle v[i] (design sweeps); codes[i] as above. Returns the number of failed plans. */
 size_t hugtot_plan_each(size_t n, const hugtot_vehicle *v, const double *z0, const double *z5,
                         hugtot_trajectory *out, int *codes);

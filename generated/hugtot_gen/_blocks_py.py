@@ -64,6 +64,11 @@ def bi_from_series(fm1, fp, g, gpm1):
     return _bi, _bip
 
 
+def bi_gap(x, bi, bip):
+    """sqrt(x) Bi - Bi' for x <= X_SWITCH (0 temporaries, 4 operations)."""
+    return bi*math.sqrt(x) - bip
+
+
 def brake_state(a, b, f_min, r):
     """segment 5 state r = t5 - t seconds before arrival (eqs. 35-37) (5 temporaries, 20 operations)."""
     _tmp0 = 1.0/(a)
@@ -400,6 +405,18 @@ def ramp_scales(a, b, c):
     _T_s = a**0.6666666666666666/(_tmp0*math.cbrt(b))
     _V_s = _tmp0*math.cbrt(a)/b**0.6666666666666666
     return _T_s, _V_s
+
+
+def ramp_state(beta0, dL, ai0, aip0, bi0, bip0, x, ai1, aip1, bi1, bip1, bgap1):
+    """a rising ramp from any state (replanning): ln Y, Y'/Y and sqrt(x) - Y'/Y (4 temporaries, 27 operations)."""
+    _tmp0 = ai0*beta0 - aip0
+    _tmp1 = (-beta0*bi0 + bip0)*math.exp(-2.0*dL)
+    _tmp2 = _tmp0*bi1 + _tmp1*ai1
+    _tmp3 = 1.0/(_tmp2)
+    _lnY = dL + math.log(_tmp2) + math.log(3.141592653589793)
+    _rho = _tmp3*(_tmp0*bip1 + _tmp1*aip1)
+    _rgap = _tmp3*(_tmp0*bgap1 + _tmp1*(ai1*math.sqrt(x) - aip1))
+    return _lnY, _rho, _rgap
 
 
 def ramp_through(a, b, V_s, w_in, L, fm1, fp, g, gpm1):

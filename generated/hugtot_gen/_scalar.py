@@ -35,6 +35,8 @@ E_Z5 = -8
 E_NO_CONVERGENCE = -9
 E_PAPER_SHORT = -10
 E_NULL = -11
+E_STATE = -12
+E_OVERSHOOT = -13
 MESSAGES = {
     -1: "a (mass plus added mass) must be finite and > 0 kg",
     -2: "b (quadratic damping) must be finite and > 0 kg/m",
@@ -47,6 +49,8 @@ MESSAGES = {
     -9: "the junction solve did not converge (parameters far outside the tested range)",
     -10: "the paper's recipe covers only deep moves (its t3 < t2); use the exact method",
     -11: "a required pointer argument is NULL",
+    -12: "the state must move toward the target or rest (w >= 0 for a descent) with a buoyancy force between 0 and f_max pushing toward it, all finite",
+    -13: "the target is closer than the minimum stopping distance from this state (overshoot)",
 }
 
 
@@ -83,13 +87,13 @@ def airy_ai(x):
 
 
 def airy_bi(x):
-    """(L, bi, bi') with Bi = exp(L) bi (positive terms only)."""
+    """(L, bi, bi', sqrt(x) bi - bi') with Bi = exp(L) bi (positive terms only)."""
     if x > X_SWITCH:
         q, xi, zeta = B.airy_asymptotic_args(x)
-        _, _, bi, bip, _, _ = B.airy_asymptotic(q, zeta)
-        return xi, bi, bip
+        _, _, bi, bip, _, bgap = B.airy_asymptotic(q, zeta)
+        return xi, bi, bip, bgap
     bi, bip = B.bi_from_series(*(B.airy_series_short if x <= X_SHORT else B.airy_series)(x, x * x * x))
-    return 0.0, bi, bip
+    return 0.0, bi, bip, B.bi_gap(x, bi, bip)
 
 
 def log_cosh_ratio(u, theta):
@@ -210,9 +214,14 @@ def plan(a, b, f_max, f_min, c_up, c_down, z0, z5):
 
 def sample(a, b, f_max, f_min, c_up, c_down, traj, t):
     """(z, w, w_dot, f_buoyancy, f_thrust) of a planned trajectory at time t (s)."""
-    s = traj["direction"]
     if traj["regime"] == NONE or t <= 0.0:
         return traj["z0"], 0.0, 0.0, 0.0, 0.0
+    return _segments(a, b, f_max, f_min, c_up, c_down, traj, t)
+
+
+def _segments(a, b, f_max, f_min, c_up, c_down, traj, t):
+    """The segment of the plan that holds t >= 0; at rest at z5 from t5 on."""
+    s = traj["direction"]
     if t >= traj["t5"]:
         return traj["z5"], 0.0, 0.0, 0.0, 0.0
     t1, t3, t4 = traj["t1"], traj["t3"], traj["t4"]
@@ -232,10 +241,10 @@ def sample(a, b, f_max, f_min, c_up, c_down, traj, t):
         X = traj["peak_force"] / (c_down * T_d)
         x = (t4 - t) / T_d
         LX, aiX, aipX, _ = airy_ai(X)
-        _, biX, bipX = airy_bi(X)
+        _, biX, bipX, _ = airy_bi(X)
         P, Q = B.ramp_down_coeffs(V_d, abs(traj["w3"]), aiX, aipX, biX, bipX)
         Lx, ai, aip, agap = airy_ai(x)
-        _, bi, bip = airy_bi(x)
+        _, bi, bip, _ = airy_bi(x)
         dz, w, wdot = B.ramp_down_state(a, b, T_d, V_d, x, P, Q, LX - Lx, ai, aip, bi, bip, agap)
         return traj["z3"] + s * dz, s * w, s * wdot, s * c_down * (t4 - t), 0.0
     dz_to_go, w, wdot = B.brake_state(a, b, f_min, traj["t5"] - t)
@@ -285,6 +294,143 @@ def plan_paper(a, b, f_max, f_min, c_up, c_down, z0, z5):
     traj = dict(zip(FIELDS, values))
     traj.update(t2=t2, z5_exact_dynamics=z0 + direction * d_stop, t5_exact_dynamics=t_stop)
     return 0, traj
+
+
+def _ramp_from(K, c_up, x0, beta0, k0, P):
+    """Rising ramp from Airy argument x0 (velocity beta0 V_u, kernels k0 at x0) up to force P."""
+    T_u = K[0]
+    x1 = P / (c_up * T_u)
+    L1, ai1, aip1, _ = airy_ai(x1)
+    _, bi1, bip1, bgap1 = airy_bi(x1)
+    L0, ai0, aip0, bi0, bip0 = k0
+    lnY, rho, rgap = B.ramp_state(beta0, L1 - L0, ai0, aip0, bi0, bip0, x1, ai1, aip1, bi1, bip1, bgap1)
+    return x1, lnY, rho, rgap
+
+
+def _from_parts(a, b, K, c_up, c_down, x0, beta0, k0, P):
+    """Distance (and its derivative) of the policy from a state with peak force P, and its ramp."""
+    _, V_u, T_d, V_d, _, _, V_t = K
+    x1, lnY, rho, rgap = _ramp_from(K, c_up, x0, beta0, k0, P)
+    L_d, fm1_d, fp_d, g_d, gpm1_d, _ = kd = airy_fg(P / (c_down * T_d))
+    parts = B.peak_distance(a, b, V_u, V_d, V_t, P, x1, P / (c_down * T_d), lnY, 0.0, rho, L_d, 1.0 + fm1_d, fp_d,
+                            g_d, gpm1_d)
+    return parts, x1, rho, rgap, kd
+
+
+def plan_from(a, b, f_max, f_min, c_up, c_down, z, w, F0, z5):
+    """(code, trajectory dict) of the policy from a moving state (z, w, net buoyancy F0); t0 = 0 there.
+
+    On E_OVERSHOOT the dict holds 'min_stop', the minimum stopping distance from the state, m.
+    """
+    code = validate(a, b, f_max, f_min, c_up, c_down, z, z5)
+    if code:
+        return code, None
+    if not (math.isfinite(w) and math.isfinite(F0)):
+        return E_STATE, None
+    D = abs(z5 - z)
+    s = (z5 > z) - (z5 < z) or (w > 0) - (w < 0) or (F0 > 0) - (F0 < 0)
+    if s == 0:  # at rest, neutral, on target
+        return plan(a, b, f_max, f_min, c_up, c_down, z, z5)
+    w_, F_ = s * w, s * F0
+    if not (w_ >= 0.0 and 0.0 <= F_ <= f_max):
+        return E_STATE, None
+    K = B.move_constants(a, b, f_max, f_min, c_up, c_down)
+    T_u, V_u, T_d, V_d, V_h, k_h, V_t = K
+    x0, beta0 = F_ / (c_up * T_u), w_ / V_u
+    L0, ai0, aip0, _ = airy_ai(x0)
+    _, bi0, bip0, _ = airy_bi(x0)
+    k0 = (L0, ai0, aip0, bi0, bip0)
+
+    def reverse_now():  # P = F_: no rise, the ramp to neutral (if any) starts at once, then the brake
+        if F_ == 0.0:
+            return (B.brake_stop(a, b, f_min, w_)[1], 0.0, w_, w_, 0.0, 0.0), None, None, None, None
+        return _from_parts(a, b, K, c_up, c_down, x0, beta0, k0, F_)
+
+    now = reverse_now()
+    d_min = now[0][0]
+    # the depths are known to an ulp each: a distance within that of the minimum is the minimum
+    slack = 1e-12 * d_min + 4.0 * (math.ulp(z) + math.ulp(z5))
+    if D < d_min - slack:
+        return E_OVERSHOOT, {"min_stop": d_min}
+    (d_full, _, w_P, w4, dz_up, dz_down), x1, rho, rgap, kd = _from_parts(a, b, K, c_up, c_down, x0, beta0, k0, f_max)
+    tau, dz_hold = 0.0, 0.0
+    if D <= d_min + slack or F_ == f_max and D <= d_full:  # the minimum stopping distance: reverse now
+        regime, peak = PEAK, F_ + 0.0  # (+ 0.0: no negative zero)
+        _, _, w_P, w4, dz_up, dz_down = now[0]
+        w3 = w_P
+    elif D > d_full:
+        regime, peak = HOLD, f_max
+        L_d, fm1_d, fp_d, g_d, gpm1_d, _ = kd
+        theta1 = w_P / V_h
+
+        def residual(tau):
+            u, _ = B.hold_args(a, b, f_max, w_P, tau)
+            R, dR, _, _ = B.hold_residual(a, b, f_max, V_h, k_h, V_d, V_t, dz_up, theta1, tau,
+                                          log_cosh_ratio(u, theta1), L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d, D)
+            return R, dR
+
+        R0 = d_full - D
+        hi = -R0 / min(w_P, V_h)
+        # entered faster than V (theta1 > 1) the residual's slope can dip below V: widen until R(hi) >= 0
+        for _ in range(64):
+            if residual(hi)[0] >= 0.0:
+                break
+            hi *= 2.0
+        tau, code = _solve(residual, 0.0, hi, -R0 / V_h, f_max / c_up)
+        u, _ = B.hold_args(a, b, f_max, w_P, tau)
+        lcr = log_cosh_ratio(u, theta1)
+        _, _, w3, _ = B.hold_residual(a, b, f_max, V_h, k_h, V_d, V_t, dz_up, theta1, tau, lcr,
+                                      L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d, D)
+        dz_hold, _, _ = B.hold_state(a, b, f_max, w_P, tau, lcr, V_u * rgap)
+        dz_down, w4 = B.ramp_through(a, b, V_d, w3, L_d, fm1_d, fp_d, g_d, gpm1_d)
+    else:
+        regime = PEAK
+
+        def residual(P):
+            dist, ddist, _, _, _, _ = _from_parts(a, b, K, c_up, c_down, x0, beta0, k0, P)[0]
+            cr = math.cbrt(dist)
+            return cr - math.cbrt(D), ddist / (3.0 * cr * cr)
+
+        guess = F_ + (f_max - F_) * math.cbrt((D - d_min) / (d_full - d_min))
+        peak, code = _solve(residual, F_, f_max, guess, f_max)
+        _, _, w_P, w4, dz_up, dz_down = _from_parts(a, b, K, c_up, c_down, x0, beta0, k0, peak)[0]
+        w3 = w_P
+    if code:
+        return code, None
+    T_brake, _ = B.brake_stop(a, b, f_min, w4)
+    t1 = (peak - F_) / c_up
+    t3 = t1 + tau
+    t4 = t3 + peak / c_down
+    z1 = z + s * dz_up
+    z3 = z1 + s * dz_hold
+    values = (regime, s, z, z5, t1, t3, t4, t4 + T_brake, z1, z3, z3 + s * dz_down, s * w_P, s * w3, s * w4, peak)
+    return 0, dict(zip(FIELDS, values))
+
+
+def sample_from(a, b, f_max, f_min, c_up, c_down, traj, w0, F0, t):
+    """sample() of a plan made by plan_from from velocity w0 and buoyancy F0: its first ramp and hold differ."""
+    s = traj["direction"]
+    if traj["regime"] == NONE:
+        return sample(a, b, f_max, f_min, c_up, c_down, traj, t)
+    t = max(t, 0.0)  # before t0 = 0: the state the plan starts from
+    if t >= traj["t3"]:  # ramp down, brake and rest depend on w3 only
+        return _segments(a, b, f_max, f_min, c_up, c_down, traj, t)
+    K = B.move_constants(a, b, f_max, f_min, c_up, c_down)
+    T_u, V_u = K[0], K[1]
+    F_ = s * F0
+    x0, beta0 = F_ / (c_up * T_u), s * w0 / V_u
+    L0, ai0, aip0, _ = airy_ai(x0)
+    _, bi0, bip0, _ = airy_bi(x0)
+    k0 = (L0, ai0, aip0, bi0, bip0)
+    if t < traj["t1"]:
+        x, lnY, rho, rgap = _ramp_from(K, c_up, x0, beta0, k0, F_ + c_up * t)
+        dz, w, wdot, _ = B.ramp_rest(a, b, T_u, V_u, x, lnY, 0.0, rho, rgap)
+        return traj["z0"] + s * dz, s * w, s * wdot, s * (F_ + c_up * t), 0.0
+    _, _, _, rgap = _ramp_from(K, c_up, x0, beta0, k0, traj["peak_force"])
+    w1 = abs(traj["w1"])
+    u, theta = B.hold_args(a, b, f_max, w1, t - traj["t1"])
+    dz, w, wdot = B.hold_state(a, b, f_max, w1, t - traj["t1"], log_cosh_ratio(u, theta), V_u * rgap)
+    return traj["z1"] + s * dz, s * w, s * wdot, s * traj["peak_force"], 0.0
 
 
 def smc_force(a_hat, b_hat, lam, phi, D, eta, a_max, z, w, z_d, w_d, wdot_d):

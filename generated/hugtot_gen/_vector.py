@@ -59,13 +59,14 @@ def airy_ai(x):
 
 
 def airy_bi(x):
-    """(L, bi, bi') with Bi = exp(L) bi, elementwise."""
+    """(L, bi, bi', sqrt(x) bi - bi') with Bi = exp(L) bi, elementwise."""
     x = numpy.asarray(x, dtype=float)
     ser, xs, xa = _split(x)
     bi_s, bip_s = B.bi_from_series(*B.airy_series(xs, xs * xs * xs))
     q, xi, zeta = B.airy_asymptotic_args(xa)
-    _, _, bi, bip, _, _ = B.airy_asymptotic(q, zeta)
-    return numpy.where(ser, 0.0, xi), numpy.where(ser, bi_s, bi), numpy.where(ser, bip_s, bip)
+    _, _, bi, bip, _, bgap = B.airy_asymptotic(q, zeta)
+    return (numpy.where(ser, 0.0, xi), numpy.where(ser, bi_s, bi), numpy.where(ser, bip_s, bip),
+            numpy.where(ser, B.bi_gap(xs, bi_s, bip_s), bgap))
 
 
 def log_cosh_ratio(u, theta):
@@ -97,11 +98,11 @@ def ramp_down(a, b, c, F0, w3, r):
     T_s, V_s = B.ramp_scales(a, b, c)
     X = F0 / (c * T_s)
     LX, aiX, aipX, _ = airy_ai(X)
-    _, biX, bipX = airy_bi(X)
+    _, biX, bipX, _ = airy_bi(X)
     P, Q = B.ramp_down_coeffs(V_s, w3, aiX, aipX, biX, bipX)
     x = numpy.asarray(r, dtype=float) / T_s
     Lx, ai, aip, agap = airy_ai(x)
-    _, bi, bip = airy_bi(x)
+    _, bi, bip, _ = airy_bi(x)
     return B.ramp_down_state(a, b, T_s, V_s, x, P, Q, LX - Lx, ai, aip, bi, bip, agap)
 
 

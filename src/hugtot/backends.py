@@ -58,6 +58,19 @@ class NumpyBackend:
         return code, tuple(d[k] for k in FIELDS), {k: d[k] for k in ("t2", "z5_exact_dynamics", "t5_exact_dynamics")}
 
     @staticmethod
+    def plan_from(v, state, z5):
+        code, d = _scalar.plan_from(*v, *state, z5)
+        if code:
+            return code, None, d
+        return code, tuple(d[k] for k in FIELDS), None
+
+    @staticmethod
+    def sample_from(v, traj, state, t):
+        rows = [_scalar.sample_from(*v, traj, state[1], state[2], float(x)) for x in np.ravel(t)]
+        return tuple(np.array(c, dtype=float).reshape(np.shape(t)) for c in zip(*rows)) if rows else \
+            tuple(np.zeros(np.shape(t)) for _ in range(5))
+
+    @staticmethod
     def plan_many(v, z0, z5):
         return _vector.plan_many(*v, z0, z5)
 
@@ -87,6 +100,36 @@ class CBackend:
         out = ffi.new("hugtot_trajectory *")
         code = m.lib.hugtot_plan(cls._vehicle(ffi, v), z0, z5, out)
         return code, (_TRAJ.unpack(ffi.buffer(out)) if code == 0 else None), None
+
+    @classmethod
+    def plan_from(cls, v, state, z5):
+        m = _c()
+        ffi = m.ffi
+        now = ffi.new("hugtot_state *")
+        now.z, now.w, now.f_buoyancy = state
+        out = ffi.new("hugtot_trajectory *")
+        code = m.lib.hugtot_plan_from(cls._vehicle(ffi, v), now, z5, out)
+        if code:
+            return code, None, ({"min_stop": abs(out.z4 - state[0])} if code == _scalar.E_OVERSHOOT else None)
+        return code, _TRAJ.unpack(ffi.buffer(out)), None
+
+    @classmethod
+    def sample_from(cls, v, traj, state, t):
+        m = _c()
+        ffi = m.ffi
+        p = ffi.new("hugtot_trajectory *")
+        for k in FIELDS:
+            setattr(p, k, traj[k])
+        start = ffi.new("hugtot_state *")
+        start.z, start.w, start.f_buoyancy = state
+        st = ffi.new("hugtot_state *")
+        cv = cls._vehicle(ffi, v)
+        flat = np.ravel(np.asarray(t, dtype=float))
+        out = np.empty((5, flat.size))
+        for i, x in enumerate(flat):
+            m.lib.hugtot_sample_from(cv, start, p, x, st)
+            out[:, i] = (st.z, st.w, st.w_dot, st.f_buoyancy, st.f_thrust)
+        return tuple(o.reshape(np.shape(t)) for o in out)
 
     @classmethod
     def plan_paper(cls, v, z0, z5):

@@ -23,7 +23,7 @@ import numpy as np
 from hugtot_gen import _blocks_py
 
 from .disturbance import as_function
-from .errors import ParameterError
+from .errors import HugtotError, ParameterError
 from .trajectory import Trajectory
 from .vehicle import Vehicle, check_number
 
@@ -82,13 +82,11 @@ class SimResult:
         return self.w - self.w_d
 
 
-def _grid(traj: Trajectory, t_end: float, dt: float) -> np.ndarray:
-    """Step points from 0 to t_end that include every switching time exactly."""
-    breaks = [0.0, traj.t1, traj.t3, traj.t4, traj.t5, t_end]
-    if traj.t2 is not None:
-        breaks.append(traj.t2)
-    breaks = sorted({b for b in breaks if 0.0 <= b <= t_end})
-    pieces = [np.array([0.0])]
+def _grid(traj: Trajectory, t_end: float, dt: float, t_start: float = 0.0, offset: float = 0.0) -> np.ndarray:
+    """Step points from t_start to t_end that include every switching time (offset + t_i) exactly."""
+    breaks = [t_start, t_end] + [offset + ti for ti in (traj.t1, traj.t3, traj.t4, traj.t5, traj.t2) if ti is not None]
+    breaks = sorted({b for b in breaks if t_start <= b <= t_end})
+    pieces = [np.array([t_start])]
     for lo, hi in zip(breaks[:-1], breaks[1:]):
         n = max(1, math.ceil((hi - lo) / dt - 1e-9))
         pieces.append(np.linspace(lo, hi, n + 1)[1:])
@@ -119,7 +117,8 @@ class _Progress:
 
 def simulate(vehicle: Vehicle, trajectory: Trajectory, gains: Gains = PAPER_GAINS, disturbance=None,
              actuators: str = "ideal", t_end: float | None = None, dt: float = 0.01, plant: Vehicle | None = None,
-             progress: bool | None = None, align_steps: bool = True) -> SimResult:
+             progress: bool | None = None, align_steps: bool = True,
+             replan_every: float | None = None) -> SimResult:
     """Track ``trajectory`` with the SMC on the plant (default: the planning ``vehicle``).
 
     disturbance: None, a callable of t (s) returning N, or an expression string of t.
@@ -127,6 +126,8 @@ def simulate(vehicle: Vehicle, trajectory: Trajectory, gains: Gains = PAPER_GAIN
     align_steps: steps land on every switching time (default). False gives a uniform grid whose
     steps straddle the switches, as a fixed-step Simulink solver would: the jump of the desired
     acceleration at t4 (by f_min/a) then shows up as a tracking error between t4 and t5.
+    replan_every: replan from the measured depth and velocity (and the planned buoyancy force) every
+    so many seconds until arrival, and track the new plan from then on (online replanning).
     """
     if not isinstance(vehicle, Vehicle):
         raise ParameterError("vehicle", "a hugtot.Vehicle", vehicle)
@@ -144,91 +145,107 @@ def simulate(vehicle: Vehicle, trajectory: Trajectory, gains: Gains = PAPER_GAIN
     t_end = t5 + max(10.0, 0.2 * t5) if t_end is None else check_number("t_end", t_end, +1, "s")
     dist = as_function(disturbance)
 
-    if align_steps:
-        tk = _grid(trajectory, t_end, dt)
-    else:
-        tk = np.append(np.arange(0.0, t_end, dt), t_end)
-    mids = 0.5 * (tk[1:] + tk[:-1])
-    desired_k = trajectory.sample(tk)  # right limits: a step starting on a switching time uses the new segment
-    desired_m = trajectory.sample(mids)
-    # left limits: an aligned step ends in its own segment (unaligned: whatever segment t + h is in)
-    desired_e = trajectory.sample(np.nextafter(tk[1:], -np.inf) if align_steps else tk[1:])
+    if replan_every is not None:
+        replan_every = check_number("replan_every", replan_every, +1, "s")
+        from .planner import plan as _plan
     a_hat, b_hat = vehicle.a, vehicle.b
     a_p, b_p = plant.a, plant.b
     g = gains
-    t4 = trajectory.t4
     limited = actuators == "limited"
     fmax, fthr, cup, cdn = plant.f_max, abs(plant.f_min), plant.c_up, plant.c_down
-
-    n = tk.size
-    out = {k: np.zeros(n) for k in ("z", "w", "w_dot", "fb_cmd", "ft_cmd", "fb", "ft", "d", "s")}
+    rows = []  # (t, z, w, w_dot, z_d, w_d, w_dot_d, fb_cmd, ft_cmd, fb, ft, d, s) at every step point
     z, w = trajectory.z0, 0.0
     fb_state = 0.0  # applied buoyancy (limited mode), N
     lim = {"buoyancy_saturated_s": 0.0, "buoyancy_slew_s": 0.0, "thrust_saturated_s": 0.0}
     bar = _Progress(progress)
+    current, offset, replans = trajectory, 0.0, 0
+    t_from = 0.0
+    next_replan = replan_every if replan_every is not None else math.inf
 
-    def command(t, z_, w_, zd, wd, wdd):
-        f, s = _blocks_py.smc_force(a_hat, b_hat, g.lam, g.phi, g.D, g.eta, a_hat, 0.0, 0.0, z_, w_, zd, wd, wdd)
-        return f, s
+    def command(z_, w_, zd, wd, wdd):
+        return _blocks_py.smc_force(a_hat, b_hat, g.lam, g.phi, g.D, g.eta, a_hat, 0.0, 0.0, z_, w_, zd, wd, wdd)
 
-    def split(t, f):
-        return (f, 0.0) if t < t4 else (0.0, f)
-
-    def record(i, t, z_, w_, fb_c, ft_c, fb_a, ft_a, s_, d_):
-        out["z"][i], out["w"][i] = z_, w_
-        out["w_dot"][i] = (fb_a + ft_a + d_ - b_p * abs(w_) * w_) / a_p
-        out["fb_cmd"][i], out["ft_cmd"][i], out["fb"][i], out["ft"][i] = fb_c, ft_c, fb_a, ft_a
-        out["s"][i], out["d"][i] = s_, d_
-
-    for i in range(n):
-        t = tk[i]
-        zd, wd, wdd = desired_k.z[i], desired_k.w[i], desired_k.w_dot[i]
-        f0, s0 = command(t, z, w, zd, wd, wdd)
-        fb_c, ft_c = split(t, f0)
-        d0 = float(dist(t))
-        if limited:
-            ft_a = min(max(ft_c, -fthr), fthr)
-            fb_a = fb_state
+    while True:
+        # one stretch: until the next replanning (or the end), on a grid through the current plan's switches
+        t_to = min(next_replan, t_end)
+        # the grid in the plan's own time, so that its switching times are hit exactly
+        if align_steps:
+            local = _grid(current, t_to - offset, dt, t_from - offset)
         else:
-            fb_a, ft_a = fb_c, ft_c
-        record(i, t, z, w, fb_c, ft_c, fb_a, ft_a, s0, d0)
-        if i == n - 1:
+            local = np.append(np.arange(t_from, t_to, dt), t_to) - offset
+        tk = offset + local
+        mids = 0.5 * (local[1:] + local[:-1])
+        ends = np.nextafter(local[1:], -np.inf) if align_steps else local[1:]
+        # right limits at the step points, left limits at the step ends: every aligned step lies in one segment
+        ref_k, ref_m, ref_e = (np.array(current.sample(grid)) for grid in (local, mids, ends))
+        for i in range(tk.size - 1):
+            t = tk[i]
+            zd, wd, wdd = ref_k[0][i], ref_k[1][i], ref_k[2][i]
+            f0, s0 = command(z, w, zd, wd, wdd)
+            fb_c, ft_c = (f0, 0.0) if local[i] < current.t4 else (0.0, f0)
+            d0 = float(dist(t))
+            if limited:
+                ft_a = min(max(ft_c, -fthr), fthr)
+                fb_a = fb_state
+            else:
+                fb_a, ft_a = fb_c, ft_c
+            rows.append((t, z, w, (fb_a + ft_a + d0 - b_p * abs(w) * w) / a_p, zd, wd, wdd, fb_c, ft_c, fb_a, ft_a, d0,
+                         s0))
+            h = tk[i + 1] - t
+            if limited:
+                lim["thrust_saturated_s"] += h * (ft_a != ft_c)
+                # slew toward the command, then saturate (zero-order hold over the step)
+                step = min(max(fb_c - fb_state, -cdn * h), cup * h)
+                lim["buoyancy_slew_s"] += h * (step != fb_c - fb_state)
+                new_fb = min(max(fb_state + step, -fmax), fmax)
+                lim["buoyancy_saturated_s"] += h * (new_fb != fb_state + step)
+                f_hold = fb_a + ft_a
+
+                def accel(tt, zz, ww, des):
+                    return (f_hold + float(dist(tt)) - b_p * abs(ww) * ww) / a_p
+            else:
+                def accel(tt, zz, ww, des):
+                    f, _ = command(zz, ww, *des)
+                    return (f + float(dist(tt)) - b_p * abs(ww) * ww) / a_p
+            des0 = (zd, wd, wdd)
+            desm = (ref_m[0][i], ref_m[1][i], ref_m[2][i])
+            des1 = (ref_e[0][i], ref_e[1][i], ref_e[2][i])
+            # classical RK4 on (z, w); every step lies inside one segment of the plan
+            k1z, k1w = w, accel(t, z, w, des0)
+            k2z, k2w = w + 0.5 * h * k1w, accel(t + 0.5 * h, z + 0.5 * h * k1z, w + 0.5 * h * k1w, desm)
+            k3z, k3w = w + 0.5 * h * k2w, accel(t + 0.5 * h, z + 0.5 * h * k2z, w + 0.5 * h * k2w, desm)
+            k4z, k4w = w + h * k3w, accel(t + h, z + h * k3z, w + h * k3w, des1)
+            z += h / 6.0 * (k1z + 2 * k2z + 2 * k3z + k4z)
+            w += h / 6.0 * (k1w + 2 * k2w + 2 * k3w + k4w)
+            if limited:
+                fb_state = new_fb
+            if len(rows) % 500 == 0:
+                bar.update(t / t_end)
+        t_from = tk[-1]
+        if t_from >= t_end:
+            zd, wd, wdd = ref_k[0][-1], ref_k[1][-1], ref_k[2][-1]
+            f0, s0 = command(z, w, zd, wd, wdd)
+            fb_c, ft_c = (f0, 0.0) if local[-1] < current.t4 else (0.0, f0)
+            fb_a, ft_a = (fb_state, min(max(ft_c, -fthr), fthr)) if limited else (fb_c, ft_c)
+            d0 = float(dist(t_from))
+            rows.append((t_from, z, w, (fb_a + ft_a + d0 - b_p * abs(w) * w) / a_p, zd, wd, wdd, fb_c, ft_c, fb_a, ft_a,
+                         d0, s0))
             break
-        h = tk[i + 1] - t
-        if limited:
-            lim["thrust_saturated_s"] += h * (ft_a != ft_c)
-            # slew toward the command, then saturate (zero-order hold over the step)
-            step = min(max(fb_c - fb_state, -cdn * h), cup * h)
-            lim["buoyancy_slew_s"] += h * (step != fb_c - fb_state)
-            new_fb = min(max(fb_state + step, -fmax), fmax)
-            lim["buoyancy_saturated_s"] += h * (new_fb != fb_state + step)
-            f_hold = fb_a + ft_a
-
-            def accel(tt, zz, ww, wz=None):
-                return (f_hold + float(dist(tt)) - b_p * abs(ww) * ww) / a_p
-        else:
-            def accel(tt, zz, ww, des):
-                f, _ = command(tt, zz, ww, *des)
-                return (f + float(dist(tt)) - b_p * abs(ww) * ww) / a_p
-        des0 = (zd, wd, wdd)
-        desm = (desired_m.z[i], desired_m.w[i], desired_m.w_dot[i])
-        des1 = (desired_e.z[i], desired_e.w[i], desired_e.w_dot[i])
-        # classical RK4 on (z, w); every step lies inside one segment of the plan
-        k1z, k1w = w, accel(t, z, w, des0)
-        k2z, k2w = w + 0.5 * h * k1w, accel(t + 0.5 * h, z + 0.5 * h * k1z, w + 0.5 * h * k1w, desm)
-        k3z, k3w = w + 0.5 * h * k2w, accel(t + 0.5 * h, z + 0.5 * h * k2z, w + 0.5 * h * k2w, desm)
-        k4z, k4w = w + h * k3w, accel(t + h, z + h * k3z, w + h * k3w, des1)
-        z += h / 6.0 * (k1z + 2 * k2z + 2 * k3z + k4z)
-        w += h / 6.0 * (k1w + 2 * k2w + 2 * k3w + k4w)
-        if limited:
-            fb_state = new_fb
-        if i % 500 == 0:
-            bar.update(i / n)
+        # replan from the measured depth and velocity and the planned buoyancy force
+        next_replan += replan_every
+        if t_from < offset + current.t5:
+            try:
+                new = _plan(vehicle, (z, w, float(ref_k[3][-1])), trajectory.z5, backend=trajectory.backend)
+            except HugtotError:
+                new = None  # e.g. pushed past its minimum stopping distance: keep tracking the old plan
+            if new is not None:
+                current, offset, replans = new, t_from, replans + 1
     bar.done()
-
-    res = SimResult(tk, out["z"], out["w"], out["w_dot"], desired_k.z, desired_k.w, desired_k.w_dot, out["fb_cmd"],
-                    out["ft_cmd"], out["fb"], out["ft"], out["d"], out["s"], {}, lim if limited else {})
+    cols = np.array(rows).T
+    res = SimResult(*cols, {}, lim if limited else {})
     res.metrics = metrics(res, trajectory)
+    if replan_every is not None:
+        res.limits["replans"] = replans
     return res
 
 

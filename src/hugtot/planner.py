@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from hugtot_gen import _scalar
+
 from . import backends
 from .errors import ParameterError, PlanningError
 from .trajectory import REGIMES, Trajectory
@@ -17,13 +19,18 @@ def _check_vehicle(vehicle) -> Vehicle:
     return vehicle
 
 
-def plan(vehicle: Vehicle, z_from: float, z_to: float, method: str = "exact", backend: str = "numpy") -> Trajectory:
+def plan(vehicle: Vehicle, z_from, z_to: float, method: str = "exact", backend: str = "numpy") -> Trajectory:
     """Time-optimal plan from rest at depth z_from to rest at depth z_to (m, positive down).
 
+    z_from may also be a moving state (z, w, f_b): depth (m), heave velocity (m/s) and current net
+    buoyancy force (N), to replan from where the vehicle is (times count from that state). Raises
+    PlanningError with the minimum stopping distance when z_to cannot be reached without overshoot.
     method: 'exact' (this toolkit's closed form) or 'paper' (the paper's recipe, eqs. 40-69).
     backend: 'numpy' (generated Python) or 'c' (generated C).
     """
     v = _check_vehicle(vehicle)
+    if isinstance(z_from, (tuple, list)):
+        return _plan_from(v, z_from, z_to, method, backend)
     z0 = check_number("z_from", z_from, 0, "m")
     z5 = check_number("z_to", z_to, 0, "m")
     be = backends.get(backend)
@@ -37,6 +44,26 @@ def plan(vehicle: Vehicle, z_from: float, z_to: float, method: str = "exact", ba
     if code:
         raise PlanningError(code, backends.MESSAGES.get(code, f"error {code}"))
     return Trajectory.from_values(v, method, backend, values, extra)
+
+
+def _plan_from(v: Vehicle, state, z_to, method, backend) -> Trajectory:
+    if len(state) != 3:
+        raise ParameterError("state", "(z in m, w in m/s, f_b in N)", state)
+    st = (check_number("state.z", state[0], 0, "m"), check_number("state.w", state[1], 0, "m/s"),
+          check_number("state.f_b", state[2], 0, "N"))
+    z5 = check_number("z_to", z_to, 0, "m")
+    if method != "exact":
+        raise ParameterError("method", "'exact' when planning from a moving state", method)
+    be = backends.get(backend)
+    code, values, extra = be.plan_from(v.astuple(), st, z5)
+    if code:
+        msg = backends.MESSAGES.get(code, f"error {code}")
+        if extra and "min_stop" in extra:
+            msg += f": the minimum stopping distance from this state is {extra['min_stop']:.6g} m"
+        if code == _scalar.E_STATE:
+            msg += f" (w = {st[1]:g} m/s, f_b = {st[2]:g} N, 0 <= |f_b| <= f_max = {v.f_max:g} N)"
+        raise PlanningError(code, msg)
+    return Trajectory.from_values(v, method, backend, values, {"start": st})
 
 
 def plan_many(vehicle: Vehicle, z_from, z_to, backend: str = "c", **vary) -> dict:

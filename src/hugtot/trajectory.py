@@ -10,7 +10,7 @@ from . import backends
 from .vehicle import Vehicle
 
 REGIMES = {0: "none", 1: "hold", 2: "peak"}
-_EXTRA = ("t2", "z5_exact_dynamics", "t5_exact_dynamics")
+_EXTRA = ("t2", "z5_exact_dynamics", "t5_exact_dynamics", "start")
 _KEYS = ("regime", "direction", "z0", "z5", "t1", "t3", "t4", "t5", "z1", "z3", "z4", "w1", "w3", "w4",
                       "peak_force", "vehicle", "method", "backend") + _EXTRA
 JSON_KEYS = ("regime", "direction", "z0", "z5", "t1", "t3", "t4", "t5", "z1", "z3", "z4", "w1", "w3", "w4",
@@ -50,11 +50,12 @@ class Trajectory:
     t2: float | None = None  # paper method only: end of its segment 2 (eq. 49)
     z5_exact_dynamics: float | None = None  # paper method only: where its plan stops under the exact dynamics
     t5_exact_dynamics: float | None = None  # paper method only: when it stops there
+    start: tuple | None = None  # replanned plans only: the state (z m, w m/s, f_b N) the plan starts from
 
     @classmethod
     def from_values(cls, vehicle, method, backend, values, extra=None) -> "Trajectory":
         """Build from the generated planner's output: values in hugtot_trajectory order, extra for the paper."""
-        d = dict(zip(_KEYS, (*values, vehicle, method, backend, None, None, None)))
+        d = dict(zip(_KEYS, (*values, vehicle, method, backend, None, None, None, None)))
         d["regime"] = REGIMES[d["regime"]]
         if extra:
             d.update(extra)
@@ -91,6 +92,8 @@ class Trajectory:
             from hugtot_gen import _vector
 
             out = _vector.sample_paper(*self.vehicle.astuple(), self.z0, self.z5, flat)
+        elif self.start is not None:
+            out = backends.get(self.backend).sample_from(self.vehicle.astuple(), self._gen_fields(), self.start, flat)
         else:
             out = backends.get(self.backend).sample(self.vehicle.astuple(), self._gen_fields(), flat)
         return Sample(*(o.reshape(arr.shape) for o in out))

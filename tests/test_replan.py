@@ -1,0 +1,98 @@
+"""Issue 7 (replanning part): the policy from any moving state (plan(vehicle, (z, w, f_b), z_to))."""
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import hugtot
+from hugtot import PAPER_VEHICLE, ParameterError, PlanningError
+
+BACKENDS = ("numpy", "c")
+
+
+def state_at(traj, t):
+    s = traj.sample(t)
+    return float(s.z), float(s.w), float(s.f_buoyancy)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("z5", [40.0, 5.0, -40.0, 400.0])
+def test_replanning_on_a_plan_reproduces_its_rest(backend, z5):
+    tr = hugtot.plan(PAPER_VEHICLE, 0.0, z5)
+    for frac in (0.01, 0.1, 0.2, 0.5, 0.76, 0.9, 0.99, 0.999):
+        t_r = frac * tr.t5
+        new = hugtot.plan(PAPER_VEHICLE, state_at(tr, t_r), z5, backend=backend)
+        assert math.isclose(new.t5 + t_r, tr.t5, rel_tol=1e-9), (frac, new.t5 + t_r, tr.t5)
+        if t_r < tr.t3:
+            assert math.isclose(new.z3, tr.z3, rel_tol=1e-9, abs_tol=1e-9 * abs(z5))
+        tt = np.linspace(0.0, new.t5 * 1.01, 37)
+        for a, b in zip(new.sample(tt), tr.sample(tt + t_r)):
+            np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-9 * (abs(z5) + 10))
+
+
+def integrate_from(v, state, traj):
+    """Independent check: the replanned forces integrated from the state (descent frame)."""
+    s = traj.direction
+    F0 = s * state[2]
+    segs = [(0.0, traj.t1, lambda t: F0 + v.c_up * t), (traj.t1, traj.t3, lambda t: traj.peak_force),
+            (traj.t3, traj.t4, lambda t: v.c_down * (traj.t4 - t)), (traj.t4, traj.t5, lambda t: v.f_min)]
+    y = np.array([0.0, s * state[1]])
+    for ta, tb, F in segs:
+        if tb > ta:
+            y = solve_ivp(lambda t, q: [q[1], (F(t) - v.b * abs(q[1]) * q[1]) / v.a], (ta, tb), y, method="DOP853",
+                          rtol=1e-12, atol=1e-14).y[:, -1]
+    return y
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_replanning_after_a_kick_is_checked_by_integration(backend):
+    tr = hugtot.plan(PAPER_VEHICLE, 0.0, 40.0)
+    rng = np.random.default_rng(3)
+    for _ in range(12):
+        t_r = rng.uniform(0.5, tr.t3)
+        z, w, fb = state_at(tr, t_r)
+        kicked = (z + rng.normal(0, 0.2), max(w + rng.normal(0, 0.05), 0.0), fb)
+        new = hugtot.plan(PAPER_VEHICLE, kicked, 40.0, backend=backend)
+        d, wf = integrate_from(PAPER_VEHICLE, kicked, new)
+        assert math.isclose(d, 40.0 - kicked[0], rel_tol=1e-9)
+        assert abs(wf) < 1e-8
+
+
+def test_faster_than_terminal_velocity_is_fine():
+    new = hugtot.plan(PAPER_VEHICLE, (0.0, 0.8, PAPER_VEHICLE.f_max), 200.0)  # w > V = 0.586 m/s: the coth branch
+    d, wf = integrate_from(PAPER_VEHICLE, (0.0, 0.8, PAPER_VEHICLE.f_max), new)
+    assert math.isclose(d, 200.0, rel_tol=1e-9) and abs(wf) < 1e-8
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_overshoot_reports_the_minimum_stopping_distance(backend):
+    with pytest.raises(PlanningError, match=r"minimum stopping distance from this state is 9\.475"):
+        hugtot.plan(PAPER_VEHICLE, (30.0, 0.5, 3.43), 31.0, backend=backend)
+
+
+@pytest.mark.parametrize("state", [(0.0, -0.1, 1.0), (0.0, 0.1, 5.0), (0.0, 0.1, -1.0), (0.0, float("nan"), 1.0)])
+def test_bad_states(state):
+    with pytest.raises((PlanningError, ParameterError)):
+        hugtot.plan(PAPER_VEHICLE, state, 40.0)
+
+
+def test_closed_loop_with_replanning():
+    """Replanning under the Simulation 2 disturbance. Measured: every 1 s it settles (1 cm) no later than
+    without replanning; every 2-5 s within 0.02 s of it, earlier or later with the disturbance's phase at
+    arrival (issue 7 asks for no later at every interval: still open)."""
+    tr = hugtot.plan(PAPER_VEHICLE, 0.0, 40.0)
+    base = hugtot.simulate(PAPER_VEHICLE, tr, disturbance="0.2*sin(2*t/pi)")
+    for every in (1.0, 2.0, 3.0, 5.0):
+        re = hugtot.simulate(PAPER_VEHICLE, tr, disturbance="0.2*sin(2*t/pi)", replan_every=every)
+        assert re.limits["replans"] >= tr.t5 / every / 2  # near arrival some replans are refused (overshoot)
+        assert abs(re.metrics["final_z"] - 40.0) < 1e-3
+        assert abs(re.metrics["settle_time"] - base.metrics["settle_time"]) < 0.03
+        if every == 1.0:
+            assert re.metrics["settle_time"] <= base.metrics["settle_time"]
+
+
+def test_replanning_without_disturbance_changes_nothing():
+    tr = hugtot.plan(PAPER_VEHICLE, 0.0, 40.0)
+    re = hugtot.simulate(PAPER_VEHICLE, tr, replan_every=7.0)
+    assert re.metrics["max_abs_ez"] < 1e-6 and abs(re.metrics["final_z"] - 40.0) < 1e-6
