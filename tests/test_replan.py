@@ -96,3 +96,14 @@ def test_replanning_without_disturbance_changes_nothing():
     tr = hugtot.plan(PAPER_VEHICLE, 0.0, 40.0)
     re = hugtot.simulate(PAPER_VEHICLE, tr, replan_every=7.0)
     assert re.metrics["max_abs_ez"] < 1e-6 and abs(re.metrics["final_z"] - 40.0) < 1e-6
+
+
+def test_replanning_helps_when_the_actuators_are_limited():
+    """With saturation and slew limits the plan cannot be tracked (it uses the engine at its limits);
+    replanning from the engine's real force every 3 s settles much earlier (measured 95.6 s vs 111.6 s)."""
+    tr = hugtot.plan(PAPER_VEHICLE, 0.0, 40.0)
+    kw = {"disturbance": "0.2*sin(2*t/pi)", "actuators": "limited", "t_end": 130.0}
+    base = hugtot.simulate(PAPER_VEHICLE, tr, **kw)
+    re = hugtot.simulate(PAPER_VEHICLE, tr, replan_every=3.0, **kw)
+    assert re.metrics["settle_time"] < base.metrics["settle_time"] - 5.0
+    assert re.metrics["max_abs_ez"] < base.metrics["max_abs_ez"] / 2

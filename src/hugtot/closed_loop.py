@@ -126,8 +126,9 @@ def simulate(vehicle: Vehicle, trajectory: Trajectory, gains: Gains = PAPER_GAIN
     align_steps: steps land on every switching time (default). False gives a uniform grid whose
     steps straddle the switches, as a fixed-step Simulink solver would: the jump of the desired
     acceleration at t4 (by f_min/a) then shows up as a tracking error between t4 and t5.
-    replan_every: replan from the measured depth and velocity (and the planned buoyancy force) every
-    so many seconds until arrival, and track the new plan from then on (online replanning).
+    replan_every: replan from the measured depth and velocity (and the buoyancy force: the engine's with
+    limited actuators, the planned one with ideal ones) every so many seconds until arrival, and track the
+    new plan from then on (online replanning).
     """
     if not isinstance(vehicle, Vehicle):
         raise ParameterError("vehicle", "a hugtot.Vehicle", vehicle)
@@ -231,11 +232,13 @@ def simulate(vehicle: Vehicle, trajectory: Trajectory, gains: Gains = PAPER_GAIN
             rows.append((t_from, z, w, (fb_a + ft_a + d0 - b_p * abs(w) * w) / a_p, zd, wd, wdd, fb_c, ft_c, fb_a, ft_a,
                          d0, s0))
             break
-        # replan from the measured depth and velocity and the planned buoyancy force
+        # replan from the measured depth and velocity and the buoyancy force: the engine's real one when it is
+        # rate-limited, the planned one with ideal actuators (whose command may leave 0..f_max)
         next_replan += replan_every
         if t_from < offset + current.t5:
+            f_now = fb_state if limited else float(ref_k[3][-1])
             try:
-                new = _plan(vehicle, (z, w, float(ref_k[3][-1])), trajectory.z5, backend=trajectory.backend)
+                new = _plan(vehicle, (z, w, f_now), trajectory.z5, backend=trajectory.backend)
             except HugtotError:
                 new = None  # e.g. pushed past its minimum stopping distance: keep tracking the old plan
             if new is not None:
