@@ -77,19 +77,22 @@ def test_bad_states(state):
         hugtot.plan(PAPER_VEHICLE, state, 40.0)
 
 
-def test_closed_loop_with_replanning():
-    """Replanning under the Simulation 2 disturbance. Measured: every 1 s it settles (1 cm) no later than
-    without replanning; every 2-5 s within 0.02 s of it, earlier or later with the disturbance's phase at
-    arrival (issue 7 asks for no later at every interval: still open)."""
+def test_closed_loop_with_replanning_arrives_no_later():
+    """Replanning every few seconds under the Simulation 2 disturbance settles (1 cm) no later than without
+    it. Measured: earlier by 0.02 to 0.33 s. Taking every replan instead ('always') is up to 0.02 s later
+    with ideal actuators: the SMC can track the original plan with forces beyond f_max, which a plan from
+    the disturbed state within the nominal limits cannot beat; 'no_later' refuses such replans."""
     tr = hugtot.plan(PAPER_VEHICLE, 0.0, 40.0)
     base = hugtot.simulate(PAPER_VEHICLE, tr, disturbance="0.2*sin(2*t/pi)")
     for every in (1.0, 2.0, 3.0, 5.0):
         re = hugtot.simulate(PAPER_VEHICLE, tr, disturbance="0.2*sin(2*t/pi)", replan_every=every)
-        assert re.limits["replans"] >= tr.t5 / every / 2  # near arrival some replans are refused (overshoot)
+        assert re.limits["replans"] >= 1
         assert abs(re.metrics["final_z"] - 40.0) < 1e-3
-        assert abs(re.metrics["settle_time"] - base.metrics["settle_time"]) < 0.03
-        if every == 1.0:
-            assert re.metrics["settle_time"] <= base.metrics["settle_time"]
+        assert re.metrics["settle_time"] <= base.metrics["settle_time"], every
+        anyway = hugtot.simulate(PAPER_VEHICLE, tr, disturbance="0.2*sin(2*t/pi)", replan_every=every,
+                                 replan_policy="always")
+        assert anyway.limits["replans"] >= re.limits["replans"]
+        assert abs(anyway.metrics["settle_time"] - base.metrics["settle_time"]) < 0.03
 
 
 def test_replanning_without_disturbance_changes_nothing():
@@ -100,10 +103,21 @@ def test_replanning_without_disturbance_changes_nothing():
 
 def test_replanning_helps_when_the_actuators_are_limited():
     """With saturation and slew limits the plan cannot be tracked (it uses the engine at its limits);
-    replanning from the engine's real force every 3 s settles much earlier (measured 95.6 s vs 111.6 s)."""
+    taking every replan from the engine's real force every 3 s settles much earlier (95.6 s vs 111.6 s)."""
     tr = hugtot.plan(PAPER_VEHICLE, 0.0, 40.0)
     kw = {"disturbance": "0.2*sin(2*t/pi)", "actuators": "limited", "t_end": 130.0}
     base = hugtot.simulate(PAPER_VEHICLE, tr, **kw)
-    re = hugtot.simulate(PAPER_VEHICLE, tr, replan_every=3.0, **kw)
+    re = hugtot.simulate(PAPER_VEHICLE, tr, replan_every=3.0, replan_policy="always", **kw)
     assert re.metrics["settle_time"] < base.metrics["settle_time"] - 5.0
     assert re.metrics["max_abs_ez"] < base.metrics["max_abs_ez"] / 2
+
+
+def test_cli_simulate_with_replanning(capsys):
+    from hugtot import cli
+
+    assert cli.main(["simulate", "--from", "0", "--to", "40", "--disturbance", "0.2*sin(2*t/pi)",
+                     "--replan-every", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "replans" in out and "settle_time" in out
+    assert cli.main(["simulate", "--from", "0", "--to", "40", "--replan-every", "0"]) == 2
+    assert "replan_every" in capsys.readouterr().err

@@ -99,7 +99,7 @@ def cmd_simulate(args) -> int:
     gains = Gains(lam=args.lam, phi=args.phi, D=args.D, eta=args.eta)
     traj = plan(v, args.z_from, args.z_to, method=args.method)
     res = simulate(v, traj, gains=gains, disturbance=args.disturbance, actuators=args.actuators, t_end=args.t_end,
-                   dt=args.dt)
+                   dt=args.dt, replan_every=args.replan_every, replan_policy=args.replan_policy)
     m = res.metrics
     if args.json:
         print(json.dumps({k: m[k] for k in METRIC_KEYS}))
@@ -111,8 +111,8 @@ def cmd_simulate(args) -> int:
         for k in METRIC_KEYS:
             val = "n/a" if m[k] is None else f"{m[k]:.6g}"
             print(f"  {k:<20} {val:>14} {units[k]}")
-        for k, secs in res.limits.items():
-            print(f"  {k:<20} {secs:>14.6g} s")
+        for k, val in res.limits.items():
+            print(f"  {k:<20} {val:>14.6g} {'' if k == 'replans' else 's'}")
     if args.csv:
         import numpy as np
 
@@ -234,6 +234,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--t-end", dest="t_end", type=_finite, metavar="T", help="end of the simulation, s "
                                                                              "(default t5 + max(10 s, 20 %%))")
     p.add_argument("--dt", type=_finite, default=0.01, help="integration step, s (default 0.01)")
+    p.add_argument("--replan-every", type=_finite, metavar="T", help="replan from the measured state every T s")
+    p.add_argument("--replan-policy", choices=("no_later", "always"), default="no_later",
+                   help="take only replans that do not delay the arrival (default), or every replan")
     p.add_argument("--json", action="store_true", help="print the metrics as one JSON object")
     p.add_argument("--csv", type=pathlib.Path, metavar="FILE", help="write the time series")
     p.add_argument("--plot", type=pathlib.Path, metavar="DIR", help="write tracking, error and input figures")

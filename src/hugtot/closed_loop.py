@@ -118,7 +118,7 @@ class _Progress:
 def simulate(vehicle: Vehicle, trajectory: Trajectory, gains: Gains = PAPER_GAINS, disturbance=None,
              actuators: str = "ideal", t_end: float | None = None, dt: float = 0.01, plant: Vehicle | None = None,
              progress: bool | None = None, align_steps: bool = True,
-             replan_every: float | None = None) -> SimResult:
+             replan_every: float | None = None, replan_policy: str = "no_later") -> SimResult:
     """Track ``trajectory`` with the SMC on the plant (default: the planning ``vehicle``).
 
     disturbance: None, a callable of t (s) returning N, or an expression string of t.
@@ -128,7 +128,10 @@ def simulate(vehicle: Vehicle, trajectory: Trajectory, gains: Gains = PAPER_GAIN
     acceleration at t4 (by f_min/a) then shows up as a tracking error between t4 and t5.
     replan_every: replan from the measured depth and velocity (and the buoyancy force: the engine's with
     limited actuators, the planned one with ideal ones) every so many seconds until arrival, and track the
-    new plan from then on (online replanning).
+    new plan from then on (online replanning). replan_policy "no_later" (default) accepts a new plan only
+    if it arrives no later than the one being tracked (the SMC brings the vehicle back to that one
+    otherwise), so replanning never delays the planned arrival; "always" takes every new plan, which
+    helps when limited actuators cannot track the plan at all.
     """
     if not isinstance(vehicle, Vehicle):
         raise ParameterError("vehicle", "a hugtot.Vehicle", vehicle)
@@ -149,6 +152,8 @@ def simulate(vehicle: Vehicle, trajectory: Trajectory, gains: Gains = PAPER_GAIN
     if replan_every is not None:
         replan_every = check_number("replan_every", replan_every, +1, "s")
         from .planner import plan as _plan
+    if replan_policy not in ("no_later", "always"):
+        raise ParameterError("replan_policy", "'no_later' or 'always'", replan_policy)
     a_hat, b_hat = vehicle.a, vehicle.b
     a_p, b_p = plant.a, plant.b
     g = gains
@@ -241,7 +246,9 @@ def simulate(vehicle: Vehicle, trajectory: Trajectory, gains: Gains = PAPER_GAIN
                 new = _plan(vehicle, (z, w, f_now), trajectory.z5, backend=trajectory.backend)
             except HugtotError:
                 new = None  # e.g. pushed past its minimum stopping distance: keep tracking the old plan
-            if new is not None:
+            # "no_later": a new plan that would arrive later than the tracked one is refused (the SMC brings
+            # the vehicle back to the tracked one), so replanning never delays the planned arrival
+            if new is not None and (replan_policy == "always" or t_from + new.t5 <= offset + current.t5):
                 current, offset, replans = new, t_from, replans + 1
     bar.done()
     cols = np.array(rows).T
