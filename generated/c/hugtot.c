@@ -507,10 +507,50 @@ static peak_t peak_parts(const hugtot_vehicle *v, const consts_t *k, const doubl
     return r;
 }
 
-/* What a residual needs besides its unknown. */
+/* ------------------------------------------------------------------ moving start state (replanning) */
+typedef struct { double x0, beta0, L0, ai0, aip0, bi0, bip0; } start_t;
+
+static start_t start_of(const consts_t *k, const hugtot_vehicle *v, const double F_, const double w_)
+{
+    start_t st;
+    double agap, Lb, bgap;
+    st.x0 = F_ / (v->c_up * k->T_u);
+    st.beta0 = w_ / k->V_u;
+    airy_ai(st.x0, &st.L0, &st.ai0, &st.aip0, &agap);
+    airy_bi(st.x0, &Lb, &st.bi0, &st.bip0, &bgap);
+    return st;
+}
+
+/* Rising ramp from the start state up to force P: Airy argument, ln Y, Y'/Y, sqrt(x) - Y'/Y. */
+static void ramp_from(const consts_t *k, const hugtot_vehicle *v, const start_t *st, const double P, double *x1,
+                      double *lnY, double *rho, double *rgap)
+{
+    double L1, ai1, aip1, agap1, Lb1, bi1, bip1, bgap1;
+    *x1 = P / (v->c_up * k->T_u);
+    airy_ai(*x1, &L1, &ai1, &aip1, &agap1);
+    airy_bi(*x1, &Lb1, &bi1, &bip1, &bgap1);
+    ramp_state(st->beta0, L1 - st->L0, st->ai0, st->aip0, st->bi0, st->bip0, *x1, ai1, aip1, bi1, bip1, bgap1, lnY, rho,
+               rgap);
+}
+
+typedef struct { double dist, ddist, w_P, w4, dz_up, dz_down, rgap; fg_t kd; } from_t;
+
+static from_t from_parts(const hugtot_vehicle *v, const consts_t *k, const start_t *st, const double P)
+{
+    from_t r;
+    double x1, lnY, rho, X_d = P / (v->c_down * k->T_d);
+    ramp_from(k, v, st, P, &x1, &lnY, &rho, &r.rgap);
+    r.kd = airy_fg(X_d);
+    peak_distance(v->a, v->b, k->V_u, k->V_d, k->V_t, P, x1, X_d, lnY, 0.0, rho, r.kd.L, 1.0 + r.kd.fm1, r.kd.fp, r.kd.g,
+                  r.kd.gpm1, &r.dist, &r.ddist, &r.w_P, &r.w4, &r.dz_up, &r.dz_down);
+    return r;
+}
+
+/* What a residual needs besides its unknown; st is the moving start state, NULL from rest. */
 typedef struct {
     const hugtot_vehicle *v;
     consts_t k;
+    const start_t *st;
     double D, dz_up, theta1, w1;
     fg_t kd;
 } solve_ctx;
@@ -531,10 +571,19 @@ static void residual(const solve_ctx *c, const int hold, const double xk, double
         double w3, w4;
         hold_eval(c, xk, r, dr, &w3, &w4);
     } else {
-        const peak_t p = peak_parts(c->v, &c->k, xk);
-        const double cr = cbrt(p.dist);
+        double dist, ddist, cr;
+        if (c->st) {
+            const from_t p = from_parts(c->v, &c->k, c->st, xk);
+            dist = p.dist;
+            ddist = p.ddist;
+        } else {
+            const peak_t p = peak_parts(c->v, &c->k, xk);
+            dist = p.dist;
+            ddist = p.ddist;
+        }
+        cr = cbrt(dist);
         *r = cr - cbrt(c->D);
-        *dr = p.ddist / (3.0 * cr * cr);
+        *dr = ddist / (3.0 * cr * cr);
     }
 }
 
@@ -565,6 +614,32 @@ static int solve(const solve_ctx *c, const int hold, double lo, double hi, const
     return HUGTOT_E_NO_CONVERGENCE;
 }
 
+/* Hold regime: the hold time tau with R(tau) = 0 from the end of the ramp up (w_P, dz_up, the falling ramp's
+ * kernels kd, w_gap = V - w_P), then the states at t3 and t4. c->k, c->v and c->D must be set. */
+static int hold_solve(solve_ctx *c, const double d_full, const double w_P, const double dz_up, const fg_t kd,
+                      const double w_gap, double *tau, double *dz_hold, double *w3, double *w4, double *dz_down)
+{
+    const hugtot_vehicle *v = c->v;
+    const double R0 = d_full - c->D;
+    double hi = -R0 / fmin(w_P, c->k.V_h), R, dR, u, theta, wh, wdh;
+    int k, code;
+    c->kd = kd;
+    c->dz_up = dz_up;
+    c->w1 = w_P;
+    c->theta1 = w_P / c->k.V_h;
+    for (k = 0; k < 64; ++k) { /* entered faster than V the slope can dip below V: widen until R(hi) >= 0 */
+        hold_eval(c, hi, &R, &dR, w3, w4);
+        if (R >= 0.0) break;
+        hi *= 2.0;
+    }
+    code = solve(c, 1, 0.0, hi, -R0 / c->k.V_h, v->f_max / v->c_up, tau);
+    hold_eval(c, *tau, &R, &dR, w3, w4);
+    hold_args(v->a, v->b, v->f_max, w_P, *tau, &u, &theta);
+    hold_state(v->a, v->b, v->f_max, w_P, *tau, log_cosh_ratio(u, theta), w_gap, dz_hold, &wh, &wdh);
+    ramp_through(v->a, v->b, c->k.V_d, *w3, kd.L, kd.fm1, kd.fp, kd.g, kd.gpm1, dz_down, w4);
+    return code;
+}
+
 int hugtot_plan(const hugtot_vehicle *v, double z0, double z5, hugtot_trajectory *out)
 {
     solve_ctx c;
@@ -575,6 +650,7 @@ int hugtot_plan(const hugtot_vehicle *v, double z0, double z5, hugtot_trajectory
     code = validate(v, z0, z5);
     if (code) return code;
     c.v = v;
+    c.st = NULL;
     c.D = fabs(z5 - z0);
     direction = z5 > z0 ? 1 : (z5 < z0 ? -1 : 0);
     out->z0 = z0;
@@ -591,20 +667,12 @@ int hugtot_plan(const hugtot_vehicle *v, double z0, double z5, hugtot_trajectory
     /* the two regimes meet at P = f_max with no hold */
     full = peak_parts(v, &c.k, v->f_max);
     if (c.D >= full.dist) {
-        double tau, R, dR, R0 = full.dist - c.D, u, theta, dz, w, wdot, w_gap, wh, wdh;
+        double tau, dz, w, wdot, w_gap;
         regime = HUGTOT_HOLD;
         peak = v->f_max;
-        c.kd = full.kd;
-        c.dz_up = full.dz_up;
-        c.w1 = full.w_P;
-        c.theta1 = full.w_P / c.k.V_h;
-        code = solve(&c, 1, 0.0, -R0 / full.w_P, -R0 / c.k.V_h, v->f_max / v->c_up, &tau);
-        hold_eval(&c, tau, &R, &dR, &w3, &w4);
-        hold_args(v->a, v->b, v->f_max, full.w_P, tau, &u, &theta);
         ramp_rest(v->a, v->b, c.k.T_u, c.k.V_u, full.X_u, full.ku.L, full.ku.fm1, full.ku.fp, full.ku.rgap, &dz, &w,
                   &wdot, &w_gap);
-        hold_state(v->a, v->b, v->f_max, full.w_P, tau, log_cosh_ratio(u, theta), w_gap, &dz_hold, &wh, &wdh);
-        ramp_through(v->a, v->b, c.k.V_d, w3, c.kd.L, c.kd.fm1, c.kd.fp, c.kd.g, c.kd.gpm1, &dz_down, &w4);
+        code = hold_solve(&c, full.dist, full.w_P, full.dz_up, full.kd, w_gap, &tau, &dz_hold, &w3, &w4, &dz_down);
         dz_up = full.dz_up;
         t1 = v->f_max / v->c_up;
         t3 = t1 + tau;
@@ -663,76 +731,10 @@ size_t hugtot_plan_each(size_t n, const hugtot_vehicle *v, const double *z0, con
 }
 
 /* ------------------------------------------------------------------ replanning from a moving state */
-typedef struct { double x0, beta0, L0, ai0, aip0, bi0, bip0; } start_t;
-
-static start_t start_of(const consts_t *k, const hugtot_vehicle *v, const double F_, const double w_)
-{
-    start_t st;
-    double agap, Lb, bgap;
-    st.x0 = F_ / (v->c_up * k->T_u);
-    st.beta0 = w_ / k->V_u;
-    airy_ai(st.x0, &st.L0, &st.ai0, &st.aip0, &agap);
-    airy_bi(st.x0, &Lb, &st.bi0, &st.bip0, &bgap);
-    return st;
-}
-
-/* Rising ramp from the start state up to force P: Airy argument, ln Y, Y'/Y, sqrt(x) - Y'/Y. */
-static void ramp_from(const consts_t *k, const hugtot_vehicle *v, const start_t *st, const double P, double *x1,
-                      double *lnY, double *rho, double *rgap)
-{
-    double L1, ai1, aip1, agap1, Lb1, bi1, bip1, bgap1;
-    *x1 = P / (v->c_up * k->T_u);
-    airy_ai(*x1, &L1, &ai1, &aip1, &agap1);
-    airy_bi(*x1, &Lb1, &bi1, &bip1, &bgap1);
-    ramp_state(st->beta0, L1 - st->L0, st->ai0, st->aip0, st->bi0, st->bip0, *x1, ai1, aip1, bi1, bip1, bgap1, lnY, rho,
-               rgap);
-}
-
-typedef struct { double dist, ddist, w_P, w4, dz_up, dz_down, rgap; fg_t kd; } from_t;
-
-static from_t from_parts(const hugtot_vehicle *v, const consts_t *k, const start_t *st, const double P)
-{
-    from_t r;
-    double x1, lnY, rho, X_d = P / (v->c_down * k->T_d);
-    ramp_from(k, v, st, P, &x1, &lnY, &rho, &r.rgap);
-    r.kd = airy_fg(X_d);
-    peak_distance(v->a, v->b, k->V_u, k->V_d, k->V_t, P, x1, X_d, lnY, 0.0, rho, r.kd.L, 1.0 + r.kd.fm1, r.kd.fp, r.kd.g,
-                  r.kd.gpm1, &r.dist, &r.ddist, &r.w_P, &r.w4, &r.dz_up, &r.dz_down);
-    return r;
-}
-
-typedef struct { const hugtot_vehicle *v; consts_t k; start_t st; double D; } from_ctx;
-
-/* Safeguarded Newton on cbrt(Dist(P)) - cbrt(D) over [lo, hi] (as solve(), peak regime from a state). */
-static int solve_from(const from_ctx *c, double lo, double hi, const double guess, double *root)
-{
-    double xk = fmin(fmax(guess, lo), hi);
-    const double scale = c->v->f_max;
-    int it;
-    for (it = 0; it < MAX_ITER; ++it) {
-        const from_t p = from_parts(c->v, &c->k, &c->st, xk);
-        const double cr = cbrt(p.dist), r = cr - cbrt(c->D), dr = p.ddist / (3.0 * cr * cr);
-        double nxt;
-        if (r == 0.0) {
-            *root = xk;
-            return 0;
-        }
-        if (r < 0.0) lo = xk; else hi = xk;
-        nxt = dr > 0.0 ? xk - r / dr : hi + 1.0;
-        if (!(lo < nxt && nxt < hi)) nxt = 0.5 * (lo + hi);
-        if (fabs(nxt - xk) <= 4e-16 * fmax(fabs(nxt), scale) || hi - lo <= 4e-16 * fmax(fabs(hi), scale)) {
-            *root = nxt;
-            return 0;
-        }
-        xk = nxt;
-    }
-    *root = xk;
-    return HUGTOT_E_NO_CONVERGENCE;
-}
-
 int hugtot_plan_from(const hugtot_vehicle *v, const hugtot_state *now, double z5, hugtot_trajectory *out)
 {
-    from_ctx c;
+    solve_ctx c;
+    start_t st;
     from_t rnow, full;
     double z, w_, F_, d_min, slack, peak, tau = 0.0, w_P, w3, w4, dz_up, dz_hold = 0.0, dz_down, T_brake, D_brake;
     int code, s, regime;
@@ -750,14 +752,15 @@ int hugtot_plan_from(const hugtot_vehicle *v, const hugtot_state *now, double z5
     F_ = s * now->f_buoyancy;
     if (!(w_ >= 0.0 && F_ >= 0.0 && F_ <= v->f_max)) return HUGTOT_E_STATE;
     c.k = move_consts(v);
-    c.st = start_of(&c.k, v, F_, w_);
+    st = start_of(&c.k, v, F_, w_);
+    c.st = &st;
     if (F_ == 0.0) { /* no ramp to neutral is left: the brake at once */
         brake_stop(v->a, v->b, v->f_min, w_, &T_brake, &D_brake);
         rnow.dist = D_brake;
         rnow.w_P = rnow.w4 = w_;
         rnow.dz_up = rnow.dz_down = 0.0;
     } else {
-        rnow = from_parts(v, &c.k, &c.st, F_);
+        rnow = from_parts(v, &c.k, &st, F_);
     }
     d_min = rnow.dist;
     /* the depths are known to an ulp each: a distance within that of the minimum is the minimum */
@@ -770,7 +773,7 @@ int hugtot_plan_from(const hugtot_vehicle *v, const hugtot_state *now, double z5
         out->z4 = z + s * d_min; /* where the vehicle stops at the earliest */
         return HUGTOT_E_OVERSHOOT;
     }
-    full = from_parts(v, &c.k, &c.st, v->f_max);
+    full = from_parts(v, &c.k, &st, v->f_max);
     if (c.D <= d_min + slack || (F_ == v->f_max && c.D <= full.dist)) {
         regime = HUGTOT_PEAK;
         peak = F_ + 0.0;
@@ -779,39 +782,18 @@ int hugtot_plan_from(const hugtot_vehicle *v, const hugtot_state *now, double z5
         dz_up = rnow.dz_up;
         dz_down = rnow.dz_down;
     } else if (c.D > full.dist) {
-        solve_ctx h;
-        double R, dR, u, theta, wh, wdh, R0 = full.dist - c.D;
         regime = HUGTOT_HOLD;
         peak = v->f_max;
-        h.v = v;
-        h.k = c.k;
-        h.D = c.D;
-        h.kd = full.kd;
-        h.dz_up = full.dz_up;
-        h.w1 = full.w_P;
-        h.theta1 = full.w_P / c.k.V_h;
-        {   /* entered faster than V (theta1 > 1) the residual's slope can dip below V: widen until R(hi) >= 0 */
-            double hi = -R0 / fmin(full.w_P, c.k.V_h), Rh, dRh, w3h, w4h;
-            int k;
-            for (k = 0; k < 64; ++k) {
-                hold_eval(&h, hi, &Rh, &dRh, &w3h, &w4h);
-                if (Rh >= 0.0) break;
-                hi *= 2.0;
-            }
-            code = solve(&h, 1, 0.0, hi, -R0 / c.k.V_h, v->f_max / v->c_up, &tau);
-        }
-        hold_eval(&h, tau, &R, &dR, &w3, &w4);
-        hold_args(v->a, v->b, v->f_max, full.w_P, tau, &u, &theta);
-        hold_state(v->a, v->b, v->f_max, full.w_P, tau, log_cosh_ratio(u, h.theta1), c.k.V_u * full.rgap, &dz_hold, &wh,
-                   &wdh);
-        ramp_through(v->a, v->b, c.k.V_d, w3, full.kd.L, full.kd.fm1, full.kd.fp, full.kd.g, full.kd.gpm1, &dz_down, &w4);
+        code = hold_solve(&c, full.dist, full.w_P, full.dz_up, full.kd, c.k.V_u * full.rgap, &tau, &dz_hold, &w3, &w4,
+                          &dz_down);
         w_P = full.w_P;
         dz_up = full.dz_up;
     } else {
         from_t p;
         regime = HUGTOT_PEAK;
-        code = solve_from(&c, F_, v->f_max, F_ + (v->f_max - F_) * cbrt((c.D - d_min) / (full.dist - d_min)), &peak);
-        p = from_parts(v, &c.k, &c.st, peak);
+        code = solve(&c, 0, F_, v->f_max, F_ + (v->f_max - F_) * cbrt((c.D - d_min) / (full.dist - d_min)), v->f_max,
+                     &peak);
+        p = from_parts(v, &c.k, &st, peak);
         w_P = w3 = p.w_P;
         w4 = p.w4;
         dz_up = p.dz_up;

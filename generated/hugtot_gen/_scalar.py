@@ -153,6 +153,39 @@ def _move(a, b, f_max, f_min, c_up, c_down, z0, z5):
     return validate(a, b, f_max, f_min, c_up, c_down, z0, z5), abs(z5 - z0), (z5 > z0) - (z5 < z0)
 
 
+def _hold(a, b, f_max, c_up, K, D, d_full, w_P, dz_up, kd, w_gap):
+    """Hold regime: the hold time tau with R(tau) = 0, then (code, tau, dz_hold, w3, w4, dz_down).
+
+    d_full is the distance with no hold, w_P and dz_up the state at the end of the ramp up, kd the
+    falling ramp's kernels, w_gap = V - w_P.
+    """
+    _, _, _, V_d, V_h, k_h, V_t = K
+    L_d, fm1_d, fp_d, g_d, gpm1_d, _ = kd
+    theta1 = w_P / V_h
+
+    def residual(tau):
+        u, _ = B.hold_args(a, b, f_max, w_P, tau)
+        R, dR, _, _ = B.hold_residual(a, b, f_max, V_h, k_h, V_d, V_t, dz_up, theta1, tau,
+                                      log_cosh_ratio(u, theta1), L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d, D)
+        return R, dR
+
+    R0 = d_full - D
+    hi = -R0 / min(w_P, V_h)
+    # entered faster than V (theta1 > 1) the residual's slope can dip below V: widen until R(hi) >= 0
+    for _ in range(64):
+        if residual(hi)[0] >= 0.0:
+            break
+        hi *= 2.0
+    tau, code = _solve(residual, 0.0, hi, -R0 / V_h, f_max / c_up)
+    u, _ = B.hold_args(a, b, f_max, w_P, tau)
+    lcr = log_cosh_ratio(u, theta1)
+    _, _, w3, _ = B.hold_residual(a, b, f_max, V_h, k_h, V_d, V_t, dz_up, theta1, tau, lcr,
+                                  L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d, D)
+    dz_hold, _, _ = B.hold_state(a, b, f_max, w_P, tau, lcr, w_gap)
+    dz_down, w4 = B.ramp_through(a, b, V_d, w3, L_d, fm1_d, fp_d, g_d, gpm1_d)
+    return code, tau, dz_hold, w3, w4, dz_down
+
+
 def plan(a, b, f_max, f_min, c_up, c_down, z0, z5):
     """(code, trajectory dict) of the exact time-optimal plan from rest at z0 to rest at z5."""
     code, D, direction = _move(a, b, f_max, f_min, c_up, c_down, z0, z5)
@@ -166,24 +199,8 @@ def plan(a, b, f_max, f_min, c_up, c_down, z0, z5):
     (dist_full, _, w_P, w4, dz_up, dz_down), X_u, ku, kd = _peak_parts(a, b, K, c_up, c_down, f_max)
     if D >= dist_full:
         regime, peak = HOLD, f_max
-        L_d, fm1_d, fp_d, g_d, gpm1_d, _ = kd
-        theta1 = w_P / V_h
-
-        def residual(tau):
-            u, _ = B.hold_args(a, b, f_max, w_P, tau)
-            R, dR, _, _ = B.hold_residual(a, b, f_max, V_h, k_h, V_d, V_t, dz_up, theta1, tau,
-                                          log_cosh_ratio(u, theta1), L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d, D)
-            return R, dR
-
-        R0 = dist_full - D
-        tau, code = _solve(residual, 0.0, -R0 / w_P, -R0 / V_h, f_max / c_up)
-        u, _ = B.hold_args(a, b, f_max, w_P, tau)
-        lcr = log_cosh_ratio(u, theta1)
-        _, _, w3, w4 = B.hold_residual(a, b, f_max, V_h, k_h, V_d, V_t, dz_up, theta1, tau, lcr,
-                                       L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d, D)
         w_gap = B.ramp_rest(a, b, T_u, V_u, X_u, ku[0], ku[1], ku[2], ku[5])[3]
-        dz_hold, _, _ = B.hold_state(a, b, f_max, w_P, tau, lcr, w_gap)
-        dz_down, w4 = B.ramp_through(a, b, V_d, w3, L_d, fm1_d, fp_d, g_d, gpm1_d)
+        code, tau, dz_hold, w3, w4, dz_down = _hold(a, b, f_max, c_up, K, D, dist_full, w_P, dz_up, kd, w_gap)
         t1 = f_max / c_up
         t3 = t1 + tau
         w1 = w_P
@@ -360,29 +377,7 @@ def plan_from(a, b, f_max, f_min, c_up, c_down, z, w, F0, z5):
         w3 = w_P
     elif D > d_full:
         regime, peak = HOLD, f_max
-        L_d, fm1_d, fp_d, g_d, gpm1_d, _ = kd
-        theta1 = w_P / V_h
-
-        def residual(tau):
-            u, _ = B.hold_args(a, b, f_max, w_P, tau)
-            R, dR, _, _ = B.hold_residual(a, b, f_max, V_h, k_h, V_d, V_t, dz_up, theta1, tau,
-                                          log_cosh_ratio(u, theta1), L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d, D)
-            return R, dR
-
-        R0 = d_full - D
-        hi = -R0 / min(w_P, V_h)
-        # entered faster than V (theta1 > 1) the residual's slope can dip below V: widen until R(hi) >= 0
-        for _ in range(64):
-            if residual(hi)[0] >= 0.0:
-                break
-            hi *= 2.0
-        tau, code = _solve(residual, 0.0, hi, -R0 / V_h, f_max / c_up)
-        u, _ = B.hold_args(a, b, f_max, w_P, tau)
-        lcr = log_cosh_ratio(u, theta1)
-        _, _, w3, _ = B.hold_residual(a, b, f_max, V_h, k_h, V_d, V_t, dz_up, theta1, tau, lcr,
-                                      L_d, 1.0 + fm1_d, fp_d, g_d, gpm1_d, D)
-        dz_hold, _, _ = B.hold_state(a, b, f_max, w_P, tau, lcr, V_u * rgap)
-        dz_down, w4 = B.ramp_through(a, b, V_d, w3, L_d, fm1_d, fp_d, g_d, gpm1_d)
+        code, tau, dz_hold, w3, w4, dz_down = _hold(a, b, f_max, c_up, K, D, d_full, w_P, dz_up, kd, V_u * rgap)
     else:
         regime = PEAK
 
