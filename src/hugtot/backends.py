@@ -191,5 +191,11 @@ class CBackend:
         return tuple(o.reshape(t.shape) for o in outs)
 
 
+_BY_NAME = {"numpy": NumpyBackend, "c": CBackend}
+
+
 def get(backend: str):
-    return CBackend if check_backend(backend) == "c" else NumpyBackend
+    be = _BY_NAME.get(backend) if isinstance(backend, str) else None
+    if be is None or (be is CBackend and _CMOD is None):
+        check_backend(backend)  # raises with the valid choices, or loads the C extension once
+    return be
