@@ -640,11 +640,35 @@ static int hold_solve(solve_ctx *c, const double d_full, const double w_P, const
     return code;
 }
 
+/* The trajectory from a solved plan (descent-frame distances and speeds, s the direction); the brake's
+ * length follows from w4. */
+static void finish(const hugtot_vehicle *v, hugtot_trajectory *out, const int regime, const int s, const double z0,
+                   const double t1, const double tau, const double peak, const double dz_up, const double dz_hold,
+                   const double dz_down, const double w1, const double w3, const double w4)
+{
+    double T_brake, D_brake;
+    brake_stop(v->a, v->b, v->f_min, w4, &T_brake, &D_brake);
+    out->regime = regime;
+    out->direction = s;
+    out->z0 = z0;
+    out->t1 = t1;
+    out->t3 = t1 + tau;
+    out->t4 = out->t3 + peak / v->c_down;
+    out->t5 = out->t4 + T_brake;
+    out->z1 = z0 + s * dz_up;
+    out->z3 = out->z1 + s * dz_hold;
+    out->z4 = out->z3 + s * dz_down;
+    out->w1 = s * w1;
+    out->w3 = s * w3;
+    out->w4 = s * w4;
+    out->peak_force = peak;
+}
+
 int hugtot_plan(const hugtot_vehicle *v, double z0, double z5, hugtot_trajectory *out)
 {
     solve_ctx c;
     peak_t full;
-    double peak, t1, t3, w1, w3, w4, dz_up, dz_hold, dz_down, T_brake, D_brake;
+    double peak, t1, t3, w1, w3, w4, dz_up, dz_hold, dz_down;
     int code, regime, direction;
     if (!v || !out) return HUGTOT_E_NULL;
     code = validate(v, z0, z5);
@@ -690,19 +714,7 @@ int hugtot_plan(const hugtot_vehicle *v, double z0, double z5, hugtot_trajectory
         t1 = t3 = peak / v->c_up;
     }
     if (code) return code;
-    brake_stop(v->a, v->b, v->f_min, w4, &T_brake, &D_brake);
-    out->regime = regime;
-    out->t1 = t1;
-    out->t3 = t3;
-    out->t4 = t3 + peak / v->c_down;
-    out->t5 = out->t4 + T_brake;
-    out->z1 = z0 + direction * dz_up;
-    out->z3 = out->z1 + direction * dz_hold;
-    out->z4 = out->z3 + direction * dz_down;
-    out->w1 = direction * w1;
-    out->w3 = direction * w3;
-    out->w4 = direction * w4;
-    out->peak_force = peak;
+    finish(v, out, regime, direction, z0, t1, t3 - t1, peak, dz_up, dz_hold, dz_down, w1, w3, w4);
     return 0;
 }
 
@@ -800,19 +812,7 @@ int hugtot_plan_from(const hugtot_vehicle *v, const hugtot_state *now, double z5
         dz_down = p.dz_down;
     }
     if (code) return code;
-    brake_stop(v->a, v->b, v->f_min, w4, &T_brake, &D_brake);
-    out->regime = regime;
-    out->t1 = (peak - F_) / v->c_up;
-    out->t3 = out->t1 + tau;
-    out->t4 = out->t3 + peak / v->c_down;
-    out->t5 = out->t4 + T_brake;
-    out->z1 = z + s * dz_up;
-    out->z3 = out->z1 + s * dz_hold;
-    out->z4 = out->z3 + s * dz_down;
-    out->w1 = s * w_P;
-    out->w3 = s * w3;
-    out->w4 = s * w4;
-    out->peak_force = peak;
+    finish(v, out, regime, s, z, (peak - F_) / v->c_up, tau, peak, dz_up, dz_hold, dz_down, w_P, w3, w4);
     return 0;
 }
 

@@ -186,6 +186,17 @@ def _hold(a, b, f_max, c_up, K, D, d_full, w_P, dz_up, kd, w_gap):
     return code, tau, dz_hold, w3, w4, dz_down
 
 
+def _finish(a, b, f_min, c_down, regime, s, z0, z5, t1, tau, peak, dz_up, dz_hold, dz_down, w1, w3, w4):
+    """The trajectory dict from a solved plan (descent-frame distances and speeds, s the direction)."""
+    T_brake, _ = B.brake_stop(a, b, f_min, w4)
+    t3 = t1 + tau
+    t4 = t3 + peak / c_down
+    z1 = z0 + s * dz_up
+    z3 = z1 + s * dz_hold
+    values = (regime, s, z0, z5, t1, t3, t4, t4 + T_brake, z1, z3, z3 + s * dz_down, s * w1, s * w3, s * w4, peak)
+    return dict(zip(FIELDS, values))
+
+
 def plan(a, b, f_max, f_min, c_up, c_down, z0, z5):
     """(code, trajectory dict) of the exact time-optimal plan from rest at z0 to rest at z5."""
     code, D, direction = _move(a, b, f_max, f_min, c_up, c_down, z0, z5)
@@ -219,14 +230,8 @@ def plan(a, b, f_max, f_min, c_up, c_down, z0, z5):
         t3 = t1
     if code:
         return code, None
-    T_brake, _ = B.brake_stop(a, b, f_min, w4)
-    t4 = t3 + peak / c_down
-    z1 = z0 + direction * dz_up
-    z3 = z1 + direction * dz_hold
-    z4 = z3 + direction * dz_down
-    values = (regime, direction, z0, z5, t1, t3, t4, t4 + T_brake, z1, z3, z4,
-              direction * w1, direction * w3, direction * w4, peak)
-    return 0, dict(zip(FIELDS, values))
+    return 0, _finish(a, b, f_min, c_down, regime, direction, z0, z5, t1, t3 - t1, peak, dz_up, dz_hold, dz_down,
+                      w1, w3, w4)
 
 
 def sample(a, b, f_max, f_min, c_up, c_down, traj, t):
@@ -392,14 +397,8 @@ def plan_from(a, b, f_max, f_min, c_up, c_down, z, w, F0, z5):
         w3 = w_P
     if code:
         return code, None
-    T_brake, _ = B.brake_stop(a, b, f_min, w4)
-    t1 = (peak - F_) / c_up
-    t3 = t1 + tau
-    t4 = t3 + peak / c_down
-    z1 = z + s * dz_up
-    z3 = z1 + s * dz_hold
-    values = (regime, s, z, z5, t1, t3, t4, t4 + T_brake, z1, z3, z3 + s * dz_down, s * w_P, s * w3, s * w4, peak)
-    return 0, dict(zip(FIELDS, values))
+    return 0, _finish(a, b, f_min, c_down, regime, s, z, z5, (peak - F_) / c_up, tau, peak, dz_up, dz_hold, dz_down,
+                      w_P, w3, w4)
 
 
 def sample_from(a, b, f_max, f_min, c_up, c_down, traj, w0, F0, t):
