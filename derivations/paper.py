@@ -66,7 +66,8 @@ def paper_recipe(eps=EPS) -> dict[str, sp.Expr]:
              r"\varepsilon=1-10^{-5}", "(40)-(69)",
              "Four-term series, sigma_4 in both k series, sign of (51) and a/b of (62) corrected.")
     return {"t1": t1, "t2": t2, "t3": t3, "t4": t4, "t5": t5, "z1": z1, "z2": z2, "z3": z3, "z4": z4,
-            "w1": w1, "w2": w2, "w3": w3, "w4": w4, "dz43": dz43, "dz54": dz54, "C1": C1, "C2": C2, "C3": C3}
+            "w1": w1, "w2": w2, "w3": w3, "w4": w4, "dz43": dz43, "dz54": dz54, "C1": C1, "C2": C2, "C3": C3,
+            "beta": beta}
 
 
 def paper_segments() -> dict[str, tuple[tuple[sp.Symbol, ...], tuple[sp.Expr, sp.Expr, sp.Expr]]]:

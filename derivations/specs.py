@@ -25,7 +25,7 @@ class Block:
     doc: str
     inputs: tuple[sp.Symbol, ...]
     outputs: tuple[tuple[str, sp.Expr], ...]
-    targets: tuple[str, ...] = ("py", "np", "c")  # languages that emit it (the C has no paper sampler)
+    targets: tuple[str, ...] = ("py", "np", "c")  # languages that emit it
 
 
 def to_log1p(expr: sp.Expr) -> sp.Expr:
@@ -368,7 +368,7 @@ def smc_block() -> Block:
 def paper_block() -> Block:
     rec = pipeline.derive_all()["paper"]
     ins = (a, b, f_max, f_min, paper.c_up, paper.c_down, paper.D)
-    keys = ("t1", "t2", "t3", "t4", "t5", "z1", "z3", "z4", "w1", "w3", "w4", "C1", "C2", "C3")
+    keys = ("t1", "t2", "t3", "t4", "t5", "z1", "z3", "z4", "w1", "w3", "w4", "C1", "C2", "C3", "beta")
     return Block("paper_recipe", "the paper's recipe, eqs. (40)-(69), distances from z0", ins,
                  tuple((k, rec[k]) for k in keys))
 
@@ -381,7 +381,7 @@ def paper_segment_blocks() -> list[Block]:
     out = []
     for name, (ins, (zz, ww, wd)) in paper.paper_segments().items():
         out.append(Block(f"paper_{name}", f"the paper's segment {name[-1]}: {docs[name]}", ins,
-                         (("z", zz), ("w", ww), ("wdot", wd)), targets=("py", "np")))
+                         (("z", zz), ("w", ww), ("wdot", wd))))
     return out
 
 
@@ -403,25 +403,6 @@ def blocks() -> dict[str, Block]:
         if allowed - used:
             raise DerivationError(f"block {blk.name}: inputs {sorted(map(str, allowed - used))} are not used")
     return {blk.name: blk for blk in out}
-
-
-#: Error codes shared by every target: (code, name, message naming the parameter and its valid range).
-ERRORS = (
-    (-1, "A", "a (mass plus added mass) must be finite and > 0 kg"),
-    (-2, "B", "b (quadratic damping) must be finite and > 0 kg/m"),
-    (-3, "F_MAX", "f_max (largest net buoyancy force) must be finite and > 0 N"),
-    (-4, "F_MIN", "f_min (thruster braking force) must be finite and < 0 N"),
-    (-5, "C_UP", "c_up (rate at which buoyancy may rise) must be finite and > 0 N/s"),
-    (-6, "C_DOWN", "c_down (rate at which buoyancy may fall) must be finite and > 0 N/s"),
-    (-7, "Z0", "z0 (start depth) must be finite, m"),
-    (-8, "Z5", "z5 (target depth) must be finite, m"),
-    (-9, "NO_CONVERGENCE", "the junction solve did not converge (parameters far outside the tested range)"),
-    (-10, "PAPER_SHORT", "the paper's recipe covers only deep moves (its t3 < t2); use the exact method"),
-    (-11, "NULL", "a required pointer argument is NULL"),
-    (-12, "STATE", "the state must move toward the target or rest (w >= 0 for a descent) with a buoyancy force "
-                   "between 0 and f_max pushing toward it, all finite"),
-    (-13, "OVERSHOOT", "the target is closer than the minimum stopping distance from this state (overshoot)"),
-)
 
 
 @functools.lru_cache(maxsize=None)

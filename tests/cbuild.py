@@ -6,6 +6,8 @@ import pathlib
 import shutil
 import subprocess
 
+import hugtot_gen
+
 from conftest import ROOT
 
 C_DIR = ROOT / "generated" / "c"
@@ -27,22 +29,17 @@ def compile_shared(out: pathlib.Path) -> pathlib.Path:
     return lib
 
 
-class Vehicle(ctypes.Structure):
-    _fields_ = [(n, ctypes.c_double) for n in ("a", "b", "f_max", "f_min", "c_up", "c_down")]
+def _struct(name, layout):
+    """A ctypes struct of a generated layout (hugtot_gen, declared once in derivations/layouts.py)."""
+    kinds = {"i4": ctypes.c_int, "f8": ctypes.c_double}
+    dtype, c_names = getattr(hugtot_gen, f"{layout}_DTYPE"), getattr(hugtot_gen, f"{layout}_C_FIELDS")
+    return type(name, (ctypes.Structure,), {"_fields_": [(n, kinds[dtype[k].str[1:]]) for n, k in zip(c_names, dtype.names)]})
 
 
-class Trajectory(ctypes.Structure):
-    _fields_ = [("regime", ctypes.c_int), ("direction", ctypes.c_int)] + [
-        (n, ctypes.c_double) for n in ("z0", "z5", "t1", "t3", "t4", "t5", "z1", "z3", "z4", "w1", "w3", "w4",
-                                       "peak_force")]
-
-
-class State(ctypes.Structure):
-    _fields_ = [(n, ctypes.c_double) for n in ("z", "w", "w_dot", "f_buoyancy", "f_thrust")]
-
-
-class Gains(ctypes.Structure):
-    _fields_ = [(n, ctypes.c_double) for n in ("lambda", "phi", "D", "eta")]
+Vehicle = _struct("Vehicle", "VEHICLE")
+Trajectory = _struct("Trajectory", "TRAJECTORY")
+State = _struct("State", "STATE")
+Gains = _struct("Gains", "GAINS")
 
 
 def load(lib: pathlib.Path):

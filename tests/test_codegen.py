@@ -13,7 +13,7 @@ import pytest
 import sympy as sp
 
 import hugtot_gen
-from hugtot_gen import _blocks_np, _blocks_py, _scalar, _vector
+from hugtot_gen import _blocks_np, _blocks_py, _scalar
 
 import cbuild
 from conftest import ROOT
@@ -28,8 +28,11 @@ def random_vehicle(rng: random.Random):
     a, b, f_max, f_min = lu(1, 1e4), lu(0.1, 1e4), lu(0.01, 1e4), -lu(0.01, 1e4)
     c_up, c_down = f_max / lu(0.1, 3600), f_max / lu(0.1, 3600)
     D = lu(1e-3, 11000)
-    z0 = rng.uniform(0, 100)
-    return (a, b, f_max, f_min, c_up, c_down), z0, z0 + D * rng.choice((1, -1))
+    z0 = rng.uniform(-100, 100)
+    sign = rng.choice((1, -1))
+    if abs(z0 + sign * D) > 11000:  # stay inside the tested depths
+        sign = -sign
+    return (a, b, f_max, f_min, c_up, c_down), z0, z0 + D * sign
 
 
 @pytest.fixture(scope="module")
@@ -49,41 +52,30 @@ def recorded_calls():
             return originals[name](*args)
         return wrapped
 
-    np_originals = {name: getattr(_blocks_np, name) for name in calls}
-
-    def np_recorder(name):
-        def wrapped(*args):
-            arrays = np.broadcast_arrays(*[np.asarray(x, dtype=float) for x in args])
-            for j in range(min(arrays[0].size, 5)):
-                calls[name].append(tuple(float(x.ravel()[j]) for x in arrays))
-            return np_originals[name](*args)
-        return wrapped
-
     rng = random.Random(7)
     try:
         for name in calls:
             setattr(_blocks_py, name, recorder(name))
-        for name, blk in specs.blocks().items():
-            if "c" not in blk.targets:  # Python-only blocks (the paper's sampler) run in the NumPy module
-                setattr(_blocks_np, name, np_recorder(name))
         moves = [((50.5, 10.0, 3.43, -10.0, 0.1715, 0.1715), 0.0, 40.0)] + [random_vehicle(rng) for _ in range(40)]
         for v, z0, z5 in moves:
-            code, traj = _scalar.plan(*v, z0, z5)
+            code, traj = hugtot_gen.plan(v, z0, z5)
             assert code == 0, (v, z0, z5)
-            for t in np.linspace(0, traj["t5"], 9)[1:]:
-                st = _scalar.sample(*v, traj, float(t))
-                code_f, traj_f = _scalar.plan_from(*v, st[0], st[1], st[3], z5)  # replanning from the plan
+            t5 = traj[hugtot_gen.FIELDS.index("t5")]
+            for t in np.linspace(0, t5, 9)[1:]:
+                code, st = hugtot_gen.sample(v, traj, float(t))
+                assert code == 0
+                start = (st[0], st[1], st[3])
+                code_f, traj_f = hugtot_gen.plan_from(v, start, z5)  # replanning from the plan
                 if code_f == 0:
-                    _scalar.sample_from(*v, traj_f, st[1], st[3], 0.25 * traj_f["t1"] + 0.01)
-            code_p, traj_p = _scalar.plan_paper(*v, z0, z5)
+                    hugtot_gen.sample_from(v, start, traj_f, 0.25 * traj_f[hugtot_gen.FIELDS.index("t1")] + 0.01)
+            code_p, traj_p = hugtot_gen.plan_paper(v, z0, z5)[:2]
             if code_p == 0:
-                _vector.sample_paper(*v, z0, z5, np.linspace(0, traj_p["t5"], 23))
-            _scalar.smc_force(v[0], v[1], 2.0, 0.1, 2.0, 0.01, v[0], z0 + 0.01, 0.1, z0, 0.05, 0.001)
+                for t in np.linspace(0, traj_p[hugtot_gen.FIELDS.index("t5")], 23):
+                    _scalar.paper_sample(*v, z0, z5, float(t))
+            hugtot_gen.smc(v, (2.0, 0.1, 2.0, 0.01), (z0, 0.05, 0.001), z0 + 0.01, 0.1)
     finally:
         for name, f in originals.items():
             setattr(_blocks_py, name, f)
-        for name, f in np_originals.items():
-            setattr(_blocks_np, name, f)
     sample = random.Random(11)
     return {k: (v if len(v) <= 60 else sample.sample(v, 60)) for k, v in calls.items()}
 
@@ -192,9 +184,6 @@ def test_blocks_agree_c_numpy_python_and_30_digit_symbolic(c_results, recorded_c
     by_block = {}
     for (name, args), c_out in zip(keys, plain):
         by_block.setdefault(name, []).append((args, c_out))
-    for name, blk in blocks.items():  # Python-only blocks: compare Python, NumPy and 30 digits (no C)
-        if "c" not in blk.targets:
-            by_block[name] = [(args, None) for args in recorded_calls[name]]
     for name, rows in by_block.items():
         py_all = [np.atleast_1d(getattr(_blocks_py, name)(*args)).astype(float) for args, _ in rows]
         scale = np.max(np.abs(np.array(py_all)), axis=0)
@@ -225,15 +214,16 @@ def test_c_plan_and_sample_agree_with_numpy(clib):
         cv = cbuild.Vehicle(*v)
         ct = cbuild.Trajectory()
         assert clib.hugtot_plan(ctypes_ref(cv), z0, z5, ctypes_ref(ct)) == 0
-        code, ref = _scalar.plan(*v, z0, z5)
+        code, values = hugtot_gen.plan(v, z0, z5)
         assert code == 0
+        ref = dict(zip(hugtot_gen.FIELDS, values))
         assert ct.regime == ref["regime"] and ct.direction == ref["direction"]
         for f in fields:
             assert _close(getattr(ct, f), ref[f], abs(ref["t5"]) + abs(ref["z5"]) + 1.0), f
         st = cbuild.State()
         for t in np.linspace(-1.0, ref["t5"] * 1.01, 13):
             assert clib.hugtot_sample(ctypes_ref(cv), ctypes_ref(ct), float(t), ctypes_ref(st)) == 0
-            want = _scalar.sample(*v, ref, float(t))
+            code, want = hugtot_gen.sample(v, values, float(t))
             got = (st.z, st.w, st.w_dot, st.f_buoyancy, st.f_thrust)
             for g, w_ in zip(got, want):
                 assert _close(g, w_, abs(ref["z5"]) + abs(ref["z0"]) + 1.0 + abs(v[2]) + abs(v[3])), (t, got, want)

@@ -53,15 +53,20 @@ def _check(values, ref, worst):
 @pytest.mark.parametrize("module", ["scalar", "vector"])
 def test_kernels_match_mpmath(module, reference):
     worst = {}
-    for x in GRID:
+    if module == "vector":  # the whole grid at once: every lane takes its own branch of each kernel
+        xs, lanes = np.array(GRID), np.ones(len(GRID), dtype=bool)
+        with np.errstate(all="ignore"):
+            vec = [np.array(np.broadcast_arrays(*fn(lanes, xs))).T
+                   for fn in (_vector.airy_fg, _vector.airy_ai, _vector.airy_bi)]
+    for i, x in enumerate(GRID):
         if module == "scalar":
             L, fm1, fp, g, gpm1, rgap = _scalar.airy_fg(x)
             La, ai, aip, agap = _scalar.airy_ai(x)
             Lb, bi, bip, _ = _scalar.airy_bi(x)
         else:
-            L, fm1, fp, g, gpm1, rgap = (float(v[0]) for v in _vector.airy_fg(np.array([x])))
-            La, ai, aip, agap = (float(v[0]) for v in _vector.airy_ai(np.array([x])))
-            Lb, bi, bip, _ = (float(v[0]) for v in _vector.airy_bi(np.array([x])))
+            L, fm1, fp, g, gpm1, rgap = (float(v) for v in vec[0][i])
+            La, ai, aip, agap = (float(v) for v in vec[1][i])
+            Lb, bi, bip, _ = (float(v) for v in vec[2][i])
         ref = reference[x]
         f = 1.0 + fm1
         vals = {"rho": fp / f, "gp/f": (1.0 + gpm1) / f, "aip/ai": aip / ai, "bip/bi": bip / bi}

@@ -81,15 +81,23 @@ def test_reference_entry_recomputes():
 
 
 # --------------------------------------------------------------------------- whole range
+def log_uniform(lo, hi):
+    """Floats log-uniform in [lo, hi] (exp(log(hi)) can round above hi: kept inside)."""
+    return st.floats(math.log(lo), math.log(hi)).map(lambda x: min(max(math.exp(x), lo), hi))
+
+
 def vehicles():
-    lu = lambda lo, hi: st.floats(math.log(lo), math.log(hi)).map(math.exp)  # noqa: E731
+    lu = log_uniform
     return st.builds(lambda a, b, fmax, fmin, tu, td: Vehicle(a, b, fmax, -fmin, fmax / tu, fmax / td),
                      lu(1, 1e4), lu(0.1, 1e4), lu(0.01, 1e4), lu(0.01, 1e4), lu(0.1, 3600), lu(0.1, 3600))
 
 
 def moves():
-    lu = st.floats(math.log(1e-3), math.log(11000)).map(math.exp)
-    return st.tuples(st.floats(-100, 100), lu, st.sampled_from((1, -1)))
+    """(z0, distance, sign) with both depths inside the tested range [-11000, 11000] m."""
+    def inside(m):
+        z0, D, sign = m
+        return (z0, D, -sign) if abs(z0 + sign * D) > 11000 else m
+    return st.tuples(st.floats(-100, 100), log_uniform(1e-3, 11000), st.sampled_from((1, -1))).map(inside)
 
 
 EXTREMES = [  # corners of the tested range: (a, b, f_max, f_min, ramp up, ramp down, distance)
@@ -103,8 +111,8 @@ EXTREMES = [  # corners of the tested range: (a, b, f_max, f_min, ramp up, ramp 
 def test_corners_of_the_range(corner, backend):
     a, b, fm, fn, tu, td, D = corner
     v = Vehicle(a, b, fm, fn, fm / tu, fm / td)
-    for sign in (1, -1):
-        check_by_integration(hugtot.plan(v, 3.0, 3.0 + sign * D, backend=backend))
+    for z0, sign in ((3.0, 1), (3.0, -1)) if D < 10000 else ((-5000.0, 1), (5000.0, -1)):
+        check_by_integration(hugtot.plan(v, z0, z0 + sign * D, backend=backend))
 
 
 @settings(max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
@@ -128,7 +136,7 @@ def test_any_vehicle_any_move_stops_at_target(v, move):
 
 
 @settings(max_examples=30, deadline=None, derandomize=True)
-@given(vehicles(), st.floats(math.log(1e-3), math.log(11000)).map(math.exp), st.sampled_from(BACKENDS))
+@given(vehicles(), log_uniform(1e-3, 10000), st.sampled_from(BACKENDS))
 def test_ascent_mirrors_descent_and_time_grows_with_distance(v, D, backend):
     # from 0 the two distances are the same double, so the mirror must be exact
     down = hugtot.plan(v, 0.0, D, backend=backend)
@@ -232,7 +240,7 @@ def test_paper_plan_under_exact_dynamics():
     """z5_exact_dynamics is where the paper's switching times really stop the vehicle (independent integration)."""
     tr = hugtot.plan(PAPER_VEHICLE, 0.0, 40.0, method="paper")
     exact = hugtot.plan(PAPER_VEHICLE, 0.0, 40.0)
-    follow = hugtot.Trajectory(**{**exact.__dict__, "t3": tr.t3, "t4": tr.t4, "t5": tr.t5_exact_dynamics})
+    follow = exact.replace(t3=tr.t3, t4=tr.t4, t5=tr.t5_exact_dynamics)
     (_, _), (_, _), (_, _), (d5, w5) = integrate_plan(follow)
     assert relclose(d5, tr.z5_exact_dynamics, 1e-9) and abs(w5) < 1e-9
     assert tr.z5_exact_dynamics - 40.0 > 0.02  # the paper overshoots by about 2.9 cm

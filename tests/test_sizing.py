@@ -51,8 +51,8 @@ def test_plan_many_with_vehicle_arrays():
         for j in range(2):
             v = PAPER_VEHICLE.replace(f_max=F[i, j], c_up=F[i, j] / T[i, j], c_down=F[i, j] / T[i, j])
             assert out["t5"][i, j] == hugtot.plan(v, 0.0, 40.0, backend="c").t5
-    with pytest.raises(ParameterError, match="backend"):
-        hugtot.plan_many(PAPER_VEHICLE, 0.0, 40.0, backend="numpy", f_max=F)
+    numpy = hugtot.plan_many(PAPER_VEHICLE, 0.0, 40.0, backend="numpy", f_max=F, c_up=F / T, c_down=F / T)
+    np.testing.assert_allclose(numpy["t5"], out["t5"], rtol=1e-14)
     with pytest.raises(ParameterError, match="f_max"):
         hugtot.plan_many(PAPER_VEHICLE, 0.0, 40.0, f_max=-F)
     with pytest.raises(ParameterError):

@@ -184,7 +184,7 @@ def move_constants(a, b, f_max, f_min, c_up, c_down):
 
 
 def paper_recipe(a, b, f_max, f_min, c_up, c_down, D):
-    """the paper's recipe, eqs. (40)-(69), distances from z0 (47 temporaries, 181 operations)."""
+    """the paper's recipe, eqs. (40)-(69), distances from z0 (49 temporaries, 183 operations)."""
     _tmp0 = 1.0/(c_up)
     _tmp1 = _tmp0*f_max
     _tmp2 = math.sqrt(f_max)
@@ -220,33 +220,36 @@ def paper_recipe(a, b, f_max, f_min, c_up, c_down, D):
     _tmp32 = 1.0/((c_down*c_down*c_down*c_down))
     _tmp33 = _tmp11*_tmp30 + _tmp14*_tmp31 + _tmp17*_tmp32 + 1.0
     _tmp34 = _tmp2*_tmp33*_tmp5 - _tmp22*(-_tmp19*_tmp27 - _tmp20*_tmp28 - _tmp21*_tmp29)
-    _tmp35 = _tmp27*f_max
-    _tmp36 = (-2.2045855379188714e-05*_tmp12*(f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max)/(c_down*c_down*c_down*c_down*c_down*c_down*c_down) - 0.001984126984126984*_tmp15*_tmp28*(f_max*f_max*f_max*f_max*f_max*f_max*f_max) - 0.08333333333333333*_tmp29*_tmp9*(f_max*f_max*f_max*f_max) - _tmp35)/a
-    _tmp37 = (0.3333333333333333)*_tmp10*_tmp30 + (0.0002204585537918871)*_tmp13*_tmp31 + (0.013888888888888888)*_tmp16*_tmp32 - _tmp2*_tmp36*_tmp4 + 1.0
-    _tmp38 = _tmp22*math.log(math.sqrt(-(_tmp34*_tmp34)*b/((_tmp37*_tmp37)*f_min) + 1.0))
-    _tmp39 = _tmp34/_tmp37
-    _tmp40 = -D + _tmp22*math.log(1.0/((_tmp33 + _tmp36*_tmp39*b))) + _tmp38
-    _tmp41 = _tmp22*math.log1p(_tmp18)
-    _tmp42 = _tmp0*_tmp5*(f_max*math.sqrt(f_max)) - _tmp22*math.log1p(1.0/(_tmp24)) + _tmp41
-    _tmp43 = _tmp22*math.log(200000.0) - 1.99999*_tmp26*_tmp8 + _tmp42
-    _tmp44 = _tmp3*_tmp4*(-_tmp40 - _tmp43)
-    _tmp45 = _tmp35 + _tmp44
-    _tmp46 = 1.0/(math.sqrt(-f_min))
+    _tmp35 = 1.0/(a)
+    _tmp36 = _tmp27*f_max
+    _tmp37 = _tmp35*(-2.2045855379188714e-05*_tmp12*(f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max*f_max)/(c_down*c_down*c_down*c_down*c_down*c_down*c_down) - 0.001984126984126984*_tmp15*_tmp28*(f_max*f_max*f_max*f_max*f_max*f_max*f_max) - 0.08333333333333333*_tmp29*_tmp9*(f_max*f_max*f_max*f_max) - _tmp36)
+    _tmp38 = (0.3333333333333333)*_tmp10*_tmp30 + (0.0002204585537918871)*_tmp13*_tmp31 + (0.013888888888888888)*_tmp16*_tmp32 - _tmp2*_tmp37*_tmp4 + 1.0
+    _tmp39 = _tmp22*math.log(math.sqrt(-(_tmp34*_tmp34)*b/((_tmp38*_tmp38)*f_min) + 1.0))
+    _tmp40 = _tmp34/_tmp38
+    _tmp41 = _tmp40*b
+    _tmp42 = -D + _tmp22*math.log(1.0/((_tmp33 + _tmp37*_tmp41))) + _tmp39
+    _tmp43 = _tmp22*math.log1p(_tmp18)
+    _tmp44 = _tmp0*_tmp5*(f_max*math.sqrt(f_max)) - _tmp22*math.log1p(1.0/(_tmp24)) + _tmp43
+    _tmp45 = _tmp22*math.log(200000.0) - 1.99999*_tmp26*_tmp8 + _tmp44
+    _tmp46 = _tmp3*_tmp4*(-_tmp42 - _tmp45)
+    _tmp47 = _tmp36 + _tmp46
+    _tmp48 = 1.0/(math.sqrt(-f_min))
     _t1 = _tmp1
     _t2 = _tmp26
-    _t3 = _tmp44
-    _t4 = _tmp45
-    _t5 = _tmp45 + _tmp46*_tmp6*math.atan(_tmp39*_tmp4*_tmp46)
-    _z1 = _tmp41
-    _z3 = -_tmp40
-    _z4 = D - _tmp38
+    _t3 = _tmp46
+    _t4 = _tmp47
+    _t5 = _tmp47 + _tmp48*_tmp6*math.atan(_tmp4*_tmp40*_tmp48)
+    _z1 = _tmp43
+    _z3 = -_tmp42
+    _z4 = D - _tmp39
     _w1 = _tmp23
     _w3 = _tmp8
-    _w4 = _tmp39
+    _w4 = _tmp40
     _C1 = -_tmp25
-    _C2 = _tmp42
-    _C3 = _tmp43
-    return _t1, _t2, _t3, _t4, _t5, _z1, _z3, _z4, _w1, _w3, _w4, _C1, _C2, _C3
+    _C2 = _tmp44
+    _C3 = _tmp45
+    _beta = _tmp35*_tmp41
+    return _t1, _t2, _t3, _t4, _t5, _z1, _z3, _z4, _w1, _w3, _w4, _C1, _C2, _C3, _beta
 
 
 def paper_seg1(a, b, c_up, t):

@@ -5,12 +5,14 @@
     >>> round(traj.t5, 4)
     87.7105
 """
+import hugtot_gen
+
 from .errors import HugtotError, ParameterError, PlanningError
 from .planner import plan, plan_many
 from .closed_loop import PAPER_GAINS, Gains, SimResult, simulate
 from .trajectory import Sample, Trajectory
 from .vehicle import PAPER_VEHICLE, Vehicle
 
-__version__ = "0.1.0"
+__version__ = hugtot_gen.VERSION
 __all__ = ["Gains", "HugtotError", "PAPER_GAINS", "PAPER_VEHICLE", "ParameterError", "PlanningError", "Sample",
            "SimResult", "Trajectory", "Vehicle", "plan", "plan_many", "simulate"]

@@ -15,7 +15,7 @@ import numpy as np
 
 from .errors import ParameterError
 from .planner import plan, plan_many
-from .vehicle import Vehicle, check_number
+from .vehicle import TESTED_RANGE, Vehicle, check_number
 
 VARY = {"f_max": "largest net buoyancy force, N", "c": "buoyancy rate, N/s (c_up = c_down = c)",
         "f_min": "thruster braking force magnitude |f_min|, N"}
@@ -43,16 +43,27 @@ def _current(vehicle: Vehicle, vary: str) -> float:
     return {"f_max": vehicle.f_max, "c": max(vehicle.c_up, vehicle.c_down), "f_min": -vehicle.f_min}[vary]
 
 
-def size(vehicle: Vehicle, z_from: float, z_to: float, deadline: float, vary: str, span: float = 1e6,
-         rel_tol: float = 1e-9) -> Sizing:
-    """Smallest value of ``vary`` (f_max, c or |f_min|) for which the move arrives by ``deadline`` (s)."""
+def search_range(vehicle: Vehicle, vary: str) -> tuple[float, float]:
+    """The values of ``vary`` inside the tested range (ramp times f_max/c in it too), the others fixed."""
+    r_lo, r_hi = TESTED_RANGE["ramp_time"]
+    if vary == "f_max":
+        lo, hi = TESTED_RANGE["f_max"]
+        return max(lo, r_lo * max(vehicle.c_up, vehicle.c_down)), min(hi, r_hi * min(vehicle.c_up, vehicle.c_down))
+    if vary == "c":
+        return vehicle.f_max / r_hi, vehicle.f_max / r_lo
+    lo, hi = TESTED_RANGE["f_min"]
+    return -hi, -lo
+
+
+def size(vehicle: Vehicle, z_from: float, z_to: float, deadline: float, vary: str, rel_tol: float = 1e-9) -> Sizing:
+    """Smallest value of ``vary`` (f_max, c or |f_min|) for which the move arrives by ``deadline`` (s),
+    searched over the tested range."""
     if vary not in VARY:
         raise ParameterError("vary", "one of " + ", ".join(VARY), vary)
     deadline = check_number("deadline", deadline, +1, "s")
     if z_to == z_from:
         raise ParameterError("z_to", "different from z_from (a move to size)", z_to)
-    x0 = _current(vehicle, vary)
-    lo, hi = x0 / span, x0 * span
+    lo, hi = search_range(vehicle, vary)
     t5 = lambda x: plan(_with(vehicle, vary, x), z_from, z_to).t5  # noqa: E731
     best = t5(hi)
     if best > deadline:

@@ -5,6 +5,8 @@ import dataclasses
 import math
 import pathlib
 
+import hugtot_gen
+
 from .errors import ParameterError
 
 #: name -> (description with unit, sign the value must have)
@@ -16,9 +18,12 @@ PARAMETERS = {
     "c_up": ("rate at which the buoyancy force may rise, N/s", +1),
     "c_down": ("rate at which the buoyancy force may fall, N/s", +1),
 }
-#: The range over which the planner is tested (property tests and the reference set).
-TESTED_RANGE = {"a": (1.0, 1e4), "b": (0.1, 1e4), "f_max": (0.01, 1e4), "f_min": (-1e4, -0.01),
-                "ramp_time": (0.1, 3600.0), "distance": (1e-3, 11000.0)}
+#: The range over which every target is tested and which it enforces (derivations/layouts.py, rendered
+#: into hugtot_gen and hugtot.h): name -> (low, high); ramp times are f_max/c_up and f_max/c_down, s.
+TESTED_RANGE = {"a": hugtot_gen.RANGES["A"][:2], "b": hugtot_gen.RANGES["B"][:2],
+                "f_max": hugtot_gen.RANGES["F_MAX"][:2], "f_min": hugtot_gen.RANGES["F_MIN"][:2],
+                "ramp_time": hugtot_gen.RANGES["RAMP"][:2], "depth": hugtot_gen.RANGES["DEPTH"][:2],
+                "distance": hugtot_gen.RANGES["DISTANCE"][:2]}
 
 
 def check_number(name: str, value, sign: int = 0, unit: str = "") -> float:
@@ -37,6 +42,13 @@ def check_number(name: str, value, sign: int = 0, unit: str = "") -> float:
     return v
 
 
+def check_range(name: str, value: float, lo: float, hi: float, unit: str = "") -> float:
+    """value itself if lo <= value <= hi, else a ParameterError naming the parameter and the range."""
+    if not lo <= value <= hi:
+        raise ParameterError(name, f"in [{lo:g}, {hi:g}]{' ' + unit if unit else ''} (the tested range)", value)
+    return value
+
+
 @dataclasses.dataclass(frozen=True)
 class Vehicle:
     """Heave model a w' + b |w| w = f + d with actuator limits; every field SI and validated."""
@@ -51,7 +63,18 @@ class Vehicle:
     def __post_init__(self):
         for name, (desc, sign) in PARAMETERS.items():
             unit = desc.rsplit(", ", 1)[1]
-            object.__setattr__(self, name, check_number(name, getattr(self, name), sign, unit))
+            value = check_number(name, getattr(self, name), sign, unit)
+            if name in TESTED_RANGE:
+                check_range(name, value, *TESTED_RANGE[name], unit)
+            object.__setattr__(self, name, value)
+        lo, hi = TESTED_RANGE["ramp_time"]
+        rounding = hugtot_gen._scalar.RAMP_ROUNDING  # f_max/c is known to an ulp
+        for name in ("c_up", "c_down"):
+            c = getattr(self, name)
+            if not lo * (1.0 - rounding) <= self.f_max / c <= hi * (1.0 + rounding):
+                raise ParameterError(name, f"such that the ramp time f_max/{name} is in [{lo:g}, {hi:g}] s, i.e. in "
+                                           f"[{self.f_max / hi:.6g}, {self.f_max / lo:.6g}] N/s for f_max = "
+                                           f"{self.f_max:g} N", c)
         # the argument tuple of the generated planner, built once (plan() runs in control loops)
         object.__setattr__(self, "_tuple", (self.a, self.b, self.f_max, self.f_min, self.c_up, self.c_down))
 

@@ -1,0 +1,357 @@
+"""The exact planner: regime choice, the junction solves, result assembly and the check of each plan.
+
+From rest (``plan``) or from a moving state (``plan_from``, replanning). Every formula is a
+derived block ``B.*``; this file is the control flow, written once for every target. Distances
+and speeds are in the descent frame (s = +1 descent, -1 ascent: the mirror image).
+"""
+
+MAX_ITER = 200
+#: a bracket that must grow (a start faster than V) doubles at most this often
+MAX_WIDEN = 64
+#: relative step at which the Newton iteration has converged
+NEWTON_TOL = 4e-16
+#: the check: the segments must cover the move to this fraction of it
+COVER_TOL = 1e-10
+#: a ramp time is the ratio f_max/c, known to an ulp: within this fraction of the range's ends it is inside
+RAMP_ROUNDING = 1e-15
+
+
+class Consts(Struct):
+    """Vehicle-only constants of a move (block move_constants), computed once per plan."""
+    T_u: float
+    V_u: float
+    T_d: float
+    V_d: float
+    V_h: float
+    k_h: float
+    V_t: float
+
+
+class Peak(Struct):
+    """The policy from rest with peak force P: distance, dDist/dP, states, and both ramps' kernels."""
+    dist: float
+    ddist: float
+    w_P: float
+    w4: float
+    dz_up: float
+    dz_down: float
+    X_u: float
+    ku: Fg
+    kd: Fg
+
+
+class Start(Struct):
+    """A moving start state (descent frame): Airy argument of its force, w/V_u, and Ai, Bi there."""
+    x0: float
+    beta0: float
+    L0: float
+    ai0: float
+    aip0: float
+    bi0: float
+    bip0: float
+
+
+class From(Struct):
+    """The policy from a moving state with peak force P (as Peak, with the gap of the ramp's end)."""
+    dist: float
+    ddist: float
+    w_P: float
+    w4: float
+    dz_up: float
+    dz_down: float
+    rgap: float
+    kd: Fg
+
+
+class Solve(Struct):
+    """What a junction residual needs besides its unknown (the hold time or the peak force)."""
+    hold: bool
+    moving: bool
+    D: float
+    cbrt_D: float
+    dz_up: float
+    theta1: float
+    w1: float
+    kd: Fg
+    st: Start
+
+
+def validate_vehicle(v: Vehicle) -> int:
+    """0, or the code of the first vehicle parameter outside the tested range (NaN fails every comparison)."""
+    if not (v.a >= RANGE_A_LO and v.a <= RANGE_A_HI):
+        return E.A
+    if not (v.b >= RANGE_B_LO and v.b <= RANGE_B_HI):
+        return E.B
+    if not (v.f_max >= RANGE_F_MAX_LO and v.f_max <= RANGE_F_MAX_HI):
+        return E.F_MAX
+    if not (v.f_min >= RANGE_F_MIN_LO and v.f_min <= RANGE_F_MIN_HI):
+        return E.F_MIN
+    if not (v.c_up > 0.0 and ramp_in_range(v.f_max / v.c_up)):
+        return E.C_UP
+    if not (v.c_down > 0.0 and ramp_in_range(v.f_max / v.c_down)):
+        return E.C_DOWN
+    return 0
+
+
+def ramp_in_range(ramp: float) -> bool:
+    return ramp >= RANGE_RAMP_LO * (1.0 - RAMP_ROUNDING) and ramp <= RANGE_RAMP_HI * (1.0 + RAMP_ROUNDING)
+
+
+def validate(v: Vehicle, z0: float, z5: float) -> int:
+    """0, or the code of the first input outside the tested range: the vehicle, both depths, the move."""
+    code = validate_vehicle(v)
+    if code != 0:
+        return code
+    if not (z0 >= RANGE_DEPTH_LO and z0 <= RANGE_DEPTH_HI):
+        return E.Z0
+    if not (z5 >= RANGE_DEPTH_LO and z5 <= RANGE_DEPTH_HI):
+        return E.Z5
+    if not (abs(z5 - z0) <= RANGE_DISTANCE_HI):
+        return E.DISTANCE
+    return 0
+
+
+def failed() -> Trajectory:
+    """What a failed call leaves: every field zero, regime INVALID (sampling it is an error)."""
+    return Trajectory(Regime.INVALID, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+def at_rest(z0: float) -> Trajectory:
+    """The plan of no move: at rest at z0."""
+    return Trajectory(Regime.NONE, 0, z0, z0, 0.0, 0.0, 0.0, 0.0, z0, z0, z0, 0.0, 0.0, 0.0, 0.0)
+
+
+def move_consts(v: Vehicle) -> Consts:
+    k = Consts(*B.move_constants(v.a, v.b, v.f_max, v.f_min, v.c_up, v.c_down))
+    return k
+
+
+def peak_parts(v: Vehicle, k: Consts, P: float) -> Peak:
+    """Ramp up to P and straight down again, then brake: Dist(P) and its slope (junction peak)."""
+    X_u, X_d = B.peak_lengths(v.c_up, v.c_down, k.T_u, k.T_d, P)
+    ku = airy_fg(X_u)
+    kd = airy_fg(X_d)
+    dist, ddist, w_P, w4, dz_up, dz_down = B.peak_distance(v.a, v.b, k.V_u, k.V_d, k.V_t, P, X_u, X_d, ku.L, ku.fm1,
+                                                           ku.fp, kd.L, 1.0 + kd.fm1, kd.fp, kd.g, kd.gpm1)
+    return Peak(dist, ddist, w_P, w4, dz_up, dz_down, X_u, ku, kd)
+
+
+def start_of(v: Vehicle, k: Consts, F: float, w: float) -> Start:
+    """The start state of a replan: force F and velocity w (descent frame) as Airy quantities."""
+    x0 = F / (v.c_up * k.T_u)
+    a0 = airy_ai(x0)
+    b0 = airy_bi(x0)
+    return Start(x0, w / k.V_u, a0.L, a0.ai, a0.aip, b0.bi, b0.bip)
+
+
+def ramp_from(v: Vehicle, k: Consts, st: Start, P: float) -> tuple[float, float, float, float]:
+    """The rising ramp from a start state up to force P: (Airy argument, ln Y, Y'/Y, sqrt(x) - Y'/Y)."""
+    x1 = P / (v.c_up * k.T_u)
+    a1 = airy_ai(x1)
+    b1 = airy_bi(x1)
+    lnY, rho, rgap = B.ramp_state(st.beta0, a1.L - st.L0, st.ai0, st.aip0, st.bi0, st.bip0, x1, a1.ai, a1.aip,
+                                  b1.bi, b1.bip, b1.bgap)
+    return x1, lnY, rho, rgap
+
+
+def from_parts(v: Vehicle, k: Consts, st: Start, P: float) -> From:
+    """The policy from a moving state with peak force P: Dist(P), its slope and the states."""
+    X_d = P / (v.c_down * k.T_d)
+    x1, lnY, rho, rgap = ramp_from(v, k, st, P)
+    kd = airy_fg(X_d)
+    dist, ddist, w_P, w4, dz_up, dz_down = B.peak_distance(v.a, v.b, k.V_u, k.V_d, k.V_t, P, x1, X_d, lnY, 0.0, rho,
+                                                           kd.L, 1.0 + kd.fm1, kd.fp, kd.g, kd.gpm1)
+    return From(dist, ddist, w_P, w4, dz_up, dz_down, rgap, kd)
+
+
+def hold_eval(v: Vehicle, k: Consts, c: Solve, tau: float) -> tuple[float, float, float]:
+    """The hold residual R(tau), dR/dtau and w3 (junction hold)."""
+    u, _ = B.hold_args(v.a, v.b, v.f_max, c.w1, tau)
+    R, dR, w3, _ = B.hold_residual(v.a, v.b, v.f_max, k.V_h, k.k_h, k.V_d, k.V_t, c.dz_up, c.theta1, tau,
+                                   log_cosh_ratio(u, c.theta1), c.kd.L, 1.0 + c.kd.fm1, c.kd.fp, c.kd.g,
+                                   c.kd.gpm1, c.D)
+    return R, dR, w3
+
+
+def residual(v: Vehicle, k: Consts, c: Solve, x: float) -> tuple[float, float]:
+    """The residual of the junction being solved and its derivative: the hold's R(tau), or
+    cbrt(Dist(P)) - cbrt(D) for a peak (the cube root makes it nearly linear in P)."""
+    if c.hold:
+        R, dR, _ = hold_eval(v, k, c, x)
+        return R, dR
+    if c.moving:
+        pf = from_parts(v, k, c.st, x)
+        dist = pf.dist
+        ddist = pf.ddist
+    else:
+        pr = peak_parts(v, k, x)
+        dist = pr.dist
+        ddist = pr.ddist
+    cr = math.cbrt(dist)
+    return cr - c.cbrt_D, ddist / (3.0 * cr * cr)
+
+
+def newton(v: Vehicle, k: Consts, c: Solve, lo: float, hi: float, guess: float, scale: float) -> tuple[float, int]:
+    """Safeguarded Newton on an increasing residual with r(lo) <= 0 <= r(hi): bisection whenever a
+    step leaves the bracket. (root, 0), or (last iterate, E.NO_CONVERGENCE) after MAX_ITER steps."""
+    xk = min(max(guess, lo), hi)
+    for it in range(MAX_ITER):
+        r, dr = residual(v, k, c, xk)
+        if r == 0.0:
+            return xk, 0
+        if r < 0.0:
+            lo = xk
+        else:
+            hi = xk
+        nxt = xk - r / dr if dr > 0.0 else hi + 1.0
+        if not (lo < nxt and nxt < hi):
+            nxt = 0.5 * (lo + hi)
+        if abs(nxt - xk) <= NEWTON_TOL * max(abs(nxt), scale) or hi - lo <= NEWTON_TOL * max(abs(hi), scale):
+            return nxt, 0
+        xk = nxt
+    return xk, E.NO_CONVERGENCE
+
+
+def hold_solve(v: Vehicle, k: Consts, c: Solve, d_full: float, w_gap: float) -> tuple[int, float, float, float, float, float]:
+    """Hold regime: the hold time tau with R(tau) = 0 from the end of the ramp up (c.w1, c.dz_up, the
+    falling ramp's kernels c.kd, w_gap = V - w1), then (code, tau, dz_hold, w3, w4, dz_down)."""
+    R0 = d_full - c.D
+    hi = -R0 / min(c.w1, k.V_h)
+    if c.theta1 > 1.0:
+        # entered faster than V the residual's slope can dip below V: widen until R(hi) >= 0
+        for i in range(MAX_WIDEN):
+            R, _, _ = hold_eval(v, k, c, hi)
+            if R >= 0.0:
+                break
+            hi = hi * 2.0
+    tau, code = newton(v, k, c, 0.0, hi, -R0 / k.V_h, v.f_max / v.c_up)
+    _, _, w3 = hold_eval(v, k, c, tau)
+    u, theta = B.hold_args(v.a, v.b, v.f_max, c.w1, tau)
+    dz_hold, _, _ = B.hold_state(v.a, v.b, v.f_max, c.w1, tau, log_cosh_ratio(u, theta), w_gap)
+    dz_down, w4 = B.ramp_through(v.a, v.b, k.V_d, w3, c.kd.L, c.kd.fm1, c.kd.fp, c.kd.g, c.kd.gpm1)
+    return code, tau, dz_hold, w3, w4, dz_down
+
+
+def check(v: Vehicle, p: Trajectory, D: float, covered: float) -> int:
+    """Every plan is checked before it is returned (Ruckig's Profile::check): times finite and ordered,
+    depths finite and inside the move, velocities toward the target, the peak force within the limits,
+    and the segments covering the move (the junction residual small at the solution)."""
+    s = float(p.direction)
+    d1 = s * (p.z1 - p.z0)
+    d3 = s * (p.z3 - p.z0)
+    d4 = s * (p.z4 - p.z0)
+    slack = 4.0 * (ulp(p.z0) + ulp(p.z5))  # the depths are known to an ulp each
+    if not (0.0 <= p.t1 and p.t1 <= p.t3 and p.t3 <= p.t4 and p.t4 <= p.t5 and math.isfinite(p.t5)):
+        return E.CHECK
+    if not (-slack <= d1 and d1 <= d3 + slack and d3 <= d4 + slack and d4 <= D + slack):
+        return E.CHECK
+    if not (s * p.w1 >= 0.0 and s * p.w3 >= 0.0 and s * p.w4 >= 0.0):
+        return E.CHECK
+    if not (math.isfinite(p.w1) and math.isfinite(p.w3) and math.isfinite(p.w4)):
+        return E.CHECK
+    if not (p.peak_force >= 0.0 and p.peak_force <= v.f_max):
+        return E.CHECK
+    if not (abs(covered - D) <= COVER_TOL * D + slack):
+        return E.CHECK
+    return 0
+
+
+def finish(v: Vehicle, regime: int, s: int, z0: float, z5: float, t1: float, tau: float, peak: float, dz_up: float,
+           dz_hold: float, dz_down: float, w1: float, w3: float, w4: float) -> tuple[int, Trajectory]:
+    """The checked trajectory of a solved plan (descent-frame distances and speeds, s the direction);
+    the brake's length follows from w4."""
+    T_brake, D_brake = B.brake_stop(v.a, v.b, v.f_min, w4)
+    t3 = t1 + tau
+    t4 = t3 + peak / v.c_down
+    z1 = z0 + s * dz_up
+    z3 = z1 + s * dz_hold
+    p = Trajectory(regime, s, z0, z5, t1, t3, t4, t4 + T_brake, z1, z3, z3 + s * dz_down, s * w1, s * w3, s * w4, peak)
+    code = check(v, p, abs(z5 - z0), dz_up + dz_hold + dz_down + D_brake)
+    if code != 0:
+        return code, failed()
+    return 0, p
+
+
+def plan(v: Vehicle, z0: float, z5: float) -> tuple[int, Trajectory]:
+    """The exact time-optimal plan from rest at z0 to rest at z5 (SPEC section 2)."""
+    code = validate(v, z0, z5)
+    if code != 0:
+        return code, failed()
+    D = abs(z5 - z0)
+    if D == 0.0:
+        return 0, at_rest(z0)
+    s = 1 if z5 > z0 else -1
+    k = move_consts(v)
+    # the two regimes meet at P = f_max with no hold
+    full = peak_parts(v, k, v.f_max)
+    st = Start(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    if D >= full.dist:
+        _, _, _, w_gap = B.ramp_rest(v.a, v.b, k.T_u, k.V_u, full.X_u, full.ku.L, full.ku.fm1, full.ku.fp,
+                                     full.ku.rgap)
+        c = Solve(True, False, D, 0.0, full.dz_up, full.w_P / k.V_h, full.w_P, full.kd, st)
+        code, tau, dz_hold, w3, w4, dz_down = hold_solve(v, k, c, full.dist, w_gap)
+        if code != 0:
+            return code, failed()
+        return finish(v, Regime.HOLD, s, z0, z5, v.f_max / v.c_up, tau, v.f_max, full.dz_up, dz_hold, dz_down,
+                      full.w_P, w3, w4)
+    c = Solve(False, False, D, math.cbrt(D), 0.0, 0.0, 0.0, full.kd, st)
+    peak, code = newton(v, k, c, 0.0, v.f_max, v.f_max * math.cbrt(D / full.dist), v.f_max)
+    if code != 0:
+        return code, failed()
+    pk = peak_parts(v, k, peak)
+    return finish(v, Regime.PEAK, s, z0, z5, peak / v.c_up, 0.0, peak, pk.dz_up, 0.0, pk.dz_down, pk.w_P, pk.w_P,
+                  pk.w4)
+
+
+def plan_from(v: Vehicle, now: State, z5: float) -> tuple[int, Trajectory]:
+    """The policy from a moving state (depth now.z, velocity now.w, net buoyancy now.f_buoyancy), times
+    counted from that state (replanning). E.OVERSHOOT when z5 is closer than the minimum stopping
+    distance; the trajectory's z4 is then where the vehicle stops at the earliest."""
+    z = now.z
+    code = validate(v, z, z5)
+    if code != 0:
+        return code, failed()
+    if not (math.isfinite(now.w) and math.isfinite(now.f_buoyancy)):
+        return E.STATE, failed()
+    # the direction of the move; at the target, the direction the vehicle is moving or pushed
+    s = 1 if z5 > z else (-1 if z5 < z else (1 if now.w > 0.0 else (-1 if now.w < 0.0 else (
+        1 if now.f_buoyancy > 0.0 else (-1 if now.f_buoyancy < 0.0 else 0)))))
+    if s == 0:  # at rest, neutral, on target
+        return plan(v, z, z5)
+    w0 = s * now.w
+    F0 = s * now.f_buoyancy
+    if not (w0 >= 0.0 and w0 <= RANGE_SPEED_HI * math.sqrt(v.f_max / v.b) and F0 >= 0.0 and F0 <= v.f_max):
+        return E.STATE, failed()
+    D = abs(z5 - z)
+    k = move_consts(v)
+    st = start_of(v, k, F0, w0)
+    if F0 == 0.0:  # no ramp to neutral is left: the brake at once
+        _, d_brake = B.brake_stop(v.a, v.b, v.f_min, w0)
+        rnow = From(d_brake, 0.0, w0, w0, 0.0, 0.0, 0.0, Fg(0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+    else:  # reverse now: P = F0, no rise
+        rnow = from_parts(v, k, st, F0)
+    d_min = rnow.dist
+    # the depths are known to an ulp each: a distance within that of the minimum is the minimum
+    slack = 1e-12 * d_min + 4.0 * (ulp(z) + ulp(z5))
+    if D < d_min - slack:
+        return E.OVERSHOOT, Trajectory(Regime.INVALID, s, z, z5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, z + s * d_min, 0.0,
+                                       0.0, 0.0, 0.0)
+    full = from_parts(v, k, st, v.f_max)
+    if D <= d_min + slack or (F0 == v.f_max and D <= full.dist):  # the minimum stopping distance: reverse now
+        return finish(v, Regime.PEAK, s, z, z5, 0.0, 0.0, F0 + 0.0, rnow.dz_up, 0.0, rnow.dz_down, rnow.w_P,
+                      rnow.w_P, rnow.w4)
+    if D > full.dist:
+        c = Solve(True, True, D, 0.0, full.dz_up, full.w_P / k.V_h, full.w_P, full.kd, st)
+        code, tau, dz_hold, w3, w4, dz_down = hold_solve(v, k, c, full.dist, k.V_u * full.rgap)
+        if code != 0:
+            return code, failed()
+        return finish(v, Regime.HOLD, s, z, z5, (v.f_max - F0) / v.c_up, tau, v.f_max, full.dz_up, dz_hold, dz_down,
+                      full.w_P, w3, w4)
+    c = Solve(False, True, D, math.cbrt(D), 0.0, 0.0, 0.0, full.kd, st)
+    guess = F0 + (v.f_max - F0) * math.cbrt((D - d_min) / (full.dist - d_min))
+    peak, code = newton(v, k, c, F0, v.f_max, guess, v.f_max)
+    if code != 0:
+        return code, failed()
+    pf = from_parts(v, k, st, peak)
+    return finish(v, Regime.PEAK, s, z, z5, (peak - F0) / v.c_up, 0.0, peak, pf.dz_up, 0.0, pf.dz_down, pf.w_P,
+                  pf.w_P, pf.w4)
