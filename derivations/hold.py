@@ -87,7 +87,15 @@ def log_cosh_ratio() -> dict[str, sp.Expr]:
     check_zero(sp.simplify((sp.exp(small.subs(e, sp.exp(u) - 1)) - sp.exp(exact)).rewrite(sp.exp)),
                "log-cosh ratio, small-u form")
     check_zero(sp.simplify((sp.exp(large) - sp.exp(exact)).rewrite(sp.exp)), "log-cosh ratio, large-u form")
-    return {"small_arg": e * (e + th * (e + 2)) / (2 * (1 + e)), "large": large, "u": u, "theta": th, "e": e}
+    # tanh u from the same exponential, so that a hold step costs one exp and one log: with e = expm1(u),
+    # e^(2u) - 1 = e (e + 2) (all terms positive); with E = exp(-2u), (1 - E)/(1 + E)
+    tanh_small = e * (e + 2) / (e * (e + 2) + 2)
+    E = sp.exp(-2 * u)
+    tanh_large = (1 - E) / (1 + E)
+    check_zero(sp.simplify((tanh_small.subs(e, sp.exp(u) - 1) - sp.tanh(u)).rewrite(sp.exp)), "tanh u from expm1(u)")
+    check_zero(sp.simplify((tanh_large - sp.tanh(u)).rewrite(sp.exp)), "tanh u from exp(-2u)")
+    return {"small_arg": e * (e + th * (e + 2)) / (2 * (1 + e)), "large": large, "u": u, "theta": th, "e": e,
+            "tanh_small": tanh_small, "tanh_large": tanh_large}
 
 
 def paper_eq20_as_printed() -> sp.Expr:

@@ -251,3 +251,72 @@ def hold_oracle_check(n: int = 3) -> None:
         return abs(fd - dRl(*args)) / abs(fd)
 
     check_numeric(res, pts, "hold dR/dtau vs central difference", tol=1e-15)
+
+
+# --------------------------------------------------------------------------- the forms the planner evaluates
+T_h = sp.Symbol("T_h", nonnegative=True)  # tanh(k_h tau), computed with ln(cosh + th sinh) from one exponential
+lcr_h = sp.Symbol("lcr", nonnegative=True)  # ln(cosh k_h tau + theta1 sinh k_h tau)
+W_d = sp.Symbol("W_d", positive=True)  # exp(-2 L_d) of the falling ramp's kernel (1 in the series range)
+
+
+def with_kernel_scale(expr: sp.Expr, what: str) -> sp.Expr:
+    """exp(-2 L_d) written as the kernel's W_d, which the kernel computes anyway (checked by substitution)."""
+    out = expr.subs(sp.exp(-2 * L_d), W_d)
+    if any(isinstance(f, sp.exp) and f.has(L_d) for f in sp.preorder_traversal(out)):
+        raise AssertionError(f"{what}: exp(L_d) left after the substitution")
+    check_zero(out.subs(W_d, sp.exp(-2 * L_d)) - expr, f"{what} with W_d = exp(-2 L_d)")
+    return out
+
+
+def hold_junction() -> dict[str, sp.Expr]:
+    """The hold residual as the planner evaluates it: tanh(k tau) and the log-cosh ratio as inputs (one
+    exponential gives both, hold.log_cosh_ratio), and, besides R and dR/dtau, the plan's dz_hold, dz_down,
+    w3, w4 at the same tau, so that the solve's last evaluation is the plan."""
+    ho = hold_residual()
+    u = ho["u"]
+    out = {}
+    R = ho["R"].replace(ho["LCR"], lambda *args: lcr_h)
+    for name, e in (("R", R), ("dR", ho["dR"]), ("w3", ho["w3"]), ("w4", ho["w4"]), ("dz_down", a / b * ho["lnM"])):
+        e2 = with_kernel_scale(e.subs(sp.tanh(u), T_h), f"hold junction {name}")
+        if e2.has(tau):
+            raise AssertionError(f"hold junction {name}: tau left after tanh(k tau) = T_h")
+        check_zero(e2.subs(T_h, sp.tanh(u)).subs(W_d, sp.exp(-2 * L_d)) - e, f"hold junction {name} in T_h, lcr")
+        out[name] = e2
+    out["dz_hold"] = a / b * lcr_h  # hold.hold_solution: z - z1 = (a/b) ln(cosh ks + theta sinh ks)
+    out["dz_brake"] = brake_distance(out["w4"])
+    check_zero(out["R"] - (dz_up_s + out["dz_hold"] + out["dz_down"] + out["dz_brake"] - D),
+               "hold junction: R is the distance of the four segments less D")
+    out["theta1"] = ho["theta1"]
+    return out
+
+
+def hold_guess() -> sp.Expr:
+    """First guess of the hold time: the zero of R's asymptote R(tau) ~ R_inf0 + V tau for long holds.
+
+    For large u = k tau, ln(cosh u + th sinh u) = u + ln((1 + th)/2 + (1 - th) eps/2) and
+    tanh u = (1 - eps)/(1 + eps) with eps = exp(-2u) -> 0, and (a/b) k = V: checked by putting eps = 0
+    in R - (a/b) u - R_inf0. Long holds start Newton within exp(-2 k tau) of the root.
+    """
+    hj = hold_junction()
+    th = hj["theta1"]
+    R_inf0 = hj["R"].subs({T_h: 1, lcr_h: sp.log((1 + th) / 2)})
+    eps, uu = sp.symbols("eps u", nonnegative=True)
+    lcr_large = uu + sp.log((1 + th) / 2 + (1 - th) * eps / 2)
+    gap = hj["R"].subs({T_h: (1 - eps) / (1 + eps), lcr_h: lcr_large}) - a / b * uu - R_inf0
+    check_zero(gap.subs(eps, 0), "hold guess: R - (a/b) u tends to R_inf0")
+    cv = constant_values()
+    check_zero((a / b * k_h - V_h).subs(cv), "hold guess: (a/b) k = V")
+    register("junction.hold_guess", "First guess of the hold time",
+             r"\tau_0=-\frac{R_\infty(0)}{V},\; R_\infty(0)=\lim_{\tau\to\infty}\bigl(R(\tau)-V\tau\bigr)", "",
+             "The asymptote of the residual: long holds start within exp(-2 k tau) of the root.")
+    return -R_inf0 / V_h
+
+
+def peak_junction() -> dict[str, sp.Expr]:
+    """The peak distance and its slope with W_d for exp(-2 L_d) (the kernel gives it)."""
+    pk = peak_distance()
+    out = {k: (with_kernel_scale(v, f"peak junction {k}") if k in ("dist", "ddist", "w4", "dz_down") else v)
+           for k, v in pk.items()}
+    out["dz_brake"] = brake_distance(out["w4"])
+    check_zero(out["dist"] - (out["dz_up"] + out["dz_down"] + out["dz_brake"]), "peak junction: Dist is the sum of segments")
+    return out

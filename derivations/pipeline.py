@@ -23,6 +23,9 @@ def derive_all(oracles: bool = True) -> dict:
     junctions.down_partials()
     out["hold_residual"] = junctions.hold_residual()
     out["peak"] = junctions.peak_distance()
+    out["hold_junction"] = junctions.hold_junction()
+    out["hold_guess"] = junctions.hold_guess()
+    out["peak_junction"] = junctions.peak_junction()
     out["smc"] = smc.smc_law()
     out["paper"] = paper.paper_recipe()
     if oracles:

@@ -13,9 +13,9 @@ from fractions import Fraction
 
 import mpmath
 import sympy as sp
-from sympy.codegen.cfunctions import log1p
+from sympy.codegen.cfunctions import Cbrt, log1p
 
-from . import junctions, paper, pipeline, ramp, smc
+from . import brake, junctions, paper, pipeline, ramp, smc
 from .common import DerivationError, a, b, check_zero, f_max, f_min, x
 
 
@@ -129,7 +129,7 @@ def fg_from_airy_block() -> Block:
     rgap = (bgap / s3 + E * (sqx * ai - aip)) / (2 * k["c1"]) / F
     return Block("fg_from_airy", "scaled Maclaurin pair and sqrt(x) - f'/f from scaled Ai, Bi (x > X_SWITCH)",
                  (q, xi_, ai, aip, bi, bip, bgap),
-                 (("fm1", F - 1), ("fp", Fp), ("g", G), ("gpm1", Gp - 1), ("rgap", rgap)))
+                 (("fm1", F - 1), ("fp", Fp), ("g", G), ("gpm1", Gp - 1), ("rgap", rgap), ("W", E)))
 
 
 def series_gap_block() -> Block:
@@ -205,9 +205,21 @@ def taylor_step_block() -> Block:
     return Block("taylor_step", "(n+2)(n+1) c_{n+2} = x0 c_n + c_{n-1}", (n, x0, cn, cnm1), (("c_next", rec),))
 
 
+def cube_root_scales(rate) -> tuple[sp.Expr, sp.Expr]:
+    """ramp.airy_scales printed as one cube root, cbrt(a^2/(b c)), and a/(b T_s) (SymPy would distribute the
+    root into a^(2/3) b^(-1/3) c^(-1/3): two pow calls). Checked equal."""
+    T_true, V_true = ramp.airy_scales(rate)
+    T_s = Cbrt(a**2 / (b * rate))
+    V_s = a / (b * T_s)
+    real = {T_s: (a**2 / (b * rate)) ** sp.Rational(1, 3)}
+    check_zero(T_s.subs(real) - T_true, "ramp time scale as one cube root")
+    check_zero(V_s.subs(real) - V_true, "ramp velocity scale a/(b T_s)")
+    return T_s, V_s
+
+
 def ramp_scales_block() -> Block:
     c = sp.Symbol("c", positive=True)
-    T_s, V_s = ramp.airy_scales(c)
+    T_s, V_s = cube_root_scales(c)
     return Block("ramp_scales", "time and velocity scales of a ramp of rate c", (a, b, c),
                  (("T_s", T_s), ("V_s", V_s)))
 
@@ -280,13 +292,15 @@ def ramp_down_state_block() -> Block:
                  (("dz", a / b * (sp.log(sp.pi) + dL + sp.log(Yn))), ("w", w), ("wdot", wdot)))
 
 
-def log_cosh_ratio_blocks() -> tuple[Block, Block]:
+def hold_trig_blocks() -> tuple[Block, Block]:
+    """ln(cosh u + theta sinh u) and tanh u from one exponential: expm1(u) for u <= 1, exp(-2u) beyond."""
     lc = pipeline.derive_all()["lcr"]
     u, th, e = lc["u"], lc["theta"], lc["e"]
     em1 = sp.Symbol("em1")  # expm1(u), computed by the caller
-    small = Block("lcr_small", "ln(cosh u + theta sinh u) for u <= 1, from em1 = expm1(u)", (th, em1),
-                  (("r", log1p(lc["small_arg"].subs(e, em1))),))
-    large = Block("lcr_large", "ln(cosh u + theta sinh u) for u > 1", (u, th), (("r", lc["large"]),))
+    small = Block("hold_trig_small", "ln(cosh u + theta sinh u) and tanh u for u <= 1, from em1 = expm1(u)", (th, em1),
+                  (("lcr", log1p(lc["small_arg"].subs(e, em1))), ("T", lc["tanh_small"].subs(e, em1))))
+    large = Block("hold_trig_large", "ln(cosh u + theta sinh u) and tanh u for u > 1", (u, th),
+                  (("lcr", lc["large"]), ("T", lc["tanh_large"])))
     return small, large
 
 
@@ -326,32 +340,75 @@ def brake_blocks() -> tuple[Block, Block]:
 
 
 def move_constants_block() -> Block:
+    """Airy scales of both ramps (one cube root each), the hold's V and k (k = b V/a, one square root) and
+    the brake's V_t and k_t, checked against their definitions."""
     J = junctions
     cv = J.constant_values()
-    names = (J.T_u, J.V_u, J.T_d, J.V_d, J.V_h, J.k_h, J.V_t)
+    T_u, V_u = cube_root_scales(J.c_up)
+    T_d, V_d = cube_root_scales(J.c_down)
+    V_h = sp.sqrt(f_max / b)
+    V_t, k_t = brake.brake_constants()
+    k_t_form = b * V_t / a
+    k_h = b * V_h / a
+    check_zero(k_h - cv[J.k_h], "hold rate k = b V/a")
+    check_zero(k_t_form - k_t, "brake rate k_t = b V_t/a")
+    check_zero(V_h - cv[J.V_h], "hold velocity V")
+    outs = (("T_u", T_u), ("V_u", V_u), ("T_d", T_d), ("V_d", V_d), ("V_h", V_h), ("k_h", k_h), ("V_t", cv[J.V_t]),
+            ("k_t", k_t_form))
     return Block("move_constants", "vehicle-only constants of a move, computed once per plan",
-                 (a, b, f_max, f_min, J.c_up, J.c_down), tuple((str(n), cv[n]) for n in names))
+                 (a, b, f_max, f_min, J.c_up, J.c_down), outs)
+
+
+def brake_time_block() -> Block:
+    """The brake's length atan(w4/V_t)/k_t (eqs. 67-69) from the move constants."""
+    br = pipeline.derive_all()["brake"]
+    from .brake import w4
+
+    V_t, k_t = sp.symbols("V_t k_t", positive=True)
+    T = sp.atan(w4 / V_t) / k_t
+    check_zero(T.subs({V_t: br["Vt"], k_t: br["kt"]}) - br["T"], "brake time from V_t and k_t")
+    return Block("brake_time", "the brake's length from its entry speed w4 (eqs. 67-69)", (V_t, k_t, w4), (("T", T),))
 
 
 def hold_residual_block() -> Block:
-    ho = pipeline.derive_all()["hold_residual"]
+    hj = pipeline.derive_all()["hold_junction"]
     J = junctions
-    ins = (a, b, f_max, J.V_h, J.k_h, J.V_d, J.V_t, J.dz_up_s, ho["theta1"], J.tau, sp.Symbol("lcr"),
-           J.L_d, J.F_d, J.Fp_d, J.G_d, J.Gpm1_d, J.D)
-    LCR = ho["LCR"]
-    R = ho["R"].replace(LCR, lambda *args: sp.Symbol("lcr"))
-    outs = (("R", R), ("dR", ho["dR"]), ("w3", ho["w3"]), ("w4", ho["w4"]))
-    return Block("hold_residual", "hold regime residual R(tau) and dR/dtau (junction)", ins, outs)
+    ins = (a, b, f_max, J.V_h, J.V_d, J.V_t, J.dz_up_s, hj["theta1"], J.T_h, J.lcr_h, J.L_d, J.W_d, J.F_d, J.Fp_d,
+           J.G_d, J.Gpm1_d, J.D)
+    outs = tuple((k, hj[k]) for k in ("R", "dR", "w3", "w4", "dz_hold", "dz_down", "dz_brake"))
+    return Block("hold_residual", "hold regime residual R(tau), dR/dtau and the plan at tau (junction)", ins, outs)
+
+
+def hold_guess_block() -> Block:
+    J = junctions
+    th = pipeline.derive_all()["hold_junction"]["theta1"]
+    ins = (a, b, J.V_h, J.V_d, J.V_t, J.dz_up_s, th, J.L_d, J.F_d, J.Fp_d, J.G_d, J.Gpm1_d, J.D)
+    return Block("hold_guess", "first guess of the hold time: the zero of the residual's asymptote", ins,
+                 (("tau0", pipeline.derive_all()["hold_guess"]),))
+
+
+def hold_args_k_block() -> Block:
+    """u = k s and theta = w/V from the move constants k_h, V_h (hold_args without its square roots)."""
+    F = sp.Symbol("F", positive=True)
+    w_in, s_ = sp.symbols("w_in s", nonnegative=True)
+    J = junctions
+    u, theta = J.k_h * s_, w_in / J.V_h
+    cv = J.constant_values()
+    check_zero((u - sp.sqrt(b * F) / a * s_).subs(cv).subs(F, f_max), "hold u = k s with the move constant k_h")
+    check_zero((theta - w_in / sp.sqrt(F / b)).subs(cv).subs(F, f_max), "hold theta = w/V with the move constant V_h")
+    return Block("hold_args_k", "u = k s and theta = w_in/V of the hold from the move constants", (J.k_h, J.V_h, w_in, s_),
+                 (("u", u), ("theta", theta)))
 
 
 def peak_blocks() -> tuple[Block, Block]:
-    pk = pipeline.derive_all()["peak"]
+    pk = pipeline.derive_all()["peak_junction"]
     J = junctions
     lengths = Block("peak_lengths", "Airy lengths of the two ramps for a peak force P", (J.c_up, J.c_down, J.T_u, J.T_d, J.P),
                     (("X_u", pk["X_u"]), ("X_d", pk["X_d"])))
-    ins = (a, b, J.V_u, J.V_d, J.V_t, J.P, J.X_u, J.X_d, J.L_u, J.Fm1_u, J.Fp_u, J.L_d, J.F_d, J.Fp_d, J.G_d, J.Gpm1_d)
+    ins = (a, b, J.V_u, J.V_d, J.V_t, J.P, J.X_u, J.X_d, J.L_u, J.Fm1_u, J.Fp_u, J.L_d, J.W_d, J.F_d, J.Fp_d, J.G_d,
+           J.Gpm1_d)
     outs = (("dist", pk["dist"]), ("ddist", pk["ddist"]), ("w_P", pk["w_P"]), ("w4", pk["w4"]),
-            ("dz_up", pk["dz_up"]), ("dz_down", pk["dz_down"]))
+            ("dz_up", pk["dz_up"]), ("dz_down", pk["dz_down"]), ("dz_brake", pk["dz_brake"]))
     return lengths, Block("peak_distance", "peak regime distance Dist(P) and dDist/dP (junction)", ins, outs)
 
 
@@ -390,8 +447,9 @@ def blocks() -> dict[str, Block]:
     out = [airy_series_block(), airy_series_block(ramp.X_SHORT, "airy_series_short"), airy_asymptotic_args_block(), airy_asymptotic_block(), fg_from_airy_block(),
            bi_from_series_block(), series_gap_block(), ai_gap_block(), bi_gap_block(), ramp_state_block(),
            taylor_step_block(), ramp_scales_block(), ramp_rest_block(),
-           ramp_through_block(), ramp_down_coeffs_block(), ramp_down_state_block(), *log_cosh_ratio_blocks(),
-           hold_args_block(), hold_state_block(), *brake_blocks(), move_constants_block(), hold_residual_block(), *peak_blocks(),
+           ramp_through_block(), ramp_down_coeffs_block(), ramp_down_state_block(), *hold_trig_blocks(),
+           hold_args_block(), hold_args_k_block(), hold_state_block(), *brake_blocks(), brake_time_block(), move_constants_block(),
+           hold_residual_block(), hold_guess_block(), *peak_blocks(),
            smc_block(), paper_block(), *paper_segment_blocks()]
     for blk in out:
         allowed = set(blk.inputs)

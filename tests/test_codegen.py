@@ -173,7 +173,8 @@ def test_c_blocks_under_sanitizers_match_plain_build(c_results):
 
 def _mp_modules():
     return [{"log1p": lambda v: mpmath.log(1 + v), "expm1": lambda v: mpmath.expm1(v),
-             "sat": lambda v: max(mpmath.mpf(-1), min(mpmath.mpf(1), v)), "cbrt": mpmath.cbrt}, "mpmath"]
+             "sat": lambda v: max(mpmath.mpf(-1), min(mpmath.mpf(1), v)), "cbrt": mpmath.cbrt,
+             "Cbrt": mpmath.cbrt}, "mpmath"]
 
 
 def test_blocks_agree_c_numpy_python_and_30_digit_symbolic(c_results, recorded_calls):

@@ -60,14 +60,15 @@ def test_kernels_match_mpmath(module, reference):
                    for fn in (_vector.airy_fg, _vector.airy_ai, _vector.airy_bi)]
     for i, x in enumerate(GRID):
         if module == "scalar":
-            L, fm1, fp, g, gpm1, rgap = _scalar.airy_fg(x)
+            L, fm1, fp, g, gpm1, rgap, W = _scalar.airy_fg(x)
             La, ai, aip, agap = _scalar.airy_ai(x)
             Lb, bi, bip, _ = _scalar.airy_bi(x)
         else:
-            L, fm1, fp, g, gpm1, rgap = (float(v) for v in vec[0][i])
+            L, fm1, fp, g, gpm1, rgap, W = (float(v) for v in vec[0][i])
             La, ai, aip, agap = (float(v) for v in vec[1][i])
             Lb, bi, bip, _ = (float(v) for v in vec[2][i])
         ref = reference[x]
+        assert W == (1.0 if L == 0.0 else W) and abs(W - np.exp(-2.0 * L)) <= 4e-16 * np.exp(-2.0 * L)  # Wronskian scale
         f = 1.0 + fm1
         vals = {"rho": fp / f, "gp/f": (1.0 + gpm1) / f, "aip/ai": aip / ai, "bip/bi": bip / bi}
         if x > 0:  # at 0 the reference g and the gaps are exact zeros
@@ -87,7 +88,7 @@ def test_kernels_match_mpmath(module, reference):
 
 def test_no_overflow_for_hour_long_ramps():
     """Airy argument 1e9 (far beyond the tested ramps): finite values, exponent carried in L."""
-    L, fm1, fp, g, gpm1, rgap = _scalar.airy_fg(1e9)
-    assert np.isfinite([L, fm1, fp, g, gpm1, rgap]).all() and L > 1e13 and rgap > 0
+    L, fm1, fp, g, gpm1, rgap, W = _scalar.airy_fg(1e9)
+    assert np.isfinite([L, fm1, fp, g, gpm1, rgap, W]).all() and L > 1e13 and rgap > 0 and W == 0.0
     La, ai, aip, agap = _scalar.airy_ai(1e9)
     assert np.isfinite([La, ai, aip, agap]).all()

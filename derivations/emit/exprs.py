@@ -79,6 +79,9 @@ class _LiteralMixin:
             return f"{self._fn('log1p')}({self._print(arg - 1)})"
         return f"{self._fn('log')}({self._print(arg)})"
 
+    def _print_Cbrt(self, expr):
+        return f"{self._fn('cbrt')}({self._print(expr.args[0])})"
+
     def _print_sat(self, expr):
         return self._clip(self._print(expr.args[0]))
 

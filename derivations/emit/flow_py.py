@@ -289,8 +289,15 @@ class NumPyPrinter(ScalarPrinter):
         return f"numpy.where({self.expr(e.test)}, {self.expr(e.body)}, {self.expr(e.orelse)})", PY_PREC["atom"]
 
     def call(self, e):
+        # Off the entry mask, a call runs on the lanes of its mask only (gathered, then scattered back by
+        # _on_lanes): a branch or a loop costs what its own lanes cost, not what all lanes cost.
+        entry = self.ctx[1]
         if e.kind == "flow":
-            return f"{e.name}({', '.join([self.mask] + self.flow_args(e))})"
+            if entry:
+                return f"{e.name}({', '.join([self.mask] + self.flow_args(e))})"
+            return f"_on_lanes({e.name}, True, {', '.join([self.mask] + self.flow_args(e))})"
+        if e.kind == "block" and not entry:
+            return f"_on_lanes(B.{e.name}, False, {', '.join([self.mask] + [self.expr(a) for a in e.args])})"
         return super().call(e)
 
     def builtin(self, e):

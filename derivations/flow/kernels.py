@@ -8,13 +8,15 @@ nearest anchor point (derivations/ramp.py proves every truncation bound).
 
 
 class Fg(Struct):
-    """f = exp(L) (1 + fm1), f' = exp(L) fp, g = exp(L) g, g' = exp(L) (1 + gpm1), rgap = sqrt(x) - f'/f."""
+    """f = exp(L) (1 + fm1), f' = exp(L) fp, g = exp(L) g, g' = exp(L) (1 + gpm1), rgap = sqrt(x) - f'/f,
+    and W = exp(-2L), the scale of the Wronskian f g' - f' g = 1 in these scaled values."""
     L: float
     fm1: float
     fp: float
     g: float
     gpm1: float
     rgap: float
+    W: float
 
 
 class AiVal(Struct):
@@ -40,11 +42,11 @@ def airy_fg(x: float) -> Fg:
             fm1, fp, g, gpm1 = B.airy_series_short(x, x * x * x)
         else:
             fm1, fp, g, gpm1 = B.airy_series(x, x * x * x)
-        return Fg(0.0, fm1, fp, g, gpm1, B.series_gap(x, fm1, fp))
+        return Fg(0.0, fm1, fp, g, gpm1, B.series_gap(x, fm1, fp), 1.0)
     q, xi, zeta = B.airy_asymptotic_args(x)
     ai, aip, bi, bip, _, bgap = B.airy_asymptotic(q, zeta)
-    fm1, fp, g, gpm1, rgap = B.fg_from_airy(q, xi, ai, aip, bi, bip, bgap)
-    return Fg(xi, fm1, fp, g, gpm1, rgap)
+    fm1, fp, g, gpm1, rgap, W = B.fg_from_airy(q, xi, ai, aip, bi, bip, bgap)
+    return Fg(xi, fm1, fp, g, gpm1, rgap, W)
 
 
 def airy_ai(x: float) -> AiVal:
@@ -87,8 +89,11 @@ def airy_bi(x: float) -> BiVal:
     return BiVal(0.0, bi, bip, B.bi_gap(x, bi, bip))
 
 
-def log_cosh_ratio(u: float, theta: float) -> float:
-    """ln(cosh u + theta sinh u), u >= 0, without overflow or cancellation (the hold's depth gain)."""
+def hold_trig(u: float, theta: float) -> tuple[float, float]:
+    """(ln(cosh u + theta sinh u), tanh u) for u >= 0 from one exponential, without overflow or
+    cancellation: the hold's depth gain and velocity."""
     if u <= 1.0:
-        return B.lcr_small(theta, math.expm1(u))
-    return B.lcr_large(u, theta)
+        lcr, T = B.hold_trig_small(theta, math.expm1(u))
+        return lcr, T
+    lcr, T = B.hold_trig_large(u, theta)
+    return lcr, T

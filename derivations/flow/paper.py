@@ -27,7 +27,8 @@ def follow(v: Vehicle, t3: float) -> tuple[float, float]:
     dz_up, w1, _, w_gap = B.ramp_rest(v.a, v.b, T_u, V_u, X_u, fu.L, fu.fm1, fu.fp, fu.rgap)
     tau = t3 - v.f_max / v.c_up
     u, theta = B.hold_args(v.a, v.b, v.f_max, w1, tau)
-    dz_hold, w3, _ = B.hold_state(v.a, v.b, v.f_max, w1, tau, log_cosh_ratio(u, theta), w_gap)
+    lcr, _ = hold_trig(u, theta)
+    dz_hold, w3, _ = B.hold_state(v.a, v.b, v.f_max, w1, tau, lcr, w_gap)
     T_d, V_d = B.ramp_scales(v.a, v.b, v.c_down)
     fd = airy_fg(v.f_max / (v.c_down * T_d))
     dz_down, w4 = B.ramp_through(v.a, v.b, V_d, w3, fd.L, fd.fm1, fd.fp, fd.g, fd.gpm1)

@@ -10,8 +10,12 @@ MAX_ITER = 200
 MAX_WIDEN = 64
 #: relative step at which the Newton iteration has converged
 NEWTON_TOL = 4e-16
+#: a residual within this many rounding errors of its size is zero (its terms are about that large)
+RESIDUAL_NOISE = 8e-16
 #: the check: the segments must cover the move to this fraction of it
 COVER_TOL = 1e-10
+#: the spacing of doubles at 1 (an ulp of x is at most DOUBLE_EPS |x|)
+DOUBLE_EPS = 2.220446049250313e-16
 #: a ramp time is the ratio f_max/c, known to an ulp: within this fraction of the range's ends it is inside
 RAMP_ROUNDING = 1e-15
 
@@ -25,6 +29,7 @@ class Consts(Struct):
     V_h: float
     k_h: float
     V_t: float
+    k_t: float
 
 
 class Peak(Struct):
@@ -35,6 +40,7 @@ class Peak(Struct):
     w4: float
     dz_up: float
     dz_down: float
+    dz_brake: float
     X_u: float
     ku: Fg
     kd: Fg
@@ -59,6 +65,7 @@ class From(Struct):
     w4: float
     dz_up: float
     dz_down: float
+    dz_brake: float
     rgap: float
     kd: Fg
 
@@ -131,9 +138,10 @@ def peak_parts(v: Vehicle, k: Consts, P: float) -> Peak:
     X_u, X_d = B.peak_lengths(v.c_up, v.c_down, k.T_u, k.T_d, P)
     ku = airy_fg(X_u)
     kd = airy_fg(X_d)
-    dist, ddist, w_P, w4, dz_up, dz_down = B.peak_distance(v.a, v.b, k.V_u, k.V_d, k.V_t, P, X_u, X_d, ku.L, ku.fm1,
-                                                           ku.fp, kd.L, 1.0 + kd.fm1, kd.fp, kd.g, kd.gpm1)
-    return Peak(dist, ddist, w_P, w4, dz_up, dz_down, X_u, ku, kd)
+    dist, ddist, w_P, w4, dz_up, dz_down, dz_brake = B.peak_distance(v.a, v.b, k.V_u, k.V_d, k.V_t, P, X_u, X_d, ku.L,
+                                                                     ku.fm1, ku.fp, kd.L, kd.W, 1.0 + kd.fm1, kd.fp,
+                                                                     kd.g, kd.gpm1)
+    return Peak(dist, ddist, w_P, w4, dz_up, dz_down, dz_brake, X_u, ku, kd)
 
 
 def start_of(v: Vehicle, k: Consts, F: float, w: float) -> Start:
@@ -159,77 +167,92 @@ def from_parts(v: Vehicle, k: Consts, st: Start, P: float) -> From:
     X_d = P / (v.c_down * k.T_d)
     x1, lnY, rho, rgap = ramp_from(v, k, st, P)
     kd = airy_fg(X_d)
-    dist, ddist, w_P, w4, dz_up, dz_down = B.peak_distance(v.a, v.b, k.V_u, k.V_d, k.V_t, P, x1, X_d, lnY, 0.0, rho,
-                                                           kd.L, 1.0 + kd.fm1, kd.fp, kd.g, kd.gpm1)
-    return From(dist, ddist, w_P, w4, dz_up, dz_down, rgap, kd)
+    dist, ddist, w_P, w4, dz_up, dz_down, dz_brake = B.peak_distance(v.a, v.b, k.V_u, k.V_d, k.V_t, P, x1, X_d, lnY,
+                                                                     0.0, rho, kd.L, kd.W, 1.0 + kd.fm1, kd.fp, kd.g,
+                                                                     kd.gpm1)
+    return From(dist, ddist, w_P, w4, dz_up, dz_down, dz_brake, rgap, kd)
 
 
-def hold_eval(v: Vehicle, k: Consts, c: Solve, tau: float) -> tuple[float, float, float]:
-    """The hold residual R(tau), dR/dtau and w3 (junction hold)."""
-    u, _ = B.hold_args(v.a, v.b, v.f_max, c.w1, tau)
-    R, dR, w3, _ = B.hold_residual(v.a, v.b, v.f_max, k.V_h, k.k_h, k.V_d, k.V_t, c.dz_up, c.theta1, tau,
-                                   log_cosh_ratio(u, c.theta1), c.kd.L, 1.0 + c.kd.fm1, c.kd.fp, c.kd.g,
-                                   c.kd.gpm1, c.D)
-    return R, dR, w3
+class Junction(Struct):
+    """The policy at one value of the junction's unknown: the residual, its slope, the size of its rounding
+    noise, and the plan's distances and speeds there (descent frame)."""
+    r: float
+    dr: float
+    size: float
+    dz_up: float
+    dz_hold: float
+    dz_down: float
+    dz_brake: float
+    w1: float
+    w3: float
+    w4: float
 
 
-def residual(v: Vehicle, k: Consts, c: Solve, x: float) -> tuple[float, float]:
-    """The residual of the junction being solved and its derivative: the hold's R(tau), or
+def hold_eval(v: Vehicle, k: Consts, c: Solve, tau: float) -> Junction:
+    """The hold regime with hold time tau: R(tau) = dz_up + dz_hold + dz_down + brake - D, and dR/dtau."""
+    u, _ = B.hold_args_k(k.k_h, k.V_h, c.w1, tau)
+    lcr, T = hold_trig(u, c.theta1)
+    R, dR, w3, w4, dz_hold, dz_down, dz_brake = B.hold_residual(v.a, v.b, v.f_max, k.V_h, k.V_d, k.V_t, c.dz_up,
+                                                                c.theta1, T, lcr, c.kd.L, c.kd.W, 1.0 + c.kd.fm1,
+                                                                c.kd.fp, c.kd.g, c.kd.gpm1, c.D)
+    return Junction(R, dR, c.D, c.dz_up, dz_hold, dz_down, dz_brake, c.w1, w3, w4)
+
+
+def junction(v: Vehicle, k: Consts, c: Solve, x: float) -> Junction:
+    """The junction being solved at x: the hold's R(tau) (a sum of distances of the size of D), or
     cbrt(Dist(P)) - cbrt(D) for a peak (the cube root makes it nearly linear in P)."""
     if c.hold:
-        R, dR, _ = hold_eval(v, k, c, x)
-        return R, dR
+        return hold_eval(v, k, c, x)
     if c.moving:
         pf = from_parts(v, k, c.st, x)
-        dist = pf.dist
-        ddist = pf.ddist
-    else:
-        pr = peak_parts(v, k, x)
-        dist = pr.dist
-        ddist = pr.ddist
-    cr = math.cbrt(dist)
-    return cr - c.cbrt_D, ddist / (3.0 * cr * cr)
+        cr = math.cbrt(pf.dist)
+        return Junction(cr - c.cbrt_D, pf.ddist / (3.0 * cr * cr), c.cbrt_D, pf.dz_up, 0.0, pf.dz_down, pf.dz_brake,
+                        pf.w_P, pf.w_P, pf.w4)
+    pr = peak_parts(v, k, x)
+    cr = math.cbrt(pr.dist)
+    return Junction(cr - c.cbrt_D, pr.ddist / (3.0 * cr * cr), c.cbrt_D, pr.dz_up, 0.0, pr.dz_down, pr.dz_brake,
+                    pr.w_P, pr.w_P, pr.w4)
 
 
-def newton(v: Vehicle, k: Consts, c: Solve, lo: float, hi: float, guess: float, scale: float) -> tuple[float, int]:
-    """Safeguarded Newton on an increasing residual with r(lo) <= 0 <= r(hi): bisection whenever a
-    step leaves the bracket. (root, 0), or (last iterate, E.NO_CONVERGENCE) after MAX_ITER steps."""
+def newton(v: Vehicle, k: Consts, c: Solve, lo: float, hi: float, guess: float, scale: float) -> tuple[int, float, Junction]:
+    """Safeguarded Newton on an increasing residual with r(lo) <= 0 <= r(hi): bisection whenever a step
+    leaves the bracket. Converged when the residual is within its rounding noise, or when the step or
+    the bracket is below NEWTON_TOL of the root's scale. (0, root, the junction there: the plan), or
+    (E.NO_CONVERGENCE, ...) after MAX_ITER steps."""
     xk = min(max(guess, lo), hi)
     for it in range(MAX_ITER):
-        r, dr = residual(v, k, c, xk)
-        if r == 0.0:
-            return xk, 0
-        if r < 0.0:
+        j = junction(v, k, c, xk)
+        if abs(j.r) <= RESIDUAL_NOISE * j.size:
+            return 0, xk, j
+        if j.r < 0.0:
             lo = xk
         else:
             hi = xk
-        nxt = xk - r / dr if dr > 0.0 else hi + 1.0
+        nxt = xk - j.r / j.dr if j.dr > 0.0 else hi + 1.0
         if not (lo < nxt and nxt < hi):
             nxt = 0.5 * (lo + hi)
         if abs(nxt - xk) <= NEWTON_TOL * max(abs(nxt), scale) or hi - lo <= NEWTON_TOL * max(abs(hi), scale):
-            return nxt, 0
+            # the step is below the root's resolution: the junction at xk is the plan
+            return 0, xk, j
         xk = nxt
-    return xk, E.NO_CONVERGENCE
+    return E.NO_CONVERGENCE, xk, junction(v, k, c, xk)
 
 
-def hold_solve(v: Vehicle, k: Consts, c: Solve, d_full: float, w_gap: float) -> tuple[int, float, float, float, float, float]:
-    """Hold regime: the hold time tau with R(tau) = 0 from the end of the ramp up (c.w1, c.dz_up, the
-    falling ramp's kernels c.kd, w_gap = V - w1), then (code, tau, dz_hold, w3, w4, dz_down)."""
+def hold_solve(v: Vehicle, k: Consts, c: Solve, d_full: float) -> tuple[int, float, Junction]:
+    """Hold regime: the hold time tau with R(tau) = 0 from the end of the ramp up (c.w1, c.dz_up and the
+    falling ramp's kernels c.kd), started at the zero of R's asymptote."""
     R0 = d_full - c.D
     hi = -R0 / min(c.w1, k.V_h)
     if c.theta1 > 1.0:
         # entered faster than V the residual's slope can dip below V: widen until R(hi) >= 0
         for i in range(MAX_WIDEN):
-            R, _, _ = hold_eval(v, k, c, hi)
-            if R >= 0.0:
+            jh = hold_eval(v, k, c, hi)
+            if jh.r >= 0.0:
                 break
             hi = hi * 2.0
-    tau, code = newton(v, k, c, 0.0, hi, -R0 / k.V_h, v.f_max / v.c_up)
-    _, _, w3 = hold_eval(v, k, c, tau)
-    u, theta = B.hold_args(v.a, v.b, v.f_max, c.w1, tau)
-    dz_hold, _, _ = B.hold_state(v.a, v.b, v.f_max, c.w1, tau, log_cosh_ratio(u, theta), w_gap)
-    dz_down, w4 = B.ramp_through(v.a, v.b, k.V_d, w3, c.kd.L, c.kd.fm1, c.kd.fp, c.kd.g, c.kd.gpm1)
-    return code, tau, dz_hold, w3, w4, dz_down
+    guess = B.hold_guess(v.a, v.b, k.V_h, k.V_d, k.V_t, c.dz_up, c.theta1, c.kd.L, 1.0 + c.kd.fm1, c.kd.fp, c.kd.g,
+                         c.kd.gpm1, c.D)
+    return newton(v, k, c, 0.0, hi, guess, v.f_max / v.c_up)
 
 
 def check(v: Vehicle, p: Trajectory, D: float, covered: float) -> int:
@@ -240,7 +263,7 @@ def check(v: Vehicle, p: Trajectory, D: float, covered: float) -> int:
     d1 = s * (p.z1 - p.z0)
     d3 = s * (p.z3 - p.z0)
     d4 = s * (p.z4 - p.z0)
-    slack = 4.0 * (ulp(p.z0) + ulp(p.z5))  # the depths are known to an ulp each
+    slack = 4.0 * DOUBLE_EPS * (abs(p.z0) + abs(p.z5))  # the depths are known to an ulp each
     if not (0.0 <= p.t1 and p.t1 <= p.t3 and p.t3 <= p.t4 and p.t4 <= p.t5 and math.isfinite(p.t5)):
         return E.CHECK
     if not (-slack <= d1 and d1 <= d3 + slack and d3 <= d4 + slack and d4 <= D + slack):
@@ -256,17 +279,18 @@ def check(v: Vehicle, p: Trajectory, D: float, covered: float) -> int:
     return 0
 
 
-def finish(v: Vehicle, regime: int, s: int, z0: float, z5: float, t1: float, tau: float, peak: float, dz_up: float,
-           dz_hold: float, dz_down: float, w1: float, w3: float, w4: float) -> tuple[int, Trajectory]:
-    """The checked trajectory of a solved plan (descent-frame distances and speeds, s the direction);
-    the brake's length follows from w4."""
-    T_brake, D_brake = B.brake_stop(v.a, v.b, v.f_min, w4)
+def finish(v: Vehicle, k: Consts, regime: int, s: int, z0: float, z5: float, t1: float, tau: float, peak: float,
+           j: Junction) -> tuple[int, Trajectory]:
+    """The checked trajectory of a solved plan (the junction's descent-frame distances and speeds, s the
+    direction); the brake's length follows from w4."""
+    T_brake = B.brake_time(k.V_t, k.k_t, j.w4)
     t3 = t1 + tau
     t4 = t3 + peak / v.c_down
-    z1 = z0 + s * dz_up
-    z3 = z1 + s * dz_hold
-    p = Trajectory(regime, s, z0, z5, t1, t3, t4, t4 + T_brake, z1, z3, z3 + s * dz_down, s * w1, s * w3, s * w4, peak)
-    code = check(v, p, abs(z5 - z0), dz_up + dz_hold + dz_down + D_brake)
+    z1 = z0 + s * j.dz_up
+    z3 = z1 + s * j.dz_hold
+    p = Trajectory(regime, s, z0, z5, t1, t3, t4, t4 + T_brake, z1, z3, z3 + s * j.dz_down, s * j.w1, s * j.w3,
+                   s * j.w4, peak)
+    code = check(v, p, abs(z5 - z0), j.dz_up + j.dz_hold + j.dz_down + j.dz_brake)
     if code != 0:
         return code, failed()
     return 0, p
@@ -286,21 +310,16 @@ def plan(v: Vehicle, z0: float, z5: float) -> tuple[int, Trajectory]:
     full = peak_parts(v, k, v.f_max)
     st = Start(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     if D >= full.dist:
-        _, _, _, w_gap = B.ramp_rest(v.a, v.b, k.T_u, k.V_u, full.X_u, full.ku.L, full.ku.fm1, full.ku.fp,
-                                     full.ku.rgap)
         c = Solve(True, False, D, 0.0, full.dz_up, full.w_P / k.V_h, full.w_P, full.kd, st)
-        code, tau, dz_hold, w3, w4, dz_down = hold_solve(v, k, c, full.dist, w_gap)
+        code, tau, j = hold_solve(v, k, c, full.dist)
         if code != 0:
             return code, failed()
-        return finish(v, Regime.HOLD, s, z0, z5, v.f_max / v.c_up, tau, v.f_max, full.dz_up, dz_hold, dz_down,
-                      full.w_P, w3, w4)
+        return finish(v, k, Regime.HOLD, s, z0, z5, v.f_max / v.c_up, tau, v.f_max, j)
     c = Solve(False, False, D, math.cbrt(D), 0.0, 0.0, 0.0, full.kd, st)
-    peak, code = newton(v, k, c, 0.0, v.f_max, v.f_max * math.cbrt(D / full.dist), v.f_max)
+    code, peak, j = newton(v, k, c, 0.0, v.f_max, v.f_max * math.cbrt(D / full.dist), v.f_max)
     if code != 0:
         return code, failed()
-    pk = peak_parts(v, k, peak)
-    return finish(v, Regime.PEAK, s, z0, z5, peak / v.c_up, 0.0, peak, pk.dz_up, 0.0, pk.dz_down, pk.w_P, pk.w_P,
-                  pk.w4)
+    return finish(v, k, Regime.PEAK, s, z0, z5, peak / v.c_up, 0.0, peak, j)
 
 
 def plan_from(v: Vehicle, now: State, z5: float) -> tuple[int, Trajectory]:
@@ -327,7 +346,7 @@ def plan_from(v: Vehicle, now: State, z5: float) -> tuple[int, Trajectory]:
     st = start_of(v, k, F0, w0)
     if F0 == 0.0:  # no ramp to neutral is left: the brake at once
         _, d_brake = B.brake_stop(v.a, v.b, v.f_min, w0)
-        rnow = From(d_brake, 0.0, w0, w0, 0.0, 0.0, 0.0, Fg(0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+        rnow = From(d_brake, 0.0, w0, w0, 0.0, 0.0, d_brake, 0.0, Fg(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0))
     else:  # reverse now: P = F0, no rise
         rnow = from_parts(v, k, st, F0)
     d_min = rnow.dist
@@ -338,20 +357,17 @@ def plan_from(v: Vehicle, now: State, z5: float) -> tuple[int, Trajectory]:
                                        0.0, 0.0, 0.0)
     full = from_parts(v, k, st, v.f_max)
     if D <= d_min + slack or (F0 == v.f_max and D <= full.dist):  # the minimum stopping distance: reverse now
-        return finish(v, Regime.PEAK, s, z, z5, 0.0, 0.0, F0 + 0.0, rnow.dz_up, 0.0, rnow.dz_down, rnow.w_P,
-                      rnow.w_P, rnow.w4)
+        jn = Junction(0.0, 0.0, 0.0, rnow.dz_up, 0.0, rnow.dz_down, rnow.dz_brake, rnow.w_P, rnow.w_P, rnow.w4)
+        return finish(v, k, Regime.PEAK, s, z, z5, 0.0, 0.0, F0 + 0.0, jn)
     if D > full.dist:
         c = Solve(True, True, D, 0.0, full.dz_up, full.w_P / k.V_h, full.w_P, full.kd, st)
-        code, tau, dz_hold, w3, w4, dz_down = hold_solve(v, k, c, full.dist, k.V_u * full.rgap)
+        code, tau, j = hold_solve(v, k, c, full.dist)
         if code != 0:
             return code, failed()
-        return finish(v, Regime.HOLD, s, z, z5, (v.f_max - F0) / v.c_up, tau, v.f_max, full.dz_up, dz_hold, dz_down,
-                      full.w_P, w3, w4)
+        return finish(v, k, Regime.HOLD, s, z, z5, (v.f_max - F0) / v.c_up, tau, v.f_max, j)
     c = Solve(False, True, D, math.cbrt(D), 0.0, 0.0, 0.0, full.kd, st)
     guess = F0 + (v.f_max - F0) * math.cbrt((D - d_min) / (full.dist - d_min))
-    peak, code = newton(v, k, c, F0, v.f_max, guess, v.f_max)
+    code, peak, j = newton(v, k, c, F0, v.f_max, guess, v.f_max)
     if code != 0:
         return code, failed()
-    pf = from_parts(v, k, st, peak)
-    return finish(v, Regime.PEAK, s, z, z5, (peak - F0) / v.c_up, 0.0, peak, pf.dz_up, 0.0, pf.dz_down, pf.w_P,
-                  pf.w_P, pf.w4)
+    return finish(v, k, Regime.PEAK, s, z, z5, (peak - F0) / v.c_up, 0.0, peak, j)

@@ -84,7 +84,8 @@ def sample_at(v: Vehicle, p: Trajectory, k: Prep, t: float, from_rest: bool) -> 
     if t < p.t3:  # segments 2 and 3, the hold (eqs. 20-22)
         w1 = abs(p.w1)
         u, theta = B.hold_args(v.a, v.b, p.peak_force, w1, t - p.t1)
-        dz, w, wdot = B.hold_state(v.a, v.b, p.peak_force, w1, t - p.t1, log_cosh_ratio(u, theta), k.w_gap)
+        lcr, _ = hold_trig(u, theta)
+        dz, w, wdot = B.hold_state(v.a, v.b, p.peak_force, w1, t - p.t1, lcr, k.w_gap)
         return State(p.z1 + s * dz, s * w, s * wdot, s * p.peak_force, 0.0)
     if t < p.t4:  # segment 4, the ramp down, in reversed time from t4 (eqs. 30-32)
         x = (p.t4 - t) / k.T_d
@@ -151,5 +152,6 @@ def sample_from(v: Vehicle, start: State, p: Trajectory, t: float) -> tuple[int,
     _, _, _, rgap = ramp_from(v, c, st, p.peak_force)
     w1 = abs(p.w1)
     u, theta = B.hold_args(v.a, v.b, v.f_max, w1, tt - p.t1)
-    dz, w, wdot = B.hold_state(v.a, v.b, v.f_max, w1, tt - p.t1, log_cosh_ratio(u, theta), c.V_u * rgap)
+    lcr, _ = hold_trig(u, theta)
+    dz, w, wdot = B.hold_state(v.a, v.b, v.f_max, w1, tt - p.t1, lcr, c.V_u * rgap)
     return 0, State(p.z1 + s * dz, s * w, s * wdot, s * p.peak_force, 0.0)

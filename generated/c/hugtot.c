@@ -12,6 +12,7 @@
 #define ANCHOR_STEP 0.5
 #define ANCHOR_TERMS 20
 #define COVER_TOL 1e-10
+#define DOUBLE_EPS 2.220446049250313e-16
 #define MAX_ITER 200
 #define MAX_WIDEN 64
 #define NEWTON_TOL 4e-16
@@ -32,6 +33,7 @@
 #define RANGE_RAMP_LO 0.1
 #define RANGE_SPEED_HI 10.0
 #define RANGE_SPEED_LO 0.0
+#define RESIDUAL_NOISE 8e-16
 #define X_SHORT 3.0
 #define X_SWITCH 11.0
 
@@ -144,8 +146,14 @@ static void brake_stop(const double a, const double b, const double f_min, const
     *out_D = (0.5)*a*log1p(-b*(w4*w4)/f_min)/b;
 }
 
+/* the brake's length from its entry speed w4 (eqs. 67-69) (0 temporaries, 3 operations). */
+static double brake_time(const double V_t, const double k_t, const double w4)
+{
+    return atan(w4/V_t)/k_t;
+}
+
 /* scaled Maclaurin pair and sqrt(x) - f'/f from scaled Ai, Bi (x > X_SWITCH) (6 temporaries, 31 operations). */
-static void fg_from_airy(const double q, const double xi, const double ai_s, const double aip_s, const double bi_s, const double bip_s, const double bgap_s, double *out_fm1, double *out_fp, double *out_g, double *out_gpm1, double *out_rgap)
+static void fg_from_airy(const double q, const double xi, const double ai_s, const double aip_s, const double bi_s, const double bip_s, const double bgap_s, double *out_fm1, double *out_fp, double *out_g, double *out_gpm1, double *out_rgap, double *out_W)
 {
     const double _tmp0 = 1.7320508075688772;
     const double _tmp1 = 0.46944647005087226*_tmp0;
@@ -158,6 +166,7 @@ static void fg_from_airy(const double q, const double xi, const double ai_s, con
     *out_g = 0.6439496584270346*_tmp0*bi_s - _tmp5*ai_s;
     *out_gpm1 = 0.6439496584270346*_tmp0*bip_s - _tmp5*aip_s - 1.0;
     *out_rgap = (_tmp1*bgap_s + _tmp3*(ai_s*(q*q) - aip_s))/_tmp4;
+    *out_W = _tmp2;
 }
 
 /* u = k s and theta = w_in/V of the hold (2 temporaries, 9 operations). */
@@ -169,26 +178,47 @@ static void hold_args(const double a, const double b, const double F, const doub
     *out_theta = _tmp1*w_in/_tmp0;
 }
 
-/* hold regime residual R(tau) and dR/dtau (junction) (13 temporaries, 59 operations). */
-static void hold_residual(const double a, const double b, const double f_max, const double V_h, const double k_h, const double V_d, const double V_t, const double dz_up, const double theta1, const double tau, const double lcr, const double L_d, const double F_d, const double Fp_d, const double G_d, const double Gpm1_d, const double D, double *out_R, double *out_dR, double *out_w3, double *out_w4)
+/* u = k s and theta = w_in/V of the hold from the move constants (0 temporaries, 2 operations). */
+static void hold_args_k(const double k_h, const double V_h, const double w_in, const double s, double *out_u, double *out_theta)
+{
+    *out_u = k_h*s;
+    *out_theta = w_in/V_h;
+}
+
+/* first guess of the hold time: the zero of the residual's asymptote (3 temporaries, 30 operations). */
+static double hold_guess(const double a, const double b, const double V_h, const double V_d, const double V_t, const double dz_up, const double theta1, const double L_d, const double F_d, const double Fp_d, const double G_d, const double Gpm1_d, const double D)
 {
     const double _tmp0 = a/b;
-    const double _tmp1 = 1.0/(V_d);
-    const double _tmp2 = tanh(k_h*tau);
-    const double _tmp3 = _tmp2 + theta1;
-    const double _tmp4 = _tmp2*theta1 + 1.0;
+    const double _tmp1 = V_h/V_d;
+    const double _tmp2 = G_d*_tmp1 + Gpm1_d;
+    return (D - _tmp0*(L_d + log1p(_tmp2)) - _tmp0*log((0.5)*theta1 + 0.5) - 0.5*_tmp0*log1p((V_d*V_d)*((F_d*_tmp1 + Fp_d)*(F_d*_tmp1 + Fp_d))/((V_t*V_t)*((_tmp2 + 1.0)*(_tmp2 + 1.0)))) - dz_up)/V_h;
+}
+
+/* hold regime residual R(tau), dR/dtau and the plan at tau (junction) (15 temporaries, 55 operations). */
+static void hold_residual(const double a, const double b, const double f_max, const double V_h, const double V_d, const double V_t, const double dz_up, const double theta1, const double T_h, const double lcr, const double L_d, const double W_d, const double F_d, const double Fp_d, const double G_d, const double Gpm1_d, const double D, double *out_R, double *out_dR, double *out_w3, double *out_w4, double *out_dz_hold, double *out_dz_down, double *out_dz_brake)
+{
+    const double _tmp0 = a/b;
+    const double _tmp1 = _tmp0*lcr;
+    const double _tmp2 = 1.0/(V_d);
+    const double _tmp3 = T_h + theta1;
+    const double _tmp4 = T_h*theta1 + 1.0;
     const double _tmp5 = V_h*_tmp3/_tmp4;
-    const double _tmp6 = _tmp1*_tmp5;
+    const double _tmp6 = _tmp2*_tmp5;
     const double _tmp7 = G_d*_tmp6 + Gpm1_d;
-    const double _tmp8 = F_d*_tmp6 + Fp_d;
-    const double _tmp9 = _tmp7 + 1.0;
-    const double _tmp10 = (V_d*V_d)/(V_t*V_t);
-    const double _tmp11 = _tmp10*(_tmp8*_tmp8)/(_tmp9*_tmp9);
-    const double _tmp12 = 1.0/(_tmp9);
-    *out_R = -D + _tmp0*lcr + _tmp0*(L_d + log1p(_tmp7)) + (0.5)*_tmp0*log1p(_tmp11) + dz_up;
-    *out_dR = _tmp1*(G_d*_tmp0*_tmp12 + _tmp0*_tmp10*_tmp8*exp(-2.0*L_d)/((_tmp9*_tmp9*_tmp9)*(_tmp11 + 1.0)))*(-(V_h*V_h)*(_tmp3*_tmp3)*b/(_tmp4*_tmp4) + f_max)/a + _tmp5;
+    const double _tmp8 = _tmp0*(L_d + log1p(_tmp7));
+    const double _tmp9 = F_d*_tmp6 + Fp_d;
+    const double _tmp10 = _tmp7 + 1.0;
+    const double _tmp11 = (V_d*V_d)/(V_t*V_t);
+    const double _tmp12 = _tmp11*(_tmp9*_tmp9)/(_tmp10*_tmp10);
+    const double _tmp13 = (0.5)*_tmp0*log1p(_tmp12);
+    const double _tmp14 = 1.0/(_tmp10);
+    *out_R = -D + _tmp1 + _tmp13 + _tmp8 + dz_up;
+    *out_dR = _tmp2*(G_d*_tmp0*_tmp14 + W_d*_tmp0*_tmp11*_tmp9/((_tmp10*_tmp10*_tmp10)*(_tmp12 + 1.0)))*(-(V_h*V_h)*(_tmp3*_tmp3)*b/(_tmp4*_tmp4) + f_max)/a + _tmp5;
     *out_w3 = _tmp5;
-    *out_w4 = V_d*_tmp12*_tmp8;
+    *out_w4 = V_d*_tmp14*_tmp9;
+    *out_dz_hold = _tmp1;
+    *out_dz_down = _tmp8;
+    *out_dz_brake = _tmp13;
 }
 
 /* segment 2+3 state s seconds after its start (eqs. 20-22) (8 temporaries, 31 operations). */
@@ -207,35 +237,44 @@ static void hold_state(const double a, const double b, const double F, const dou
     *out_wdot = 4.0*_tmp3*_tmp7*w_gap*(_tmp2 + 1.0)/((_tmp6*_tmp6)*((_tmp7 + 1.0)*(_tmp7 + 1.0)));
 }
 
-/* ln(cosh u + theta sinh u) for u > 1 (0 temporaries, 11 operations). */
-static double lcr_large(const double u, const double theta)
+/* ln(cosh u + theta sinh u) and tanh u for u > 1 (1 temporaries, 15 operations). */
+static void hold_trig_large(const double u, const double theta, double *out_lcr, double *out_T)
 {
-    return u + log((0.5)*theta + (0.5)*(1.0 - theta)*exp(-2.0*u) + 0.5);
+    const double _tmp0 = exp(-2.0*u);
+    *out_lcr = u + log((0.5)*_tmp0*(1.0 - theta) + (0.5)*theta + 0.5);
+    *out_T = (1.0 - _tmp0)/(_tmp0 + 1.0);
 }
 
-/* ln(cosh u + theta sinh u) for u <= 1, from em1 = expm1(u) (0 temporaries, 8 operations). */
-static double lcr_small(const double theta, const double em1)
+/* ln(cosh u + theta sinh u) and tanh u for u <= 1, from em1 = expm1(u) (2 temporaries, 11 operations). */
+static void hold_trig_small(const double theta, const double em1, double *out_lcr, double *out_T)
 {
-    return log1p(em1*(em1 + theta*(em1 + 2.0))/(2.0*em1 + 2.0));
+    const double _tmp0 = em1 + 2.0;
+    const double _tmp1 = _tmp0*em1;
+    *out_lcr = log1p(em1*(_tmp0*theta + em1)/(2.0*em1 + 2.0));
+    *out_T = _tmp1/(_tmp1 + 2.0);
 }
 
-/* vehicle-only constants of a move, computed once per plan (7 temporaries, 30 operations). */
-static void move_constants(const double a, const double b, const double f_max, const double f_min, const double c_up, const double c_down, double *out_T_u, double *out_V_u, double *out_T_d, double *out_V_d, double *out_V_h, double *out_k_h, double *out_V_t)
+/* vehicle-only constants of a move, computed once per plan (10 temporaries, 23 operations). */
+static void move_constants(const double a, const double b, const double f_max, const double f_min, const double c_up, const double c_down, double *out_T_u, double *out_V_u, double *out_T_d, double *out_V_d, double *out_V_h, double *out_k_h, double *out_V_t, double *out_k_t)
 {
-    const double _tmp0 = cbrt(c_up);
-    const double _tmp1 = pow(a, 0.6666666666666666)/cbrt(b);
-    const double _tmp2 = cbrt(a)/pow(b, 0.6666666666666666);
-    const double _tmp3 = cbrt(c_down);
-    const double _tmp4 = sqrt(b);
-    const double _tmp5 = 1.0/(_tmp4);
-    const double _tmp6 = sqrt(f_max);
-    *out_T_u = _tmp1/_tmp0;
-    *out_V_u = _tmp0*_tmp2;
-    *out_T_d = _tmp1/_tmp3;
-    *out_V_d = _tmp2*_tmp3;
-    *out_V_h = _tmp5*_tmp6;
-    *out_k_h = _tmp4*_tmp6/a;
-    *out_V_t = _tmp5*sqrt(-f_min);
+    const double _tmp0 = 1.0/(b);
+    const double _tmp1 = _tmp0*(a*a);
+    const double _tmp2 = cbrt(_tmp1/c_up);
+    const double _tmp3 = _tmp0*a;
+    const double _tmp4 = cbrt(_tmp1/c_down);
+    const double _tmp5 = sqrt(b);
+    const double _tmp6 = 1.0/(_tmp5);
+    const double _tmp7 = sqrt(f_max);
+    const double _tmp8 = _tmp5/a;
+    const double _tmp9 = sqrt(-f_min);
+    *out_T_u = _tmp2;
+    *out_V_u = _tmp3/_tmp2;
+    *out_T_d = _tmp4;
+    *out_V_d = _tmp3/_tmp4;
+    *out_V_h = _tmp6*_tmp7;
+    *out_k_h = _tmp7*_tmp8;
+    *out_V_t = _tmp6*_tmp9;
+    *out_k_t = _tmp8*_tmp9;
 }
 
 /* the paper's recipe, eqs. (40)-(69), distances from z0 (49 temporaries, 183 operations). */
@@ -383,8 +422,8 @@ static void paper_seg5(const double a, const double b, const double f_min, const
     *out_wdot = _tmp0*f_min/(_tmp4*_tmp4);
 }
 
-/* peak regime distance Dist(P) and dDist/dP (junction) (23 temporaries, 73 operations). */
-static void peak_distance(const double a, const double b, const double V_u, const double V_d, const double V_t, const double P, const double X_u, const double X_d, const double L_u, const double Fm1_u, const double Fp_u, const double L_d, const double F_d, const double Fp_d, const double G_d, const double Gpm1_d, double *out_dist, double *out_ddist, double *out_w_P, double *out_w4, double *out_dz_up, double *out_dz_down)
+/* peak regime distance Dist(P) and dDist/dP (junction) (24 temporaries, 71 operations). */
+static void peak_distance(const double a, const double b, const double V_u, const double V_d, const double V_t, const double P, const double X_u, const double X_d, const double L_u, const double Fm1_u, const double Fp_u, const double L_d, const double W_d, const double F_d, const double Fp_d, const double G_d, const double Gpm1_d, double *out_dist, double *out_ddist, double *out_w_P, double *out_w4, double *out_dz_up, double *out_dz_down, double *out_dz_brake)
 {
     const double _tmp0 = a/b;
     const double _tmp1 = _tmp0*(L_u + log1p(Fm1_u));
@@ -401,20 +440,22 @@ static void peak_distance(const double a, const double b, const double V_u, cons
     const double _tmp12 = (V_d*V_d);
     const double _tmp13 = _tmp12/(V_t*V_t);
     const double _tmp14 = _tmp11*_tmp13*(_tmp9*_tmp9);
-    const double _tmp15 = 1.0/(P);
-    const double _tmp16 = X_u*_tmp15;
-    const double _tmp17 = 1.0/(_tmp10);
-    const double _tmp18 = (Fp_u*Fp_u)/(_tmp3*_tmp3);
-    const double _tmp19 = V_u*_tmp16*_tmp2*(X_u - _tmp18);
-    const double _tmp20 = X_d*_tmp15;
-    const double _tmp21 = _tmp11*exp(-2.0*L_d);
-    const double _tmp22 = _tmp17*_tmp9;
-    *out_dist = (0.5)*_tmp0*log1p(_tmp14) + _tmp1 + _tmp8;
-    *out_ddist = _tmp0*_tmp13*_tmp22*(_tmp19*_tmp21 + _tmp20*_tmp21*(-(V_u*V_u)*_tmp18/_tmp12 + X_d))/(_tmp14 + 1.0) + _tmp0*_tmp16*_tmp4 + _tmp0*(G_d*_tmp17*_tmp19 + _tmp17*_tmp20*(G_d*X_d + _tmp6*(Gpm1_d + 1.0)));
+    const double _tmp15 = (0.5)*_tmp0*log1p(_tmp14);
+    const double _tmp16 = 1.0/(P);
+    const double _tmp17 = X_u*_tmp16;
+    const double _tmp18 = 1.0/(_tmp10);
+    const double _tmp19 = (Fp_u*Fp_u)/(_tmp3*_tmp3);
+    const double _tmp20 = V_u*_tmp17*_tmp2*(X_u - _tmp19);
+    const double _tmp21 = X_d*_tmp16;
+    const double _tmp22 = W_d*_tmp11;
+    const double _tmp23 = _tmp18*_tmp9;
+    *out_dist = _tmp1 + _tmp15 + _tmp8;
+    *out_ddist = _tmp0*_tmp13*_tmp23*(_tmp20*_tmp22 + _tmp21*_tmp22*(-(V_u*V_u)*_tmp19/_tmp12 + X_d))/(_tmp14 + 1.0) + _tmp0*_tmp17*_tmp4 + _tmp0*(G_d*_tmp18*_tmp20 + _tmp18*_tmp21*(G_d*X_d + _tmp6*(Gpm1_d + 1.0)));
     *out_w_P = _tmp5;
-    *out_w4 = V_d*_tmp22;
+    *out_w4 = V_d*_tmp23;
     *out_dz_up = _tmp1;
     *out_dz_down = _tmp8;
+    *out_dz_brake = _tmp15;
 }
 
 /* Airy lengths of the two ramps for a peak force P (0 temporaries, 4 operations). */
@@ -457,12 +498,13 @@ static void ramp_rest(const double a, const double b, const double T_s, const do
     *out_w_gap = V_s*rgap;
 }
 
-/* time and velocity scales of a ramp of rate c (1 temporaries, 14 operations). */
+/* time and velocity scales of a ramp of rate c (2 temporaries, 7 operations). */
 static void ramp_scales(const double a, const double b, const double c, double *out_T_s, double *out_V_s)
 {
-    const double _tmp0 = cbrt(c);
-    *out_T_s = pow(a, 0.6666666666666666)/(_tmp0*cbrt(b));
-    *out_V_s = _tmp0*cbrt(a)/pow(b, 0.6666666666666666);
+    const double _tmp0 = 1.0/(b);
+    const double _tmp1 = cbrt(_tmp0*(a*a)/c);
+    *out_T_s = _tmp1;
+    *out_V_s = _tmp0*a/_tmp1;
 }
 
 /* a rising ramp from any state (replanning): ln Y, Y'/Y and sqrt(x) - Y'/Y (4 temporaries, 27 operations). */
@@ -509,7 +551,8 @@ static double taylor_step(const double n, const double x0, const double c_n, con
 }
 
 /* ------------------------------------------------------------------ the flow program */
-/* f = exp(L) (1 + fm1), f' = exp(L) fp, g = exp(L) g, g' = exp(L) (1 + gpm1), rgap = sqrt(x) - f'/f. */
+/* f = exp(L) (1 + fm1), f' = exp(L) fp, g = exp(L) g, g' = exp(L) (1 + gpm1), rgap = sqrt(x) - f'/f,
+and W = exp(-2L), the scale of the Wronskian f g' - f' g = 1 in these scaled values. */
 typedef struct {
     double L;
     double fm1;
@@ -517,6 +560,7 @@ typedef struct {
     double g;
     double gpm1;
     double rgap;
+    double W;
 } fg_t;
 
 /* Ai = exp(-L) ai, Ai' = exp(-L) aip, agap = exp(L) (sqrt(x) Ai + Ai'). */
@@ -558,6 +602,7 @@ typedef struct {
     double V_h;
     double k_h;
     double V_t;
+    double k_t;
 } consts_t;
 
 /* The policy from rest with peak force P: distance, dDist/dP, states, and both ramps' kernels. */
@@ -568,6 +613,7 @@ typedef struct {
     double w4;
     double dz_up;
     double dz_down;
+    double dz_brake;
     double X_u;
     fg_t ku;
     fg_t kd;
@@ -592,6 +638,7 @@ typedef struct {
     double w4;
     double dz_up;
     double dz_down;
+    double dz_brake;
     double rgap;
     fg_t kd;
 } from_t;
@@ -609,6 +656,21 @@ typedef struct {
     start_t st;
 } solve_t;
 
+/* The policy at one value of the junction's unknown: the residual, its slope, the size of its rounding
+noise, and the plan's distances and speeds there (descent frame). */
+typedef struct {
+    double r;
+    double dr;
+    double size;
+    double dz_up;
+    double dz_hold;
+    double dz_down;
+    double dz_brake;
+    double w1;
+    double w3;
+    double w4;
+} junction_t;
+
 /* What sampling a plan needs besides t: the Airy scales of both ramps, the hold's entry gap
 V - w1, and the falling ramp's coefficients P, Q (scaled by exp(LX)) from its t3 end. */
 typedef struct {
@@ -625,7 +687,7 @@ typedef struct {
 static fg_t airy_fg(const double x);
 static ai_val_t airy_ai(const double x);
 static bi_val_t airy_bi(const double x);
-static double log_cosh_ratio(const double u, const double theta);
+static void hold_trig(const double u, const double theta, double *out_0, double *out_1);
 static void follow(const hugtot_vehicle *v, const double t3, double *out_0, double *out_1);
 static void plan_paper(const hugtot_vehicle *v, const double z0, const double z5, int *out_0, hugtot_trajectory *out_1, double *out_2, double *out_3, double *out_4);
 static paper_plan_t paper_plan(const hugtot_vehicle *v, const double D);
@@ -641,12 +703,12 @@ static peak_t peak_parts(const hugtot_vehicle *v, const consts_t *k, const doubl
 static start_t start_of(const hugtot_vehicle *v, const consts_t *k, const double F, const double w);
 static void ramp_from(const hugtot_vehicle *v, const consts_t *k, const start_t *st, const double P, double *out_0, double *out_1, double *out_2, double *out_3);
 static from_t from_parts(const hugtot_vehicle *v, const consts_t *k, const start_t *st, const double P);
-static void hold_eval(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, const double tau, double *out_0, double *out_1, double *out_2);
-static void residual(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, const double x, double *out_0, double *out_1);
-static void newton(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, double lo, double hi, const double guess, const double scale, double *out_0, int *out_1);
-static void hold_solve(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, const double d_full, const double w_gap, int *out_0, double *out_1, double *out_2, double *out_3, double *out_4, double *out_5);
+static junction_t hold_eval(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, const double tau);
+static junction_t junction(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, const double x);
+static void newton(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, double lo, double hi, const double guess, const double scale, int *out_0, double *out_1, junction_t *out_2);
+static void hold_solve(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, const double d_full, int *out_0, double *out_1, junction_t *out_2);
 static int check(const hugtot_vehicle *v, const hugtot_trajectory *p, const double D, const double covered);
-static void finish(const hugtot_vehicle *v, const int regime, const int s, const double z0, const double z5, const double t1, const double tau, const double peak, const double dz_up, const double dz_hold, const double dz_down, const double w1, const double w3, const double w4, int *out_0, hugtot_trajectory *out_1);
+static void finish(const hugtot_vehicle *v, const consts_t *k, const int regime, const int s, const double z0, const double z5, const double t1, const double tau, const double peak, const junction_t *j, int *out_0, hugtot_trajectory *out_1);
 static void plan(const hugtot_vehicle *v, const double z0, const double z5, int *out_0, hugtot_trajectory *out_1);
 static void plan_from(const hugtot_vehicle *v, const hugtot_state *now, const double z5, int *out_0, hugtot_trajectory *out_1);
 static hugtot_state rest(const double z);
@@ -677,6 +739,7 @@ static fg_t airy_fg(const double x)
     double bip = 0.0;
     double bgap = 0.0;
     double rgap = 0.0;
+    double W = 0.0;
     double unused_0 = 0.0;
     if (x <= X_SWITCH) {
         if (x <= X_SHORT) {
@@ -684,12 +747,12 @@ static fg_t airy_fg(const double x)
         } else {
             airy_series(x, x * x * x, &fm1, &fp, &g, &gpm1);
         }
-        return (fg_t){0.0, fm1, fp, g, gpm1, series_gap(x, fm1, fp)};
+        return (fg_t){0.0, fm1, fp, g, gpm1, series_gap(x, fm1, fp), 1.0};
     }
     airy_asymptotic_args(x, &q, &xi, &zeta);
     airy_asymptotic(q, zeta, &ai, &aip, &bi, &bip, &unused_0, &bgap);
-    fg_from_airy(q, xi, ai, aip, bi, bip, bgap, &fm1, &fp, &g, &gpm1, &rgap);
-    return (fg_t){xi, fm1, fp, g, gpm1, rgap};
+    fg_from_airy(q, xi, ai, aip, bi, bip, bgap, &fm1, &fp, &g, &gpm1, &rgap, &W);
+    return (fg_t){xi, fm1, fp, g, gpm1, rgap, W};
 }
 
 /* Ai at x >= 0: Taylor series about the nearest anchor, asymptotic beyond X_SWITCH. */
@@ -771,13 +834,22 @@ static bi_val_t airy_bi(const double x)
     return (bi_val_t){0.0, bi, bip, bi_gap(x, bi, bip)};
 }
 
-/* ln(cosh u + theta sinh u), u >= 0, without overflow or cancellation (the hold's depth gain). */
-static double log_cosh_ratio(const double u, const double theta)
+/* (ln(cosh u + theta sinh u), tanh u) for u >= 0 from one exponential, without overflow or
+ * cancellation: the hold's depth gain and velocity. */
+static void hold_trig(const double u, const double theta, double *out_0, double *out_1)
 {
+    double lcr = 0.0;
+    double T = 0.0;
     if (u <= 1.0) {
-        return lcr_small(theta, expm1(u));
+        hold_trig_small(theta, expm1(u), &lcr, &T);
+        *out_0 = lcr;
+        *out_1 = T;
+        return;
     }
-    return lcr_large(u, theta);
+    hold_trig_large(u, theta, &lcr, &T);
+    *out_0 = lcr;
+    *out_1 = T;
+    return;
 }
 
 /* The exact dynamics under given switching (full ramp up, reverse at t3): (stop distance, stop time). */
@@ -786,31 +858,34 @@ static void follow(const hugtot_vehicle *v, const double t3, double *out_0, doub
     double T_u = 0.0;
     double V_u = 0.0;
     double X_u = 0.0;
-    fg_t fu = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    fg_t fu = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dz_up = 0.0;
     double w1 = 0.0;
     double w_gap = 0.0;
     double tau = 0.0;
     double u = 0.0;
     double theta = 0.0;
+    double lcr = 0.0;
     double dz_hold = 0.0;
     double w3 = 0.0;
     double T_d = 0.0;
     double V_d = 0.0;
-    fg_t fd = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    fg_t fd = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dz_down = 0.0;
     double w4 = 0.0;
     double T_brake = 0.0;
     double D_brake = 0.0;
     double unused_0 = 0.0;
     double unused_1 = 0.0;
+    double unused_2 = 0.0;
     ramp_scales(v->a, v->b, v->c_up, &T_u, &V_u);
     X_u = v->f_max / (v->c_up * T_u);
     fu = airy_fg(X_u);
     ramp_rest(v->a, v->b, T_u, V_u, X_u, fu.L, fu.fm1, fu.fp, fu.rgap, &dz_up, &w1, &unused_0, &w_gap);
     tau = t3 - v->f_max / v->c_up;
     hold_args(v->a, v->b, v->f_max, w1, tau, &u, &theta);
-    hold_state(v->a, v->b, v->f_max, w1, tau, log_cosh_ratio(u, theta), w_gap, &dz_hold, &w3, &unused_1);
+    hold_trig(u, theta, &lcr, &unused_1);
+    hold_state(v->a, v->b, v->f_max, w1, tau, lcr, w_gap, &dz_hold, &w3, &unused_2);
     ramp_scales(v->a, v->b, v->c_down, &T_d, &V_d);
     fd = airy_fg(v->f_max / (v->c_down * T_d));
     ramp_through(v->a, v->b, V_d, w3, fd.L, fd.fm1, fd.fp, fd.g, fd.gpm1, &dz_down, &w4);
@@ -1034,8 +1109,8 @@ static hugtot_trajectory at_rest(const double z0)
 /*  */
 static consts_t move_consts(const hugtot_vehicle *v)
 {
-    consts_t k = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    move_constants(v->a, v->b, v->f_max, v->f_min, v->c_up, v->c_down, &k.T_u, &k.V_u, &k.T_d, &k.V_d, &k.V_h, &k.k_h, &k.V_t);
+    consts_t k = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    move_constants(v->a, v->b, v->f_max, v->f_min, v->c_up, v->c_down, &k.T_u, &k.V_u, &k.T_d, &k.V_d, &k.V_h, &k.k_h, &k.V_t, &k.k_t);
     return k;
 }
 
@@ -1044,19 +1119,20 @@ static peak_t peak_parts(const hugtot_vehicle *v, const consts_t *k, const doubl
 {
     double X_u = 0.0;
     double X_d = 0.0;
-    fg_t ku = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    fg_t kd = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    fg_t ku = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    fg_t kd = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dist = 0.0;
     double ddist = 0.0;
     double w_P = 0.0;
     double w4 = 0.0;
     double dz_up = 0.0;
     double dz_down = 0.0;
+    double dz_brake = 0.0;
     peak_lengths(v->c_up, v->c_down, k->T_u, k->T_d, P, &X_u, &X_d);
     ku = airy_fg(X_u);
     kd = airy_fg(X_d);
-    peak_distance(v->a, v->b, k->V_u, k->V_d, k->V_t, P, X_u, X_d, ku.L, ku.fm1, ku.fp, kd.L, 1.0 + kd.fm1, kd.fp, kd.g, kd.gpm1, &dist, &ddist, &w_P, &w4, &dz_up, &dz_down);
-    return (peak_t){dist, ddist, w_P, w4, dz_up, dz_down, X_u, ku, kd};
+    peak_distance(v->a, v->b, k->V_u, k->V_d, k->V_t, P, X_u, X_d, ku.L, ku.fm1, ku.fp, kd.L, kd.W, 1.0 + kd.fm1, kd.fp, kd.g, kd.gpm1, &dist, &ddist, &w_P, &w4, &dz_up, &dz_down, &dz_brake);
+    return (peak_t){dist, ddist, w_P, w4, dz_up, dz_down, dz_brake, X_u, ku, kd};
 }
 
 /* The start state of a replan: force F and velocity w (descent frame) as Airy quantities. */
@@ -1099,152 +1175,125 @@ static from_t from_parts(const hugtot_vehicle *v, const consts_t *k, const start
     double lnY = 0.0;
     double rho = 0.0;
     double rgap = 0.0;
-    fg_t kd = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    fg_t kd = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dist = 0.0;
     double ddist = 0.0;
     double w_P = 0.0;
     double w4 = 0.0;
     double dz_up = 0.0;
     double dz_down = 0.0;
+    double dz_brake = 0.0;
     X_d = P / (v->c_down * k->T_d);
     ramp_from(v, k, st, P, &x1, &lnY, &rho, &rgap);
     kd = airy_fg(X_d);
-    peak_distance(v->a, v->b, k->V_u, k->V_d, k->V_t, P, x1, X_d, lnY, 0.0, rho, kd.L, 1.0 + kd.fm1, kd.fp, kd.g, kd.gpm1, &dist, &ddist, &w_P, &w4, &dz_up, &dz_down);
-    return (from_t){dist, ddist, w_P, w4, dz_up, dz_down, rgap, kd};
+    peak_distance(v->a, v->b, k->V_u, k->V_d, k->V_t, P, x1, X_d, lnY, 0.0, rho, kd.L, kd.W, 1.0 + kd.fm1, kd.fp, kd.g, kd.gpm1, &dist, &ddist, &w_P, &w4, &dz_up, &dz_down, &dz_brake);
+    return (from_t){dist, ddist, w_P, w4, dz_up, dz_down, dz_brake, rgap, kd};
 }
 
-/* The hold residual R(tau), dR/dtau and w3 (junction hold). */
-static void hold_eval(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, const double tau, double *out_0, double *out_1, double *out_2)
+/* The hold regime with hold time tau: R(tau) = dz_up + dz_hold + dz_down + brake - D, and dR/dtau. */
+static junction_t hold_eval(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, const double tau)
 {
     double u = 0.0;
+    double lcr = 0.0;
+    double T = 0.0;
     double R = 0.0;
     double dR = 0.0;
     double w3 = 0.0;
+    double w4 = 0.0;
+    double dz_hold = 0.0;
+    double dz_down = 0.0;
+    double dz_brake = 0.0;
     double unused_0 = 0.0;
-    double unused_1 = 0.0;
-    hold_args(v->a, v->b, v->f_max, c->w1, tau, &u, &unused_0);
-    hold_residual(v->a, v->b, v->f_max, k->V_h, k->k_h, k->V_d, k->V_t, c->dz_up, c->theta1, tau, log_cosh_ratio(u, c->theta1), c->kd.L, 1.0 + c->kd.fm1, c->kd.fp, c->kd.g, c->kd.gpm1, c->D, &R, &dR, &w3, &unused_1);
-    *out_0 = R;
-    *out_1 = dR;
-    *out_2 = w3;
-    return;
+    hold_args_k(k->k_h, k->V_h, c->w1, tau, &u, &unused_0);
+    hold_trig(u, c->theta1, &lcr, &T);
+    hold_residual(v->a, v->b, v->f_max, k->V_h, k->V_d, k->V_t, c->dz_up, c->theta1, T, lcr, c->kd.L, c->kd.W, 1.0 + c->kd.fm1, c->kd.fp, c->kd.g, c->kd.gpm1, c->D, &R, &dR, &w3, &w4, &dz_hold, &dz_down, &dz_brake);
+    return (junction_t){R, dR, c->D, c->dz_up, dz_hold, dz_down, dz_brake, c->w1, w3, w4};
 }
 
-/* The residual of the junction being solved and its derivative: the hold's R(tau), or
+/* The junction being solved at x: the hold's R(tau) (a sum of distances of the size of D), or
  * cbrt(Dist(P)) - cbrt(D) for a peak (the cube root makes it nearly linear in P). */
-static void residual(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, const double x, double *out_0, double *out_1)
+static junction_t junction(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, const double x)
 {
-    double R = 0.0;
-    double dR = 0.0;
-    from_t pf = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
-    double dist = 0.0;
-    double ddist = 0.0;
-    peak_t pr = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+    from_t pf = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
     double cr = 0.0;
-    double unused_0 = 0.0;
+    peak_t pr = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
     if (c->hold) {
-        hold_eval(v, k, c, x, &R, &dR, &unused_0);
-        *out_0 = R;
-        *out_1 = dR;
-        return;
+        return hold_eval(v, k, c, x);
     }
     if (c->moving) {
         pf = from_parts(v, k, &c->st, x);
-        dist = pf.dist;
-        ddist = pf.ddist;
-    } else {
-        pr = peak_parts(v, k, x);
-        dist = pr.dist;
-        ddist = pr.ddist;
+        cr = cbrt(pf.dist);
+        return (junction_t){cr - c->cbrt_D, pf.ddist / (3.0 * cr * cr), c->cbrt_D, pf.dz_up, 0.0, pf.dz_down, pf.dz_brake, pf.w_P, pf.w_P, pf.w4};
     }
-    cr = cbrt(dist);
-    *out_0 = cr - c->cbrt_D;
-    *out_1 = ddist / (3.0 * cr * cr);
-    return;
+    pr = peak_parts(v, k, x);
+    cr = cbrt(pr.dist);
+    return (junction_t){cr - c->cbrt_D, pr.ddist / (3.0 * cr * cr), c->cbrt_D, pr.dz_up, 0.0, pr.dz_down, pr.dz_brake, pr.w_P, pr.w_P, pr.w4};
 }
 
-/* Safeguarded Newton on an increasing residual with r(lo) <= 0 <= r(hi): bisection whenever a
- * step leaves the bracket. (root, 0), or (last iterate, E.NO_CONVERGENCE) after MAX_ITER steps. */
-static void newton(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, double lo, double hi, const double guess, const double scale, double *out_0, int *out_1)
+/* Safeguarded Newton on an increasing residual with r(lo) <= 0 <= r(hi): bisection whenever a step
+ * leaves the bracket. Converged when the residual is within its rounding noise, or when the step or
+ * the bracket is below NEWTON_TOL of the root's scale. (0, root, the junction there: the plan), or
+ * (E.NO_CONVERGENCE, ...) after MAX_ITER steps. */
+static void newton(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, double lo, double hi, const double guess, const double scale, int *out_0, double *out_1, junction_t *out_2)
 {
     double xk = 0.0;
-    double r = 0.0;
-    double dr = 0.0;
+    junction_t j = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double nxt = 0.0;
     int it;
     xk = fmin(fmax(guess, lo), hi);
     for (it = 0; it < 200; ++it) {
-        residual(v, k, c, xk, &r, &dr);
-        if (r == 0.0) {
-            *out_0 = xk;
-            *out_1 = 0;
+        j = junction(v, k, c, xk);
+        if (fabs(j.r) <= RESIDUAL_NOISE * j.size) {
+            *out_0 = 0;
+            *out_1 = xk;
+            *out_2 = j;
             return;
         }
-        if (r < 0.0) {
+        if (j.r < 0.0) {
             lo = xk;
         } else {
             hi = xk;
         }
-        nxt = dr > 0.0 ? xk - r / dr : hi + 1.0;
+        nxt = j.dr > 0.0 ? xk - j.r / j.dr : hi + 1.0;
         if (!(lo < nxt && nxt < hi)) {
             nxt = 0.5 * (lo + hi);
         }
         if (fabs(nxt - xk) <= NEWTON_TOL * fmax(fabs(nxt), scale) || hi - lo <= NEWTON_TOL * fmax(fabs(hi), scale)) {
-            *out_0 = nxt;
-            *out_1 = 0;
+            *out_0 = 0;
+            *out_1 = xk;
+            *out_2 = j;
             return;
         }
         xk = nxt;
     }
-    *out_0 = xk;
-    *out_1 = HUGTOT_E_NO_CONVERGENCE;
+    *out_0 = HUGTOT_E_NO_CONVERGENCE;
+    *out_1 = xk;
+    *out_2 = junction(v, k, c, xk);
     return;
 }
 
-/* Hold regime: the hold time tau with R(tau) = 0 from the end of the ramp up (c.w1, c.dz_up, the
- * falling ramp's kernels c.kd, w_gap = V - w1), then (code, tau, dz_hold, w3, w4, dz_down). */
-static void hold_solve(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, const double d_full, const double w_gap, int *out_0, double *out_1, double *out_2, double *out_3, double *out_4, double *out_5)
+/* Hold regime: the hold time tau with R(tau) = 0 from the end of the ramp up (c.w1, c.dz_up and the
+ * falling ramp's kernels c.kd), started at the zero of R's asymptote. */
+static void hold_solve(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, const double d_full, int *out_0, double *out_1, junction_t *out_2)
 {
     double R0 = 0.0;
     double hi = 0.0;
-    double R = 0.0;
-    double tau = 0.0;
-    int code = 0;
-    double w3 = 0.0;
-    double u = 0.0;
-    double theta = 0.0;
-    double dz_hold = 0.0;
-    double dz_down = 0.0;
-    double w4 = 0.0;
-    double unused_0 = 0.0;
-    double unused_1 = 0.0;
-    double unused_2 = 0.0;
-    double unused_3 = 0.0;
-    double unused_4 = 0.0;
-    double unused_5 = 0.0;
+    junction_t jh = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double guess = 0.0;
     int i;
     R0 = d_full - c->D;
     hi = -R0 / fmin(c->w1, k->V_h);
     if (c->theta1 > 1.0) {
         for (i = 0; i < 64; ++i) {
-            hold_eval(v, k, c, hi, &R, &unused_0, &unused_1);
-            if (R >= 0.0) {
+            jh = hold_eval(v, k, c, hi);
+            if (jh.r >= 0.0) {
                 break;
             }
             hi = hi * 2.0;
         }
     }
-    newton(v, k, c, 0.0, hi, -R0 / k->V_h, v->f_max / v->c_up, &tau, &code);
-    hold_eval(v, k, c, tau, &unused_2, &unused_3, &w3);
-    hold_args(v->a, v->b, v->f_max, c->w1, tau, &u, &theta);
-    hold_state(v->a, v->b, v->f_max, c->w1, tau, log_cosh_ratio(u, theta), w_gap, &dz_hold, &unused_4, &unused_5);
-    ramp_through(v->a, v->b, k->V_d, w3, c->kd.L, c->kd.fm1, c->kd.fp, c->kd.g, c->kd.gpm1, &dz_down, &w4);
-    *out_0 = code;
-    *out_1 = tau;
-    *out_2 = dz_hold;
-    *out_3 = w3;
-    *out_4 = w4;
-    *out_5 = dz_down;
+    guess = hold_guess(v->a, v->b, k->V_h, k->V_d, k->V_t, c->dz_up, c->theta1, c->kd.L, 1.0 + c->kd.fm1, c->kd.fp, c->kd.g, c->kd.gpm1, c->D);
+    newton(v, k, c, 0.0, hi, guess, v->f_max / v->c_up, out_0, out_1, out_2);
     return;
 }
 
@@ -1262,7 +1311,7 @@ static int check(const hugtot_vehicle *v, const hugtot_trajectory *p, const doub
     d1 = s * (p->z1 - p->z0);
     d3 = s * (p->z3 - p->z0);
     d4 = s * (p->z4 - p->z0);
-    slack = 4.0 * (ulp(p->z0) + ulp(p->z5));
+    slack = 4.0 * DOUBLE_EPS * (fabs(p->z0) + fabs(p->z5));
     if (!(0.0 <= p->t1 && p->t1 <= p->t3 && p->t3 <= p->t4 && p->t4 <= p->t5 && isfinite(p->t5))) {
         return HUGTOT_E_CHECK;
     }
@@ -1284,25 +1333,24 @@ static int check(const hugtot_vehicle *v, const hugtot_trajectory *p, const doub
     return 0;
 }
 
-/* The checked trajectory of a solved plan (descent-frame distances and speeds, s the direction);
- * the brake's length follows from w4. */
-static void finish(const hugtot_vehicle *v, const int regime, const int s, const double z0, const double z5, const double t1, const double tau, const double peak, const double dz_up, const double dz_hold, const double dz_down, const double w1, const double w3, const double w4, int *out_0, hugtot_trajectory *out_1)
+/* The checked trajectory of a solved plan (the junction's descent-frame distances and speeds, s the
+ * direction); the brake's length follows from w4. */
+static void finish(const hugtot_vehicle *v, const consts_t *k, const int regime, const int s, const double z0, const double z5, const double t1, const double tau, const double peak, const junction_t *j, int *out_0, hugtot_trajectory *out_1)
 {
     double T_brake = 0.0;
-    double D_brake = 0.0;
     double t3 = 0.0;
     double t4 = 0.0;
     double z1 = 0.0;
     double z3 = 0.0;
     hugtot_trajectory p = {0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     int code = 0;
-    brake_stop(v->a, v->b, v->f_min, w4, &T_brake, &D_brake);
+    T_brake = brake_time(k->V_t, k->k_t, j->w4);
     t3 = t1 + tau;
     t4 = t3 + peak / v->c_down;
-    z1 = z0 + s * dz_up;
-    z3 = z1 + s * dz_hold;
-    p = (hugtot_trajectory){regime, s, z0, z5, t1, t3, t4, t4 + T_brake, z1, z3, z3 + s * dz_down, s * w1, s * w3, s * w4, peak};
-    code = check(v, &p, fabs(z5 - z0), dz_up + dz_hold + dz_down + D_brake);
+    z1 = z0 + s * j->dz_up;
+    z3 = z1 + s * j->dz_hold;
+    p = (hugtot_trajectory){regime, s, z0, z5, t1, t3, t4, t4 + T_brake, z1, z3, z3 + s * j->dz_down, s * j->w1, s * j->w3, s * j->w4, peak};
+    code = check(v, &p, fabs(z5 - z0), j->dz_up + j->dz_hold + j->dz_down + j->dz_brake);
     if (code != 0) {
         *out_0 = code;
         *out_1 = failed();
@@ -1319,21 +1367,13 @@ static void plan(const hugtot_vehicle *v, const double z0, const double z5, int 
     int code = 0;
     double D = 0.0;
     int s = 0;
-    consts_t k = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    peak_t full = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+    consts_t k = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    peak_t full = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
     start_t st = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    double w_gap = 0.0;
-    solve_t c = {0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+    solve_t c = {0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
     double tau = 0.0;
-    double dz_hold = 0.0;
-    double w3 = 0.0;
-    double w4 = 0.0;
-    double dz_down = 0.0;
+    junction_t j = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double peak = 0.0;
-    peak_t pk = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
-    double unused_0 = 0.0;
-    double unused_1 = 0.0;
-    double unused_2 = 0.0;
     code = validate(v, z0, z5);
     if (code != 0) {
         *out_0 = code;
@@ -1351,26 +1391,24 @@ static void plan(const hugtot_vehicle *v, const double z0, const double z5, int 
     full = peak_parts(v, &k, v->f_max);
     st = (start_t){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     if (D >= full.dist) {
-        ramp_rest(v->a, v->b, k.T_u, k.V_u, full.X_u, full.ku.L, full.ku.fm1, full.ku.fp, full.ku.rgap, &unused_0, &unused_1, &unused_2, &w_gap);
         c = (solve_t){1, 0, D, 0.0, full.dz_up, full.w_P / k.V_h, full.w_P, full.kd, st};
-        hold_solve(v, &k, &c, full.dist, w_gap, &code, &tau, &dz_hold, &w3, &w4, &dz_down);
+        hold_solve(v, &k, &c, full.dist, &code, &tau, &j);
         if (code != 0) {
             *out_0 = code;
             *out_1 = failed();
             return;
         }
-        finish(v, HUGTOT_HOLD, s, z0, z5, v->f_max / v->c_up, tau, v->f_max, full.dz_up, dz_hold, dz_down, full.w_P, w3, w4, out_0, out_1);
+        finish(v, &k, HUGTOT_HOLD, s, z0, z5, v->f_max / v->c_up, tau, v->f_max, &j, out_0, out_1);
         return;
     }
     c = (solve_t){0, 0, D, cbrt(D), 0.0, 0.0, 0.0, full.kd, st};
-    newton(v, &k, &c, 0.0, v->f_max, v->f_max * cbrt(D / full.dist), v->f_max, &peak, &code);
+    newton(v, &k, &c, 0.0, v->f_max, v->f_max * cbrt(D / full.dist), v->f_max, &code, &peak, &j);
     if (code != 0) {
         *out_0 = code;
         *out_1 = failed();
         return;
     }
-    pk = peak_parts(v, &k, peak);
-    finish(v, HUGTOT_PEAK, s, z0, z5, peak / v->c_up, 0.0, peak, pk.dz_up, 0.0, pk.dz_down, pk.w_P, pk.w_P, pk.w4, out_0, out_1);
+    finish(v, &k, HUGTOT_PEAK, s, z0, z5, peak / v->c_up, 0.0, peak, &j, out_0, out_1);
     return;
 }
 
@@ -1385,22 +1423,19 @@ static void plan_from(const hugtot_vehicle *v, const hugtot_state *now, const do
     double w0 = 0.0;
     double F0 = 0.0;
     double D = 0.0;
-    consts_t k = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    consts_t k = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     start_t st = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double d_brake = 0.0;
-    from_t rnow = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+    from_t rnow = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
     double d_min = 0.0;
     double slack = 0.0;
-    from_t full = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
-    solve_t c = {0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+    from_t full = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+    junction_t jn = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    solve_t c = {0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
     double tau = 0.0;
-    double dz_hold = 0.0;
-    double w3 = 0.0;
-    double w4 = 0.0;
-    double dz_down = 0.0;
+    junction_t j = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double guess = 0.0;
     double peak = 0.0;
-    from_t pf = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
     double unused_0 = 0.0;
     z = now->z;
     code = validate(v, z, z5);
@@ -1431,7 +1466,7 @@ static void plan_from(const hugtot_vehicle *v, const hugtot_state *now, const do
     st = start_of(v, &k, F0, w0);
     if (F0 == 0.0) {
         brake_stop(v->a, v->b, v->f_min, w0, &unused_0, &d_brake);
-        rnow = (from_t){d_brake, 0.0, w0, w0, 0.0, 0.0, 0.0, (fg_t){0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+        rnow = (from_t){d_brake, 0.0, w0, w0, 0.0, 0.0, d_brake, 0.0, (fg_t){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0}};
     } else {
         rnow = from_parts(v, &k, &st, F0);
     }
@@ -1444,30 +1479,30 @@ static void plan_from(const hugtot_vehicle *v, const hugtot_state *now, const do
     }
     full = from_parts(v, &k, &st, v->f_max);
     if (D <= d_min + slack || (F0 == v->f_max && D <= full.dist)) {
-        finish(v, HUGTOT_PEAK, s, z, z5, 0.0, 0.0, F0 + 0.0, rnow.dz_up, 0.0, rnow.dz_down, rnow.w_P, rnow.w_P, rnow.w4, out_0, out_1);
+        jn = (junction_t){0.0, 0.0, 0.0, rnow.dz_up, 0.0, rnow.dz_down, rnow.dz_brake, rnow.w_P, rnow.w_P, rnow.w4};
+        finish(v, &k, HUGTOT_PEAK, s, z, z5, 0.0, 0.0, F0 + 0.0, &jn, out_0, out_1);
         return;
     }
     if (D > full.dist) {
         c = (solve_t){1, 1, D, 0.0, full.dz_up, full.w_P / k.V_h, full.w_P, full.kd, st};
-        hold_solve(v, &k, &c, full.dist, k.V_u * full.rgap, &code, &tau, &dz_hold, &w3, &w4, &dz_down);
+        hold_solve(v, &k, &c, full.dist, &code, &tau, &j);
         if (code != 0) {
             *out_0 = code;
             *out_1 = failed();
             return;
         }
-        finish(v, HUGTOT_HOLD, s, z, z5, (v->f_max - F0) / v->c_up, tau, v->f_max, full.dz_up, dz_hold, dz_down, full.w_P, w3, w4, out_0, out_1);
+        finish(v, &k, HUGTOT_HOLD, s, z, z5, (v->f_max - F0) / v->c_up, tau, v->f_max, &j, out_0, out_1);
         return;
     }
     c = (solve_t){0, 1, D, cbrt(D), 0.0, 0.0, 0.0, full.kd, st};
     guess = F0 + (v->f_max - F0) * cbrt((D - d_min) / (full.dist - d_min));
-    newton(v, &k, &c, F0, v->f_max, guess, v->f_max, &peak, &code);
+    newton(v, &k, &c, F0, v->f_max, guess, v->f_max, &code, &peak, &j);
     if (code != 0) {
         *out_0 = code;
         *out_1 = failed();
         return;
     }
-    pf = from_parts(v, &k, &st, peak);
-    finish(v, HUGTOT_PEAK, s, z, z5, (peak - F0) / v->c_up, 0.0, peak, pf.dz_up, 0.0, pf.dz_down, pf.w_P, pf.w_P, pf.w4, out_0, out_1);
+    finish(v, &k, HUGTOT_PEAK, s, z, z5, (peak - F0) / v->c_up, 0.0, peak, &j, out_0, out_1);
     return;
 }
 
@@ -1531,7 +1566,7 @@ static prep_t prepare(const hugtot_vehicle *v, const hugtot_trajectory *p)
     double V_d = 0.0;
     double w_gap = 0.0;
     double X_u = 0.0;
-    fg_t f = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    fg_t f = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double X = 0.0;
     ai_val_t aX = {0.0, 0.0, 0.0, 0.0};
     bi_val_t bX = {0.0, 0.0, 0.0, 0.0};
@@ -1560,16 +1595,18 @@ static hugtot_state sample_at(const hugtot_vehicle *v, const hugtot_trajectory *
 {
     double s = 0.0;
     double x = 0.0;
-    fg_t f = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    fg_t f = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dz = 0.0;
     double w = 0.0;
     double wdot = 0.0;
     double w1 = 0.0;
     double u = 0.0;
     double theta = 0.0;
+    double lcr = 0.0;
     ai_val_t ax = {0.0, 0.0, 0.0, 0.0};
     bi_val_t bx = {0.0, 0.0, 0.0, 0.0};
     double unused_0 = 0.0;
+    double unused_1 = 0.0;
     s = (double)(p->direction);
     if (p->regime == HUGTOT_NONE || (from_rest && t <= 0.0)) {
         return rest(p->z0);
@@ -1586,7 +1623,8 @@ static hugtot_state sample_at(const hugtot_vehicle *v, const hugtot_trajectory *
     if (t < p->t3) {
         w1 = fabs(p->w1);
         hold_args(v->a, v->b, p->peak_force, w1, t - p->t1, &u, &theta);
-        hold_state(v->a, v->b, p->peak_force, w1, t - p->t1, log_cosh_ratio(u, theta), k->w_gap, &dz, &w, &wdot);
+        hold_trig(u, theta, &lcr, &unused_1);
+        hold_state(v->a, v->b, p->peak_force, w1, t - p->t1, lcr, k->w_gap, &dz, &w, &wdot);
         return (hugtot_state){p->z1 + s * dz, s * w, s * wdot, s * p->peak_force, 0.0};
     }
     if (t < p->t4) {
@@ -1635,7 +1673,7 @@ static void sample_from(const hugtot_vehicle *v, const hugtot_state *start, cons
     double s = 0.0;
     double tt = 0.0;
     prep_t k = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    consts_t c = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    consts_t c = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double F0 = 0.0;
     start_t st = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double F = 0.0;
@@ -1649,10 +1687,12 @@ static void sample_from(const hugtot_vehicle *v, const hugtot_state *start, cons
     double w1 = 0.0;
     double u = 0.0;
     double theta = 0.0;
+    double lcr = 0.0;
     double unused_0 = 0.0;
     double unused_1 = 0.0;
     double unused_2 = 0.0;
     double unused_3 = 0.0;
+    double unused_4 = 0.0;
     nan_state = (hugtot_state){NAN, NAN, NAN, NAN, NAN};
     if (!isfinite(t)) {
         *out_0 = HUGTOT_E_TIME;
@@ -1697,7 +1737,8 @@ static void sample_from(const hugtot_vehicle *v, const hugtot_state *start, cons
     ramp_from(v, &c, &st, p->peak_force, &unused_1, &unused_2, &unused_3, &rgap);
     w1 = fabs(p->w1);
     hold_args(v->a, v->b, v->f_max, w1, tt - p->t1, &u, &theta);
-    hold_state(v->a, v->b, v->f_max, w1, tt - p->t1, log_cosh_ratio(u, theta), c.V_u * rgap, &dz, &w, &wdot);
+    hold_trig(u, theta, &lcr, &unused_4);
+    hold_state(v->a, v->b, v->f_max, w1, tt - p->t1, lcr, c.V_u * rgap, &dz, &w, &wdot);
     *out_0 = 0;
     *out_1 = (hugtot_state){p->z1 + s * dz, s * w, s * wdot, s * p->peak_force, 0.0};
     return;

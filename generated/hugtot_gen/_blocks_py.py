@@ -91,6 +91,11 @@ def brake_stop(a, b, f_min, w4):
     return _T, _D
 
 
+def brake_time(V_t, k_t, w4):
+    """the brake's length from its entry speed w4 (eqs. 67-69) (0 temporaries, 3 operations)."""
+    return math.atan(w4/V_t)/k_t
+
+
 def fg_from_airy(q, xi, ai_s, aip_s, bi_s, bip_s, bgap_s):
     """scaled Maclaurin pair and sqrt(x) - f'/f from scaled Ai, Bi (x > X_SWITCH) (6 temporaries, 31 operations)."""
     _tmp0 = 1.7320508075688772
@@ -104,7 +109,8 @@ def fg_from_airy(q, xi, ai_s, aip_s, bi_s, bip_s, bgap_s):
     _g = 0.6439496584270346*_tmp0*bi_s - _tmp5*ai_s
     _gpm1 = 0.6439496584270346*_tmp0*bip_s - _tmp5*aip_s - 1.0
     _rgap = (_tmp1*bgap_s + _tmp3*(ai_s*(q*q) - aip_s))/_tmp4
-    return _fm1, _fp, _g, _gpm1, _rgap
+    _W = _tmp2
+    return _fm1, _fp, _g, _gpm1, _rgap, _W
 
 
 def hold_args(a, b, F, w_in, s):
@@ -116,26 +122,46 @@ def hold_args(a, b, F, w_in, s):
     return _u, _theta
 
 
-def hold_residual(a, b, f_max, V_h, k_h, V_d, V_t, dz_up, theta1, tau, lcr, L_d, F_d, Fp_d, G_d, Gpm1_d, D):
-    """hold regime residual R(tau) and dR/dtau (junction) (13 temporaries, 59 operations)."""
+def hold_args_k(k_h, V_h, w_in, s):
+    """u = k s and theta = w_in/V of the hold from the move constants (0 temporaries, 2 operations)."""
+    _u = k_h*s
+    _theta = w_in/V_h
+    return _u, _theta
+
+
+def hold_guess(a, b, V_h, V_d, V_t, dz_up, theta1, L_d, F_d, Fp_d, G_d, Gpm1_d, D):
+    """first guess of the hold time: the zero of the residual's asymptote (3 temporaries, 30 operations)."""
     _tmp0 = a/b
-    _tmp1 = 1.0/(V_d)
-    _tmp2 = math.tanh(k_h*tau)
-    _tmp3 = _tmp2 + theta1
-    _tmp4 = _tmp2*theta1 + 1.0
+    _tmp1 = V_h/V_d
+    _tmp2 = G_d*_tmp1 + Gpm1_d
+    return (D - _tmp0*(L_d + math.log1p(_tmp2)) - _tmp0*math.log((0.5)*theta1 + 0.5) - 0.5*_tmp0*math.log1p((V_d*V_d)*((F_d*_tmp1 + Fp_d)*(F_d*_tmp1 + Fp_d))/((V_t*V_t)*((_tmp2 + 1.0)*(_tmp2 + 1.0)))) - dz_up)/V_h
+
+
+def hold_residual(a, b, f_max, V_h, V_d, V_t, dz_up, theta1, T_h, lcr, L_d, W_d, F_d, Fp_d, G_d, Gpm1_d, D):
+    """hold regime residual R(tau), dR/dtau and the plan at tau (junction) (15 temporaries, 55 operations)."""
+    _tmp0 = a/b
+    _tmp1 = _tmp0*lcr
+    _tmp2 = 1.0/(V_d)
+    _tmp3 = T_h + theta1
+    _tmp4 = T_h*theta1 + 1.0
     _tmp5 = V_h*_tmp3/_tmp4
-    _tmp6 = _tmp1*_tmp5
+    _tmp6 = _tmp2*_tmp5
     _tmp7 = G_d*_tmp6 + Gpm1_d
-    _tmp8 = F_d*_tmp6 + Fp_d
-    _tmp9 = _tmp7 + 1.0
-    _tmp10 = (V_d*V_d)/(V_t*V_t)
-    _tmp11 = _tmp10*(_tmp8*_tmp8)/(_tmp9*_tmp9)
-    _tmp12 = 1.0/(_tmp9)
-    _R = -D + _tmp0*lcr + _tmp0*(L_d + math.log1p(_tmp7)) + (0.5)*_tmp0*math.log1p(_tmp11) + dz_up
-    _dR = _tmp1*(G_d*_tmp0*_tmp12 + _tmp0*_tmp10*_tmp8*math.exp(-2.0*L_d)/((_tmp9*_tmp9*_tmp9)*(_tmp11 + 1.0)))*(-(V_h*V_h)*(_tmp3*_tmp3)*b/(_tmp4*_tmp4) + f_max)/a + _tmp5
+    _tmp8 = _tmp0*(L_d + math.log1p(_tmp7))
+    _tmp9 = F_d*_tmp6 + Fp_d
+    _tmp10 = _tmp7 + 1.0
+    _tmp11 = (V_d*V_d)/(V_t*V_t)
+    _tmp12 = _tmp11*(_tmp9*_tmp9)/(_tmp10*_tmp10)
+    _tmp13 = (0.5)*_tmp0*math.log1p(_tmp12)
+    _tmp14 = 1.0/(_tmp10)
+    _R = -D + _tmp1 + _tmp13 + _tmp8 + dz_up
+    _dR = _tmp2*(G_d*_tmp0*_tmp14 + W_d*_tmp0*_tmp11*_tmp9/((_tmp10*_tmp10*_tmp10)*(_tmp12 + 1.0)))*(-(V_h*V_h)*(_tmp3*_tmp3)*b/(_tmp4*_tmp4) + f_max)/a + _tmp5
     _w3 = _tmp5
-    _w4 = V_d*_tmp12*_tmp8
-    return _R, _dR, _w3, _w4
+    _w4 = V_d*_tmp14*_tmp9
+    _dz_hold = _tmp1
+    _dz_down = _tmp8
+    _dz_brake = _tmp13
+    return _R, _dR, _w3, _w4, _dz_hold, _dz_down, _dz_brake
 
 
 def hold_state(a, b, F, w_in, s, lcr, w_gap):
@@ -154,33 +180,44 @@ def hold_state(a, b, F, w_in, s, lcr, w_gap):
     return _dz, _w, _wdot
 
 
-def lcr_large(u, theta):
-    """ln(cosh u + theta sinh u) for u > 1 (0 temporaries, 11 operations)."""
-    return u + math.log((0.5)*theta + (0.5)*(1.0 - theta)*math.exp(-2.0*u) + 0.5)
+def hold_trig_large(u, theta):
+    """ln(cosh u + theta sinh u) and tanh u for u > 1 (1 temporaries, 15 operations)."""
+    _tmp0 = math.exp(-2.0*u)
+    _lcr = u + math.log((0.5)*_tmp0*(1.0 - theta) + (0.5)*theta + 0.5)
+    _T = (1.0 - _tmp0)/(_tmp0 + 1.0)
+    return _lcr, _T
 
 
-def lcr_small(theta, em1):
-    """ln(cosh u + theta sinh u) for u <= 1, from em1 = expm1(u) (0 temporaries, 8 operations)."""
-    return math.log1p(em1*(em1 + theta*(em1 + 2.0))/(2.0*em1 + 2.0))
+def hold_trig_small(theta, em1):
+    """ln(cosh u + theta sinh u) and tanh u for u <= 1, from em1 = expm1(u) (2 temporaries, 11 operations)."""
+    _tmp0 = em1 + 2.0
+    _tmp1 = _tmp0*em1
+    _lcr = math.log1p(em1*(_tmp0*theta + em1)/(2.0*em1 + 2.0))
+    _T = _tmp1/(_tmp1 + 2.0)
+    return _lcr, _T
 
 
 def move_constants(a, b, f_max, f_min, c_up, c_down):
-    """vehicle-only constants of a move, computed once per plan (7 temporaries, 30 operations)."""
-    _tmp0 = math.cbrt(c_up)
-    _tmp1 = a**0.6666666666666666/math.cbrt(b)
-    _tmp2 = math.cbrt(a)/b**0.6666666666666666
-    _tmp3 = math.cbrt(c_down)
-    _tmp4 = math.sqrt(b)
-    _tmp5 = 1.0/(_tmp4)
-    _tmp6 = math.sqrt(f_max)
-    _T_u = _tmp1/_tmp0
-    _V_u = _tmp0*_tmp2
-    _T_d = _tmp1/_tmp3
-    _V_d = _tmp2*_tmp3
-    _V_h = _tmp5*_tmp6
-    _k_h = _tmp4*_tmp6/a
-    _V_t = _tmp5*math.sqrt(-f_min)
-    return _T_u, _V_u, _T_d, _V_d, _V_h, _k_h, _V_t
+    """vehicle-only constants of a move, computed once per plan (10 temporaries, 23 operations)."""
+    _tmp0 = 1.0/(b)
+    _tmp1 = _tmp0*(a*a)
+    _tmp2 = math.cbrt(_tmp1/c_up)
+    _tmp3 = _tmp0*a
+    _tmp4 = math.cbrt(_tmp1/c_down)
+    _tmp5 = math.sqrt(b)
+    _tmp6 = 1.0/(_tmp5)
+    _tmp7 = math.sqrt(f_max)
+    _tmp8 = _tmp5/a
+    _tmp9 = math.sqrt(-f_min)
+    _T_u = _tmp2
+    _V_u = _tmp3/_tmp2
+    _T_d = _tmp4
+    _V_d = _tmp3/_tmp4
+    _V_h = _tmp6*_tmp7
+    _k_h = _tmp7*_tmp8
+    _V_t = _tmp6*_tmp9
+    _k_t = _tmp8*_tmp9
+    return _T_u, _V_u, _T_d, _V_d, _V_h, _k_h, _V_t, _k_t
 
 
 def paper_recipe(a, b, f_max, f_min, c_up, c_down, D):
@@ -328,8 +365,8 @@ def paper_seg5(a, b, f_min, t5, z5, t):
     return _z, _w, _wdot
 
 
-def peak_distance(a, b, V_u, V_d, V_t, P, X_u, X_d, L_u, Fm1_u, Fp_u, L_d, F_d, Fp_d, G_d, Gpm1_d):
-    """peak regime distance Dist(P) and dDist/dP (junction) (23 temporaries, 73 operations)."""
+def peak_distance(a, b, V_u, V_d, V_t, P, X_u, X_d, L_u, Fm1_u, Fp_u, L_d, W_d, F_d, Fp_d, G_d, Gpm1_d):
+    """peak regime distance Dist(P) and dDist/dP (junction) (24 temporaries, 71 operations)."""
     _tmp0 = a/b
     _tmp1 = _tmp0*(L_u + math.log1p(Fm1_u))
     _tmp2 = 1.0/(V_d)
@@ -345,21 +382,23 @@ def peak_distance(a, b, V_u, V_d, V_t, P, X_u, X_d, L_u, Fm1_u, Fp_u, L_d, F_d, 
     _tmp12 = (V_d*V_d)
     _tmp13 = _tmp12/(V_t*V_t)
     _tmp14 = _tmp11*_tmp13*(_tmp9*_tmp9)
-    _tmp15 = 1.0/(P)
-    _tmp16 = X_u*_tmp15
-    _tmp17 = 1.0/(_tmp10)
-    _tmp18 = (Fp_u*Fp_u)/(_tmp3*_tmp3)
-    _tmp19 = V_u*_tmp16*_tmp2*(X_u - _tmp18)
-    _tmp20 = X_d*_tmp15
-    _tmp21 = _tmp11*math.exp(-2.0*L_d)
-    _tmp22 = _tmp17*_tmp9
-    _dist = (0.5)*_tmp0*math.log1p(_tmp14) + _tmp1 + _tmp8
-    _ddist = _tmp0*_tmp13*_tmp22*(_tmp19*_tmp21 + _tmp20*_tmp21*(-(V_u*V_u)*_tmp18/_tmp12 + X_d))/(_tmp14 + 1.0) + _tmp0*_tmp16*_tmp4 + _tmp0*(G_d*_tmp17*_tmp19 + _tmp17*_tmp20*(G_d*X_d + _tmp6*(Gpm1_d + 1.0)))
+    _tmp15 = (0.5)*_tmp0*math.log1p(_tmp14)
+    _tmp16 = 1.0/(P)
+    _tmp17 = X_u*_tmp16
+    _tmp18 = 1.0/(_tmp10)
+    _tmp19 = (Fp_u*Fp_u)/(_tmp3*_tmp3)
+    _tmp20 = V_u*_tmp17*_tmp2*(X_u - _tmp19)
+    _tmp21 = X_d*_tmp16
+    _tmp22 = W_d*_tmp11
+    _tmp23 = _tmp18*_tmp9
+    _dist = _tmp1 + _tmp15 + _tmp8
+    _ddist = _tmp0*_tmp13*_tmp23*(_tmp20*_tmp22 + _tmp21*_tmp22*(-(V_u*V_u)*_tmp19/_tmp12 + X_d))/(_tmp14 + 1.0) + _tmp0*_tmp17*_tmp4 + _tmp0*(G_d*_tmp18*_tmp20 + _tmp18*_tmp21*(G_d*X_d + _tmp6*(Gpm1_d + 1.0)))
     _w_P = _tmp5
-    _w4 = V_d*_tmp22
+    _w4 = V_d*_tmp23
     _dz_up = _tmp1
     _dz_down = _tmp8
-    return _dist, _ddist, _w_P, _w4, _dz_up, _dz_down
+    _dz_brake = _tmp15
+    return _dist, _ddist, _w_P, _w4, _dz_up, _dz_down, _dz_brake
 
 
 def peak_lengths(c_up, c_down, T_u, T_d, P):
@@ -403,10 +442,11 @@ def ramp_rest(a, b, T_s, V_s, x, L, fm1, fp, rgap):
 
 
 def ramp_scales(a, b, c):
-    """time and velocity scales of a ramp of rate c (1 temporaries, 14 operations)."""
-    _tmp0 = math.cbrt(c)
-    _T_s = a**0.6666666666666666/(_tmp0*math.cbrt(b))
-    _V_s = _tmp0*math.cbrt(a)/b**0.6666666666666666
+    """time and velocity scales of a ramp of rate c (2 temporaries, 7 operations)."""
+    _tmp0 = 1.0/(b)
+    _tmp1 = math.cbrt(_tmp0*(a*a)/c)
+    _T_s = _tmp1
+    _V_s = _tmp0*a/_tmp1
     return _T_s, _V_s
 
 

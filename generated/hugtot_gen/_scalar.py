@@ -14,6 +14,7 @@ from . import _blocks_py as B
 ANCHOR_STEP = 0.5
 ANCHOR_TERMS = 20
 COVER_TOL = 1e-10
+DOUBLE_EPS = 2.220446049250313e-16
 MAX_ITER = 200
 MAX_WIDEN = 64
 NEWTON_TOL = 4e-16
@@ -34,6 +35,7 @@ RANGE_RAMP_HI = 3600.0
 RANGE_RAMP_LO = 0.1
 RANGE_SPEED_HI = 10.0
 RANGE_SPEED_LO = 0.0
+RESIDUAL_NOISE = 8e-16
 X_SHORT = 3.0
 X_SWITCH = 11.0
 ANCHOR_AI = (0.3550280538878172, 0.23169360648083348, 0.13529241631288141, 0.07174949700810541, 0.03492413042327438, 0.01572592338047049, 0.006591139357460719, 0.002584098786989635, 0.0009515638512048018, 0.00033025032351430896, 0.00010834442813607442, 3.368531190859981e-05, 9.947694360252889e-06, 2.7958823432049136e-06, 7.492128863997167e-07, 1.9172560675134309e-07, 4.6922076160992316e-08, 1.0997009755195506e-08, 2.47116843087249e-09, 5.330263704617492e-10, 1.1047532552898686e-10, 2.2022745192834015e-11, 4.2262758649603595e-12,)
@@ -82,11 +84,11 @@ def airy_fg(x):
             fm1, fp, g, gpm1 = B.airy_series_short(x, x * x * x)
         else:
             fm1, fp, g, gpm1 = B.airy_series(x, x * x * x)
-        return 0.0, fm1, fp, g, gpm1, B.series_gap(x, fm1, fp)
+        return 0.0, fm1, fp, g, gpm1, B.series_gap(x, fm1, fp), 1.0
     q, xi, zeta = B.airy_asymptotic_args(x)
     ai, aip, bi, bip, _, bgap = B.airy_asymptotic(q, zeta)
-    fm1, fp, g, gpm1, rgap = B.fg_from_airy(q, xi, ai, aip, bi, bip, bgap)
-    return xi, fm1, fp, g, gpm1, rgap
+    fm1, fp, g, gpm1, rgap, W = B.fg_from_airy(q, xi, ai, aip, bi, bip, bgap)
+    return xi, fm1, fp, g, gpm1, rgap, W
 
 
 def airy_ai(x):
@@ -129,24 +131,29 @@ def airy_bi(x):
     return 0.0, bi, bip, B.bi_gap(x, bi, bip)
 
 
-def log_cosh_ratio(u, theta):
-    """ln(cosh u + theta sinh u), u >= 0, without overflow or cancellation (the hold's depth gain)."""
+def hold_trig(u, theta):
+    """(ln(cosh u + theta sinh u), tanh u) for u >= 0 from one exponential, without overflow or
+    cancellation: the hold's depth gain and velocity.
+    """
     if u <= 1.0:
-        return B.lcr_small(theta, math.expm1(u))
-    return B.lcr_large(u, theta)
+        lcr, T = B.hold_trig_small(theta, math.expm1(u))
+        return lcr, T
+    lcr, T = B.hold_trig_large(u, theta)
+    return lcr, T
 
 
 def follow(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, t3):
     """The exact dynamics under given switching (full ramp up, reverse at t3): (stop distance, stop time)."""
     T_u, V_u = B.ramp_scales(v_a, v_b, v_c_up)
     X_u = v_f_max / (v_c_up * T_u)
-    fu_L, fu_fm1, fu_fp, fu_g, fu_gpm1, fu_rgap = airy_fg(X_u)
+    fu_L, fu_fm1, fu_fp, fu_g, fu_gpm1, fu_rgap, fu_W = airy_fg(X_u)
     dz_up, w1, _, w_gap = B.ramp_rest(v_a, v_b, T_u, V_u, X_u, fu_L, fu_fm1, fu_fp, fu_rgap)
     tau = t3 - v_f_max / v_c_up
     u, theta = B.hold_args(v_a, v_b, v_f_max, w1, tau)
-    dz_hold, w3, _ = B.hold_state(v_a, v_b, v_f_max, w1, tau, log_cosh_ratio(u, theta), w_gap)
+    lcr, _ = hold_trig(u, theta)
+    dz_hold, w3, _ = B.hold_state(v_a, v_b, v_f_max, w1, tau, lcr, w_gap)
     T_d, V_d = B.ramp_scales(v_a, v_b, v_c_down)
-    fd_L, fd_fm1, fd_fp, fd_g, fd_gpm1, fd_rgap = airy_fg(v_f_max / (v_c_down * T_d))
+    fd_L, fd_fm1, fd_fp, fd_g, fd_gpm1, fd_rgap, fd_W = airy_fg(v_f_max / (v_c_down * T_d))
     dz_down, w4 = B.ramp_through(v_a, v_b, V_d, w3, fd_L, fd_fm1, fd_fp, fd_g, fd_gpm1)
     T_brake, D_brake = B.brake_stop(v_a, v_b, v_f_min, w4)
     return dz_up + dz_hold + dz_down + D_brake, t3 + v_f_max / v_c_down + T_brake
@@ -263,20 +270,20 @@ def at_rest(z0):
 
 def move_consts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down):
     """"""
-    k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t = B.move_constants(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
-    return k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t
+    k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t = B.move_constants(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
+    return k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t
 
 
-def peak_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, P):
+def peak_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, P):
     """Ramp up to P and straight down again, then brake: Dist(P) and its slope (junction peak)."""
     X_u, X_d = B.peak_lengths(v_c_up, v_c_down, k_T_u, k_T_d, P)
-    ku_L, ku_fm1, ku_fp, ku_g, ku_gpm1, ku_rgap = airy_fg(X_u)
-    kd_L, kd_fm1, kd_fp, kd_g, kd_gpm1, kd_rgap = airy_fg(X_d)
-    dist, ddist, w_P, w4, dz_up, dz_down = B.peak_distance(v_a, v_b, k_V_u, k_V_d, k_V_t, P, X_u, X_d, ku_L, ku_fm1, ku_fp, kd_L, 1.0 + kd_fm1, kd_fp, kd_g, kd_gpm1)
-    return dist, ddist, w_P, w4, dz_up, dz_down, X_u, ku_L, ku_fm1, ku_fp, ku_g, ku_gpm1, ku_rgap, kd_L, kd_fm1, kd_fp, kd_g, kd_gpm1, kd_rgap
+    ku_L, ku_fm1, ku_fp, ku_g, ku_gpm1, ku_rgap, ku_W = airy_fg(X_u)
+    kd_L, kd_fm1, kd_fp, kd_g, kd_gpm1, kd_rgap, kd_W = airy_fg(X_d)
+    dist, ddist, w_P, w4, dz_up, dz_down, dz_brake = B.peak_distance(v_a, v_b, k_V_u, k_V_d, k_V_t, P, X_u, X_d, ku_L, ku_fm1, ku_fp, kd_L, kd_W, 1.0 + kd_fm1, kd_fp, kd_g, kd_gpm1)
+    return dist, ddist, w_P, w4, dz_up, dz_down, dz_brake, X_u, ku_L, ku_fm1, ku_fp, ku_g, ku_gpm1, ku_rgap, ku_W, kd_L, kd_fm1, kd_fp, kd_g, kd_gpm1, kd_rgap, kd_W
 
 
-def start_of(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, F, w):
+def start_of(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, F, w):
     """The start state of a replan: force F and velocity w (descent frame) as Airy quantities."""
     x0 = F / (v_c_up * k_T_u)
     a0_L, a0_ai, a0_aip, a0_agap = airy_ai(x0)
@@ -284,7 +291,7 @@ def start_of(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, 
     return x0, w / k_V_u, a0_L, a0_ai, a0_aip, b0_bi, b0_bip
 
 
-def ramp_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, P):
+def ramp_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, P):
     """The rising ramp from a start state up to force P: (Airy argument, ln Y, Y'/Y, sqrt(x) - Y'/Y)."""
     x1 = P / (v_c_up * k_T_u)
     a1_L, a1_ai, a1_aip, a1_agap = airy_ai(x1)
@@ -293,81 +300,76 @@ def ramp_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d,
     return x1, lnY, rho, rgap
 
 
-def from_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, P):
+def from_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, P):
     """The policy from a moving state with peak force P: Dist(P), its slope and the states."""
     X_d = P / (v_c_down * k_T_d)
-    x1, lnY, rho, rgap = ramp_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, P)
-    kd_L, kd_fm1, kd_fp, kd_g, kd_gpm1, kd_rgap = airy_fg(X_d)
-    dist, ddist, w_P, w4, dz_up, dz_down = B.peak_distance(v_a, v_b, k_V_u, k_V_d, k_V_t, P, x1, X_d, lnY, 0.0, rho, kd_L, 1.0 + kd_fm1, kd_fp, kd_g, kd_gpm1)
-    return dist, ddist, w_P, w4, dz_up, dz_down, rgap, kd_L, kd_fm1, kd_fp, kd_g, kd_gpm1, kd_rgap
+    x1, lnY, rho, rgap = ramp_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, P)
+    kd_L, kd_fm1, kd_fp, kd_g, kd_gpm1, kd_rgap, kd_W = airy_fg(X_d)
+    dist, ddist, w_P, w4, dz_up, dz_down, dz_brake = B.peak_distance(v_a, v_b, k_V_u, k_V_d, k_V_t, P, x1, X_d, lnY, 0.0, rho, kd_L, kd_W, 1.0 + kd_fm1, kd_fp, kd_g, kd_gpm1)
+    return dist, ddist, w_P, w4, dz_up, dz_down, dz_brake, rgap, kd_L, kd_fm1, kd_fp, kd_g, kd_gpm1, kd_rgap, kd_W
 
 
-def hold_eval(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, tau):
-    """The hold residual R(tau), dR/dtau and w3 (junction hold)."""
-    u, _ = B.hold_args(v_a, v_b, v_f_max, c_w1, tau)
-    R, dR, w3, _ = B.hold_residual(v_a, v_b, v_f_max, k_V_h, k_k_h, k_V_d, k_V_t, c_dz_up, c_theta1, tau, log_cosh_ratio(u, c_theta1), c_kd_L, 1.0 + c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_D)
-    return R, dR, w3
+def hold_eval(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, tau):
+    """The hold regime with hold time tau: R(tau) = dz_up + dz_hold + dz_down + brake - D, and dR/dtau."""
+    u, _ = B.hold_args_k(k_k_h, k_V_h, c_w1, tau)
+    lcr, T = hold_trig(u, c_theta1)
+    R, dR, w3, w4, dz_hold, dz_down, dz_brake = B.hold_residual(v_a, v_b, v_f_max, k_V_h, k_V_d, k_V_t, c_dz_up, c_theta1, T, lcr, c_kd_L, c_kd_W, 1.0 + c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_D)
+    return R, dR, c_D, c_dz_up, dz_hold, dz_down, dz_brake, c_w1, w3, w4
 
 
-def residual(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, x):
-    """The residual of the junction being solved and its derivative: the hold's R(tau), or
+def junction(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, x):
+    """The junction being solved at x: the hold's R(tau) (a sum of distances of the size of D), or
     cbrt(Dist(P)) - cbrt(D) for a peak (the cube root makes it nearly linear in P).
     """
     if c_hold:
-        R, dR, _ = hold_eval(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, x)
-        return R, dR
+        return hold_eval(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, x)
     if c_moving:
-        pf_dist, pf_ddist, pf_w_P, pf_w4, pf_dz_up, pf_dz_down, pf_rgap, pf_kd_L, pf_kd_fm1, pf_kd_fp, pf_kd_g, pf_kd_gpm1, pf_kd_rgap = from_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, x)
-        dist = pf_dist
-        ddist = pf_ddist
-    else:
-        pr_dist, pr_ddist, pr_w_P, pr_w4, pr_dz_up, pr_dz_down, pr_X_u, pr_ku_L, pr_ku_fm1, pr_ku_fp, pr_ku_g, pr_ku_gpm1, pr_ku_rgap, pr_kd_L, pr_kd_fm1, pr_kd_fp, pr_kd_g, pr_kd_gpm1, pr_kd_rgap = peak_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, x)
-        dist = pr_dist
-        ddist = pr_ddist
-    cr = math.cbrt(dist)
-    return cr - c_cbrt_D, ddist / (3.0 * cr * cr)
+        pf_dist, pf_ddist, pf_w_P, pf_w4, pf_dz_up, pf_dz_down, pf_dz_brake, pf_rgap, pf_kd_L, pf_kd_fm1, pf_kd_fp, pf_kd_g, pf_kd_gpm1, pf_kd_rgap, pf_kd_W = from_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, x)
+        cr = math.cbrt(pf_dist)
+        return cr - c_cbrt_D, pf_ddist / (3.0 * cr * cr), c_cbrt_D, pf_dz_up, 0.0, pf_dz_down, pf_dz_brake, pf_w_P, pf_w_P, pf_w4
+    pr_dist, pr_ddist, pr_w_P, pr_w4, pr_dz_up, pr_dz_down, pr_dz_brake, pr_X_u, pr_ku_L, pr_ku_fm1, pr_ku_fp, pr_ku_g, pr_ku_gpm1, pr_ku_rgap, pr_ku_W, pr_kd_L, pr_kd_fm1, pr_kd_fp, pr_kd_g, pr_kd_gpm1, pr_kd_rgap, pr_kd_W = peak_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, x)
+    cr = math.cbrt(pr_dist)
+    return cr - c_cbrt_D, pr_ddist / (3.0 * cr * cr), c_cbrt_D, pr_dz_up, 0.0, pr_dz_down, pr_dz_brake, pr_w_P, pr_w_P, pr_w4
 
 
-def newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, lo, hi, guess, scale):
-    """Safeguarded Newton on an increasing residual with r(lo) <= 0 <= r(hi): bisection whenever a
-    step leaves the bracket. (root, 0), or (last iterate, E.NO_CONVERGENCE) after MAX_ITER steps.
+def newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, lo, hi, guess, scale):
+    """Safeguarded Newton on an increasing residual with r(lo) <= 0 <= r(hi): bisection whenever a step
+    leaves the bracket. Converged when the residual is within its rounding noise, or when the step or
+    the bracket is below NEWTON_TOL of the root's scale. (0, root, the junction there: the plan), or
+    (E.NO_CONVERGENCE, ...) after MAX_ITER steps.
     """
     xk = min(max(guess, lo), hi)
     for it in range(200):
-        r, dr = residual(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, xk)
-        if r == 0.0:
-            return xk, 0
-        if r < 0.0:
+        j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = junction(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, xk)
+        if abs(j_r) <= RESIDUAL_NOISE * j_size:
+            return 0, xk, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4
+        if j_r < 0.0:
             lo = xk
         else:
             hi = xk
-        nxt = xk - r / dr if dr > 0.0 else hi + 1.0
+        nxt = xk - j_r / j_dr if j_dr > 0.0 else hi + 1.0
         if not (lo < nxt and nxt < hi):
             nxt = 0.5 * (lo + hi)
         if abs(nxt - xk) <= NEWTON_TOL * max(abs(nxt), scale) or hi - lo <= NEWTON_TOL * max(abs(hi), scale):
-            return nxt, 0
+            return 0, xk, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4
         xk = nxt
-    return xk, E_NO_CONVERGENCE
+    return E_NO_CONVERGENCE, xk, *junction(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, xk)
 
 
-def hold_solve(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, d_full, w_gap):
-    """Hold regime: the hold time tau with R(tau) = 0 from the end of the ramp up (c.w1, c.dz_up, the
-    falling ramp's kernels c.kd, w_gap = V - w1), then (code, tau, dz_hold, w3, w4, dz_down).
+def hold_solve(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, d_full):
+    """Hold regime: the hold time tau with R(tau) = 0 from the end of the ramp up (c.w1, c.dz_up and the
+    falling ramp's kernels c.kd), started at the zero of R's asymptote.
     """
     R0 = d_full - c_D
     hi = -R0 / min(c_w1, k_V_h)
     if c_theta1 > 1.0:
         for i in range(64):
-            R, _, _ = hold_eval(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, hi)
-            if R >= 0.0:
+            jh_r, jh_dr, jh_size, jh_dz_up, jh_dz_hold, jh_dz_down, jh_dz_brake, jh_w1, jh_w3, jh_w4 = hold_eval(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, hi)
+            if jh_r >= 0.0:
                 break
             hi = hi * 2.0
-    tau, code = newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, 0.0, hi, -R0 / k_V_h, v_f_max / v_c_up)
-    _, _, w3 = hold_eval(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, tau)
-    u, theta = B.hold_args(v_a, v_b, v_f_max, c_w1, tau)
-    dz_hold, _, _ = B.hold_state(v_a, v_b, v_f_max, c_w1, tau, log_cosh_ratio(u, theta), w_gap)
-    dz_down, w4 = B.ramp_through(v_a, v_b, k_V_d, w3, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1)
-    return code, tau, dz_hold, w3, w4, dz_down
+    guess = B.hold_guess(v_a, v_b, k_V_h, k_V_d, k_V_t, c_dz_up, c_theta1, c_kd_L, 1.0 + c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_D)
+    return newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, 0.0, hi, guess, v_f_max / v_c_up)
 
 
 def check(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, D, covered):
@@ -379,7 +381,7 @@ def check(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p
     d1 = s * (p_z1 - p_z0)
     d3 = s * (p_z3 - p_z0)
     d4 = s * (p_z4 - p_z0)
-    slack = 4.0 * (math.ulp(p_z0) + math.ulp(p_z5))
+    slack = 4.0 * DOUBLE_EPS * (abs(p_z0) + abs(p_z5))
     if not (0.0 <= p_t1 and p_t1 <= p_t3 and p_t3 <= p_t4 and p_t4 <= p_t5 and math.isfinite(p_t5)):
         return E_CHECK
     if not (-slack <= d1 and d1 <= d3 + slack and d3 <= d4 + slack and d4 <= D + slack):
@@ -395,17 +397,17 @@ def check(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p
     return 0
 
 
-def finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, regime, s, z0, z5, t1, tau, peak, dz_up, dz_hold, dz_down, w1, w3, w4):
-    """The checked trajectory of a solved plan (descent-frame distances and speeds, s the direction);
-    the brake's length follows from w4.
+def finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, regime, s, z0, z5, t1, tau, peak, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4):
+    """The checked trajectory of a solved plan (the junction's descent-frame distances and speeds, s the
+    direction); the brake's length follows from w4.
     """
-    T_brake, D_brake = B.brake_stop(v_a, v_b, v_f_min, w4)
+    T_brake = B.brake_time(k_V_t, k_k_t, j_w4)
     t3 = t1 + tau
     t4 = t3 + peak / v_c_down
-    z1 = z0 + s * dz_up
-    z3 = z1 + s * dz_hold
-    p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = regime, s, z0, z5, t1, t3, t4, t4 + T_brake, z1, z3, z3 + s * dz_down, s * w1, s * w3, s * w4, peak
-    code = check(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, abs(z5 - z0), dz_up + dz_hold + dz_down + D_brake)
+    z1 = z0 + s * j_dz_up
+    z3 = z1 + s * j_dz_hold
+    p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = regime, s, z0, z5, t1, t3, t4, t4 + T_brake, z1, z3, z3 + s * j_dz_down, s * j_w1, s * j_w3, s * j_w4, peak
+    code = check(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, abs(z5 - z0), j_dz_up + j_dz_hold + j_dz_down + j_dz_brake)
     if code != 0:
         return code, *failed()
     return 0, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force
@@ -420,22 +422,20 @@ def plan(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, z0, z5):
     if D == 0.0:
         return 0, *at_rest(z0)
     s = 1 if z5 > z0 else -1
-    k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t = move_consts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
-    full_dist, full_ddist, full_w_P, full_w4, full_dz_up, full_dz_down, full_X_u, full_ku_L, full_ku_fm1, full_ku_fp, full_ku_g, full_ku_gpm1, full_ku_rgap, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap = peak_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, v_f_max)
+    k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t = move_consts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
+    full_dist, full_ddist, full_w_P, full_w4, full_dz_up, full_dz_down, full_dz_brake, full_X_u, full_ku_L, full_ku_fm1, full_ku_fp, full_ku_g, full_ku_gpm1, full_ku_rgap, full_ku_W, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W = peak_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, v_f_max)
     st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     if D >= full_dist:
-        _, _, _, w_gap = B.ramp_rest(v_a, v_b, k_T_u, k_V_u, full_X_u, full_ku_L, full_ku_fm1, full_ku_fp, full_ku_rgap)
-        c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0 = True, False, D, 0.0, full_dz_up, full_w_P / k_V_h, full_w_P, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0
-        code, tau, dz_hold, w3, w4, dz_down = hold_solve(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, full_dist, w_gap)
+        c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0 = True, False, D, 0.0, full_dz_up, full_w_P / k_V_h, full_w_P, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0
+        code, tau, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = hold_solve(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, full_dist)
         if code != 0:
             return code, *failed()
-        return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, HOLD, s, z0, z5, v_f_max / v_c_up, tau, v_f_max, full_dz_up, dz_hold, dz_down, full_w_P, w3, w4)
-    c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0 = False, False, D, math.cbrt(D), 0.0, 0.0, 0.0, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0
-    peak, code = newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, 0.0, v_f_max, v_f_max * math.cbrt(D / full_dist), v_f_max)
+        return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, HOLD, s, z0, z5, v_f_max / v_c_up, tau, v_f_max, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4)
+    c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0 = False, False, D, math.cbrt(D), 0.0, 0.0, 0.0, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0
+    code, peak, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, 0.0, v_f_max, v_f_max * math.cbrt(D / full_dist), v_f_max)
     if code != 0:
         return code, *failed()
-    pk_dist, pk_ddist, pk_w_P, pk_w4, pk_dz_up, pk_dz_down, pk_X_u, pk_ku_L, pk_ku_fm1, pk_ku_fp, pk_ku_g, pk_ku_gpm1, pk_ku_rgap, pk_kd_L, pk_kd_fm1, pk_kd_fp, pk_kd_g, pk_kd_gpm1, pk_kd_rgap = peak_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, peak)
-    return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, PEAK, s, z0, z5, peak / v_c_up, 0.0, peak, pk_dz_up, 0.0, pk_dz_down, pk_w_P, pk_w_P, pk_w4)
+    return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, PEAK, s, z0, z5, peak / v_c_up, 0.0, peak, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4)
 
 
 def plan_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust, z5):
@@ -457,33 +457,33 @@ def plan_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, now_z, now_w, now_w_
     if not (w0 >= 0.0 and w0 <= RANGE_SPEED_HI * math.sqrt(v_f_max / v_b) and F0 >= 0.0 and F0 <= v_f_max):
         return E_STATE, *failed()
     D = abs(z5 - z)
-    k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t = move_consts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
-    st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0 = start_of(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, F0, w0)
+    k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t = move_consts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
+    st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0 = start_of(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, F0, w0)
     if F0 == 0.0:
         _, d_brake = B.brake_stop(v_a, v_b, v_f_min, w0)
-        rnow_dist, rnow_ddist, rnow_w_P, rnow_w4, rnow_dz_up, rnow_dz_down, rnow_rgap, rnow_kd_L, rnow_kd_fm1, rnow_kd_fp, rnow_kd_g, rnow_kd_gpm1, rnow_kd_rgap = d_brake, 0.0, w0, w0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+        rnow_dist, rnow_ddist, rnow_w_P, rnow_w4, rnow_dz_up, rnow_dz_down, rnow_dz_brake, rnow_rgap, rnow_kd_L, rnow_kd_fm1, rnow_kd_fp, rnow_kd_g, rnow_kd_gpm1, rnow_kd_rgap, rnow_kd_W = d_brake, 0.0, w0, w0, 0.0, 0.0, d_brake, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0
     else:
-        rnow_dist, rnow_ddist, rnow_w_P, rnow_w4, rnow_dz_up, rnow_dz_down, rnow_rgap, rnow_kd_L, rnow_kd_fm1, rnow_kd_fp, rnow_kd_g, rnow_kd_gpm1, rnow_kd_rgap = from_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, F0)
+        rnow_dist, rnow_ddist, rnow_w_P, rnow_w4, rnow_dz_up, rnow_dz_down, rnow_dz_brake, rnow_rgap, rnow_kd_L, rnow_kd_fm1, rnow_kd_fp, rnow_kd_g, rnow_kd_gpm1, rnow_kd_rgap, rnow_kd_W = from_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, F0)
     d_min = rnow_dist
     slack = 1e-12 * d_min + 4.0 * (math.ulp(z) + math.ulp(z5))
     if D < d_min - slack:
         return E_OVERSHOOT, INVALID, s, z, z5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, z + s * d_min, 0.0, 0.0, 0.0, 0.0
-    full_dist, full_ddist, full_w_P, full_w4, full_dz_up, full_dz_down, full_rgap, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap = from_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, v_f_max)
+    full_dist, full_ddist, full_w_P, full_w4, full_dz_up, full_dz_down, full_dz_brake, full_rgap, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W = from_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, v_f_max)
     if D <= d_min + slack or F0 == v_f_max and D <= full_dist:
-        return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, PEAK, s, z, z5, 0.0, 0.0, F0 + 0.0, rnow_dz_up, 0.0, rnow_dz_down, rnow_w_P, rnow_w_P, rnow_w4)
+        jn_r, jn_dr, jn_size, jn_dz_up, jn_dz_hold, jn_dz_down, jn_dz_brake, jn_w1, jn_w3, jn_w4 = 0.0, 0.0, 0.0, rnow_dz_up, 0.0, rnow_dz_down, rnow_dz_brake, rnow_w_P, rnow_w_P, rnow_w4
+        return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, PEAK, s, z, z5, 0.0, 0.0, F0 + 0.0, jn_r, jn_dr, jn_size, jn_dz_up, jn_dz_hold, jn_dz_down, jn_dz_brake, jn_w1, jn_w3, jn_w4)
     if D > full_dist:
-        c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0 = True, True, D, 0.0, full_dz_up, full_w_P / k_V_h, full_w_P, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0
-        code, tau, dz_hold, w3, w4, dz_down = hold_solve(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, full_dist, k_V_u * full_rgap)
+        c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0 = True, True, D, 0.0, full_dz_up, full_w_P / k_V_h, full_w_P, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0
+        code, tau, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = hold_solve(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, full_dist)
         if code != 0:
             return code, *failed()
-        return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, HOLD, s, z, z5, (v_f_max - F0) / v_c_up, tau, v_f_max, full_dz_up, dz_hold, dz_down, full_w_P, w3, w4)
-    c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0 = False, True, D, math.cbrt(D), 0.0, 0.0, 0.0, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0
+        return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, HOLD, s, z, z5, (v_f_max - F0) / v_c_up, tau, v_f_max, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4)
+    c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0 = False, True, D, math.cbrt(D), 0.0, 0.0, 0.0, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0
     guess = F0 + (v_f_max - F0) * math.cbrt((D - d_min) / (full_dist - d_min))
-    peak, code = newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, F0, v_f_max, guess, v_f_max)
+    code, peak, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, F0, v_f_max, guess, v_f_max)
     if code != 0:
         return code, *failed()
-    pf_dist, pf_ddist, pf_w_P, pf_w4, pf_dz_up, pf_dz_down, pf_rgap, pf_kd_L, pf_kd_fm1, pf_kd_fp, pf_kd_g, pf_kd_gpm1, pf_kd_rgap = from_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, peak)
-    return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, PEAK, s, z, z5, (peak - F0) / v_c_up, 0.0, peak, pf_dz_up, 0.0, pf_dz_down, pf_w_P, pf_w_P, pf_w4)
+    return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, PEAK, s, z, z5, (peak - F0) / v_c_up, 0.0, peak, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4)
 
 
 def rest(z):
@@ -529,7 +529,7 @@ def prepare(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction,
     w_gap = 0.0
     if p_t3 > p_t1:
         X_u = p_peak_force / (v_c_up * T_u)
-        f_L, f_fm1, f_fp, f_g, f_gpm1, f_rgap = airy_fg(X_u)
+        f_L, f_fm1, f_fp, f_g, f_gpm1, f_rgap, f_W = airy_fg(X_u)
         _, _, _, w_gap = B.ramp_rest(v_a, v_b, T_u, V_u, X_u, f_L, f_fm1, f_fp, f_rgap)
     X = p_peak_force / (v_c_down * T_d)
     aX_L, aX_ai, aX_aip, aX_agap = airy_ai(X)
@@ -547,13 +547,14 @@ def sample_at(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_directio
         return rest(p_z5)
     if t < p_t1:
         x = t / k_T_u
-        f_L, f_fm1, f_fp, f_g, f_gpm1, f_rgap = airy_fg(x)
+        f_L, f_fm1, f_fp, f_g, f_gpm1, f_rgap, f_W = airy_fg(x)
         dz, w, wdot, _ = B.ramp_rest(v_a, v_b, k_T_u, k_V_u, x, f_L, f_fm1, f_fp, f_rgap)
         return p_z0 + s * dz, s * w, s * wdot, s * v_c_up * t, 0.0
     if t < p_t3:
         w1 = abs(p_w1)
         u, theta = B.hold_args(v_a, v_b, p_peak_force, w1, t - p_t1)
-        dz, w, wdot = B.hold_state(v_a, v_b, p_peak_force, w1, t - p_t1, log_cosh_ratio(u, theta), k_w_gap)
+        lcr, _ = hold_trig(u, theta)
+        dz, w, wdot = B.hold_state(v_a, v_b, p_peak_force, w1, t - p_t1, lcr, k_w_gap)
         return p_z1 + s * dz, s * w, s * wdot, s * p_peak_force, 0.0
     if t < p_t4:
         x = (p_t4 - t) / k_T_d
@@ -610,18 +611,19 @@ def sample_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, start_z, start_w, 
     if tt >= p_t3:
         k_T_u, k_V_u, k_T_d, k_V_d, k_w_gap, k_P, k_Q, k_LX = prepare(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force)
         return 0, *sample_at(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, k_T_u, k_V_u, k_T_d, k_V_d, k_w_gap, k_P, k_Q, k_LX, tt, False)
-    c_T_u, c_V_u, c_T_d, c_V_d, c_V_h, c_k_h, c_V_t = move_consts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
+    c_T_u, c_V_u, c_T_d, c_V_d, c_V_h, c_k_h, c_V_t, c_k_t = move_consts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
     F0 = s * start_f_buoyancy
-    st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0 = start_of(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, c_T_u, c_V_u, c_T_d, c_V_d, c_V_h, c_k_h, c_V_t, F0, s * start_w)
+    st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0 = start_of(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, c_T_u, c_V_u, c_T_d, c_V_d, c_V_h, c_k_h, c_V_t, c_k_t, F0, s * start_w)
     if tt < p_t1:
         F = F0 + v_c_up * tt
-        x1, lnY, rho, rgap = ramp_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, c_T_u, c_V_u, c_T_d, c_V_d, c_V_h, c_k_h, c_V_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, F)
+        x1, lnY, rho, rgap = ramp_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, c_T_u, c_V_u, c_T_d, c_V_d, c_V_h, c_k_h, c_V_t, c_k_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, F)
         dz, w, wdot, _ = B.ramp_rest(v_a, v_b, c_T_u, c_V_u, x1, lnY, 0.0, rho, rgap)
         return 0, p_z0 + s * dz, s * w, s * wdot, s * F, 0.0
-    _, _, _, rgap = ramp_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, c_T_u, c_V_u, c_T_d, c_V_d, c_V_h, c_k_h, c_V_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, p_peak_force)
+    _, _, _, rgap = ramp_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, c_T_u, c_V_u, c_T_d, c_V_d, c_V_h, c_k_h, c_V_t, c_k_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, p_peak_force)
     w1 = abs(p_w1)
     u, theta = B.hold_args(v_a, v_b, v_f_max, w1, tt - p_t1)
-    dz, w, wdot = B.hold_state(v_a, v_b, v_f_max, w1, tt - p_t1, log_cosh_ratio(u, theta), c_V_u * rgap)
+    lcr, _ = hold_trig(u, theta)
+    dz, w, wdot = B.hold_state(v_a, v_b, v_f_max, w1, tt - p_t1, lcr, c_V_u * rgap)
     return 0, p_z1 + s * dz, s * w, s * wdot, s * p_peak_force, 0.0
 
 
