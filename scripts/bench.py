@@ -1,10 +1,12 @@
-"""make bench: per-plan time of every way to plan a move, in one run on this machine.
+"""make bench: the cost of every way to plan and sample a move, measured side by side in one run.
 
-Prints a markdown table and writes build/bench.json. Timings are medians and 90th
-percentiles over repeated runs on a seeded set of paper-vehicle moves (hold and peak).
-The C planner is timed from C (a small driver compiled here with -O2); the scipy row is
-what a user would write instead: shooting with solve_ivp (rtol 1e-10) and brentq on the
-hold time.
+Prints markdown tables and writes build/bench.json. All planners are timed on the same seeded
+moves of the paper vehicle: 1,000 moves of 5-305 m (both regimes), and hold (40-400 m) and peak
+(1-10 m) moves apart. The C planner is timed from C (a driver compiled here with -O2), and so is
+one libm call (the mean of exp, log and atan on varied arguments), the unit of the "libm calls"
+column. The scipy row is what a user would write instead: shooting with solve_ivp (rtol 1e-10)
+and brentq on the hold time. Timings are the best of several repetitions (the least disturbed by
+the other work of a shared machine); ratios are taken within this run only.
 """
 from __future__ import annotations
 
@@ -25,46 +27,53 @@ from hugtot import PAPER_VEHICLE
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 C_DIR = ROOT / "generated" / "c"
+MOVES = {"5-305 m (both regimes)": (5.0, 305.0), "hold, 40-400 m": (40.0, 400.0), "peak, 1-10 m": (1.0, 10.0)}
 
 C_BENCH = r"""
 #define _POSIX_C_SOURCE 199309L
 #include "hugtot.h"
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec * 1e9 + t.tv_nsec; }
-static int cmp(const void *a, const void *b) { double x = *(const double *)a, y = *(const double *)b; return (x > y) - (x < y); }
 int main(int argc, char **argv) {
     hugtot_vehicle v = {50.5, 10.0, 3.43, -10.0, 0.1715, 0.1715};
     hugtot_trajectory p; hugtot_state s;
-    int reps = 201, inner = 2000, r, i; double sink = 0.0, med[201], t0;
+    const int n = 1000;
+    int r, i; double sink = 0.0, t0, best = 1e30, best_libm = 1e30, best_sample = 1e30;
     double lo = atof(argv[1]), hi = atof(argv[2]);
-    for (r = 0; r < reps; ++r) {
+    volatile double x0 = 0.3;
+    (void)argc;
+    for (r = 0; r < 301; ++r) {
         t0 = now();
-        for (i = 0; i < inner; ++i) { hugtot_plan(&v, 0.0, lo + (hi - lo) * i / inner, &p); sink += p.t5; }
-        med[r] = (now() - t0) / inner;
+        for (i = 0; i < n; ++i) { hugtot_plan(&v, 0.0, lo + (hi - lo) * i / (n - 1), &p); sink += p.t5; }
+        if ((now() - t0) / n < best) best = (now() - t0) / n;
+        t0 = now();
+        for (i = 0; i < n; ++i) { const double x = x0 + 1e-3 * i; sink += exp(x) + log(x) + atan(x); }
+        if ((now() - t0) / (3 * n) < best_libm) best_libm = (now() - t0) / (3 * n);
     }
-    qsort(med, reps, sizeof med[0], cmp);
-    printf("%.3f %.3f", med[reps / 2] / 1e3, med[reps * 9 / 10] / 1e3);
     hugtot_plan(&v, 0.0, 40.0, &p);
-    t0 = now();
-    for (i = 0; i < 1000000; ++i) { hugtot_sample(&v, &p, 87.7 * i / 1e6, &s); sink += s.z; }
-    printf(" %.1f %g\n", 1e6 / ((now() - t0) / 1e9), sink * 0);
+    for (r = 0; r < 21; ++r) {
+        t0 = now();
+        for (i = 0; i < 100000; ++i) { hugtot_sample(&v, &p, 87.7 * i / 1e5, &s); sink += s.z; }
+        if ((now() - t0) / 1e5 < best_sample) best_sample = (now() - t0) / 1e5;
+    }
+    printf("%.4f %.4f %.1f %g\n", best / 1e3, best_libm / 1e3, 1e9 / best_sample, sink * 0);
     return 0;
 }
 """
 
 
-def timeit(fn, reps=51, inner=20):
-    """Median and 90th percentile of one call, microseconds."""
+def best_of(fn, reps=7, inner=200):
+    """Best time of one call over reps repetitions of inner calls, microseconds."""
     per = []
     for _ in range(reps):
         t0 = time.perf_counter()
         for _ in range(inner):
             fn()
         per.append((time.perf_counter() - t0) / inner * 1e6)
-    per.sort()
-    return statistics.median(per), per[int(0.9 * (len(per) - 1))]
+    return min(per)
 
 
 def c_from_c(lo, hi):
@@ -76,6 +85,27 @@ def c_from_c(lo, hi):
                         "-lm"], check=True)
         out = subprocess.run([str(exe), str(lo), str(hi)], capture_output=True, text=True, check=True).stdout.split()
     return float(out[0]), float(out[1]), float(out[2])
+
+
+def python_plan(v, depths, backend):
+    """Per-plan time of hugtot.plan over the given depths, microseconds (best of 7 sweeps)."""
+    best = 1e30
+    for _ in range(7):
+        t0 = time.perf_counter()
+        for z in depths:
+            hugtot.plan(v, 0.0, z, backend=backend)
+        best = min(best, (time.perf_counter() - t0) / len(depths) * 1e6)
+    return best
+
+
+def plan_many(v, depths, backend, total=10**5):
+    z5 = np.tile(depths, total // len(depths))
+    best = 1e30
+    for _ in range(7 if backend == "c" else 2):
+        t0 = time.perf_counter()
+        hugtot.plan_many(v, 0.0, z5, backend=backend)
+        best = min(best, (time.perf_counter() - t0) / z5.size * 1e6)
+    return best
 
 
 def scipy_shooting(v, D):
@@ -103,58 +133,62 @@ def scipy_shooting(v, D):
 
 def main() -> int:
     v = PAPER_VEHICLE
-    rows = []
-    c_med, c_p90, c_samples = c_from_c(40.0, 400.0)
-    c_med_peak, c_p90_peak, _ = c_from_c(1.0, 10.0)
-    rows.append(("C hugtot_plan, called from C (hold moves)", c_med, c_p90))
-    rows.append(("C hugtot_plan, called from C (peak moves)", c_med_peak, c_p90_peak))
-    depths = iter(np.linspace(40, 400, 10**7))
-    rows.append(("Python plan(), backend='c'", *timeit(lambda: hugtot.plan(v, 0.0, next(depths), backend="c"))))
-    rows.append(("Python plan(), backend='numpy'", *timeit(lambda: hugtot.plan(v, 0.0, next(depths)))))
-    n = 10**6
-    z5 = np.linspace(1.0, 400.0, n)
-    z0 = np.zeros(n)
-    for backend in ("c", "numpy"):
-        t0 = time.perf_counter()
-        hugtot.plan_many(v, z0, z5, backend=backend)
-        per = (time.perf_counter() - t0) / n * 1e6
-        rows.append((f"plan_many, backend='{backend}', per move of 1e6", per, per))
-    rows.append(("scipy shooting (solve_ivp rtol 1e-10 + brentq)", *timeit(lambda: scipy_shooting(v, 40.0), reps=5,
-                                                                           inner=1)))
+    groups, libm, c_samples = [], None, None
+    for label, (lo, hi) in MOVES.items():
+        c_us, libm_us, samples = c_from_c(lo, hi)
+        libm = libm_us if libm is None else min(libm, libm_us)
+        c_samples = c_samples or samples
+        depths = [float(z) for z in np.linspace(lo, hi, 1000)]
+        rows = [("C hugtot_plan, called from C", c_us),
+                ("Python plan(), backend='c'", python_plan(v, depths, "c")),
+                ("plan_many, backend='c', per move of 1e5", plan_many(v, np.array(depths), "c")),
+                ("Python plan(), backend='numpy'", python_plan(v, depths[::10], "numpy")),
+                ("plan_many, backend='numpy', per move of 1e5", plan_many(v, np.array(depths), "numpy"))]
+        groups.append((label, rows))
+    others = [("scipy shooting (solve_ivp rtol 1e-10 + brentq), 0 -> 40 m", best_of(lambda: scipy_shooting(v, 40.0),
+                                                                                   reps=3, inner=1))]
     try:
         from hugtot import verify
 
-        for nodes, reps in ((100, 7), (400, 3)):
+        for nodes, reps in ((100, 5), (400, 3)):
             secs = sorted(verify.solve(v, 0.0, 40.0, nodes).solve_seconds * 1e6 for _ in range(reps))
-            rows.append((f"CasADi + IPOPT, N = {nodes} (solve only)", statistics.median(secs),
-                         secs[int(0.9 * (len(secs) - 1))]))
+            others.append((f"CasADi + IPOPT, N = {nodes}, 0 -> 40 m (solve only)", statistics.median(secs)))
     except hugtot.ParameterError as exc:  # CasADi is the optional 'verify' extra
         print(f"(no CasADi rows: {exc})")
     tr = hugtot.plan(v, 0.0, 40.0, backend="c")
     t = np.linspace(0, tr.t5, 10**6)
-    t0 = time.perf_counter()
-    tr.sample(t)
-    sample_c = 1e6 / (time.perf_counter() - t0)
-    trn = hugtot.plan(v, 0.0, 40.0)
-    t0 = time.perf_counter()
-    trn.sample(t)
-    sample_np = 1e6 / (time.perf_counter() - t0)
-    base = rows[0][1]
+    sample_rate = {}
+    for backend in ("c", "numpy"):
+        trb = hugtot.plan(v, 0.0, 40.0, backend=backend)
+        t0 = time.perf_counter()
+        trb.sample(t)
+        sample_rate[backend] = 1e6 / (time.perf_counter() - t0)
+    del tr
     lines = [f"hugtot bench, {time.strftime('%Y-%m-%d')}, {platform.machine()} {platform.processor() or ''}, "
-             f"{os.cpu_count()} cores, Python {platform.python_version()}, numpy {np.__version__}", "",
-             "| planner | median (us) | p90 (us) | x C planner |", "|---|---:|---:|---:|"]
-    for name, med, p90 in rows:
-        lines.append(f"| {name} | {med:.3f} | {p90:.3f} | {med / base:.1f} |")
+             f"{os.cpu_count()} cores, Python {platform.python_version()}, numpy {np.__version__}; "
+             f"one libm call (exp, log, atan) = {libm * 1e3:.2f} ns", ""]
+    record = {"date": time.strftime("%Y-%m-%d"), "machine": platform.platform(), "libm_call_us": libm, "groups": {}}
+    for label, rows in groups:
+        base = rows[0][1]
+        lines += [f"Moves {label}, paper vehicle:", "", "| planner | per plan (us) | x C planner | libm calls |",
+                  "|---|---:|---:|---:|"]
+        for name, us in rows:
+            lines.append(f"| {name} | {us:.3f} | {us / base:.2f} | {us / libm:.0f} |")
+        lines.append("")
+        record["groups"][label] = [{"name": n_, "us": us, "x_c": us / base, "libm_calls": us / libm} for n_, us in rows]
+    base = groups[0][1][0][1]
+    lines += ["| other ways, 0 -> 40 m | per plan (us) | x C planner (5-305 m) |", "|---|---:|---:|"]
+    lines += [f"| {name} | {us:.1f} | {us / base:.0f} |" for name, us in others]
     lines += ["", "| sampler | points per second |", "|---|---:|",
-              f"| hugtot_sample from C | {c_samples:.3g} |", f"| Trajectory.sample, backend='c' | {sample_c:.3g} |",
-              f"| Trajectory.sample, backend='numpy' | {sample_np:.3g} |"]
+              f"| hugtot_sample from C (one point per call, the plan checked and prepared each time) | {c_samples:.3g} |",
+              f"| Trajectory.sample, backend='c' (hugtot_sample_many) | {sample_rate['c']:.3g} |",
+              f"| Trajectory.sample, backend='numpy' | {sample_rate['numpy']:.3g} |"]
+    record["others"] = [{"name": n_, "us": us} for n_, us in others]
+    record["sample_points_per_s"] = {"c_from_c": c_samples, **sample_rate}
     print("\n".join(lines))
     out = ROOT / "build" / "bench.json"
     out.parent.mkdir(exist_ok=True)
-    out.write_text(json.dumps({"date": time.strftime("%Y-%m-%d"), "machine": platform.platform(),
-                               "rows": [{"name": n_, "median_us": m, "p90_us": p} for n_, m, p in rows],
-                               "sample_points_per_s": {"c_from_c": c_samples, "c": sample_c, "numpy": sample_np}},
-                              indent=1))
+    out.write_text(json.dumps(record, indent=1))
     print(f"\nwrote {out}")
     return 0
 

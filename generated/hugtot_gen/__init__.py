@@ -165,89 +165,97 @@ def smc(vehicle, gains, desired, z, w):
 
 
 # --------------------------------------------------------------------------- many at once (NumPy)
-def _lanes(*args):
-    return numpy.ones(numpy.broadcast_shapes(*(numpy.shape(x) for x in args)), dtype=bool)
+#: lanes computed together: large enough to amortise the interpreter, small enough for the cache
+CHUNK = 1 << 14
 
 
 def _arrays(*args):
     return tuple(numpy.asarray(x, dtype=float) for x in args)
 
 
-def _full(x, mask, dtype=float):
-    return numpy.array(numpy.broadcast_to(x, mask.shape), dtype=dtype)
+def _lanes(fn, shape, args, dtypes):
+    """fn(mask, *args) over the lanes of shape (args broadcast to it), CHUNK lanes at a time.
+
+    Returns one array of shape per output, of the given dtypes."""
+    n = int(numpy.prod(shape, dtype=int))
+    flat = [a if a.ndim == 0 else numpy.broadcast_to(a, shape).reshape(-1) for a in args]
+    outs = [numpy.empty(n, dtype=d) for d in dtypes]
+    with numpy.errstate(all="ignore"):
+        for lo in range(0, max(n, 1), CHUNK):
+            hi = min(lo + CHUNK, n)
+            mask = numpy.ones(hi - lo, dtype=bool)
+            res = fn(mask, *(a if a.ndim == 0 else a[lo:hi] for a in flat))
+            for o, r in zip(outs, res if isinstance(res, tuple) else (res,)):
+                o[lo:hi] = r
+    return [o.reshape(shape) for o in outs]
 
 
-def _trajectories(out, mask):
-    codes = _full(out[0], mask, int)
-    fields = {k: _full(x, mask, d) for (k, d), x in zip(TRAJECTORY_DTYPE.descr, out[1:])}
-    return codes, fields
+_TRAJECTORY_DTYPES = [int] + [d for _, d in TRAJECTORY_DTYPE.descr]
+_STATE_DTYPES = [int] + [float] * len(STATE_FIELDS)
+
+
+def _shape(*args):
+    return numpy.broadcast_shapes(*(a.shape for a in args))
+
+
+def _trajectories(outs):
+    return outs[0], dict(zip(TRAJECTORY_FIELDS, outs[1:]))
 
 
 def plan_many(vehicle, z0, z5):
     """(codes, dict of FIELDS arrays): plans for arrays of moves; the vehicle's parameters may be arrays too."""
-    with numpy.errstate(all="ignore"):
-        *vehicle, z0, z5 = _arrays(*vehicle, z0, z5)
-        mask = _lanes(*vehicle, z0, z5)
-        return _trajectories(_vector.plan(mask, *vehicle, z0, z5), mask)
+    args = _arrays(*vehicle, z0, z5)
+    return _trajectories(_lanes(_vector.plan, _shape(*args), args, _TRAJECTORY_DTYPES))
 
 
 def plan_from_many(vehicle, start, z5):
     """(codes, dict of FIELDS arrays): plans from arrays of moving states start = (z, w, f_b)."""
-    with numpy.errstate(all="ignore"):
-        *vehicle, z5 = _arrays(*vehicle, z5)
-        start = _arrays(*start)
-        mask = _lanes(*vehicle, *start, z5)
-        return _trajectories(_vector.plan_from(mask, *vehicle, *_state(start), z5), mask)
+    args = _arrays(*vehicle, *_state(start), z5)
+    return _trajectories(_lanes(_vector.plan_from, _shape(*args), args, _TRAJECTORY_DTYPES))
 
 
-def _states(out, mask):
-    return _full(out[0], mask, int), tuple(_full(x, mask) for x in out[1:])
+def _states(outs):
+    return outs[0], tuple(outs[1:])
 
 
 def sample_many(vehicle, traj, t):
     """(codes, (z, w, w_dot, f_buoyancy, f_thrust) arrays) of one plan at the times t (s)."""
+    t = numpy.asarray(t, dtype=float)
+    one = numpy.ones((), dtype=bool)
     with numpy.errstate(all="ignore"):
-        one = numpy.ones((), dtype=bool)
-        t = numpy.asarray(t, dtype=float)
-        mask = _lanes(t)
         code = int(_vector.valid_plan(one, *vehicle, *traj))
         if code:
-            return _states((code,) + (numpy.nan,) * len(STATE_FIELDS), mask)
+            return numpy.full(t.shape, code), tuple(numpy.full(t.shape, numpy.nan) for _ in STATE_FIELDS)
         prep = _vector.prepare(one, *vehicle, *traj)
-        return _states(_vector.sample_prepared(mask, *vehicle, *traj, *prep, t), mask)
+    args = _arrays(*vehicle, *traj, *prep, t)
+    return _states(_lanes(_vector.sample_prepared, t.shape, args, _STATE_DTYPES))
 
 
 def sample_from_many(vehicle, start, traj, t):
     """(codes, state arrays) of a plan made by plan_from from start = (z, w, f_b), at the times t (s)."""
-    with numpy.errstate(all="ignore"):
-        t = numpy.asarray(t, dtype=float)
-        mask = _lanes(t)
-        return _states(_vector.sample_from(mask, *vehicle, *_state(start), *traj, t), mask)
+    t = numpy.asarray(t, dtype=float)
+    args = _arrays(*vehicle, *_state(start), *traj, t)
+    return _states(_lanes(_vector.sample_from, t.shape, args, _STATE_DTYPES))
 
 
 def sample_paper_many(vehicle, z0, z5, t):
     """(codes, state arrays) of the paper's own desired trajectory (its segment formulas) at the times t (s)."""
+    t = numpy.asarray(t, dtype=float)
+    code = int(_scalar.plan_paper(*vehicle, z0, z5)[0])
+    if code:
+        return numpy.full(t.shape, code), tuple(numpy.full(t.shape, numpy.nan) for _ in STATE_FIELDS)
     with numpy.errstate(all="ignore"):
-        one = numpy.ones((), dtype=bool)
-        t = numpy.asarray(t, dtype=float)
-        mask = _lanes(t)
-        code = int(_scalar.plan_paper(*vehicle, z0, z5)[0])
-        if code:
-            return _states((code,) + (numpy.nan,) * len(STATE_FIELDS), mask)
-        q = _vector.paper_plan(one, *vehicle, abs(z5 - z0))
-        out = _vector.sample_paper(mask, *vehicle, z0, z5, *q, t)
-        codes = numpy.where(numpy.isfinite(t), 0, E_TIME)
-        return _states((codes,) + tuple(numpy.where(codes == 0, x, numpy.nan) for x in out), mask)
+        q = _vector.paper_plan(numpy.ones((), dtype=bool), *vehicle, abs(z5 - z0))
+    args = _arrays(*vehicle, z0, z5, *q, t)
+    outs = _lanes(_vector.sample_paper, t.shape, args, [float] * len(STATE_FIELDS))
+    codes = numpy.where(numpy.isfinite(t), 0, E_TIME)
+    return codes, tuple(numpy.where(codes == 0, x, numpy.nan) for x in outs)
 
 
 def smc_many(vehicle, gains, desired, z, w):
     """(codes, forces N, sliding variables m/s) of eqs. (71)-(73) over arrays."""
-    with numpy.errstate(all="ignore"):
-        *vehicle, z, w = _arrays(*vehicle, z, w)
-        gains, desired = _arrays(*gains), _arrays(*desired)
-        mask = _lanes(*vehicle, *gains, *desired, z, w)
-        out = _vector.smc_checked(mask, *vehicle, *gains, *desired, 0.0, 0.0, z, w)
-        return _full(out[0], mask, int), _full(out[1], mask), _full(out[2], mask)
+    args = _arrays(*vehicle, *gains, *desired, 0.0, 0.0, z, w)
+    return tuple(_lanes(_vector.smc_checked, _shape(*args), args, [int, float, float]))
 
 
 __all__ = ["FIELDS", "MESSAGES", "RANGES", "Regime", "VERSION", "plan", "plan_from", "plan_from_many", "plan_many",

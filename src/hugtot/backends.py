@@ -21,6 +21,7 @@ E_OVERSHOOT = hugtot_gen.E_OVERSHOOT
 #: checked against the compiled struct's size when the extension loads)
 _TRAJ = struct.Struct("=" + "".join("i" if c[1].endswith("i4") else "d" for c in hugtot_gen.TRAJECTORY_DTYPE.descr))
 
+TRAJECTORY_STRUCT = _TRAJ
 _CMOD = None
 
 
@@ -89,11 +90,11 @@ class NumpyBackend:
 
     @staticmethod
     def sample(v, traj, t):
-        return _checked_states(*hugtot_gen.sample_many(v, traj, t))
+        return _checked_states(*hugtot_gen.sample_many(v, traj.fields(), t))
 
     @staticmethod
     def sample_from(v, traj, state, t):
-        return _checked_states(*hugtot_gen.sample_from_many(v, state, traj, t))
+        return _checked_states(*hugtot_gen.sample_from_many(v, state, traj.fields(), t))
 
     @staticmethod
     def sample_paper(v, z0, z5, t):
@@ -111,11 +112,6 @@ class CBackend:
         cv.a, cv.b, cv.f_max, cv.f_min, cv.c_up, cv.c_down = v
         return cv
 
-    @staticmethod
-    def _trajectory(ffi, traj):
-        p = ffi.new("hugtot_trajectory *")
-        ffi.buffer(p)[:] = _TRAJ.pack(*traj)
-        return p
 
     @staticmethod
     def _state(ffi, state):
@@ -155,7 +151,8 @@ class CBackend:
         buf = np.zeros(n, dtype=hugtot_gen.TRAJECTORY_DTYPE)
         codes = np.zeros(n, dtype=np.intc)
         call(ffi, ffi.cast("hugtot_trajectory *", ffi.from_buffer(buf)), ffi.from_buffer("int[]", codes))
-        return codes.reshape(shape), {k: buf[k].reshape(shape).copy() for k in FIELDS}
+        # the fields as views of the structs the C wrote (a copy of each would cost more than the plans)
+        return codes.reshape(shape), {k: buf[k].reshape(shape) for k in FIELDS}
 
     @classmethod
     def plan_many(cls, v, z0, z5):
@@ -185,7 +182,7 @@ class CBackend:
         ffi = m.ffi
         flat = np.ascontiguousarray(np.ravel(t), dtype=float)
         outs = [np.empty(flat.size) for _ in range(5)]
-        code = m.lib.hugtot_sample_many(cls._vehicle(v), cls._trajectory(ffi, traj), flat.size,
+        code = m.lib.hugtot_sample_many(cls._vehicle(v), traj.c_struct(), flat.size,
                                         ffi.from_buffer("double[]", flat), *(ffi.from_buffer("double[]", o) for o in outs))
         return _checked_states(code, outs)
 
@@ -193,7 +190,7 @@ class CBackend:
     def sample_from(cls, v, traj, state, t):
         m = _CMOD or _c()
         ffi = m.ffi
-        p, start, st = cls._trajectory(ffi, traj), cls._state(ffi, state), ffi.new("hugtot_state *")
+        p, start, st = traj.c_struct(), cls._state(ffi, state), ffi.new("hugtot_state *")
         cv = cls._vehicle(v)
         flat = np.ravel(np.asarray(t, dtype=float))
         out = np.empty((5, flat.size))
@@ -215,6 +212,28 @@ class CBackend:
             codes[i] = m.lib.hugtot_sample_paper(cv, z0, z5, x, st)
             out[:, i] = (st.z, st.w, st.w_dot, st.f_buoyancy, st.f_thrust)
         return _checked_states(codes, tuple(out))
+
+
+def c_vehicle(vehicle):
+    """The hugtot_vehicle of a Vehicle, built once and kept on it."""
+    cv = vehicle._c_struct
+    if cv is None:
+        _CMOD or _c()
+        cv = CBackend._vehicle(vehicle.astuple())
+        object.__setattr__(vehicle, "_c_struct", cv)
+    return cv
+
+
+def c_trajectory(values):
+    """A hugtot_trajectory holding the fields values (C order)."""
+    m = _CMOD or _c()
+    p = m.ffi.new("hugtot_trajectory *")
+    m.ffi.buffer(p)[:] = _TRAJ.pack(*values)
+    return p
+
+
+def c_bytes(p):
+    return _CMOD.ffi.buffer(p)
 
 
 _BY_NAME = {"numpy": NumpyBackend, "c": CBackend}

@@ -7,12 +7,25 @@ import hugtot_gen
 
 from . import backends
 from .errors import ParameterError, PlanningError
-from .trajectory import REGIMES, Trajectory
+from .trajectory import REGIMES, CTrajectory, Trajectory
 from .vehicle import PARAMETERS, TESTED_RANGE, Vehicle, check_number, check_range
 
 METHODS = ("exact", "paper")
 #: error codes that name an input: the input's name in this API and what it must be
 _INPUT_ERRORS = {hugtot_gen.E_Z0: "z_from", hugtot_gen.E_Z5: "z_to", hugtot_gen.E_DISTANCE: "z_to"}
+
+
+_new = object.__new__
+_FLOATS = frozenset((float, np.float64))  # what the generated planners take as they are (no bool, no str)
+# the C fast path's callables, bound when the extension is first used (module globals: the cheapest lookup)
+_c_new = _c_traj_type = _c_plan = None
+
+
+def _bind_c():
+    global _c_new, _c_traj_type, _c_plan
+    backends.check_backend("c")
+    m = backends._CMOD
+    _c_new, _c_traj_type, _c_plan = m.ffi.new, m.ffi.typeof("hugtot_trajectory *"), m.lib.hugtot_plan
 
 
 def _check_vehicle(vehicle) -> Vehicle:
@@ -42,12 +55,28 @@ def plan(vehicle: Vehicle, z_from, z_to: float, method: str = "exact", backend: 
     method: 'exact' (this toolkit's closed form) or 'paper' (the paper's recipe, eqs. 40-69).
     backend: 'numpy' (generated Python) or 'c' (generated C).
     """
-    if method == "exact" and z_from.__class__ is float and z_to.__class__ is float and vehicle.__class__ is Vehicle:
-        # the control-loop path: floats in, the generated planner checks range and result
-        code, values, _ = backends.get(backend).plan(vehicle.astuple(), z_from, z_to)
-        if code:
-            _raise(code)
-        return Trajectory.from_values(vehicle, method, backend, values)
+    if (z_from.__class__ in _FLOATS and z_to.__class__ in _FLOATS and vehicle.__class__ is Vehicle
+            and method == "exact"):
+        # the control-loop path: floats in; the generated planner checks the range and the result
+        if backend == "c":
+            if _c_plan is None:
+                _bind_c()
+            out = _c_new(_c_traj_type)
+            code = _c_plan(vehicle._c_struct or backends.c_vehicle(vehicle), z_from, z_to, out)
+            if code:
+                _raise(code)
+            traj = _new(CTrajectory)
+            traj._values = out
+            traj._meta = (vehicle, method, backend, None, None, None, None)
+            return traj
+        if backend == "numpy":
+            code, values = hugtot_gen.plan(vehicle._tuple, z_from, z_to)
+            if code:
+                _raise(code)
+            traj = _new(Trajectory)
+            traj._values = values
+            traj._meta = (vehicle, method, backend, None, None, None, None)
+            return traj
     v = _check_vehicle(vehicle)
     if isinstance(z_from, (tuple, list)):
         return _plan_from(v, z_from, z_to, method, backend)

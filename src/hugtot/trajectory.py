@@ -1,12 +1,13 @@
 """Trajectory: the fields of hugtot_trajectory (declared once in derivations/layouts.py), with a sampler.
 
-A Trajectory is an immutable tuple: the planner's output fields in their C order, then what the
-runtime adds (the vehicle, the method and backend, and the extras of the paper's recipe and of a
-replan). Building one costs a tuple, which is what lets plan() run inside a control loop.
+A Trajectory keeps the planner's output as the tuple the generated code returns (fields in their C
+order) and what the runtime adds (the vehicle, the method and backend, the extras of the paper's
+recipe and of a replan) as a second tuple; the fields are read-only properties. Building one costs
+two references, which is what lets plan() run inside a control loop.
 """
 from __future__ import annotations
 
-import collections
+import operator
 from typing import NamedTuple
 
 import numpy as np
@@ -20,8 +21,8 @@ REGIMES = {int(r): r.name.lower() for r in hugtot_gen.Regime if r >= 0}
 REGIME_CODES = {name: code for code, name in REGIMES.items()}
 #: the planner's fields, as printed by --json and as_dict()
 JSON_KEYS = hugtot_gen.FIELDS
-_EXTRA = ("vehicle", "method", "backend", "t2", "z5_exact_dynamics", "t5_exact_dynamics", "start")
-_NAMES = tuple(REGIMES.get(i, "invalid") for i in range(max(REGIMES) + 1))
+_META = ("vehicle", "method", "backend", "t2", "z5_exact_dynamics", "t5_exact_dynamics", "start")
+_NAMES = tuple(REGIMES[i] for i in range(len(REGIMES)))
 
 
 class Sample(NamedTuple):
@@ -32,36 +33,44 @@ class Sample(NamedTuple):
     f_thrust: np.ndarray  # thruster force, N
 
 
-_Base = collections.namedtuple("_Base", hugtot_gen.FIELDS + _EXTRA, defaults=(None,) * 7)
-
-
-class Trajectory(_Base):
+class Trajectory:
     """A planned move (t0 = 0). Times in s, depths in m (down positive), velocities in m/s, forces in N.
 
     Fields: regime ('none', 'hold', 'peak'), direction (+1 descent, -1 ascent, 0), z0, z5, t1, t3, t4, t5,
-    z1, z3, z4, w1, w3, w4, peak_force; then vehicle, method ('exact' or 'paper'), backend ('numpy' or
-    'c'); t2, z5_exact_dynamics and t5_exact_dynamics for the paper's recipe (its end of segment 2, and
-    where and when its switching stops the vehicle under the exact dynamics); start, the state
-    (z m, w m/s, f_b N) a replanned trajectory starts from.
+    z1, z3, z4, w1, w3, w4, peak_force; vehicle, method ('exact' or 'paper'), backend ('numpy' or 'c');
+    t2, z5_exact_dynamics and t5_exact_dynamics for the paper's recipe (its end of segment 2, and where
+    and when its switching stops the vehicle under the exact dynamics); start, the state (z m, w m/s,
+    f_b N) a replanned trajectory starts from. Immutable: replace() makes a changed copy.
     """
 
-    __slots__ = ()
+    __slots__ = ("_values", "_meta")
+
+    def __init__(self, vehicle, method, backend, regime, direction, z0, z5, t1, t3, t4, t5, z1, z3, z4, w1, w3, w4,
+                 peak_force, t2=None, z5_exact_dynamics=None, t5_exact_dynamics=None, start=None):
+        self._values = (REGIME_CODES[regime], direction, z0, z5, t1, t3, t4, t5, z1, z3, z4, w1, w3, w4, peak_force)
+        self._meta = (vehicle, method, backend, t2, z5_exact_dynamics, t5_exact_dynamics, start)
 
     @classmethod
     def from_values(cls, vehicle, method, backend, values, extra=None) -> "Trajectory":
-        """Build from the generated planner's output: values in hugtot_trajectory order (regime an int)."""
+        """Build from the generated planner's output: values in hugtot_trajectory order (regime its code)."""
+        obj = object.__new__(cls)
+        obj._values = tuple(values)
         d = extra or {}
-        return tuple.__new__(cls, (_NAMES[values[0]], *values[1:], vehicle, method, backend, d.get("t2"),
-                                   d.get("z5_exact_dynamics"), d.get("t5_exact_dynamics"), d.get("start")))
-
-    def replace(self, **changes) -> "Trajectory":
-        """A copy with some fields changed (e.g. other switching times for an experiment)."""
-        return self._replace(**changes)
+        obj._meta = (vehicle, method, backend, d.get("t2"), d.get("z5_exact_dynamics"), d.get("t5_exact_dynamics"),
+                     d.get("start"))
+        return obj
 
     @property
-    def duration(self) -> float:
-        """Arrival time t5, s."""
-        return self.t5
+    def regime(self) -> str:
+        return _NAMES[self._values[0]]
+
+    def fields(self) -> tuple:
+        """The hugtot_trajectory fields in their C order, regime as its code (what the backends take)."""
+        return self._values
+
+    def c_struct(self):
+        """The hugtot_trajectory of this plan for the C backend (packed from the fields)."""
+        return backends.c_trajectory(self._values)
 
     def as_dict(self) -> dict:
         d = {k: getattr(self, k) for k in JSON_KEYS}
@@ -70,9 +79,32 @@ class Trajectory(_Base):
             d["z5_exact_dynamics"] = self.z5_exact_dynamics
         return d
 
-    def fields(self) -> tuple:
-        """The hugtot_trajectory fields in their C order, regime as its code (what the backends take)."""
-        return (REGIME_CODES[self.regime], *self[1:len(JSON_KEYS)])
+    def _asdict(self) -> dict:
+        return {**{k: getattr(self, k) for k in JSON_KEYS}, **dict(zip(_META, self._meta))}
+
+    def replace(self, **changes) -> "Trajectory":
+        """A copy with some fields changed (e.g. other switching times for an experiment)."""
+        unknown = set(changes) - set(JSON_KEYS) - set(_META)
+        if unknown:
+            raise ParameterError(sorted(unknown)[0], "a field of Trajectory: " + ", ".join(JSON_KEYS + _META))
+        return Trajectory(**{**self._asdict(), **changes})
+
+    @property
+    def duration(self) -> float:
+        """Arrival time t5, s."""
+        return self._values[7]
+
+    def __eq__(self, other):
+        return isinstance(other, Trajectory) and self.fields() == other.fields() and self._meta == other._meta
+
+    def __hash__(self):
+        return hash((self.fields(), self._meta[:3]))
+
+    def __repr__(self):
+        return "Trajectory(" + ", ".join(f"{k}={v!r}" for k, v in self._asdict().items()) + ")"
+
+    def __reduce__(self):
+        return _rebuild, (self._asdict(),)
 
     def sample(self, t) -> Sample:
         """State at time(s) t, s: scalar or array. At rest at z0 before 0 and at z5 after t5.
@@ -88,7 +120,43 @@ class Trajectory(_Base):
         if self.method == "paper":
             out = be.sample_paper(v, self.z0, self.z5, arr)
         elif self.start is not None:
-            out = be.sample_from(v, self.fields(), self.start, arr)
+            out = be.sample_from(v, self, self.start, arr)
         else:
-            out = be.sample(v, self.fields(), arr)
+            out = be.sample(v, self, arr)
         return Sample(*(np.asarray(o).reshape(arr.shape) for o in out))
+
+
+class CTrajectory(Trajectory):
+    """A Trajectory planned by the C backend, kept in the hugtot_trajectory the C wrote (no copy: plan()
+    in a control loop costs the C planner and one cffi call); the same API as Trajectory."""
+
+    __slots__ = ()
+
+    @property
+    def regime(self) -> str:
+        return _NAMES[self._values.regime]
+
+    def fields(self) -> tuple:
+        return backends.TRAJECTORY_STRUCT.unpack(backends.c_bytes(self._values))
+
+    def c_struct(self):
+        return self._values
+
+    def __eq__(self, other):
+        return isinstance(other, Trajectory) and self.fields() == other.fields() and self._meta == other._meta
+
+    def __hash__(self):
+        return hash((self.fields(), self._meta[:3]))
+
+
+def _rebuild(fields: dict) -> Trajectory:
+    return Trajectory(**fields)
+
+
+for _i, _name in enumerate(JSON_KEYS):
+    if _name != "regime":
+        setattr(Trajectory, _name, property(lambda self, _i=_i: self._values[_i], doc=f"the planner's {_name}"))
+        setattr(CTrajectory, _name, property(operator.attrgetter(f"_values.{_name}"), doc=f"the planner's {_name}"))
+for _i, _name in enumerate(_META):
+    setattr(Trajectory, _name, property(lambda self, _i=_i: self._meta[_i]))
+del _i, _name

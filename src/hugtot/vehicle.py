@@ -75,11 +75,16 @@ class Vehicle:
                 raise ParameterError(name, f"such that the ramp time f_max/{name} is in [{lo:g}, {hi:g}] s, i.e. in "
                                            f"[{self.f_max / hi:.6g}, {self.f_max / lo:.6g}] N/s for f_max = "
                                            f"{self.f_max:g} N", c)
-        # the argument tuple of the generated planner, built once (plan() runs in control loops)
+        # the argument tuple of the generated planner, built once (plan() runs in control loops), and the
+        # C backend's struct, built on its first use
         object.__setattr__(self, "_tuple", (self.a, self.b, self.f_max, self.f_min, self.c_up, self.c_down))
+        object.__setattr__(self, "_c_struct", None)
 
     def astuple(self) -> tuple[float, ...]:
         return self._tuple
+
+    def __reduce__(self):  # the six parameters rebuild it (the C struct is per process)
+        return (Vehicle, self._tuple)
 
     def replace(self, **changes) -> "Vehicle":
         return dataclasses.replace(self, **{k: v for k, v in changes.items() if v is not None})
