@@ -27,7 +27,12 @@ def brake_solution() -> dict[str, sp.Expr]:
     check_zero(sp.simplify(a * w_t.diff(t) + b * w_t**2 - f_min), "brake velocity solves a w' + b w^2 = f_min")
     check_zero(sp.simplify(z_t.diff(t) - w_t), "brake depth: dz/dt = w")
     wdot = sp.simplify((f_min - b * (Vt * sp.tan(kt * r)) ** 2) / a)
-    return {"w": Vt * sp.tan(kt * r), "dz_to_go": -a / b * sp.log(sp.cos(kt * r)), "wdot": wdot}
+    # -ln cos = (1/2) ln(1 + tan^2): log1p of a small number near the arrival, where ln(cos) of a number
+    # near 1 would keep only the digits of 1 - cos
+    dz_to_go = a / (2 * b) * sp.log(1 + sp.tan(kt * r) ** 2)
+    check_zero(sp.simplify(sp.exp(2 * b / a * dz_to_go) - sp.exp(-2 * sp.log(sp.cos(kt * r)))),
+               "brake depth to go: -(a/b) ln cos = (a/2b) ln(1 + tan^2)")
+    return {"w": Vt * sp.tan(kt * r), "dz_to_go": dz_to_go, "wdot": wdot}
 
 
 def brake_stop() -> dict[str, sp.Expr]:

@@ -16,7 +16,8 @@ The language (everything else is refused with the file and line):
 * expressions: numbers, ``+ - * /``, ``x**k`` for a small integer ``k``, comparisons (chained too),
   ``and``/``or``/``not``, ``a if c else b``, struct fields, struct constructors, calls of flow
   functions, of derived blocks ``B.name(...)``, of ``math.*`` functions and of the builtins
-  ``min``, ``max``, ``abs``, ``float``, ``ulp`` and ``table_index``, and reading a table
+  ``min``, ``max`` (which ignore a NaN argument, as C's fmin and fmax), ``abs``, ``float``, ``ulp`` and
+  ``table_index``, and reading a table
   ``TABLE[j]`` where ``j = table_index(x, len(TABLE))`` (so no target can read out of bounds);
 * names: locals and parameters, module constants, the tables and scalars of ``specs.tables()``,
   ``RANGE_*`` limits, ``Regime.*`` and ``E.*`` (error codes).

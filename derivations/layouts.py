@@ -127,7 +127,9 @@ RANGES = (
     Limit("F_MIN", -1e4, -0.01, "N", "f_min"),
     Limit("RAMP", 0.1, 3600.0, "s", "ramp time f_max/c_up or f_max/c_down"),
     Limit("DEPTH", -11000.0, 11000.0, "m", "depth"),
-    Limit("DISTANCE", 0.0, 11000.0, "m", "move |z5 - z0|"),
+    # a move is none (0) or at least a nanometre: far below any depth sensor, far above where doubles
+    # lose the ramp's x^3/6
+    Limit("DISTANCE", 1e-9, 11000.0, "m", "move |z5 - z0| (or 0)"),
     # a moving start state (replanning) may be faster than the hold's terminal velocity sqrt(f_max/b),
     # after a disturbance or a thruster push, up to this many times it
     Limit("SPEED", 0.0, 10.0, "sqrt(f_max/b)", "heave velocity of a start state"),
@@ -165,7 +167,7 @@ ERRORS = (
                    f"{_g(limit('SPEED').hi)} sqrt(f_max/b), with a buoyancy force between 0 and f_max pushing "
                    "toward it, all finite"),
     (-13, "OVERSHOOT", "the target is closer than the minimum stopping distance from this state (overshoot)"),
-    (-14, "DISTANCE", f"the move |z5 - z0| must be at most {_g(limit('DISTANCE').hi)} m"),
+    (-14, "DISTANCE", f"the move |z5 - z0| must be 0 or {_range_text('DISTANCE')}"),
     (-15, "TIME", "t (sample time) must be finite, s"),
     (-16, "TRAJECTORY", "the trajectory is not a valid plan for this vehicle (regime, times, depths or forces)"),
     (-17, "CHECK", "the plan failed its check (times ordered, depths inside the move, stop at the target): "

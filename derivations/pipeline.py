@@ -15,6 +15,7 @@ def derive_all(oracles: bool = True) -> dict:
            "maclaurin": ramp.maclaurin_pair(), "paper_series": ramp.paper_four_term(),
            "asymptotic": ramp.asymptotic_airy(), "constants": ramp.airy_constants(),
            "anchors": ramp.airy_anchors(), "anchor_terms": ramp.anchor_taylor_terms(),
+           "state_terms": ramp.state_taylor_terms(), "series_state": ramp.series_state(),
            "ramp_rest": ramp.ramp_from_rest(), "ramp_through": ramp.ramp_through(),
            "ramp_general": ramp.ramp_general_start(),
            "hold": hold.hold_solution(), "hold_paper_constants": hold.hold_constants_paper_form(),

@@ -22,7 +22,7 @@ from fractions import Fraction
 import mpmath
 import sympy as sp
 
-from .common import (DerivationError, a, b, c, check_numeric, check_zero, random_points, register, t, x)
+from .common import (DPS, DerivationError, a, b, c, check_numeric, check_zero, random_points, register, t, x)
 
 #: Above this Airy argument the asymptotic expansions are used, below it the
 #: series: at x = 11, 2/3 x^(3/2) = 24.3, so exp(-2 xi) = 7.5e-22 (the
@@ -495,3 +495,51 @@ def ramp_oracle_checks(n: int = 4) -> None:
 
     check_numeric(rest, pts, "ramp from rest vs 30-digit Taylor integration", tol=1e-22)
     check_numeric(through, pts, "ramp through vs 30-digit Taylor integration", tol=1e-22)
+
+
+# --------------------------------------------------------------------------- rises from a state
+#: A rise from a moving state whose Airy argument stays at or below this uses the Taylor series about its
+#: start (all terms positive); A Ai' + B Bi' cancels there as Y' -> 0 (a slow start: the error grows as
+#: eps/x^2). Beyond it Bi' dominates and the A, B form is exact.
+X_STATE = 1
+
+
+def state_taylor_terms(edge: int = X_STATE) -> int:
+    """Terms of Y(x0 + h) = sum c_n h^n, c0 = 1, c1 = beta0 >= 0 (ramp.taylor_recurrence), for x0 + h <= edge.
+
+    Every c_n >= 0 for x0 >= 0, and c_n = p_n + beta0 q_n with p (from c0 = 1, c1 = 0) and q (from c0 = 0,
+    c1 = 1), so the relative tails of Y and of Y' are at most the larger of p's and q's. A positive
+    series' relative tail grows with h, so h = edge - x0 is the worst for each x0; x0 is scanned at 30
+    digits over [0, edge]. Returns the smallest count meeting TRUNCATION_BOUND for values and slopes.
+    """
+    bound = mpmath.mpf(TRUNCATION_BOUND.numerator) / TRUNCATION_BOUND.denominator
+    worst = 0
+    with mpmath.workdps(DPS):
+        for j in range(21):
+            x0 = mpmath.mpf(edge) * j / 20
+            h = mpmath.mpf(edge) - x0
+            for start in ((1, 0), (0, 1)):
+                cs = [mpmath.mpf(start[0]), mpmath.mpf(start[1])]
+                for n in range(120):
+                    cs.append((x0 * cs[n] + (cs[n - 1] if n >= 1 else 0)) / ((n + 2) * (n + 1)))
+                total = sum(c_ * h**n for n, c_ in enumerate(cs))
+                slope = sum(n * c_ * h ** (n - 1) for n, c_ in enumerate(cs) if n)
+                for K in range(4, 118):
+                    tail = sum(c_ * h**n for n, c_ in enumerate(cs) if n >= K)
+                    tail_slope = sum(n * c_ * h ** (n - 1) for n, c_ in enumerate(cs) if n >= K)
+                    if tail <= bound * total and (slope == 0 or tail_slope <= bound * slope):
+                        worst = max(worst, K)
+                        break
+                else:
+                    raise DerivationError("the Taylor series of a rise from a state is too long")
+    return worst
+
+
+def series_state() -> dict[str, sp.Expr]:
+    """ln Y, Y'/Y and sqrt(x) - Y'/Y of a positive series Y = 1 + ym1 with slope yp (checked by substitution)."""
+    ym1, yp = sp.symbols("ym1 yp", nonnegative=True)
+    Yf = sp.Function("Y")(x)
+    lnY, rho = sp.log(1 + ym1), yp / (1 + ym1)
+    vals = {Yf.diff(x): yp, Yf: 1 + ym1}
+    check_zero((sp.log(Yf) - lnY).subs(vals) + (Yf.diff(x) / Yf - rho).subs(vals), "series state: ln Y and Y'/Y")
+    return {"lnY": lnY, "rho": rho, "rgap": sp.sqrt(x) - rho, "ym1": ym1, "yp": yp}

@@ -198,6 +198,12 @@ def ramp_state_block() -> Block:
                  (("lnY", lnY), ("rho", rho), ("rgap", rgap)))
 
 
+def series_state_block() -> Block:
+    ss = pipeline.derive_all()["series_state"]
+    return Block("series_state", "ln Y, Y'/Y and sqrt(x) - Y'/Y of a positive Taylor series Y = 1 + ym1, Y' = yp",
+                 (x, ss["ym1"], ss["yp"]), (("lnY", ss["lnY"]), ("rho", ss["rho"]), ("rgap", ss["rgap"])))
+
+
 def taylor_step_block() -> Block:
     rec = pipeline.derive_all()["recurrence"]
     n, cn, cnm1 = sp.symbols("n c_n c_nm1")
@@ -446,7 +452,7 @@ def paper_segment_blocks() -> list[Block]:
 def blocks() -> dict[str, Block]:
     out = [airy_series_block(), airy_series_block(ramp.X_SHORT, "airy_series_short"), airy_asymptotic_args_block(), airy_asymptotic_block(), fg_from_airy_block(),
            bi_from_series_block(), series_gap_block(), ai_gap_block(), bi_gap_block(), ramp_state_block(),
-           taylor_step_block(), ramp_scales_block(), ramp_rest_block(),
+           taylor_step_block(), series_state_block(), ramp_scales_block(), ramp_rest_block(),
            ramp_through_block(), ramp_down_coeffs_block(), ramp_down_state_block(), *hold_trig_blocks(),
            hold_args_block(), hold_args_k_block(), hold_state_block(), *brake_blocks(), brake_time_block(), move_constants_block(),
            hold_residual_block(), hold_guess_block(), *peak_blocks(),
@@ -474,6 +480,8 @@ def tables() -> dict:
         "X_SHORT": float(ramp.X_SHORT),
         "ANCHOR_STEP": float(ramp.ANCHOR_STEP),
         "ANCHOR_TERMS": res["anchor_terms"],
+        "X_STATE": float(ramp.X_STATE),
+        "STATE_TERMS": res["state_terms"],
         "ANCHOR_X": [float(xj) for xj, _, _ in anchors],
         "ANCHOR_AI": [float(ai) for _, ai, _ in anchors],
         "ANCHOR_AIP": [float(aip) for _, _, aip in anchors],

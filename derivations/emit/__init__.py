@@ -52,7 +52,7 @@ def env() -> flowlang.Env:
     """What the flow source may name: the derived blocks, the anchor tables, constants and limits."""
     t = specs.tables()
     tables = {k: t[k] for k in ("ANCHOR_X", "ANCHOR_AI", "ANCHOR_AIP")}
-    scalars = {k: t[k] for k in ("X_SWITCH", "X_SHORT", "ANCHOR_STEP", "ANCHOR_TERMS")}
+    scalars = {k: t[k] for k in ("X_SWITCH", "X_SHORT", "ANCHOR_STEP", "ANCHOR_TERMS", "X_STATE", "STATE_TERMS")}
     for r in layouts.RANGES:
         scalars[f"RANGE_{r.name}_LO"] = float(r.lo)
         scalars[f"RANGE_{r.name}_HI"] = float(r.hi)

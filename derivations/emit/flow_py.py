@@ -148,7 +148,7 @@ class ScalarPrinter:
 
     def builtin(self, e) -> str:
         a = [self.expr(x) for x in e.args]
-        return {"min": lambda: f"min({a[0]}, {a[1]})", "max": lambda: f"max({a[0]}, {a[1]})",
+        return {"min": lambda: f"_fmin({a[0]}, {a[1]})", "max": lambda: f"_fmax({a[0]}, {a[1]})",
                 "abs": lambda: f"abs({a[0]})", "float": lambda: f"float({a[0]})", "ulp": lambda: f"math.ulp({a[0]})",
                 "table_index": lambda: f"_table_index({a[0]}, {a[1]})"}[e.name]()
 
@@ -302,7 +302,7 @@ class NumPyPrinter(ScalarPrinter):
 
     def builtin(self, e):
         a = [self.expr(x) for x in e.args]
-        return {"min": lambda: f"numpy.minimum({a[0]}, {a[1]})", "max": lambda: f"numpy.maximum({a[0]}, {a[1]})",
+        return {"min": lambda: f"numpy.fmin({a[0]}, {a[1]})", "max": lambda: f"numpy.fmax({a[0]}, {a[1]})",
                 "abs": lambda: f"numpy.abs({a[0]})", "float": lambda: f"numpy.asarray({a[0]}, dtype=float)",
                 "ulp": lambda: f"numpy.spacing(numpy.abs({a[0]}))",
                 "table_index": lambda: f"_table_index({a[0]}, {a[1]})"}[e.name]()

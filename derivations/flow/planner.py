@@ -113,7 +113,8 @@ def validate(v: Vehicle, z0: float, z5: float) -> int:
         return E.Z0
     if not (z5 >= RANGE_DEPTH_LO and z5 <= RANGE_DEPTH_HI):
         return E.Z5
-    if not (abs(z5 - z0) <= RANGE_DISTANCE_HI):
+    D = abs(z5 - z0)
+    if not (D == 0.0 or (D >= RANGE_DISTANCE_LO and D <= RANGE_DISTANCE_HI)):
         return E.DISTANCE
     return 0
 
@@ -152,9 +153,33 @@ def start_of(v: Vehicle, k: Consts, F: float, w: float) -> Start:
     return Start(x0, w / k.V_u, a0.L, a0.ai, a0.aip, b0.bi, b0.bip)
 
 
+def rise_series(x0: float, beta0: float, h: float) -> tuple[float, float, float]:
+    """A short rise from a state by the Taylor series about its start (ramp.state_taylor_terms):
+    Y(x0 + h) = sum c_n h^n with c0 = 1, c1 = beta0, every term >= 0: (ln Y, Y'/Y, sqrt(x) - Y'/Y)."""
+    c_prev = 0.0
+    c_n = 1.0
+    c_n1 = beta0
+    ym1 = c_n1 * h
+    yp = c_n1
+    hp = h  # h^(n+1)
+    for n in range(STATE_TERMS - 2):
+        c_n2 = B.taylor_step(float(n), x0, c_n, c_prev)
+        yp = yp + float(n + 2) * c_n2 * hp
+        hp = hp * h
+        ym1 = ym1 + c_n2 * hp
+        c_prev = c_n
+        c_n = c_n1
+        c_n1 = c_n2
+    lnY, rho, rgap = B.series_state(x0 + h, ym1, yp)
+    return lnY, rho, rgap
+
+
 def ramp_from(v: Vehicle, k: Consts, st: Start, P: float) -> tuple[float, float, float, float]:
     """The rising ramp from a start state up to force P: (Airy argument, ln Y, Y'/Y, sqrt(x) - Y'/Y)."""
     x1 = P / (v.c_up * k.T_u)
+    if x1 <= X_STATE:  # a short rise from a low state: the positive series, where A Ai' + B Bi' cancels
+        lnY, rho, rgap = rise_series(st.x0, st.beta0, x1 - st.x0)
+        return x1, lnY, rho, rgap
     a1 = airy_ai(x1)
     b1 = airy_bi(x1)
     lnY, rho, rgap = B.ramp_state(st.beta0, a1.L - st.L0, st.ai0, st.aip0, st.bi0, st.bip0, x1, a1.ai, a1.aip,
@@ -263,7 +288,8 @@ def check(v: Vehicle, p: Trajectory, D: float, covered: float) -> int:
     d1 = s * (p.z1 - p.z0)
     d3 = s * (p.z3 - p.z0)
     d4 = s * (p.z4 - p.z0)
-    slack = 4.0 * DOUBLE_EPS * (abs(p.z0) + abs(p.z5))  # the depths are known to an ulp each
+    # the depths are known to an ulp each, the distances to a few ulps of their scale a/b (the (a/b) ln forms)
+    slack = 8.0 * DOUBLE_EPS * (abs(p.z0) + abs(p.z5) + v.a / v.b)
     if not (0.0 <= p.t1 and p.t1 <= p.t3 and p.t3 <= p.t4 and p.t4 <= p.t5 and math.isfinite(p.t5)):
         return E.CHECK
     if not (-slack <= d1 and d1 <= d3 + slack and d3 <= d4 + slack and d4 <= D + slack):
@@ -316,7 +342,8 @@ def plan(v: Vehicle, z0: float, z5: float) -> tuple[int, Trajectory]:
             return code, failed()
         return finish(v, k, Regime.HOLD, s, z0, z5, v.f_max / v.c_up, tau, v.f_max, j)
     c = Solve(False, False, D, math.cbrt(D), 0.0, 0.0, 0.0, full.kd, st)
-    code, peak, j = newton(v, k, c, 0.0, v.f_max, v.f_max * math.cbrt(D / full.dist), v.f_max)
+    # the peak force is resolved relative to itself (scale 0): t1 = P/c_up inherits its relative precision
+    code, peak, j = newton(v, k, c, 0.0, v.f_max, v.f_max * math.cbrt(D / full.dist), 0.0)
     if code != 0:
         return code, failed()
     return finish(v, k, Regime.PEAK, s, z0, z5, peak / v.c_up, 0.0, peak, j)
@@ -335,7 +362,7 @@ def plan_from(v: Vehicle, now: State, z5: float) -> tuple[int, Trajectory]:
     # the direction of the move; at the target, the direction the vehicle is moving or pushed
     s = 1 if z5 > z else (-1 if z5 < z else (1 if now.w > 0.0 else (-1 if now.w < 0.0 else (
         1 if now.f_buoyancy > 0.0 else (-1 if now.f_buoyancy < 0.0 else 0)))))
-    if s == 0:  # at rest, neutral, on target
+    if s == 0 or (now.w == 0.0 and now.f_buoyancy == 0.0):  # at rest and neutral: the plan from rest
         return plan(v, z, z5)
     w0 = s * now.w
     F0 = s * now.f_buoyancy
@@ -357,7 +384,8 @@ def plan_from(v: Vehicle, now: State, z5: float) -> tuple[int, Trajectory]:
                                        0.0, 0.0, 0.0)
     full = from_parts(v, k, st, v.f_max)
     if D <= d_min + slack or (F0 == v.f_max and D <= full.dist):  # the minimum stopping distance: reverse now
-        jn = Junction(0.0, 0.0, 0.0, rnow.dz_up, 0.0, rnow.dz_down, rnow.dz_brake, rnow.w_P, rnow.w_P, rnow.w4)
+        # no rise: the plan starts at the state itself (t1 = t3 = 0, z1 = z, w1 = w)
+        jn = Junction(0.0, 0.0, 0.0, 0.0, 0.0, rnow.dz_down, rnow.dz_brake, w0, w0, rnow.w4)
         return finish(v, k, Regime.PEAK, s, z, z5, 0.0, 0.0, F0 + 0.0, jn)
     if D > full.dist:
         c = Solve(True, True, D, 0.0, full.dz_up, full.w_P / k.V_h, full.w_P, full.kd, st)
@@ -367,7 +395,7 @@ def plan_from(v: Vehicle, now: State, z5: float) -> tuple[int, Trajectory]:
         return finish(v, k, Regime.HOLD, s, z, z5, (v.f_max - F0) / v.c_up, tau, v.f_max, j)
     c = Solve(False, True, D, math.cbrt(D), 0.0, 0.0, 0.0, full.kd, st)
     guess = F0 + (v.f_max - F0) * math.cbrt((D - d_min) / (full.dist - d_min))
-    code, peak, j = newton(v, k, c, F0, v.f_max, guess, v.f_max)
+    code, peak, j = newton(v, k, c, F0, v.f_max, guess, 0.0)
     if code != 0:
         return code, failed()
     return finish(v, k, Regime.PEAK, s, z, z5, (peak - F0) / v.c_up, 0.0, peak, j)

@@ -24,7 +24,7 @@
 #define RANGE_DEPTH_HI 11000.0
 #define RANGE_DEPTH_LO -11000.0
 #define RANGE_DISTANCE_HI 11000.0
-#define RANGE_DISTANCE_LO 0.0
+#define RANGE_DISTANCE_LO 1e-09
 #define RANGE_F_MAX_HI 10000.0
 #define RANGE_F_MAX_LO 0.01
 #define RANGE_F_MIN_HI -0.01
@@ -34,7 +34,9 @@
 #define RANGE_SPEED_HI 10.0
 #define RANGE_SPEED_LO 0.0
 #define RESIDUAL_NOISE 8e-16
+#define STATE_TERMS 26
 #define X_SHORT 3.0
+#define X_STATE 1.0
 #define X_SWITCH 11.0
 
 static const double ANCHOR_AI[23] = { 0.3550280538878172, 0.23169360648083348, 0.13529241631288141, 0.07174949700810541, 0.03492413042327438, 0.01572592338047049, 0.006591139357460719, 0.002584098786989635, 0.0009515638512048018, 0.00033025032351430896, 0.00010834442813607442, 3.368531190859981e-05, 9.947694360252889e-06, 2.7958823432049136e-06, 7.492128863997167e-07, 1.9172560675134309e-07, 4.6922076160992316e-08, 1.0997009755195506e-08, 2.47116843087249e-09, 5.330263704617492e-10, 1.1047532552898686e-10, 2.2022745192834015e-11, 4.2262758649603595e-12 };
@@ -124,17 +126,17 @@ static double bi_gap(const double x, const double bi, const double bip)
     return bi*sqrt(x) - bip;
 }
 
-/* segment 5 state r = t5 - t seconds before arrival (eqs. 35-37) (5 temporaries, 20 operations). */
+/* segment 5 state r = t5 - t seconds before arrival (eqs. 35-37) (5 temporaries, 21 operations). */
 static void brake_state(const double a, const double b, const double f_min, const double r, double *out_dz_to_go, double *out_w, double *out_wdot)
 {
     const double _tmp0 = 1.0/(a);
     const double _tmp1 = sqrt(b);
     const double _tmp2 = sqrt(-f_min);
     const double _tmp3 = _tmp0*_tmp1*_tmp2*r;
-    const double _tmp4 = cos(_tmp3);
-    *out_dz_to_go = -a*log(_tmp4)/b;
-    *out_w = _tmp2*tan(_tmp3)/_tmp1;
-    *out_wdot = _tmp0*f_min/(_tmp4*_tmp4);
+    const double _tmp4 = tan(_tmp3);
+    *out_dz_to_go = (0.5)*a*log1p((_tmp4*_tmp4))/b;
+    *out_w = _tmp2*_tmp4/_tmp1;
+    *out_wdot = _tmp0*f_min/((cos(_tmp3))*(cos(_tmp3)));
 }
 
 /* stopping time and distance from w4 (eqs. 60, 67-69) (2 temporaries, 20 operations). */
@@ -534,6 +536,15 @@ static double series_gap(const double x, const double fm1, const double fp)
     return -fp/(fm1 + 1.0) + sqrt(x);
 }
 
+/* ln Y, Y'/Y and sqrt(x) - Y'/Y of a positive Taylor series Y = 1 + ym1, Y' = yp (1 temporaries, 6 operations). */
+static void series_state(const double x, const double ym1, const double yp, double *out_lnY, double *out_rho, double *out_rgap)
+{
+    const double _tmp0 = yp/(ym1 + 1.0);
+    *out_lnY = log1p(ym1);
+    *out_rho = _tmp0;
+    *out_rgap = -_tmp0 + sqrt(x);
+}
+
 /* sliding mode control force, eqs. (71)-(73) (3 temporaries, 25 operations). */
 static void smc_force(const double a_hat, const double b_hat, const double lam, const double phi, const double D, const double eta, const double a_max, const double Delta_a, const double Delta_b, const double z, const double w, const double z_d, const double w_d, const double wdot_d, double *out_f, double *out_s)
 {
@@ -701,6 +712,7 @@ static hugtot_trajectory at_rest(const double z0);
 static consts_t move_consts(const hugtot_vehicle *v);
 static peak_t peak_parts(const hugtot_vehicle *v, const consts_t *k, const double P);
 static start_t start_of(const hugtot_vehicle *v, const consts_t *k, const double F, const double w);
+static void rise_series(const double x0, const double beta0, const double h, double *out_0, double *out_1, double *out_2);
 static void ramp_from(const hugtot_vehicle *v, const consts_t *k, const start_t *st, const double P, double *out_0, double *out_1, double *out_2, double *out_3);
 static from_t from_parts(const hugtot_vehicle *v, const consts_t *k, const start_t *st, const double P);
 static junction_t hold_eval(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, const double tau);
@@ -1078,6 +1090,7 @@ static int ramp_in_range(const double ramp)
 static int validate(const hugtot_vehicle *v, const double z0, const double z5)
 {
     int code = 0;
+    double D = 0.0;
     code = validate_vehicle(v);
     if (code != 0) {
         return code;
@@ -1088,7 +1101,8 @@ static int validate(const hugtot_vehicle *v, const double z0, const double z5)
     if (!(z5 >= RANGE_DEPTH_LO && z5 <= RANGE_DEPTH_HI)) {
         return HUGTOT_E_Z5;
     }
-    if (!(fabs(z5 - z0) <= RANGE_DISTANCE_HI)) {
+    D = fabs(z5 - z0);
+    if (!(D == 0.0 || (D >= RANGE_DISTANCE_LO && D <= RANGE_DISTANCE_HI))) {
         return HUGTOT_E_DISTANCE;
     }
     return 0;
@@ -1147,16 +1161,61 @@ static start_t start_of(const hugtot_vehicle *v, const consts_t *k, const double
     return (start_t){x0, w / k->V_u, a0.L, a0.ai, a0.aip, b0.bi, b0.bip};
 }
 
+/* A short rise from a state by the Taylor series about its start (ramp.state_taylor_terms):
+ * Y(x0 + h) = sum c_n h^n with c0 = 1, c1 = beta0, every term >= 0: (ln Y, Y'/Y, sqrt(x) - Y'/Y). */
+static void rise_series(const double x0, const double beta0, const double h, double *out_0, double *out_1, double *out_2)
+{
+    double c_prev = 0.0;
+    double c_n = 0.0;
+    double c_n1 = 0.0;
+    double ym1 = 0.0;
+    double yp = 0.0;
+    double hp = 0.0;
+    double c_n2 = 0.0;
+    double lnY = 0.0;
+    double rho = 0.0;
+    double rgap = 0.0;
+    int n;
+    c_prev = 0.0;
+    c_n = 1.0;
+    c_n1 = beta0;
+    ym1 = c_n1 * h;
+    yp = c_n1;
+    hp = h;
+    for (n = 0; n < 24; ++n) {
+        c_n2 = taylor_step((double)(n), x0, c_n, c_prev);
+        yp = yp + (double)(n + 2) * c_n2 * hp;
+        hp = hp * h;
+        ym1 = ym1 + c_n2 * hp;
+        c_prev = c_n;
+        c_n = c_n1;
+        c_n1 = c_n2;
+    }
+    series_state(x0 + h, ym1, yp, &lnY, &rho, &rgap);
+    *out_0 = lnY;
+    *out_1 = rho;
+    *out_2 = rgap;
+    return;
+}
+
 /* The rising ramp from a start state up to force P: (Airy argument, ln Y, Y'/Y, sqrt(x) - Y'/Y). */
 static void ramp_from(const hugtot_vehicle *v, const consts_t *k, const start_t *st, const double P, double *out_0, double *out_1, double *out_2, double *out_3)
 {
     double x1 = 0.0;
-    ai_val_t a1 = {0.0, 0.0, 0.0, 0.0};
-    bi_val_t b1 = {0.0, 0.0, 0.0, 0.0};
     double lnY = 0.0;
     double rho = 0.0;
     double rgap = 0.0;
+    ai_val_t a1 = {0.0, 0.0, 0.0, 0.0};
+    bi_val_t b1 = {0.0, 0.0, 0.0, 0.0};
     x1 = P / (v->c_up * k->T_u);
+    if (x1 <= X_STATE) {
+        rise_series(st->x0, st->beta0, x1 - st->x0, &lnY, &rho, &rgap);
+        *out_0 = x1;
+        *out_1 = lnY;
+        *out_2 = rho;
+        *out_3 = rgap;
+        return;
+    }
     a1 = airy_ai(x1);
     b1 = airy_bi(x1);
     ramp_state(st->beta0, a1.L - st->L0, st->ai0, st->aip0, st->bi0, st->bip0, x1, a1.ai, a1.aip, b1.bi, b1.bip, b1.bgap, &lnY, &rho, &rgap);
@@ -1311,7 +1370,7 @@ static int check(const hugtot_vehicle *v, const hugtot_trajectory *p, const doub
     d1 = s * (p->z1 - p->z0);
     d3 = s * (p->z3 - p->z0);
     d4 = s * (p->z4 - p->z0);
-    slack = 4.0 * DOUBLE_EPS * (fabs(p->z0) + fabs(p->z5));
+    slack = 8.0 * DOUBLE_EPS * (fabs(p->z0) + fabs(p->z5) + v->a / v->b);
     if (!(0.0 <= p->t1 && p->t1 <= p->t3 && p->t3 <= p->t4 && p->t4 <= p->t5 && isfinite(p->t5))) {
         return HUGTOT_E_CHECK;
     }
@@ -1402,7 +1461,7 @@ static void plan(const hugtot_vehicle *v, const double z0, const double z5, int 
         return;
     }
     c = (solve_t){0, 0, D, cbrt(D), 0.0, 0.0, 0.0, full.kd, st};
-    newton(v, &k, &c, 0.0, v->f_max, v->f_max * cbrt(D / full.dist), v->f_max, &code, &peak, &j);
+    newton(v, &k, &c, 0.0, v->f_max, v->f_max * cbrt(D / full.dist), 0.0, &code, &peak, &j);
     if (code != 0) {
         *out_0 = code;
         *out_1 = failed();
@@ -1450,7 +1509,7 @@ static void plan_from(const hugtot_vehicle *v, const hugtot_state *now, const do
         return;
     }
     s = z5 > z ? 1 : z5 < z ? -1 : now->w > 0.0 ? 1 : now->w < 0.0 ? -1 : now->f_buoyancy > 0.0 ? 1 : now->f_buoyancy < 0.0 ? -1 : 0;
-    if (s == 0) {
+    if (s == 0 || (now->w == 0.0 && now->f_buoyancy == 0.0)) {
         plan(v, z, z5, out_0, out_1);
         return;
     }
@@ -1479,7 +1538,7 @@ static void plan_from(const hugtot_vehicle *v, const hugtot_state *now, const do
     }
     full = from_parts(v, &k, &st, v->f_max);
     if (D <= d_min + slack || (F0 == v->f_max && D <= full.dist)) {
-        jn = (junction_t){0.0, 0.0, 0.0, rnow.dz_up, 0.0, rnow.dz_down, rnow.dz_brake, rnow.w_P, rnow.w_P, rnow.w4};
+        jn = (junction_t){0.0, 0.0, 0.0, 0.0, 0.0, rnow.dz_down, rnow.dz_brake, w0, w0, rnow.w4};
         finish(v, &k, HUGTOT_PEAK, s, z, z5, 0.0, 0.0, F0 + 0.0, &jn, out_0, out_1);
         return;
     }
@@ -1496,7 +1555,7 @@ static void plan_from(const hugtot_vehicle *v, const hugtot_state *now, const do
     }
     c = (solve_t){0, 1, D, cbrt(D), 0.0, 0.0, 0.0, full.kd, st};
     guess = F0 + (v->f_max - F0) * cbrt((D - d_min) / (full.dist - d_min));
-    newton(v, &k, &c, F0, v->f_max, guess, v->f_max, &code, &peak, &j);
+    newton(v, &k, &c, F0, v->f_max, guess, 0.0, &code, &peak, &j);
     if (code != 0) {
         *out_0 = code;
         *out_1 = failed();
@@ -1809,6 +1868,18 @@ int hugtot_plan_from(const hugtot_vehicle *v, const hugtot_state *now, double z5
     return code;
 }
 
+size_t hugtot_plan_from_many(const hugtot_vehicle *v, size_t n, const hugtot_state *now, const double *z5,
+                             hugtot_trajectory *out, int *codes)
+{
+    size_t i, failed = 0;
+    for (i = 0; i < n; ++i) {
+        const int code = (now && z5 && out) ? hugtot_plan_from(v, &now[i], z5[i], &out[i]) : HUGTOT_E_NULL;
+        if (codes) codes[i] = code;
+        failed += code != 0;
+    }
+    return failed;
+}
+
 size_t hugtot_plan_many(const hugtot_vehicle *v, size_t n, const double *z0, const double *z5,
                         hugtot_trajectory *out, int *codes)
 {
@@ -1950,7 +2021,7 @@ const char *hugtot_strerror(int code)
     case HUGTOT_E_NULL: return "a required pointer argument is NULL";
     case HUGTOT_E_STATE: return "the state must move toward the target or rest (w >= 0 for a descent) at most 10 sqrt(f_max/b), with a buoyancy force between 0 and f_max pushing toward it, all finite";
     case HUGTOT_E_OVERSHOOT: return "the target is closer than the minimum stopping distance from this state (overshoot)";
-    case HUGTOT_E_DISTANCE: return "the move |z5 - z0| must be at most 11000 m";
+    case HUGTOT_E_DISTANCE: return "the move |z5 - z0| must be 0 or in [1e-09, 11000] m";
     case HUGTOT_E_TIME: return "t (sample time) must be finite, s";
     case HUGTOT_E_TRAJECTORY: return "the trajectory is not a valid plan for this vehicle (regime, times, depths or forces)";
     case HUGTOT_E_CHECK: return "the plan failed its check (times ordered, depths inside the move, stop at the target): please report the inputs";

@@ -49,7 +49,7 @@ extern "C" {
 #define HUGTOT_RANGE_RAMP_HI 3600.0
 #define HUGTOT_RANGE_DEPTH_LO -11000.0 /* depth, m */
 #define HUGTOT_RANGE_DEPTH_HI 11000.0
-#define HUGTOT_RANGE_DISTANCE_LO 0.0 /* move |z5 - z0|, m */
+#define HUGTOT_RANGE_DISTANCE_LO 1e-09 /* move |z5 - z0| (or 0), m */
 #define HUGTOT_RANGE_DISTANCE_HI 11000.0
 #define HUGTOT_RANGE_SPEED_LO 0.0 /* heave velocity of a start state, sqrt(f_max/b) */
 #define HUGTOT_RANGE_SPEED_HI 10.0
@@ -77,7 +77,7 @@ enum hugtot_error {
     HUGTOT_E_NULL = -11, /* a required pointer argument is NULL */
     HUGTOT_E_STATE = -12, /* the state must move toward the target or rest (w >= 0 for a descent) at most 10 sqrt(f_max/b), with a buoyancy force between 0 and f_max pushing toward it, all finite */
     HUGTOT_E_OVERSHOOT = -13, /* the target is closer than the minimum stopping distance from this state (overshoot) */
-    HUGTOT_E_DISTANCE = -14, /* the move |z5 - z0| must be at most 11000 m */
+    HUGTOT_E_DISTANCE = -14, /* the move |z5 - z0| must be 0 or in [1e-09, 11000] m */
     HUGTOT_E_TIME = -15, /* t (sample time) must be finite, s */
     HUGTOT_E_TRAJECTORY = -16, /* the trajectory is not a valid plan for this vehicle (regime, times, depths or forces) */
     HUGTOT_E_CHECK = -17, /* the plan failed its check (times ordered, depths inside the move, stop at the target): please report the inputs */
@@ -166,6 +166,9 @@ size_t hugtot_plan_each(size_t n, const hugtot_vehicle *v, const double *z0, con
  * f_thrust are not read), times counted from that state (replanning). HUGTOT_E_OVERSHOOT when z5 is closer than
  * the minimum stopping distance. */
 int hugtot_plan_from(const hugtot_vehicle *v, const hugtot_state *now, double z5, hugtot_trajectory *out);
+/* n plans from moving states now[i], each with its own target z5[i]; codes[i] as above. Returns the number of failures. */
+size_t hugtot_plan_from_many(const hugtot_vehicle *v, size_t n, const hugtot_state *now, const double *z5,
+                             hugtot_trajectory *out, int *codes);
 /* hugtot_sample of a plan made by hugtot_plan_from from the state `start`. */
 int hugtot_sample_from(const hugtot_vehicle *v, const hugtot_state *start, const hugtot_trajectory *p, double t,
                        hugtot_state *out);

@@ -93,7 +93,7 @@ MESSAGES = {
     -11: "a required pointer argument is NULL",
     -12: "the state must move toward the target or rest (w >= 0 for a descent) at most 10 sqrt(f_max/b), with a buoyancy force between 0 and f_max pushing toward it, all finite",
     -13: "the target is closer than the minimum stopping distance from this state (overshoot)",
-    -14: "the move |z5 - z0| must be at most 11000 m",
+    -14: "the move |z5 - z0| must be 0 or in [1e-09, 11000] m",
     -15: "t (sample time) must be finite, s",
     -16: "the trajectory is not a valid plan for this vehicle (regime, times, depths or forces)",
     -17: "the plan failed its check (times ordered, depths inside the move, stop at the target): please report the inputs",
@@ -108,7 +108,7 @@ RANGES = {
     "F_MIN": (-10000.0, -0.01, "N", "f_min"),
     "RAMP": (0.1, 3600.0, "s", "ramp time f_max/c_up or f_max/c_down"),
     "DEPTH": (-11000.0, 11000.0, "m", "depth"),
-    "DISTANCE": (0.0, 11000.0, "m", "move |z5 - z0|"),
+    "DISTANCE": (1e-09, 11000.0, "m", "move |z5 - z0| (or 0)"),
     "SPEED": (0.0, 10.0, "sqrt(f_max/b)", "heave velocity of a start state"),
 }
 _ARITHMETIC = (ArithmeticError, ValueError)  # what Python raises where C would give inf or NaN

@@ -70,15 +70,15 @@ def bi_gap(x, bi, bip):
 
 
 def brake_state(a, b, f_min, r):
-    """segment 5 state r = t5 - t seconds before arrival (eqs. 35-37) (5 temporaries, 20 operations)."""
+    """segment 5 state r = t5 - t seconds before arrival (eqs. 35-37) (5 temporaries, 21 operations)."""
     _tmp0 = 1.0/(a)
     _tmp1 = numpy.sqrt(b)
     _tmp2 = numpy.sqrt(-f_min)
     _tmp3 = _tmp0*_tmp1*_tmp2*r
-    _tmp4 = numpy.cos(_tmp3)
-    _dz_to_go = -a*numpy.log(_tmp4)/b
-    _w = _tmp2*numpy.tan(_tmp3)/_tmp1
-    _wdot = _tmp0*f_min/(_tmp4*_tmp4)
+    _tmp4 = numpy.tan(_tmp3)
+    _dz_to_go = (0.5)*a*numpy.log1p((_tmp4*_tmp4))/b
+    _w = _tmp2*_tmp4/_tmp1
+    _wdot = _tmp0*f_min/((numpy.cos(_tmp3))*(numpy.cos(_tmp3)))
     return _dz_to_go, _w, _wdot
 
 
@@ -474,6 +474,15 @@ def ramp_through(a, b, V_s, w_in, L, fm1, fp, g, gpm1):
 def series_gap(x, fm1, fp):
     """sqrt(x) - f'/f for x <= X_SWITCH (0 temporaries, 5 operations)."""
     return -fp/(fm1 + 1.0) + numpy.sqrt(x)
+
+
+def series_state(x, ym1, yp):
+    """ln Y, Y'/Y and sqrt(x) - Y'/Y of a positive Taylor series Y = 1 + ym1, Y' = yp (1 temporaries, 6 operations)."""
+    _tmp0 = yp/(ym1 + 1.0)
+    _lnY = numpy.log1p(ym1)
+    _rho = _tmp0
+    _rgap = -_tmp0 + numpy.sqrt(x)
+    return _lnY, _rho, _rgap
 
 
 def smc_force(a_hat, b_hat, lam, phi, D, eta, a_max, Delta_a, Delta_b, z, w, z_d, w_d, wdot_d):

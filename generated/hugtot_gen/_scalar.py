@@ -26,7 +26,7 @@ RANGE_B_LO = 0.1
 RANGE_DEPTH_HI = 11000.0
 RANGE_DEPTH_LO = -11000.0
 RANGE_DISTANCE_HI = 11000.0
-RANGE_DISTANCE_LO = 0.0
+RANGE_DISTANCE_LO = 1e-09
 RANGE_F_MAX_HI = 10000.0
 RANGE_F_MAX_LO = 0.01
 RANGE_F_MIN_HI = -0.01
@@ -36,7 +36,9 @@ RANGE_RAMP_LO = 0.1
 RANGE_SPEED_HI = 10.0
 RANGE_SPEED_LO = 0.0
 RESIDUAL_NOISE = 8e-16
+STATE_TERMS = 26
 X_SHORT = 3.0
+X_STATE = 1.0
 X_SWITCH = 11.0
 ANCHOR_AI = (0.3550280538878172, 0.23169360648083348, 0.13529241631288141, 0.07174949700810541, 0.03492413042327438, 0.01572592338047049, 0.006591139357460719, 0.002584098786989635, 0.0009515638512048018, 0.00033025032351430896, 0.00010834442813607442, 3.368531190859981e-05, 9.947694360252889e-06, 2.7958823432049136e-06, 7.492128863997167e-07, 1.9172560675134309e-07, 4.6922076160992316e-08, 1.0997009755195506e-08, 2.47116843087249e-09, 5.330263704617492e-10, 1.1047532552898686e-10, 2.2022745192834015e-11, 4.2262758649603595e-12,)
 
@@ -75,6 +77,16 @@ E_GAINS = -18
 def _table_index(x, n):
     """x in [0, n - 1] as an index: the floor of x, clamped; NaN gives 0."""
     return (int(x) if x < n - 1 else n - 1) if x >= 0.0 else 0
+
+
+def _fmin(a, b):
+    """The smaller of a and b; a NaN argument is ignored (C's fmin)."""
+    return b if a != a or b < a else a
+
+
+def _fmax(a, b):
+    """The larger of a and b; a NaN argument is ignored (C's fmax)."""
+    return b if a != a or b > a else a
 
 
 def airy_fg(x):
@@ -253,7 +265,8 @@ def validate(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, z0, z5):
         return E_Z0
     if not (z5 >= RANGE_DEPTH_LO and z5 <= RANGE_DEPTH_HI):
         return E_Z5
-    if not abs(z5 - z0) <= RANGE_DISTANCE_HI:
+    D = abs(z5 - z0)
+    if not (D == 0.0 or D >= RANGE_DISTANCE_LO and D <= RANGE_DISTANCE_HI):
         return E_DISTANCE
     return 0
 
@@ -291,9 +304,34 @@ def start_of(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, 
     return x0, w / k_V_u, a0_L, a0_ai, a0_aip, b0_bi, b0_bip
 
 
+def rise_series(x0, beta0, h):
+    """A short rise from a state by the Taylor series about its start (ramp.state_taylor_terms):
+    Y(x0 + h) = sum c_n h^n with c0 = 1, c1 = beta0, every term >= 0: (ln Y, Y'/Y, sqrt(x) - Y'/Y).
+    """
+    c_prev = 0.0
+    c_n = 1.0
+    c_n1 = beta0
+    ym1 = c_n1 * h
+    yp = c_n1
+    hp = h
+    for n in range(24):
+        c_n2 = B.taylor_step(float(n), x0, c_n, c_prev)
+        yp = yp + float(n + 2) * c_n2 * hp
+        hp = hp * h
+        ym1 = ym1 + c_n2 * hp
+        c_prev = c_n
+        c_n = c_n1
+        c_n1 = c_n2
+    lnY, rho, rgap = B.series_state(x0 + h, ym1, yp)
+    return lnY, rho, rgap
+
+
 def ramp_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, P):
     """The rising ramp from a start state up to force P: (Airy argument, ln Y, Y'/Y, sqrt(x) - Y'/Y)."""
     x1 = P / (v_c_up * k_T_u)
+    if x1 <= X_STATE:
+        lnY, rho, rgap = rise_series(st_x0, st_beta0, x1 - st_x0)
+        return x1, lnY, rho, rgap
     a1_L, a1_ai, a1_aip, a1_agap = airy_ai(x1)
     b1_L, b1_bi, b1_bip, b1_bgap = airy_bi(x1)
     lnY, rho, rgap = B.ramp_state(st_beta0, a1_L - st_L0, st_ai0, st_aip0, st_bi0, st_bip0, x1, a1_ai, a1_aip, b1_bi, b1_bip, b1_bgap)
@@ -338,7 +376,7 @@ def newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_
     the bracket is below NEWTON_TOL of the root's scale. (0, root, the junction there: the plan), or
     (E.NO_CONVERGENCE, ...) after MAX_ITER steps.
     """
-    xk = min(max(guess, lo), hi)
+    xk = _fmin(_fmax(guess, lo), hi)
     for it in range(200):
         j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = junction(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, xk)
         if abs(j_r) <= RESIDUAL_NOISE * j_size:
@@ -350,7 +388,7 @@ def newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_
         nxt = xk - j_r / j_dr if j_dr > 0.0 else hi + 1.0
         if not (lo < nxt and nxt < hi):
             nxt = 0.5 * (lo + hi)
-        if abs(nxt - xk) <= NEWTON_TOL * max(abs(nxt), scale) or hi - lo <= NEWTON_TOL * max(abs(hi), scale):
+        if abs(nxt - xk) <= NEWTON_TOL * _fmax(abs(nxt), scale) or hi - lo <= NEWTON_TOL * _fmax(abs(hi), scale):
             return 0, xk, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4
         xk = nxt
     return E_NO_CONVERGENCE, xk, *junction(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, xk)
@@ -361,7 +399,7 @@ def hold_solve(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d
     falling ramp's kernels c.kd), started at the zero of R's asymptote.
     """
     R0 = d_full - c_D
-    hi = -R0 / min(c_w1, k_V_h)
+    hi = -R0 / _fmin(c_w1, k_V_h)
     if c_theta1 > 1.0:
         for i in range(64):
             jh_r, jh_dr, jh_size, jh_dz_up, jh_dz_hold, jh_dz_down, jh_dz_brake, jh_w1, jh_w3, jh_w4 = hold_eval(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, hi)
@@ -381,7 +419,7 @@ def check(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p
     d1 = s * (p_z1 - p_z0)
     d3 = s * (p_z3 - p_z0)
     d4 = s * (p_z4 - p_z0)
-    slack = 4.0 * DOUBLE_EPS * (abs(p_z0) + abs(p_z5))
+    slack = 8.0 * DOUBLE_EPS * (abs(p_z0) + abs(p_z5) + v_a / v_b)
     if not (0.0 <= p_t1 and p_t1 <= p_t3 and p_t3 <= p_t4 and p_t4 <= p_t5 and math.isfinite(p_t5)):
         return E_CHECK
     if not (-slack <= d1 and d1 <= d3 + slack and d3 <= d4 + slack and d4 <= D + slack):
@@ -432,7 +470,7 @@ def plan(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, z0, z5):
             return code, *failed()
         return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, HOLD, s, z0, z5, v_f_max / v_c_up, tau, v_f_max, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4)
     c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0 = False, False, D, math.cbrt(D), 0.0, 0.0, 0.0, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0
-    code, peak, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, 0.0, v_f_max, v_f_max * math.cbrt(D / full_dist), v_f_max)
+    code, peak, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, 0.0, v_f_max, v_f_max * math.cbrt(D / full_dist), 0.0)
     if code != 0:
         return code, *failed()
     return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, PEAK, s, z0, z5, peak / v_c_up, 0.0, peak, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4)
@@ -450,7 +488,7 @@ def plan_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, now_z, now_w, now_w_
     if not (math.isfinite(now_w) and math.isfinite(now_f_buoyancy)):
         return E_STATE, *failed()
     s = 1 if z5 > z else -1 if z5 < z else 1 if now_w > 0.0 else -1 if now_w < 0.0 else 1 if now_f_buoyancy > 0.0 else -1 if now_f_buoyancy < 0.0 else 0
-    if s == 0:
+    if s == 0 or now_w == 0.0 and now_f_buoyancy == 0.0:
         return plan(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, z, z5)
     w0 = s * now_w
     F0 = s * now_f_buoyancy
@@ -470,7 +508,7 @@ def plan_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, now_z, now_w, now_w_
         return E_OVERSHOOT, INVALID, s, z, z5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, z + s * d_min, 0.0, 0.0, 0.0, 0.0
     full_dist, full_ddist, full_w_P, full_w4, full_dz_up, full_dz_down, full_dz_brake, full_rgap, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W = from_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, v_f_max)
     if D <= d_min + slack or F0 == v_f_max and D <= full_dist:
-        jn_r, jn_dr, jn_size, jn_dz_up, jn_dz_hold, jn_dz_down, jn_dz_brake, jn_w1, jn_w3, jn_w4 = 0.0, 0.0, 0.0, rnow_dz_up, 0.0, rnow_dz_down, rnow_dz_brake, rnow_w_P, rnow_w_P, rnow_w4
+        jn_r, jn_dr, jn_size, jn_dz_up, jn_dz_hold, jn_dz_down, jn_dz_brake, jn_w1, jn_w3, jn_w4 = 0.0, 0.0, 0.0, 0.0, 0.0, rnow_dz_down, rnow_dz_brake, w0, w0, rnow_w4
         return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, PEAK, s, z, z5, 0.0, 0.0, F0 + 0.0, jn_r, jn_dr, jn_size, jn_dz_up, jn_dz_hold, jn_dz_down, jn_dz_brake, jn_w1, jn_w3, jn_w4)
     if D > full_dist:
         c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0 = True, True, D, 0.0, full_dz_up, full_w_P / k_V_h, full_w_P, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0
@@ -480,7 +518,7 @@ def plan_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, now_z, now_w, now_w_
         return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, HOLD, s, z, z5, (v_f_max - F0) / v_c_up, tau, v_f_max, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4)
     c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0 = False, True, D, math.cbrt(D), 0.0, 0.0, 0.0, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0
     guess = F0 + (v_f_max - F0) * math.cbrt((D - d_min) / (full_dist - d_min))
-    code, peak, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, F0, v_f_max, guess, v_f_max)
+    code, peak, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, F0, v_f_max, guess, 0.0)
     if code != 0:
         return code, *failed()
     return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, PEAK, s, z, z5, (peak - F0) / v_c_up, 0.0, peak, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4)
@@ -607,7 +645,7 @@ def sample_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, start_z, start_w, 
     s = float(p_direction)
     if not valid_start(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, start_z, start_w, start_w_dot, start_f_buoyancy, start_f_thrust, s):
         return E_STATE, nan_state_z, nan_state_w, nan_state_w_dot, nan_state_f_buoyancy, nan_state_f_thrust
-    tt = max(t, 0.0)
+    tt = _fmax(t, 0.0)
     if tt >= p_t3:
         k_T_u, k_V_u, k_T_d, k_V_d, k_w_gap, k_P, k_Q, k_LX = prepare(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force)
         return 0, *sample_at(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, k_T_u, k_V_u, k_T_d, k_V_d, k_w_gap, k_P, k_Q, k_LX, tt, False)

@@ -28,7 +28,7 @@ RANGE_B_LO = 0.1
 RANGE_DEPTH_HI = 11000.0
 RANGE_DEPTH_LO = -11000.0
 RANGE_DISTANCE_HI = 11000.0
-RANGE_DISTANCE_LO = 0.0
+RANGE_DISTANCE_LO = 1e-09
 RANGE_F_MAX_HI = 10000.0
 RANGE_F_MAX_LO = 0.01
 RANGE_F_MIN_HI = -0.01
@@ -38,7 +38,9 @@ RANGE_RAMP_LO = 0.1
 RANGE_SPEED_HI = 10.0
 RANGE_SPEED_LO = 0.0
 RESIDUAL_NOISE = 8e-16
+STATE_TERMS = 26
 X_SHORT = 3.0
+X_STATE = 1.0
 X_SWITCH = 11.0
 ANCHOR_AI = numpy.array([0.3550280538878172, 0.23169360648083348, 0.13529241631288141, 0.07174949700810541, 0.03492413042327438, 0.01572592338047049, 0.006591139357460719, 0.002584098786989635, 0.0009515638512048018, 0.00033025032351430896, 0.00010834442813607442, 3.368531190859981e-05, 9.947694360252889e-06, 2.7958823432049136e-06, 7.492128863997167e-07, 1.9172560675134309e-07, 4.6922076160992316e-08, 1.0997009755195506e-08, 2.47116843087249e-09, 5.330263704617492e-10, 1.1047532552898686e-10, 2.2022745192834015e-11, 4.2262758649603595e-12])
 ANCHOR_AIP = numpy.array([-0.2588194037928068, -0.2249105326646839, -0.1591474412967932, -0.09738201284230132, -0.05309038443365363, -0.026250881035903232, -0.011912976705951319, -0.005004413967952583, -0.001958640950204179, -0.0007178665675575089, -0.0002474138908684625, -8.046339130556515e-05, -2.4765200397034955e-05, -7.231931466601793e-06, -2.008150894738792e-06, -5.312713959720545e-07, -1.3414392979067865e-07, -3.237725440447602e-08, -7.480641389658946e-09, -1.6566394593740667e-09, -3.5206336767389237e-10, -7.187696781451567e-11, -1.4111441246628517e-11])
@@ -800,6 +802,7 @@ def validate(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, z0, z5):
     """0, or the code of the first input outside the tested range: the vehicle, both depths, the move."""
     _live = _m
     code = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    D = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     code = validate_vehicle(_live, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
     _c1 = code != 0
@@ -817,7 +820,8 @@ def validate(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, z0, z5):
     if _m6.any():
         _r0 = numpy.where(_m6, E_Z5, _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m6))
-    _c7 = numpy.logical_not(numpy.abs(z5 - z0) <= RANGE_DISTANCE_HI)
+    D = numpy.where(_live, numpy.abs(z5 - z0), D)
+    _c7 = numpy.logical_not(numpy.logical_or(D == 0.0, numpy.logical_and(D >= RANGE_DISTANCE_LO, D <= RANGE_DISTANCE_HI)))
     _m8 = numpy.logical_and(_live, _c7)
     if _m8.any():
         _r0 = numpy.where(_m8, E_DISTANCE, _r0)
@@ -971,10 +975,52 @@ def start_of(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T
     return x0, w / k_V_u, a0_L, a0_ai, a0_aip, b0_bi, b0_bip
 
 
+def rise_series(_m, x0, beta0, h):
+    """A short rise from a state by the Taylor series about its start (ramp.state_taylor_terms):
+    Y(x0 + h) = sum c_n h^n with c0 = 1, c1 = beta0, every term >= 0: (ln Y, Y'/Y, sqrt(x) - Y'/Y).
+    """
+    _live = _m
+    c_prev = numpy.zeros(numpy.shape(_m))
+    c_n = numpy.zeros(numpy.shape(_m))
+    c_n1 = numpy.zeros(numpy.shape(_m))
+    ym1 = numpy.zeros(numpy.shape(_m))
+    yp = numpy.zeros(numpy.shape(_m))
+    hp = numpy.zeros(numpy.shape(_m))
+    c_n2 = numpy.zeros(numpy.shape(_m))
+    lnY = numpy.zeros(numpy.shape(_m))
+    rho = numpy.zeros(numpy.shape(_m))
+    rgap = numpy.zeros(numpy.shape(_m))
+    _r0 = numpy.zeros(numpy.shape(_m))
+    _r1 = numpy.zeros(numpy.shape(_m))
+    _r2 = numpy.zeros(numpy.shape(_m))
+    c_prev = 0.0
+    c_n = 1.0
+    c_n1 = beta0
+    ym1 = c_n1 * h
+    yp = c_n1
+    hp = h
+    _loop1 = _live
+    for n in range(24):
+        if not numpy.any(_loop1):
+            break
+        c_n2 = numpy.where(_loop1, _on_lanes(B.taylor_step, False, _loop1, numpy.asarray(n, dtype=float), x0, c_n, c_prev), c_n2)
+        yp = numpy.where(_loop1, yp + numpy.asarray(n + 2, dtype=float) * c_n2 * hp, yp)
+        hp = numpy.where(_loop1, hp * h, hp)
+        ym1 = numpy.where(_loop1, ym1 + c_n2 * hp, ym1)
+        c_prev = numpy.where(_loop1, c_n, c_prev)
+        c_n = numpy.where(_loop1, c_n1, c_n)
+        c_n1 = numpy.where(_loop1, c_n2, c_n1)
+    lnY, rho, rgap = B.series_state(x0 + h, ym1, yp)
+    return lnY, rho, rgap
+
+
 def ramp_from(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, P):
     """The rising ramp from a start state up to force P: (Airy argument, ln Y, Y'/Y, sqrt(x) - Y'/Y)."""
     _live = _m
     x1 = numpy.zeros(numpy.shape(_m))
+    lnY = numpy.zeros(numpy.shape(_m))
+    rho = numpy.zeros(numpy.shape(_m))
+    rgap = numpy.zeros(numpy.shape(_m))
     a1_L = numpy.zeros(numpy.shape(_m))
     a1_ai = numpy.zeros(numpy.shape(_m))
     a1_aip = numpy.zeros(numpy.shape(_m))
@@ -983,18 +1029,42 @@ def ramp_from(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_
     b1_bi = numpy.zeros(numpy.shape(_m))
     b1_bip = numpy.zeros(numpy.shape(_m))
     b1_bgap = numpy.zeros(numpy.shape(_m))
-    lnY = numpy.zeros(numpy.shape(_m))
-    rho = numpy.zeros(numpy.shape(_m))
-    rgap = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
     _r1 = numpy.zeros(numpy.shape(_m))
     _r2 = numpy.zeros(numpy.shape(_m))
     _r3 = numpy.zeros(numpy.shape(_m))
     x1 = P / (v_c_up * k_T_u)
-    a1_L, a1_ai, a1_aip, a1_agap = airy_ai(_live, x1)
-    b1_L, b1_bi, b1_bip, b1_bgap = airy_bi(_live, x1)
-    lnY, rho, rgap = B.ramp_state(st_beta0, a1_L - st_L0, st_ai0, st_aip0, st_bi0, st_bip0, x1, a1_ai, a1_aip, b1_bi, b1_bip, b1_bgap)
-    return x1, lnY, rho, rgap
+    _c1 = x1 <= X_STATE
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        _t3, _t4, _t5 = _on_lanes(rise_series, True, _m2, st_x0, st_beta0, x1 - st_x0)
+        lnY = numpy.where(_m2, _t3, lnY)
+        rho = numpy.where(_m2, _t4, rho)
+        rgap = numpy.where(_m2, _t5, rgap)
+        _r0 = numpy.where(_m2, x1, _r0)
+        _r1 = numpy.where(_m2, lnY, _r1)
+        _r2 = numpy.where(_m2, rho, _r2)
+        _r3 = numpy.where(_m2, rgap, _r3)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m2))
+    _t6, _t7, _t8, _t9 = _on_lanes(airy_ai, True, _live, x1)
+    a1_L = numpy.where(_live, _t6, a1_L)
+    a1_ai = numpy.where(_live, _t7, a1_ai)
+    a1_aip = numpy.where(_live, _t8, a1_aip)
+    a1_agap = numpy.where(_live, _t9, a1_agap)
+    _t10, _t11, _t12, _t13 = _on_lanes(airy_bi, True, _live, x1)
+    b1_L = numpy.where(_live, _t10, b1_L)
+    b1_bi = numpy.where(_live, _t11, b1_bi)
+    b1_bip = numpy.where(_live, _t12, b1_bip)
+    b1_bgap = numpy.where(_live, _t13, b1_bgap)
+    _t14, _t15, _t16 = _on_lanes(B.ramp_state, False, _live, st_beta0, a1_L - st_L0, st_ai0, st_aip0, st_bi0, st_bip0, x1, a1_ai, a1_aip, b1_bi, b1_bip, b1_bgap)
+    lnY = numpy.where(_live, _t14, lnY)
+    rho = numpy.where(_live, _t15, rho)
+    rgap = numpy.where(_live, _t16, rgap)
+    _r0 = numpy.where(_live, x1, _r0)
+    _r1 = numpy.where(_live, lnY, _r1)
+    _r2 = numpy.where(_live, rho, _r2)
+    _r3 = numpy.where(_live, rgap, _r3)
+    return _r0, _r1, _r2, _r3
 
 
 def from_parts(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, P):
@@ -1237,7 +1307,7 @@ def newton(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d
     _r2_w1 = numpy.zeros(numpy.shape(_m))
     _r2_w3 = numpy.zeros(numpy.shape(_m))
     _r2_w4 = numpy.zeros(numpy.shape(_m))
-    xk = numpy.minimum(numpy.maximum(guess, lo), hi)
+    xk = numpy.fmin(numpy.fmax(guess, lo), hi)
     _loop1 = _live
     for it in range(200):
         if not numpy.any(_loop1):
@@ -1283,7 +1353,7 @@ def newton(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d
         _m18 = numpy.logical_and(_loop1, _c17)
         if _m18.any():
             nxt = numpy.where(_m18, 0.5 * (lo + hi), nxt)
-        _c19 = numpy.logical_or(numpy.abs(nxt - xk) <= NEWTON_TOL * numpy.maximum(numpy.abs(nxt), scale), hi - lo <= NEWTON_TOL * numpy.maximum(numpy.abs(hi), scale))
+        _c19 = numpy.logical_or(numpy.abs(nxt - xk) <= NEWTON_TOL * numpy.fmax(numpy.abs(nxt), scale), hi - lo <= NEWTON_TOL * numpy.fmax(numpy.abs(hi), scale))
         _m20 = numpy.logical_and(_loop1, _c19)
         if _m20.any():
             _r0 = numpy.where(_m20, 0, _r0)
@@ -1349,7 +1419,7 @@ def hold_solve(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k
     _r2_w3 = numpy.zeros(numpy.shape(_m))
     _r2_w4 = numpy.zeros(numpy.shape(_m))
     R0 = d_full - c_D
-    hi = -R0 / numpy.minimum(c_w1, k_V_h)
+    hi = -R0 / numpy.fmin(c_w1, k_V_h)
     _c1 = c_theta1 > 1.0
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
@@ -1393,7 +1463,7 @@ def check(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_directio
     d1 = s * (p_z1 - p_z0)
     d3 = s * (p_z3 - p_z0)
     d4 = s * (p_z4 - p_z0)
-    slack = 4.0 * DOUBLE_EPS * (numpy.abs(p_z0) + numpy.abs(p_z5))
+    slack = 8.0 * DOUBLE_EPS * (numpy.abs(p_z0) + numpy.abs(p_z5) + v_a / v_b)
     _c1 = numpy.logical_not(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(0.0 <= p_t1, p_t1 <= p_t3), p_t3 <= p_t4), p_t4 <= p_t5), numpy.isfinite(p_t5)))
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
@@ -1791,7 +1861,7 @@ def plan(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, z0, z5):
     c_st_aip0 = numpy.where(_live, st_aip0, c_st_aip0)
     c_st_bi0 = numpy.where(_live, st_bi0, c_st_bi0)
     c_st_bip0 = numpy.where(_live, st_bip0, c_st_bip0)
-    _t115, _t116, _t117, _t118, _t119, _t120, _t121, _t122, _t123, _t124, _t125, _t126 = _on_lanes(newton, True, _live, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, 0.0, v_f_max, v_f_max * numpy.cbrt(D / full_dist), v_f_max)
+    _t115, _t116, _t117, _t118, _t119, _t120, _t121, _t122, _t123, _t124, _t125, _t126 = _on_lanes(newton, True, _live, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, 0.0, v_f_max, v_f_max * numpy.cbrt(D / full_dist), 0.0)
     code = numpy.where(_live, _t115, code)
     peak = numpy.where(_live, _t116, peak)
     j_r = numpy.where(_live, _t117, j_r)
@@ -2010,7 +2080,7 @@ def plan_from(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, now_z, now_w, no
         _r1_peak_force = numpy.where(_m20, _t36, _r1_peak_force)
         _live = numpy.logical_and(_live, numpy.logical_not(_m20))
     s = numpy.where(_live, numpy.where(z5 > z, 1, numpy.where(z5 < z, -1, numpy.where(now_w > 0.0, 1, numpy.where(now_w < 0.0, -1, numpy.where(now_f_buoyancy > 0.0, 1, numpy.where(now_f_buoyancy < 0.0, -1, 0)))))), s)
-    _c37 = s == 0
+    _c37 = numpy.logical_or(s == 0, numpy.logical_and(now_w == 0.0, now_f_buoyancy == 0.0))
     _m38 = numpy.logical_and(_live, _c37)
     if _m38.any():
         _t39, _t40, _t41, _t42, _t43, _t44, _t45, _t46, _t47, _t48, _t49, _t50, _t51, _t52, _t53, _t54 = _on_lanes(plan, True, _m38, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, z, z5)
@@ -2154,12 +2224,12 @@ def plan_from(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, now_z, now_w, no
         jn_r = numpy.where(_m126, 0.0, jn_r)
         jn_dr = numpy.where(_m126, 0.0, jn_dr)
         jn_size = numpy.where(_m126, 0.0, jn_size)
-        jn_dz_up = numpy.where(_m126, rnow_dz_up, jn_dz_up)
+        jn_dz_up = numpy.where(_m126, 0.0, jn_dz_up)
         jn_dz_hold = numpy.where(_m126, 0.0, jn_dz_hold)
         jn_dz_down = numpy.where(_m126, rnow_dz_down, jn_dz_down)
         jn_dz_brake = numpy.where(_m126, rnow_dz_brake, jn_dz_brake)
-        jn_w1 = numpy.where(_m126, rnow_w_P, jn_w1)
-        jn_w3 = numpy.where(_m126, rnow_w_P, jn_w3)
+        jn_w1 = numpy.where(_m126, w0, jn_w1)
+        jn_w3 = numpy.where(_m126, w0, jn_w3)
         jn_w4 = numpy.where(_m126, rnow_w4, jn_w4)
         _t127, _t128, _t129, _t130, _t131, _t132, _t133, _t134, _t135, _t136, _t137, _t138, _t139, _t140, _t141, _t142 = _on_lanes(finish, True, _m126, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, PEAK, s, z, z5, 0.0, 0.0, F0 + 0.0, jn_r, jn_dr, jn_size, jn_dz_up, jn_dz_hold, jn_dz_down, jn_dz_brake, jn_w1, jn_w3, jn_w4)
         _r0 = numpy.where(_m126, _t127, _r0)
@@ -2278,7 +2348,7 @@ def plan_from(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, now_z, now_w, no
     c_st_bi0 = numpy.where(_live, st_bi0, c_st_bi0)
     c_st_bip0 = numpy.where(_live, st_bip0, c_st_bip0)
     guess = numpy.where(_live, F0 + (v_f_max - F0) * numpy.cbrt((D - d_min) / (full_dist - d_min)), guess)
-    _t191, _t192, _t193, _t194, _t195, _t196, _t197, _t198, _t199, _t200, _t201, _t202 = _on_lanes(newton, True, _live, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, F0, v_f_max, guess, v_f_max)
+    _t191, _t192, _t193, _t194, _t195, _t196, _t197, _t198, _t199, _t200, _t201, _t202 = _on_lanes(newton, True, _live, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, F0, v_f_max, guess, 0.0)
     code = numpy.where(_live, _t191, code)
     peak = numpy.where(_live, _t192, peak)
     j_r = numpy.where(_live, _t193, j_r)
@@ -2790,7 +2860,7 @@ def sample_from(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, start_z, start
         _r1_f_buoyancy = numpy.where(_m14, nan_state_f_buoyancy, _r1_f_buoyancy)
         _r1_f_thrust = numpy.where(_m14, nan_state_f_thrust, _r1_f_thrust)
         _live = numpy.logical_and(_live, numpy.logical_not(_m14))
-    tt = numpy.where(_live, numpy.maximum(t, 0.0), tt)
+    tt = numpy.where(_live, numpy.fmax(t, 0.0), tt)
     _c15 = tt >= p_t3
     _m16 = numpy.logical_and(_live, _c15)
     if _m16.any():
