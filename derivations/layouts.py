@@ -173,6 +173,8 @@ ERRORS = (
     (-17, "CHECK", "the plan failed its check (times ordered, depths inside the move, stop at the target): "
                    "please report the inputs"),
     (-18, "GAINS", "the SMC gains must be finite with lambda > 0 1/s, phi > 0 m/s, D >= 0 N and eta >= 0 m/s^2"),
+    (-19, "SMC_STATE", "the SMC's measured state (z m, w m/s) and desired state (z, w, w_dot) must be finite and "
+                       "give a finite force"),
 )
 
 ERROR_CODES = {name: code for code, name, _ in ERRORS}

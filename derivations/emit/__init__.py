@@ -109,17 +109,35 @@ def environment() -> jinja2.Environment:
     return env
 
 
+def build_id(printed: dict, flow: dict) -> str:
+    """A digest of everything the targets are printed from (blocks, flow program, layouts, version): the C
+    extension and hugtot_gen compare theirs, so that a stale build is refused instead of mixed in."""
+    import hashlib
+
+    h = hashlib.sha256()
+    for lang in sorted(printed):
+        for name, b in sorted(printed[lang].items()):
+            h.update(repr((name, b.args, b.temps, b.results)).encode())
+        h.update(repr(flow[lang]).encode())
+    h.update(repr((layouts.LAYOUTS, layouts.ERRORS, layouts.RANGES, layouts.REGIME, constants(), version())).encode())
+    return h.hexdigest()[:16]
+
+
 def render_all(out_dir: pathlib.Path) -> list[pathlib.Path]:
     env = environment()
     blocks = specs.blocks()
     tables = specs.tables()
     flow = {lang: print_flow(lang) for lang in ("py", "np", "c")}
+    printed_all = {lang: {name: print_block(blk, lang) for name, blk in blocks.items() if lang in blk.targets}
+                   for lang in ("py", "np", "c")}
+    bid = build_id(printed_all, flow)
     written = []
     for template, rel, lang in TARGETS:
-        printed = {name: print_block(blk, lang) for name, blk in blocks.items() if lang in blk.targets}
+        printed = printed_all[lang]
         text = env.get_template(template).render(
             blocks=printed, tables=tables, lang=lang, errors=layouts.ERRORS, layouts=layouts, flow=flow[lang],
             constants=constants(), constants_map=dict(constants()), flow_tables=program().tables, version=version(),
+            build_id=bid,
             preamble=preamble(template, "/*" if lang == "c" else "#"))
         path = out_dir / rel
         path.parent.mkdir(parents=True, exist_ok=True)

@@ -21,6 +21,8 @@ def smc_checked(v: Vehicle, g: Gains, desired: State, z: float, w: float) -> tup
         return E.GAINS, math.nan, math.nan
     if not (math.isfinite(z) and math.isfinite(w) and math.isfinite(desired.z) and math.isfinite(desired.w)
             and math.isfinite(desired.w_dot)):
-        return E.STATE, math.nan, math.nan
+        return E.SMC_STATE, math.nan, math.nan
     f, s = smc(v, g, desired, z, w)
+    if not (math.isfinite(f) and math.isfinite(s)):  # finite inputs so large that the law overflows
+        return E.SMC_STATE, math.nan, math.nan
     return 0, f, s

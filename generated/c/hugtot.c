@@ -1839,12 +1839,18 @@ static void smc_checked(const hugtot_vehicle *v, const hugtot_smc_gains *g, cons
         return;
     }
     if (!(isfinite(z) && isfinite(w) && isfinite(desired->z) && isfinite(desired->w) && isfinite(desired->w_dot))) {
-        *out_0 = HUGTOT_E_STATE;
+        *out_0 = HUGTOT_E_SMC_STATE;
         *out_1 = NAN;
         *out_2 = NAN;
         return;
     }
     smc(v, g, desired, z, w, &f, &s);
+    if (!(isfinite(f) && isfinite(s))) {
+        *out_0 = HUGTOT_E_SMC_STATE;
+        *out_1 = NAN;
+        *out_2 = NAN;
+        return;
+    }
     *out_0 = 0;
     *out_1 = f;
     *out_2 = s;
@@ -2004,6 +2010,11 @@ double hugtot_smc_force(const hugtot_vehicle *v, const hugtot_smc_gains *g, cons
     return f;
 }
 
+const char *hugtot_build_id(void)
+{
+    return HUGTOT_BUILD_ID;
+}
+
 const char *hugtot_strerror(int code)
 {
     switch (code) {
@@ -2026,6 +2037,7 @@ const char *hugtot_strerror(int code)
     case HUGTOT_E_TRAJECTORY: return "the trajectory is not a valid plan for this vehicle (regime, times, depths or forces)";
     case HUGTOT_E_CHECK: return "the plan failed its check (times ordered, depths inside the move, stop at the target): please report the inputs";
     case HUGTOT_E_GAINS: return "the SMC gains must be finite with lambda > 0 1/s, phi > 0 m/s, D >= 0 N and eta >= 0 m/s^2";
+    case HUGTOT_E_SMC_STATE: return "the SMC's measured state (z m, w m/s) and desired state (z, w, w_dot) must be finite and give a finite force";
     default: return "unknown hugtot error code";
     }
 }

@@ -35,6 +35,8 @@ extern "C" {
 #define HUGTOT_VERSION_MAJOR 0
 #define HUGTOT_VERSION_MINOR 1
 #define HUGTOT_VERSION_PATCH 0
+/* A digest of the derivations and flow program this code was printed from (hugtot_gen.BUILD_ID is the same). */
+#define HUGTOT_BUILD_ID "6bb63ed2ec0d766d"
 
 /* The tested range: inputs outside are refused with the code of the parameter. */
 #define HUGTOT_RANGE_A_LO 1.0 /* a, kg */
@@ -81,7 +83,8 @@ enum hugtot_error {
     HUGTOT_E_TIME = -15, /* t (sample time) must be finite, s */
     HUGTOT_E_TRAJECTORY = -16, /* the trajectory is not a valid plan for this vehicle (regime, times, depths or forces) */
     HUGTOT_E_CHECK = -17, /* the plan failed its check (times ordered, depths inside the move, stop at the target): please report the inputs */
-    HUGTOT_E_GAINS = -18 /* the SMC gains must be finite with lambda > 0 1/s, phi > 0 m/s, D >= 0 N and eta >= 0 m/s^2 */
+    HUGTOT_E_GAINS = -18, /* the SMC gains must be finite with lambda > 0 1/s, phi > 0 m/s, D >= 0 N and eta >= 0 m/s^2 */
+    HUGTOT_E_SMC_STATE = -19 /* the SMC's measured state (z m, w m/s) and desired state (z, w, w_dot) must be finite and give a finite force */
 };
 
 /* Heave model a w' + b |w| w = f + d and actuator limits (eq. 2). */
@@ -141,6 +144,8 @@ int hugtot_sample(const hugtot_vehicle *v, const hugtot_trajectory *p, double t,
 double hugtot_smc_force(const hugtot_vehicle *v, const hugtot_smc_gains *g, const hugtot_state *desired, double z, double w);
 /* The message for a code returned above ("ok" for 0). */
 const char *hugtot_strerror(int code);
+/* HUGTOT_BUILD_ID of the compiled code (to tell a stale build from the header in use). */
+const char *hugtot_build_id(void);
 
 /* ---- extensions beyond the fixed interface ---- */
 /* hugtot_smc_force with its code: *f the force (N), *s the sliding variable (m/s); NaN on error. */

@@ -20,6 +20,8 @@ import numpy
 from . import _blocks_np, _blocks_py, _scalar, _vector
 
 VERSION = "0.1.0"
+#: a digest of the derivations and flow program these modules were printed from (hugtot.h's HUGTOT_BUILD_ID)
+BUILD_ID = "6bb63ed2ec0d766d"
 #: Heave model a w' + b |w| w = f + d and actuator limits (eq. 2).
 VEHICLE_FIELDS = ("a", "b", "f_max", "f_min", "c_up", "c_down",)
 VEHICLE_C_FIELDS = ("a", "b", "f_max", "f_min", "c_up", "c_down",)
@@ -76,6 +78,7 @@ E_TIME = -15
 E_TRAJECTORY = -16
 E_CHECK = -17
 E_GAINS = -18
+E_SMC_STATE = -19
 
 E_OK = 0
 MESSAGES = {
@@ -98,8 +101,9 @@ MESSAGES = {
     -16: "the trajectory is not a valid plan for this vehicle (regime, times, depths or forces)",
     -17: "the plan failed its check (times ordered, depths inside the move, stop at the target): please report the inputs",
     -18: "the SMC gains must be finite with lambda > 0 1/s, phi > 0 m/s, D >= 0 N and eta >= 0 m/s^2",
+    -19: "the SMC's measured state (z m, w m/s) and desired state (z, w, w_dot) must be finite and give a finite force",
 }
-ERROR_NAMES = {-1: "A", -2: "B", -3: "F_MAX", -4: "F_MIN", -5: "C_UP", -6: "C_DOWN", -7: "Z0", -8: "Z5", -9: "NO_CONVERGENCE", -10: "PAPER_SHORT", -11: "NULL", -12: "STATE", -13: "OVERSHOOT", -14: "DISTANCE", -15: "TIME", -16: "TRAJECTORY", -17: "CHECK", -18: "GAINS"}
+ERROR_NAMES = {-1: "A", -2: "B", -3: "F_MAX", -4: "F_MIN", -5: "C_UP", -6: "C_DOWN", -7: "Z0", -8: "Z5", -9: "NO_CONVERGENCE", -10: "PAPER_SHORT", -11: "NULL", -12: "STATE", -13: "OVERSHOOT", -14: "DISTANCE", -15: "TIME", -16: "TRAJECTORY", -17: "CHECK", -18: "GAINS", -19: "SMC_STATE"}
 #: The tested range: name -> (low, high, unit, what it bounds)
 RANGES = {
     "A": (1.0, 10000.0, "kg", "a"),

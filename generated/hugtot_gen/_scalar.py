@@ -71,6 +71,7 @@ E_TIME = -15
 E_TRAJECTORY = -16
 E_CHECK = -17
 E_GAINS = -18
+E_SMC_STATE = -19
 
 
 
@@ -685,6 +686,8 @@ def smc_checked(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_phi, g_D,
     if not valid_gains(g_lam, g_phi, g_D, g_eta):
         return E_GAINS, math.nan, math.nan
     if not (math.isfinite(z) and math.isfinite(w) and math.isfinite(desired_z) and math.isfinite(desired_w) and math.isfinite(desired_w_dot)):
-        return E_STATE, math.nan, math.nan
+        return E_SMC_STATE, math.nan, math.nan
     f, s = smc(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_phi, g_D, g_eta, desired_z, desired_w, desired_w_dot, desired_f_buoyancy, desired_f_thrust, z, w)
+    if not (math.isfinite(f) and math.isfinite(s)):
+        return E_SMC_STATE, math.nan, math.nan
     return 0, f, s

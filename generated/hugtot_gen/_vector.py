@@ -70,6 +70,7 @@ E_TIME = -15
 E_TRAJECTORY = -16
 E_CHECK = -17
 E_GAINS = -18
+E_SMC_STATE = -19
 
 
 
@@ -2985,13 +2986,20 @@ def smc_checked(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_phi, 
     _c5 = numpy.logical_not(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.isfinite(z), numpy.isfinite(w)), numpy.isfinite(desired_z)), numpy.isfinite(desired_w)), numpy.isfinite(desired_w_dot)))
     _m6 = numpy.logical_and(_live, _c5)
     if _m6.any():
-        _r0 = numpy.where(_m6, E_STATE, _r0)
+        _r0 = numpy.where(_m6, E_SMC_STATE, _r0)
         _r1 = numpy.where(_m6, numpy.nan, _r1)
         _r2 = numpy.where(_m6, numpy.nan, _r2)
         _live = numpy.logical_and(_live, numpy.logical_not(_m6))
     _t7, _t8 = _on_lanes(smc, True, _live, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_phi, g_D, g_eta, desired_z, desired_w, desired_w_dot, desired_f_buoyancy, desired_f_thrust, z, w)
     f = numpy.where(_live, _t7, f)
     s = numpy.where(_live, _t8, s)
+    _c9 = numpy.logical_not(numpy.logical_and(numpy.isfinite(f), numpy.isfinite(s)))
+    _m10 = numpy.logical_and(_live, _c9)
+    if _m10.any():
+        _r0 = numpy.where(_m10, E_SMC_STATE, _r0)
+        _r1 = numpy.where(_m10, numpy.nan, _r1)
+        _r2 = numpy.where(_m10, numpy.nan, _r2)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m10))
     _r0 = numpy.where(_live, 0, _r0)
     _r1 = numpy.where(_live, f, _r1)
     _r2 = numpy.where(_live, s, _r2)

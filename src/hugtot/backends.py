@@ -34,6 +34,14 @@ def _c():
             raise ParameterError("backend", "'numpy' (the C extension of this install is missing: "
                                             f"reinstall hugtot with a C compiler; {exc})", "c") from None
         ffi = _cbackend.ffi
+        try:
+            built = ffi.string(_cbackend.lib.hugtot_build_id()).decode()
+        except AttributeError:  # built before the build id existed
+            built = "unknown"
+        if built != hugtot_gen.BUILD_ID:
+            raise ParameterError("backend", f"'numpy' (the C extension was built from other sources, {built}, than "
+                                            f"generated/ holds, {hugtot_gen.BUILD_ID}: reinstall hugtot, e.g. "
+                                            "`pip install -e .` after `make derive`)", "c")
         for name, dtype in (("hugtot_trajectory", hugtot_gen.TRAJECTORY_DTYPE),
                             ("hugtot_vehicle", hugtot_gen.VEHICLE_DTYPE), ("hugtot_state", hugtot_gen.STATE_DTYPE)):
             if ffi.sizeof(name) != dtype.itemsize:  # pragma: no cover - fixed by the header
