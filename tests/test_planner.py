@@ -11,7 +11,11 @@ from hypothesis import strategies as st
 import hugtot
 from hugtot import PAPER_VEHICLE, ParameterError, Vehicle
 
+import hugtot_gen
+from hugtot.trajectory import REGIMES
+
 from oracles import integrate_plan
+from targets import TARGETS, plan_batch, plan_from_batch
 
 BACKENDS = ("numpy", "c")
 DATA = pathlib.Path(__file__).parent / "data" / "reference_set.json"
@@ -44,20 +48,26 @@ def reference_cases():
     return json.loads(DATA.read_text())["cases"] if DATA.exists() else []
 
 
-@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("target", TARGETS)
 @pytest.mark.parametrize("case", reference_cases(), ids=lambda c: f"{c['regime']}-{c['z0']}-{c['z5']}")
-def test_reference_set(case, backend):
-    v = Vehicle(**{k: float(x) for k, x in case["vehicle"].items()})
+def test_reference_set(case, target):
+    """Every target against the 30-digit Taylor integration of the piecewise ODE (scripts/reference_set.py)."""
+    v = tuple(float(case["vehicle"][k]) for k in ("a", "b", "f_max", "f_min", "c_up", "c_down"))
     z0, z5 = float(case["z0"]), float(case["z5"])
-    tr = hugtot.plan(v, z0, z5, backend=backend)
-    assert tr.regime == case["regime"]
-    s = tr.direction
+    codes, rows = plan_batch(target, np.array([v]), np.array([z0]), np.array([z5]))
+    assert codes[0] == 0
+    tr = dict(zip(hugtot_gen.FIELDS, rows[0]))
+    assert REGIMES[int(tr["regime"])] == case["regime"]
+    s = tr["direction"]
     for k in ("t1", "t3", "t4", "t5", "peak_force"):
-        assert relclose(getattr(tr, k), float(case[k]), 1e-9, 1e-12), (k, getattr(tr, k), case[k])
+        assert relclose(tr[k], float(case[k]), 1e-9, 1e-12), (k, tr[k], case[k])
     for k in ("z1", "z3", "z4"):
-        assert relclose(getattr(tr, k), z0 + s * float(case[k]), 1e-9, 1e-9 * abs(z5 - z0)), k
+        assert relclose(tr[k], z0 + s * float(case[k]), 1e-9, 1e-9 * abs(z5 - z0)), k
     for k in ("w1", "w3", "w4"):
-        assert relclose(getattr(tr, k), s * float(case[k]), 1e-9), k
+        assert relclose(tr[k], s * float(case[k]), 1e-9), k
+    # replanning from rest at z0 is the same plan, on every target
+    codes_f, rows_f = plan_from_batch(target, v, np.array([[z0, 0.0, 0.0]]), np.array([z5]))
+    assert codes_f[0] == 0 and rows_f[0][7] == rows[0][7]
 
 
 def test_reference_set_covers_every_regime():

@@ -73,7 +73,7 @@ def test_overshoot_reports_the_minimum_stopping_distance(backend):
 
 @pytest.mark.parametrize("state", [(0.0, -0.1, 1.0), (0.0, 0.1, 5.0), (0.0, 0.1, -1.0), (0.0, float("nan"), 1.0)])
 def test_bad_states(state):
-    with pytest.raises((PlanningError, ParameterError)):
+    with pytest.raises(ParameterError):  # an invalid state is an input error (a ValueError), not a planning failure
         hugtot.plan(PAPER_VEHICLE, state, 40.0)
 
 

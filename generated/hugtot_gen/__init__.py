@@ -124,10 +124,15 @@ def _state(start):
     return z, w, 0.0, f_b, 0.0
 
 
+def _floats(*groups):
+    """Python floats (a NumPy scalar would warn where the planner computes an overflow it then refuses)."""
+    return [float(x) for g in groups for x in g]
+
+
 def plan(vehicle, z0, z5):
     """(code, trajectory tuple) of the exact plan from rest at z0 to rest at z5 (m)."""
     try:
-        r = _scalar.plan(*vehicle, z0, z5)
+        r = _scalar.plan(*_floats(vehicle, (z0, z5)))
     except _ARITHMETIC:
         return E_CHECK, _scalar.failed()
     return r[0], r[1:]
@@ -136,7 +141,7 @@ def plan(vehicle, z0, z5):
 def plan_from(vehicle, start, z5):
     """(code, trajectory tuple) of the policy from a moving state start = (z m, w m/s, f_b N)."""
     try:
-        r = _scalar.plan_from(*vehicle, *_state(start), z5)
+        r = _scalar.plan_from(*_floats(vehicle, _state(start), (z5,)))
     except _ARITHMETIC:
         return E_CHECK, _scalar.failed()
     return r[0], r[1:]
@@ -145,7 +150,7 @@ def plan_from(vehicle, start, z5):
 def plan_paper(vehicle, z0, z5):
     """(code, trajectory tuple, (t2 s, z5 under the exact dynamics m, its time s)) of the paper's recipe."""
     try:
-        r = _scalar.plan_paper(*vehicle, z0, z5)
+        r = _scalar.plan_paper(*_floats(vehicle, (z0, z5)))
     except _ARITHMETIC:
         return E_CHECK, _scalar.failed(), (0.0, 0.0, 0.0)
     return r[0], r[1:-3], r[-3:]
@@ -153,19 +158,19 @@ def plan_paper(vehicle, z0, z5):
 
 def sample(vehicle, traj, t):
     """(code, (z, w, w_dot, f_buoyancy, f_thrust)) of a plan at one time t (s)."""
-    r = _scalar.sample(*vehicle, *traj, t)
+    r = _scalar.sample(*_floats(vehicle), *traj, float(t))
     return r[0], r[1:]
 
 
 def sample_from(vehicle, start, traj, t):
     """(code, state) at time t of a plan made by plan_from from start = (z, w, f_b)."""
-    r = _scalar.sample_from(*vehicle, *_state(start), *traj, t)
+    r = _scalar.sample_from(*_floats(vehicle, _state(start)), *traj, float(t))
     return r[0], r[1:]
 
 
 def smc(vehicle, gains, desired, z, w):
     """(code, force N, sliding variable m/s) of eqs. (71)-(73); gains = (lam, phi, D, eta), desired = (z, w, w_dot)."""
-    return _scalar.smc_checked(*vehicle, *gains, *desired, 0.0, 0.0, z, w)
+    return _scalar.smc_checked(*_floats(vehicle, gains, desired, (0.0, 0.0, z, w)))
 
 
 # --------------------------------------------------------------------------- many at once (NumPy)

@@ -42,10 +42,11 @@ def check_number(name: str, value, sign: int = 0, unit: str = "") -> float:
     return v
 
 
-def check_range(name: str, value: float, lo: float, hi: float, unit: str = "") -> float:
+def check_range(name: str, value: float, lo: float, hi: float, unit: str = "", shown=None) -> float:
     """value itself if lo <= value <= hi, else a ParameterError naming the parameter and the range."""
     if not lo <= value <= hi:
-        raise ParameterError(name, f"in [{lo:g}, {hi:g}]{' ' + unit if unit else ''} (the tested range)", value)
+        raise ParameterError(name, f"in [{lo:g}, {hi:g}]{' ' + unit if unit else ''} (the tested range)",
+                             value if shown is None else shown)
     return value
 
 
@@ -61,20 +62,27 @@ class Vehicle:
     c_down: float
 
     def __post_init__(self):
+        raw_rates = {"c_up": self.c_up, "c_down": self.c_down}
         for name, (desc, sign) in PARAMETERS.items():
             unit = desc.rsplit(", ", 1)[1]
-            value = check_number(name, getattr(self, name), sign, unit)
+            raw = getattr(self, name)
+            try:
+                value = check_number(name, raw, sign, unit)
+            except ParameterError:
+                if name not in TESTED_RANGE and name not in ("c_up", "c_down"):
+                    raise
+                value = math.nan  # not a finite number: refused below, with its range
             if name in TESTED_RANGE:
-                check_range(name, value, *TESTED_RANGE[name], unit)
+                check_range(name, value, *TESTED_RANGE[name], unit, shown=raw)
             object.__setattr__(self, name, value)
         lo, hi = TESTED_RANGE["ramp_time"]
         rounding = hugtot_gen._scalar.RAMP_ROUNDING  # f_max/c is known to an ulp
         for name in ("c_up", "c_down"):
             c = getattr(self, name)
-            if not lo * (1.0 - rounding) <= self.f_max / c <= hi * (1.0 + rounding):
+            if not (c > 0.0 and lo * (1.0 - rounding) <= self.f_max / c <= hi * (1.0 + rounding)):
                 raise ParameterError(name, f"such that the ramp time f_max/{name} is in [{lo:g}, {hi:g}] s, i.e. in "
                                            f"[{self.f_max / hi:.6g}, {self.f_max / lo:.6g}] N/s for f_max = "
-                                           f"{self.f_max:g} N", c)
+                                           f"{self.f_max:g} N", raw_rates[name])
         # the argument tuple of the generated planner, built once (plan() runs in control loops), and the
         # C backend's struct, built on its first use
         object.__setattr__(self, "_tuple", (self.a, self.b, self.f_max, self.f_min, self.c_up, self.c_down))
