@@ -68,8 +68,8 @@ def test_plot(tmp_path):
 
 
 @pytest.mark.parametrize("args,needle", [
-    (["plan", "--from", "0", "--to", "40", "--a", "-1"], "a must be a finite number > 0 kg"),
-    (["plan", "--from", "0", "--to", "40", "--f-min", "3"], "f_min must be a finite number < 0 N"),
+    (["plan", "--from", "0", "--to", "40", "--a", "-1"], "a must be in [1, 10000] kg"),
+    (["plan", "--from", "0", "--to", "40", "--f-min", "3"], "f_min must be in [-10000, -0.01] N"),
     (["plan", "--from", "0", "--to", "nan"], "--to"),
     (["plan", "--from", "0"], "--to"),
     (["plan", "--from", "0", "--to", "3", "--method", "paper"], "deep moves"),

@@ -271,7 +271,7 @@ def test_bad_vehicle_names_the_parameter(field, value):
     with pytest.raises(ParameterError) as exc:
         Vehicle(**kw)
     assert exc.value.parameter == field and field in str(exc.value)
-    assert ("> 0" in str(exc.value)) or ("< 0" in str(exc.value))
+    assert " in [" in str(exc.value)  # the valid range is named
     assert isinstance(exc.value, ValueError)
 
 
