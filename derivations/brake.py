@@ -7,10 +7,11 @@ from __future__ import annotations
 
 import sympy as sp
 
-from .common import a, b, check_zero, f_min, register
+from .common import a, b, check_zero, f_min, heave_ode, register, supports
 
 r = sp.Symbol("r", nonnegative=True)  # time remaining until arrival, t5 - t
 w4 = sp.Symbol("w4", nonnegative=True)
+Vt_sym, kt_sym = sp.symbols("V_t k_t", positive=True)  # printed V_t and k_t
 
 
 def brake_constants():
@@ -18,42 +19,68 @@ def brake_constants():
     return sp.sqrt(-f_min / b), sp.sqrt(-b * f_min) / a
 
 
+@supports("brake")
 def brake_solution() -> dict[str, sp.Expr]:
     """w = Vt tan(kt r), z = z5 + (a/b) ln cos(kt r), r = t5 - t; checked against the ODE in t."""
     Vt, kt = brake_constants()
     t, t5 = sp.symbols("t t5", real=True)
+    Wf = sp.Function("w")(t)
+    ode = heave_ode(Wf, t, f_min)
     w_t = Vt * sp.tan(kt * (t5 - t))
     z_t = a / b * sp.log(sp.cos(kt * (t5 - t)))
-    check_zero(sp.simplify(a * w_t.diff(t) + b * w_t**2 - f_min), "brake velocity solves a w' + b w^2 = f_min")
-    check_zero(sp.simplify(z_t.diff(t) - w_t), "brake depth: dz/dt = w")
+    check_zero((ode.lhs - ode.rhs).subs(Wf, w_t).doit(), r"the velocity solves $a\dot w+bw^2=f_{\min}$",
+               how=sp.simplify)
+    check_zero(z_t.diff(t) - w_t, r"the depth: $\dot z=w$", how=sp.simplify)
     wdot = sp.simplify((f_min - b * (Vt * sp.tan(kt * r)) ** 2) / a)
-    return {"w": Vt * sp.tan(kt * r), "dz_to_go": -a / b * sp.log(sp.cos(kt * r)), "wdot": wdot}
+    return {"w": Vt * sp.tan(kt * r), "dz_to_go": -a / b * sp.log(sp.cos(kt * r)), "wdot": wdot, "ode": ode}
 
 
+@supports("brake")
 def brake_stop() -> dict[str, sp.Expr]:
     """Stopping time atan(w4/Vt)/kt and distance (a/2b) ln(1 + w4^2/Vt^2) from entry speed w4.
 
     Checked: the solution has w = w4 at r = stopping time, and the distance is
     the depth difference -(a/b) ln cos(kt r) there. The paper's eq. (60) writes the
-    same distance as (a/b) ln sqrt(1 - w4^2/(f_min/b)).
+    same distance as (a/b) ln sqrt(1 - w4^2/(f_min/b)); its constants C5 (eq. 38) and
+    C6 (eq. 39) are -t5 and z5.
     """
     Vt, kt = brake_constants()
     sol = brake_solution()
-    T = sp.atan(w4 / Vt) / kt
-    D = a / (2 * b) * sp.log(1 + w4**2 / Vt**2)
-    check_zero(sp.simplify(sol["w"].subs(r, T) - w4), "brake: entry velocity at the stopping time")
-    check_zero(sp.simplify(sp.exp(2 * b / a * (sol["dz_to_go"].subs(r, T) - D))) - 1,
-               "brake: stopping distance")
+    scales = {Vt_sym: Vt, kt_sym: kt}
+    T_shown = sp.atan(w4 / Vt_sym) / kt_sym
+    D_shown = a / (2 * b) * sp.log(1 + w4**2 / Vt_sym**2)
+    T, D = T_shown.subs(scales), D_shown.subs(scales)
+    check_zero(sol["w"].subs(r, T) - w4, r"entry velocity: $w=w_4$ at $r=t_5-t_4$", how=sp.simplify)
+    check_zero(sp.exp(2 * b / a * (sol["dz_to_go"].subs(r, T) - D)) - 1, r"stopping distance: $z_5-z(t_4)$",
+               how=sp.simplify)
     # eqs. (35), (38), (69): w = Vt tan(-kt (t + C5)) with C5 = -t5, and C5 from w4 at t4
-    t, t4 = sp.symbols("t t4", real=True)
+    t, t4, z4 = sp.symbols("t t4 z4", real=True)
     C5 = -a / sp.sqrt(-b * f_min) * sp.atan(w4 / Vt) - t4
-    check_zero(sp.simplify(Vt * sp.tan(-kt * (t + C5)) - sol["w"].subs(r, t4 + T - t)), "brake: eq. (35) with (38)")
-    check_zero(sp.simplify(-C5 - (t4 + T)), "brake: t5 = -C5 (eq. 69)")
+    check_zero(Vt * sp.tan(-kt * (t + C5)) - sol["w"].subs(r, t4 + T - t), r"eq. (35) with $C_5$ of eq. (38)",
+               how=sp.simplify)
+    check_zero(-C5 - (t4 + T), r"$t_5=-C_5$ (eq. 69)", how=sp.simplify)
+    # eq. (39): C6 = z4 - (a/b) ln|cos(-kt (t4 + C5))| is the arrival depth z5 = z4 + D
+    C6 = z4 - a / b * sp.log(sp.cos(-kt * (t4 + C5)))
+    check_zero(sp.exp(b / a * (C6 - (z4 + D))) - 1, r"$C_6$ of eq. (39) is $z_5=z_4+\Delta z_{54}$", how=sp.simplify)
     paper60 = a / b * sp.log(sp.sqrt(1 - w4**2 / (f_min / b)))
-    check_zero(sp.simplify(sp.exp(b / a * paper60) - sp.exp(b / a * D)), "paper eq. (60) agrees")
-    register("brake.stop", "Brake (segment 5)",
-             r"w=V_t\tan k_t(t_5-t),\; z=z_5+\frac{a}{b}\ln\cos k_t(t_5-t),\; "
-             r"t_5-t_4=\frac{\arctan(w_4/V_t)}{k_t},\; z_5-z_4=\frac{a}{2b}\ln\Bigl(1+\frac{w_4^2}{V_t^2}\Bigr)",
-             "(35)-(39), (60), (67)-(69)",
-             r"$V_t=\sqrt{-f_{min}/b}$, $k_t=\sqrt{-b f_{min}}/a$; $C_5=-t_5$, $C_6=z_5$.")
+    check_zero(sp.exp(b / a * paper60) - sp.exp(b / a * D), "eq. (60) is the same stopping distance", how=sp.simplify)
+    Wf, zf = sp.Function("w")(t), sp.Function("z")
+    t5, z5, C5s, C6s = sp.symbols("t5 z5 C5 C6", real=True)
+    defs = {Vt: Vt_sym, kt: kt_sym}
+    C5_shown = -sp.atan(w4 / Vt_sym) / kt_sym - t4
+    check_zero(C5_shown.subs(scales) - C5, r"eq. (38) in the scales $V_t$, $k_t$")
+    register("brake", "Segment 5: the thruster brakes to rest at the target", paper="(34)-(39), (60), (67)-(69)",
+             ode=(sol["ode"],), bare=(t,),
+             conditions=((Wf.subs(t, t4), w4), (Wf.subs(t, t5), 0), (zf(t5), z5)),
+             solution=((Wf, Vt_sym * sp.tan(kt_sym * r)), (zf(t), z5 - sol["dz_to_go"].subs(defs)), (r, t5 - t),
+                       (t5 - t4, T_shown), (z5 - z4, D_shown), (Vt_sym, Vt), (kt_sym, kt)),
+             constants=((C5s, C5_shown), (C5s, -t5), (C6s, C6.subs(C5, C5s)), (C6s, z5)),
+             symbols=((f_min, "the thruster's braking force, $f_{\\min}<0$ (N)"),
+                      (r, "the time left until arrival (s)"), ((t5, z5), "the arrival time and the target depth (s, m)"),
+                      ((Vt_sym, kt_sym), "the brake's velocity and rate scales (m/s, 1/s)"),
+                      ((C5s, C6s), "the paper's constants of eqs. (35)-(39)"), (w4, "the velocity at $t_4$ (m/s)"), ((t4, z4), "the start of the brake and its depth (s, m)")),
+             substituted=r"$w$ and $z$ into the ODE; the stopping time into $w$; the paper's $C_5$, $C_6$ and "
+                         r"eq. (60) into the same quantities (as exponentials where a logarithm is compared).",
+             note=r"Only $w_4$ enters: the brake covers $\frac{a}{2b}\ln(1+w_4^2/V_t^2)$ in "
+                  r"$\arctan(w_4/V_t)/k_t$ seconds.")
     return {"T": T, "D": D, "Vt": Vt, "kt": kt}

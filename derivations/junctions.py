@@ -24,7 +24,7 @@ import mpmath
 import sympy as sp
 
 from . import brake, hold, ramp
-from .common import a, b, check_numeric, check_zero, f_max, f_min, random_points, register
+from .common import a, b, check_numeric, check_zero, f_max, f_min, random_points, register, supports
 
 c_up, c_down = sp.symbols("c_up c_down", positive=True)
 P, tau, D = sp.symbols("P tau D", positive=True)
@@ -53,6 +53,18 @@ def _down_partials(X, beta):
     }
 
 
+def kernel_display(up: bool = True, down: bool = True) -> dict:
+    """Scaled kernel values written as the Airy kernels they stand for (series range, L = 0), for printing."""
+    f, g = sp.Function("f"), sp.Function("g")
+    out = {}
+    if up:
+        out.update({L_u: 0, Fm1_u: f(X_u) - 1, Fp_u: f(X_u).diff(X_u)})
+    if down:
+        out.update({L_d: 0, F_d: f(X_d), Fp_d: f(X_d).diff(X_d), G_d: g(X_d), Gpm1_d: g(X_d).diff(X_d) - 1})
+    return out
+
+
+@supports("junction.partials")
 def down_partials() -> None:
     """Derive the four partials of the ramp-through in X and beta, and check them.
 
@@ -75,7 +87,8 @@ def down_partials() -> None:
     derived = {"dr_dX": r.diff(X), "dr_dbeta": r.diff(beta), "dlnM_dX": lnM.diff(X), "dlnM_dbeta": lnM.diff(beta)}
     for key, expr in derived.items():
         e = expr.subs(second).subs(vals)
-        check_zero(sp.simplify((e - claimed[key]).subs(wr)), f"ramp-through partial {key} (Wronskian form)")
+        check_zero((e - claimed[key]).subs(wr), f"${PARTIAL_TEX[key]}$ by $f''=Xf$, $g''=Xg$ and the Wronskian",
+                   how=sp.simplify)
     # scaled forms: every partial is homogeneous of degree 0 in (f, g) except the Wronskian 1 = exp(-2L) F Gp ..
     Lsym = sp.Symbol("L", real=True)
     Fs, Fps, Gs, Gps = sp.symbols("Fs Fps Gs Gps", positive=True)
@@ -84,12 +97,19 @@ def down_partials() -> None:
     scaled_claim = {"dr_dX": (X - beta**2) * sp.exp(-2 * Lsym) / Ms**2, "dr_dbeta": sp.exp(-2 * Lsym) / Ms**2,
                     "dlnM_dX": (X * Gs + beta * Gps) / Ms, "dlnM_dbeta": Gs / Ms}
     for key, expr in claimed.items():
-        check_zero(sp.simplify(expr.subs(sc) - scaled_claim[key]), f"scaled partial {key}")
-    register("junction.down_partials", "Ramp-through sensitivities",
-             r"\frac{\partial r}{\partial X}=\frac{X-\beta^2}{M^2},\;\frac{\partial r}{\partial\beta}=\frac{1}{M^2},\;"
-             r"\frac{\partial\ln M}{\partial X}=\frac{Xg+\beta g'}{M},\;\frac{\partial\ln M}{\partial\beta}=\frac{g}{M},\;"
-             r"r=\frac{w_4}{V_s},\;M=g'+\beta g", "",
-             "By the Wronskian; for long ramps w4 loses its memory of w3 as exp(-2 xi).")
+        check_zero(expr.subs(sc) - scaled_claim[key], f"${PARTIAL_TEX[key]}$ in the scaled kernels $f=e^LF$, ...",
+                   how=sp.simplify)
+    rs, Ms = sp.symbols("r M", positive=True)
+    show = {fv: f, fpv: f.diff(X), gv: g, gpv: g.diff(X)}
+    register("junction.partials", "The falling ramp's sensitivities",
+             solution=((rs, r), (Ms, g.diff(X) + beta * g)) + tuple(
+                 (sp.Derivative(rs if k.startswith("dr") else sp.log(Ms), X if k.endswith("X") else beta),
+                  claimed[k].subs(show)) for k in ("dr_dX", "dr_dbeta", "dlnM_dX", "dlnM_dbeta")),
+             symbols=((rs, "$w_4/V_{\\mathrm{down}}$"), (Ms, "the falling ramp's depth gain as $e^{(b/a)(z_4-z_3)}$")),
+             substituted=r"$f''=Xf$, $g''=Xg$ into the derivatives, then $f=(1+gf')/g'$ (the Wronskian); the "
+                         r"same in the scaled kernels.",
+             note=r"Not in the paper. No cancelling difference is left; for long ramps $w_4$ forgets $w_3$ as "
+                  r"$e^{-2\xi}$. Used by the Newton steps of both regimes.")
 
 
 # Constants of a move that depend on the vehicle only: computed once per plan, outside the Newton
@@ -111,6 +131,29 @@ def brake_distance(w4):
     return a / (2 * b) * sp.log(1 + (w4 / V_t) ** 2)
 
 
+M_s, beta_s, w3_s, w4_s, rho_s = sp.symbols("M beta w3 w4 rho", positive=True)
+PARTIAL_SYMS = {k: sp.Symbol(k) for k in ("dr_dX", "dr_dbeta", "dlnM_dX", "dlnM_dbeta")}
+
+
+def chained(shown: sp.Expr, chain) -> sp.Expr:
+    """Substitute the chain of definitions (outermost first) into a display form."""
+    for sym_, val in chain:
+        shown = shown.subs(sym_, val)
+    return shown
+
+
+def display_partials():
+    """The ramp-through partials in the display symbols M, beta (scaled kernels as in _down_partials)."""
+    W = sp.exp(-2 * L_d)
+    return {"dlnM_dX": (X_d * G_d + beta_s * (1 + Gpm1_d)) / M_s, "dlnM_dbeta": G_d / M_s,
+            "dr_dX": (X_d - beta_s**2) * W / M_s**2, "dr_dbeta": W / M_s**2}
+
+
+PARTIAL_TEX = {"dr_dX": r"\partial r/\partial X", "dr_dbeta": r"\partial r/\partial\beta",
+               "dlnM_dX": r"\partial\ln M/\partial X", "dlnM_dbeta": r"\partial\ln M/\partial\beta"}
+
+
+@supports("junction.hold")
 def hold_residual() -> dict[str, sp.Expr]:
     """R(tau) and dR/dtau of the hold regime, in terms of the kernel values of the falling ramp.
 
@@ -135,15 +178,42 @@ def hold_residual() -> dict[str, sp.Expr]:
     # check d/dtau of LCR term: (a/b) k * (tanh u + th)/(1 + th tanh u) == w3
     cv = constant_values()
     lcr_exact = sp.log(sp.cosh(u) + th * sp.sinh(u)).subs(cv)
-    check_zero(sp.simplify((a / b * lcr_exact.diff(tau) - w3.subs(cv)).rewrite(sp.exp)), "hold: d(dz_hold)/dtau = w3")
-    check_zero(sp.simplify((w3.diff(tau) - dw3_dtau).subs(cv)), "hold: dw3/dtau = (f_max - b w3^2)/a")
-    register("junction.hold", "Hold regime: the residual whose zero is the plan",
-             r"R(\tau)=\Delta z_{up}+\frac{a}{b}\ln(\cosh k\tau+\vartheta_1\sinh k\tau)+\frac{a}{b}\ln M(w_3)"
-             r"+\frac{a}{2b}\ln\Bigl(1+\frac{w_4^2}{V_t^2}\Bigr)-|z_5-z_0|,\quad \tau=t_3-t_1",
-             "(53)-(65)", "Monotone in tau; safeguarded Newton from the asymptote R ~ R(0) + V tau.")
+    check_zero((a / b * lcr_exact.diff(tau) - w3.subs(cv)), r"$\mathrm{d}(z_3-z_1)/\mathrm{d}\tau=w_3$",
+               how=lambda e: sp.simplify(e.rewrite(sp.exp)))
+    check_zero((w3.diff(tau) - dw3_dtau).subs(cv), r"$\mathrm{d}w_3/\mathrm{d}\tau=(f_{\max}-bw_3^2)/a$ (the ODE)",
+               how=sp.simplify)
+    # the printed form, in the intermediate quantities w4, M, beta, w3; checked to be R and dR/dtau
+    pd = display_partials()
+    chain = ((w4_s, V_d * (Fp_d + beta_s * F_d) / M_s), (M_s, 1 + Gpm1_d + beta_s * G_d), (beta_s, w3_s / V_d),
+             (w3_s, w3))
+    R_shown = dz_up_s + a / b * LCR(u, th) + a / b * (L_d + sp.log(M_s)) + brake_distance(w4_s) - D
+    dbrake_shown = brake_distance(w4s).diff(w4s).subs(w4s, w4_s)
+    dR_shown = w3_s + (a / b * pd["dlnM_dbeta"] + dbrake_shown * V_d * pd["dr_dbeta"]) * (f_max - b * w3_s**2) / a / V_d
+    check_zero(chained(R_shown, chain) - R, r"the printed $R$ with $w_4$, $M$, $\beta$, $w_3$ substituted is the "
+                                            r"emitted residual", how=sp.simplify)
+    check_zero(chained(dR_shown, chain) - dR, r"the printed $\mathrm{d}R/\mathrm{d}\tau$ is the emitted one",
+               how=sp.simplify)
+    shown = kernel_display(up=False)
+    Rs = sp.Function("R")(tau)
+    register("junction.hold", "The hold regime: the one equation that fixes the plan", paper="(53)-(65)",
+             conditions=((Rs, 0),),
+             solution=((Rs, R_shown.subs(shown)),) + tuple((k_, v_.subs(shown)) for k_, v_ in chain)
+             + ((Rs.diff(tau), dR_shown.subs(shown)),),
+             symbols=((tau, "the hold time $t_3-t_1$ (s), the regime's one unknown"),
+                      (dz_up_s, "the rising ramp's depth gain $z_1-z_0$ (m)"), (th, "$w_1/V$"),
+                      (X_d, "the falling ramp's Airy length ($X$ of segment 4)"),
+                      (D, "the distance of the move $|z_5-z_0|$ (m)"),
+                      (sp.Function("log_cosh_ratio")(u, th), "$\\ln(\\cosh k\\tau+\\vartheta_1\\sinh k\\tau)$ "
+                                                            "(the hold's depth gain over $a/b$)")),
+             substituted=r"the hold's $w_3(\tau)$ and the ODE into the derivative; $\mathrm{d}R/\mathrm{d}\tau$ "
+                         r"against a 30-digit central difference at seeded vehicles.",
+             note=r"Replaces the paper's line $z=w_3t+C_3$ (erratum 10). $R$ increases with $\tau$ (its slope "
+                  r"tends to $V$); the planner takes safeguarded Newton steps from the asymptote. The kernels are "
+                  r"shown in the series range ($L=0$).")
     return {"R": R, "dR": dR, "w3": w3, "w4": w4, "theta1": th, "u": u, "LCR": LCR, "lnM": lnM}
 
 
+@supports("junction.peak")
 def peak_distance() -> dict[str, sp.Expr]:
     """Dist(P) and dDist/dP of the peak regime (the paper's 'deep operation' condition fails).
 
@@ -168,15 +238,41 @@ def peak_distance() -> dict[str, sp.Expr]:
     ddist = (a / b * rho_u * dXu
              + a / b * (pr["dlnM_dX"] * dXd + pr["dlnM_dbeta"] * dbeta)
              + dbrake_dw4 * V_d * (pr["dr_dX"] * dXd + pr["dr_dbeta"] * dbeta))
-    check_zero(((P / (c_up * T_u)).diff(P) - X_u / P).subs(X_u, P / (c_up * T_u)), "dX_u/dP = X_u/P")
-    register("junction.peak", "Peak regime: distance as a function of the peak force",
-             r"\mathrm{Dist}(P)=\frac{a}{b}\ln f(X_u)+\frac{a}{b}\ln M+\frac{a}{2b}\ln\Bigl(1+\frac{w_4^2}{V_t^2}\Bigr),\;"
-             r"X_u=\frac{P}{c_{up}T_u},\;X_d=\frac{P}{c_{down}T_d},\;\beta=\frac{V_u f'(X_u)}{V_d f(X_u)}",
-             "", "Not in the paper, which needs z5 >= (z2 - z0) + (z4 - z3). The hold regime starts at Dist(f_max).")
+    check_zero(((P / (c_up * T_u)).diff(P) - X_u / P).subs(X_u, P / (c_up * T_u)),
+               r"$\mathrm{d}X_{\mathrm{up}}/\mathrm{d}P=X_{\mathrm{up}}/P$")
+    pd = display_partials()
+    ps = PARTIAL_SYMS
+    chain = ((w4_s, V_d * (Fp_d + beta_s * F_d) / M_s), (M_s, 1 + Gpm1_d + beta_s * G_d), (beta_s, V_u * rho_s / V_d),
+             (rho_s, rho_u))
+    dist_shown = a / b * (L_u + sp.log(1 + Fm1_u)) + a / b * (L_d + sp.log(M_s)) + brake_distance(w4_s)
+    dbeta_shown = V_u * (X_u - rho_s**2) * dXu / V_d
+    dbrake_shown = brake_distance(w4s).diff(w4s).subs(w4s, w4_s)
+    ddist_shown = (a / b * rho_s * dXu + a / b * (ps["dlnM_dX"] * dXd + ps["dlnM_dbeta"] * dbeta_shown)
+                   + dbrake_shown * V_d * (ps["dr_dX"] * dXd + ps["dr_dbeta"] * dbeta_shown))
+    check_zero(chained(dist_shown, chain) - dist, r"the printed $\mathrm{Dist}$ with $w_4$, $M$, $\beta$, $\rho$ "
+                                                  r"substituted is the emitted one", how=sp.simplify)
+    check_zero(chained(ddist_shown.subs({ps[k_]: v_ for k_, v_ in pd.items()}), chain) - ddist,
+               r"the printed $\mathrm{d}\,\mathrm{Dist}/\mathrm{d}P$ with the partials of the falling ramp is the "
+               r"emitted one", how=sp.simplify)
+    shown = kernel_display()
+    Dist = sp.Function("Dist")(P)
+    register("junction.peak", "The peak regime: short moves",
+             conditions=((Dist, D),),
+             solution=((Dist, dist_shown.subs(shown)),) + tuple((k_, v_.subs(shown)) for k_, v_ in chain)
+             + ((X_u, P / (c_up * T_u)), (X_d, P / (c_down * T_d)), (Dist.diff(P), ddist_shown)),
+             symbols=((P, "the peak buoyancy force, $0<P\\le f_{\\max}$ (N), the regime's one unknown"),
+                      (rho_s, "$f'/f$ at the rising ramp's end"),
+                      (tuple(PARTIAL_SYMS.values()), "the falling ramp's sensitivities (above) at "
+                                                     "$X_{\\mathrm{down}}$ and this $\\beta$")),
+             substituted=r"$\mathrm{d}X/\mathrm{d}P=X/P$ and the Riccati relation $(f'/f)'=X-(f'/f)^2$ into the chain "
+                         r"rule; $\mathrm{d}\,\mathrm{Dist}/\mathrm{d}P$ against a 30-digit central difference.",
+             note=r"Not in the paper, which needs $z_5\ge(z_2-z_0)+(z_4-z_3)$. The buoyancy ramps up to $P$ and "
+                  r"straight down again; the hold regime starts where $\mathrm{Dist}(f_{\max})=D$.")
     return {"dist": dist, "ddist": ddist, "X_u": P / (c_up * T_u), "X_d": P / (c_down * T_d), "w_P": w_P, "w4": w4,
             "dz_up": dz_up, "dz_down": a / b * lnM}
 
 
+@supports("junction.peak")
 def junction_oracle_checks(n: int = 3) -> None:
     """dDist/dP and dR/dtau against 30-digit central differences with mpmath's Airy functions."""
     pk = peak_distance()
@@ -215,9 +311,11 @@ def junction_oracle_checks(n: int = 3) -> None:
         fd = (mpmath.mpf(str(d_plus)) - mpmath.mpf(str(d_minus))) / (2 * hP)
         return abs(fd - mpmath.mpf(str(dd))) / abs(fd)
 
-    check_numeric(res, pts, "peak dDist/dP vs central difference", tol=1e-15)
+    check_numeric(res, pts, r"$\mathrm{d}\,\mathrm{Dist}/\mathrm{d}P$ against a central difference, $h=10^{-9}$ N "
+                            "(relative)", tol=1e-15)
 
 
+@supports("junction.hold")
 def hold_oracle_check(n: int = 3) -> None:
     """dR/dtau of the hold residual against a 30-digit central difference."""
     ho = hold_residual()
@@ -250,4 +348,5 @@ def hold_oracle_check(n: int = 3) -> None:
         fd = (Rl(*up) - Rl(*dn)) / (2 * hh)
         return abs(fd - dRl(*args)) / abs(fd)
 
-    check_numeric(res, pts, "hold dR/dtau vs central difference", tol=1e-15)
+    check_numeric(res, pts, r"$\mathrm{d}R/\mathrm{d}\tau$ against a central difference, $h=10^{-10}$ s (relative)",
+                  tol=1e-15)

@@ -3,12 +3,13 @@ from __future__ import annotations
 
 import functools
 
-from . import brake, errata, hold, junctions, paper, ramp, smc
+from . import brake, errata, hold, junctions, model, paper, ramp, smc
 
 
 @functools.lru_cache(maxsize=None)
 def derive_all(oracles: bool = True) -> dict:
     """All derived results, each already checked by substitution (and, with ``oracles``, at 30 digits)."""
+    model.heave_model()
     ramp.riccati_to_linear()
     ramp.airy_scaling()
     out = {"ramp_state": ramp.ramp_state_in_y(), "recurrence": ramp.taylor_recurrence(),
@@ -25,6 +26,7 @@ def derive_all(oracles: bool = True) -> dict:
     out["peak"] = junctions.peak_distance()
     out["smc"] = smc.smc_law()
     out["paper"] = paper.paper_recipe()
+    out["paper_segments"] = paper.paper_segments()
     if oracles:
         ramp.ramp_oracle_checks()
         hold.hold_oracle_checks()

@@ -22,7 +22,8 @@ from fractions import Fraction
 import mpmath
 import sympy as sp
 
-from .common import (DerivationError, a, b, c, check_numeric, check_zero, random_points, register, t, x)
+from .common import (DerivationError, a, b, c, check_bound, f_max, check_numeric, check_zero, heave_ode, random_points, register,
+                     supports, t, x)
 
 #: Above this Airy argument the asymptotic expansions are used, below it the
 #: series: at x = 11, 2/3 x^(3/2) = 24.3, so exp(-2 xi) = 7.5e-22 (the
@@ -43,16 +44,21 @@ xi = sp.Symbol("xi", positive=True)
 
 
 # --------------------------------------------------------------------------- 1.
+@supports("ramp.riccati")
 def riccati_to_linear() -> sp.Expr:
     """Eq. (8)-(9): w = (a/b) y'/y gives a w' + b w^2 = (a^2/b) y''/y (erratum 1: eq. 3)."""
-    y = sp.Function("y")(t)
-    w = a / b * y.diff(t) / y
-    lhs = a * w.diff(t) + b * w**2
-    rhs = a**2 / b * y.diff(t, 2) / y
-    check_zero(lhs - rhs, "Riccati substitution w=(a/b)y'/y linearises a w' + b w^2")
-    register("ramp.riccati", "Riccati to linear", r"w=\frac{a}{b}\frac{\dot y}{y}\;\Rightarrow\;"
-             r"a\dot w+b w^2=\frac{a^2}{b}\frac{\ddot y}{y}", "(8)-(9)")
-    return rhs
+    y, W, F = sp.Function("y")(t), sp.Function("w")(t), sp.Function("F")(t)
+    ode = heave_ode(W, t, F)
+    subst = sp.Eq(W, a / b * y.diff(t) / y)
+    linear = sp.Eq(a**2 / b * y.diff(t, 2) / y, F)
+    check_zero(ode.lhs.subs(W, subst.rhs).doit() - linear.lhs,
+               r"$w=\frac{a}{b}\frac{\dot y}{y}$ in $a\dot w+bw^2$ leaves $\frac{a^2}{b}\frac{\ddot y}{y}$")
+    register("ramp.riccati", "A ramp's Riccati equation made linear", paper="(7)-(9)",
+             ode=(ode,), solution=(subst, linear), bare=(t,),
+             symbols=((F, "the net force of the segment (N)"), (y, "an auxiliary function (the paper's $y$)")),
+             substituted=r"$w=\frac{a}{b}\dot y/y$ into the left side; the $\dot y^2$ terms cancel.",
+             note=r"Erratum 1: eq. (3) prints $a\ddot w_d+b\dot w_d^2$; eq. (7) has the right form.")
+    return linear.lhs
 
 
 def airy_scales(rate=c):
@@ -62,6 +68,15 @@ def airy_scales(rate=c):
     return T_s, V_s
 
 
+T_s_sym, V_s_sym = sp.symbols("T_s V_s", positive=True)
+# the two ramps' rates and scales, as the junctions name them
+c_up, c_down = sp.symbols("c_up c_down", positive=True)
+T_u, V_u, T_d, V_d = sp.symbols("T_u V_u T_d V_d", positive=True)
+t_zero = sp.Symbol("t_zero", real=True)
+tau = sp.Symbol("tau", real=True)
+
+
+@supports("ramp.airy")
 def airy_scaling() -> tuple[sp.Expr, sp.Expr]:
     """Eqs. (9), (28): F = c (t - t_zero) and x = (t - t_zero)/T_s give Y'' = x Y.
 
@@ -69,49 +84,75 @@ def airy_scaling() -> tuple[sp.Expr, sp.Expr]:
     w = -(a/b) y_tau / y gives the same equation (the paper's k(t), Sec. 3.4).
     """
     T_s, V_s = airy_scales()
-    tz = sp.Symbol("t_zero", real=True)
-    xt = (t - tz) / T_s
+    tz = t_zero
+    x_of_t = (t - tz) / T_s_sym
+    xt = x_of_t.subs(T_s_sym, T_s)
+    y = sp.Function("y")
+    linear = sp.Eq(a**2 / b * y(t).diff(t, 2), c * (t - tz) * y(t))
+    airy = sp.Eq(Y(x).diff(x, 2), x * Y(x))
     # y(t) = Y(x(t)): SymPy's chain rule gives Y''(x) x'^2; replace Y''(x) by x Y(x) (Airy's equation)
     ytt = Y(xt).diff(t, 2)
     ytt = ytt.replace(lambda e: isinstance(e, sp.Subs) and isinstance(e.expr, sp.Derivative)
                       and e.expr.derivative_count == 2,
                       lambda e: (e.variables[0] * Y(e.variables[0])).subs(e.variables[0], e.point[0]))
-    check_zero(ytt - b / a**2 * c * (t - tz) * Y(xt),
-               "Airy scaling: y(t) = Y((t - t_zero)/T_s) solves y''=(b c/a^2)(t-t_zero) y when Y''=xY")
+    check_zero(a**2 / b * ytt - linear.rhs.subs(y(t), Y(xt)),
+               r"$y(t)=Y\bigl((t-t_{\mathrm{zero}})/T_s\bigr)$ with $Y''=xY$ solves "
+               r"$\frac{a^2}{b}\ddot y=c\,(t-t_{\mathrm{zero}})\,y$")
     # reversed time: w(t) = -(a/b) k'(tau)/k with tau = t_end - t
-    tau = sp.Symbol("tau", real=True)
     k = sp.Function("k")(tau)
     w = -a / b * k.diff(tau) / k
     # dw/dt = -dw/dtau
     lhs = -a * w.diff(tau) + b * w**2
     check_zero(lhs - a**2 / b * k.diff(tau, 2) / k,
-               "reversed time: w=-(a/b)k'/k gives the same linear equation")
-    check_zero(sp.sqrt(c * T_s / b) - V_s, "quasi-static velocity sqrt(F/b) = V_s sqrt(x)")
-    register("ramp.scaling", "Airy scaling of a ramp",
-             r"x=\frac{t-t_\mathrm{zero}}{T_s},\; T_s=\left(\frac{a^2}{b c}\right)^{1/3},\;"
-             r"V_s=\frac{a}{b T_s}:\quad Y''=xY,\; w=V_s\frac{Y'}{Y},\; z=z_0+\frac{a}{b}\ln\frac{Y}{Y_0}",
-             "(9), (15)-(17), (30)-(32)")
+               r"reversed time $\tau=t_{\mathrm{end}}-t$: $w=-\frac{a}{b}\frac{k'(\tau)}{k}$ gives "
+               r"$a\dot w+bw^2=\frac{a^2}{b}\frac{k''}{k}$")
+    check_zero(sp.sqrt(c * T_s / b) - V_s, r"quasi-static velocity $\sqrt{F/b}=V_s\sqrt{x}$ at $x=1$")
+    register("ramp.airy", "Airy's equation in the ramp's own scales", paper="(9), (12), (28)-(30)",
+             ode=(linear,), solution=(airy, sp.Eq(sp.Function("w")(tau), w)), bare=(t,),
+             constants=((T_s_sym, T_s), (V_s_sym, V_s), (x, x_of_t)),
+             symbols=((c, "the magnitude of the ramp's force rate (N/s): $c_{\\mathrm{up}}$ or $c_{\\mathrm{down}}$"),
+                      (tz, "the time at which the ramp's force passes through zero ($t_0$ for segment 1, "
+                           "the paper's $\\alpha=t_4$ for segment 4)"),
+                      (x, "the Airy variable (dimensionless), $x\\ge0$ on every ramp"),
+                      (T_s_sym, "the ramp's time scale (s)"), (V_s_sym, "its velocity scale (m/s)"),
+                      (Y(x), "the auxiliary function in $x$; its solutions are spanned by $\\mathrm{Ai}$ and "
+                             "$\\mathrm{Bi}$"),
+                      (sp.Function("k")(tau), "the auxiliary function of a falling ramp, the paper's $k$"),
+                      (tau, "reversed time on a falling ramp, $\\tau=t_4-t$, so that its force "
+                            "$c_{\\mathrm{down}}(t_4-t)=c_{\\mathrm{down}}\\tau$ grows with $\\tau$ as on a "
+                            "rising ramp; $k(\\tau)$ is then the paper's $k$ of Sec. 3.4")),
+             substituted=r"$y(t)=Y(x(t))$ into the linear equation, with $Y''$ replaced by $xY$; "
+                         r"$w=-\frac{a}{b}k'(\tau)/k$ into $a\dot w+bw^2$ with $\mathrm{d}/\mathrm{d}t=-\mathrm{d}/\mathrm{d}\tau$.",
+             note=r"A falling ramp is a rising ramp run backwards: both are $Y''=xY$ in their own $x$.")
     return T_s, V_s
 
 
+@supports("ramp.state")
 def ramp_state_in_y() -> dict[str, sp.Expr]:
     """Eqs. (15)-(17): velocity, acceleration and depth of a ramp in terms of Y(x).
 
     Checked by substitution: z' = w and a w' + b w^2 = F with Y'' = x Y.
     """
     T_s, V_s = airy_scales()
+    scales = {T_s_sym: T_s, V_s_sym: V_s}
     Yx = Y(x)
     z0 = sp.Symbol("z_0", real=True)
-    w = V_s * Yx.diff(x) / Yx
+    w = V_s_sym * Yx.diff(x) / Yx
     z = z0 + a / b * sp.log(Yx)
-    F = c * T_s * x
-    wdot = (w.diff(x) / T_s).subs(Yx.diff(x, 2), x * Yx)
-    check_zero(z.diff(x) / T_s - w, "ramp depth: dz/dt = w")
-    check_zero(a * wdot + b * w**2 - F, "ramp velocity solves a w' + b w^2 = c (t - t_zero)")
-    return {"w": w, "z": z, "wdot": wdot, "F": F}
+    F = c * T_s_sym * x
+    wdot = (w.diff(x) / T_s_sym).subs(Yx.diff(x, 2), x * Yx)
+    check_zero((z.diff(x) / T_s_sym - w).subs(scales), r"ramp depth: $\dot z=w$ ($\mathrm{d}/\mathrm{d}t=T_s^{-1}\mathrm{d}/\mathrm{d}x$)")
+    check_zero((a * wdot + b * w**2 - F).subs(scales), r"ramp velocity solves $a\dot w+bw^2=c\,(t-t_{\mathrm{zero}})$ when $Y''=xY$")
+    wsym, zsym = sp.symbols("w z", real=True)
+    register("ramp.state", "A ramp's state from its Airy solution", paper="(15)-(17), (30)-(32)",
+             solution=((wsym, w), (zsym, z), (sp.Symbol("F"), F)),
+             symbols=((z0, "the depth at which $Y=1$ (m)"),),
+             substituted=r"the forms of $w$ and $z$ into $\dot z=w$ and $a\dot w+bw^2=F$, with $Y''=xY$.")
+    return {k: v.subs(scales) for k, v in (("w", w), ("z", z), ("wdot", wdot), ("F", F))}
 
 
 # --------------------------------------------------------------------------- 3.
+@supports("ramp.recurrence")
 def taylor_recurrence() -> sp.Expr:
     """Taylor series of Y'' = x Y about x0: (n+2)(n+1) c_{n+2} = x0 c_n + c_{n-1}.
 
@@ -129,10 +170,18 @@ def taylor_recurrence() -> sp.Expr:
         coeff = residual.coeff(h, m)
         sol = sp.solve(coeff, cs[m + 2])[0]
         expected = rec.subs({n: m, cn: cs[m], cnm1: cs[m - 1] if m >= 1 else 0})
-        check_zero(sol - expected, f"Taylor recurrence of Y''=xY at order h^{m}")
-    register("ramp.recurrence", "Taylor coefficients of Airy's equation about any x0",
-             r"Y=\sum_n c_n (x-x_0)^n,\quad (n+2)(n+1)\,c_{n+2}=x_0 c_n+c_{n-1}", "(10)-(11)",
-             "For x0 >= 0 and c0, c1 >= 0 every coefficient is >= 0: no cancellation for x >= x0.")
+        check_zero(sol - expected, f"Taylor recurrence of $Y''=xY$ at order $h^{{{m}}}$")
+    kk = sp.Symbol("k", integer=True, nonnegative=True)
+    register("ramp.recurrence", "Taylor coefficients of Airy's equation about any point", paper="(10)-(11)",
+             ode=(sp.Eq(Y(x).diff(x, 2), x * Y(x)),),
+             solution=((Y(x), sp.Sum(sp.Indexed("c", kk) * h**kk, (kk, 0, sp.oo))),
+                       (sp.Symbol("c_np2"), rec)),
+             symbols=((x0, "the expansion point"), (h, "$x-x_0$"), ((cn, cnm1), "the coefficients of $h^n$, $h^{n-1}$"),
+                      (n, "the order, $n\\ge0$ ($c_{-1}=0$)")),
+             substituted=f"a series of {N} terms with unknown coefficients into $Y''-xY$, each power of $h$ "
+                         "solved for its highest coefficient.",
+             note=r"For $x_0\ge0$ and $c_0,c_1\ge0$ every coefficient is $\ge0$: no cancellation for $x\ge x_0$. "
+                  r"The paper uses $x_0=0$ only, and four terms (eqs. 10, 11).")
     return rec
 
 
@@ -185,6 +234,21 @@ def maclaurin_terms(edge: int = X_SWITCH) -> int:
     raise DerivationError("no Maclaurin length meets the bound")
 
 
+def maclaurin_general_terms(K: int) -> tuple[sp.Sum, sp.Sum]:
+    """f and g truncated after K terms, as sums of their general term (the form the audit prints)."""
+    k, j = sp.symbols("k j", integer=True, nonnegative=True)
+    f = sp.Sum(x ** (3 * k) / sp.Product(sp.Mul(3 * j - 1, 3 * j, evaluate=False), (j, 1, k)), (k, 0, K - 1))
+    g = sp.Sum(x ** (3 * k + 1) / sp.Product(3 * j * (3 * j + 1), (j, 1, k)), (k, 0, K - 1))
+    return f, g
+
+
+def _sum_terms(series: sp.Sum) -> sp.Expr:
+    """A finite Sum term by term, each Product evaluated: the polynomial the Sum stands for."""
+    term, (k, lo, hi) = series.function, series.limits[0]
+    return sp.Add(*[term.subs(k, kk).doit() for kk in range(int(lo), int(hi) + 1)])
+
+
+@supports("ramp.maclaurin")
 def maclaurin_pair() -> dict[str, sp.Expr]:
     """The series pair f, g truncated at :func:`maclaurin_terms`, with f-1 and g'-1.
 
@@ -197,25 +261,43 @@ def maclaurin_pair() -> dict[str, sp.Expr]:
     fk, gk = maclaurin_coefficients(K)
     f = sum(sp.Rational(q.numerator, q.denominator) * x ** (3 * k) for k, q in enumerate(fk))
     g = sum(sp.Rational(q.numerator, q.denominator) * x ** (3 * k + 1) for k, q in enumerate(gk))
+    f_sum, g_sum = maclaurin_general_terms(K)
+    check_zero(_sum_terms(f_sum) - f, f"the printed general term of $f$ gives its {K} coefficients")
+    check_zero(_sum_terms(g_sum) - g, f"the printed general term of $g$ gives its {K} coefficients")
     top_f = sp.Rational(fk[-1].numerator, fk[-1].denominator) * x ** (3 * K - 2)
     top_g = sp.Rational(gk[-1].numerator, gk[-1].denominator) * x ** (3 * K - 1)
-    check_zero(sp.expand(f.diff(x, 2) - x * f + top_f), "truncated f solves Y''=xY but for its top term")
-    check_zero(sp.expand(g.diff(x, 2) - x * g + top_g), "truncated g solves Y''=xY but for its top term")
+    check_zero(f.diff(x, 2) - x * f + top_f, "truncated $f$ solves $Y''=xY$ but for its top term")
+    check_zero(g.diff(x, 2) - x * g + top_g, "truncated $g$ solves $Y''=xY$ but for its top term")
     check_zero(f.subs(x, 0) - 1 + f.diff(x).subs(x, 0) + g.subs(x, 0) + g.diff(x).subs(x, 0) - 1,
-               "f(0)=1, f'(0)=0, g(0)=0, g'(0)=1")
+               "$f(0)=1$, $f'(0)=0$, $g(0)=0$, $g'(0)=1$")
     # Wronskian of the exact pair is 1; truncation leaves only terms of order x^(3K-1) and up
     wr = sp.Poly(sp.expand(f * g.diff(x) - g * f.diff(x) - 1), x)
-    if min(m[0] for m in wr.monoms()) < 3 * K - 1:
-        raise DerivationError("Wronskian of the Maclaurin pair is not 1 to the truncation order")
-    register("ramp.maclaurin", f"Maclaurin pair ({K} terms each)",
-             r"f=\sum_{k=0}^{%d}\frac{x^{3k}}{\prod_{j=1}^{k}(3j-1)3j},\quad "
-             r"g=\sum_{k=0}^{%d}\frac{x^{3k+1}}{\prod_{j=1}^{k}3j(3j+1)},\quad fg'-gf'=1" % (K - 1, K - 1),
-             "(10)-(11)",
-             f"All terms positive for x >= 0. Proven relative truncation bound at x <= {X_SWITCH}: "
-             r"$2^{-56}$ for $f, f', g, g'$ (tail of a positive series with decreasing term ratio).")
+    check_zero(sum((cf * x**m[0] for m, cf in zip(wr.monoms(), wr.coeffs()) if m[0] < 3 * K - 1), sp.S(0)),
+               f"Wronskian $fg'-gf'=1$ up to the truncation order $x^{{{3 * K - 1}}}$")
+    for edge in (X_SWITCH, X_SHORT):
+        n = maclaurin_terms(edge)
+        fe, ge = maclaurin_coefficients(n)
+        for name, cs, p0, der in (("f", fe, 0, False), ("f'", fe, 0, True), ("g", ge, 1, False), ("g'", ge, 1, True)):
+            check_bound(_tail_bound(cs, p0, Fraction(edge), der), TRUNCATION_BOUND,
+                        f"relative tail of ${name}$ after {n} terms at $x={edge}$ (proven bound)")
+    fx, gx = sp.Function("f")(x), sp.Function("g")(x)
+    register("ramp.maclaurin", f"The Maclaurin pair ({K} terms each)", paper="(10)-(11)",
+             ode=(sp.Eq(Y(x).diff(x, 2), x * Y(x)),),
+             conditions=((fx.subs(x, 0), 1), (fx.diff(x).subs(x, 0), 0), (gx.subs(x, 0), 0),
+                         (gx.diff(x).subs(x, 0), 1)),
+             solution=((fx, f_sum), (gx, g_sum), (fx * gx.diff(x) - gx * fx.diff(x), 1)),
+             symbols=(((fx, gx), "the solutions of Airy's equation with unit initial values: every Airy "
+                           "solution is $A f+B g$"),),
+             substituted="each truncated series into $Y''-xY$ (only its top term remains), the initial values, "
+                         "and the product $fg'-gf'$.",
+             note=f"All terms are positive for $x\\ge0$. The tail of a positive series whose term ratio decreases "
+                  f"is at most its first omitted term over one minus that ratio: below $2^{{-56}}$ relative for "
+                  f"$f,f',g,g'$ at $x\\le{X_SWITCH}$ with {K} terms, and at $x\\le{X_SHORT}$ with "
+                  f"{maclaurin_terms(X_SHORT)} terms.")
     return {"f": f, "fp": f.diff(x), "g": g, "gp": g.diff(x), "fm1": f - 1, "gpm1": g.diff(x) - 1, "K": K}
 
 
+@supports("ramp.paper_series")
 def paper_four_term() -> dict[str, sp.Expr]:
     """Eqs. (10)-(11) as printed: four terms in (t - t0) with sigma = b c/a^2.
 
@@ -230,12 +312,23 @@ def paper_four_term() -> dict[str, sp.Expr]:
     f4 = sum(sp.Rational(q.numerator, q.denominator) * x ** (3 * k) for k, q in enumerate(fk))
     g4 = sum(sp.Rational(q.numerator, q.denominator) * x ** (3 * k + 1) for k, q in enumerate(gk))
     r = s ** sp.Rational(1, 3)
-    check_zero(sp.expand(f4.subs(x, r * tt) - y0), "paper eq. (10) is f truncated after four terms")
-    check_zero(sp.expand(g4.subs(x, r * tt) / r - y1), "paper eq. (11) is g/sigma^(1/3) truncated after four terms")
+    check_zero(f4.subs(x, r * tt) - y0, r"paper eq. (10) is $f(\sigma^{1/3}s)$ truncated after four terms")
+    check_zero(g4.subs(x, r * tt) / r - y1, r"paper eq. (11) is $g(\sigma^{1/3}s)/\sigma^{1/3}$ truncated after four terms")
+    y0s, y1s = sp.Function("y_0")(tt), sp.Function("y_1")(tt)
+    register("ramp.paper_series", "The paper's four-term series", paper="(10)-(12)",
+             solution=((y0s, y0), (y1s, y1)), bare=(tt,),
+             symbols=((s, "$b\\,c/a^2$ of the ramp, $\\sigma_1=b\\,c_{\\max}/a^2$ (eq. 12) on the way up, "
+                          "$\\sigma_4=b\\,c_{\\min}/a^2$ (Sec. 3.4) on the way down; $c_{\\max}$, $c_{\\min}$ are "
+                          "the paper's rates, $c_{\\max}=c_{\\mathrm{up}}$ and $c_{\\min}=-c_{\\mathrm{down}}$"),
+                      (tt, "time since the ramp started, the paper's $t-t_0$ (s)")),
+             substituted=r"$x=\sigma^{1/3}s$ into the first four terms of $f$ and $g$.",
+             note=r"So the paper's $y_0$, $y_1$ are $f$ and $g/\sigma^{1/3}$ cut after four terms; erratum 9 gives "
+                  r"the cost of the cut.")
     return {"y0": y0, "y1": y1, "y0p": y0.diff(tt), "y1p": y1.diff(tt), "sigma": s, "s": tt}
 
 
 # --------------------------------------------------------------------------- asymptotics
+@supports("ramp.asymptotic")
 def asymptotic_ode(sign: int) -> sp.Expr:
     """With Y = x^(-1/4) exp(sign*xi) S(xi), xi = 2/3 x^(3/2): S'' + 2 sign S' + 5/(36 xi^2) S = 0."""
     S = sp.Function("S")
@@ -248,10 +341,21 @@ def asymptotic_ode(sign: int) -> sp.Expr:
     res = res.subs(xx, (sp.Rational(3, 2) * xi) ** sp.Rational(2, 3))
     res = sp.simplify(res.doit())
     expected = sp.Function("S")(xi).diff(xi, 2) + 2 * sign * S(xi).diff(xi) + sp.Rational(5, 36) / xi**2 * S(xi)
-    check_zero(sp.simplify(res - expected), f"Airy WKB substitution, sign {sign:+d}")
+    check_zero(res - expected, f"$Y=x^{{-1/4}}e^{{{'+' if sign > 0 else '-'}\\xi}}S(\\xi)$ in $Y''-xY$ leaves the "
+               "equation of $S$", how=sp.simplify)
     return expected
 
 
+U_K = sp.Indexed("u", sp.Symbol("k", integer=True, nonnegative=True))
+
+
+def asymptotic_recurrence(sign: int) -> sp.Expr:
+    """u_{k+1} of S = sum u_k xi^(-k) in terms of u_k (k symbolic)."""
+    k = U_K.indices[0]
+    return (k * (k + 1) + sp.Rational(5, 36)) * U_K / (2 * sign * (k + 1))
+
+
+@supports("ramp.asymptotic")
 def asymptotic_coefficients(sign: int, K: int) -> list[sp.Rational]:
     """u_k of S = sum u_k xi^(-k): matching xi^(-k-2) gives 2 sign (k+1) u_{k+1} = (k(k+1)+5/36) u_k."""
     ode = asymptotic_ode(sign)
@@ -266,8 +370,9 @@ def asymptotic_coefficients(sign: int, K: int) -> list[sp.Rational]:
         eq = expr.coeff(xi, K + 1 - k)
         eq = eq.subs({us[j]: coeffs[j] for j in range(k + 1)})
         sol = sp.solve(eq, us[k + 1])[0]
-        expected = (k * (k + 1) + sp.Rational(5, 36)) * coeffs[k] / (2 * sign * (k + 1))
-        check_zero(sol - expected, f"asymptotic coefficient u_{k + 1}, sign {sign:+d}")
+        expected = asymptotic_recurrence(sign).subs(U_K, coeffs[k]).subs(U_K.indices[0], k)
+        check_zero(sol - expected, f"asymptotic coefficient $u_{{{k + 1}}}$ of $S_{'+' if sign > 0 else '-'}$ "
+                                   "by the recurrence")
         coeffs.append(sol)
     return coeffs
 
@@ -290,6 +395,14 @@ def asymptotic_terms() -> int:
     raise DerivationError("asymptotic series does not reach the bound at X_SWITCH")
 
 
+#: Prefactors of the asymptotic forms (DLMF 9.7.5-9.7.6): Y = P(x) S(xi), Y' = P'(x) T(xi), by sign of exp(+-xi).
+def asymptotic_prefactors(sign: int) -> tuple[sp.Expr, sp.Expr]:
+    xi_x = sp.Rational(2, 3) * x ** sp.Rational(3, 2)
+    norm = 1 / sp.sqrt(sp.pi) if sign > 0 else 1 / (2 * sp.sqrt(sp.pi))
+    return norm * sp.exp(sign * xi_x) / x ** sp.Rational(1, 4), sign * norm * sp.exp(sign * xi_x) * x ** sp.Rational(1, 4)
+
+
+@supports("ramp.asymptotic")
 def asymptotic_airy() -> dict[str, sp.Expr]:
     """Scaled Ai, Ai', Bi, Bi' for large x as polynomials in zeta = 1/xi.
 
@@ -314,33 +427,115 @@ def asymptotic_airy() -> dict[str, sp.Expr]:
         dY = Yexpr.diff(xx) / (xx ** sp.Rational(1, 4) * sp.exp(sign * xi_x))
         Tfun = (Sfun(xi) + sign * Sfun(xi).diff(xi) - sign * Sfun(xi) / (6 * xi))
         dY_xi = dY.subs(xx, (sp.Rational(3, 2) * xi) ** sp.Rational(2, 3))
-        check_zero(sp.simplify(dY_xi.doit() - sign * Tfun),
-                   f"derivative of the WKB ansatz, sign {sign:+d}")
+        check_zero(dY_xi.doit() - sign * Tfun, f"derivative of the ansatz: $Y'$ in terms of $T_{'+' if sign > 0 else '-'}$",
+                   how=sp.simplify)
         # the gap to the quasi-static slope, sqrt(x) Y - sign Y', is x^(1/4) e^(sign xi) (S - T):
         # written term by term (each coefficient one rational) so that it never cancels
         G = sp.expand(sign * (S / (6 * xi) - S.diff(xi)))
-        check_zero(G - (S - T), f"gap series S - T, sign {sign:+d}")
+        check_zero(G - (S - T), f"gap series $S-T$ term by term, $S_{'+' if sign > 0 else '-'}$")
         out[f"S_{name}"] = sp.expand(S.subs(xi, 1 / zeta))
         out[f"T_{name}"] = sp.expand(T.subs(xi, 1 / zeta))
         out[f"G_{name}"] = sp.expand(G.subs(xi, 1 / zeta))
     out["K"] = K
     out["zeta"] = zeta
-    register("ramp.asymptotic", f"Asymptotic Ai, Bi ({K} terms) for x > {X_SWITCH}",
-             r"\mathrm{Bi}(x)=\frac{e^{\xi}}{\sqrt{\pi}x^{1/4}}\sum_k \frac{u_k}{\xi^k},\;"
-             r"\mathrm{Ai}(x)=\frac{e^{-\xi}}{2\sqrt{\pi}x^{1/4}}\sum_k \frac{(-1)^k u_k}{\xi^k},\;"
-             r"u_{k+1}=\frac{(k+\frac16)(k+\frac56)}{2(k+1)}u_k",
-             "", "Not in the paper: needed for ramps longer than about 11 Airy time scales, where the series "
-                 "would overflow. Exponents are carried separately (scaled functions).")
+    asymptotic_oracle_check(out)
+    S, T = sp.Function("S_+"), sp.Function("T_+")
+    kk = U_K.indices[0]
+    Pb, Pbp = asymptotic_prefactors(1)
+    Pa, Pap = asymptotic_prefactors(-1)
+    register("ramp.asymptotic", f"Asymptotic Ai and Bi ({K} terms) beyond $x={X_SWITCH}$",
+             ode=(sp.Eq(asymptotic_ode(1), 0),),
+             solution=((sp.airybi(x), Pb * S(xi)), (sp.airybiprime(x), Pbp * T(xi)),
+                       (S(xi), sp.Sum(U_K / xi**kk, (kk, 0, K))),
+                       (T(xi), S(xi) + S(xi).diff(xi) - S(xi) / (6 * xi)),
+                       (sp.Indexed("u", kk + 1), asymptotic_recurrence(1)), (sp.Indexed("u", 0), 1),
+                       (sp.airyai(x), Pa * sp.Function("S_-")(xi)), (sp.airyaiprime(x), Pap * sp.Function("T_-")(xi))),
+             symbols=((xi, "$\\tfrac23x^{3/2}$"), (kk, "the index of the series"),
+                      (sp.Function("S")(xi), "the factor of the ansatz $Y=x^{-1/4}e^{\\xi}S(\\xi)$; its series is $S_+$"),
+                      ((sp.Function("S_-")(xi), sp.Function("T_-")(xi)), "the same for $\\mathrm{Ai}$, with $u_k$ "
+                                                                          "replaced by $(-1)^ku_k$"),
+                      (S(xi), "the slowly varying factor of $Y=x^{-1/4}e^{\\xi}S$; "
+                                                          "$S_-$, $T_-$ are the same with $u_k$ replaced by "
+                                                          "$(-1)^ku_k$ (the sign of $\\xi$ reversed)")),
+             substituted="$Y=x^{-1/4}e^{\\pm\\xi}S(\\xi)$ into Airy's equation; the series of $S$ into the "
+                         "equation of $S$, one power of $\\xi$ at a time; the sums against mpmath's Airy functions.",
+             note=f"Not in the paper: beyond $x={X_SWITCH}$ the series would overflow, so hugtot evaluates the "
+                  "scaled functions ($e^{\\mp\\xi}$ removed) and carries the exponents separately. Normalisation "
+                  "as DLMF 9.7.5; the oracle check confirms it.")
     return out
 
 
+@supports("ramp.asymptotic")
+def asymptotic_oracle_check(series: dict) -> None:
+    """The truncated sums with their prefactors against mpmath's Ai, Ai', Bi, Bi' at 30 digits."""
+    zeta = series["zeta"]
+    parts = []
+    for sign, name, fn, fnp in ((1, "bi", mpmath.airybi, lambda v: mpmath.airybi(v, 1)),
+                                (-1, "ai", mpmath.airyai, lambda v: mpmath.airyai(v, 1))):
+        P, Pp = asymptotic_prefactors(sign)
+        xi_x = sp.Rational(2, 3) * x ** sp.Rational(3, 2)
+        val = sp.lambdify(x, P * series[f"S_{name}"].subs(zeta, 1 / xi_x), "mpmath")
+        der = sp.lambdify(x, Pp * series[f"T_{name}"].subs(zeta, 1 / xi_x), "mpmath")
+        parts.append((val, fn))
+        parts.append((der, fnp))
+    pts = [{x: mpmath.mpf(v)} for v in (X_SWITCH, 16, 40)]
+    check_numeric(lambda p: max(abs(mine(p[x]) / ref(p[x]) - 1) for mine, ref in parts), pts,
+                  r"asymptotic $\mathrm{Ai},\mathrm{Ai}',\mathrm{Bi},\mathrm{Bi}'$ against mpmath "
+                  f"(relative, $x\\ge{X_SWITCH}$)", tol=float(TRUNCATION_BOUND))
+
+
+c1_sym, c2_sym = sp.symbols("c_1 c_2", positive=True)
+#: Ai(0) and -Ai'(0) in closed form (DLMF 9.2.3-9.2.4).
+AIRY_C1 = 1 / (sp.cbrt(9) * sp.gamma(sp.Rational(2, 3)))
+AIRY_C2 = 1 / (sp.cbrt(3) * sp.gamma(sp.Rational(1, 3)))
+
+
+def fg_in_airy():
+    """f = (Bi/sqrt3 + Ai)/(2 c1), g = (Bi/sqrt3 - Ai)/(2 c2): the pair with unit initial values."""
+    s3 = sp.sqrt(3)
+    return ((sp.airybi(x) / s3 + sp.airyai(x)) / (2 * c1_sym), (sp.airybi(x) / s3 - sp.airyai(x)) / (2 * c2_sym))
+
+
+@supports("ramp.kernels")
 def airy_constants() -> dict[str, mpmath.mpf]:
-    """Ai(0), -Ai'(0) and the combinations f = (Bi/sqrt3 + Ai)/(2 c1), g = (Bi/sqrt3 - Ai)/(2 c2)."""
+    """Ai(0), -Ai'(0) and the combinations f = (Bi/sqrt3 + Ai)/(2 c1), g = (Bi/sqrt3 - Ai)/(2 c2).
+
+    Checked at 40 digits against mpmath, and f, g against the Maclaurin pair at 30 digits.
+    """
     with mpmath.workdps(40):
         c1 = mpmath.mpf(1) / (mpmath.cbrt(9) * mpmath.gamma(mpmath.mpf(2) / 3))
         c2 = mpmath.mpf(1) / (mpmath.cbrt(3) * mpmath.gamma(mpmath.mpf(1) / 3))
-        if abs(c1 - mpmath.airyai(0)) > mpmath.mpf(10) ** -38 or abs(c2 + mpmath.airyai(0, 1)) > mpmath.mpf(10) ** -38:
-            raise DerivationError("Airy constants disagree with mpmath")
+        r = abs(c1 - mpmath.airyai(0)) + abs(c2 + mpmath.airyai(0, 1))
+    check_bound(r, 1e-38, r"$c_1=\mathrm{Ai}(0)$, $c_2=-\mathrm{Ai}'(0)$ in closed form against mpmath (40 digits)")
+    f_airy, g_airy = (sp.lambdify(x, e.subs({c1_sym: AIRY_C1, c2_sym: AIRY_C2}), "mpmath") for e in fg_in_airy())
+    K = maclaurin_terms()
+    fk, gk = maclaurin_coefficients(K)
+
+    def res(pt):
+        X = pt[x]
+        fs = sum(mpmath.mpf(q.numerator) / q.denominator * X ** (3 * k) for k, q in enumerate(fk))
+        gs = sum(mpmath.mpf(q.numerator) / q.denominator * X ** (3 * k + 1) for k, q in enumerate(gk))
+        return abs(f_airy(X) / fs - 1) + abs(g_airy(X) / gs - 1)
+
+    check_numeric(res, [{x: mpmath.mpf(v)} for v in ("0.5", "2", "5")],
+                  r"$f,g$ from $\mathrm{Ai},\mathrm{Bi}$ equal the Maclaurin pair (relative, 30 digits)", tol=1e-25)
+    fx, gx = sp.Function("f")(x), sp.Function("g")(x)
+    fa, ga = fg_in_airy()
+    xj = sp.Symbol("x_j", nonnegative=True)
+    register("ramp.kernels", "How the kernels are evaluated to machine precision",
+             solution=((fx, fa), (gx, ga), (c1_sym, sp.Subs(sp.airyai(x), x, 0)), (c1_sym, AIRY_C1),
+                       (c2_sym, -sp.Subs(sp.airyaiprime(x), x, 0)),
+                       (c2_sym, AIRY_C2)),
+             symbols=((xj, f"an anchor, $x_j=j/{ANCHOR_STEP.denominator}$ for $0\\le x_j\\le{X_SWITCH}$"),),
+             substituted=r"the closed forms of $c_1$, $c_2$ and the combinations of $\mathrm{Ai}$, $\mathrm{Bi}$ "
+                         r"against mpmath and the Maclaurin pair; the tails of the anchor series by a majorant.",
+             note=f"For $x\\le{X_SHORT}$: {maclaurin_terms(X_SHORT)} terms of the Maclaurin pair; for "
+                  f"$x\\le{X_SWITCH}$: {maclaurin_terms()} terms; beyond, the asymptotic expansions "
+                  f"({asymptotic_terms()} terms). $\\mathrm{{Ai}}$, needed to sample the falling ramp in its stable "
+                  f"direction, is recessive, so no positive series gives it: Taylor series of Airy's equation about "
+                  f"anchors $x_j$ every ${float(ANCHOR_STEP)}$ ($|x-x_j|\\le{float(ANCHOR_STEP) / 2}$, "
+                  f"{anchor_taylor_terms()} terms, anchor values from mpmath at 40 digits). Every range meets "
+                  f"$2^{{-56}}$ relative.")
     return {"c1": c1, "c2": c2}
 
 
@@ -361,6 +556,7 @@ def airy_anchors() -> list[tuple[mpmath.mpf, mpmath.mpf, mpmath.mpf]]:
 
 
 @functools.lru_cache(maxsize=None)
+@supports("ramp.kernels")
 def anchor_taylor_terms() -> int:
     """Terms of the Taylor series about an anchor for |h| <= ANCHOR_STEP/2, by a majorant bound.
 
@@ -384,10 +580,23 @@ def anchor_taylor_terms() -> int:
                     break
             else:
                 raise DerivationError("anchor Taylor series too long")
+        rel = max(sum(C_n * H**n * (1 + n / H) for n, C_n in enumerate(_majorant(xj, ai, aip)) if n >= worst)
+                  / mpmath.airyai(xj + H) for xj, ai, aip in airy_anchors())
+    check_bound(rel, TRUNCATION_BOUND, f"tail of the Taylor series of $\\mathrm{{Ai}}$ about its anchors after {worst} "
+                                       f"terms, $|x-x_j|\\le{float(H)}$, relative (majorant bound)")
     return worst
 
 
+def _majorant(xj, ai, aip, n_max: int = 80) -> list:
+    """C_n >= |c_n| of the Taylor series of Ai about x_j: the recurrence with absolute values."""
+    C = [abs(ai), abs(aip)]
+    for n in range(0, n_max - 2):
+        C.append((xj * C[n] + (C[n - 1] if n >= 1 else 0)) / ((n + 1) * (n + 2)))
+    return C
+
+
 # --------------------------------------------------------------------------- 4.
+@supports("ramp.rest")
 def ramp_from_rest() -> dict[str, sp.Expr]:
     """Segment 1 (eqs. 40-45): starting at rest with F = 0 gives Y = f exactly (erratum 2).
 
@@ -398,12 +607,39 @@ def ramp_from_rest() -> dict[str, sp.Expr]:
     L = sp.Symbol("L", nonnegative=True)
     T_s, V_s = airy_scales()
     out = {"dz": a / b * (L + sp.log(F)), "w": V_s * Fp / F}
-    register("ramp.rest", "Ramp from rest (segment 1)",
-             r"Y=f(x),\; z_1=z_0+\frac{a}{b}\ln f(X_1),\; w_1=V_s\frac{f'(X_1)}{f(X_1)},\;"
-             r"X_1=\frac{t_1-t_0}{T_s}", "(40)-(45)")
+    # the constants of Y = A f + B g from the state at t0: Y(0) = 1 (z = z0 + (a/b) ln Y), Y'(0) = 0 (w = 0)
+    fk, gk = maclaurin_coefficients(4)
+    f4 = sum(sp.Rational(q.numerator, q.denominator) * x ** (3 * k) for k, q in enumerate(fk))
+    g4 = sum(sp.Rational(q.numerator, q.denominator) * x ** (3 * k + 1) for k, q in enumerate(gk))
+    A, B = sp.symbols("A B", real=True)
+    Yx = A * f4 + B * g4
+    const = sp.solve([Yx.subs(x, 0) - 1, Yx.diff(x).subs(x, 0)], [A, B], dict=True)[0]
+    check_zero(const[A] - 1, r"from rest: $Y(0)=1$, $Y'(0)=0$ give $A=1$ (the paper's $a_0=1$)")
+    check_zero(const[B], r"from rest: $Y(0)=1$, $Y'(0)=0$ give $B=0$ (the paper's $a_1=0$)")
+    Wf, t0, t1, z0, z1, w1 = sp.Function("w")(t), *sp.symbols("t0 t1 z0 z1 w1", real=True)
+    Xu = sp.Symbol("X_u", positive=True)
+    fX, fx = sp.Function("f")(Xu), sp.Function("f")(x)
+    shown = {F: fX, Fp: fX.diff(Xu), L: 0, V_s: V_u}
+    register("ramp.rest", "Segment 1: the rising ramp from rest", paper="(7), (40)-(45)",
+             ode=(heave_ode(Wf, t, c_up * (t - t0)),), bare=(t,),
+             conditions=((Wf.subs(t, t0), 0), (sp.Function("z")(t0), z0)),
+             solution=((sp.Function("Y")(x), fx), (x, (t - t0) / T_u), (z1 - z0, out["dz"].subs(shown)),
+                       (w1, out["w"].subs(shown)), (Xu, f_max / (c_up * T_u))),
+             constants=((A, const[A]), (B, const[B])),
+             symbols=((t0, "the start of the move (s)"), (z0, "the start depth (m)"),
+                      (c_up, "the rate at which the buoyancy force may rise (N/s)"),
+                      (f_max, "the largest net buoyancy force (N)"),
+                      (t1, "$t_0+f_{\\max}/c_{\\mathrm{up}}$, the end of the ramp (s)"),
+                      ((T_u, V_u), "the scales $T_s$, $V_s$ at $c=c_{\\mathrm{up}}$"),
+                      (Xu, "the ramp's Airy length"), ((A, B), "the constants of $Y=Af+Bg$"), ((z1, w1), "the state at $t_1$ (m, m/s)"),
+                      (L, "the exponent hugtot carries separately for $x>11$ ($f=e^{L}F$); 0 here")),
+             substituted=r"the state at $t_0$ into $Y=Af+Bg$; the closed form against a 30-digit Taylor "
+                         r"integration of the ODE at seeded vehicles.",
+             note=r"Erratum 2: the paper's ``$a_0=0$'' would make $y\equiv0$; $a_0=1$, $a_1=0$, so $y=y_0$ exactly.")
     return out
 
 
+@supports("ramp.through")
 def ramp_through() -> dict[str, sp.Expr]:
     """Segment 4 (eqs. 55-59): a falling ramp of Airy length X entered at velocity w_in.
 
@@ -427,18 +663,39 @@ def ramp_through() -> dict[str, sp.Expr]:
     L = sp.Symbol("L", nonnegative=True)
     to_syms = {fX.diff(Xs): Fpv, gX.diff(Xs): Gpv, fX: Fv, gX: Gv}
     closed_w = V_s * (Fpv + beta * Fv) / (Gpv + beta * Gv)
-    check_zero(sp.simplify(w_out.subs(to_syms) - closed_w), "ramp-through exit velocity (positive form)")
+    check_zero(w_out.subs(to_syms) - closed_w, r"exit velocity $w_4=-V_sB$ in the positive form", how=sp.simplify)
     # z4 - z3 = (a/b) ln(Y(0)/Y(X)) = -(a/b) ln(f + B g); show (f + B g)(g' + beta g) = 1
     # with the Wronskian f g' = 1 + g f' (Wronskian of Y''=xY is constant, = 1 at x = 0).
     prod = sp.expand(sp.numer(sp.together((Fv + Bsol.subs(to_syms) * Gv) * (Gpv + beta * Gv) - 1)))
-    check_zero(prod.subs(Fv * Gpv, 1 + Gv * Fpv), "ramp-through depth gain is (a/b) ln(g'(X) + beta g(X))")
-    register("ramp.through", "Ramp through to neutral buoyancy (segment 4)",
-             r"w_4=V_s\frac{f'(X)+\beta f(X)}{g'(X)+\beta g(X)},\quad "
-             r"z_4-z_3=\frac{a}{b}\ln\bigl(g'(X)+\beta g(X)\bigr),\quad \beta=\frac{w_3}{V_s}",
-             "(55)-(59)", "Only positive terms: no cancellation, and the paper's n_0 (eq. 57) never enters.")
-    return {"w": closed_w, "dz": a / b * (L + sp.log(Gpv + beta * Gv)), "beta": beta}
+    check_zero(prod.subs(Fv * Gpv, 1 + Gv * Fpv),
+               r"depth gain: $(f+Bg)(g'+\beta g)=1$ by the Wronskian, so $z_4-z_3=\frac{a}{b}\ln(g'+\beta g)$")
+    Wf, t3, t4, z3, z4, w3, w4 = sp.Function("w")(t), *sp.symbols("t3 t4 z3 z4 w3 w4", real=True)
+    shown = {Fv: fX, Fpv: fX.diff(Xs), Gv: gX, Gpv: gX.diff(Xs), L: 0, V_s: V_d}
+    register("ramp.through", "Segment 4: the falling ramp to neutral buoyancy", paper="(28)-(33), (55)-(59)",
+             ode=(heave_ode(Wf, t, c_down * (t4 - t)),), bare=(t,),
+             conditions=((Wf.subs(t, t3), w3), (sp.Function("z")(t3), z3)),
+             solution=((x, (t4 - t) / T_d), (sp.Function("Y")(x), sp.Function("f")(x) + B * sp.Function("g")(x)),
+                       (w4, closed_w.subs(shown)), (z4 - z3, out_dz(a, b, L, Gpv, beta, Gv).subs(shown)),
+                       (beta, w3 / V_d), (Xs, f_max / (c_down * T_d))),
+             constants=((B, Bsol),),
+             symbols=((c_down, "the rate at which the buoyancy force may fall (N/s)"),
+                      (t3, "the reversal of the buoyancy engine, $t_4=t_3+f_{\\max}/c_{\\mathrm{down}}$ (s)"),
+                      ((z3, w3), "the state at $t_3$"), ((t4, z4, w4), "the end of the ramp and the state there"),
+                      ((T_d, V_d), "the scales $T_s$, $V_s$ at $c=c_{\\mathrm{down}}$"),
+                      (Xs, "the falling ramp's Airy length ($x=X$ at $t_3$, $x=0$ at $t_4$)"),
+                      (beta, "the entry velocity in the ramp's velocity scale")),
+             substituted=r"the velocity at $t_3$ into $Y=f+Bg$ in reversed time (only $B/A$ matters), then "
+                         r"$fg'-gf'=1$; the closed form against a 30-digit Taylor integration at seeded vehicles.",
+             note=r"Only positive terms: nothing cancels, and the paper's arbitrary $n_0$ (eq. 57) never enters.")
+    return {"w": closed_w, "dz": out_dz(a, b, L, Gpv, beta, Gv), "beta": beta}
 
 
+def out_dz(a_, b_, L, Gp, beta, G):
+    """Depth gain of the falling ramp in its scaled kernel values: (a/b) (L + ln(G' + beta G))."""
+    return a_ / b_ * (L + sp.log(Gp + beta * G))
+
+
+@supports("ramp.general")
 def ramp_general_start() -> dict[str, sp.Expr]:
     """Constants of a ramp that starts at Airy argument x0 with velocity w0 (forward in x).
 
@@ -451,12 +708,20 @@ def ramp_general_start() -> dict[str, sp.Expr]:
     A = sp.pi * (Bip0 - beta0 * Bi0)
     B = sp.pi * (beta0 * Ai0 - Aip0)
     wr = {Bip0: (1 / sp.pi + Aip0 * Bi0) / Ai0}  # Ai Bi' - Ai' Bi = 1/pi
-    check_zero(sp.simplify((A * Ai0 + B * Bi0 - 1).subs(wr)), "general ramp start: Y(x0) = 1")
-    check_zero(sp.simplify((A * Aip0 + B * Bip0 - beta0).subs(wr)), "general ramp start: Y'(x0) = beta0")
-    register("ramp.general", "Ramp from any state (constants)",
-             r"Y=\pi\bigl[(\mathrm{Bi}'(x_0)-\beta_0\mathrm{Bi}(x_0))\mathrm{Ai}(x)"
-             r"+(\beta_0\mathrm{Ai}(x_0)-\mathrm{Ai}'(x_0))\mathrm{Bi}(x)\bigr],\;\beta_0=\frac{w_0}{V_s}",
-             "(18), (33)", "The paper sets C4 from z0 (erratum 5); the boundary is the segment's own start.")
+    check_zero((A * Ai0 + B * Bi0 - 1).subs(wr), r"general start: $Y(x_0)=1$ with $W(\mathrm{Ai},\mathrm{Bi})=1/\pi$")
+    check_zero((A * Aip0 + B * Bip0 - beta0).subs(wr), r"general start: $Y'(x_0)=\beta_0$")
+    w0 = sp.Symbol("w_0", real=True)
+    Asym, Bsym = sp.symbols("A B", real=True)
+    register("ramp.general", "A rising ramp from any moving state (replanning)", paper="(18), (33)",
+             conditions=((sp.Function("Y")(x0), 1), (sp.Function("Y")(x).diff(x).subs(x, x0), beta0)),
+             solution=((sp.Function("Y")(x), Asym * sp.airyai(x) + Bsym * sp.airybi(x)), (beta0, w0 / V_s_sym)),
+             constants=((Asym, A), (Bsym, B)),
+             symbols=((x0, "the Airy argument at which the ramp is entered"), (w0, "the entry velocity (m/s)"),
+                      ((Ai0, Aip0, Bi0, Bip0), "Airy's functions and their slopes at $x_0$")),
+             substituted=r"$Y=A\,\mathrm{Ai}+B\,\mathrm{Bi}$ into both conditions, with the Wronskian "
+                         r"$\mathrm{Ai}\,\mathrm{Bi}'-\mathrm{Ai}'\,\mathrm{Bi}=1/\pi$.",
+             note=r"$B>0$ for $\beta_0\ge0$ ($\mathrm{Ai}'<0$ on $x\ge0$): the dominant part never cancels. Erratum 5: "
+                  r"the paper sets $C_4$ from $z_0$; the boundary is the segment's own start.")
     return {"A": A, "B": B}
 
 
@@ -493,5 +758,9 @@ def ramp_oracle_checks(n: int = 4) -> None:
         beta = w_in / Vs
         return abs(zT - A_ / B_ * mpmath.log(gp + beta * g)) + abs(wT - Vs * (fp + beta * f) / (gp + beta * g))
 
-    check_numeric(rest, pts, "ramp from rest vs 30-digit Taylor integration", tol=1e-22)
-    check_numeric(through, pts, "ramp through vs 30-digit Taylor integration", tol=1e-22)
+    with supports("ramp.rest"):
+        check_numeric(rest, pts, r"$z_1$, $w_1$ against a 30-digit Taylor integration (absolute, m and m/s)",
+                      tol=1e-22)
+    with supports("ramp.through"):
+        check_numeric(through, pts, r"$z_4-z_3$, $w_4$ against a 30-digit Taylor integration (absolute, m and m/s)",
+                      tol=1e-22)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from .common import a, b, check_zero, register
+from .common import a, b, check_zero, register, supports
 
 z, w, z_d, w_d, wdot_d, d = sp.symbols("z w z_d w_d wdot_d d", real=True)
 lam, phi, D, eta = sp.symbols("lambda phi D eta", positive=True)
@@ -38,15 +38,31 @@ def closed_loop_residual(f: sp.Expr) -> sp.Expr:
     return (a * sdot - (d - gain() * sat(s / phi))).subs({a_hat: a, b_hat: b})
 
 
+@supports("smc.law")
 def smc_law() -> dict[str, sp.Expr]:
     """s (71), f (72) and K (73). Checked: with a_hat = a, b_hat = b the closed loop is a s' = d - K sat(s/phi)."""
     s = sliding_variable()
     K = gain()
     f = b_hat * w * sp.Abs(w) + a_hat * wdot_d - lam * a_hat * (w - w_d) - K * sat(s / phi)
-    check_zero(closed_loop_residual(f), "SMC closed loop: a s' = d - K sat(s/phi) with exact model")
-    register("smc.law", "Sliding mode controller",
-             r"s=(w-w_d)+\lambda(z-z_d),\; f=\hat b w|w|+\hat a\dot w_d-\lambda\hat a(w-w_d)-K\,\mathrm{sat}(s/\phi),\;"
-             r"K=\Delta_b w^2+\Delta_a|\dot w_d-\lambda(w-w_d)|+D+\eta a_{max}",
-             "(71)-(73)", r"With $\hat a=a,\hat b=b$: $a\dot s=d-K\,\mathrm{sat}(s/\phi)$, so outside the boundary "
-                          r"layer $s\dot s\le-\eta|s|$ whenever $|d|\le D$ and $a\le a_{max}$.")
+    check_zero(closed_loop_residual(f), r"with $\hat a=a$, $\hat b=b$ the plant (70) under the law (72) gives "
+                                        r"$a\dot s=d-K\operatorname{sat}(s/\phi)$")
+    ss, Ks, fs, tt = sp.Symbol("s"), sp.Symbol("K"), sp.Symbol("f"), sp.Symbol("t")
+    f_shown = b_hat * w * sp.Abs(w) + a_hat * wdot_d - lam * a_hat * (w - w_d) - Ks * sat(ss / phi)
+    check_zero(f_shown.subs(Ks, K).subs(ss, s) - f, r"the printed law with $K$ (73) and $s$ (71) substituted is the "
+                                                    r"emitted one")
+    wt = sp.Function("w")(tt)
+    register("smc.law", "The sliding mode tracking controller", paper="(70)-(73)",
+             ode=(sp.Eq(a * wt.diff(tt) + b * sp.Abs(wt) * wt, fs + d),), bare=(tt,),
+             solution=((ss, s), (fs, f_shown), (Ks, K), (a * sp.Symbol("sdot"), d - Ks * sat(ss / phi))),
+             symbols=((sp.Symbol("sdot"), "$\\mathrm{d}s/\\mathrm{d}t$"), (d, "the disturbance force (N), $|d|\\le D$"), ((z_d, w_d, wdot_d), "the desired "
+                                                                        "trajectory (m, m/s, m/s$^2$)"),
+                      (lam, "the sliding surface's slope (1/s)"), (phi, "the boundary layer (m/s)"),
+                      ((a_hat, b_hat), "the model's $a$, $b$"), (D, "the disturbance bound (N)"),
+                      (eta, "the reaching rate (m/s$^2$)"), (a_max, "the largest $a$ the model allows (kg)"),
+                      ((Delta_a, Delta_b), "the model's uncertainty in $a$ and $b$"),
+                      (sat(ss), "$y$ for $|y|\\le1$, $\\operatorname{sign}y$ otherwise")),
+             substituted=r"the law (72) into the plant (70), with $\dot s=\dot w-\dot w_d+\lambda(w-w_d)$; "
+                         r"the residual against $d-K\operatorname{sat}(s/\phi)$.",
+             note=r"Outside the boundary layer $s\dot s\le-\eta a_{\max}|s|/a\le-\eta|s|$ whenever $|d|\le D$ "
+                  r"and $a\le a_{\max}$. Here $D$ is the disturbance bound, not the distance of the move.")
     return {"s": s, "K": K, "f": f}
