@@ -2,7 +2,10 @@
 
 Each entry is confirmed (or refuted) by a computation here, not by assertion:
 a substitution that fails for the printed form and holds for the corrected
-one, and the numerical effect on the paper case (SPEC section 4).
+one, and the numerical effect on the paper case (SPEC section 4). The printed and
+the corrected forms are SymPy objects, the ones the computation used; the audit
+prints them with :func:`derivations.latex.tex`. Each confirming computation is
+recorded in the ledger (section ``errata.N``) with its value and threshold.
 """
 from __future__ import annotations
 
@@ -12,21 +15,26 @@ import functools
 import mpmath
 import sympy as sp
 
-from . import brake, hold, paper, ramp, reference
-from .common import DerivationError, a, b, f_max, f_min, is_zero, t
+from . import hold, paper, ramp, reference
+from .common import (DerivationError, a, b, f_max, f_min, is_zero, numeric_residual, record_confirmation,
+                     record_refutation, t)
+from .latex import number, tex
 
 PAPER_SUBS = {a: sp.Rational(505, 10), b: 10, f_max: sp.Rational(343, 100), f_min: -10,
               paper.c_up: sp.Rational(1715, 10000), paper.c_down: sp.Rational(1715, 10000), paper.D: 40}
+#: the paper's own rate symbols: c_max = c_up, c_min = -c_down
+c_max, c_min = sp.Symbol("c_max", positive=True), sp.Symbol("c_min", negative=True)
+t0 = sp.Symbol("t0", real=True)
 
 
 @dataclasses.dataclass
 class Erratum:
     number: int
     where: str
-    printed: str  # LaTeX
-    correct: str  # LaTeX
+    printed: tuple  # SymPy objects (Eq, (lhs, rhs) or expressions) as the paper prints them
+    correct: tuple  # the corrected forms
     confirmed: bool
-    effect: str
+    effect: str  # prose with $...$ math; every number in it computed
 
 
 def _num(expr, digits=12):
@@ -43,49 +51,68 @@ def _recipe():
     return paper.paper_recipe()
 
 
+def _rel(expr) -> float:
+    """The 30-digit relative size of a residual that should not vanish (1 if it cannot be evaluated)."""
+    worst, _ = numeric_residual(expr)
+    return 1.0 if worst is None else worst
+
+
 def e1_eq3() -> Erratum:
     """Eq. (3) prints a w'' + b (w')^2; the true solution of segment 1 does not satisfy it."""
-    y = sp.Function("y")(t)
+    y, W = sp.Function("y")(t), sp.Function("w")(t)
     w = a / b * y.diff(t) / y
-    printed = a * w.diff(t, 2) + b * w.diff(t) ** 2
-    correct = a * w.diff(t) + b * w**2
+    printed_lhs = a * W.diff(t, 2) + b * W.diff(t) ** 2
+    correct_lhs = a * W.diff(t) + b * W**2
     # For y = f(x(t)) (segment 1) the correct form equals c t exactly; the printed one does not.
     c = sp.Symbol("c", positive=True)
     T_s, _ = ramp.airy_scales(c)
     m = ramp.maclaurin_pair()
     yx = m["f"].subs(ramp.x, t / T_s)
-    val_c = sp.N((correct.subs(y, yx).doit() - c * t).subs({a: 2, b: 3, c: 1, t: sp.Rational(1, 2)}), 20)
-    val_p = sp.N((printed.subs(y, yx).doit() - c * t).subs({a: 2, b: 3, c: 1, t: sp.Rational(1, 2)}), 20)
-    ok = abs(val_c) < 1e-15 and abs(val_p) > 1e-3
-    return Erratum(1, "Eq. (3)", r"a\ddot w_d+b\dot w_d^2=c_{max}(t-t_0)", r"a\dot w_d+b w_d^2=c_{max}(t-t_0)",
-                   ok, f"none on the numbers (eq. 7 is used); printed form leaves residual {float(val_p):.3g} N "
-                       "on the true solution at a=2, b=3, c=1, t=0.5")
+    at = {a: 2, b: 3, c: 1, t: sp.Rational(1, 2)}
+    val_c = sp.N((correct_lhs.subs(W, w).doit().subs(y, yx).doit() - c * t).subs(at), 20)
+    val_p = sp.N((printed_lhs.subs(W, w).doit().subs(y, yx).doit() - c * t).subs(at), 20)
+    sec = "errata.1"
+    ok = record_confirmation(sec, r"corrected (7) on segment 1's solution at $a=2$, $b=3$, $c=1$, $t=0.5$ (N)",
+                             abs(val_c), 1e-15)
+    ok &= record_refutation(sec, r"printed (3) on the same solution (N)", abs(val_p), 1e-3)
+    rhs = c_max * (t - t0)
+    return Erratum(1, "Eq. (3)", ((printed_lhs, rhs),), ((correct_lhs, rhs),), ok,
+                   f"none on the numbers (eq. 7 is the one used); on segment 1's true solution the printed form "
+                   f"leaves ${number(val_p)}$ N at $a=2$, $b=3$, $c=1$, $t=0.5$")
 
 
 def e2_a0() -> Erratum:
     """Sec. 4.1 'a_0 = 0' makes y = a_0 y_0 + a_1 y_1 = 0 since a_1 = -(p3/p4) a_0."""
-    a0, p3, p4 = sp.symbols("a_0 p_3 p_4")
-    a1 = -p3 / p4 * a0
-    y_printed = (a0 * sp.Symbol("y0") + a1 * sp.Symbol("y1")).subs(a0, 0)
+    a0, a1, p3, p4 = sp.symbols("a_0 a_1 p_3 p_4")
+    y0, y1, y = sp.Symbol("y_0"), sp.Symbol("y_1"), sp.Symbol("y")
+    a1_expr = -p3 / p4 * a0
+    y_printed = (a0 * y0 + a1_expr * y1).subs(a0, 0)
     m = ramp.maclaurin_pair()
     p3v = m["fp"].subs(ramp.x, 0)
-    ok = y_printed == 0 and p3v == 0
-    return Erratum(2, "Sec. 4.1, eqs. (40)-(42)", r"a_0=0", r"a_0=1,\;a_1=-\frac{p_3}{p_4}a_0=0\;(p_3=\dot y_0(t_0)=0),\;y=y_0",
-                   ok, r"as printed $y\equiv0$ and $\ln|y|$ is undefined; with $a_0=1$ segment 1 is $y=y_0$ exactly")
+    sec = "errata.2"
+    ok = record_confirmation(sec, r"$y=a_0y_0+a_1y_1$ with $a_0=0$ vanishes identically", abs(float(y_printed == 0) - 1), 0)
+    ok &= record_confirmation(sec, r"$p_3=\dot y_0(t_0)=f'(0)$", abs(float(p3v)), 0)
+    return Erratum(2, "Sec. 4.1, eqs. (40)-(42)", ((a0, 0), (y, y_printed)),
+                   ((a0, 1), (a1, a1_expr.subs({a0: 1, p3: p3v})), (y, y0)), ok,
+                   r"as printed $y\equiv0$ and $\ln|y|$ is undefined; with $a_0=1$ (and $p_3=0$) segment 1 is "
+                   r"$y=y_0$ exactly")
 
 
 def e3_eq20() -> Erratum:
     """Eqs. (20), (51): the exponent's sign; as printed w = -V tanh(k(t + C1)) and w2 = -eps V."""
     w_pr, tt, C1 = hold.paper_eq20_as_printed()
-    res_zero = is_zero((a * w_pr.diff(tt) + b * w_pr**2 - f_max).rewrite(sp.exp))
     V = sp.sqrt(f_max / b)
     k = sp.sqrt(b * f_max) / a
-    ok = not res_zero and is_zero((w_pr + V * sp.tanh(k * (tt + C1))).rewrite(sp.exp))
-    return Erratum(3, "Eqs. (20), (51)",
-                   r"w_{d2}=\frac{2\sqrt{f_{max}/b}}{1+e^{+\frac{2}{a}\sqrt{bf_{max}}(t+C_1)}}-\sqrt{\frac{f_{max}}{b}}",
-                   r"w_{d2}=\sqrt{\frac{f_{max}}{b}}\tanh\Bigl(\frac{\sqrt{bf_{max}}}{a}(t+C_1)\Bigr)",
-                   ok, r"as printed $w_{d2}=-V\tanh(k(t+C_1))$, which does not solve (19), and (51) gives "
-                       r"$w_2=-\varepsilon V=-0.5857$ m/s; (21)-(23), (46), (50) agree with the corrected form")
+    res_pr = (a * w_pr.diff(tt) + b * w_pr**2 - f_max).rewrite(sp.exp)
+    sec = "errata.3"
+    ok = record_refutation(sec, r"printed (20) in $a\dot w+bw^2-f_{\max}$ (30-digit relative residual)", _rel(res_pr), 1e-10)
+    ok &= record_confirmation(sec, r"printed (20) $+\,V\tanh k(t+C_1)$ (symbolic)",
+                              0 if is_zero((w_pr + V * sp.tanh(k * (tt + C1))).rewrite(sp.exp)) else 1, 0)
+    w2_printed = float(sp.N(-paper.EPS * V.subs(PAPER_SUBS), 6))
+    W = sp.Function("w_{d2}")(tt)
+    return Erratum(3, "Eqs. (20), (51)", ((W, w_pr),), ((W, V * sp.tanh(k * (tt + C1))),), ok,
+                   rf"as printed $w_{{d2}}=-V\tanh k(t+C_1)$, which does not solve (19), and (51) gives "
+                   rf"$w_2=-\varepsilon V={w2_printed:.4f}$ m/s; (21)-(23), (46), (50) agree with the corrected form")
 
 
 def e4_sigma() -> Erratum:
@@ -108,50 +135,76 @@ def e4_sigma() -> Erratum:
     l4 = pf["y1p"].subs({pf["s"]: tau, pf["sigma"]: sig1})
     w3 = sp.sqrt(f_max / b)
     w4_pr = (-(a / b) * l3 + l1 * w3) / (l4 - (b / a) * l2 * w3)
-    ok = res_pr != 0 and res_ok == 0
-    return Erratum(4, "Sec. 3.4 (k series)", r"k_1=(t-\alpha)+\frac{\sigma_1(t-\alpha)^4}{12}+\dots,\;"
-                   r"\ddot k=a_0\ddot k_0+a_1\ddot k_1", r"k_1=(t-\alpha)+\frac{\sigma_4(t-\alpha)^4}{12}+\dots,\;"
-                   r"\ddot k=n_0\ddot k_0+n_1\ddot k_1", ok,
-                   f"with sigma_1 in k1, w4 = {float(_num(w4_pr)):.6g} m/s instead of {float(_num(rec['w4'])):.6g} m/s "
-                   "(the block also calls k0, k1 'y0, y1')")
+    sec = "errata.4"
+    ok = record_refutation(sec, r"$s^2$ coefficient of $k_1''-\sigma_4sk_1$ with $\sigma_1$ (at $\sigma_1=1$, $\sigma_4=-1$)",
+                           abs(float(res_pr.subs({s1: 1, s4: -1}))), 0)
+    ok &= record_confirmation(sec, r"the same with $\sigma_4$", abs(float(res_ok != 0)), 0)
+    K1, kdd = sp.Function("k_1")(tt), sp.Symbol("kdd")
+    n0, n1, a0, a1 = sp.symbols("n_0 n_1 a_0 a_1")
+    kd0, kd1 = sp.Symbol("kdd0"), sp.Symbol("kdd1")
+    return Erratum(4, "Sec. 3.4 (the $k$ series)", ((K1, k1_pr), (kdd, a0 * kd0 + a1 * kd1)),
+                   ((K1, k1_ok), (kdd, n0 * kd0 + n1 * kd1)), ok,
+                   rf"with $\sigma_1$ in $k_1$, $w_4={float(_num(w4_pr)):.6f}$ m/s instead of "
+                   rf"${float(_num(rec['w4'])):.6f}$ m/s; the block also calls $k_0$, $k_1$ ``$y_0$, $y_1$''. Here "
+                   r"$s=t-\alpha$")
 
 
 def e5_C4() -> Erratum:
     """Eq. (33) sets C4 from z0; eq. (62) drops a/b before ln, which leaves the arbitrary n0 in z3."""
-    n0, beta, l1, l2, z4 = sp.symbols("n_0 beta l_1 l_2 z_4", positive=True)
+    n0, beta, l1, l2, z4, z0, p1, p2, a0, a1 = sp.symbols("n_0 beta l_1 l_2 z_4 z_0 p_1 p_2 a_0 a_1", positive=True)
+    C4 = sp.Symbol("C4")
     C4_pr = z4 - sp.log(n0)
     z3_pr = a / b * sp.log(n0 * l1 + beta * n0 * l2) + C4_pr
     C4_ok = z4 - a / b * sp.log(n0)
     z3_ok = a / b * sp.log(n0 * l1 + beta * n0 * l2) + C4_ok
-    ok = not is_zero(sp.diff(z3_pr, n0)) and is_zero(sp.diff(z3_ok, n0))
-    return Erratum(5, "Eqs. (33), (62)", r"C_4=z_0-\frac{a}{b}\ln|a_0p_1+a_1p_2|;\;C_4=z_4-\ln|n_0h_1+n_1h_2|",
-                   r"C_4=z_4-\frac{a}{b}\ln|n_0h_1+n_1h_2|\;(\text{boundary at }t_4\text{, or }z_3\text{ at }t_3)", ok,
-                   r"as printed $z_3$ depends on the arbitrary $n_0$ of (57) as $(1-a/b)\ln n_0$, unbounded as "
-                   r"$\chi\to0$; with $a/b$ restored $n_0$ cancels")
+    slope = sp.simplify(n0 * sp.diff(z3_pr, n0))  # d z3 / d ln n0 as printed
+    sec = "errata.5"
+    ok = record_refutation(sec, r"$\partial z_3/\partial\ln n_0$ as printed, at the paper's $a/b$",
+                           abs(float(slope.subs(PAPER_SUBS))), 1e-12)
+    ok &= record_confirmation(sec, r"$\partial z_3/\partial n_0$ with $a/b$ restored (symbolic)",
+                              0 if is_zero(sp.diff(z3_ok, n0)) else 1, 0)
+    return Erratum(5, "Eqs. (33), (62)",
+                   ((C4, z0 - a / b * sp.log(a0 * p1 + a1 * p2)), (C4, C4_pr)),
+                   ((C4, C4_ok), (sp.Symbol("z3"), z3_ok)), ok,
+                   rf"(33) takes the boundary at $t_0$; it is at $t_4$ (or $t_3$). As printed, $z_3$ depends on the "
+                   rf"arbitrary $n_0$ of (57) as $\left({tex(slope)}\right)\ln n_0$ "
+                   rf"(${number(float(slope.subs(PAPER_SUBS)), 4)}\ln n_0$ m in the paper case), unbounded as "
+                   r"$\chi\to0$; with $a/b$ restored $n_0$ cancels. Here $h_1=1$, $h_2=0$, $n_1=\beta n_0$")
 
 
 def e6_t4() -> Erratum:
     """Sec. 4: t4 - t3 = f_min/c_min; the ramp down lasts f_max/|c_min|."""
     pr = _num(f_min / (-paper.c_down))
     ok_v = _num(f_max / paper.c_down)
-    ok = abs(float(ok_v) - 20) < 1e-12 and abs(float(pr) - 20) > 1
-    return Erratum(6, "Sec. 4, first paragraph", r"t_4-t_3=\frac{f_{min}}{c_{min}}", r"t_4-t_3=\frac{f_{max}}{|c_{min}|}",
-                   ok, f"printed gives {float(pr):.4g} s; correct {float(ok_v):.4g} s (eqs. 29, 65 use the correct one)")
+    sec = "errata.6"
+    ok = record_refutation(sec, r"printed $f_{\min}/c_{\min}$ minus the ramp's duration (s)", abs(float(pr) - float(ok_v)), 1)
+    ok &= record_confirmation(sec, r"$f_{\max}/|c_{\min}|$ minus the 20 s the paper's (29), (65) use (s)",
+                              abs(float(ok_v) - 20), 1e-12)
+    dt = sp.Symbol("t4") - sp.Symbol("t3")
+    return Erratum(6, "Sec. 4, first paragraph", ((dt, f_min / c_min),), ((dt, f_max / sp.Abs(c_min)),), ok,
+                   f"the printed form gives {float(pr):.4g} s, the ramp lasts {float(ok_v):.4g} s "
+                   "(eqs. 29 and 65 use the correct one)")
 
 
 def e7_n0() -> Erratum:
     """Eq. (57): n0's normalisation (chi ~ 0) is irrelevant: only n1/n0 enters (59)."""
     n0, beta, l1, l2 = sp.symbols("n_0 beta l_1 l_2", positive=True)
+    chi = sp.Symbol("chi", positive=True)
+    l3, l4, l5, l6 = sp.symbols("l_3 l_4 l_5 l_6")
     dz43 = a / b * sp.log((n0 * 1 + beta * n0 * 0) / (n0 * l1 + beta * n0 * l2))
-    ok = is_zero(sp.diff(dz43, n0))
-    return Erratum(7, "Eq. (57)", r"n_0=\frac{\sqrt\chi}{\sqrt{\dots}},\;\chi\approx0",
-                   r"\text{any }n_0\neq0;\;\Delta z_{43}=-\frac{a}{b}\ln|l_1+\beta l_2|", ok,
-                   r"none: $\partial\Delta z_{43}/\partial n_0=0$; as $\chi\to0$ (57) gives $n_0\to0$, harmless only "
-                   r"because it cancels")
+    sec = "errata.7"
+    ok = record_confirmation(sec, r"$\partial\Delta z_{43}/\partial n_0$ (symbolic)", 0 if is_zero(sp.diff(dz43, n0)) else 1, 0)
+    n57 = sp.sqrt(chi) / sp.sqrt(l1 * l5 + beta * l2 * l5 + beta * l1 * l6 + beta**2 * l2 * l6 - l3**2
+                                 - beta**2 * l4**2 - 2 * beta * l3 * l4)
+    return Erratum(7, "Eq. (57)", ((n0, n57),), ((sp.Symbol("dz43"), dz43),), ok,
+                   r"none: $\partial\Delta z_{43}/\partial n_0=0$, so any $n_0\neq0$ will do; as $\chi\to0$ (57) gives "
+                   r"$n_0\to0$, harmless only because it cancels")
 
 
 def e8_fmin3() -> Erratum:
-    return Erratum(8, "Eq. (67)", r"\sqrt{-bf_{min_3}}", r"\sqrt{-bf_{min}}", True, "typographical; none")
+    fm3 = sp.Symbol("f_min3", negative=True)
+    return Erratum(8, "Eq. (67)", (sp.sqrt(-b * fm3),), (sp.sqrt(-b * f_min),), True,
+                   "typographical; none")
 
 
 def e9_series() -> Erratum:
@@ -162,12 +215,20 @@ def e9_series() -> Erratum:
     dw1 = float(_num(rec["w1"], 20) - ex["w1"])
     # same paper recipe but with the exact ramp-up state: isolates the series' effect on t3 and the stop
     follow = reference.follow_switching_times(reference.PAPER, _num(rec["t3"], 30))
-    ok = abs(dz1) > 1e-4 and abs(dw1) > 1e-4
-    return Erratum(9, "Eqs. (10)-(11)", r"y_0=1+\frac{\sigma_1 s^3}{6}+\frac{\sigma_1^2s^6}{180}+\frac{\sigma_1^3s^9}{12960}",
-                   r"y_0=\sum_{k\ge0}\frac{(\sigma_1^{1/3}s)^{3k}}{\prod_j(3j-1)3j}\;(\text{to machine precision})", ok,
-                   f"z1 off by {dz1 * 1e3:.2f} mm, w1 by {dw1:.2e} m/s; with eqs. (48), (64) the plan reverses at "
-                   f"t3 = {float(_num(rec['t3'])):.4f} s instead of {float(ex['t3']):.4f} s and, followed under the exact "
-                   f"dynamics, stops at {float(follow['z_stop']):.4f} m at {float(follow['t_stop']):.4f} s")
+    sec = "errata.9"
+    ok = record_refutation(sec, r"$|z_1|$ error of the four-term series, paper case (m)", abs(dz1), 1e-4)
+    ok &= record_refutation(sec, r"$|w_1|$ error of the four-term series, paper case (m/s)", abs(dw1), 1e-4)
+    pf = ramp.paper_four_term()
+    f_sum, _ = ramp.maclaurin_general_terms(ramp.maclaurin_terms())
+    Y0 = sp.Function("y_0")(pf["s"])
+    sig = pf["sigma"]
+    return Erratum(9, "Eqs. (10)-(11)", ((Y0, pf["y0"]),),
+                   ((Y0, f_sum.subs(ramp.x, sig ** sp.Rational(1, 3) * pf["s"])),), ok,
+                   rf"$z_1$ off by ${dz1 * 1e3:.2f}$ mm, $w_1$ by ${number(dw1)}$ m/s; with eqs. (48), (64) the plan "
+                   rf"reverses at $t_3={float(_num(rec['t3'])):.4f}$ s instead of ${float(ex['t3']):.4f}$ s and, "
+                   rf"followed under the exact dynamics, stops at ${float(follow['z_stop']):.4f}$ m at "
+                   rf"${float(follow['t_stop']):.4f}$ s. The series needs {ramp.maclaurin_terms()} terms to meet "
+                   r"$2^{-56}$ up to $x=11$")
 
 
 def e10_line() -> Erratum:
@@ -175,17 +236,25 @@ def e10_line() -> Erratum:
     rec = _recipe()
     t3_cons = (rec["z3"] - rec["z2"]) / rec["w2"] + rec["t2"]  # consistent line through (t2, z2) at w2
     d = float(_num(rec["t3"] - t3_cons, 20))
-    ok = abs(d) > 1e-9
-    return Erratum(10, "Eqs. (53), (54), (64)", r"t_3=\frac{z_3-C_3}{w_3},\;w_3=\sqrt{f_{max}/b},\;C_3=z_2-w_2t_2",
-                   r"\text{one tanh arc from }t_1\text{ to }t_3\text{ (no line): }z_3-z_1=\frac{a}{b}\ln(\cosh k\tau+\vartheta_1\sinh k\tau)",
-                   ok, f"the line and its inconsistency move t3 by {d * 1e3:.3f} ms against a line with w3 = w2; "
-                       "the tanh arc removes both eps and the line")
+    sec = "errata.10"
+    ok = record_refutation(sec, r"$t_3$ of (64) minus that of a line with $w_3=w_2$ (s)", abs(d), 1e-9)
+    steps = dict(paper.recipe_steps(paper.EPS))
+    S = paper.STEP
+    tau = sp.Symbol("tau", positive=True)
+    th1 = sp.Symbol("theta1", nonnegative=True)
+    dz_arc = hold.hold_printed()["dz"].subs({hold.s: tau, hold.theta: th1})
+    return Erratum(10, "Eqs. (53), (54), (64)", ((S["t3"], steps[S["t3"]]), (S["w3"], steps[S["w3"]]),
+                                                 (S["C3"], steps[S["C3"]])),
+                   ((S["z3"] - S["z1"], dz_arc),), ok,
+                   rf"the line and its inconsistency move $t_3$ by ${d * 1e3:.3f}$ ms against a line with $w_3=w_2$; "
+                   r"the one tanh arc from $t_1$ to $t_3$ ($\tau=t_3-t_1$) needs neither $\varepsilon$ nor the line")
 
 
 def e11_eq65() -> Erratum:
     """Eq. (65) writes t4 = t3 + f_max/c_max; the ramp down runs at c_min."""
-    return Erratum(11, "Eq. (65) (new)", r"t_4=t_3+\frac{f_{max}}{c_{max}}", r"t_4=t_3+\frac{f_{max}}{|c_{min}|}", True,
-                   "none in the paper case (c_max = -c_min); wrong for any engine with unequal rates")
+    t3, t4 = sp.symbols("t3 t4")
+    return Erratum(11, "Eq. (65) (new)", ((t4, t3 + f_max / c_max),), ((t4, t3 + f_max / sp.Abs(c_min)),), True,
+                   r"none in the paper case ($c_{\max}=-c_{\min}$); wrong for any engine with unequal rates")
 
 
 def e12_peak_velocity() -> Erratum:
@@ -202,11 +271,15 @@ def e12_peak_velocity() -> Erratum:
             lo, hi = (mid, hi) if excess(mid) > 0 else (lo, mid)
         s_peak = (lo + hi) / 2
         w_peak = sol(s_peak)[0]
-    ok = abs(float(w_peak) - 0.587) > 5e-4
-    return Erratum(12, "Sec. 6.1 (new)", r"\max w=0.587\text{ m/s at }t_2",
-                   rf"\max w={float(w_peak):.5f}\text{{ m/s at }}t_3+{float(s_peak):.3f}\text{{ s}}", ok,
-                   "the velocity keeps rising through the hold and into the ramp down until the falling force meets "
-                   "the drag; V = sqrt(f_max/b) = 0.58566 m/s is never exceeded")
+    V = mpmath.sqrt(p["f_max"] / p["b"])
+    sec = "errata.12"
+    ok = record_refutation(sec, r"$|\max w-0.587|$ (m/s)", abs(float(w_peak) - 0.587), 5e-4)
+    ok &= record_confirmation(sec, r"$\max w-V$ (m/s): the velocity never exceeds $V$", max(float(w_peak - V), 0), 0)
+    wmax, t2s, t3s = sp.Symbol("w_max"), sp.Symbol("t2"), sp.Symbol("t3")
+    return Erratum(12, "Sec. 6.1 (new)", ((wmax, sp.Float("0.587", 3)), (sp.Symbol("t_at_max"), t2s)),
+                   ((wmax, sp.Float(float(w_peak), 6)), (sp.Symbol("t_at_max"), t3s + sp.Float(float(s_peak), 4))), ok,
+                   rf"the velocity keeps rising through the hold and into the ramp down until the falling force "
+                   rf"meets the drag; $V=\sqrt{{f_{{\max}}/b}}={float(V):.5f}$ m/s is never exceeded")
 
 
 ALL = (e1_eq3, e2_a0, e3_eq20, e4_sigma, e5_C4, e6_t4, e7_n0, e8_fmin3, e9_series, e10_line, e11_eq65,
@@ -225,6 +298,3 @@ def paper_figures() -> dict[str, float]:
     """The paper's recipe evaluated (to compare with its printed t2..t5, z3)."""
     rec = _recipe()
     return {k: float(_num(rec[k], 20)) for k in ("t2", "t3", "t4", "t5", "z3", "w4")}
-
-
-del brake

@@ -1,8 +1,9 @@
-"""30-digit closed-form evaluation of the derived plan with mpmath's Airy functions.
+"""30-digit references for the audit's numbers: the closed form with mpmath's Airy functions, and an
+independent Taylor integration of the piecewise ODE under a given switching schedule.
 
-An oracle for the audit's numbers (errata effects) only: the generated
+An oracle for the audit's numbers (errata effects, the paper-case table) only: the generated
 planner is checked in the tests against an independent Taylor integration of
-the piecewise ODE, not against this module.
+the piecewise ODE (tests/data/reference_set.json), not against this module.
 """
 from __future__ import annotations
 
@@ -68,7 +69,7 @@ def exact_plan(p=PAPER, distance="40"):
 
 
 def follow_switching_times(p, t3):
-    """Where a plan that reverses buoyancy at t3 really stops under the exact dynamics."""
+    """Where a plan that reverses buoyancy at t3 really stops under the exact dynamics (closed form)."""
     with mpmath.workdps(30):
         p = _v(p)
         z1, w1 = ramp_up(p)
@@ -76,3 +77,34 @@ def follow_switching_times(p, t3):
         st = after_hold(p, z1, w1, mpmath.mpf(t3) - t1)
         t4 = mpmath.mpf(t3) + p["f_max"] / p["c_down"]
         return {"z_stop": st["z5"], "t_stop": t4 + st["t_brake"]}
+
+
+def _taylor(p, force, T, z, w):
+    """State after T seconds of a w' + b |w| w = force(s) from (z, w): mpmath's Taylor integrator at 30 digits."""
+    if T == 0:
+        return z, w
+    sol = mpmath.odefun(lambda s, y: [y[1], (force(s) - p["b"] * abs(y[1]) * y[1]) / p["a"]], 0, [z, w])
+    return sol(T)
+
+
+def integrate_schedule(p, t3, dps: int = 30):
+    """The descent from rest with the buoyancy reversed at t3, integrated piecewise (no closed form used).
+
+    Ramp up for f_max/c_up, hold to t3, ramp down for f_max/c_down, then brake at f_min until w = 0
+    (root of the integrated velocity). Returns the states at t1, t3, t4 and the stop.
+    """
+    with mpmath.workdps(dps):
+        p = _v(p)
+        cu, cd, F = p["c_up"], p["c_down"], p["f_max"]
+        t1 = F / cu
+        t3 = mpmath.mpf(t3)
+        z1, w1 = _taylor(p, lambda s: cu * s, t1, mpmath.mpf(0), mpmath.mpf(0))
+        z3, w3 = _taylor(p, lambda s: F, t3 - t1, z1, w1)
+        z4, w4 = _taylor(p, lambda s: F - cd * s, F / cd, z3, w3)
+        brake = mpmath.odefun(lambda s, y: [y[1], (p["f_min"] - p["b"] * abs(y[1]) * y[1]) / p["a"]], 0, [z4, w4])
+        guess = mpmath.atan(w4 / mpmath.sqrt(-p["f_min"] / p["b"])) / (mpmath.sqrt(-p["b"] * p["f_min"]) / p["a"])
+        T = mpmath.findroot(lambda s: brake(s)[1], (guess * mpmath.mpf("0.99"), guess * mpmath.mpf("1.01")),
+                            solver="anderson")
+        t4 = t3 + F / cd
+        return {"t1": t1, "t3": t3, "t4": t4, "t_stop": t4 + T, "z1": z1, "w1": w1, "z3": z3, "w3": w3, "z4": z4,
+                "w4": w4, "z_stop": brake(T)[0]}
