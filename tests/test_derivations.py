@@ -125,14 +125,15 @@ def test_audit_document(derived):
     doc = audit.document()
     assert doc.startswith(r"\documentclass")
     assert doc.rstrip().endswith(r"\end{document}")
-    for title, _ in audit.SECTIONS:
+    for title, _, keys in audit.SECTIONS:
         assert rf"\section{{{title}}}" in doc
-    for key in ("ramp.rest", "ramp.through", "hold.solution", "brake.stop", "junction.hold", "junction.peak",
-                "smc.law"):
+        for key in keys:
+            assert rf"\label{{res:{key}}}" in doc, key
+    for key in ("ramp.rest", "ramp.through", "hold.solution", "brake", "junction.hold", "junction.peak", "smc.law"):
         assert any(r.key == key for r in common.registry()), key
     assert r"\section{Errata}" in doc
     for n in range(1, 13):
-        assert f"\n{n} & " in doc
+        assert f"\\item[{n}. " in doc
 
 
 def test_audit_command_prints_latex():
