@@ -22,7 +22,7 @@ demo: $(STAMP)
 	$(VENV)/bin/hugtot plan --from 0 --to 40 --method paper
 	$(VENV)/bin/hugtot simulate --from 0 --to 40
 	$(VENV)/bin/hugtot simulate --from 0 --to 40 --disturbance '0.2*sin(2*t/pi)'
-	$(PY) -m derivations audit --out build/audit/derivations.tex
+	$(PY) -m derivations audit --out build/audit/derivations.tex --pdf
 	$(VENV)/bin/hugtot figures --out build/figures
 
 ## test: the whole suite (derivations, drift check, generated C under sanitizers, planner)
@@ -37,9 +37,10 @@ derive: $(STAMP)
 check-generated: $(STAMP)
 	$(PY) -m derivations derive --check
 
-## audit: the LaTeX audit of every derivation and the errata
+## audit: build/audit/derivations.pdf, the audit of every derivation, the paper case and the errata (pdflatex;
+## where it is missing, the .tex only, and a note saying how to get it)
 audit: $(STAMP)
-	$(PY) -m derivations audit --out build/audit/derivations.tex
+	$(PY) -m derivations audit --out build/audit/derivations.tex --pdf
 
 ## bench: speed of the C and Python planners (a script, not a test)
 bench: $(STAMP)

@@ -117,6 +117,10 @@ def _display(eqs, bare) -> list[str]:
             out.append(r"\begin{gather*}" + r"\\ ".join(short) + r"\end{gather*}")
             short.clear()
     for e in eqs:
+        if isinstance(e, str):  # a heading inside a list of equations
+            flush()
+            out.append(r"\par\noindent " + prose(e))
+            continue
         body = tex(e, bare=bare)
         if _width(body) > LONG:
             flush()
@@ -156,6 +160,11 @@ def check_summary(checks: list[common.Check]) -> str:
                      + ("" if len(ev) == len(sym) else f"; {len(sym) - len(ev)} not evaluable numerically"))
     for kind, label in (("oracle", "30-digit oracle"), ("bound", "bound")):
         cs = [c for c in checks if c.method == kind]
+        if len(cs) > 2:  # many of a kind: the one closest to its tolerance
+            c = max(cs, key=lambda c_: c_.residual / c_.tol)
+            parts.append(f"{len(cs)} {label}s, the closest to its tolerance: {c.what}, "
+                         f"${number(c.residual)}\\le {number(c.tol)}$")
+            continue
         for c in cs:
             parts.append(f"{label}: {c.what}, ${number(c.residual)}\\le {number(c.tol)}$")
     return "Checks: " + "; ".join(parts) + "."
@@ -182,7 +191,7 @@ def paragraph(res: common.Result, checks: list[common.Check], defined: set[str],
         out.append(r"\par\textbf{Problem.}")
         out += _display(res.ode, res.bare)
         if res.conditions:
-            out.append(r"\noindent with")
+            out.append(r"\noindent with" if res.ode else "")
             out.append(_inline_list(res.conditions, res.bare))
     if res.solution:
         out.append(r"\par\textbf{Solution.}")
@@ -253,7 +262,7 @@ def paper_case_tables(case: dict) -> list[str]:
     for name, label in (("exact", "exact (30-digit $t_3$)"), ("paper", "paper's recipe")):
         r = f[name]
         out.append(f"{label} & {audit_numbers.mp(r['t3'], 8)} & {audit_numbers.mp(r['z_stop'], 10)} & "
-                   f"{audit_numbers.mp(r['t_stop'], 8)} & ${number(float(r['z_stop']) - 40, 3)}$" + r" \\")
+                   f"{audit_numbers.mp(r['t_stop'], 8)} & ${number(float(r['z_stop'] - 40), 3)}$" + r" \\")
     out += [r"\bottomrule", r"\end{tabular}", r"\end{table}"]
     return out
 
@@ -321,8 +330,6 @@ def _groups(results: dict) -> list[tuple[str, str, list]]:
 
 # --------------------------------------------------------------------------- the document
 PREAMBLE = r"""\documentclass[10pt]{article}
-\usepackage[T1]{fontenc}
-\usepackage{lmodern}
 \usepackage{amsmath,amssymb}
 \usepackage[margin=2cm]{geometry}
 \usepackage{longtable,booktabs,graphicx}
@@ -384,13 +391,14 @@ def document(figure: str | None = None, figure_note: str = "") -> str:
               f"${number(float(case['columns'][1].values['t5'] - case['exact']['t5']), 3)}$ s earlier and stops at "
               "the target.", ""]
     lines += paper_case_tables(case)
-    lines += [r"\section{The exact plan and the paper's plan}\label{sec:figure}"]
+    lines += [r"\clearpage", r"\section{The exact plan and the paper's plan}\label{sec:figure}"]
     if figure:
-        lines += [r"\begin{figure}[ht]\centering", rf"\includegraphics[width=\textwidth]{{{figure}}}",
+        lines += [prose(figure_note), r"\begin{figure}[h!]\centering", rf"\includegraphics[width=0.95\textwidth]{{{figure}}}",
                   r"\caption{Force, depth and velocity of the exact plan (blue) and of the paper's plan, its own desired "
-                  r"trajectory (red), for the paper case; dotted lines mark the exact plan's $t_1$, $t_3$, $t_4$, $t_5$. "
+                  r"trajectory (red), for the paper case, and their difference (bottom: depth in cm, velocity in mm/s); "
+                  r"dotted lines mark the exact plan's $t_1$, $t_3$, $t_4$, $t_5$. "
                   r"Drawn from \texttt{hugtot.plan(..., method='exact')} and \texttt{method='paper'}.}",
-                  r"\end{figure}", prose(figure_note)]
+                  r"\end{figure}", r"\clearpage"]
     else:
         lines.append(prose(f"The figure was not drawn: {figure_note or 'no figure requested'}."))
     groups = _groups(results)

@@ -35,7 +35,7 @@ def plan_vs_paper(path: pathlib.Path, z_from: float = 0.0, z_to: float = 40.0) -
     t = np.linspace(0.0, max(exact.t5, paper.t5) + 2.0, 2400)
     se, sp_ = exact.sample(t), paper.sample(t)
     plt.rcParams.update({"font.size": 8, "pdf.fonttype": 42, "svg.hashsalt": "hugtot"})
-    fig, axs = plt.subplots(3, 1, figsize=(6.3, 6.6), sharex=True)
+    fig, axs = plt.subplots(4, 1, figsize=(6.3, 6.8), sharex=True, height_ratios=(1, 1, 1, 0.8))
     axs[0].plot(t, se.f_buoyancy, color="C0", label="exact: buoyancy engine")
     axs[0].plot(t, se.f_thrust, color="C0", ls="--", label="exact: thruster")
     axs[0].plot(t, sp_.f_buoyancy, color="C3", lw=0.9, label="paper: buoyancy engine")
@@ -50,8 +50,13 @@ def plan_vs_paper(path: pathlib.Path, z_from: float = 0.0, z_to: float = 40.0) -
     axs[2].plot(t, se.w, color="C0", label="exact plan")
     axs[2].plot(t, sp_.w, color="C3", lw=0.9, ls="--", label="paper's plan")
     axs[2].set_ylabel("heave velocity w (m/s)")
-    axs[2].set_xlabel("time t (s)")
     axs[2].legend(loc="lower center", fontsize=7)
+    # the plans differ by centimetres: their difference, on its own scale
+    axs[3].plot(t, 100 * (sp_.z - se.z), color="C2", label="depth, paper - exact (cm)")
+    axs[3].plot(t, 1000 * (sp_.w - se.w), color="C4", ls="--", label="velocity, paper - exact (mm/s)")
+    axs[3].set_ylabel("difference (cm, mm/s)")
+    axs[3].set_xlabel("time t (s)")
+    axs[3].legend(loc="upper left", fontsize=7)
     for ax in axs:
         for name in ("t1", "t3", "t4", "t5"):
             ax.axvline(getattr(exact, name), color="0.7", lw=0.6, ls=":")

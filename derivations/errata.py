@@ -110,7 +110,12 @@ def e3_eq20() -> Erratum:
                               0 if is_zero((w_pr + V * sp.tanh(k * (tt + C1))).rewrite(sp.exp)) else 1, 0)
     w2_printed = float(sp.N(-paper.EPS * V.subs(PAPER_SUBS), 6))
     W = sp.Function("w_{d2}")(tt)
-    return Erratum(3, "Eqs. (20), (51)", ((W, w_pr),), ((W, V * sp.tanh(k * (tt + C1))),), ok,
+    # shown in the hold's V and k: the same objects once V, k are substituted
+    Vs, ks = hold.V_sym, hold.k_sym
+    shown_pr = 2 * Vs / (1 + sp.exp(2 * ks * (tt + C1))) - Vs
+    ok &= record_confirmation(sec, r"printed (20) in $V$, $k$ is the printed (20) (symbolic)",
+                              0 if is_zero(shown_pr.subs({Vs: V, ks: k}) - w_pr) else 1, 0)
+    return Erratum(3, "Eqs. (20), (51)", ((W, shown_pr),), ((W, Vs * sp.tanh(ks * (tt + C1))),), ok,
                    rf"as printed $w_{{d2}}=-V\tanh k(t+C_1)$, which does not solve (19), and (51) gives "
                    rf"$w_2=-\varepsilon V={w2_printed:.4f}$ m/s; (21)-(23), (46), (50) agree with the corrected form")
 

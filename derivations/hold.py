@@ -135,8 +135,8 @@ def log_cosh_ratio() -> dict[str, sp.Expr]:
     register("hold.log_cosh", "The hold's depth without overflow or cancellation",
              solution=((ell, exact), (ell, small), (ell, large)),
              symbols=((u, "$ks$"), (e, "$e^u-1$, computed as expm1"), (ell, "the hold's depth gain over $a/b$")),
-             substituted="$e^{\\\\ell}$ of each form, written in exponentials, against $\\\\cosh u+\\\\vartheta\\\\sinh u$.",
-             note="Not in the paper. The first form is used for $u\\\\le1$ (log1p, exact for millimetre moves), "
+             substituted="$e^{\\ell}$ of each form, written in exponentials, against $\\cosh u+\\vartheta\\sinh u$.",
+             note="Not in the paper. The first form is used for $u\\le1$ (log1p, exact for millimetre moves), "
                   "the second beyond (no overflow for holds of hours).")
     return {"small_arg": e * (e + th * (e + 2)) / (2 * (1 + e)), "large": large, "u": u, "theta": th, "e": e}
 

@@ -23,15 +23,16 @@ NAMES = {
     "X_u": r"X_{\mathrm{up}}", "X_d": r"X_{\mathrm{down}}", "V_h": "V", "k_h": "k", "V_t": "V_t",
     "dz_up": r"\Delta z_{\mathrm{up}}", "w_P": r"w_P",
     "a_hat": r"\hat a", "b_hat": r"\hat b", "wdot_d": r"\dot w_d", "w2c": r"w_{2c}",
-    "lam": r"\lambda", "c_np2": "c_{n+2}", "kdd": r"\ddot k", "kdd0": r"\ddot k_0", "kdd1": r"\ddot k_1",
+    "lam": r"\lambda", "c_np2": "c_{n+2}", "e": "e_u", "kdd": r"\ddot k", "kdd0": r"\ddot k_0", "kdd1": r"\ddot k_1",
     "f_min3": r"f_{\min_3}", "w_max": r"\max w", "t_at_max": r"t_{\max w}", "dz43": r"\Delta z_{43}", "dz54": r"\Delta z_{54}", "sdot": r"\dot s", "C2p": "C_2'", "c_nm1": "c_{n-1}", "eps": r"\varepsilon", "t_2c": r"t_{2c}",
     "fX": "f(X)", "fpX": "f'(X)", "gX": "g(X)", "gpX": "g'(X)",
     "dr_dX": r"\frac{\partial r}{\partial X}", "dr_dbeta": r"\frac{\partial r}{\partial \beta}",
     "dlnM_dX": r"\frac{\partial \ln M}{\partial X}", "dlnM_dbeta": r"\frac{\partial \ln M}{\partial \beta}",
-    "Ai0": r"\mathrm{Ai}(x_0)", "Aip0": r"\mathrm{Ai}'(x_0)", "Bi0": r"\mathrm{Bi}(x_0)", "Bip0": r"\mathrm{Bi}'(x_0)",
+    "Ai0": r"\operatorname{Ai}(x_0)", "Aip0": r"\operatorname{Ai}'(x_0)", "Bi0": r"\operatorname{Bi}(x_0)",
+    "Bip0": r"\operatorname{Bi}'(x_0)",
 }
 #: Names of functions printed upright (the Airy functions and the boundary-layer saturation).
-UPRIGHT = {"Ai": r"\mathrm{Ai}", "Bi": r"\mathrm{Bi}", "sat": r"\operatorname{sat}", "Dist": r"\mathrm{Dist}",
+UPRIGHT = {"Ai": r"\operatorname{Ai}", "Bi": r"\operatorname{Bi}", "sat": r"\operatorname{sat}", "Dist": r"\mathrm{Dist}",
            "log_cosh_ratio": r"\ell"}
 #: Variables whose derivatives are time derivatives (printed with a dot).
 TIME_LIKE = {"t", "s", "r", "tau"}
@@ -103,6 +104,10 @@ class AuditPrinter(LatexPrinter):
             if len(fn.args) == 1 and str(fn.args[0]) in self._bare:
                 return body
             return f"{body}({self._args(fn)})"
+        if len(expr.variable_count) == 1 and expr.variable_count[0][1] == 1:
+            # the derivative of a quantity in one of its parameters: a partial derivative
+            var = expr.variable_count[0][0]
+            return rf"\frac{{\partial {self._print(fn)}}}{{\partial {self._print(var)}}}"
         return super()._print_Derivative(expr)
 
     def _print_Subs(self, expr):
@@ -119,16 +124,16 @@ class AuditPrinter(LatexPrinter):
         return super()._print_Subs(expr)
 
     def _print_airyai(self, expr, exp=None):
-        return self._airy(r"\mathrm{Ai}", expr, exp)
+        return self._airy(r"\operatorname{Ai}", expr, exp)
 
     def _print_airybi(self, expr, exp=None):
-        return self._airy(r"\mathrm{Bi}", expr, exp)
+        return self._airy(r"\operatorname{Bi}", expr, exp)
 
     def _print_airyaiprime(self, expr, exp=None):
-        return self._airy(r"\mathrm{Ai}'", expr, exp)
+        return self._airy(r"\operatorname{Ai}'", expr, exp)
 
     def _print_airybiprime(self, expr, exp=None):
-        return self._airy(r"\mathrm{Bi}'", expr, exp)
+        return self._airy(r"\operatorname{Bi}'", expr, exp)
 
     def _airy(self, head, expr, exp):
         out = f"{head}({self._print(expr.args[0])})"

@@ -201,16 +201,19 @@ def paper_segments() -> dict[str, tuple[tuple[sp.Symbol, ...], tuple[sp.Expr, sp
         rows += [(zt, forms[0]), (wt, forms[1]), (wdt, forms[2])]
     register("paper.segments", "The paper's desired trajectory, segment by segment (method='paper')",
              paper="(15)-(17), (20)-(22), (26), (30)-(32), (35)-(37)", bare=(t, tau),
-             solution=tuple(rows[:3]) + ((Y0, y0),) + tuple(rows[3:9]) + tuple(rows[9:12])
-             + ((Kf, kk.subs({sp.Symbol("beta", real=True): beta})),) + tuple(rows[12:]),
+             solution=(r"Segment 1, $0\le t\le t_1$, eqs. (15)-(17) with (10):",) + tuple(rows[:3]) + ((Y0, y0),)
+             + (r"Segment 2, $t_1\le t\le t_2$, eqs. (20)-(22), the sign of (20) corrected:",) + tuple(rows[3:6])
+             + (r"Segment 3, $t_2\le t\le t_3$, eq. (26), the line:",) + tuple(rows[6:9])
+             + (r"Segment 4, $t_3\le t\le t_4$, eqs. (30)-(32):",) + tuple(rows[9:12])
+             + ((Kf, kk.subs({sp.Symbol("beta", real=True): beta})),)
+             + (r"Segment 5, $t_4\le t\le t_5$, eqs. (35)-(37):",) + tuple(rows[12:]),
              symbols=((Y0, "the paper's four-term $y_0$ with $\\sigma_1$, in $t$ with $t_0=0$"),
                       ((C3, C4), "the line's constant (eq. 27) and segment 4's; $C_4=z_4$ (eq. 62 with $a/b$), $C_5=-t_5$, $C_6=z_5$"),
                       (Kf, "$k_0+\\beta k_1$ ($n_0=1$, $n_1=\\beta n_0$, eq. 58), in $\\tau=t-t_4\\le0$"),
                       ((zt, wt), "the desired depth and velocity (m, m/s)")),
              substituted=r"each printed form into $\dot z=w$ and its $\dot w$, segments 2, 3, 5 also into their ODE; "
                          r"the forms in $V$, $k$, $y_0$, $k$ against the expressions hugtot emits.",
-             note=r"Three rows per segment: $z_d$, $w_d$, $\dot w_d$, in the order 1 to 5. Segments 1 and 4 solve "
-                  r"their ODE only up to the series' truncation (erratum 9).")
+             note=r"Segments 1 and 4 solve their ODE only up to the series' truncation (erratum 9).")
     return {"seg1": ((a, b, c_up, t), seg1), "seg2": ((a, b, f_max, C1, C2, t), seg2),
             "seg3": ((b, f_max, C3, t), seg3), "seg4": ((a, b, c_down, beta, C4, tau), seg4),
             "seg5": ((a, b, f_min, t5, z5, t), seg5)}
