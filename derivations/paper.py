@@ -106,10 +106,11 @@ def paper_recipe(eps=EPS) -> dict[str, sp.Expr]:
               (V_p, V), (k_p, k), (Vt_p, Vt))
     chain = tuple(reversed(steps[:-1])) + leaves
     out = {"t1": t1, "t2": t2, "t3": t3, "t4": t4, "t5": t5, "z1": z1, "z2": z2, "z3": z3, "z4": z4,
-           "w1": w1, "w2": w2, "w3": w3, "w4": w4, "dz43": dz43, "dz54": dz54, "C1": C1, "C2": C2, "C3": C3}
+           "w1": w1, "w2": w2, "w3": w3, "w4": w4, "dz43": dz43, "dz54": dz54, "C1": C1, "C2": C2, "C3": C3,
+           "beta": beta}
     for sym_, shown in steps:
         name = str(sym_)
-        if name in ("t5", "t3", "w4", "z3", "C2"):
+        if name in ("t5", "t3", "w4", "z3", "C2", "beta"):
             e = shown
             for s2, v2 in chain:
                 e = e.subs(s2, v2)

@@ -58,6 +58,10 @@ def constants() -> dict[str, sp.Float]:
     return {"c1": _float(k["c1"]), "c2": _float(k["c2"])}
 
 
+#: the series names as the audit prints them
+HORNER_TEX = {"fm1": "$f-1$", "fp": "$f'$", "g": "$g$", "gpm1": "$g'-1$"}
+
+
 def airy_series_block(edge: int = ramp.X_SWITCH, name: str = "airy_series") -> Block:
     """f-1, f', g, g'-1 of the Maclaurin pair as Horner polynomials in u = x^3 (all coefficients positive).
 
@@ -78,7 +82,7 @@ def airy_series_block(edge: int = ramp.X_SWITCH, name: str = "airy_series") -> B
         # the short series is the full one cut at degree 3K: same coefficients below it
         check_zero(sum((c_ * x**m[0] for m, c_ in zip(full.monoms(), full.coeffs()) if m[0] <= 3 * K - 2), sp.S(0))
                    - sum((c_ * x**m[0] for m, c_ in zip(mine.monoms(), mine.coeffs())), sp.S(0)),
-                   f"Horner form of the series {nm} ({K} terms)")
+                   f"Horner form of the series {HORNER_TEX[nm]} ({K} terms)")
     return Block(name, f"Maclaurin pair, {K} terms, for 0 <= x <= {edge}", (x, u),
                  (("fm1", fm1), ("fp", fp), ("g", g), ("gpm1", gpm1)))
 
@@ -125,7 +129,7 @@ def fg_from_airy_block() -> Block:
     q = sp.Symbol("q", positive=True)
     sqx = q * q
     check_zero(((sqx * F - Fp) - (bgap / s3 + E * (sqx * ai - aip)) / (2 * k["c1"])).subs(bgap, sqx * bi - bip),
-               "f gap sqrt(x) f - f' from the Bi gap")
+               r"the gap $\sqrt{x}f-f'$ from the gap of $\mathrm{Bi}$")
     rgap = (bgap / s3 + E * (sqx * ai - aip)) / (2 * k["c1"]) / F
     return Block("fg_from_airy", "scaled Maclaurin pair and sqrt(x) - f'/f from scaled Ai, Bi (x > X_SWITCH)",
                  (q, xi_, ai, aip, bi, bip, bgap),
@@ -188,10 +192,10 @@ def ramp_state_block() -> Block:
     B = gen["B"].subs(b0, beta0).subs(unscaled)
     Y = A * sp.exp(-L1) * ai1 + B * sp.exp(L1) * bi1
     Yp = A * sp.exp(-L1) * aip1 + B * sp.exp(L1) * bip1
-    check_zero(sp.simplify(sp.exp(lnY).subs(dL, L1 - L0) - Y), "ramp from a state: Y in scaled form")
-    check_zero(sp.simplify(rho.subs(dL, L1 - L0) - Yp / Y), "ramp from a state: Y'/Y in scaled form")
+    check_zero(sp.simplify(sp.exp(lnY).subs(dL, L1 - L0) - Y), r"ramp from a state: $Y$ in scaled form")
+    check_zero(sp.simplify(rho.subs(dL, L1 - L0) - Yp / Y), r"ramp from a state: $Y'/Y$ in scaled form")
     check_zero(sp.simplify((rgap - (sp.sqrt(x) - rho)).subs(bgap1, sp.sqrt(x) * bi1 - bip1)),
-               "ramp from a state: gap form")
+               r"ramp from a state: the gap $\sqrt{x}-Y'/Y$")
     del V_s
     return Block("ramp_state", "a rising ramp from any state (replanning): ln Y, Y'/Y and sqrt(x) - Y'/Y",
                  (beta0, dL, ai0, aip0, bi0, bip0, x, ai1, aip1, bi1, bip1, bgap1),
@@ -229,7 +233,7 @@ def ramp_rest_block() -> Block:
     check_zero(((F - b * w**2) / a - wdot).subs(rgap, sp.sqrt(x) - rho).subs({T_s: T_true, V_s: V_true}),
                "ramp acceleration in gap form")
     check_zero((sp.sqrt(F / b) - w - V_s * rgap).subs(rgap, sp.sqrt(x) - rho).subs({T_s: T_true, V_s: V_true}),
-               "ramp velocity gap to sqrt(F/b)")
+               r"ramp velocity gap to $\sqrt{F/b}$")
     return Block("ramp_rest", "segment 1 state in terms of f (eqs. 15-17)", (a, b, T_s, V_s, x, L, fm1, fp, rgap),
                  (("dz", a / b * (L + sp.log(1 + fm1))), ("w", w), ("wdot", wdot), ("w_gap", V_s * rgap)))
 
