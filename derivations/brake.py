@@ -55,6 +55,7 @@ def brake_stop() -> dict[str, sp.Expr]:
                how=sp.simplify)
     # eqs. (35), (38), (69): w = Vt tan(-kt (t + C5)) with C5 = -t5, and C5 from w4 at t4
     t, t4, z4 = sp.symbols("t t4 z4", real=True)
+    t5, z5, C5s, C6s = sp.symbols("t5 z5 C5 C6", real=True)
     C5 = -a / sp.sqrt(-b * f_min) * sp.atan(w4 / Vt) - t4
     check_zero(Vt * sp.tan(-kt * (t + C5)) - sol["w"].subs(r, t4 + T - t), r"eq. (35) with $C_5$ of eq. (38)",
                how=sp.simplify)
@@ -65,14 +66,15 @@ def brake_stop() -> dict[str, sp.Expr]:
     paper60 = a / b * sp.log(sp.sqrt(1 - w4**2 / (f_min / b)))
     check_zero(sp.exp(b / a * paper60) - sp.exp(b / a * D), "eq. (60) is the same stopping distance", how=sp.simplify)
     Wf, zf = sp.Function("w")(t), sp.Function("z")
-    t5, z5, C5s, C6s = sp.symbols("t5 z5 C5 C6", real=True)
-    defs = {Vt: Vt_sym, kt: kt_sym}
     C5_shown = -sp.atan(w4 / Vt_sym) / kt_sym - t4
     check_zero(C5_shown.subs(scales) - C5, r"eq. (38) in the scales $V_t$, $k_t$")
+    w_shown, z_shown = Vt_sym * sp.tan(kt_sym * r), z5 + a / b * sp.log(sp.cos(kt_sym * r))
+    check_zero(w_shown.subs(scales) - sol["w"], r"the printed $w$ in $V_t$, $k_t$ is the emitted one")
+    check_zero(z_shown.subs(scales) - (z5 - sol["dz_to_go"]), r"the printed $z$ in $k_t$ is the emitted depth to go")
     register("brake", "Segment 5: the thruster brakes to rest at the target", paper="(34)-(39), (60), (67)-(69)",
              ode=(sol["ode"],), bare=(t,),
              conditions=((Wf.subs(t, t4), w4), (Wf.subs(t, t5), 0), (zf(t5), z5)),
-             solution=((Wf, Vt_sym * sp.tan(kt_sym * r)), (zf(t), z5 - sol["dz_to_go"].subs(defs)), (r, t5 - t),
+             solution=((Wf, w_shown), (zf(t), z_shown), (r, t5 - t),
                        (t5 - t4, T_shown), (z5 - z4, D_shown), (Vt_sym, Vt), (kt_sym, kt)),
              constants=((C5s, C5_shown), (C5s, -t5), (C6s, C6.subs(C5, C5s)), (C6s, z5)),
              symbols=((f_min, "the thruster's braking force, $f_{\\min}<0$ (N)"),

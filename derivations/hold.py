@@ -101,10 +101,16 @@ def hold_constants_paper_form() -> dict[str, sp.Expr]:
                   r"eq. (22) with the paper's $C_2$ of eq. (24) gives the same depth (absolute, m)", tol=1e-24)
     wt, zt = sp.Function("w")(t), sp.Function("z")(t)
     C1s, C2s = sp.symbols("C1 C2", real=True)
+    # the printed forms in V, k, C1, C2: with those substituted they are the objects checked above
+    shown = {"w": V_sym * sp.tanh(k_sym * (t + C1s)), "z": a / b * sp.log(sp.cosh(k_sym * (t + C1s))) + C2s,
+             "z22": a / b * sp.log(1 + sp.exp(2 * k_sym * (t + C1s))) - V_sym * t + sp.Symbol("C2p")}
+    fill = {V_sym: V, k_sym: k, C1s: C1, C2s: C2, sp.Symbol("C2p"): C2_paper}
+    for name, target in (("w", w_paper), ("z", z_paper), ("z22", z_eq22)):
+        check_zero(shown[name].subs(fill) - target, f"the printed {'eq. (22)' if name == 'z22' else '$' + name + '(t)$'} "
+                                                    "with $V$, $k$, $C_1$, $C_2$ substituted is the checked one")
     register("hold.constants", "The hold in the paper's form: the constants $C_1$, $C_2$", paper="(20)-(24), (46)-(47)",
              conditions=((wt.subs(t, t1), w_in), (zt.subs(t, t1), z1)), bare=(t,),
-             solution=((wt, V_sym * sp.tanh(k_sym * (t + C1s))), (zt, a / b * sp.log(sp.cosh(k_sym * (t + C1s))) + C2s),
-                       (zt, a / b * sp.log(1 + sp.exp(2 * k_sym * (t + C1s))) - V_sym * t + sp.Symbol("C2p"))),
+             solution=((wt, shown["w"]), (zt, shown["z"]), (zt, shown["z22"])),
              constants=((C1s, C1.subs(k, k_sym).subs(V, V_sym)), (C1s, C1_paper), (C2s, C2.subs(C1, C1s).subs(k, k_sym)),
                         (sp.Symbol("C2p"), C2_paper.subs(C1, C1s).subs(k, k_sym).subs(V, V_sym))),
              symbols=(((t1, z1), "the start of the hold and its depth; $w_{\\mathrm{in}}=w_1$"),
