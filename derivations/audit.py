@@ -220,7 +220,7 @@ def paper_case_tables(case: dict) -> list[str]:
     cols = case["columns"]
     spec = "l" + "r" * len(cols)
     head = " & ".join([r"\textbf{quantity}"] + [rf"\textbf{{{c.title}}}" for c in cols]) + r" \\"
-    out = [r"\begin{table}[ht]\centering\footnotesize\setlength{\tabcolsep}{3.5pt}",
+    out = [r"\begin{table}[h!]\centering\footnotesize\setlength{\tabcolsep}{3.5pt}",
            r"\caption{The paper case ($a=50.5$ kg, $b=10$ kg/m, $f_{\max}=3.43$ N, $f_{\min}=-10$ N, "
            r"$c_{\mathrm{up}}=c_{\mathrm{down}}=0.1715$ N/s, $z_0=0$, $z_5=40$ m), computed when this audit was "
            r"built. Empty cells: the source does not give that quantity (the exact plan has no $t_2$: its hold is "
@@ -246,7 +246,7 @@ def paper_case_tables(case: dict) -> list[str]:
     diffs = audit_numbers.differences(case)
     keys = [q for q, _ in audit_numbers.QUANTITIES if any(q in d for _, d in diffs)]
     keys = [q for q in keys if q not in ("t1", "t4")]  # t4 - t3 is fixed: its difference is t3's
-    out += [r"\begin{table}[ht]\centering\footnotesize\setlength{\tabcolsep}{3pt}",
+    out += [r"\begin{table}[h!]\centering\footnotesize\setlength{\tabcolsep}{3pt}",
             r"\caption{Each source minus the 30-digit closed form (units as in Table~\ref{tab:case}).}",
             r"\begin{tabular}{l" + "r" * len(keys) + "}", r"\toprule",
             "source & " + " & ".join(f"${tex(sp.Symbol(q))}$" for q in keys) + r" \\", r"\midrule"]
@@ -254,7 +254,7 @@ def paper_case_tables(case: dict) -> list[str]:
         out.append(prose(title) + " & " + " & ".join(f"${number(d[q], 2)}$" if q in d else "" for q in keys) + r" \\")
     out += [r"\bottomrule", r"\end{tabular}", r"\end{table}"]
     f = case["follow"]
-    out += [r"\begin{table}[ht]\centering\footnotesize",
+    out += [r"\begin{table}[h!]\centering\footnotesize",
             r"\caption{Each plan's buoyancy reversal $t_3$ followed under the exact dynamics: a 30-digit Taylor "
             r"integration of the piecewise ODE (mpmath), the brake until $w=0$. No closed form enters.}",
             r"\begin{tabular}{lrrrr}", r"\toprule",
