@@ -410,13 +410,19 @@ def hold_guess() -> sp.Expr:
     check_zero(gap.subs(eps, 0), r"$R-\frac{a}{b}u\to R_\infty(0)$ as $e^{-2u}\to0$")
     cv = constant_values()
     check_zero((a / b * k_h - V_h).subs(cv), r"$\frac{a}{b}k=V$")
+    # the printed form: the hold paragraph's R with the log-cosh ratio's limit and w3 = V; checked to be R_inf0
+    R_disp = dz_up_s + a / b * sp.log((1 + th) / 2) + a / b * (L_d + sp.log(M_s)) + brake_distance(w4_s) - D
+    chain = ((w4_s, V_d * (Fp_d + beta_s * F_d) / M_s), (M_s, 1 + Gpm1_d + beta_s * G_d), (beta_s, w3_s / V_d),
+             (w3_s, V_h))
+    check_zero(chained(R_disp, chain) - R_inf0, r"the printed $R_\infty$ is the emitted one", how=sp.simplify)
     R_inf, tau0 = sp.Symbol("R_inf"), sp.Symbol("tau_0")
     register("junction.hold_guess", "The first guess of the hold time",
-             solution=((R_inf, R_inf0), (tau0, -R_inf / V_h)),
+             solution=((R_inf, R_disp.subs(kernel_display(up=False))), (w3_s, V_h), (tau0, -R_inf / V_h)),
              symbols=((R_inf, "the limit of $R(\\tau)-V\\tau$ for long holds (m)"),
                       (tau0, "the hold time where Newton's iteration starts (s)"), (eps, "$e^{-2k\\tau}$")),
              substituted=r"$\ln(\cosh u+\vartheta\sinh u)=u+\ln\bigl(\frac{1+\vartheta}{2}+\frac{1-\vartheta}{2}"
-                         r"\epsilon\bigr)$ and $\tanh u=\frac{1-\epsilon}{1+\epsilon}$ into $R$, then $\epsilon=0$.",
+                         r"\epsilon\bigr)$ and $\tanh u=\frac{1-\epsilon}{1+\epsilon}$ into $R$, then $\epsilon=0$: "
+                         r"$w_3=V$ in $M$, $\beta$ and $w_4$ of the hold regime.",
              note=r"Not in the paper. Long holds start within $e^{-2k\tau}$ of the root: one or two Newton steps.")
     return -R_inf0 / V_h
 
