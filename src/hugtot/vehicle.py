@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 import pathlib
 
 from .errors import ParameterError
@@ -16,19 +17,27 @@ PARAMETERS = {
     "c_up": ("rate at which the buoyancy force may rise, N/s", +1),
     "c_down": ("rate at which the buoyancy force may fall, N/s", +1),
 }
+#: optional string keys of a vehicle file's [vehicle] table, beside the parameters
+TOML_LABELS = ("name", "notes")
 #: The range over which the planner is tested (property tests and the reference set).
 TESTED_RANGE = {"a": (1.0, 1e4), "b": (0.1, 1e4), "f_max": (0.01, 1e4), "f_min": (-1e4, -0.01),
                 "ramp_time": (0.1, 3600.0), "distance": (1e-3, 11000.0)}
 
 
 def check_number(name: str, value, sign: int = 0, unit: str = "") -> float:
-    """A finite float of the given sign (+1: > 0, -1: < 0, 0: any), else ParameterError."""
+    """A finite float of the given sign (+1: > 0, -1: < 0, 0: any), else ParameterError.
+
+    Only real numbers are taken: a str ("2.5") or a bool (True) is refused, not converted.
+    """
     if sign == 0 and value.__class__ is float and value - value == 0.0:  # fast path: a finite float
         return value
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
         v = math.nan
+    else:
+        try:
+            v = float(value)
+        except (TypeError, ValueError, OverflowError):  # e.g. an int beyond the float range
+            v = math.nan
     valid = {1: "a finite number > 0", -1: "a finite number < 0", 0: "a finite number"}[sign]
     if unit:
         valid += f" {unit}"
@@ -47,11 +56,16 @@ class Vehicle:
     f_min: float
     c_up: float
     c_down: float
+    name: str = dataclasses.field(default="", compare=False)  # a label, e.g. from a vehicle file
+    notes: str = dataclasses.field(default="", compare=False, repr=False)  # free text: where the numbers come from
 
     def __post_init__(self):
         for name, (desc, sign) in PARAMETERS.items():
             unit = desc.rsplit(", ", 1)[1]
             object.__setattr__(self, name, check_number(name, getattr(self, name), sign, unit))
+        for label in ("name", "notes"):
+            if not isinstance(getattr(self, label), str):
+                raise ParameterError(label, "a string", getattr(self, label))
         # the argument tuple of the generated planner, built once (plan() runs in control loops)
         object.__setattr__(self, "_tuple", (self.a, self.b, self.f_max, self.f_min, self.c_up, self.c_down))
 
@@ -71,7 +85,10 @@ class Vehicle:
 
     @classmethod
     def from_toml(cls, path) -> "Vehicle":
-        """Read the six keys under [vehicle] of a TOML file."""
+        """Read the six parameters (numbers, SI units) and the optional name and notes (strings) under [vehicle].
+
+        See examples/vehicles/paper.toml. Unknown keys are refused (a misspelt key would otherwise be ignored).
+        """
         import tomllib
 
         p = pathlib.Path(path)
@@ -84,14 +101,18 @@ class Vehicle:
         table = data.get("vehicle")
         if not isinstance(table, dict):
             raise ParameterError("vehicle", "a TOML file with a [vehicle] table", str(path))
-        unknown = set(table) - set(PARAMETERS)
+        keys = (*PARAMETERS, *TOML_LABELS)
+        unknown = set(table) - set(keys)
         if unknown:
-            raise ParameterError(f"vehicle.{sorted(unknown)[0]}", f"one of {', '.join(PARAMETERS)}")
+            raise ParameterError(f"vehicle.{sorted(unknown)[0]}", f"one of {', '.join(keys)}")
         missing = [k for k in PARAMETERS if k not in table]
         if missing:
             raise ParameterError(f"vehicle.{missing[0]}", "given in the [vehicle] table")
-        return cls(**{k: table[k] for k in PARAMETERS})
+        try:
+            return cls(**{k: table[k] for k in keys if k in table})
+        except ParameterError as exc:  # say which file and table the bad value is in
+            raise ParameterError(f"vehicle.{exc.parameter} in {p}", exc.valid, exc.value) from None
 
 
 #: The paper's vehicle (Table 2, Sec. 6): c_up = c_down = f_max/20.
-PAPER_VEHICLE = Vehicle(a=50.5, b=10.0, f_max=3.43, f_min=-10.0, c_up=0.1715, c_down=0.1715)
+PAPER_VEHICLE = Vehicle(a=50.5, b=10.0, f_max=3.43, f_min=-10.0, c_up=0.1715, c_down=0.1715, name="paper")
