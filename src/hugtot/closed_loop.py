@@ -27,6 +27,12 @@ from .errors import HugtotError, ParameterError
 from .trajectory import Trajectory
 from .vehicle import Vehicle, check_number
 
+#: Longest run, in integration steps (about 20 s of computing and 0.75 GB of time series): a step or an end
+#: time that would need more is refused rather than left to run for hours.
+MAX_STEPS = 1_000_000
+DEFAULT_DT = 0.01  # s
+RK4_STABLE = 2.78  # classical RK4 is stable for h * rate <= 2.785 (real negative eigenvalue)
+
 METRIC_KEYS = ("max_abs_ez", "max_abs_ew", "max_abs_ea", "buoyancy_hold_min", "buoyancy_hold_max",
                "thrust_after_min", "thrust_after_max", "final_z", "settle_time", "thruster_impulse")
 
@@ -51,6 +57,10 @@ class Gains:
 
 #: Table 2 of the paper.
 PAPER_GAINS = Gains()
+
+
+class SimulationError(HugtotError, RuntimeError):
+    """The closed loop left the finite numbers (diverged); the message says when and with what."""
 
 
 @dataclasses.dataclass
@@ -116,13 +126,15 @@ class _Progress:
 
 
 def simulate(vehicle: Vehicle, trajectory: Trajectory, gains: Gains = PAPER_GAINS, disturbance=None,
-             actuators: str = "ideal", t_end: float | None = None, dt: float = 0.01, plant: Vehicle | None = None,
+             actuators: str = "ideal", t_end: float | None = None, dt: float = DEFAULT_DT, plant: Vehicle | None = None,
              progress: bool | None = None, align_steps: bool = True,
              replan_every: float | None = None, replan_policy: str = "no_later") -> SimResult:
     """Track ``trajectory`` with the SMC on the plant (default: the planning ``vehicle``).
 
-    disturbance: None, a callable of t (s) returning N, or an expression string of t.
-    t_end: end time, s (default t5 + max(10 s, 20 % of t5)); dt: RK4 step, s.
+    disturbance: None, a callable of t (s) returning N, or an expression string of t; a value that is not a
+    finite real force at some time of the run raises ParameterError naming the disturbance and the time.
+    t_end: end time, s (default t5 + max(10 s, 20 % of t5)); dt: RK4 step, s; t_end / dt at most MAX_STEPS.
+    A run whose state turns non-finite (diverges) raises SimulationError with the time.
     align_steps: steps land on every switching time (default). False gives a uniform grid whose
     steps straddle the switches, as a fixed-step Simulink solver would: the jump of the desired
     acceleration at t4 (by f_min/a) then shows up as a tracking error between t4 and t5.
@@ -144,13 +156,14 @@ def simulate(vehicle: Vehicle, trajectory: Trajectory, gains: Gains = PAPER_GAIN
     plant = vehicle if plant is None else plant
     if not isinstance(plant, Vehicle):
         raise ParameterError("plant", "a hugtot.Vehicle", plant)
-    dt = check_number("dt", dt, +1, "s")
-    t5 = trajectory.t5
-    t_end = t5 + max(10.0, 0.2 * t5) if t_end is None else check_number("t_end", t_end, +1, "s")
+    dt, t_end = _check_steps(dt, t_end, trajectory.t5)
+    _check_stable_step(dt, vehicle, gains)
     dist = as_function(disturbance)
 
     if replan_every is not None:
         replan_every = check_number("replan_every", replan_every, +1, "s")
+        if replan_every < dt:  # more often than every step would only shrink the steps (and never end)
+            raise ParameterError("replan_every", f"at least the integration step dt = {dt:g} s", replan_every)
         from .planner import plan as _plan
     if replan_policy not in ("no_later", "always"):
         raise ParameterError("replan_policy", "'no_later' or 'always'", replan_policy)
@@ -158,6 +171,8 @@ def simulate(vehicle: Vehicle, trajectory: Trajectory, gains: Gains = PAPER_GAIN
     a_p, b_p = plant.a, plant.b
     g = gains
     limited = actuators == "limited"
+    # the plant's damping rate per unit speed that the controller does not cancel (ideal actuators cancel b_hat)
+    damping = 2.0 * abs(b_p - (0.0 if limited else b_hat)) / a_p
     fmax, fthr, cup, cdn = plant.f_max, abs(plant.f_min), plant.c_up, plant.c_down
     rows = []  # (t, z, w, w_dot, z_d, w_d, w_dot_d, fb_cmd, ft_cmd, fb, ft, d, s) at every step point
     z, w = trajectory.z0, 0.0
@@ -223,6 +238,8 @@ def simulate(vehicle: Vehicle, trajectory: Trajectory, gains: Gains = PAPER_GAIN
             k4z, k4w = w + h * k3w, accel(t + h, z + h * k3z, w + h * k3w, des1)
             z += h / 6.0 * (k1z + 2 * k2z + 2 * k3z + k4z)
             w += h / 6.0 * (k1w + 2 * k2w + 2 * k3w + k4w)
+            if not (math.isfinite(z) and math.isfinite(w)) or damping * abs(w) * h > RK4_STABLE:
+                _diverged(t, h, disturbance, d0)
             if limited:
                 fb_state = new_fb
             if len(rows) % 500 == 0:
@@ -257,6 +274,41 @@ def simulate(vehicle: Vehicle, trajectory: Trajectory, gains: Gains = PAPER_GAIN
     if replan_every is not None:
         res.limits["replans"] = replans
     return res
+
+
+def _check_steps(dt, t_end, t5: float) -> tuple[float, float]:
+    """dt and t_end (default t5 + max(10 s, 20 %)) checked: positive, finite, at most MAX_STEPS steps."""
+    dt = check_number("dt", dt, +1, "s")
+    default_end = t5 + max(10.0, 0.2 * t5)
+    end = default_end if t_end is None else check_number("t_end", t_end, +1, "s")
+    if end / dt > MAX_STEPS:
+        if t_end is not None and end > default_end:  # a long run: the end time is what is out of bounds
+            raise ParameterError("t_end", f"at most {MAX_STEPS:,} steps of dt = {dt:g} s, i.e. <= {MAX_STEPS * dt:.6g} s",
+                                 t_end)
+        raise ParameterError("dt", f"at least t_end / {MAX_STEPS:,} = {end / MAX_STEPS:.6g} s for t_end = {end:.6g} s "
+                                   f"(at most {MAX_STEPS:,} integration steps)", dt)
+    return dt, end
+
+
+def _check_stable_step(dt: float, vehicle: Vehicle, g: Gains) -> None:
+    """dt within classical RK4's stability limit for the sliding mode loop.
+
+    Inside the boundary layer the tracking error obeys e'' + (lam + k) e' + lam k e = 0 with
+    k = K / (a phi), K = D + eta a (eqs. 71-73): rates lam and k, both to be resolved by the step.
+    """
+    k = (g.D + g.eta * vehicle.a) / (vehicle.a * g.phi)
+    limit = RK4_STABLE / max(g.lam, k)
+    if dt > limit:
+        raise ParameterError("dt", f"at most {limit:.4g} s for these gains and vehicle (RK4 stability of the sliding mode "
+                                   f"loop: dt * max(lambda, K/(a phi)) <= {RK4_STABLE})", dt)
+
+
+def _diverged(t: float, h: float, disturbance, d: float):
+    cause = f"the disturbance {disturbance!r} (d = {d:.3g} N there)" if isinstance(disturbance, str) else (
+        f"d = {d:.3g} N" if disturbance is not None else "no disturbance")
+    raise SimulationError(f"the closed loop diverged in the step from t = {t:.9g} s (dt = {h:.3g} s, {cause}): "
+                          f"the state is no longer finite or too fast for the step; try a smaller dt or a bounded "
+                          f"disturbance")
 
 
 def metrics(r: SimResult, traj: Trajectory) -> dict:
