@@ -23,7 +23,7 @@ demo: $(STAMP)
 	$(VENV)/bin/hugtot simulate --from 0 --to 40
 	$(VENV)/bin/hugtot simulate --from 0 --to 40 --disturbance '0.2*sin(2*t/pi)'
 	$(PY) -m derivations audit --out build/audit/derivations.tex
-	$(VENV)/bin/hugtot figures --out build/figures
+	$(VENV)/bin/hugtot figures build/figures
 
 ## test: the whole suite (derivations, drift check, generated C under sanitizers, planner)
 test: $(STAMP)

@@ -170,7 +170,7 @@ def test_cli_simulate_table_csv_and_bad_input(tmp_path, capsys):
 
 def test_cli_figures(tmp_path, capsys):
     pytest.importorskip("matplotlib")
-    assert cli.main(["figures", "--out", str(tmp_path)]) == 0
+    assert cli.main(["figures", str(tmp_path)]) == 0
     names = sorted(p.name for p in tmp_path.glob("*.png"))
     assert names == sorted(["fig2_plan.png", "fig5_tracking.png", "fig6_errors.png", "fig7_inputs.png",
                             "fig8_disturbed_tracking.png", "fig9_disturbed_errors.png", "fig10_disturbed_inputs.png",

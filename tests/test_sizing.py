@@ -1,4 +1,5 @@
-"""Issue 7 (sizing part): the smallest engine or thruster for a deadline, and the design sweep."""
+"""Sizing: the smallest engine or thruster for a deadline, searched inside the tested range, and the design sweep."""
+import json
 import math
 
 import numpy as np
@@ -21,7 +22,28 @@ def test_size_finds_the_smallest_sufficient_value(vary, deadline):
 
 def test_size_says_when_none_can():
     r = sizing.size(PAPER_VEHICLE, 0.0, 40.0, 60.0, "f_min")  # the thruster alone cannot make up the time
-    assert r.value is None and r.best_arrival > 60.0
+    assert r.status == "none" and r.value is None and r.best_arrival > 60.0
+
+
+@pytest.mark.parametrize("vary", ["f_max", "c", "f_min"])
+def test_size_searches_only_the_tested_range(vary):
+    """A deadline every tested value meets is not answered with the bottom of the search."""
+    lo, hi = sizing.tested_interval(PAPER_VEHICLE, vary)
+    for value in (lo, hi):  # both ends plan: they are inside the tested range, ramp times included
+        v = sizing._with(PAPER_VEHICLE, vary, value)
+        assert 0.1 <= v.ramp_up_time <= 3600 and 0.1 <= v.ramp_down_time <= 3600
+        assert 0.01 <= v.f_max <= 1e4 and 0.01 <= -v.f_min <= 1e4
+    r = sizing.size(PAPER_VEHICLE, 0.0, 40.0, 1e308, vary)
+    assert r.status == "below_range" and r.value is None and r.searched == (lo, hi)
+    assert r.slowest_arrival == hugtot.plan(sizing._with(PAPER_VEHICLE, vary, lo), 0.0, 40.0).t5
+    found = sizing.size(PAPER_VEHICLE, 0.0, 40.0, 0.5 * (r.best_arrival + r.slowest_arrival), vary)
+    assert found.status == "found" and lo <= found.value <= hi
+
+
+def test_tested_interval_of_f_max_follows_the_ramp_times():
+    v = PAPER_VEHICLE.replace(c_up=0.5, c_down=0.2)
+    lo, hi = sizing.tested_interval(v, "f_max")
+    assert math.isclose(lo, 0.1 * 0.5, rel_tol=1e-9) and math.isclose(hi, 3600 * 0.2, rel_tol=1e-9)
 
 
 def test_size_bad_input():
@@ -62,17 +84,47 @@ def test_plan_many_with_vehicle_arrays():
 def test_cli_size(capsys):
     assert cli.main(["size", "--to", "40", "--deadline", "80", "--vary", "f_max"]) == 0
     out = capsys.readouterr().out
-    assert "smallest f_max" in out and " N " in out
+    assert "smallest f_max" in out and " N " in out and "tested range" in out
     assert cli.main(["size", "--to", "40", "--deadline", "60", "--vary", "f_min"]) == 1
-    assert "no f_min reaches" in capsys.readouterr().out
+    assert "no f_min in the tested range" in capsys.readouterr().out
+    assert cli.main(["size", "--to", "40", "--deadline", "1e308", "--vary", "f_max"]) == 1
+    out = capsys.readouterr().out
+    assert "every f_max in the tested range" in out and "below the tested range" in out
     assert cli.main(["size", "--to", "40", "--deadline", "-3", "--vary", "c"]) == 2
     assert "deadline" in capsys.readouterr().err
 
 
+def test_cli_size_json(capsys):
+    assert cli.main(["size", "--to", "40", "--deadline", "80", "--vary", "c", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["status"] == "found" and d["unit"] == "N/s" and d["arrival"] <= 80.0
+    assert d["value"] == sizing.size(PAPER_VEHICLE, 0.0, 40.0, 80.0, "c").value
+    assert cli.main(["size", "--to", "40", "--deadline", "1e308", "--vary", "f_min", "--json"]) == 1
+    d = json.loads(capsys.readouterr().out)
+    assert d["status"] == "below_range" and d["value"] is None and d["searched"][0] >= 0.01
+
+
 def test_cli_sweep(tmp_path, capsys):
     pytest.importorskip("matplotlib")
-    out = tmp_path / "sweep.png"
-    assert cli.main(["sweep", "--to", "40", "--f-max", "1:8", "--ramp-time", "5:60", "--n", "12", "--out", str(out),
-                     "--deadline", "80"]) == 0
-    assert out.read_bytes()[:4] == b"\x89PNG"
-    assert cli.main(["sweep", "--to", "40", "--f-max", "8:1", "--ramp-time", "5:60", "--out", str(out)]) == 2
+    png, data = tmp_path / "sweep.png", tmp_path / "sweep.csv"
+    assert cli.main(["sweep", "--to", "40", "--f-max", "1:8", "--ramp-time", "5:60", "--n", "12", "--plot", str(png),
+                     "--out", str(data), "--deadline", "80"]) == 0
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    rows = np.loadtxt(data, delimiter=",", skiprows=1)
+    assert data.read_text().split("\n")[0] == "f_max_N,ramp_time_s,c_N_per_s,t5_s" and rows.shape == (144, 4)
+    v = PAPER_VEHICLE.replace(f_max=rows[5, 0], c_up=rows[5, 2], c_down=rows[5, 2])
+    assert rows[5, 3] == hugtot.plan(v, 0.0, 40.0, backend="c").t5
+    assert "deadline 80 s met at" in capsys.readouterr().out
+    assert cli.main(["sweep", "--to", "40", "--f-max", "8:1", "--ramp-time", "5:60", "--plot", str(png)]) == 2
+    assert cli.main(["sweep", "--to", "40", "--f-max", "1:8", "--ramp-time", "5:60", "--out", str(png)]) == 2
+    assert "--plot" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("args,name", [(["--f-max", "1e-3:8"], "f_max"), (["--ramp-time", "0.01:60"], "ramp_time"),
+                                       (["--n", "1"], "--n"), (["--n", "0"], "--n"), (["--n", "5000"], "--n")])
+def test_cli_sweep_refuses_grids_outside_the_tested_range(capsys, args, name):
+    base = {"--f-max": "1:8", "--ramp-time": "5:60"}
+    base.update(dict(zip(args[::2], args[1::2])))
+    assert cli.main(["sweep", "--to", "40", *sum(([k, v] for k, v in base.items()), [])]) == 2
+    err = capsys.readouterr().err.strip().split("\n")
+    assert len(err) == 1 and name in err[0]
