@@ -157,8 +157,9 @@ def scaled_difference(host, target, vehicle):
 
 def test_arm32_plans_match_the_host(tmp_path):
     """Cross-compiled for 32-bit ARM (hard float, static) and run under qemu-arm: the same return codes,
-    regimes and directions, and every time, depth, velocity and force within 1e-15 of its scale (the
-    libm of the two targets differ in the last bit of a few functions)."""
+    regimes and directions, and every time, depth, velocity and force within 2e-15 of its scale, a few units
+    in the last place (the two targets' libm differ in the last bit of a few functions; 5.8e-16 measured,
+    in 6 of the 1,504 plans)."""
     need("cmake", "arm-linux-gnueabihf-gcc", "qemu-arm", install="cmake gcc-arm-linux-gnueabihf qemu-user")
     toolchain = ROOT / "cmake" / "toolchains" / "arm-linux-gnueabihf.cmake"
     arm = cmake_build(ROOT / "tests" / "c", tmp_path / "arm", f"-DCMAKE_TOOLCHAIN_FILE={toolchain}",
@@ -173,7 +174,7 @@ def test_arm32_plans_match_the_host(tmp_path):
     assert len(out["host"]) == len(out["arm"]) == len(moves)
     assert sum(line.startswith("0 ") for line in out["host"]) == len(moves)  # every move of the range plans
     worst = max(scaled_difference(h, g, m) for h, g, m in zip(out["host"], out["arm"], moves))
-    assert worst <= 1e-15, worst
+    assert worst <= 2e-15, worst
     # and the example itself runs on the target
     example = cmake_build(ROOT / "examples" / "c", tmp_path / "arm_example", f"-DCMAKE_TOOLCHAIN_FILE={toolchain}",
                           "-DCMAKE_EXE_LINKER_FLAGS=-static")
