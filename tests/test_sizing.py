@@ -28,7 +28,7 @@ def test_size_says_when_none_can():
 @pytest.mark.parametrize("vary", ["f_max", "c", "f_min"])
 def test_size_searches_only_the_tested_range(vary):
     """A deadline every tested value meets is not answered with the bottom of the search."""
-    lo, hi = sizing.tested_interval(PAPER_VEHICLE, vary)
+    lo, hi = sizing.search_range(PAPER_VEHICLE, vary)
     for value in (lo, hi):  # both ends plan: they are inside the tested range, ramp times included
         v = sizing._with(PAPER_VEHICLE, vary, value)
         assert 0.1 <= v.ramp_up_time <= 3600 and 0.1 <= v.ramp_down_time <= 3600
@@ -40,9 +40,9 @@ def test_size_searches_only_the_tested_range(vary):
     assert found.status == "found" and lo <= found.value <= hi
 
 
-def test_tested_interval_of_f_max_follows_the_ramp_times():
+def test_search_range_of_f_max_follows_the_ramp_times():
     v = PAPER_VEHICLE.replace(c_up=0.5, c_down=0.2)
-    lo, hi = sizing.tested_interval(v, "f_max")
+    lo, hi = sizing.search_range(v, "f_max")
     assert math.isclose(lo, 0.1 * 0.5, rel_tol=1e-9) and math.isclose(hi, 3600 * 0.2, rel_tol=1e-9)
 
 

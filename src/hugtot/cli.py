@@ -3,7 +3,8 @@
 The same conventions hold for every subcommand:
 
 * ``--from`` is the start depth and defaults to 0 m; ``--to`` is the target depth. Depths lie within
-  +-11000 m (the deepest ocean) and a move is 0 m or 0.001 to 11000 m long (the planner's tested range).
+  +-11000 m (the deepest ocean) and a move is 0 m or 0.001 to 11000 m long (below a millimetre is below
+  any depth sensor's resolution; above, the planner's tested range).
 * ``--json`` prints one JSON object on stdout instead of the table; NaN and Infinity are never printed
   (a result that is not finite is an error).
 * ``--out FILE`` writes the command's data as CSV, ``--plot FILE`` its figure as PNG; ``-`` is stdout, which
@@ -28,6 +29,7 @@ from .errors import HugtotError, ParameterError
 from .vehicle import PAPER_VEHICLE, PARAMETERS, TESTED_RANGE, Vehicle
 
 DEPTH_LIMIT = 11000.0  # m: the deepest ocean
+MIN_MOVE = 1e-3  # m: a commanded move below a millimetre is below any depth sensor's resolution: refused
 MAX_ROWS = 1_000_000  # rows of `plan --out` (about 80 MB of CSV)
 MAX_GRID = 1000  # points per axis of `sweep`
 STDOUT = "-"
@@ -103,12 +105,12 @@ def _grid_points(text: str) -> int:
 
 # ----------------------------------------------------------------------------------------------- checks
 def check_move(z_from: float, z_to: float) -> None:
-    """A move of 0 m or within the planner's tested range of distances."""
-    lo, hi = TESTED_RANGE["distance"]
+    """A move of 0 m, or of MIN_MOVE up to the planner's tested distance."""
+    hi = TESTED_RANGE["distance"][1]
     d = abs(z_to - z_from)
-    if d != 0.0 and not lo <= d <= hi:
-        raise ParameterError("--to", f"equal to --from or {lo:g} to {hi:g} m away from it (the tested range of moves); "
-                                     f"it is {d:.6g} m away", z_to)
+    if d != 0.0 and not MIN_MOVE <= d <= hi:
+        raise ParameterError("--to", f"equal to --from or {MIN_MOVE:g} to {hi:g} m away from it; it is {d:.6g} m away",
+                             z_to)
 
 
 def check_tested_range(v: Vehicle) -> None:

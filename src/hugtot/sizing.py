@@ -54,7 +54,7 @@ def _current(vehicle: Vehicle, vary: str) -> float:
     return {"f_max": vehicle.f_max, "c": max(vehicle.c_up, vehicle.c_down), "f_min": -vehicle.f_min}[vary]
 
 
-def tested_interval(vehicle: Vehicle, vary: str) -> tuple[float, float]:
+def search_range(vehicle: Vehicle, vary: str) -> tuple[float, float]:
     """The values of ``vary`` (f_max N, c N/s, |f_min| N) inside the tested range, the vehicle's others fixed.
 
     f_max is bounded by its own range and by the ramp times f_max/c_up, f_max/c_down; c (both rates) by the
@@ -79,7 +79,7 @@ def tested_interval(vehicle: Vehicle, vary: str) -> tuple[float, float]:
 def size(vehicle: Vehicle, z_from: float, z_to: float, deadline: float, vary: str, rel_tol: float = 1e-9) -> Sizing:
     """Smallest value of ``vary`` (f_max, c or |f_min|) for which the move arrives by ``deadline`` (s).
 
-    Searched inside the tested range (tested_interval); status says whether it was found there, whether
+    Searched inside the tested range (search_range); status says whether it was found there, whether
     no value of the range is enough ("none"), or whether every value is ("below_range": the smallest
     sufficient value lies below the tested range and is not reported).
     """
@@ -90,7 +90,7 @@ def size(vehicle: Vehicle, z_from: float, z_to: float, deadline: float, vary: st
     deadline = check_number("deadline", deadline, +1, "s")
     if check_number("z_to", z_to, 0, "m") == check_number("z_from", z_from, 0, "m"):
         raise ParameterError("z_to", "different from z_from (a move to size)", z_to)
-    lo, hi = tested_interval(vehicle, vary)
+    lo, hi = search_range(vehicle, vary)
     t5 = lambda x: plan(_with(vehicle, vary, min(max(x, lo), hi)), z_from, z_to).t5  # noqa: E731
     best, slowest = t5(hi), t5(lo)
     if best > deadline:
