@@ -5,8 +5,22 @@
 # then, in a firmware project:  find_package(hugtot CONFIG REQUIRED)  + target_link_libraries(app hugtot::hugtot),
 # or add_subdirectory(path/to/this/kit), or pkg-config --cflags --libs hugtot. C99 and libm only.
 cmake_minimum_required(VERSION 3.13)
-# the version is the Python package's (hugtot.__version__); a test checks that they agree
-project(hugtot VERSION 0.1.0 DESCRIPTION "Exact time-optimal depth plans for hybrid underwater gliders"
+
+# The sources: generated/c in the repository; the kit's own folder once copied out by `hugtot export-c`.
+# Every *.c and *.h there belongs to the library (globbed: the generator may add files).
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/generated/c/hugtot.h")
+  set(HUGTOT_C_DIR "${CMAKE_CURRENT_SOURCE_DIR}/generated/c")
+else()
+  set(HUGTOT_C_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+endif()
+# The version is the header's HUGTOT_VERSION (generated from pyproject.toml's), else the package's 0.1.0
+file(STRINGS "${HUGTOT_C_DIR}/hugtot.h" HUGTOT_VERSION_LINE REGEX "^#define HUGTOT_VERSION \"[0-9]+\\.[0-9]+\\.[0-9]+\"")
+if(HUGTOT_VERSION_LINE)
+  string(REGEX REPLACE ".*\"([0-9.]+)\".*" "\\1" HUGTOT_VERSION "${HUGTOT_VERSION_LINE}")
+else()
+  set(HUGTOT_VERSION 0.1.0)
+endif()
+project(hugtot VERSION ${HUGTOT_VERSION} DESCRIPTION "Exact time-optimal depth plans for hybrid underwater gliders"
         LANGUAGES C)
 
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
@@ -18,13 +32,6 @@ option(HUGTOT_INSTALL "Generate the install rules (library, header, CMake packag
 option(HUGTOT_BUILD_EXAMPLES "Build examples/c" OFF)
 option(HUGTOT_WARNINGS "Compile with -Wall -Wextra -pedantic (GCC, Clang)" ${HUGTOT_TOP_LEVEL})
 
-# The sources: generated/c in the repository; the kit's own folder once copied out by `hugtot export-c`.
-# Every *.c and *.h there belongs to the library (globbed: the generator may add files).
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/generated/c/hugtot.h")
-  set(HUGTOT_C_DIR "${CMAKE_CURRENT_SOURCE_DIR}/generated/c")
-else()
-  set(HUGTOT_C_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
-endif()
 file(GLOB HUGTOT_SOURCES CONFIGURE_DEPENDS "${HUGTOT_C_DIR}/*.c")
 file(GLOB HUGTOT_HEADERS CONFIGURE_DEPENDS "${HUGTOT_C_DIR}/*.h")
 if(NOT HUGTOT_SOURCES OR NOT EXISTS "${HUGTOT_C_DIR}/hugtot.h")

@@ -116,14 +116,6 @@ def test_exported_kit_is_complete_and_builds(tmp_path):
     assert_follows_the_python_planner(build / "hugtot_example")
 
 
-def test_cmake_version_is_the_package_version():
-    text = (ROOT / "CMakeLists.txt").read_text()
-    assert f"project(hugtot VERSION {hugtot.__version__} " in text
-    header = (ROOT / "generated" / "c" / "hugtot.h").read_text()
-    if "HUGTOT_VERSION" in header:  # the header states its version: it must be the same one
-        assert hugtot.__version__ in header
-
-
 def envelope_moves(n=1500, seed=13):
     """Vehicles and moves drawn log-uniformly over the whole tested range, both directions."""
     rng = np.random.default_rng(seed)

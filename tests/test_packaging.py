@@ -32,6 +32,10 @@ def test_pyproject_states_what_is_true():
     assert meta["requires-python"] == ">=3.11"  # tomllib and math.cbrt are used
     assert meta["license"] == "MIT" and (ROOT / "LICENSE").read_text().startswith("MIT License")
     assert "hugtot developers" in (ROOT / "LICENSE").read_text()
+    assert meta["version"] == hugtot.__version__  # one version: the C kit's CMake reads the header's, checked
+    header = (ROOT / "generated" / "c" / "hugtot.h").read_text()  # by pkg-config --modversion in test_ckit
+    if "HUGTOT_VERSION" in header:
+        assert f'#define HUGTOT_VERSION "{hugtot.__version__}"' in header
 
 
 def test_sdist_is_the_whole_source(dist):
