@@ -124,9 +124,10 @@ def envelope_moves(n=1500, seed=13):
     f_max = lu(*TESTED_RANGE["f_max"])
     f_min = -lu(-TESTED_RANGE["f_min"][1], -TESTED_RANGE["f_min"][0])
     c_up, c_down = f_max / lu(*TESTED_RANGE["ramp_time"]), f_max / lu(*TESTED_RANGE["ramp_time"])
-    dist = lu(*TESTED_RANGE["distance"])
-    z0 = rng.uniform(0.0, 11000.0, n)
-    z5 = np.where(rng.random(n) < 0.5, z0 + dist, z0 - dist)
+    dist = lu(max(TESTED_RANGE["distance"][0], 1e-3), TESTED_RANGE["distance"][1])  # log-uniform: from 1 mm
+    top = rng.uniform(0.0, 1.0, n) * (11000.0 - dist)  # both depths within 0..11000 m
+    down = rng.random(n) < 0.5
+    z0, z5 = np.where(down, top, top + dist), np.where(down, top + dist, top)
     rows = np.column_stack([a, b, f_max, f_min, c_up, c_down, z0, z5]).tolist()
     rows += [[*PAPER_VEHICLE.astuple(), z_from, z_to] for z_from, z_to in MOVES]
     return rows
@@ -151,7 +152,7 @@ def test_arm32_plans_match_the_host(tmp_path):
     """Cross-compiled for 32-bit ARM (hard float, static) and run under qemu-arm: the same return codes,
     regimes and directions, and every time, depth, velocity and force within 2e-15 of its scale, a few units
     in the last place (the two targets' libm differ in the last bit of a few functions; 5.8e-16 measured,
-    in 6 of the 1,504 plans)."""
+    in 7 of the 1,504 plans)."""
     need("cmake", "arm-linux-gnueabihf-gcc", "qemu-arm", install="cmake gcc-arm-linux-gnueabihf qemu-user")
     toolchain = ROOT / "cmake" / "toolchains" / "arm-linux-gnueabihf.cmake"
     arm = cmake_build(ROOT / "tests" / "c", tmp_path / "arm", f"-DCMAKE_TOOLCHAIN_FILE={toolchain}",

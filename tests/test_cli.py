@@ -2,7 +2,6 @@
 a quiet end when the reader of a pipe goes away, --version, the same --from default everywhere, negative
 numbers in any notation, and one line on stderr with exit status 2 for every bad input (never a traceback)."""
 import csv
-import dataclasses
 import io
 import json
 import math
@@ -212,8 +211,18 @@ def test_non_finite_results_are_never_printed(monkeypatch, capsys):
 
     real = planner.plan
 
+    class Broken:  # a real plan whose t3 is infinite
+        def __init__(self, traj):
+            self._traj = traj
+
+        def __getattr__(self, name):
+            return math.inf if name == "t3" else getattr(self._traj, name)
+
+        def as_dict(self):
+            return {**self._traj.as_dict(), "t3": math.inf}
+
     def broken(*args, **kw):
-        return dataclasses.replace(real(*args, **kw), t3=math.inf)
+        return Broken(real(*args, **kw))
 
     monkeypatch.setattr(planner, "plan", broken)
     for args in (["plan", "--to", "40"], ["plan", "--to", "40", "--json"]):

@@ -45,7 +45,8 @@ def test_sdist_is_the_whole_source(dist):
     for p in (ROOT / "generated" / "c").iterdir():
         assert f"generated/c/{p.name}" in names
     for f in ("LICENSE", "CMakeLists.txt", "cmake/hugtot.pc.in", "examples/c/main.c", "examples/vehicles/paper.toml",
-              "setup.py", "src/hugtot/_build_cffi.py", "derivations/emit.py", "templates/c/hugtot.h.jinja"):
+              "setup.py", "src/hugtot/_build_cffi.py", "derivations/__init__.py", "derivations/specs.py",
+              "templates/c/hugtot.h.jinja"):
         assert f in names, f
 
 
