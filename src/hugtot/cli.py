@@ -295,7 +295,7 @@ def cmd_simulate(args) -> int:
     gains = Gains(lam=args.lam, phi=args.phi, D=args.D, eta=args.eta)
     traj = plan(v, args.z_from, args.z_to, method=args.method)
     res = simulate(v, traj, gains=gains, disturbance=args.disturbance, actuators=args.actuators, t_end=args.t_end,
-                   dt=args.dt, replan_every=args.replan_every, replan_policy=args.replan_policy, progress=False)
+                   dt=args.dt, replan_every=args.replan_every, replan_policy=args.replan_policy)
     result = require_finite({**{k: res.metrics[k] for k in METRIC_KEYS}, **res.limits}, "the simulation")
     if _summary_to_stdout(args):
         if args.json:
