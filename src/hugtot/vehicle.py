@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 import pathlib
 
 import hugtot_gen
@@ -18,6 +19,8 @@ PARAMETERS = {
     "c_up": ("rate at which the buoyancy force may rise, N/s", +1),
     "c_down": ("rate at which the buoyancy force may fall, N/s", +1),
 }
+#: optional string keys of a vehicle file's [vehicle] table, beside the parameters
+TOML_LABELS = ("name", "notes")
 #: The range over which every target is tested and which it enforces (derivations/layouts.py, rendered
 #: into hugtot_gen and hugtot.h): name -> (low, high); ramp times are f_max/c_up and f_max/c_down, s.
 TESTED_RANGE = {"a": hugtot_gen.RANGES["A"][:2], "b": hugtot_gen.RANGES["B"][:2],
@@ -27,13 +30,19 @@ TESTED_RANGE = {"a": hugtot_gen.RANGES["A"][:2], "b": hugtot_gen.RANGES["B"][:2]
 
 
 def check_number(name: str, value, sign: int = 0, unit: str = "") -> float:
-    """A finite float of the given sign (+1: > 0, -1: < 0, 0: any), else ParameterError."""
+    """A finite float of the given sign (+1: > 0, -1: < 0, 0: any), else ParameterError.
+
+    Only real numbers are taken: a str ("2.5") or a bool (True) is refused, not converted.
+    """
     if sign == 0 and value.__class__ is float and value - value == 0.0:  # fast path: a finite float
         return value
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
         v = math.nan
+    else:
+        try:
+            v = float(value)
+        except (TypeError, ValueError, OverflowError):  # e.g. an int beyond the float range
+            v = math.nan
     valid = {1: "a finite number > 0", -1: "a finite number < 0", 0: "a finite number"}[sign]
     if unit:
         valid += f" {unit}"
@@ -60,6 +69,8 @@ class Vehicle:
     f_min: float
     c_up: float
     c_down: float
+    name: str = dataclasses.field(default="", compare=False)  # a label, e.g. from a vehicle file
+    notes: str = dataclasses.field(default="", compare=False, repr=False)  # free text: where the numbers come from
 
     def __post_init__(self):
         raw_rates = {"c_up": self.c_up, "c_down": self.c_down}
@@ -83,6 +94,9 @@ class Vehicle:
                 raise ParameterError(name, f"such that the ramp time f_max/{name} is in [{lo:g}, {hi:g}] s, i.e. in "
                                            f"[{self.f_max / hi:.6g}, {self.f_max / lo:.6g}] N/s for f_max = "
                                            f"{self.f_max:g} N", raw_rates[name])
+        for label in TOML_LABELS:
+            if not isinstance(getattr(self, label), str):
+                raise ParameterError(label, "a string", getattr(self, label))
         # the argument tuple of the generated planner, built once (plan() runs in control loops), and the
         # C backend's struct, built on its first use
         object.__setattr__(self, "_tuple", (self.a, self.b, self.f_max, self.f_min, self.c_up, self.c_down))
@@ -91,8 +105,8 @@ class Vehicle:
     def astuple(self) -> tuple[float, ...]:
         return self._tuple
 
-    def __reduce__(self):  # the six parameters rebuild it (the C struct is per process)
-        return (Vehicle, self._tuple)
+    def __reduce__(self):  # the parameters and labels rebuild it (the C struct is per process)
+        return (Vehicle, self._tuple + (self.name, self.notes))
 
     def replace(self, **changes) -> "Vehicle":
         return dataclasses.replace(self, **{k: v for k, v in changes.items() if v is not None})
@@ -107,7 +121,10 @@ class Vehicle:
 
     @classmethod
     def from_toml(cls, path) -> "Vehicle":
-        """Read the six keys under [vehicle] of a TOML file."""
+        """Read the six parameters (numbers, SI units) and the optional name and notes (strings) under [vehicle].
+
+        See examples/vehicles/paper.toml. Unknown keys are refused (a misspelt key would otherwise be ignored).
+        """
         import tomllib
 
         p = pathlib.Path(path)
@@ -120,14 +137,18 @@ class Vehicle:
         table = data.get("vehicle")
         if not isinstance(table, dict):
             raise ParameterError("vehicle", "a TOML file with a [vehicle] table", str(path))
-        unknown = set(table) - set(PARAMETERS)
+        keys = (*PARAMETERS, *TOML_LABELS)
+        unknown = set(table) - set(keys)
         if unknown:
-            raise ParameterError(f"vehicle.{sorted(unknown)[0]}", f"one of {', '.join(PARAMETERS)}")
+            raise ParameterError(f"vehicle.{sorted(unknown)[0]}", f"one of {', '.join(keys)}")
         missing = [k for k in PARAMETERS if k not in table]
         if missing:
             raise ParameterError(f"vehicle.{missing[0]}", "given in the [vehicle] table")
-        return cls(**{k: table[k] for k in PARAMETERS})
+        try:
+            return cls(**{k: table[k] for k in keys if k in table})
+        except ParameterError as exc:  # say which file and table the bad value is in
+            raise ParameterError(f"vehicle.{exc.parameter} in {p}", exc.valid, exc.value) from None
 
 
 #: The paper's vehicle (Table 2, Sec. 6): c_up = c_down = f_max/20.
-PAPER_VEHICLE = Vehicle(a=50.5, b=10.0, f_max=3.43, f_min=-10.0, c_up=0.1715, c_down=0.1715)
+PAPER_VEHICLE = Vehicle(a=50.5, b=10.0, f_max=3.43, f_min=-10.0, c_up=0.1715, c_down=0.1715, name="paper")
