@@ -13,13 +13,12 @@ if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/generated/c/hugtot.h")
 else()
   set(HUGTOT_C_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 endif()
-# The version is the header's HUGTOT_VERSION (generated from pyproject.toml's), else the package's 0.1.0
+# The version is the header's HUGTOT_VERSION (generated from pyproject.toml's)
 file(STRINGS "${HUGTOT_C_DIR}/hugtot.h" HUGTOT_VERSION_LINE REGEX "^#define HUGTOT_VERSION \"[0-9]+\\.[0-9]+\\.[0-9]+\"")
-if(HUGTOT_VERSION_LINE)
-  string(REGEX REPLACE ".*\"([0-9.]+)\".*" "\\1" HUGTOT_VERSION "${HUGTOT_VERSION_LINE}")
-else()
-  set(HUGTOT_VERSION 0.1.0)
+if(NOT HUGTOT_VERSION_LINE)
+  message(FATAL_ERROR "no HUGTOT_VERSION in ${HUGTOT_C_DIR}/hugtot.h")
 endif()
+string(REGEX REPLACE ".*\"([0-9.]+)\".*" "\\1" HUGTOT_VERSION "${HUGTOT_VERSION_LINE}")
 project(hugtot VERSION ${HUGTOT_VERSION} DESCRIPTION "Exact time-optimal depth plans for hybrid underwater gliders"
         LANGUAGES C)
 

@@ -2,9 +2,8 @@
 
 The same conventions hold for every subcommand:
 
-* ``--from`` is the start depth and defaults to 0 m; ``--to`` is the target depth. Depths lie within
-  +-11000 m (the deepest ocean) and a move is 0 m or 0.001 to 11000 m long (below a millimetre is below
-  any depth sensor's resolution; above, the planner's tested range).
+* ``--from`` is the start depth and defaults to 0 m; ``--to`` is the target depth. Depths and moves lie in
+  the planner's tested range: depths within +-11000 m (the deepest ocean), a move 0 m or 1 nm to 11000 m.
 * ``--json`` prints one JSON object on stdout instead of the table; NaN and Infinity are never printed
   (a result that is not finite is an error).
 * ``--out FILE`` writes the command's data as CSV, ``--plot FILE`` its figure as PNG; ``-`` is stdout, which
@@ -28,8 +27,8 @@ from . import __version__
 from .errors import HugtotError, ParameterError
 from .vehicle import PAPER_VEHICLE, PARAMETERS, TESTED_RANGE, Vehicle
 
-DEPTH_LIMIT = 11000.0  # m: the deepest ocean
-MIN_MOVE = 1e-3  # m: a commanded move below a millimetre is below any depth sensor's resolution: refused
+DEPTH_LIMIT = TESTED_RANGE["depth"][1]  # m: the deepest ocean
+MIN_MOVE = TESTED_RANGE["distance"][0]  # m: the planner's shortest move (a nanometre)
 MAX_ROWS = 1_000_000  # rows of `plan --out` (about 80 MB of CSV)
 MAX_GRID = 1000  # points per axis of `sweep`
 STDOUT = "-"
@@ -79,7 +78,7 @@ def _finite(text: str) -> float:
 def _depth(text: str) -> float:
     v = _finite(text)
     if not abs(v) <= DEPTH_LIMIT:
-        raise argparse.ArgumentTypeError(f"a depth must lie within +-{DEPTH_LIMIT:g} m (the deepest ocean): {text!r}")
+        raise argparse.ArgumentTypeError(f"a depth must lie within +-{DEPTH_LIMIT:g} m (the tested range): {text!r}")
     return v
 
 
@@ -111,21 +110,6 @@ def check_move(z_from: float, z_to: float) -> None:
     if d != 0.0 and not MIN_MOVE <= d <= hi:
         raise ParameterError("--to", f"equal to --from or {MIN_MOVE:g} to {hi:g} m away from it; it is {d:.6g} m away",
                              z_to)
-
-
-def check_tested_range(v: Vehicle) -> None:
-    """The vehicle inside the range over which the planner is tested (each parameter, both ramp times)."""
-    for name in ("a", "b", "f_max", "f_min"):
-        lo, hi = TESTED_RANGE[name]
-        value = getattr(v, name)
-        if not lo <= value <= hi:
-            unit = PARAMETERS[name][0].rsplit(", ", 1)[1]
-            raise ParameterError(name, f"within the tested range {lo:g}..{hi:g} {unit}", value)
-    lo, hi = TESTED_RANGE["ramp_time"]
-    for rate, ramp in (("c_up", v.ramp_up_time), ("c_down", v.ramp_down_time)):
-        if not lo <= ramp <= hi:
-            raise ParameterError(rate, f"such that the ramp time f_max/{rate} lies within the tested range "
-                                       f"{lo:g}..{hi:g} s (it is {ramp:.6g} s)", getattr(v, rate))
 
 
 def require_finite(values: dict, what: str) -> dict:
@@ -193,9 +177,7 @@ def _add_vehicle_options(p: argparse.ArgumentParser, skip=()) -> None:
 
 def vehicle_from_args(args) -> Vehicle:
     base = PAPER_VEHICLE if args.vehicle == "paper" else Vehicle.from_toml(args.vehicle)
-    v = base.replace(**{k: getattr(args, k, None) for k in PARAMETERS})
-    check_tested_range(v)
-    return v
+    return base.replace(**{k: getattr(args, k, None) for k in PARAMETERS})  # Vehicle() enforces the range
 
 
 def _add_move_options(p: argparse.ArgumentParser, to_default=None) -> None:
