@@ -88,9 +88,11 @@ def c_from_c(lo, hi):
 
 
 def python_plan(v, depths, backend):
-    """Per-plan time of hugtot.plan over the given depths, microseconds (best of 7 sweeps)."""
+    """Per-plan time of hugtot.plan over the given depths, microseconds (best of 31 sweeps after one to warm up)."""
     best = 1e30
-    for _ in range(7):
+    for z in depths:
+        hugtot.plan(v, 0.0, z, backend=backend)
+    for _ in range(31 if backend == "c" else 5):
         t0 = time.perf_counter()
         for z in depths:
             hugtot.plan(v, 0.0, z, backend=backend)
@@ -100,6 +102,7 @@ def python_plan(v, depths, backend):
 
 def plan_many(v, depths, backend, total=10**5):
     z5 = np.tile(depths, total // len(depths))
+    hugtot.plan_many(v, 0.0, z5[:1000], backend=backend)
     best = 1e30
     for _ in range(7 if backend == "c" else 2):
         t0 = time.perf_counter()
