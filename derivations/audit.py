@@ -29,9 +29,11 @@ SECTIONS = (
       "ramp.asymptotic", "ramp.kernels")),
     ("The five segments", "The policy, in order: ramp up, hold, ramp down to neutral buoyancy, brake with the "
      "thruster. Each paragraph states the segment's ODE and boundary conditions, then its solution.",
-     ("ramp.rest", "hold.solution", "hold.constants", "hold.log_cosh", "ramp.through", "brake", "ramp.general")),
+     ("ramp.rest", "hold.solution", "hold.constants", "hold.log_cosh", "ramp.through", "brake", "ramp.general",
+      "ramp.exponent_gap")),
     ("Junctions", "Everything after $t_3$ depends only on $w_3$, so each regime has one unknown, fixed by one "
-     "equation.", ("junction.partials", "junction.hold", "junction.hold_guess", "junction.peak")),
+     "equation.", ("junction.partials", "junction.hold", "junction.hold_guess", "junction.hold_bracket",
+      "junction.peak")),
     ("Sliding mode controller", "The tracking law of the paper's Sec. 5.", ("smc.law",)),
     ("The paper's recipe", "The paper's own method, computed as it prints it (with the corrections listed), so "
      "that its approximations can be measured.", ("paper.recipe", "paper.segments")),
@@ -45,9 +47,12 @@ EMITTED = {
     "ramp.asymptotic": ("airy_asymptotic_args", "airy_asymptotic", "fg_from_airy"),
     "ramp.kernels": ("bi_from_series", "ai_gap", "bi_gap"), "ramp.rest": ("ramp_rest",),
     "ramp.through": ("ramp_through", "ramp_down_coeffs", "ramp_down_state"), "ramp.general": ("ramp_state", "series_state"),
+    "ramp.exponent_gap": ("exponent_gap",),
+    "ramp.exponent_gap": ("exponent_gap",),
     "hold.solution": ("hold_args", "hold_state"), "hold.log_cosh": ("hold_trig_small", "hold_trig_large"),
     "brake": ("brake_stop", "brake_state", "brake_time"),
     "junction.hold": ("move_constants", "hold_args_k", "hold_residual"), "junction.hold_guess": ("hold_guess",),
+    "junction.hold_bracket": ("hold_bracket",),
     "junction.peak": ("peak_lengths", "peak_distance"), "smc.law": ("smc_force",), "paper.recipe": ("paper_recipe",),
     "paper.segments": tuple(f"paper_seg{i}" for i in range(1, 6)),
 }

@@ -326,6 +326,12 @@ C_KEYWORDS = {"auto", "break", "case", "char", "const", "continue", "default", "
               "extern", "float", "for", "goto", "if", "inline", "int", "long", "register", "restrict", "return",
               "short", "signed", "sizeof", "static", "struct", "switch", "typedef", "union", "unsigned", "void",
               "volatile", "while", "lambda"}
+#: names a target's printed code uses besides the program's own: modules, the blocks' namespace, libm and
+#: the helpers of the C prelude, Python's builtins the printers call, C's NaN and infinity
+RESERVED = ({"math", "numpy", "B", "E", "Regime", "Struct", "sat", "fmin", "fmax", "NAN", "INFINITY", "len", "range",
+             "int", "bool", "tuple", "print", "True", "False", "None"} | set(MATH) | set(BUILTINS) | set(MATH_CONSTS))
+#: prefixes of the names the printers make up (out-pointers, discarded results, C types, the interface)
+RESERVED_PREFIXES = ("_", "out_", "unused_", "hugtot_", "HUGTOT_", "E_")
 
 
 def layout_struct(lay: layouts.Layout) -> StructT:
@@ -351,6 +357,7 @@ class _Checker:
         self.locals = {}
         self.assigned_params = set()
         self.loops = []  # loop variable names
+        self.loop_names = set()  # every loop's variable, for the check of printed names
 
     # -- errors
     def fail(self, node, msg):
@@ -367,9 +374,12 @@ class _Checker:
             return INT
         return None
 
+    def check_name(self, node, name):
+        if name in C_KEYWORDS or name in RESERVED or name.startswith(RESERVED_PREFIXES) or name.endswith("_t"):
+            self.fail(node, f"{name!r} is not allowed as a variable name (a name the printed code uses)")
+
     def declare(self, node, name, t):
-        if name in C_KEYWORDS or name.startswith("_") or name.startswith("out_"):
-            self.fail(node, f"{name!r} is not allowed as a variable name")
+        self.check_name(node, name)
         if name in self.prog.functions_ast or name in self.prog.env.blocks:
             self.fail(node, f"{name!r} is the name of a function")
         old = self.type_of_var(name)
@@ -396,6 +406,7 @@ class _Checker:
         for arg in f.args.args:
             if arg.annotation is None:
                 self.fail(arg, f"parameter {arg.arg!r} needs a type")
+            self.check_name(arg, arg.arg)
             self.params.append((arg.arg, self.prog.parse_type(arg.annotation, self, arg)))
         if f.returns is None:
             self.fail(f, "the return type is missing")
@@ -407,12 +418,25 @@ class _Checker:
         if not _always_returns(stmts):
             self.fail(f, "not every path returns")
         fn = Function(f.name, doc, self.params, ret, stmts, self.locals, self.assigned_params, self.module, f.lineno)
+        self.check_flat_names(f)
         _check_definite_assignment(fn, self.fail)
         read = _names_read(stmts)
         for name in [n for n, _ in self.params] + list(self.locals):
             if name not in read:
                 self.fail(f, f"{name!r} is never read (drop it, or discard it as _)")
         return fn
+
+    def check_flat_names(self, node):
+        """The Python printers spell a struct's fields as one name each (k.kd.L is k_kd_L): no two
+        variables, fields or not, may print to the same name."""
+        seen = {}
+        for name, t in self.params + list(self.locals.items()) + [(n, INT) for n in sorted(self.loop_names)]:
+            for flat in _flat_names(name, t):
+                if flat in seen and seen[flat] != name:
+                    self.fail(node, f"{name!r} and {seen[flat]!r} both print as {flat!r}: rename one")
+                seen[flat] = name
+            if isinstance(t, StructT) and name in seen and seen[name] != name:
+                self.fail(node, f"{name!r} and {seen[name]!r} both print as {name!r}: rename one")
 
     def block(self, nodes) -> list:
         out = []
@@ -467,9 +491,11 @@ class _Checker:
             self.fail(node, "loops are `for i in range(N)` with a constant N")
         count = self.const_int(node.iter.args[0])
         name = node.target.id
+        self.check_name(node, name)
         if self.type_of_var(name) is not None:
             self.fail(node, f"loop variable {name!r} is already a variable")
         self.loops.append(name)
+        self.loop_names.add(name)
         body = self.block(node.body)
         self.loops.pop()
         return Loop(node.lineno, name, count, body)
@@ -625,6 +651,8 @@ class _Checker:
                 if node.attr in MATH_CONSTS:
                     return Const("math", node.attr, 0.0)
                 self.fail(node, f"math.{node.attr} is not a constant of the language")
+        if not isinstance(node.value, (ast.Name, ast.Attribute)):
+            self.fail(node, "read the fields of a variable: assign the struct a call returns first")
         obj = self.expr(node.value)
         if not isinstance(obj.type, StructT):
             self.fail(node, f"{type(obj).__name__} of type {obj.type} has no fields")
@@ -763,15 +791,39 @@ class _Checker:
         return Index(node.value.id, var)
 
     def index_source(self, name):
-        """The table a variable was bounded by, if every assignment of it is a table_index of that table."""
+        """The table a variable was bounded by, if every binding of it (assignment of any form, loop
+        variable, parameter) is ``name = table_index(x, len(T))`` of one table T."""
         tables = set()
+        if any(a.arg == name for a in self.fdef.args.args):
+            return None
         for n in ast.walk(self.fdef):
-            if isinstance(n, ast.Assign) and any(isinstance(t, ast.Name) and t.id == name for t in n.targets):
+            if isinstance(n, ast.Assign):
+                bound = [t for t in n.targets if name in _bound_names(t)]
+                if not bound:
+                    continue
                 v = n.value
-                ok = (isinstance(v, ast.Call) and isinstance(v.func, ast.Name) and v.func.id == "table_index"
-                      and len(v.args) == 2 and isinstance(v.args[1], ast.Call) and isinstance(v.args[1].args[0], ast.Name))
+                ok = (all(isinstance(t, ast.Name) for t in bound) and isinstance(v, ast.Call)
+                      and isinstance(v.func, ast.Name) and v.func.id == "table_index" and len(v.args) == 2
+                      and isinstance(v.args[1], ast.Call) and len(v.args[1].args) == 1
+                      and isinstance(v.args[1].args[0], ast.Name))
                 tables.add(v.args[1].args[0].id if ok else None)
+            elif isinstance(n, (ast.AugAssign, ast.AnnAssign, ast.NamedExpr)) and name in _bound_names(n.target):
+                return None
+            elif isinstance(n, (ast.For, ast.comprehension)) and name in _bound_names(n.target):
+                return None
         return tables.pop() if len(tables) == 1 else None
+
+
+def _flat_names(name, t) -> list:
+    """The names a variable prints as in Python: itself, or one per field of a struct (nested ones too)."""
+    if not isinstance(t, StructT):
+        return [name]
+    return [n for f, ft in t.fields for n in _flat_names(f"{name}_{f}", ft)]
+
+
+def _bound_names(target) -> set:
+    """The variable names an assignment target binds (a tuple binds each of its names)."""
+    return {n.id for n in ast.walk(target) if isinstance(n, ast.Name)}
 
 
 def _assignable(want, got) -> bool:

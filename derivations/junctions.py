@@ -427,6 +427,35 @@ def hold_guess() -> sp.Expr:
     return -R_inf0 / V_h
 
 
+@supports("junction.hold_bracket")
+def hold_bracket() -> sp.Expr:
+    """A hold time at which R >= 0 for every entry speed w1 >= 0 (the upper end of the solve's bracket).
+
+    With theta = w1/V >= 0, cosh u + theta sinh u >= e^u/2 (the difference is e^-u/2 + theta sinh u >= 0),
+    so dz_hold = (a/b) ln(cosh u + theta sinh u) >= V tau - (a/b) ln 2 with (a/b) k = V; the ramp down
+    and the brake cover distances >= 0. Hence R(tau) >= dz_up + V tau - (a/b) ln 2 - D, zero at tau_hi.
+    It holds from rest (w1 = 0, where a bound in w1 tau is none) and for entries faster than V (where
+    R's slope dips below V) alike: no bracket to widen.
+    """
+    uu, th = sp.symbols("u theta", nonnegative=True)
+    check_zero(sp.cosh(uu) + th * sp.sinh(uu) - sp.exp(uu) / 2 - (sp.exp(-uu) / 2 + th * sp.sinh(uu)),
+               r"$\cosh u+\vartheta\sinh u-\frac{e^u}{2}=\frac{e^{-u}}{2}+\vartheta\sinh u\ge0$",
+               how=lambda e: sp.simplify(e.rewrite(sp.exp)))
+    cv = constant_values()
+    check_zero((a / b * k_h - V_h).subs(cv), r"$\frac{a}{b}k=V$")
+    tau_hi = (D - dz_up_s + a / b * sp.log(2)) / V_h
+    lower = dz_up_s + a / b * (k_h * tau - sp.log(2)) - D  # R's lower bound at tau
+    check_zero(lower.subs(tau, tau_hi).subs(cv), r"the lower bound of $R$ is zero at $\tau_{hi}$")
+    tau_s = sp.Symbol(r"\tau_{hi}")
+    register("junction.hold_bracket", "The upper end of the hold time's bracket",
+             solution=((tau_s, tau_hi),),
+             symbols=((tau_s, "a hold time at which $R\\ge0$ (s)"),),
+             substituted=r"$\ln(\cosh u+\vartheta\sinh u)\ge u-\ln2$ ($\vartheta\ge0$) into $R$, the ramp down "
+                         r"and the brake at their least, 0.",
+             note=r"Not in the paper. The solve keeps $R(0)<0\le R(\tau_{hi})$ for any entry speed.")
+    return tau_hi
+
+
 @supports("junction.peak")
 def peak_junction() -> dict[str, sp.Expr]:
     """The peak distance and its slope with W_d for exp(-2 L_d) (the kernel gives it)."""

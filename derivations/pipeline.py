@@ -17,16 +17,19 @@ def derive_all(oracles: bool = True) -> dict:
            "asymptotic": ramp.asymptotic_airy(), "constants": ramp.airy_constants(),
            "anchors": ramp.airy_anchors(), "anchor_terms": ramp.anchor_taylor_terms(),
            "state_terms": ramp.state_taylor_terms(), "series_state": ramp.series_state(),
+           "exponent_gap": ramp.exponent_gap(),
            "ramp_rest": ramp.ramp_from_rest(), "ramp_through": ramp.ramp_through(),
            "ramp_general": ramp.ramp_general_start(),
            "hold": hold.hold_solution(), "hold_paper_constants": hold.hold_constants_paper_form(),
            "lcr": hold.log_cosh_ratio(),
            "brake": brake.brake_stop(), "brake_solution": brake.brake_solution()}
+    ramp.state_taylor_short_rise(out["state_terms"])
     junctions.down_partials()
     out["hold_residual"] = junctions.hold_residual()
     out["peak"] = junctions.peak_distance()
     out["hold_junction"] = junctions.hold_junction()
     out["hold_guess"] = junctions.hold_guess()
+    out["hold_bracket"] = junctions.hold_bracket()
     out["peak_junction"] = junctions.peak_junction()
     out["smc"] = smc.smc_law()
     out["paper"] = paper.paper_recipe()

@@ -771,6 +771,9 @@ def ramp_oracle_checks(n: int = 4) -> None:
 #: start (all terms positive); A Ai' + B Bi' cancels there as Y' -> 0 (a slow start: the error grows as
 #: eps/x^2). Beyond it Bi' dominates and the A, B form is exact.
 X_STATE = 1
+#: A short rise from an argument x0 >= 1, h sqrt(x0) <= Q_STATE, uses the same series: there A Ai' + B Bi'
+#: nearly cancels too (for a slow start Y' ~ x0 h), and x1 = x0 + h in doubles loses h's digits.
+Q_STATE = 0.75  # exact in binary
 
 
 @supports("ramp.general")
@@ -811,6 +814,57 @@ def state_taylor_terms(edge: int = X_STATE) -> int:
                                           f"$x_0+h\\le{edge}$")
                 return K
     raise DerivationError("the Taylor series of a rise from a state is too long")
+
+
+@supports("ramp.general")
+def state_taylor_short_rise(K: int, q_max: float = Q_STATE) -> None:
+    """The same K terms bound a short rise from any x0 >= 1 with q = h sqrt(x0) <= q_max.
+
+    With c_n = d_n x0^(n/2) the recurrence c_{n+2} = (x0 c_n + c_{n-1})/((n+1)(n+2)) becomes
+    d_{n+2} = (d_n + d_{n-1} x0^(-3/2))/((n+1)(n+2)) <= (d_n + d_{n-1})/((n+1)(n+2)): every d_n is at most e_n,
+    the same recurrence at x0 = 1 (all terms >= 0), and c_n h^n = d_n q^n. For p (c0 = 1, c1 = 0) the sum is
+    >= 1 and the slope >= its h term x0 h; for q (c0 = 0, c1 = 1) the sum is >= h and the slope >= 1. So
+    the relative tails after K terms are at most sum_{n>=K} e_n q^n, n e_n q^(n-2) (p) and e_n q^(n-1),
+    n e_n q^(n-1) (q), largest at q = q_max: computed at 30 digits and checked against TRUNCATION_BOUND.
+    """
+    bound = mpmath.mpf(TRUNCATION_BOUND.numerator) / TRUNCATION_BOUND.denominator
+    with mpmath.workdps(DPS):
+        Q = mpmath.mpf(q_max)
+        worst = mpmath.mpf(0)
+        for start, (tail_pow, slope_pow) in (((1, 0), (0, -2)), ((0, 1), (-1, -1))):
+            e = [mpmath.mpf(start[0]), mpmath.mpf(start[1])]
+            for n in range(K + 160):
+                e.append((e[n] + (e[n - 1] if n >= 1 else 0)) / ((n + 2) * (n + 1)))
+            worst = max(worst, sum(e[n] * Q ** (n + tail_pow) for n in range(K, len(e))),
+                        sum(n * e[n] * Q ** (n + slope_pow) for n in range(K, len(e))))
+    check_bound(worst, bound, f"relative tail of the Taylor series of a short rise from $x_0\\ge1$ after {K} terms, "
+                              f"$h\\sqrt{{x_0}}\\le{q_max}$")
+
+
+@supports("ramp.exponent_gap")
+def exponent_gap() -> sp.Expr:
+    """xi(x1) - xi(x0), xi = (2/3) x^(3/2), without the cancellation of two large exponents.
+
+    A rise from a state at a large Airy argument x0 gains ln Y = xi(x1) - xi(x0) + O(1); the difference of
+    the two exponents, each of size (2/3) x^(3/2), loses their ratio to it in digits. Multiplied by
+    x1^(3/2) + x0^(3/2) it is (2/3)(x1^3 - x0^3) = (2/3) h (x0^2 + x0 x1 + x1^2) with h = x1 - x0, which is
+    exact in doubles for x0 <= x1 <= 2 x0 (Sterbenz): every term is positive.
+    """
+    x0_, x1_, h = sp.symbols("x_0 x_1 h", positive=True)
+    gap = sp.Rational(2, 3) * h * (x0_**2 + x0_ * x1_ + x1_**2) / (x0_ * sp.sqrt(x0_) + x1_ * sp.sqrt(x1_))
+    xi = lambda v: sp.Rational(2, 3) * v * sp.sqrt(v)  # noqa: E731 -- the exponent of the asymptotic forms
+    check_zero(gap.subs(h, x1_ - x0_) - (xi(x1_) - xi(x0_)), r"$\xi(x_1)-\xi(x_0)$ as a product of positive terms",
+               how=lambda e: sp.simplify(sp.factor(e)))
+    dxi = sp.Symbol(r"\Delta\xi")
+    register("ramp.exponent_gap", "The exponent gained by a rise from a state",
+             solution=((dxi, gap),),
+             symbols=((dxi, r"$\xi(x_1)-\xi(x_0)$ with $\xi=\frac23x^{3/2}$"),
+                      (x1_, "the Airy argument at the end of the rise"), (h, "$x_1-x_0$, exact in doubles")),
+             substituted=r"$h=x_1-x_0$, then $a^3-b^3=(a-b)(a^2+ab+b^2)$ with $a=x_1^{3/2}$, $b=x_0^{3/2}$ "
+                         r"divided by $a+b$.",
+             note=r"Not in the paper. A rise of $h\ll x_0$ keeps its digits: the direct difference loses "
+                  r"$\log_{10}(x_0/h)$ of them.")
+    return gap
 
 
 @supports("ramp.general")

@@ -114,6 +114,12 @@ def airy_asymptotic_args_block() -> Block:
                  (("q", q), ("xi", xi_), ("zeta", 1 / xi_)))
 
 
+def exponent_gap_block() -> Block:
+    x0_, x1_, h = sp.symbols("x_0 x_1 h", positive=True)
+    return Block("exponent_gap", "xi(x1) - xi(x0) of the asymptotic forms from h = x1 - x0 (no cancellation)",
+                 (x0_, x1_, h), (("dxi", pipeline.derive_all()["exponent_gap"]),))
+
+
 def fg_from_airy_block() -> Block:
     """f = (Bi/sqrt3 + Ai)/(2 c1), g = (Bi/sqrt3 - Ai)/(2 c2), scaled by exp(-xi)."""
     k = constants()
@@ -397,6 +403,12 @@ def hold_guess_block() -> Block:
                  (("tau0", pipeline.derive_all()["hold_guess"]),))
 
 
+def hold_bracket_block() -> Block:
+    J = junctions
+    return Block("hold_bracket", "a hold time at which the residual is >= 0 for any entry speed",
+                 (a, b, J.V_h, J.dz_up_s, J.D), (("tau_hi", pipeline.derive_all()["hold_bracket"]),))
+
+
 def hold_args_k_block() -> Block:
     """u = k s and theta = w/V from the move constants k_h, V_h (hold_args without its square roots)."""
     F = sp.Symbol("F", positive=True)
@@ -459,7 +471,7 @@ def blocks() -> dict[str, Block]:
            taylor_step_block(), series_state_block(), ramp_scales_block(), ramp_rest_block(),
            ramp_through_block(), ramp_down_coeffs_block(), ramp_down_state_block(), *hold_trig_blocks(),
            hold_args_block(), hold_args_k_block(), hold_state_block(), *brake_blocks(), brake_time_block(), move_constants_block(),
-           hold_residual_block(), hold_guess_block(), *peak_blocks(),
+           hold_residual_block(), hold_guess_block(), hold_bracket_block(), exponent_gap_block(), *peak_blocks(),
            smc_block(), paper_block(), *paper_segment_blocks()]
     for blk in out:
         allowed = set(blk.inputs)
@@ -485,6 +497,7 @@ def tables() -> dict:
         "ANCHOR_STEP": float(ramp.ANCHOR_STEP),
         "ANCHOR_TERMS": res["anchor_terms"],
         "X_STATE": float(ramp.X_STATE),
+        "Q_STATE": float(ramp.Q_STATE),
         "STATE_TERMS": res["state_terms"],
         "ANCHOR_X": [float(xj) for xj, _, _ in anchors],
         "ANCHOR_AI": [float(ai) for _, ai, _ in anchors],

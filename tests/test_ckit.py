@@ -123,7 +123,7 @@ def envelope_moves(n=1500, seed=13):
     a, b = lu(*TESTED_RANGE["a"]), lu(*TESTED_RANGE["b"])
     f_max = lu(*TESTED_RANGE["f_max"])
     f_min = -lu(-TESTED_RANGE["f_min"][1], -TESTED_RANGE["f_min"][0])
-    c_up, c_down = f_max / lu(*TESTED_RANGE["ramp_time"]), f_max / lu(*TESTED_RANGE["ramp_time"])
+    c_up, c_down = f_max / lu(*TESTED_RANGE["ramp"]), f_max / lu(*TESTED_RANGE["ramp"])
     dist = lu(max(TESTED_RANGE["distance"][0], 1e-3), TESTED_RANGE["distance"][1])  # log-uniform: from 1 mm
     top = rng.uniform(0.0, 1.0, n) * (11000.0 - dist)  # both depths within 0..11000 m
     down = rng.random(n) < 0.5

@@ -188,6 +188,10 @@ def test_blocks_agree_c_numpy_python_and_30_digit_symbolic(c_results, recorded_c
     for name, rows in by_block.items():
         py_all = [np.atleast_1d(getattr(_blocks_py, name)(*args)).astype(float) for args, _ in rows]
         scale = np.max(np.abs(np.array(py_all)), axis=0)
+        names = [str(s_) for s_ in blocks[name].inputs]
+        for k, (out, _) in enumerate(blocks[name].outputs):
+            if out == "R" and "D" in names:  # a residual rounds to the size of its terms, the move D
+                scale[k] = max(scale[k], max(abs(args[names.index("D")]) for args, _ in rows))
         for (args, c_out), py in zip(rows, py_all):
             npv = np.atleast_1d(getattr(_blocks_np, name)(*[np.float64(a) for a in args])).astype(float)
             with mpmath.workdps(30):

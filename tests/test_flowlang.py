@@ -46,7 +46,10 @@ def pick(x: float) -> Pair:
         p = Pair(x, 1.0)
         p.hi = p.hi + x
         return p
-    return Pair(x, x * x)
+    q = Pair(x, x * x)
+    if x > 2.0:
+        q = Pair(q.hi, q.lo)  # a struct built from itself: every field is read before any is written
+    return q
 
 
 def nested(x: float) -> float:
@@ -56,6 +59,9 @@ def nested(x: float) -> float:
             if float(j) > x:
                 break
             s = s + float(i * j)
+            if s > 7.0 and j == 2:
+                q = pick(s)
+                s = s + lookup(s) - q.lo  # calls inside a branch inside nested loops
         if s > LIMIT:
             return s
     return -s
@@ -116,9 +122,11 @@ def numpy_table():
 
 def test_scalar_python_runs_the_program(program):
     ns = _python_module(program, flow_py.ScalarPrinter, "py")
-    # by hand: nested sums 3 i until it passes 10 (18 at i = 3); TAB[2]; count_up stops at 3.0 after 2 steps;
-    # pick(0.0) is (0, 1 + 0)
-    assert ns["entry"](2.0, 3)[:4] == (18.0, 2.5, 1.0, 2)
+    # by hand: nested adds i j for j <= 2: 3 after i = 1, 9 at i = 2, j = 2, where the branch adds TAB[3] = 3.5
+    # and takes pick(9).lo = 81 (the swap of (9, 81)): -68.5; then -59.5, -47.5, never past 10, returned as
+    # 47.5; TAB[2]; count_up stops at 3.0 after 2 steps; pick(0.0) is (0, 1 + 0)
+    assert ns["entry"](2.0, 3)[:4] == (47.5, 2.5, 1.0, 2)
+    assert ns["pick"](3.0) == (9.0, 3.0)  # the struct built from itself
     assert ns["entry"](-1.0, 3)[0] == -0.0  # j = 0 > -1 breaks at once: s stays 0, returned as -s
     assert ns["count_up"](7.0, 50) == (7.5, 5)
     assert ns["pick"](0.5) == (0.5, 1.5)  # a field assigned after the constructor
@@ -196,6 +204,24 @@ def test_c_matches_scalar_under_sanitizers(program, tmp_path):
     ("def f(x: float) -> float:\n    return math.gamma(x)\n", "math.gamma"),
     ("def f(x: float, n: int) -> float:\n    return x if n else 0.0\n", "condition"),
     ("def f(x) -> float:\n    return x\n", "needs a type"),
+    # a table index must be table_index(x, len(TAB)) at every binding
+    ("def f(x: float) -> float:\n    j = table_index(x, len(TAB))\n    j += 7\n    return TAB[j]\n", "table_index"),
+    ("def f(x: float) -> float:\n    j = table_index(x, len(TAB))\n    if x > 1.0:\n        j: int = 9\n"
+     "    return TAB[j]\n", "table_index"),
+    ("def g(x: float) -> tuple[int, float]:\n    return 12, x\n\n\ndef f(x: float) -> float:\n"
+     "    j = table_index(x, len(TAB))\n    if x > 1.0:\n        j, y = g(x)\n    return TAB[j] + y\n", "table_index"),
+    ("class P(Struct):\n    lo: float\n    hi: float\n\n\ndef g(x: float) -> P:\n    return P(x, x)\n\n\n"
+     "def f(x: float) -> float:\n    return g(x).lo\n", "assign the struct"),
+    # names the printers make up or use
+    ("def f(x: float) -> float:\n    numpy = x\n    return numpy\n", "not allowed"),
+    ("def f(x: float) -> float:\n    exp = x\n    return exp\n", "not allowed"),
+    ("def f(x: float) -> float:\n    unused_0 = x\n    return unused_0\n", "not allowed"),
+    ("def f(math: float) -> float:\n    return math\n", "not allowed"),
+    ("def f(x: float) -> float:\n    y = 0.0\n    for sqrt in range(3):\n        y = y + float(sqrt)\n"
+     "    return y\n", "not allowed"),
+    # a struct's fields print as one name each: k.lo is k_lo
+    ("class P(Struct):\n    lo: float\n    hi: float\n\n\ndef f(x: float) -> float:\n    k = P(x, 1.0)\n"
+     "    k_lo = 5.0\n    return k.lo + k_lo + k.hi\n", "both print as"),
 ])
 def test_the_language_refuses(source, message):
     with pytest.raises(L.FlowError, match=message):

@@ -72,13 +72,15 @@ def test_python_targets_give_the_c_codes_on_edge_inputs(fuzz_exe):
     out = subprocess.run([str(fuzz_exe)], input="\n".join(lines) + "\n", capture_output=True, text=True, timeout=600)
     c_codes = [tuple(int(x) for x in ln.split()[1:]) for ln in out.stdout.splitlines() if ln and ln[0].isdigit()]
     vals = [[float.fromhex(x) for x in ln.split()[:15]] for ln in lines]
-    for row, (c_smc, c_from, c_paper, c_sample_paper) in zip(vals, c_codes):
-        v, z0, z5, w, fb = tuple(row[:6]), row[6], row[7], row[8], row[9]
+    for row, (c_plan, c_smc, c_from, c_paper, c_sample_paper) in zip(vals, c_codes):
+        v, z0, z5, w, fb, t = tuple(row[:6]), row[6], row[7], row[8], row[9], row[10]
         code, traj = hugtot_gen.plan(v, z0, z5)
+        assert code == c_plan, row
         if code == 0:
             assert all(math.isfinite(x) for x in traj)
         assert hugtot_gen.plan_from(v, (z0, w, fb), z5)[0] == c_from, row
         assert hugtot_gen.plan_paper(v, z0, z5)[0] == c_paper, row
+        assert hugtot_gen.sample_paper_many(v, z0, z5, np.array([t]))[0][0] == c_sample_paper, row
         assert hugtot_gen.smc(v, tuple(row[11:15]), (z5, w, fb), z0, w)[0] == c_smc, row
     V = np.array([r[:6] for r in vals]).T
     codes, _ = hugtot_gen.plan_many(tuple(V), np.array([r[6] for r in vals]), np.array([r[7] for r in vals]))

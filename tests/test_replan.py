@@ -3,10 +3,11 @@ import math
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
 import hugtot
 from hugtot import PAPER_VEHICLE, ParameterError, PlanningError
+
+from oracles import integrate_plan
 
 BACKENDS = ("numpy", "c")
 
@@ -31,20 +32,6 @@ def test_replanning_on_a_plan_reproduces_its_rest(backend, z5):
             np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-9 * (abs(z5) + 10))
 
 
-def integrate_from(v, state, traj):
-    """Independent check: the replanned forces integrated from the state (descent frame)."""
-    s = traj.direction
-    F0 = s * state[2]
-    segs = [(0.0, traj.t1, lambda t: F0 + v.c_up * t), (traj.t1, traj.t3, lambda t: traj.peak_force),
-            (traj.t3, traj.t4, lambda t: v.c_down * (traj.t4 - t)), (traj.t4, traj.t5, lambda t: v.f_min)]
-    y = np.array([0.0, s * state[1]])
-    for ta, tb, F in segs:
-        if tb > ta:
-            y = solve_ivp(lambda t, q: [q[1], (F(t) - v.b * abs(q[1]) * q[1]) / v.a], (ta, tb), y, method="DOP853",
-                          rtol=1e-12, atol=1e-14).y[:, -1]
-    return y
-
-
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_replanning_after_a_kick_is_checked_by_integration(backend):
     tr = hugtot.plan(PAPER_VEHICLE, 0.0, 40.0)
@@ -54,14 +41,14 @@ def test_replanning_after_a_kick_is_checked_by_integration(backend):
         z, w, fb = state_at(tr, t_r)
         kicked = (z + rng.normal(0, 0.2), max(w + rng.normal(0, 0.05), 0.0), fb)
         new = hugtot.plan(PAPER_VEHICLE, kicked, 40.0, backend=backend)
-        d, wf = integrate_from(PAPER_VEHICLE, kicked, new)
+        (_, _), (_, _), (_, _), (d, wf) = integrate_plan(new, start=kicked)
         assert math.isclose(d, 40.0 - kicked[0], rel_tol=1e-9)
         assert abs(wf) < 1e-8
 
 
 def test_faster_than_terminal_velocity_is_fine():
     new = hugtot.plan(PAPER_VEHICLE, (0.0, 0.8, PAPER_VEHICLE.f_max), 200.0)  # w > V = 0.586 m/s: the coth branch
-    d, wf = integrate_from(PAPER_VEHICLE, (0.0, 0.8, PAPER_VEHICLE.f_max), new)
+    (_, _), (_, _), (_, _), (d, wf) = integrate_plan(new, start=(0.0, 0.8, PAPER_VEHICLE.f_max))
     assert math.isclose(d, 200.0, rel_tol=1e-9) and abs(wf) < 1e-8
 
 

@@ -117,44 +117,72 @@ def test_each_target_stops_at_the_target_by_independent_integration(moves, plans
         assert abs(w5) <= 1e-9 * vmax + 4 * np.spacing(tr.t5) * abs(V[i, 3]) / V[i, 0] + 1e-12, (i, w5)
 
 
+def _edge_states(v, rng, n_targets=4):
+    """The corners of the start-state domain: at rest with a force (F0 = f_max: no ramp up is left), moving with
+    none, at the range's speed limit, barely moving; toward targets from 1 um to 5 km (descent frame, s = +1
+    and its mirror image)."""
+    V = math.sqrt(v[2] / v[1])
+    corners = [(0.0, v[2]), (0.0, 1e-12 * v[2]), (0.0, 0.5 * v[2]), (1e-300, 0.0), (V, 0.0), (V, v[2]),
+               (10.0 * V, 0.0), (10.0 * V, v[2]), (2.0 * V, 0.3 * v[2])]
+    S, Z5 = [], []
+    for w, F in corners:
+        for D in (1e-6, 1.0, 100.0, 5000.0)[:n_targets]:
+            for s in (1, -1):
+                z = float(rng.uniform(-100, 100))
+                S.append((z, s * w, s * F))
+                Z5.append(z + s * D)
+    return S, Z5
+
+
 @pytest.fixture(scope="module", params=["paper", "range"])
 def states(request):
-    """Moving start states: points of plans (sampled), kicked in depth, speed and force; the paper vehicle on
-    moves of 0.3-400 m, or one vehicle from anywhere in the range."""
+    """Groups (vehicle, start states, targets): points of plans (sampled), kicked in depth, speed and force,
+    and the corners of the state domain; the paper vehicle on moves of 0.3-400 m, or eight vehicles from
+    anywhere in the range."""
     rng = np.random.default_rng(SEED)
     if request.param == "paper":
-        v, targets = (50.5, 10.0, 3.43, -10.0, 0.1715, 0.1715), (40.0, 5.0, -40.0, 400.0, 0.3)
+        groups = [((50.5, 10.0, 3.43, -10.0, 0.1715, 0.1715), (40.0, 5.0, -40.0, 400.0, 0.3))]
     else:
-        V, Z0, Z5 = random_moves(60, SEED + 1)
-        i = int(rng.integers(60))
-        v, targets = tuple(float(x) for x in V[i]), tuple(float(x) for x in (Z5 - Z0)[:6])
-    S, Z5 = [], []
-    vmax = np.sqrt(v[2] / v[1])
-    for z5 in targets:
-        code, tr = hugtot_gen.plan(v, 0.0, z5)
-        assert code == 0
-        for t in rng.uniform(0, tr[I["t5"]], 40):
-            code, st = hugtot_gen.sample(v, tr, float(t))
-            s = np.sign(z5)
-            kick = rng.random() < 0.5
-            w = max(s * st[1] + (rng.normal(0, 0.1 * vmax) if kick else 0.0), 0.0) * s
-            F = min(max(s * st[3] + (rng.normal(0, 0.1 * v[2]) if kick else 0.0), 0.0), v[2]) * s
-            S.append((st[0] + (rng.normal(0, 0.01 * abs(z5)) if kick else 0.0), w, F))
-            Z5.append(z5)
-    return v, np.array(S), np.array(Z5)
+        V, Z0, Z5 = random_moves(64, SEED + 1)
+        moves = np.clip(Z5 - Z0, -8000.0, 8000.0)  # kicked by 1 % they stay inside the range of moves
+        groups = [(tuple(float(x) for x in V[i]), tuple(float(x) for x in moves[i:i + 5])) for i in range(0, 64, 8)]
+    out = []
+    for v, targets in groups:
+        S, Z5 = _edge_states(v, rng)
+        vmax = np.sqrt(v[2] / v[1])
+        for z5 in targets:
+            code, tr = hugtot_gen.plan(v, 0.0, z5)
+            assert code == 0
+            for t in rng.uniform(0, tr[I["t5"]], 30):
+                code, st = hugtot_gen.sample(v, tr, float(t))
+                s = np.sign(z5)
+                kick = rng.random() < 0.5
+                w = max(s * st[1] + (rng.normal(0, 0.1 * vmax) if kick else 0.0), 0.0) * s
+                F = min(max(s * st[3] + (rng.normal(0, 0.1 * v[2]) if kick else 0.0), 0.0), v[2]) * s
+                S.append((st[0] + (rng.normal(0, 0.01 * abs(z5)) if kick else 0.0), w, F))
+                Z5.append(z5)
+        out.append((v, np.array(S), np.array(Z5)))
+    return out
 
 
 def test_planning_from_a_state_agrees_on_every_target(states):
-    v, S, Z5 = states
+    for v, S, Z5 in states:
+        _agree_from_states(v, S, Z5)
+
+
+def _agree_from_states(v, S, Z5):
     res = {t: plan_from_batch(t, v, S, Z5) for t in TARGETS}
     codes = res["python"][0]
-    # kicked past the target and moving away is outside the policy (E_STATE); too close to stop, E_OVERSHOOT
-    assert {0, hugtot_gen.E_OVERSHOOT, hugtot_gen.E_STATE} >= set(np.unique(codes)) and (codes == 0).sum() > 100
+    # kicked past the target and moving away is outside the policy (E_STATE); too close to stop, E_OVERSHOOT;
+    # kicked to within 1 nm of a nanometre target, a move below the range (E_DISTANCE)
+    allowed = {0, hugtot_gen.E_OVERSHOOT, hugtot_gen.E_STATE, hugtot_gen.E_DISTANCE}
+    assert allowed >= set(np.unique(codes)) and (codes == 0).sum() > 50, v
     for t in TARGETS:
         assert np.array_equal(res[t][0], codes), t
     ok = codes == 0
     assert np.array_equal(res["python"][1][ok], res["c"][1][ok])
     assert np.array_equal(res["c"][1][ok], res["c_many"][1][ok])
+    assert np.isfinite(res["c"][1][ok]).all()
     py, npm = res["python"][1][ok], res["numpy"][1][ok]
     rel = np.abs(py[:, I["t5"]] - npm[:, I["t5"]]) / py[:, I["t5"]]
     # A state at its minimum stopping distance (on a plan's ramp down or brake) is the threshold between
@@ -167,3 +195,19 @@ def test_planning_from_a_state_agrees_on_every_target(states):
     for t in TARGETS:
         z4 = res[t][1][over, I["z4"]]
         assert (np.sign(Z5[over] - S[over, 0]) * (z4 - Z5[over]) > 0).all(), t
+
+
+def test_plans_from_states_stop_at_the_target_by_independent_integration(states):
+    """The replanned forces, integrated by scipy from each start state (the corners among them), stop at rest
+    at z5 (every seventh plan of each group, the corners all)."""
+    for v, S, Z5 in states:
+        codes, f = plan_from_batch("c", v, S, Z5)
+        n_edge = len(_edge_states(v, np.random.default_rng(0))[0])
+        vmax = math.sqrt(v[2] / v[1])
+        for i in [i for i in range(len(Z5)) if codes[i] == 0 and (i < n_edge or i % 7 == 0)]:
+            tr = Trajectory.from_values(Vehicle(*v), "exact", "c", tuple(int(x) if j < 2 else float(x)
+                                                                          for j, x in enumerate(f[i])))
+            D = abs(Z5[i] - S[i, 0])
+            (_, _), (_, _), (_, _), (d5, w5) = integrate_plan(tr, start=tuple(S[i]))
+            assert abs(d5 - D) <= 1e-9 * D + 1e-9 * vmax * tr.t5 * 1e-3 + 1e-12, (v, tuple(S[i]), Z5[i], d5, D)
+            assert abs(w5) <= 1e-8 * vmax + 1e-12, (v, tuple(S[i]), Z5[i], w5)

@@ -43,7 +43,7 @@ TARGETS = (
 )
 
 #: The flow functions the C wrappers of hugtot.h call (everything they reach is printed, nothing else).
-C_ENTRIES = ("plan", "plan_from", "plan_paper", "valid_plan", "prepare", "sample_prepared", "sample_from",
+C_ENTRIES = ("plan", "plan_from", "plan_paper", "valid_plan", "checked_prep_from_rest", "sample", "sample_prepared", "sample_from",
              "paper_sample", "smc_checked")
 
 
@@ -52,7 +52,7 @@ def env() -> flowlang.Env:
     """What the flow source may name: the derived blocks, the anchor tables, constants and limits."""
     t = specs.tables()
     tables = {k: t[k] for k in ("ANCHOR_X", "ANCHOR_AI", "ANCHOR_AIP")}
-    scalars = {k: t[k] for k in ("X_SWITCH", "X_SHORT", "ANCHOR_STEP", "ANCHOR_TERMS", "X_STATE", "STATE_TERMS")}
+    scalars = {k: t[k] for k in ("X_SWITCH", "X_SHORT", "ANCHOR_STEP", "ANCHOR_TERMS", "X_STATE", "Q_STATE", "STATE_TERMS")}
     for r in layouts.RANGES:
         scalars[f"RANGE_{r.name}_LO"] = float(r.lo)
         scalars[f"RANGE_{r.name}_HI"] = float(r.hi)
@@ -106,6 +106,7 @@ def environment() -> jinja2.Environment:
                               trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
                               autoescape=False)
     env.filters["float_repr"] = lambda v: repr(float(v))
+    env.filters["py_str"] = lambda v: repr(str(v))  # a Python string literal of any text
     return env
 
 

@@ -364,6 +364,10 @@ class NumPyPrinter(ScalarPrinter):
             lhs = ", ".join(t if n != "_" else "_" for t, n in zip(tmps, names))
             self.ln.line(f"{lhs}{',' if len(names) == 1 and single_rhs[1] else ''} = {single_rhs[0]}")
             rhs_values = tmps
+        elif len(names) > 1:  # all values first: a value may read a name assigned before it (p = P(p.hi, p.lo))
+            tmps = [self.ln.tmp() for _ in names]
+            self.ln.line(f"{', '.join(tmps)} = {', '.join(rhs_values)}")
+            rhs_values = tmps
         for n, v in zip(names, rhs_values):
             if n != "_":
                 self.ln.line(f"{n} = numpy.where({mask}, {v}, {n})")

@@ -54,6 +54,9 @@ def plan_paper(v: Vehicle, z0: float, z5: float) -> tuple[int, Trajectory, float
     d_stop, t_stop = follow(v, t3)
     p = Trajectory(Regime.HOLD, s, z0, z5, t1, t3, t4, t5, z0 + s * z1, z0 + s * z3, z0 + s * z4, s * w1, s * w3,
                    s * w4, v.f_max)
+    # the recipe's own segments need not fit together (errata), but its plan must have a plan's shape
+    if not (shape_ok(v, p) and math.isfinite(d_stop) and math.isfinite(t_stop)):
+        return E.CHECK, failed(), 0.0, 0.0, 0.0
     return 0, p, t2, z0 + s * d_stop, t_stop
 
 
@@ -94,8 +97,8 @@ def paper_sample(v: Vehicle, z0: float, z5: float, t: float) -> tuple[int, State
     """sample_paper() of one time, after the checks of plan_paper (the recipe covers deep moves only)."""
     code, _, _, _, _ = plan_paper(v, z0, z5)
     if code != 0:
-        return code, State(math.nan, math.nan, math.nan, math.nan, math.nan)
+        return code, invalid_state()
     if not math.isfinite(t):
-        return E.TIME, State(math.nan, math.nan, math.nan, math.nan, math.nan)
+        return E.TIME, invalid_state()
     q = paper_plan(v, abs(z5 - z0))
     return 0, sample_paper(v, z0, z5, q, t)

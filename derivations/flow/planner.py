@@ -6,14 +6,18 @@ and speeds are in the descent frame (s = +1 descent, -1 ascent: the mirror image
 """
 
 MAX_ITER = 200
-#: a bracket that must grow (a start faster than V) doubles at most this often
-MAX_WIDEN = 64
 #: relative step at which the Newton iteration has converged
 NEWTON_TOL = 4e-16
 #: a residual within this many rounding errors of its size is zero (its terms are about that large)
 RESIDUAL_NOISE = 8e-16
 #: the check: the segments must cover the move to this fraction of it
 COVER_TOL = 1e-10
+#: the times of a plan are sums of its segments' lengths, each to this fraction of t5 (rounding, and a
+#: plan from another target whose libm differs in the last bits)
+SEGMENT_TOL = 1e-12
+#: a plan handed in is one of this vehicle's when each junction state is the one its segment's dynamics
+#: reach, to this fraction (the targets agree to 1e-13; a changed field moves them by far more)
+CONSISTENCY_TOL = 1e-9
 #: the spacing of doubles at 1 (an ulp of x is at most DOUBLE_EPS |x|)
 DOUBLE_EPS = 2.220446049250313e-16
 #: a ramp time is the ratio f_max/c, known to an ulp: within this fraction of the range's ends it is inside
@@ -47,7 +51,8 @@ class Peak(Struct):
 
 
 class Start(Struct):
-    """A moving start state (descent frame): Airy argument of its force, w/V_u, and Ai, Bi there."""
+    """A moving start state (descent frame): its force, that force's Airy argument, w/V_u, and Ai, Bi there."""
+    F0: float
     x0: float
     beta0: float
     L0: float
@@ -150,7 +155,7 @@ def start_of(v: Vehicle, k: Consts, F: float, w: float) -> Start:
     x0 = F / (v.c_up * k.T_u)
     a0 = airy_ai(x0)
     b0 = airy_bi(x0)
-    return Start(x0, w / k.V_u, a0.L, a0.ai, a0.aip, b0.bi, b0.bip)
+    return Start(F, x0, w / k.V_u, a0.L, a0.ai, a0.aip, b0.bi, b0.bip)
 
 
 def rise_series(x0: float, beta0: float, h: float) -> tuple[float, float, float]:
@@ -174,23 +179,32 @@ def rise_series(x0: float, beta0: float, h: float) -> tuple[float, float, float]
     return lnY, rho, rgap
 
 
-def ramp_from(v: Vehicle, k: Consts, st: Start, P: float) -> tuple[float, float, float, float]:
-    """The rising ramp from a start state up to force P: (Airy argument, ln Y, Y'/Y, sqrt(x) - Y'/Y)."""
-    x1 = P / (v.c_up * k.T_u)
-    if x1 <= X_STATE:  # a short rise from a low state: the positive series, where A Ai' + B Bi' cancels
-        lnY, rho, rgap = rise_series(st.x0, st.beta0, x1 - st.x0)
+def ramp_from(v: Vehicle, k: Consts, st: Start, rise: float) -> tuple[float, float, float, float]:
+    """The rising ramp from a start state by rise newtons (up to force st.F0 + rise): (Airy argument,
+    ln Y, Y'/Y, sqrt(x) - Y'/Y). The rise enters as h = x1 - x0 itself, not as the difference of two
+    arguments, which would lose h's digits."""
+    h = rise / (v.c_up * k.T_u)
+    x1 = st.x0 + h
+    if x1 <= X_STATE or (st.x0 >= 1.0 and h * math.sqrt(st.x0) <= Q_STATE):
+        # a short rise, or one from a low state: the positive series, where A Ai' + B Bi' nearly cancels
+        lnY, rho, rgap = rise_series(st.x0, st.beta0, h)
         return x1, lnY, rho, rgap
     a1 = airy_ai(x1)
     b1 = airy_bi(x1)
-    lnY, rho, rgap = B.ramp_state(st.beta0, a1.L - st.L0, st.ai0, st.aip0, st.bi0, st.bip0, x1, a1.ai, a1.aip,
+    dL = a1.L - st.L0
+    if st.x0 > X_SWITCH:  # both exponents asymptotic: their difference without cancelling them
+        dL = B.exponent_gap(st.x0, x1, h)
+    lnY, rho, rgap = B.ramp_state(st.beta0, dL, st.ai0, st.aip0, st.bi0, st.bip0, x1, a1.ai, a1.aip,
                                   b1.bi, b1.bip, b1.bgap)
     return x1, lnY, rho, rgap
 
 
-def from_parts(v: Vehicle, k: Consts, st: Start, P: float) -> From:
-    """The policy from a moving state with peak force P: Dist(P), its slope and the states."""
+def from_parts(v: Vehicle, k: Consts, st: Start, rise: float) -> From:
+    """The policy from a moving state rising by ``rise`` to the peak force P = st.F0 + rise: Dist(P), its
+    slope in P and the states."""
+    P = st.F0 + rise
     X_d = P / (v.c_down * k.T_d)
-    x1, lnY, rho, rgap = ramp_from(v, k, st, P)
+    x1, lnY, rho, rgap = ramp_from(v, k, st, rise)
     kd = airy_fg(X_d)
     dist, ddist, w_P, w4, dz_up, dz_down, dz_brake = B.peak_distance(v.a, v.b, k.V_u, k.V_d, k.V_t, P, x1, X_d, lnY,
                                                                      0.0, rho, kd.L, kd.W, 1.0 + kd.fm1, kd.fp, kd.g,
@@ -225,10 +239,11 @@ def hold_eval(v: Vehicle, k: Consts, c: Solve, tau: float) -> Junction:
 
 def junction(v: Vehicle, k: Consts, c: Solve, x: float) -> Junction:
     """The junction being solved at x: the hold's R(tau) (a sum of distances of the size of D), or
-    cbrt(Dist(P)) - cbrt(D) for a peak (the cube root makes it nearly linear in P)."""
+    cbrt(Dist(P)) - cbrt(D) for a peak P = x from rest, P = F0 + x from a moving state (the cube root
+    makes it nearly linear in P)."""
     if c.hold:
         return hold_eval(v, k, c, x)
-    if c.moving:
+    if c.moving:  # the unknown is the rise P - F0: t1 = rise/c_up and the ramp keep its relative precision
         pf = from_parts(v, k, c.st, x)
         cr = math.cbrt(pf.dist)
         return Junction(cr - c.cbrt_D, pf.ddist / (3.0 * cr * cr), c.cbrt_D, pf.dz_up, 0.0, pf.dz_down, pf.dz_brake,
@@ -263,44 +278,79 @@ def newton(v: Vehicle, k: Consts, c: Solve, lo: float, hi: float, guess: float, 
     return E.NO_CONVERGENCE, xk, junction(v, k, c, xk)
 
 
-def hold_solve(v: Vehicle, k: Consts, c: Solve, d_full: float) -> tuple[int, float, Junction]:
+def hold_solve(v: Vehicle, k: Consts, c: Solve) -> tuple[int, float, Junction]:
     """Hold regime: the hold time tau with R(tau) = 0 from the end of the ramp up (c.w1, c.dz_up and the
-    falling ramp's kernels c.kd), started at the zero of R's asymptote."""
-    R0 = d_full - c.D
-    hi = -R0 / min(c.w1, k.V_h)
-    if c.theta1 > 1.0:
-        # entered faster than V the residual's slope can dip below V: widen until R(hi) >= 0
-        for i in range(MAX_WIDEN):
-            jh = hold_eval(v, k, c, hi)
-            if jh.r >= 0.0:
-                break
-            hi = hi * 2.0
+    falling ramp's kernels c.kd), bracketed by [0, tau_hi] (R(0) < 0 in this regime, R(tau_hi) >= 0 for
+    any entry speed) and started at the zero of R's asymptote."""
+    hi = B.hold_bracket(v.a, v.b, k.V_h, c.dz_up, c.D)
     guess = B.hold_guess(v.a, v.b, k.V_h, k.V_d, k.V_t, c.dz_up, c.theta1, c.kd.L, 1.0 + c.kd.fm1, c.kd.fp, c.kd.g,
                          c.kd.gpm1, c.D)
     return newton(v, k, c, 0.0, hi, guess, v.f_max / v.c_up)
 
 
-def check(v: Vehicle, p: Trajectory, D: float, covered: float) -> int:
-    """Every plan is checked before it is returned (Ruckig's Profile::check): times finite and ordered,
-    depths finite and inside the move, velocities toward the target, the peak force within the limits,
-    and the segments covering the move (the junction residual small at the solution)."""
+def depth_slack(p: Trajectory) -> float:
+    """What rounding leaves in a plan's depths: an ulp each of z0 and z5 and a few ulps of the move (its
+    segments' distances are (a/b) ln and log1p forms, each to a few ulps of itself)."""
+    return 8.0 * DOUBLE_EPS * (abs(p.z0) + abs(p.z5) + abs(p.z5 - p.z0))
+
+
+def shape_ok(v: Vehicle, p: Trajectory) -> bool:
+    """A moving plan's shape: a moving regime and a direction toward z5, times finite and ordered, depths
+    finite, in range and in order along the move, velocities toward the target no faster than the range
+    allows, the peak force within the limits (f_max itself for a hold)."""
+    if not ((p.regime == Regime.HOLD or p.regime == Regime.PEAK) and (p.direction == 1 or p.direction == -1)):
+        return False
     s = float(p.direction)
+    D = s * (p.z5 - p.z0)
+    slack = depth_slack(p)
     d1 = s * (p.z1 - p.z0)
     d3 = s * (p.z3 - p.z0)
     d4 = s * (p.z4 - p.z0)
-    # the depths are known to an ulp each, the distances to a few ulps of their scale a/b (the (a/b) ln forms)
-    slack = 8.0 * DOUBLE_EPS * (abs(p.z0) + abs(p.z5) + v.a / v.b)
+    if not (D > 0.0 and -slack <= d1 and d1 <= d3 + slack and d3 <= d4 + slack and d4 <= D + slack):
+        return False
+    if not (in_depth_range(p.z1) and in_depth_range(p.z3) and in_depth_range(p.z4)):
+        return False
     if not (0.0 <= p.t1 and p.t1 <= p.t3 and p.t3 <= p.t4 and p.t4 <= p.t5 and math.isfinite(p.t5)):
+        return False
+    vmax = speed_limit(v) * (1.0 + SEGMENT_TOL)  # a start at the limit slows toward V, to rounding
+    if not (s * p.w1 >= 0.0 and s * p.w1 <= vmax and s * p.w3 >= 0.0 and s * p.w3 <= vmax and s * p.w4 >= 0.0
+            and s * p.w4 <= vmax):
+        return False
+    if p.regime == Regime.HOLD:
+        return p.peak_force == v.f_max
+    return p.peak_force >= 0.0 and p.peak_force <= v.f_max and p.t3 == p.t1 and p.z3 == p.z1 and p.w3 == p.w1
+
+
+def in_depth_range(z: float) -> bool:
+    return z >= RANGE_DEPTH_LO and z <= RANGE_DEPTH_HI
+
+
+def speed_limit(v: Vehicle) -> float:
+    """The fastest heave velocity of the tested range (m/s): RANGE_SPEED_HI times the hold's terminal speed."""
+    return RANGE_SPEED_HI * math.sqrt(v.f_max / v.b)
+
+
+def segments_ok(v: Vehicle, k: Consts, p: Trajectory) -> bool:
+    """The segments after t3 are the ones the plan's own peak force and w4 give: the ramp down lasts
+    peak/c_down (eq. 65 with c_down, erratum), the brake atan(w4/V_t)/k_t and covers (a/2b) ln(1 + w4^2/V_t^2)
+    (eqs. 60, 67-69), to rounding (SEGMENT_TOL of t5) and the brake's distance to what the junction leaves
+    (COVER_TOL of the move, the depth slack)."""
+    T_brake = B.brake_time(k.V_t, k.k_t, abs(p.w4))
+    _, d_brake = B.brake_stop(v.a, v.b, v.f_min, abs(p.w4))
+    tol = SEGMENT_TOL * p.t5
+    D = abs(p.z5 - p.z0)
+    return (abs(p.t4 - p.t3 - p.peak_force / v.c_down) <= tol and abs(p.t5 - p.t4 - T_brake) <= tol
+            and abs(float(p.direction) * (p.z5 - p.z4) - d_brake) <= SEGMENT_TOL * d_brake + COVER_TOL * D
+            + depth_slack(p))
+
+
+def check(v: Vehicle, k: Consts, p: Trajectory, covered: float) -> int:
+    """Every plan is checked before it is returned (Ruckig's Profile::check): its shape, its segments
+    after t3, and the segments covering the move (the junction residual small at the solution)."""
+    if not (shape_ok(v, p) and segments_ok(v, k, p)):
         return E.CHECK
-    if not (-slack <= d1 and d1 <= d3 + slack and d3 <= d4 + slack and d4 <= D + slack):
-        return E.CHECK
-    if not (s * p.w1 >= 0.0 and s * p.w3 >= 0.0 and s * p.w4 >= 0.0):
-        return E.CHECK
-    if not (math.isfinite(p.w1) and math.isfinite(p.w3) and math.isfinite(p.w4)):
-        return E.CHECK
-    if not (p.peak_force >= 0.0 and p.peak_force <= v.f_max):
-        return E.CHECK
-    if not (abs(covered - D) <= COVER_TOL * D + slack):
+    D = abs(p.z5 - p.z0)
+    if not (abs(covered - D) <= COVER_TOL * D + depth_slack(p)):
         return E.CHECK
     return 0
 
@@ -316,7 +366,7 @@ def finish(v: Vehicle, k: Consts, regime: int, s: int, z0: float, z5: float, t1:
     z3 = z1 + s * j.dz_hold
     p = Trajectory(regime, s, z0, z5, t1, t3, t4, t4 + T_brake, z1, z3, z3 + s * j.dz_down, s * j.w1, s * j.w3,
                    s * j.w4, peak)
-    code = check(v, p, abs(z5 - z0), j.dz_up + j.dz_hold + j.dz_down + j.dz_brake)
+    code = check(v, k, p, j.dz_up + j.dz_hold + j.dz_down + j.dz_brake)
     if code != 0:
         return code, failed()
     return 0, p
@@ -334,10 +384,10 @@ def plan(v: Vehicle, z0: float, z5: float) -> tuple[int, Trajectory]:
     k = move_consts(v)
     # the two regimes meet at P = f_max with no hold
     full = peak_parts(v, k, v.f_max)
-    st = Start(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    st = Start(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     if D >= full.dist:
         c = Solve(True, False, D, 0.0, full.dz_up, full.w_P / k.V_h, full.w_P, full.kd, st)
-        code, tau, j = hold_solve(v, k, c, full.dist)
+        code, tau, j = hold_solve(v, k, c)
         if code != 0:
             return code, failed()
         return finish(v, k, Regime.HOLD, s, z0, z5, v.f_max / v.c_up, tau, v.f_max, j)
@@ -366,7 +416,7 @@ def plan_from(v: Vehicle, now: State, z5: float) -> tuple[int, Trajectory]:
         return plan(v, z, z5)
     w0 = s * now.w
     F0 = s * now.f_buoyancy
-    if not (w0 >= 0.0 and w0 <= RANGE_SPEED_HI * math.sqrt(v.f_max / v.b) and F0 >= 0.0 and F0 <= v.f_max):
+    if not (w0 >= 0.0 and w0 <= speed_limit(v) and F0 >= 0.0 and F0 <= v.f_max):
         return E.STATE, failed()
     D = abs(z5 - z)
     k = move_consts(v)
@@ -375,27 +425,27 @@ def plan_from(v: Vehicle, now: State, z5: float) -> tuple[int, Trajectory]:
         _, d_brake = B.brake_stop(v.a, v.b, v.f_min, w0)
         rnow = From(d_brake, 0.0, w0, w0, 0.0, 0.0, d_brake, 0.0, Fg(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0))
     else:  # reverse now: P = F0, no rise
-        rnow = from_parts(v, k, st, F0)
+        rnow = from_parts(v, k, st, 0.0)
     d_min = rnow.dist
     # the depths are known to an ulp each: a distance within that of the minimum is the minimum
     slack = 1e-12 * d_min + 4.0 * (ulp(z) + ulp(z5))
     if D < d_min - slack:
         return E.OVERSHOOT, Trajectory(Regime.INVALID, s, z, z5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, z + s * d_min, 0.0,
                                        0.0, 0.0, 0.0)
-    full = from_parts(v, k, st, v.f_max)
+    full = from_parts(v, k, st, v.f_max - F0)
     if D <= d_min + slack or (F0 == v.f_max and D <= full.dist):  # the minimum stopping distance: reverse now
         # no rise: the plan starts at the state itself (t1 = t3 = 0, z1 = z, w1 = w)
         jn = Junction(0.0, 0.0, 0.0, 0.0, 0.0, rnow.dz_down, rnow.dz_brake, w0, w0, rnow.w4)
-        return finish(v, k, Regime.PEAK, s, z, z5, 0.0, 0.0, F0 + 0.0, jn)
+        return finish(v, k, Regime.PEAK, s, z, z5, 0.0, 0.0, F0, jn)
     if D > full.dist:
         c = Solve(True, True, D, 0.0, full.dz_up, full.w_P / k.V_h, full.w_P, full.kd, st)
-        code, tau, j = hold_solve(v, k, c, full.dist)
+        code, tau, j = hold_solve(v, k, c)
         if code != 0:
             return code, failed()
         return finish(v, k, Regime.HOLD, s, z, z5, (v.f_max - F0) / v.c_up, tau, v.f_max, j)
     c = Solve(False, True, D, math.cbrt(D), 0.0, 0.0, 0.0, full.kd, st)
-    guess = F0 + (v.f_max - F0) * math.cbrt((D - d_min) / (full.dist - d_min))
-    code, peak, j = newton(v, k, c, F0, v.f_max, guess, 0.0)
+    guess = (v.f_max - F0) * math.cbrt((D - d_min) / (full.dist - d_min))
+    code, rise, j = newton(v, k, c, 0.0, v.f_max - F0, guess, 0.0)
     if code != 0:
         return code, failed()
-    return finish(v, k, Regime.PEAK, s, z, z5, (peak - F0) / v.c_up, 0.0, peak, j)
+    return finish(v, k, Regime.PEAK, s, z, z5, rise / v.c_up, 0.0, F0 + rise, j)

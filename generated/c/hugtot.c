@@ -11,11 +11,12 @@
 
 #define ANCHOR_STEP 0.5
 #define ANCHOR_TERMS 20
+#define CONSISTENCY_TOL 1e-09
 #define COVER_TOL 1e-10
 #define DOUBLE_EPS 2.220446049250313e-16
 #define MAX_ITER 200
-#define MAX_WIDEN 64
 #define NEWTON_TOL 4e-16
+#define Q_STATE 0.75
 #define RAMP_ROUNDING 1e-15
 #define RANGE_A_HI 10000.0
 #define RANGE_A_LO 1.0
@@ -34,6 +35,7 @@
 #define RANGE_SPEED_HI 10.0
 #define RANGE_SPEED_LO 0.0
 #define RESIDUAL_NOISE 8e-16
+#define SEGMENT_TOL 1e-12
 #define STATE_TERMS 26
 #define X_SHORT 3.0
 #define X_STATE 1.0
@@ -154,6 +156,12 @@ static double brake_time(const double V_t, const double k_t, const double w4)
     return atan(w4/V_t)/k_t;
 }
 
+/* xi(x1) - xi(x0) of the asymptotic forms from h = x1 - x0 (no cancellation) (0 temporaries, 15 operations). */
+static double exponent_gap(const double x_0, const double x_1, const double h)
+{
+    return (0.6666666666666666)*h*((x_0*x_0) + x_0*x_1 + (x_1*x_1))/((x_0*sqrt(x_0)) + (x_1*sqrt(x_1)));
+}
+
 /* scaled Maclaurin pair and sqrt(x) - f'/f from scaled Ai, Bi (x > X_SWITCH) (6 temporaries, 31 operations). */
 static void fg_from_airy(const double q, const double xi, const double ai_s, const double aip_s, const double bi_s, const double bip_s, const double bgap_s, double *out_fm1, double *out_fp, double *out_g, double *out_gpm1, double *out_rgap, double *out_W)
 {
@@ -185,6 +193,12 @@ static void hold_args_k(const double k_h, const double V_h, const double w_in, c
 {
     *out_u = k_h*s;
     *out_theta = w_in/V_h;
+}
+
+/* a hold time at which the residual is >= 0 for any entry speed (0 temporaries, 6 operations). */
+static double hold_bracket(const double a, const double b, const double V_h, const double dz_up, const double D)
+{
+    return (D + a*log(2.0)/b - dz_up)/V_h;
 }
 
 /* first guess of the hold time: the zero of the residual's asymptote (3 temporaries, 30 operations). */
@@ -630,8 +644,9 @@ typedef struct {
     fg_t kd;
 } peak_t;
 
-/* A moving start state (descent frame): Airy argument of its force, w/V_u, and Ai, Bi there. */
+/* A moving start state (descent frame): its force, that force's Airy argument, w/V_u, and Ai, Bi there. */
 typedef struct {
+    double F0;
     double x0;
     double beta0;
     double L0;
@@ -682,13 +697,16 @@ typedef struct {
     double w4;
 } junction_t;
 
-/* What sampling a plan needs besides t: the Airy scales of both ramps, the hold's entry gap
-V - w1, and the falling ramp's coefficients P, Q (scaled by exp(LX)) from its t3 end. */
+/* What sampling a plan needs besides t: the Airy scales of both ramps, the end of a ramp up from
+rest to the plan's peak force (its depth gain dz1, speed w1 and the gap V - w1 a hold enters with),
+and the falling ramp's coefficients P, Q (scaled by exp(LX)) from its t3 end. */
 typedef struct {
     double T_u;
     double V_u;
     double T_d;
     double V_d;
+    double dz1;
+    double w1;
     double w_gap;
     double P;
     double Q;
@@ -713,24 +731,37 @@ static consts_t move_consts(const hugtot_vehicle *v);
 static peak_t peak_parts(const hugtot_vehicle *v, const consts_t *k, const double P);
 static start_t start_of(const hugtot_vehicle *v, const consts_t *k, const double F, const double w);
 static void rise_series(const double x0, const double beta0, const double h, double *out_0, double *out_1, double *out_2);
-static void ramp_from(const hugtot_vehicle *v, const consts_t *k, const start_t *st, const double P, double *out_0, double *out_1, double *out_2, double *out_3);
-static from_t from_parts(const hugtot_vehicle *v, const consts_t *k, const start_t *st, const double P);
+static void ramp_from(const hugtot_vehicle *v, const consts_t *k, const start_t *st, const double rise, double *out_0, double *out_1, double *out_2, double *out_3);
+static from_t from_parts(const hugtot_vehicle *v, const consts_t *k, const start_t *st, const double rise);
 static junction_t hold_eval(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, const double tau);
 static junction_t junction(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, const double x);
 static void newton(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, double lo, double hi, const double guess, const double scale, int *out_0, double *out_1, junction_t *out_2);
-static void hold_solve(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, const double d_full, int *out_0, double *out_1, junction_t *out_2);
-static int check(const hugtot_vehicle *v, const hugtot_trajectory *p, const double D, const double covered);
+static void hold_solve(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, int *out_0, double *out_1, junction_t *out_2);
+static double depth_slack(const hugtot_trajectory *p);
+static int shape_ok(const hugtot_vehicle *v, const hugtot_trajectory *p);
+static int in_depth_range(const double z);
+static double speed_limit(const hugtot_vehicle *v);
+static int segments_ok(const hugtot_vehicle *v, const consts_t *k, const hugtot_trajectory *p);
+static int check(const hugtot_vehicle *v, const consts_t *k, const hugtot_trajectory *p, const double covered);
 static void finish(const hugtot_vehicle *v, const consts_t *k, const int regime, const int s, const double z0, const double z5, const double t1, const double tau, const double peak, const junction_t *j, int *out_0, hugtot_trajectory *out_1);
 static void plan(const hugtot_vehicle *v, const double z0, const double z5, int *out_0, hugtot_trajectory *out_1);
 static void plan_from(const hugtot_vehicle *v, const hugtot_state *now, const double z5, int *out_0, hugtot_trajectory *out_1);
 static hugtot_state rest(const double z);
-static int valid_plan(const hugtot_vehicle *v, const hugtot_trajectory *p);
-static int in_depth_range(const double z);
+static hugtot_state invalid_state(void);
+static prep_t no_prep(void);
 static prep_t prepare(const hugtot_vehicle *v, const hugtot_trajectory *p);
+static int near(const double x, const double ref, const double floor);
+static int dynamics_ok(const hugtot_vehicle *v, const hugtot_trajectory *p, const prep_t *k);
+static void checked_prep(const hugtot_vehicle *v, const hugtot_trajectory *p, int *out_0, prep_t *out_1);
+static int valid_plan(const hugtot_vehicle *v, const hugtot_trajectory *p);
+static void checked_prep_from_rest(const hugtot_vehicle *v, const hugtot_trajectory *p, int *out_0, prep_t *out_1);
+static void checked_state(const hugtot_state *x, int *out_0, hugtot_state *out_1);
 static hugtot_state sample_at(const hugtot_vehicle *v, const hugtot_trajectory *p, const prep_t *k, const double t, const int from_rest);
 static void sample_prepared(const hugtot_vehicle *v, const hugtot_trajectory *p, const prep_t *k, const double t, int *out_0, hugtot_state *out_1);
+static void sample(const hugtot_vehicle *v, const hugtot_trajectory *p, const double t, int *out_0, hugtot_state *out_1);
 static int valid_start(const hugtot_vehicle *v, const hugtot_state *start, const double s);
 static void sample_from(const hugtot_vehicle *v, const hugtot_state *start, const hugtot_trajectory *p, const double t, int *out_0, hugtot_state *out_1);
+static hugtot_state sample_rise(const hugtot_vehicle *v, const consts_t *c, const start_t *st, const hugtot_trajectory *p, const double t, const double w_gap);
 static int valid_gains(const hugtot_smc_gains *g);
 static void smc(const hugtot_vehicle *v, const hugtot_smc_gains *g, const hugtot_state *desired, const double z, const double w, double *out_0, double *out_1);
 static void smc_checked(const hugtot_vehicle *v, const hugtot_smc_gains *g, const hugtot_state *desired, const double z, const double w, int *out_0, double *out_1, double *out_2);
@@ -962,6 +993,14 @@ static void plan_paper(const hugtot_vehicle *v, const double z0, const double z5
     s = z5 > z0 ? 1 : -1;
     follow(v, t3, &d_stop, &t_stop);
     p = (hugtot_trajectory){HUGTOT_HOLD, s, z0, z5, t1, t3, t4, t5, z0 + s * z1, z0 + s * z3, z0 + s * z4, s * w1, s * w3, s * w4, v->f_max};
+    if (!(shape_ok(v, &p) && isfinite(d_stop) && isfinite(t_stop))) {
+        *out_0 = HUGTOT_E_CHECK;
+        *out_1 = failed();
+        *out_2 = 0.0;
+        *out_3 = 0.0;
+        *out_4 = 0.0;
+        return;
+    }
     *out_0 = 0;
     *out_1 = p;
     *out_2 = t2;
@@ -1042,12 +1081,12 @@ static void paper_sample(const hugtot_vehicle *v, const double z0, const double 
     plan_paper(v, z0, z5, &code, &unused_0, &unused_1, &unused_2, &unused_3);
     if (code != 0) {
         *out_0 = code;
-        *out_1 = (hugtot_state){NAN, NAN, NAN, NAN, NAN};
+        *out_1 = invalid_state();
         return;
     }
     if (!isfinite(t)) {
         *out_0 = HUGTOT_E_TIME;
-        *out_1 = (hugtot_state){NAN, NAN, NAN, NAN, NAN};
+        *out_1 = invalid_state();
         return;
     }
     q = paper_plan(v, fabs(z5 - z0));
@@ -1158,7 +1197,7 @@ static start_t start_of(const hugtot_vehicle *v, const consts_t *k, const double
     x0 = F / (v->c_up * k->T_u);
     a0 = airy_ai(x0);
     b0 = airy_bi(x0);
-    return (start_t){x0, w / k->V_u, a0.L, a0.ai, a0.aip, b0.bi, b0.bip};
+    return (start_t){F, x0, w / k->V_u, a0.L, a0.ai, a0.aip, b0.bi, b0.bip};
 }
 
 /* A short rise from a state by the Taylor series about its start (ramp.state_taylor_terms):
@@ -1198,18 +1237,23 @@ static void rise_series(const double x0, const double beta0, const double h, dou
     return;
 }
 
-/* The rising ramp from a start state up to force P: (Airy argument, ln Y, Y'/Y, sqrt(x) - Y'/Y). */
-static void ramp_from(const hugtot_vehicle *v, const consts_t *k, const start_t *st, const double P, double *out_0, double *out_1, double *out_2, double *out_3)
+/* The rising ramp from a start state by rise newtons (up to force st.F0 + rise): (Airy argument,
+ * ln Y, Y'/Y, sqrt(x) - Y'/Y). The rise enters as h = x1 - x0 itself, not as the difference of two
+ * arguments, which would lose h's digits. */
+static void ramp_from(const hugtot_vehicle *v, const consts_t *k, const start_t *st, const double rise, double *out_0, double *out_1, double *out_2, double *out_3)
 {
+    double h = 0.0;
     double x1 = 0.0;
     double lnY = 0.0;
     double rho = 0.0;
     double rgap = 0.0;
     ai_val_t a1 = {0.0, 0.0, 0.0, 0.0};
     bi_val_t b1 = {0.0, 0.0, 0.0, 0.0};
-    x1 = P / (v->c_up * k->T_u);
-    if (x1 <= X_STATE) {
-        rise_series(st->x0, st->beta0, x1 - st->x0, &lnY, &rho, &rgap);
+    double dL = 0.0;
+    h = rise / (v->c_up * k->T_u);
+    x1 = st->x0 + h;
+    if (x1 <= X_STATE || (st->x0 >= 1.0 && h * sqrt(st->x0) <= Q_STATE)) {
+        rise_series(st->x0, st->beta0, h, &lnY, &rho, &rgap);
         *out_0 = x1;
         *out_1 = lnY;
         *out_2 = rho;
@@ -1218,7 +1262,11 @@ static void ramp_from(const hugtot_vehicle *v, const consts_t *k, const start_t 
     }
     a1 = airy_ai(x1);
     b1 = airy_bi(x1);
-    ramp_state(st->beta0, a1.L - st->L0, st->ai0, st->aip0, st->bi0, st->bip0, x1, a1.ai, a1.aip, b1.bi, b1.bip, b1.bgap, &lnY, &rho, &rgap);
+    dL = a1.L - st->L0;
+    if (st->x0 > X_SWITCH) {
+        dL = exponent_gap(st->x0, x1, h);
+    }
+    ramp_state(st->beta0, dL, st->ai0, st->aip0, st->bi0, st->bip0, x1, a1.ai, a1.aip, b1.bi, b1.bip, b1.bgap, &lnY, &rho, &rgap);
     *out_0 = x1;
     *out_1 = lnY;
     *out_2 = rho;
@@ -1226,9 +1274,11 @@ static void ramp_from(const hugtot_vehicle *v, const consts_t *k, const start_t 
     return;
 }
 
-/* The policy from a moving state with peak force P: Dist(P), its slope and the states. */
-static from_t from_parts(const hugtot_vehicle *v, const consts_t *k, const start_t *st, const double P)
+/* The policy from a moving state rising by ``rise`` to the peak force P = st.F0 + rise: Dist(P), its
+ * slope in P and the states. */
+static from_t from_parts(const hugtot_vehicle *v, const consts_t *k, const start_t *st, const double rise)
 {
+    double P = 0.0;
     double X_d = 0.0;
     double x1 = 0.0;
     double lnY = 0.0;
@@ -1242,8 +1292,9 @@ static from_t from_parts(const hugtot_vehicle *v, const consts_t *k, const start
     double dz_up = 0.0;
     double dz_down = 0.0;
     double dz_brake = 0.0;
+    P = st->F0 + rise;
     X_d = P / (v->c_down * k->T_d);
-    ramp_from(v, k, st, P, &x1, &lnY, &rho, &rgap);
+    ramp_from(v, k, st, rise, &x1, &lnY, &rho, &rgap);
     kd = airy_fg(X_d);
     peak_distance(v->a, v->b, k->V_u, k->V_d, k->V_t, P, x1, X_d, lnY, 0.0, rho, kd.L, kd.W, 1.0 + kd.fm1, kd.fp, kd.g, kd.gpm1, &dist, &ddist, &w_P, &w4, &dz_up, &dz_down, &dz_brake);
     return (from_t){dist, ddist, w_P, w4, dz_up, dz_down, dz_brake, rgap, kd};
@@ -1270,7 +1321,8 @@ static junction_t hold_eval(const hugtot_vehicle *v, const consts_t *k, const so
 }
 
 /* The junction being solved at x: the hold's R(tau) (a sum of distances of the size of D), or
- * cbrt(Dist(P)) - cbrt(D) for a peak (the cube root makes it nearly linear in P). */
+ * cbrt(Dist(P)) - cbrt(D) for a peak P = x from rest, P = F0 + x from a moving state (the cube root
+ * makes it nearly linear in P). */
 static junction_t junction(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, const double x)
 {
     from_t pf = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
@@ -1332,61 +1384,105 @@ static void newton(const hugtot_vehicle *v, const consts_t *k, const solve_t *c,
 }
 
 /* Hold regime: the hold time tau with R(tau) = 0 from the end of the ramp up (c.w1, c.dz_up and the
- * falling ramp's kernels c.kd), started at the zero of R's asymptote. */
-static void hold_solve(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, const double d_full, int *out_0, double *out_1, junction_t *out_2)
+ * falling ramp's kernels c.kd), bracketed by [0, tau_hi] (R(0) < 0 in this regime, R(tau_hi) >= 0 for
+ * any entry speed) and started at the zero of R's asymptote. */
+static void hold_solve(const hugtot_vehicle *v, const consts_t *k, const solve_t *c, int *out_0, double *out_1, junction_t *out_2)
 {
-    double R0 = 0.0;
     double hi = 0.0;
-    junction_t jh = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double guess = 0.0;
-    int i;
-    R0 = d_full - c->D;
-    hi = -R0 / fmin(c->w1, k->V_h);
-    if (c->theta1 > 1.0) {
-        for (i = 0; i < 64; ++i) {
-            jh = hold_eval(v, k, c, hi);
-            if (jh.r >= 0.0) {
-                break;
-            }
-            hi = hi * 2.0;
-        }
-    }
+    hi = hold_bracket(v->a, v->b, k->V_h, c->dz_up, c->D);
     guess = hold_guess(v->a, v->b, k->V_h, k->V_d, k->V_t, c->dz_up, c->theta1, c->kd.L, 1.0 + c->kd.fm1, c->kd.fp, c->kd.g, c->kd.gpm1, c->D);
     newton(v, k, c, 0.0, hi, guess, v->f_max / v->c_up, out_0, out_1, out_2);
     return;
 }
 
-/* Every plan is checked before it is returned (Ruckig's Profile::check): times finite and ordered,
- * depths finite and inside the move, velocities toward the target, the peak force within the limits,
- * and the segments covering the move (the junction residual small at the solution). */
-static int check(const hugtot_vehicle *v, const hugtot_trajectory *p, const double D, const double covered)
+/* What rounding leaves in a plan's depths: an ulp each of z0 and z5 and a few ulps of the move (its
+ * segments' distances are (a/b) ln and log1p forms, each to a few ulps of itself). */
+static double depth_slack(const hugtot_trajectory *p)
+{
+    return 8.0 * DOUBLE_EPS * (fabs(p->z0) + fabs(p->z5) + fabs(p->z5 - p->z0));
+}
+
+/* A moving plan's shape: a moving regime and a direction toward z5, times finite and ordered, depths
+ * finite, in range and in order along the move, velocities toward the target no faster than the range
+ * allows, the peak force within the limits (f_max itself for a hold). */
+static int shape_ok(const hugtot_vehicle *v, const hugtot_trajectory *p)
 {
     double s = 0.0;
+    double D = 0.0;
+    double slack = 0.0;
     double d1 = 0.0;
     double d3 = 0.0;
     double d4 = 0.0;
-    double slack = 0.0;
+    double vmax = 0.0;
+    if (!((p->regime == HUGTOT_HOLD || p->regime == HUGTOT_PEAK) && (p->direction == 1 || p->direction == -1))) {
+        return 0;
+    }
     s = (double)(p->direction);
+    D = s * (p->z5 - p->z0);
+    slack = depth_slack(p);
     d1 = s * (p->z1 - p->z0);
     d3 = s * (p->z3 - p->z0);
     d4 = s * (p->z4 - p->z0);
-    slack = 8.0 * DOUBLE_EPS * (fabs(p->z0) + fabs(p->z5) + v->a / v->b);
+    if (!(D > 0.0 && -slack <= d1 && d1 <= d3 + slack && d3 <= d4 + slack && d4 <= D + slack)) {
+        return 0;
+    }
+    if (!(in_depth_range(p->z1) && in_depth_range(p->z3) && in_depth_range(p->z4))) {
+        return 0;
+    }
     if (!(0.0 <= p->t1 && p->t1 <= p->t3 && p->t3 <= p->t4 && p->t4 <= p->t5 && isfinite(p->t5))) {
+        return 0;
+    }
+    vmax = speed_limit(v) * (1.0 + SEGMENT_TOL);
+    if (!(s * p->w1 >= 0.0 && s * p->w1 <= vmax && s * p->w3 >= 0.0 && s * p->w3 <= vmax && s * p->w4 >= 0.0 && s * p->w4 <= vmax)) {
+        return 0;
+    }
+    if (p->regime == HUGTOT_HOLD) {
+        return p->peak_force == v->f_max;
+    }
+    return p->peak_force >= 0.0 && p->peak_force <= v->f_max && p->t3 == p->t1 && p->z3 == p->z1 && p->w3 == p->w1;
+}
+
+/*  */
+static int in_depth_range(const double z)
+{
+    return z >= RANGE_DEPTH_LO && z <= RANGE_DEPTH_HI;
+}
+
+/* The fastest heave velocity of the tested range (m/s): RANGE_SPEED_HI times the hold's terminal speed. */
+static double speed_limit(const hugtot_vehicle *v)
+{
+    return RANGE_SPEED_HI * sqrt(v->f_max / v->b);
+}
+
+/* The segments after t3 are the ones the plan's own peak force and w4 give: the ramp down lasts
+ * peak/c_down (eq. 65 with c_down, erratum), the brake atan(w4/V_t)/k_t and covers (a/2b) ln(1 + w4^2/V_t^2)
+ * (eqs. 60, 67-69), to rounding (SEGMENT_TOL of t5) and the brake's distance to what the junction leaves
+ * (COVER_TOL of the move, the depth slack). */
+static int segments_ok(const hugtot_vehicle *v, const consts_t *k, const hugtot_trajectory *p)
+{
+    double T_brake = 0.0;
+    double d_brake = 0.0;
+    double tol = 0.0;
+    double D = 0.0;
+    double unused_0 = 0.0;
+    T_brake = brake_time(k->V_t, k->k_t, fabs(p->w4));
+    brake_stop(v->a, v->b, v->f_min, fabs(p->w4), &unused_0, &d_brake);
+    tol = SEGMENT_TOL * p->t5;
+    D = fabs(p->z5 - p->z0);
+    return fabs(p->t4 - p->t3 - p->peak_force / v->c_down) <= tol && fabs(p->t5 - p->t4 - T_brake) <= tol && fabs((double)(p->direction) * (p->z5 - p->z4) - d_brake) <= SEGMENT_TOL * d_brake + COVER_TOL * D + depth_slack(p);
+}
+
+/* Every plan is checked before it is returned (Ruckig's Profile::check): its shape, its segments
+ * after t3, and the segments covering the move (the junction residual small at the solution). */
+static int check(const hugtot_vehicle *v, const consts_t *k, const hugtot_trajectory *p, const double covered)
+{
+    double D = 0.0;
+    if (!(shape_ok(v, p) && segments_ok(v, k, p))) {
         return HUGTOT_E_CHECK;
     }
-    if (!(-slack <= d1 && d1 <= d3 + slack && d3 <= d4 + slack && d4 <= D + slack)) {
-        return HUGTOT_E_CHECK;
-    }
-    if (!(s * p->w1 >= 0.0 && s * p->w3 >= 0.0 && s * p->w4 >= 0.0)) {
-        return HUGTOT_E_CHECK;
-    }
-    if (!(isfinite(p->w1) && isfinite(p->w3) && isfinite(p->w4))) {
-        return HUGTOT_E_CHECK;
-    }
-    if (!(p->peak_force >= 0.0 && p->peak_force <= v->f_max)) {
-        return HUGTOT_E_CHECK;
-    }
-    if (!(fabs(covered - D) <= COVER_TOL * D + slack)) {
+    D = fabs(p->z5 - p->z0);
+    if (!(fabs(covered - D) <= COVER_TOL * D + depth_slack(p))) {
         return HUGTOT_E_CHECK;
     }
     return 0;
@@ -1409,7 +1505,7 @@ static void finish(const hugtot_vehicle *v, const consts_t *k, const int regime,
     z1 = z0 + s * j->dz_up;
     z3 = z1 + s * j->dz_hold;
     p = (hugtot_trajectory){regime, s, z0, z5, t1, t3, t4, t4 + T_brake, z1, z3, z3 + s * j->dz_down, s * j->w1, s * j->w3, s * j->w4, peak};
-    code = check(v, &p, fabs(z5 - z0), j->dz_up + j->dz_hold + j->dz_down + j->dz_brake);
+    code = check(v, k, &p, j->dz_up + j->dz_hold + j->dz_down + j->dz_brake);
     if (code != 0) {
         *out_0 = code;
         *out_1 = failed();
@@ -1428,8 +1524,8 @@ static void plan(const hugtot_vehicle *v, const double z0, const double z5, int 
     int s = 0;
     consts_t k = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     peak_t full = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
-    start_t st = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    solve_t c = {0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+    start_t st = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    solve_t c = {0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
     double tau = 0.0;
     junction_t j = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double peak = 0.0;
@@ -1448,10 +1544,10 @@ static void plan(const hugtot_vehicle *v, const double z0, const double z5, int 
     s = z5 > z0 ? 1 : -1;
     k = move_consts(v);
     full = peak_parts(v, &k, v->f_max);
-    st = (start_t){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    st = (start_t){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     if (D >= full.dist) {
         c = (solve_t){1, 0, D, 0.0, full.dz_up, full.w_P / k.V_h, full.w_P, full.kd, st};
-        hold_solve(v, &k, &c, full.dist, &code, &tau, &j);
+        hold_solve(v, &k, &c, &code, &tau, &j);
         if (code != 0) {
             *out_0 = code;
             *out_1 = failed();
@@ -1483,18 +1579,18 @@ static void plan_from(const hugtot_vehicle *v, const hugtot_state *now, const do
     double F0 = 0.0;
     double D = 0.0;
     consts_t k = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    start_t st = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    start_t st = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double d_brake = 0.0;
     from_t rnow = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
     double d_min = 0.0;
     double slack = 0.0;
     from_t full = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
     junction_t jn = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    solve_t c = {0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+    solve_t c = {0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
     double tau = 0.0;
     junction_t j = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double guess = 0.0;
-    double peak = 0.0;
+    double rise = 0.0;
     double unused_0 = 0.0;
     z = now->z;
     code = validate(v, z, z5);
@@ -1515,7 +1611,7 @@ static void plan_from(const hugtot_vehicle *v, const hugtot_state *now, const do
     }
     w0 = s * now->w;
     F0 = s * now->f_buoyancy;
-    if (!(w0 >= 0.0 && w0 <= RANGE_SPEED_HI * sqrt(v->f_max / v->b) && F0 >= 0.0 && F0 <= v->f_max)) {
+    if (!(w0 >= 0.0 && w0 <= speed_limit(v) && F0 >= 0.0 && F0 <= v->f_max)) {
         *out_0 = HUGTOT_E_STATE;
         *out_1 = failed();
         return;
@@ -1527,7 +1623,7 @@ static void plan_from(const hugtot_vehicle *v, const hugtot_state *now, const do
         brake_stop(v->a, v->b, v->f_min, w0, &unused_0, &d_brake);
         rnow = (from_t){d_brake, 0.0, w0, w0, 0.0, 0.0, d_brake, 0.0, (fg_t){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0}};
     } else {
-        rnow = from_parts(v, &k, &st, F0);
+        rnow = from_parts(v, &k, &st, 0.0);
     }
     d_min = rnow.dist;
     slack = 1e-12 * d_min + 4.0 * (ulp(z) + ulp(z5));
@@ -1536,15 +1632,15 @@ static void plan_from(const hugtot_vehicle *v, const hugtot_state *now, const do
         *out_1 = (hugtot_trajectory){HUGTOT_INVALID, s, z, z5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, z + s * d_min, 0.0, 0.0, 0.0, 0.0};
         return;
     }
-    full = from_parts(v, &k, &st, v->f_max);
+    full = from_parts(v, &k, &st, v->f_max - F0);
     if (D <= d_min + slack || (F0 == v->f_max && D <= full.dist)) {
         jn = (junction_t){0.0, 0.0, 0.0, 0.0, 0.0, rnow.dz_down, rnow.dz_brake, w0, w0, rnow.w4};
-        finish(v, &k, HUGTOT_PEAK, s, z, z5, 0.0, 0.0, F0 + 0.0, &jn, out_0, out_1);
+        finish(v, &k, HUGTOT_PEAK, s, z, z5, 0.0, 0.0, F0, &jn, out_0, out_1);
         return;
     }
     if (D > full.dist) {
         c = (solve_t){1, 1, D, 0.0, full.dz_up, full.w_P / k.V_h, full.w_P, full.kd, st};
-        hold_solve(v, &k, &c, full.dist, &code, &tau, &j);
+        hold_solve(v, &k, &c, &code, &tau, &j);
         if (code != 0) {
             *out_0 = code;
             *out_1 = failed();
@@ -1554,14 +1650,14 @@ static void plan_from(const hugtot_vehicle *v, const hugtot_state *now, const do
         return;
     }
     c = (solve_t){0, 1, D, cbrt(D), 0.0, 0.0, 0.0, full.kd, st};
-    guess = F0 + (v->f_max - F0) * cbrt((D - d_min) / (full.dist - d_min));
-    newton(v, &k, &c, F0, v->f_max, guess, 0.0, &code, &peak, &j);
+    guess = (v->f_max - F0) * cbrt((D - d_min) / (full.dist - d_min));
+    newton(v, &k, &c, 0.0, v->f_max - F0, guess, 0.0, &code, &rise, &j);
     if (code != 0) {
         *out_0 = code;
         *out_1 = failed();
         return;
     }
-    finish(v, &k, HUGTOT_PEAK, s, z, z5, (peak - F0) / v->c_up, 0.0, peak, &j, out_0, out_1);
+    finish(v, &k, HUGTOT_PEAK, s, z, z5, rise / v->c_up, 0.0, F0 + rise, &j, out_0, out_1);
     return;
 }
 
@@ -1571,49 +1667,16 @@ static hugtot_state rest(const double z)
     return (hugtot_state){z, 0.0, 0.0, 0.0, 0.0};
 }
 
-/* 0 if p is a plan this vehicle can have made, else the code saying what is wrong. */
-static int valid_plan(const hugtot_vehicle *v, const hugtot_trajectory *p)
+/* What a failed sample leaves: every field NaN. */
+static hugtot_state invalid_state(void)
 {
-    int code = 0;
-    double s = 0.0;
-    double vmax = 0.0;
-    code = validate(v, p->z0, p->z5);
-    if (code != 0) {
-        return code;
-    }
-    if (p->regime == HUGTOT_NONE) {
-        if (p->direction == 0 && p->z5 == p->z0) {
-            return 0;
-        }
-        return HUGTOT_E_TRAJECTORY;
-    }
-    s = (double)(p->direction);
-    if (!((p->regime == HUGTOT_HOLD || p->regime == HUGTOT_PEAK) && (p->direction == 1 || p->direction == -1))) {
-        return HUGTOT_E_TRAJECTORY;
-    }
-    if (!(0.0 <= p->t1 && p->t1 <= p->t3 && p->t3 <= p->t4 && p->t4 <= p->t5 && isfinite(p->t5))) {
-        return HUGTOT_E_TRAJECTORY;
-    }
-    if (!(p->peak_force >= 0.0 && p->peak_force <= v->f_max && (p->regime == HUGTOT_PEAK || p->peak_force > 0.0))) {
-        return HUGTOT_E_TRAJECTORY;
-    }
-    vmax = RANGE_SPEED_HI * sqrt(v->f_max / v->b);
-    if (!(s * p->w1 >= 0.0 && s * p->w1 <= vmax && s * p->w3 >= 0.0 && s * p->w3 <= vmax)) {
-        return HUGTOT_E_TRAJECTORY;
-    }
-    if (!(s * p->w4 >= 0.0 && s * p->w4 <= vmax)) {
-        return HUGTOT_E_TRAJECTORY;
-    }
-    if (!(in_depth_range(p->z1) && in_depth_range(p->z3) && in_depth_range(p->z4))) {
-        return HUGTOT_E_TRAJECTORY;
-    }
-    return 0;
+    return (hugtot_state){NAN, NAN, NAN, NAN, NAN};
 }
 
 /*  */
-static int in_depth_range(const double z)
+static prep_t no_prep(void)
 {
-    return z >= RANGE_DEPTH_LO && z <= RANGE_DEPTH_HI;
+    return (prep_t){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
 }
 
 /* The per-plan part of sampling (kernel evaluations at the ramps' lengths). */
@@ -1623,30 +1686,153 @@ static prep_t prepare(const hugtot_vehicle *v, const hugtot_trajectory *p)
     double V_u = 0.0;
     double T_d = 0.0;
     double V_d = 0.0;
-    double w_gap = 0.0;
     double X_u = 0.0;
     fg_t f = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double dz1 = 0.0;
+    double w1 = 0.0;
+    double w_gap = 0.0;
     double X = 0.0;
     ai_val_t aX = {0.0, 0.0, 0.0, 0.0};
     bi_val_t bX = {0.0, 0.0, 0.0, 0.0};
     double P = 0.0;
     double Q = 0.0;
     double unused_0 = 0.0;
-    double unused_1 = 0.0;
-    double unused_2 = 0.0;
     ramp_scales(v->a, v->b, v->c_up, &T_u, &V_u);
     ramp_scales(v->a, v->b, v->c_down, &T_d, &V_d);
-    w_gap = 0.0;
-    if (p->t3 > p->t1) {
-        X_u = p->peak_force / (v->c_up * T_u);
-        f = airy_fg(X_u);
-        ramp_rest(v->a, v->b, T_u, V_u, X_u, f.L, f.fm1, f.fp, f.rgap, &unused_0, &unused_1, &unused_2, &w_gap);
-    }
+    X_u = p->peak_force / (v->c_up * T_u);
+    f = airy_fg(X_u);
+    ramp_rest(v->a, v->b, T_u, V_u, X_u, f.L, f.fm1, f.fp, f.rgap, &dz1, &w1, &unused_0, &w_gap);
     X = p->peak_force / (v->c_down * T_d);
     aX = airy_ai(X);
     bX = airy_bi(X);
     ramp_down_coeffs(V_d, fabs(p->w3), aX.ai, aX.aip, bX.bi, bX.bip, &P, &Q);
-    return (prep_t){T_u, V_u, T_d, V_d, w_gap, P, Q, aX.L};
+    return (prep_t){T_u, V_u, T_d, V_d, dz1, w1, w_gap, P, Q, aX.L};
+}
+
+/* x is ref to the plan's consistency tolerance (relative) or to floor (its rounding, absolute). */
+static int near(const double x, const double ref, const double floor)
+{
+    return fabs(x - ref) <= CONSISTENCY_TOL * fabs(ref) + floor;
+}
+
+/* The states at t3 and t4 are where the hold from (z1, w1) and the ramp down from (z3, w3) take the
+ * vehicle (eqs. 20-22 and 30-32): a plan's junction states belong to one solution of eq. (2). */
+static int dynamics_ok(const hugtot_vehicle *v, const hugtot_trajectory *p, const prep_t *k)
+{
+    double s = 0.0;
+    double speed = 0.0;
+    double depth = 0.0;
+    double w1 = 0.0;
+    double u = 0.0;
+    double theta = 0.0;
+    double lcr = 0.0;
+    double dz = 0.0;
+    double w = 0.0;
+    fg_t fd = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double unused_0 = 0.0;
+    double unused_1 = 0.0;
+    s = (double)(p->direction);
+    speed = 8.0 * DOUBLE_EPS * sqrt(v->f_max / v->b);
+    depth = depth_slack(p);
+    if (p->t3 > p->t1) {
+        w1 = fabs(p->w1);
+        hold_args(v->a, v->b, p->peak_force, w1, p->t3 - p->t1, &u, &theta);
+        hold_trig(u, theta, &lcr, &unused_0);
+        hold_state(v->a, v->b, p->peak_force, w1, p->t3 - p->t1, lcr, 0.0, &dz, &w, &unused_1);
+        if (!(near(s * (p->z3 - p->z1), dz, depth) && near(fabs(p->w3), w, speed))) {
+            return 0;
+        }
+    }
+    fd = airy_fg(p->peak_force / (v->c_down * k->T_d));
+    ramp_through(v->a, v->b, k->V_d, fabs(p->w3), fd.L, fd.fm1, fd.fp, fd.g, fd.gpm1, &dz, &w);
+    return near(s * (p->z4 - p->z3), dz, depth) && near(fabs(p->w4), w, speed);
+}
+
+/* (0, the plan's Prep) if p is a plan this vehicle can have made from some state (at rest, or of the
+ * planner's shape, its segments' lengths, and its states after t1 joined by the dynamics), else the code
+ * saying what is wrong. */
+static void checked_prep(const hugtot_vehicle *v, const hugtot_trajectory *p, int *out_0, prep_t *out_1)
+{
+    int code = 0;
+    consts_t c = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    prep_t k = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    code = validate(v, p->z0, p->z5);
+    if (code != 0) {
+        *out_0 = code;
+        *out_1 = no_prep();
+        return;
+    }
+    if (p->regime == HUGTOT_NONE) {
+        if (p->direction == 0 && p->z5 == p->z0) {
+            *out_0 = 0;
+            *out_1 = no_prep();
+            return;
+        }
+        *out_0 = HUGTOT_E_TRAJECTORY;
+        *out_1 = no_prep();
+        return;
+    }
+    c = move_consts(v);
+    if (!(shape_ok(v, p) && segments_ok(v, &c, p))) {
+        *out_0 = HUGTOT_E_TRAJECTORY;
+        *out_1 = no_prep();
+        return;
+    }
+    k = prepare(v, p);
+    if (!dynamics_ok(v, p, &k)) {
+        *out_0 = HUGTOT_E_TRAJECTORY;
+        *out_1 = no_prep();
+        return;
+    }
+    *out_0 = 0;
+    *out_1 = k;
+    return;
+}
+
+/* 0 if p is a plan this vehicle can have made from some state, else the code saying what is wrong. */
+static int valid_plan(const hugtot_vehicle *v, const hugtot_trajectory *p)
+{
+    int code = 0;
+    prep_t unused_0 = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    checked_prep(v, p, &code, &unused_0);
+    return code;
+}
+
+/* checked_prep() of a plan from rest: its ramp up from zero force lasts peak/c_up and ends at (z1, w1). */
+static void checked_prep_from_rest(const hugtot_vehicle *v, const hugtot_trajectory *p, int *out_0, prep_t *out_1)
+{
+    int code = 0;
+    prep_t k = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double s = 0.0;
+    checked_prep(v, p, &code, &k);
+    if (code != 0 || p->regime == HUGTOT_NONE) {
+        *out_0 = code;
+        *out_1 = k;
+        return;
+    }
+    s = (double)(p->direction);
+    if (!(fabs(p->t1 - p->peak_force / v->c_up) <= SEGMENT_TOL * p->t5 && near(s * (p->z1 - p->z0), k.dz1, depth_slack(p)) && near(fabs(p->w1), k.w1, 8.0 * DOUBLE_EPS * sqrt(v->f_max / v->b)))) {
+        *out_0 = HUGTOT_E_TRAJECTORY;
+        *out_1 = no_prep();
+        return;
+    }
+    *out_0 = 0;
+    *out_1 = k;
+    return;
+}
+
+/* A sampled state, or E.TRAJECTORY if any of it is not finite (a plan that passed its checks but
+ * is no plan of this vehicle's dynamics). */
+static void checked_state(const hugtot_state *x, int *out_0, hugtot_state *out_1)
+{
+    if (!(isfinite(x->z) && isfinite(x->w) && isfinite(x->w_dot) && isfinite(x->f_buoyancy) && isfinite(x->f_thrust))) {
+        *out_0 = HUGTOT_E_TRAJECTORY;
+        *out_1 = invalid_state();
+        return;
+    }
+    *out_0 = 0;
+    *out_1 = *x;
+    return;
 }
 
 /* The state at time t of a checked plan; at rest at z0 before 0 (from_rest) and at z5 after t5. */
@@ -1700,13 +1886,29 @@ static hugtot_state sample_at(const hugtot_vehicle *v, const hugtot_trajectory *
 /* sample() of a plan already checked and prepared; a non-finite time is an error. */
 static void sample_prepared(const hugtot_vehicle *v, const hugtot_trajectory *p, const prep_t *k, const double t, int *out_0, hugtot_state *out_1)
 {
+    hugtot_state x = {0.0, 0.0, 0.0, 0.0, 0.0};
     if (!isfinite(t)) {
         *out_0 = HUGTOT_E_TIME;
-        *out_1 = (hugtot_state){NAN, NAN, NAN, NAN, NAN};
+        *out_1 = invalid_state();
         return;
     }
-    *out_0 = 0;
-    *out_1 = sample_at(v, p, k, t, 1);
+    x = sample_at(v, p, k, t, 1);
+    checked_state(&x, out_0, out_1);
+    return;
+}
+
+/* The state of a plan from rest at time t (s): at rest at z0 before 0 and at z5 after t5. */
+static void sample(const hugtot_vehicle *v, const hugtot_trajectory *p, const double t, int *out_0, hugtot_state *out_1)
+{
+    int code = 0;
+    prep_t k = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    checked_prep_from_rest(v, p, &code, &k);
+    if (code != 0) {
+        *out_0 = code;
+        *out_1 = invalid_state();
+        return;
+    }
+    sample_prepared(v, p, &k, t, out_0, out_1);
     return;
 }
 
@@ -1716,26 +1918,79 @@ static int valid_start(const hugtot_vehicle *v, const hugtot_state *start, const
 {
     double w = 0.0;
     double F = 0.0;
-    double vmax = 0.0;
     w = s * start->w;
     F = s * start->f_buoyancy;
-    vmax = RANGE_SPEED_HI * sqrt(v->f_max / v->b);
-    return isfinite(start->z) && w >= 0.0 && w <= vmax && F >= 0.0 && F <= v->f_max;
+    return isfinite(start->z) && w >= 0.0 && w <= speed_limit(v) && F >= 0.0 && F <= v->f_max;
 }
 
 /* sample() of a plan made by plan_from from the state ``start``: its first ramp and hold differ;
  * before 0 it is at the start state. */
 static void sample_from(const hugtot_vehicle *v, const hugtot_state *start, const hugtot_trajectory *p, const double t, int *out_0, hugtot_state *out_1)
 {
-    hugtot_state nan_state = {0.0, 0.0, 0.0, 0.0, 0.0};
     int code = 0;
+    prep_t k = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double s = 0.0;
-    double tt = 0.0;
-    prep_t k = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     consts_t c = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double F0 = 0.0;
-    start_t st = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    double F = 0.0;
+    start_t st = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double x1 = 0.0;
+    double lnY = 0.0;
+    double rho = 0.0;
+    double rgap = 0.0;
+    double dz1 = 0.0;
+    double w1 = 0.0;
+    double tt = 0.0;
+    hugtot_state x = {0.0, 0.0, 0.0, 0.0, 0.0};
+    double unused_0 = 0.0;
+    double unused_1 = 0.0;
+    if (!isfinite(t)) {
+        *out_0 = HUGTOT_E_TIME;
+        *out_1 = invalid_state();
+        return;
+    }
+    checked_prep(v, p, &code, &k);
+    if (code != 0) {
+        *out_0 = code;
+        *out_1 = invalid_state();
+        return;
+    }
+    if (p->regime == HUGTOT_NONE) {
+        *out_0 = 0;
+        *out_1 = rest(p->z0);
+        return;
+    }
+    s = (double)(p->direction);
+    if (!valid_start(v, start, s)) {
+        *out_0 = HUGTOT_E_STATE;
+        *out_1 = invalid_state();
+        return;
+    }
+    c = move_consts(v);
+    F0 = s * start->f_buoyancy;
+    st = start_of(v, &c, F0, s * start->w);
+    ramp_from(v, &c, &st, p->peak_force - F0, &x1, &lnY, &rho, &rgap);
+    ramp_rest(v->a, v->b, c.T_u, c.V_u, x1, lnY, 0.0, rho, rgap, &dz1, &w1, &unused_0, &unused_1);
+    if (!(fabs(p->t1 - (p->peak_force - F0) / v->c_up) <= SEGMENT_TOL * p->t5 && p->z0 == start->z && near(s * (p->z1 - p->z0), dz1, depth_slack(p)) && near(fabs(p->w1), w1, 8.0 * DOUBLE_EPS * sqrt(v->f_max / v->b)))) {
+        *out_0 = HUGTOT_E_TRAJECTORY;
+        *out_1 = invalid_state();
+        return;
+    }
+    tt = fmax(t, 0.0);
+    if (tt >= p->t3) {
+        x = sample_at(v, p, &k, tt, 0);
+        checked_state(&x, out_0, out_1);
+        return;
+    }
+    x = sample_rise(v, &c, &st, p, tt, c.V_u * rgap);
+    checked_state(&x, out_0, out_1);
+    return;
+}
+
+/* A replanned plan's first ramp (from the start's force F0 up, eqs. 15-17 from a moving state) and its
+ * hold (entered with the gap w_gap = V - w1). */
+static hugtot_state sample_rise(const hugtot_vehicle *v, const consts_t *c, const start_t *st, const hugtot_trajectory *p, const double t, const double w_gap)
+{
+    double s = 0.0;
     double x1 = 0.0;
     double lnY = 0.0;
     double rho = 0.0;
@@ -1749,58 +2004,17 @@ static void sample_from(const hugtot_vehicle *v, const hugtot_state *start, cons
     double lcr = 0.0;
     double unused_0 = 0.0;
     double unused_1 = 0.0;
-    double unused_2 = 0.0;
-    double unused_3 = 0.0;
-    double unused_4 = 0.0;
-    nan_state = (hugtot_state){NAN, NAN, NAN, NAN, NAN};
-    if (!isfinite(t)) {
-        *out_0 = HUGTOT_E_TIME;
-        *out_1 = nan_state;
-        return;
-    }
-    code = valid_plan(v, p);
-    if (code != 0) {
-        *out_0 = code;
-        *out_1 = nan_state;
-        return;
-    }
-    if (p->regime == HUGTOT_NONE) {
-        *out_0 = 0;
-        *out_1 = rest(p->z0);
-        return;
-    }
     s = (double)(p->direction);
-    if (!valid_start(v, start, s)) {
-        *out_0 = HUGTOT_E_STATE;
-        *out_1 = nan_state;
-        return;
+    if (t < p->t1) {
+        ramp_from(v, c, st, v->c_up * t, &x1, &lnY, &rho, &rgap);
+        ramp_rest(v->a, v->b, c->T_u, c->V_u, x1, lnY, 0.0, rho, rgap, &dz, &w, &wdot, &unused_0);
+        return (hugtot_state){p->z0 + s * dz, s * w, s * wdot, s * (st->F0 + v->c_up * t), 0.0};
     }
-    tt = fmax(t, 0.0);
-    if (tt >= p->t3) {
-        k = prepare(v, p);
-        *out_0 = 0;
-        *out_1 = sample_at(v, p, &k, tt, 0);
-        return;
-    }
-    c = move_consts(v);
-    F0 = s * start->f_buoyancy;
-    st = start_of(v, &c, F0, s * start->w);
-    if (tt < p->t1) {
-        F = F0 + v->c_up * tt;
-        ramp_from(v, &c, &st, F, &x1, &lnY, &rho, &rgap);
-        ramp_rest(v->a, v->b, c.T_u, c.V_u, x1, lnY, 0.0, rho, rgap, &dz, &w, &wdot, &unused_0);
-        *out_0 = 0;
-        *out_1 = (hugtot_state){p->z0 + s * dz, s * w, s * wdot, s * F, 0.0};
-        return;
-    }
-    ramp_from(v, &c, &st, p->peak_force, &unused_1, &unused_2, &unused_3, &rgap);
     w1 = fabs(p->w1);
-    hold_args(v->a, v->b, v->f_max, w1, tt - p->t1, &u, &theta);
-    hold_trig(u, theta, &lcr, &unused_4);
-    hold_state(v->a, v->b, v->f_max, w1, tt - p->t1, lcr, c.V_u * rgap, &dz, &w, &wdot);
-    *out_0 = 0;
-    *out_1 = (hugtot_state){p->z1 + s * dz, s * w, s * wdot, s * p->peak_force, 0.0};
-    return;
+    hold_args(v->a, v->b, v->f_max, w1, t - p->t1, &u, &theta);
+    hold_trig(u, theta, &lcr, &unused_1);
+    hold_state(v->a, v->b, v->f_max, w1, t - p->t1, lcr, w_gap, &dz, &w, &wdot);
+    return (hugtot_state){p->z1 + s * dz, s * w, s * wdot, s * p->peak_force, 0.0};
 }
 
 /*  */
@@ -1919,15 +2133,8 @@ int hugtot_check_plan(const hugtot_vehicle *v, const hugtot_trajectory *p)
 int hugtot_sample(const hugtot_vehicle *v, const hugtot_trajectory *p, double t, hugtot_state *out)
 {
     int code;
-    prep_t k;
     if (!v || !p || !out) return HUGTOT_E_NULL;
-    code = valid_plan(v, p);
-    if (code) {
-        out->z = out->w = out->w_dot = out->f_buoyancy = out->f_thrust = NAN;
-        return code;
-    }
-    k = prepare(v, p);
-    sample_prepared(v, p, &k, t, &code, out);
+    sample(v, p, t, &code, out);
     return code;
 }
 
@@ -1939,12 +2146,11 @@ int hugtot_sample_many(const hugtot_vehicle *v, const hugtot_trajectory *p, size
     prep_t k;
     hugtot_state st;
     if (!v || !p || !t || !z || !w || !w_dot || !f_buoyancy || !f_thrust) return HUGTOT_E_NULL;
-    first = valid_plan(v, p);
+    checked_prep_from_rest(v, p, &first, &k);
     if (first) {
         for (i = 0; i < n; ++i) z[i] = w[i] = w_dot[i] = f_buoyancy[i] = f_thrust[i] = NAN;
         return first;
     }
-    k = prepare(v, p);
     for (i = 0; i < n; ++i) {
         sample_prepared(v, p, &k, t[i], &code, &st);
         if (code && !first) first = code;

@@ -21,26 +21,30 @@ from . import _blocks_np, _blocks_py, _scalar, _vector
 
 VERSION = "0.1.0"
 #: a digest of the derivations and flow program these modules were printed from (hugtot.h's HUGTOT_BUILD_ID)
-BUILD_ID = "6bb63ed2ec0d766d"
+BUILD_ID = "fc0698d60cd8fea8"
 #: Heave model a w' + b |w| w = f + d and actuator limits (eq. 2).
 VEHICLE_FIELDS = ("a", "b", "f_max", "f_min", "c_up", "c_down",)
 VEHICLE_C_FIELDS = ("a", "b", "f_max", "f_min", "c_up", "c_down",)
 VEHICLE_UNITS = ("kg", "kg/m", "N", "N", "N/s", "N/s",)
+VEHICLE_DOCS = ('mass plus added mass, m - Z_wdot', 'quadratic heave damping, -Z_w|w|', 'largest net buoyancy force (pushes down)', 'thruster braking force, negative', 'rate at which the net buoyancy force may rise', "rate at which the net buoyancy force may fall (positive; the paper's c_min = -c_down)",)
 VEHICLE_DTYPE = numpy.dtype([("a", "f8"), ("b", "f8"), ("f_max", "f8"), ("f_min", "f8"), ("c_up", "f8"), ("c_down", "f8")])
 #: A planned move, times from t0 = 0: ramp up to t1, hold to t3, ramp down to t4, brake to t5.
 TRAJECTORY_FIELDS = ("regime", "direction", "z0", "z5", "t1", "t3", "t4", "t5", "z1", "z3", "z4", "w1", "w3", "w4", "peak_force",)
 TRAJECTORY_C_FIELDS = ("regime", "direction", "z0", "z5", "t1", "t3", "t4", "t5", "z1", "z3", "z4", "w1", "w3", "w4", "peak_force",)
 TRAJECTORY_UNITS = ("", "", "m", "m", "s", "s", "s", "s", "m", "m", "m", "m/s", "m/s", "m/s", "N",)
+TRAJECTORY_DOCS = ('HUGTOT_NONE, HUGTOT_HOLD or HUGTOT_PEAK; HUGTOT_INVALID after an error', '+1 descent (z grows), -1 ascent, 0 no move', 'start depth', 'target depth', 'end of the buoyancy ramp up', 'start of the ramp down (buoyancy reversal)', 'neutral buoyancy reached: the thruster brakes from here', 'arrival at rest at z5', 'depth at t1', 'depth at t3', 'depth at t4', 'heave velocity at t1', 'heave velocity at t3', 'heave velocity at t4', 'largest net buoyancy force of the plan: f_max (hold) or P < f_max (peak)',)
 TRAJECTORY_DTYPE = numpy.dtype([("regime", "i4"), ("direction", "i4"), ("z0", "f8"), ("z5", "f8"), ("t1", "f8"), ("t3", "f8"), ("t4", "f8"), ("t5", "f8"), ("z1", "f8"), ("z3", "f8"), ("z4", "f8"), ("w1", "f8"), ("w3", "f8"), ("w4", "f8"), ("peak_force", "f8")])
 #: The vehicle's state and forces at one time.
 STATE_FIELDS = ("z", "w", "w_dot", "f_buoyancy", "f_thrust",)
 STATE_C_FIELDS = ("z", "w", "w_dot", "f_buoyancy", "f_thrust",)
 STATE_UNITS = ("m", "m/s", "m/s^2", "N", "N",)
+STATE_DOCS = ('depth, positive down', 'heave velocity, positive down', 'heave acceleration', 'net buoyancy force', 'thruster force',)
 STATE_DTYPE = numpy.dtype([("z", "f8"), ("w", "f8"), ("w_dot", "f8"), ("f_buoyancy", "f8"), ("f_thrust", "f8")])
 #: Sliding mode controller gains, eqs. (71)-(73) (paper Table 2).
 GAINS_FIELDS = ("lam", "phi", "D", "eta",)
 GAINS_C_FIELDS = ("lambda", "phi", "D", "eta",)
 GAINS_UNITS = ("1/s", "m/s", "N", "m/s^2",)
+GAINS_DOCS = ('slope of the sliding surface s = (w - w_d) + lambda (z - z_d); paper: 2', 'boundary layer width of sat(s/phi); paper: 0.1', 'disturbance bound in the switching gain K; paper: 2', 'reaching margin in K (times a_max = a); paper: 0.01',)
 GAINS_DTYPE = numpy.dtype([("lam", "f8"), ("phi", "f8"), ("D", "f8"), ("eta", "f8")])
 FIELDS = TRAJECTORY_FIELDS
 
@@ -156,21 +160,33 @@ def plan_paper(vehicle, z0, z5):
     return r[0], r[1:-3], r[-3:]
 
 
+_NAN_STATE = (float("nan"),) * len(STATE_FIELDS)
+
+
 def sample(vehicle, traj, t):
-    """(code, (z, w, w_dot, f_buoyancy, f_thrust)) of a plan at one time t (s)."""
-    r = _scalar.sample(*_floats(vehicle), *traj, float(t))
+    """(code, (z, w, w_dot, f_buoyancy, f_thrust)) of a plan from rest at one time t (s)."""
+    try:
+        r = _scalar.sample(*_floats(vehicle), *traj, float(t))
+    except _ARITHMETIC:
+        return E_TRAJECTORY, _NAN_STATE
     return r[0], r[1:]
 
 
 def sample_from(vehicle, start, traj, t):
     """(code, state) at time t of a plan made by plan_from from start = (z, w, f_b)."""
-    r = _scalar.sample_from(*_floats(vehicle, _state(start)), *traj, float(t))
+    try:
+        r = _scalar.sample_from(*_floats(vehicle, _state(start)), *traj, float(t))
+    except _ARITHMETIC:
+        return E_TRAJECTORY, _NAN_STATE
     return r[0], r[1:]
 
 
 def smc(vehicle, gains, desired, z, w):
     """(code, force N, sliding variable m/s) of eqs. (71)-(73); gains = (lam, phi, D, eta), desired = (z, w, w_dot)."""
-    return _scalar.smc_checked(*_floats(vehicle, gains, desired, (0.0, 0.0, z, w)))
+    try:
+        return _scalar.smc_checked(*_floats(vehicle, gains, desired, (0.0, 0.0, z, w)))
+    except _ARITHMETIC:
+        return E_SMC_STATE, float("nan"), float("nan")
 
 
 # --------------------------------------------------------------------------- many at once (NumPy)
@@ -232,10 +248,9 @@ def sample_many(vehicle, traj, t):
     t = numpy.asarray(t, dtype=float)
     one = numpy.ones((), dtype=bool)
     with numpy.errstate(all="ignore"):
-        code = int(_vector.valid_plan(one, *vehicle, *traj))
+        code, *prep = _vector.checked_prep_from_rest(one, *vehicle, *traj)
         if code:
             return numpy.full(t.shape, code), tuple(numpy.full(t.shape, numpy.nan) for _ in STATE_FIELDS)
-        prep = _vector.prepare(one, *vehicle, *traj)
     args = _arrays(*vehicle, *traj, *prep, t)
     return _states(_lanes(_vector.sample_prepared, t.shape, args, _STATE_DTYPES))
 
@@ -250,7 +265,7 @@ def sample_from_many(vehicle, start, traj, t):
 def sample_paper_many(vehicle, z0, z5, t):
     """(codes, state arrays) of the paper's own desired trajectory (its segment formulas) at the times t (s)."""
     t = numpy.asarray(t, dtype=float)
-    code = int(_scalar.plan_paper(*vehicle, z0, z5)[0])
+    code = plan_paper(vehicle, z0, z5)[0]
     if code:
         return numpy.full(t.shape, code), tuple(numpy.full(t.shape, numpy.nan) for _ in STATE_FIELDS)
     with numpy.errstate(all="ignore"):

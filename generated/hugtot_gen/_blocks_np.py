@@ -96,6 +96,11 @@ def brake_time(V_t, k_t, w4):
     return numpy.arctan(w4/V_t)/k_t
 
 
+def exponent_gap(x_0, x_1, h):
+    """xi(x1) - xi(x0) of the asymptotic forms from h = x1 - x0 (no cancellation) (0 temporaries, 15 operations)."""
+    return (0.6666666666666666)*h*((x_0*x_0) + x_0*x_1 + (x_1*x_1))/((x_0*numpy.sqrt(x_0)) + (x_1*numpy.sqrt(x_1)))
+
+
 def fg_from_airy(q, xi, ai_s, aip_s, bi_s, bip_s, bgap_s):
     """scaled Maclaurin pair and sqrt(x) - f'/f from scaled Ai, Bi (x > X_SWITCH) (6 temporaries, 31 operations)."""
     _tmp0 = 1.7320508075688772
@@ -127,6 +132,11 @@ def hold_args_k(k_h, V_h, w_in, s):
     _u = k_h*s
     _theta = w_in/V_h
     return _u, _theta
+
+
+def hold_bracket(a, b, V_h, dz_up, D):
+    """a hold time at which the residual is >= 0 for any entry speed (0 temporaries, 6 operations)."""
+    return (D + a*numpy.log(2.0)/b - dz_up)/V_h
 
 
 def hold_guess(a, b, V_h, V_d, V_t, dz_up, theta1, L_d, F_d, Fp_d, G_d, Gpm1_d, D):

@@ -13,11 +13,12 @@ from . import _blocks_py as B
 # constants of the flow program and of the derivations (specs.tables), and the tested range
 ANCHOR_STEP = 0.5
 ANCHOR_TERMS = 20
+CONSISTENCY_TOL = 1e-09
 COVER_TOL = 1e-10
 DOUBLE_EPS = 2.220446049250313e-16
 MAX_ITER = 200
-MAX_WIDEN = 64
 NEWTON_TOL = 4e-16
+Q_STATE = 0.75
 RAMP_ROUNDING = 1e-15
 RANGE_A_HI = 10000.0
 RANGE_A_LO = 1.0
@@ -36,6 +37,7 @@ RANGE_RAMP_LO = 0.1
 RANGE_SPEED_HI = 10.0
 RANGE_SPEED_LO = 0.0
 RESIDUAL_NOISE = 8e-16
+SEGMENT_TOL = 1e-12
 STATE_TERMS = 26
 X_SHORT = 3.0
 X_STATE = 1.0
@@ -188,6 +190,8 @@ def plan_paper(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, z0, z5):
     s = 1 if z5 > z0 else -1
     d_stop, t_stop = follow(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, t3)
     p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = HOLD, s, z0, z5, t1, t3, t4, t5, z0 + s * z1, z0 + s * z3, z0 + s * z4, s * w1, s * w3, s * w4, v_f_max
+    if not (shape_ok(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force) and math.isfinite(d_stop) and math.isfinite(t_stop)):
+        return E_CHECK, *failed(), 0.0, 0.0, 0.0
     return 0, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, t2, z0 + s * d_stop, t_stop
 
 
@@ -228,9 +232,9 @@ def paper_sample(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, z0, z5, t):
     """sample_paper() of one time, after the checks of plan_paper (the recipe covers deep moves only)."""
     code, _, _, _, _, _, _, _, _, _, _, _, _, _, _, _, _, _, _ = plan_paper(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, z0, z5)
     if code != 0:
-        return code, math.nan, math.nan, math.nan, math.nan, math.nan
+        return code, *invalid_state()
     if not math.isfinite(t):
-        return E_TIME, math.nan, math.nan, math.nan, math.nan, math.nan
+        return E_TIME, *invalid_state()
     q_t1, q_t2, q_t3, q_t4, q_t5, q_z4, q_C1, q_C2, q_C3, q_beta = paper_plan(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, abs(z5 - z0))
     return 0, *sample_paper(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, z0, z5, q_t1, q_t2, q_t3, q_t4, q_t5, q_z4, q_C1, q_C2, q_C3, q_beta, t)
 
@@ -302,7 +306,7 @@ def start_of(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, 
     x0 = F / (v_c_up * k_T_u)
     a0_L, a0_ai, a0_aip, a0_agap = airy_ai(x0)
     b0_L, b0_bi, b0_bip, b0_bgap = airy_bi(x0)
-    return x0, w / k_V_u, a0_L, a0_ai, a0_aip, b0_bi, b0_bip
+    return F, x0, w / k_V_u, a0_L, a0_ai, a0_aip, b0_bi, b0_bip
 
 
 def rise_series(x0, beta0, h):
@@ -327,28 +331,38 @@ def rise_series(x0, beta0, h):
     return lnY, rho, rgap
 
 
-def ramp_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, P):
-    """The rising ramp from a start state up to force P: (Airy argument, ln Y, Y'/Y, sqrt(x) - Y'/Y)."""
-    x1 = P / (v_c_up * k_T_u)
-    if x1 <= X_STATE:
-        lnY, rho, rgap = rise_series(st_x0, st_beta0, x1 - st_x0)
+def ramp_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, st_F0, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, rise):
+    """The rising ramp from a start state by rise newtons (up to force st.F0 + rise): (Airy argument,
+    ln Y, Y'/Y, sqrt(x) - Y'/Y). The rise enters as h = x1 - x0 itself, not as the difference of two
+    arguments, which would lose h's digits.
+    """
+    h = rise / (v_c_up * k_T_u)
+    x1 = st_x0 + h
+    if x1 <= X_STATE or st_x0 >= 1.0 and h * math.sqrt(st_x0) <= Q_STATE:
+        lnY, rho, rgap = rise_series(st_x0, st_beta0, h)
         return x1, lnY, rho, rgap
     a1_L, a1_ai, a1_aip, a1_agap = airy_ai(x1)
     b1_L, b1_bi, b1_bip, b1_bgap = airy_bi(x1)
-    lnY, rho, rgap = B.ramp_state(st_beta0, a1_L - st_L0, st_ai0, st_aip0, st_bi0, st_bip0, x1, a1_ai, a1_aip, b1_bi, b1_bip, b1_bgap)
+    dL = a1_L - st_L0
+    if st_x0 > X_SWITCH:
+        dL = B.exponent_gap(st_x0, x1, h)
+    lnY, rho, rgap = B.ramp_state(st_beta0, dL, st_ai0, st_aip0, st_bi0, st_bip0, x1, a1_ai, a1_aip, b1_bi, b1_bip, b1_bgap)
     return x1, lnY, rho, rgap
 
 
-def from_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, P):
-    """The policy from a moving state with peak force P: Dist(P), its slope and the states."""
+def from_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, st_F0, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, rise):
+    """The policy from a moving state rising by ``rise`` to the peak force P = st.F0 + rise: Dist(P), its
+    slope in P and the states.
+    """
+    P = st_F0 + rise
     X_d = P / (v_c_down * k_T_d)
-    x1, lnY, rho, rgap = ramp_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, P)
+    x1, lnY, rho, rgap = ramp_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, st_F0, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, rise)
     kd_L, kd_fm1, kd_fp, kd_g, kd_gpm1, kd_rgap, kd_W = airy_fg(X_d)
     dist, ddist, w_P, w4, dz_up, dz_down, dz_brake = B.peak_distance(v_a, v_b, k_V_u, k_V_d, k_V_t, P, x1, X_d, lnY, 0.0, rho, kd_L, kd_W, 1.0 + kd_fm1, kd_fp, kd_g, kd_gpm1)
     return dist, ddist, w_P, w4, dz_up, dz_down, dz_brake, rgap, kd_L, kd_fm1, kd_fp, kd_g, kd_gpm1, kd_rgap, kd_W
 
 
-def hold_eval(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, tau):
+def hold_eval(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_F0, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, tau):
     """The hold regime with hold time tau: R(tau) = dz_up + dz_hold + dz_down + brake - D, and dR/dtau."""
     u, _ = B.hold_args_k(k_k_h, k_V_h, c_w1, tau)
     lcr, T = hold_trig(u, c_theta1)
@@ -356,14 +370,15 @@ def hold_eval(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d,
     return R, dR, c_D, c_dz_up, dz_hold, dz_down, dz_brake, c_w1, w3, w4
 
 
-def junction(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, x):
+def junction(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_F0, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, x):
     """The junction being solved at x: the hold's R(tau) (a sum of distances of the size of D), or
-    cbrt(Dist(P)) - cbrt(D) for a peak (the cube root makes it nearly linear in P).
+    cbrt(Dist(P)) - cbrt(D) for a peak P = x from rest, P = F0 + x from a moving state (the cube root
+    makes it nearly linear in P).
     """
     if c_hold:
-        return hold_eval(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, x)
+        return hold_eval(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_F0, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, x)
     if c_moving:
-        pf_dist, pf_ddist, pf_w_P, pf_w4, pf_dz_up, pf_dz_down, pf_dz_brake, pf_rgap, pf_kd_L, pf_kd_fm1, pf_kd_fp, pf_kd_g, pf_kd_gpm1, pf_kd_rgap, pf_kd_W = from_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, x)
+        pf_dist, pf_ddist, pf_w_P, pf_w4, pf_dz_up, pf_dz_down, pf_dz_brake, pf_rgap, pf_kd_L, pf_kd_fm1, pf_kd_fp, pf_kd_g, pf_kd_gpm1, pf_kd_rgap, pf_kd_W = from_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_st_F0, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, x)
         cr = math.cbrt(pf_dist)
         return cr - c_cbrt_D, pf_ddist / (3.0 * cr * cr), c_cbrt_D, pf_dz_up, 0.0, pf_dz_down, pf_dz_brake, pf_w_P, pf_w_P, pf_w4
     pr_dist, pr_ddist, pr_w_P, pr_w4, pr_dz_up, pr_dz_down, pr_dz_brake, pr_X_u, pr_ku_L, pr_ku_fm1, pr_ku_fp, pr_ku_g, pr_ku_gpm1, pr_ku_rgap, pr_ku_W, pr_kd_L, pr_kd_fm1, pr_kd_fp, pr_kd_g, pr_kd_gpm1, pr_kd_rgap, pr_kd_W = peak_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, x)
@@ -371,7 +386,7 @@ def junction(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, 
     return cr - c_cbrt_D, pr_ddist / (3.0 * cr * cr), c_cbrt_D, pr_dz_up, 0.0, pr_dz_down, pr_dz_brake, pr_w_P, pr_w_P, pr_w4
 
 
-def newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, lo, hi, guess, scale):
+def newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_F0, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, lo, hi, guess, scale):
     """Safeguarded Newton on an increasing residual with r(lo) <= 0 <= r(hi): bisection whenever a step
     leaves the bracket. Converged when the residual is within its rounding noise, or when the step or
     the bracket is below NEWTON_TOL of the root's scale. (0, root, the junction there: the plan), or
@@ -379,7 +394,7 @@ def newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_
     """
     xk = _fmin(_fmax(guess, lo), hi)
     for it in range(200):
-        j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = junction(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, xk)
+        j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = junction(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_F0, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, xk)
         if abs(j_r) <= RESIDUAL_NOISE * j_size:
             return 0, xk, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4
         if j_r < 0.0:
@@ -392,46 +407,84 @@ def newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_
         if abs(nxt - xk) <= NEWTON_TOL * _fmax(abs(nxt), scale) or hi - lo <= NEWTON_TOL * _fmax(abs(hi), scale):
             return 0, xk, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4
         xk = nxt
-    return E_NO_CONVERGENCE, xk, *junction(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, xk)
+    return E_NO_CONVERGENCE, xk, *junction(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_F0, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, xk)
 
 
-def hold_solve(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, d_full):
+def hold_solve(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_F0, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0):
     """Hold regime: the hold time tau with R(tau) = 0 from the end of the ramp up (c.w1, c.dz_up and the
-    falling ramp's kernels c.kd), started at the zero of R's asymptote.
+    falling ramp's kernels c.kd), bracketed by [0, tau_hi] (R(0) < 0 in this regime, R(tau_hi) >= 0 for
+    any entry speed) and started at the zero of R's asymptote.
     """
-    R0 = d_full - c_D
-    hi = -R0 / _fmin(c_w1, k_V_h)
-    if c_theta1 > 1.0:
-        for i in range(64):
-            jh_r, jh_dr, jh_size, jh_dz_up, jh_dz_hold, jh_dz_down, jh_dz_brake, jh_w1, jh_w3, jh_w4 = hold_eval(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, hi)
-            if jh_r >= 0.0:
-                break
-            hi = hi * 2.0
+    hi = B.hold_bracket(v_a, v_b, k_V_h, c_dz_up, c_D)
     guess = B.hold_guess(v_a, v_b, k_V_h, k_V_d, k_V_t, c_dz_up, c_theta1, c_kd_L, 1.0 + c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_D)
-    return newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, 0.0, hi, guess, v_f_max / v_c_up)
+    return newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_F0, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, 0.0, hi, guess, v_f_max / v_c_up)
 
 
-def check(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, D, covered):
-    """Every plan is checked before it is returned (Ruckig's Profile::check): times finite and ordered,
-    depths finite and inside the move, velocities toward the target, the peak force within the limits,
-    and the segments covering the move (the junction residual small at the solution).
+def depth_slack(p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force):
+    """What rounding leaves in a plan's depths: an ulp each of z0 and z5 and a few ulps of the move (its
+    segments' distances are (a/b) ln and log1p forms, each to a few ulps of itself).
     """
+    return 8.0 * DOUBLE_EPS * (abs(p_z0) + abs(p_z5) + abs(p_z5 - p_z0))
+
+
+def shape_ok(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force):
+    """A moving plan's shape: a moving regime and a direction toward z5, times finite and ordered, depths
+    finite, in range and in order along the move, velocities toward the target no faster than the range
+    allows, the peak force within the limits (f_max itself for a hold).
+    """
+    if not ((p_regime == HOLD or p_regime == PEAK) and (p_direction == 1 or p_direction == -1)):
+        return False
     s = float(p_direction)
+    D = s * (p_z5 - p_z0)
+    slack = depth_slack(p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force)
     d1 = s * (p_z1 - p_z0)
     d3 = s * (p_z3 - p_z0)
     d4 = s * (p_z4 - p_z0)
-    slack = 8.0 * DOUBLE_EPS * (abs(p_z0) + abs(p_z5) + v_a / v_b)
+    if not (D > 0.0 and -slack <= d1 and d1 <= d3 + slack and d3 <= d4 + slack and d4 <= D + slack):
+        return False
+    if not (in_depth_range(p_z1) and in_depth_range(p_z3) and in_depth_range(p_z4)):
+        return False
     if not (0.0 <= p_t1 and p_t1 <= p_t3 and p_t3 <= p_t4 and p_t4 <= p_t5 and math.isfinite(p_t5)):
+        return False
+    vmax = speed_limit(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down) * (1.0 + SEGMENT_TOL)
+    if not (s * p_w1 >= 0.0 and s * p_w1 <= vmax and s * p_w3 >= 0.0 and s * p_w3 <= vmax and s * p_w4 >= 0.0 and s * p_w4 <= vmax):
+        return False
+    if p_regime == HOLD:
+        return p_peak_force == v_f_max
+    return p_peak_force >= 0.0 and p_peak_force <= v_f_max and p_t3 == p_t1 and p_z3 == p_z1 and p_w3 == p_w1
+
+
+def in_depth_range(z):
+    """"""
+    return z >= RANGE_DEPTH_LO and z <= RANGE_DEPTH_HI
+
+
+def speed_limit(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down):
+    """The fastest heave velocity of the tested range (m/s): RANGE_SPEED_HI times the hold's terminal speed."""
+    return RANGE_SPEED_HI * math.sqrt(v_f_max / v_b)
+
+
+def segments_ok(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force):
+    """The segments after t3 are the ones the plan's own peak force and w4 give: the ramp down lasts
+    peak/c_down (eq. 65 with c_down, erratum), the brake atan(w4/V_t)/k_t and covers (a/2b) ln(1 + w4^2/V_t^2)
+    (eqs. 60, 67-69), to rounding (SEGMENT_TOL of t5) and the brake's distance to what the junction leaves
+    (COVER_TOL of the move, the depth slack).
+    """
+    T_brake = B.brake_time(k_V_t, k_k_t, abs(p_w4))
+    _, d_brake = B.brake_stop(v_a, v_b, v_f_min, abs(p_w4))
+    tol = SEGMENT_TOL * p_t5
+    D = abs(p_z5 - p_z0)
+    return abs(p_t4 - p_t3 - p_peak_force / v_c_down) <= tol and abs(p_t5 - p_t4 - T_brake) <= tol and abs(float(p_direction) * (p_z5 - p_z4) - d_brake) <= SEGMENT_TOL * d_brake + COVER_TOL * D + depth_slack(p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force)
+
+
+def check(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, covered):
+    """Every plan is checked before it is returned (Ruckig's Profile::check): its shape, its segments
+    after t3, and the segments covering the move (the junction residual small at the solution).
+    """
+    if not (shape_ok(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force) and segments_ok(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force)):
         return E_CHECK
-    if not (-slack <= d1 and d1 <= d3 + slack and d3 <= d4 + slack and d4 <= D + slack):
-        return E_CHECK
-    if not (s * p_w1 >= 0.0 and s * p_w3 >= 0.0 and s * p_w4 >= 0.0):
-        return E_CHECK
-    if not (math.isfinite(p_w1) and math.isfinite(p_w3) and math.isfinite(p_w4)):
-        return E_CHECK
-    if not (p_peak_force >= 0.0 and p_peak_force <= v_f_max):
-        return E_CHECK
-    if not abs(covered - D) <= COVER_TOL * D + slack:
+    D = abs(p_z5 - p_z0)
+    if not abs(covered - D) <= COVER_TOL * D + depth_slack(p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force):
         return E_CHECK
     return 0
 
@@ -446,7 +499,7 @@ def finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_
     z1 = z0 + s * j_dz_up
     z3 = z1 + s * j_dz_hold
     p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = regime, s, z0, z5, t1, t3, t4, t4 + T_brake, z1, z3, z3 + s * j_dz_down, s * j_w1, s * j_w3, s * j_w4, peak
-    code = check(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, abs(z5 - z0), j_dz_up + j_dz_hold + j_dz_down + j_dz_brake)
+    code = check(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, j_dz_up + j_dz_hold + j_dz_down + j_dz_brake)
     if code != 0:
         return code, *failed()
     return 0, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force
@@ -463,15 +516,15 @@ def plan(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, z0, z5):
     s = 1 if z5 > z0 else -1
     k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t = move_consts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
     full_dist, full_ddist, full_w_P, full_w4, full_dz_up, full_dz_down, full_dz_brake, full_X_u, full_ku_L, full_ku_fm1, full_ku_fp, full_ku_g, full_ku_gpm1, full_ku_rgap, full_ku_W, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W = peak_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, v_f_max)
-    st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    st_F0, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     if D >= full_dist:
-        c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0 = True, False, D, 0.0, full_dz_up, full_w_P / k_V_h, full_w_P, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0
-        code, tau, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = hold_solve(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, full_dist)
+        c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_F0, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0 = True, False, D, 0.0, full_dz_up, full_w_P / k_V_h, full_w_P, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W, st_F0, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0
+        code, tau, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = hold_solve(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_F0, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0)
         if code != 0:
             return code, *failed()
         return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, HOLD, s, z0, z5, v_f_max / v_c_up, tau, v_f_max, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4)
-    c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0 = False, False, D, math.cbrt(D), 0.0, 0.0, 0.0, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0
-    code, peak, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, 0.0, v_f_max, v_f_max * math.cbrt(D / full_dist), 0.0)
+    c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_F0, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0 = False, False, D, math.cbrt(D), 0.0, 0.0, 0.0, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W, st_F0, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0
+    code, peak, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_F0, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, 0.0, v_f_max, v_f_max * math.cbrt(D / full_dist), 0.0)
     if code != 0:
         return code, *failed()
     return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, PEAK, s, z0, z5, peak / v_c_up, 0.0, peak, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4)
@@ -493,36 +546,36 @@ def plan_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, now_z, now_w, now_w_
         return plan(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, z, z5)
     w0 = s * now_w
     F0 = s * now_f_buoyancy
-    if not (w0 >= 0.0 and w0 <= RANGE_SPEED_HI * math.sqrt(v_f_max / v_b) and F0 >= 0.0 and F0 <= v_f_max):
+    if not (w0 >= 0.0 and w0 <= speed_limit(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down) and F0 >= 0.0 and F0 <= v_f_max):
         return E_STATE, *failed()
     D = abs(z5 - z)
     k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t = move_consts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
-    st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0 = start_of(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, F0, w0)
+    st_F0, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0 = start_of(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, F0, w0)
     if F0 == 0.0:
         _, d_brake = B.brake_stop(v_a, v_b, v_f_min, w0)
         rnow_dist, rnow_ddist, rnow_w_P, rnow_w4, rnow_dz_up, rnow_dz_down, rnow_dz_brake, rnow_rgap, rnow_kd_L, rnow_kd_fm1, rnow_kd_fp, rnow_kd_g, rnow_kd_gpm1, rnow_kd_rgap, rnow_kd_W = d_brake, 0.0, w0, w0, 0.0, 0.0, d_brake, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0
     else:
-        rnow_dist, rnow_ddist, rnow_w_P, rnow_w4, rnow_dz_up, rnow_dz_down, rnow_dz_brake, rnow_rgap, rnow_kd_L, rnow_kd_fm1, rnow_kd_fp, rnow_kd_g, rnow_kd_gpm1, rnow_kd_rgap, rnow_kd_W = from_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, F0)
+        rnow_dist, rnow_ddist, rnow_w_P, rnow_w4, rnow_dz_up, rnow_dz_down, rnow_dz_brake, rnow_rgap, rnow_kd_L, rnow_kd_fm1, rnow_kd_fp, rnow_kd_g, rnow_kd_gpm1, rnow_kd_rgap, rnow_kd_W = from_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, st_F0, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, 0.0)
     d_min = rnow_dist
     slack = 1e-12 * d_min + 4.0 * (math.ulp(z) + math.ulp(z5))
     if D < d_min - slack:
         return E_OVERSHOOT, INVALID, s, z, z5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, z + s * d_min, 0.0, 0.0, 0.0, 0.0
-    full_dist, full_ddist, full_w_P, full_w4, full_dz_up, full_dz_down, full_dz_brake, full_rgap, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W = from_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, v_f_max)
+    full_dist, full_ddist, full_w_P, full_w4, full_dz_up, full_dz_down, full_dz_brake, full_rgap, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W = from_parts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, st_F0, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, v_f_max - F0)
     if D <= d_min + slack or F0 == v_f_max and D <= full_dist:
         jn_r, jn_dr, jn_size, jn_dz_up, jn_dz_hold, jn_dz_down, jn_dz_brake, jn_w1, jn_w3, jn_w4 = 0.0, 0.0, 0.0, 0.0, 0.0, rnow_dz_down, rnow_dz_brake, w0, w0, rnow_w4
-        return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, PEAK, s, z, z5, 0.0, 0.0, F0 + 0.0, jn_r, jn_dr, jn_size, jn_dz_up, jn_dz_hold, jn_dz_down, jn_dz_brake, jn_w1, jn_w3, jn_w4)
+        return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, PEAK, s, z, z5, 0.0, 0.0, F0, jn_r, jn_dr, jn_size, jn_dz_up, jn_dz_hold, jn_dz_down, jn_dz_brake, jn_w1, jn_w3, jn_w4)
     if D > full_dist:
-        c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0 = True, True, D, 0.0, full_dz_up, full_w_P / k_V_h, full_w_P, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0
-        code, tau, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = hold_solve(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, full_dist)
+        c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_F0, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0 = True, True, D, 0.0, full_dz_up, full_w_P / k_V_h, full_w_P, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W, st_F0, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0
+        code, tau, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = hold_solve(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_F0, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0)
         if code != 0:
             return code, *failed()
         return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, HOLD, s, z, z5, (v_f_max - F0) / v_c_up, tau, v_f_max, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4)
-    c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0 = False, True, D, math.cbrt(D), 0.0, 0.0, 0.0, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0
-    guess = F0 + (v_f_max - F0) * math.cbrt((D - d_min) / (full_dist - d_min))
-    code, peak, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, F0, v_f_max, guess, 0.0)
+    c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_F0, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0 = False, True, D, math.cbrt(D), 0.0, 0.0, 0.0, full_kd_L, full_kd_fm1, full_kd_fp, full_kd_g, full_kd_gpm1, full_kd_rgap, full_kd_W, st_F0, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0
+    guess = (v_f_max - F0) * math.cbrt((D - d_min) / (full_dist - d_min))
+    code, rise, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4 = newton(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, c_hold, c_moving, c_D, c_cbrt_D, c_dz_up, c_theta1, c_w1, c_kd_L, c_kd_fm1, c_kd_fp, c_kd_g, c_kd_gpm1, c_kd_rgap, c_kd_W, c_st_F0, c_st_x0, c_st_beta0, c_st_L0, c_st_ai0, c_st_aip0, c_st_bi0, c_st_bip0, 0.0, v_f_max - F0, guess, 0.0)
     if code != 0:
         return code, *failed()
-    return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, PEAK, s, z, z5, (peak - F0) / v_c_up, 0.0, peak, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4)
+    return finish(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k_T_u, k_V_u, k_T_d, k_V_d, k_V_h, k_k_h, k_V_t, k_k_t, PEAK, s, z, z5, rise / v_c_up, 0.0, F0 + rise, j_r, j_dr, j_size, j_dz_up, j_dz_hold, j_dz_down, j_dz_brake, j_w1, j_w3, j_w4)
 
 
 def rest(z):
@@ -530,54 +583,102 @@ def rest(z):
     return z, 0.0, 0.0, 0.0, 0.0
 
 
-def valid_plan(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force):
-    """0 if p is a plan this vehicle can have made, else the code saying what is wrong."""
-    code = validate(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_z0, p_z5)
-    if code != 0:
-        return code
-    if p_regime == NONE:
-        if p_direction == 0 and p_z5 == p_z0:
-            return 0
-        return E_TRAJECTORY
-    s = float(p_direction)
-    if not ((p_regime == HOLD or p_regime == PEAK) and (p_direction == 1 or p_direction == -1)):
-        return E_TRAJECTORY
-    if not (0.0 <= p_t1 and p_t1 <= p_t3 and p_t3 <= p_t4 and p_t4 <= p_t5 and math.isfinite(p_t5)):
-        return E_TRAJECTORY
-    if not (p_peak_force >= 0.0 and p_peak_force <= v_f_max and (p_regime == PEAK or p_peak_force > 0.0)):
-        return E_TRAJECTORY
-    vmax = RANGE_SPEED_HI * math.sqrt(v_f_max / v_b)
-    if not (s * p_w1 >= 0.0 and s * p_w1 <= vmax and s * p_w3 >= 0.0 and s * p_w3 <= vmax):
-        return E_TRAJECTORY
-    if not (s * p_w4 >= 0.0 and s * p_w4 <= vmax):
-        return E_TRAJECTORY
-    if not (in_depth_range(p_z1) and in_depth_range(p_z3) and in_depth_range(p_z4)):
-        return E_TRAJECTORY
-    return 0
+def invalid_state():
+    """What a failed sample leaves: every field NaN."""
+    return math.nan, math.nan, math.nan, math.nan, math.nan
 
 
-def in_depth_range(z):
+def no_prep():
     """"""
-    return z >= RANGE_DEPTH_LO and z <= RANGE_DEPTH_HI
+    return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
 
 
 def prepare(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force):
     """The per-plan part of sampling (kernel evaluations at the ramps' lengths)."""
     T_u, V_u = B.ramp_scales(v_a, v_b, v_c_up)
     T_d, V_d = B.ramp_scales(v_a, v_b, v_c_down)
-    w_gap = 0.0
-    if p_t3 > p_t1:
-        X_u = p_peak_force / (v_c_up * T_u)
-        f_L, f_fm1, f_fp, f_g, f_gpm1, f_rgap, f_W = airy_fg(X_u)
-        _, _, _, w_gap = B.ramp_rest(v_a, v_b, T_u, V_u, X_u, f_L, f_fm1, f_fp, f_rgap)
+    X_u = p_peak_force / (v_c_up * T_u)
+    f_L, f_fm1, f_fp, f_g, f_gpm1, f_rgap, f_W = airy_fg(X_u)
+    dz1, w1, _, w_gap = B.ramp_rest(v_a, v_b, T_u, V_u, X_u, f_L, f_fm1, f_fp, f_rgap)
     X = p_peak_force / (v_c_down * T_d)
     aX_L, aX_ai, aX_aip, aX_agap = airy_ai(X)
     bX_L, bX_bi, bX_bip, bX_bgap = airy_bi(X)
     P, Q = B.ramp_down_coeffs(V_d, abs(p_w3), aX_ai, aX_aip, bX_bi, bX_bip)
-    return T_u, V_u, T_d, V_d, w_gap, P, Q, aX_L
+    return T_u, V_u, T_d, V_d, dz1, w1, w_gap, P, Q, aX_L
 
 
-def sample_at(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, k_T_u, k_V_u, k_T_d, k_V_d, k_w_gap, k_P, k_Q, k_LX, t, from_rest):
+def near(x, ref, floor):
+    """x is ref to the plan's consistency tolerance (relative) or to floor (its rounding, absolute)."""
+    return abs(x - ref) <= CONSISTENCY_TOL * abs(ref) + floor
+
+
+def dynamics_ok(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, k_T_u, k_V_u, k_T_d, k_V_d, k_dz1, k_w1, k_w_gap, k_P, k_Q, k_LX):
+    """The states at t3 and t4 are where the hold from (z1, w1) and the ramp down from (z3, w3) take the
+    vehicle (eqs. 20-22 and 30-32): a plan's junction states belong to one solution of eq. (2).
+    """
+    s = float(p_direction)
+    speed = 8.0 * DOUBLE_EPS * math.sqrt(v_f_max / v_b)
+    depth = depth_slack(p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force)
+    if p_t3 > p_t1:
+        w1 = abs(p_w1)
+        u, theta = B.hold_args(v_a, v_b, p_peak_force, w1, p_t3 - p_t1)
+        lcr, _ = hold_trig(u, theta)
+        dz, w, _ = B.hold_state(v_a, v_b, p_peak_force, w1, p_t3 - p_t1, lcr, 0.0)
+        if not (near(s * (p_z3 - p_z1), dz, depth) and near(abs(p_w3), w, speed)):
+            return False
+    fd_L, fd_fm1, fd_fp, fd_g, fd_gpm1, fd_rgap, fd_W = airy_fg(p_peak_force / (v_c_down * k_T_d))
+    dz, w = B.ramp_through(v_a, v_b, k_V_d, abs(p_w3), fd_L, fd_fm1, fd_fp, fd_g, fd_gpm1)
+    return near(s * (p_z4 - p_z3), dz, depth) and near(abs(p_w4), w, speed)
+
+
+def checked_prep(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force):
+    """(0, the plan's Prep) if p is a plan this vehicle can have made from some state (at rest, or of the
+    planner's shape, its segments' lengths, and its states after t1 joined by the dynamics), else the code
+    saying what is wrong.
+    """
+    code = validate(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_z0, p_z5)
+    if code != 0:
+        return code, *no_prep()
+    if p_regime == NONE:
+        if p_direction == 0 and p_z5 == p_z0:
+            return 0, *no_prep()
+        return E_TRAJECTORY, *no_prep()
+    c_T_u, c_V_u, c_T_d, c_V_d, c_V_h, c_k_h, c_V_t, c_k_t = move_consts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
+    if not (shape_ok(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force) and segments_ok(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, c_T_u, c_V_u, c_T_d, c_V_d, c_V_h, c_k_h, c_V_t, c_k_t, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force)):
+        return E_TRAJECTORY, *no_prep()
+    k_T_u, k_V_u, k_T_d, k_V_d, k_dz1, k_w1, k_w_gap, k_P, k_Q, k_LX = prepare(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force)
+    if not dynamics_ok(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, k_T_u, k_V_u, k_T_d, k_V_d, k_dz1, k_w1, k_w_gap, k_P, k_Q, k_LX):
+        return E_TRAJECTORY, *no_prep()
+    return 0, k_T_u, k_V_u, k_T_d, k_V_d, k_dz1, k_w1, k_w_gap, k_P, k_Q, k_LX
+
+
+def valid_plan(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force):
+    """0 if p is a plan this vehicle can have made from some state, else the code saying what is wrong."""
+    code, _, _, _, _, _, _, _, _, _, _ = checked_prep(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force)
+    return code
+
+
+def checked_prep_from_rest(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force):
+    """checked_prep() of a plan from rest: its ramp up from zero force lasts peak/c_up and ends at (z1, w1)."""
+    code, k_T_u, k_V_u, k_T_d, k_V_d, k_dz1, k_w1, k_w_gap, k_P, k_Q, k_LX = checked_prep(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force)
+    if code != 0 or p_regime == NONE:
+        return code, k_T_u, k_V_u, k_T_d, k_V_d, k_dz1, k_w1, k_w_gap, k_P, k_Q, k_LX
+    s = float(p_direction)
+    if not (abs(p_t1 - p_peak_force / v_c_up) <= SEGMENT_TOL * p_t5 and near(s * (p_z1 - p_z0), k_dz1, depth_slack(p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force)) and near(abs(p_w1), k_w1, 8.0 * DOUBLE_EPS * math.sqrt(v_f_max / v_b))):
+        return E_TRAJECTORY, *no_prep()
+    return 0, k_T_u, k_V_u, k_T_d, k_V_d, k_dz1, k_w1, k_w_gap, k_P, k_Q, k_LX
+
+
+def checked_state(x_z, x_w, x_w_dot, x_f_buoyancy, x_f_thrust):
+    """A sampled state, or E.TRAJECTORY if any of it is not finite (a plan that passed its checks but
+    is no plan of this vehicle's dynamics).
+    """
+    if not (math.isfinite(x_z) and math.isfinite(x_w) and math.isfinite(x_w_dot) and math.isfinite(x_f_buoyancy) and math.isfinite(x_f_thrust)):
+        return E_TRAJECTORY, *invalid_state()
+    return 0, x_z, x_w, x_w_dot, x_f_buoyancy, x_f_thrust
+
+
+def sample_at(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, k_T_u, k_V_u, k_T_d, k_V_d, k_dz1, k_w1, k_w_gap, k_P, k_Q, k_LX, t, from_rest):
     """The state at time t of a checked plan; at rest at z0 before 0 (from_rest) and at z5 after t5."""
     s = float(p_direction)
     if p_regime == NONE or from_rest and t <= 0.0:
@@ -605,20 +706,20 @@ def sample_at(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_directio
     return p_z5 - s * dz, s * w, s * wdot, 0.0, s * v_f_min
 
 
-def sample_prepared(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, k_T_u, k_V_u, k_T_d, k_V_d, k_w_gap, k_P, k_Q, k_LX, t):
+def sample_prepared(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, k_T_u, k_V_u, k_T_d, k_V_d, k_dz1, k_w1, k_w_gap, k_P, k_Q, k_LX, t):
     """sample() of a plan already checked and prepared; a non-finite time is an error."""
     if not math.isfinite(t):
-        return E_TIME, math.nan, math.nan, math.nan, math.nan, math.nan
-    return 0, *sample_at(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, k_T_u, k_V_u, k_T_d, k_V_d, k_w_gap, k_P, k_Q, k_LX, t, True)
+        return E_TIME, *invalid_state()
+    x_z, x_w, x_w_dot, x_f_buoyancy, x_f_thrust = sample_at(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, k_T_u, k_V_u, k_T_d, k_V_d, k_dz1, k_w1, k_w_gap, k_P, k_Q, k_LX, t, True)
+    return checked_state(x_z, x_w, x_w_dot, x_f_buoyancy, x_f_thrust)
 
 
 def sample(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, t):
-    """The state of a plan at time t (s): at rest at z0 before 0 and at z5 after t5."""
-    code = valid_plan(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force)
+    """The state of a plan from rest at time t (s): at rest at z0 before 0 and at z5 after t5."""
+    code, k_T_u, k_V_u, k_T_d, k_V_d, k_dz1, k_w1, k_w_gap, k_P, k_Q, k_LX = checked_prep_from_rest(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force)
     if code != 0:
-        return code, math.nan, math.nan, math.nan, math.nan, math.nan
-    k_T_u, k_V_u, k_T_d, k_V_d, k_w_gap, k_P, k_Q, k_LX = prepare(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force)
-    return sample_prepared(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, k_T_u, k_V_u, k_T_d, k_V_d, k_w_gap, k_P, k_Q, k_LX, t)
+        return code, *invalid_state()
+    return sample_prepared(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, k_T_u, k_V_u, k_T_d, k_V_d, k_dz1, k_w1, k_w_gap, k_P, k_Q, k_LX, t)
 
 
 def valid_start(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, start_z, start_w, start_w_dot, start_f_buoyancy, start_f_thrust, s):
@@ -627,43 +728,52 @@ def valid_start(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, start_z, start_w, 
     """
     w = s * start_w
     F = s * start_f_buoyancy
-    vmax = RANGE_SPEED_HI * math.sqrt(v_f_max / v_b)
-    return math.isfinite(start_z) and w >= 0.0 and w <= vmax and F >= 0.0 and F <= v_f_max
+    return math.isfinite(start_z) and w >= 0.0 and w <= speed_limit(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down) and F >= 0.0 and F <= v_f_max
 
 
 def sample_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, start_z, start_w, start_w_dot, start_f_buoyancy, start_f_thrust, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, t):
     """sample() of a plan made by plan_from from the state ``start``: its first ramp and hold differ;
     before 0 it is at the start state.
     """
-    nan_state_z, nan_state_w, nan_state_w_dot, nan_state_f_buoyancy, nan_state_f_thrust = math.nan, math.nan, math.nan, math.nan, math.nan
     if not math.isfinite(t):
-        return E_TIME, nan_state_z, nan_state_w, nan_state_w_dot, nan_state_f_buoyancy, nan_state_f_thrust
-    code = valid_plan(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force)
+        return E_TIME, *invalid_state()
+    code, k_T_u, k_V_u, k_T_d, k_V_d, k_dz1, k_w1, k_w_gap, k_P, k_Q, k_LX = checked_prep(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force)
     if code != 0:
-        return code, nan_state_z, nan_state_w, nan_state_w_dot, nan_state_f_buoyancy, nan_state_f_thrust
+        return code, *invalid_state()
     if p_regime == NONE:
         return 0, *rest(p_z0)
     s = float(p_direction)
     if not valid_start(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, start_z, start_w, start_w_dot, start_f_buoyancy, start_f_thrust, s):
-        return E_STATE, nan_state_z, nan_state_w, nan_state_w_dot, nan_state_f_buoyancy, nan_state_f_thrust
-    tt = _fmax(t, 0.0)
-    if tt >= p_t3:
-        k_T_u, k_V_u, k_T_d, k_V_d, k_w_gap, k_P, k_Q, k_LX = prepare(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force)
-        return 0, *sample_at(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, k_T_u, k_V_u, k_T_d, k_V_d, k_w_gap, k_P, k_Q, k_LX, tt, False)
+        return E_STATE, *invalid_state()
     c_T_u, c_V_u, c_T_d, c_V_d, c_V_h, c_k_h, c_V_t, c_k_t = move_consts(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
     F0 = s * start_f_buoyancy
-    st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0 = start_of(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, c_T_u, c_V_u, c_T_d, c_V_d, c_V_h, c_k_h, c_V_t, c_k_t, F0, s * start_w)
-    if tt < p_t1:
-        F = F0 + v_c_up * tt
-        x1, lnY, rho, rgap = ramp_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, c_T_u, c_V_u, c_T_d, c_V_d, c_V_h, c_k_h, c_V_t, c_k_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, F)
+    st_F0, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0 = start_of(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, c_T_u, c_V_u, c_T_d, c_V_d, c_V_h, c_k_h, c_V_t, c_k_t, F0, s * start_w)
+    x1, lnY, rho, rgap = ramp_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, c_T_u, c_V_u, c_T_d, c_V_d, c_V_h, c_k_h, c_V_t, c_k_t, st_F0, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, p_peak_force - F0)
+    dz1, w1, _, _ = B.ramp_rest(v_a, v_b, c_T_u, c_V_u, x1, lnY, 0.0, rho, rgap)
+    if not (abs(p_t1 - (p_peak_force - F0) / v_c_up) <= SEGMENT_TOL * p_t5 and p_z0 == start_z and near(s * (p_z1 - p_z0), dz1, depth_slack(p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force)) and near(abs(p_w1), w1, 8.0 * DOUBLE_EPS * math.sqrt(v_f_max / v_b))):
+        return E_TRAJECTORY, *invalid_state()
+    tt = _fmax(t, 0.0)
+    if tt >= p_t3:
+        x_z, x_w, x_w_dot, x_f_buoyancy, x_f_thrust = sample_at(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, k_T_u, k_V_u, k_T_d, k_V_d, k_dz1, k_w1, k_w_gap, k_P, k_Q, k_LX, tt, False)
+        return checked_state(x_z, x_w, x_w_dot, x_f_buoyancy, x_f_thrust)
+    x_z, x_w, x_w_dot, x_f_buoyancy, x_f_thrust = sample_rise(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, c_T_u, c_V_u, c_T_d, c_V_d, c_V_h, c_k_h, c_V_t, c_k_t, st_F0, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, tt, c_V_u * rgap)
+    return checked_state(x_z, x_w, x_w_dot, x_f_buoyancy, x_f_thrust)
+
+
+def sample_rise(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, c_T_u, c_V_u, c_T_d, c_V_d, c_V_h, c_k_h, c_V_t, c_k_t, st_F0, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, t, w_gap):
+    """A replanned plan's first ramp (from the start's force F0 up, eqs. 15-17 from a moving state) and its
+    hold (entered with the gap w_gap = V - w1).
+    """
+    s = float(p_direction)
+    if t < p_t1:
+        x1, lnY, rho, rgap = ramp_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, c_T_u, c_V_u, c_T_d, c_V_d, c_V_h, c_k_h, c_V_t, c_k_t, st_F0, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, v_c_up * t)
         dz, w, wdot, _ = B.ramp_rest(v_a, v_b, c_T_u, c_V_u, x1, lnY, 0.0, rho, rgap)
-        return 0, p_z0 + s * dz, s * w, s * wdot, s * F, 0.0
-    _, _, _, rgap = ramp_from(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, c_T_u, c_V_u, c_T_d, c_V_d, c_V_h, c_k_h, c_V_t, c_k_t, st_x0, st_beta0, st_L0, st_ai0, st_aip0, st_bi0, st_bip0, p_peak_force)
+        return p_z0 + s * dz, s * w, s * wdot, s * (st_F0 + v_c_up * t), 0.0
     w1 = abs(p_w1)
-    u, theta = B.hold_args(v_a, v_b, v_f_max, w1, tt - p_t1)
+    u, theta = B.hold_args(v_a, v_b, v_f_max, w1, t - p_t1)
     lcr, _ = hold_trig(u, theta)
-    dz, w, wdot = B.hold_state(v_a, v_b, v_f_max, w1, tt - p_t1, lcr, c_V_u * rgap)
-    return 0, p_z1 + s * dz, s * w, s * wdot, s * p_peak_force, 0.0
+    dz, w, wdot = B.hold_state(v_a, v_b, v_f_max, w1, t - p_t1, lcr, w_gap)
+    return p_z1 + s * dz, s * w, s * wdot, s * p_peak_force, 0.0
 
 
 def valid_gains(g_lam, g_phi, g_D, g_eta):

@@ -105,7 +105,7 @@ def _plan_from(v: Vehicle, state, z_to, method, backend) -> Trajectory:
     be = backends.get(backend)
     code, values, extra = be.plan_from(v.astuple(), st, z5)
     if code == hugtot_gen.E_STATE:
-        vmax = hugtot_gen.RANGES["SPEED"][1] * (v.f_max / v.b) ** 0.5
+        vmax = hugtot_gen._scalar.speed_limit(*v.astuple())  # the planner's own limit, m/s
         raise ParameterError("state", f"moving toward z_to or at rest, |w| <= {vmax:.6g} m/s, and "
                                       f"0 <= |f_b| <= f_max = {v.f_max:g} N pushing toward z_to", state)
     if code:

@@ -60,7 +60,7 @@ def search_range(vehicle: Vehicle, vary: str) -> tuple[float, float]:
     f_max is bounded by its own range and by the ramp times f_max/c_up, f_max/c_down; c (both rates) by the
     ramp time alone; |f_min| by its own range.
     """
-    t_lo, t_hi = TESTED_RANGE["ramp_time"]
+    t_lo, t_hi = TESTED_RANGE["ramp"]
     if vary == "f_max":
         c_lo, c_hi = min(vehicle.c_up, vehicle.c_down), max(vehicle.c_up, vehicle.c_down)
         lo, hi = max(TESTED_RANGE["f_max"][0], t_lo * c_hi), min(TESTED_RANGE["f_max"][1], t_hi * c_lo)
@@ -116,7 +116,7 @@ def sweep(vehicle: Vehicle, z_from: float, z_to: float, f_max, ramp_time):
     axes = []
     for name, values, unit in (("f_max", f_max, "N"), ("ramp_time", ramp_time, "s")):
         arr = np.asarray(values, dtype=float) if not isinstance(values, (str, bytes)) else np.array([])
-        lo, hi = TESTED_RANGE[name]
+        lo, hi = TESTED_RANGE["ramp" if name == "ramp_time" else name]
         if arr.ndim != 1 or arr.size < 2 or not np.all(np.isfinite(arr)) or arr.min() < lo or arr.max() > hi:
             raise ParameterError(name, f"at least 2 finite values inside the tested range {lo:g}..{hi:g} {unit}")
         axes.append(arr)

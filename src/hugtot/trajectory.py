@@ -92,7 +92,7 @@ class Trajectory:
     @property
     def duration(self) -> float:
         """Arrival time t5, s."""
-        return self._values[7]
+        return self.t5
 
     def __eq__(self, other):
         return isinstance(other, Trajectory) and self.fields() == other.fields() and self._meta == other._meta

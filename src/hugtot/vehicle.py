@@ -10,23 +10,14 @@ import hugtot_gen
 
 from .errors import ParameterError
 
-#: name -> (description with unit, sign the value must have)
-PARAMETERS = {
-    "a": ("mass plus added mass, kg", +1),
-    "b": ("quadratic heave damping, kg/m", +1),
-    "f_max": ("largest net buoyancy force, N", +1),
-    "f_min": ("thruster braking force, N", -1),
-    "c_up": ("rate at which the buoyancy force may rise, N/s", +1),
-    "c_down": ("rate at which the buoyancy force may fall, N/s", +1),
-}
+#: name -> (description with unit, unit): the fields of hugtot_vehicle, in their C order (derivations/layouts.py)
+PARAMETERS = {name: (f"{doc}, {unit}", unit)
+              for name, doc, unit in zip(hugtot_gen.VEHICLE_FIELDS, hugtot_gen.VEHICLE_DOCS, hugtot_gen.VEHICLE_UNITS)}
 #: optional string keys of a vehicle file's [vehicle] table, beside the parameters
 TOML_LABELS = ("name", "notes")
 #: The range over which every target is tested and which it enforces (derivations/layouts.py, rendered
-#: into hugtot_gen and hugtot.h): name -> (low, high); ramp times are f_max/c_up and f_max/c_down, s.
-TESTED_RANGE = {"a": hugtot_gen.RANGES["A"][:2], "b": hugtot_gen.RANGES["B"][:2],
-                "f_max": hugtot_gen.RANGES["F_MAX"][:2], "f_min": hugtot_gen.RANGES["F_MIN"][:2],
-                "ramp_time": hugtot_gen.RANGES["RAMP"][:2], "depth": hugtot_gen.RANGES["DEPTH"][:2],
-                "distance": hugtot_gen.RANGES["DISTANCE"][:2]}
+#: into hugtot_gen and hugtot.h): name -> (low, high); 'ramp' bounds the ramp times f_max/c_up, f_max/c_down (s).
+TESTED_RANGE = {name.lower(): (lo, hi) for name, (lo, hi, _, _) in hugtot_gen.RANGES.items()}
 
 
 def check_number(name: str, value, sign: int = 0, unit: str = "") -> float:
@@ -73,34 +64,36 @@ class Vehicle:
     notes: str = dataclasses.field(default="", compare=False, repr=False)  # free text: where the numbers come from
 
     def __post_init__(self):
-        raw_rates = {"c_up": self.c_up, "c_down": self.c_down}
-        for name, (desc, sign) in PARAMETERS.items():
-            unit = desc.rsplit(", ", 1)[1]
-            raw = getattr(self, name)
+        raw = {name: getattr(self, name) for name in PARAMETERS}
+        for name, (_, unit) in PARAMETERS.items():
             try:
-                value = check_number(name, raw, sign, unit)
+                value = check_number(name, raw[name], 0, unit)
             except ParameterError:
-                if name not in TESTED_RANGE and name not in ("c_up", "c_down"):
-                    raise
                 value = math.nan  # not a finite number: refused below, with its range
-            if name in TESTED_RANGE:
-                check_range(name, value, *TESTED_RANGE[name], unit, shown=raw)
             object.__setattr__(self, name, value)
-        lo, hi = TESTED_RANGE["ramp_time"]
-        rounding = hugtot_gen._scalar.RAMP_ROUNDING  # f_max/c is known to an ulp
-        for name in ("c_up", "c_down"):
-            c = getattr(self, name)
-            if not (c > 0.0 and lo * (1.0 - rounding) <= self.f_max / c <= hi * (1.0 + rounding)):
-                raise ParameterError(name, f"such that the ramp time f_max/{name} is in [{lo:g}, {hi:g}] s, i.e. in "
-                                           f"[{self.f_max / hi:.6g}, {self.f_max / lo:.6g}] N/s for f_max = "
-                                           f"{self.f_max:g} N", raw_rates[name])
+        values = tuple(getattr(self, name) for name in PARAMETERS)
+        # the generated planner's own check decides (one rule on every target); the message adds the range
+        code = hugtot_gen._scalar.validate_vehicle(*values)
+        if code != 0:
+            name = hugtot_gen.ERROR_NAMES[code].lower()
+            raise ParameterError(name, self._range_text(name), raw[name])
         for label in TOML_LABELS:
             if not isinstance(getattr(self, label), str):
                 raise ParameterError(label, "a string", getattr(self, label))
         # the argument tuple of the generated planner, built once (plan() runs in control loops), and the
         # C backend's struct, built on its first use
-        object.__setattr__(self, "_tuple", (self.a, self.b, self.f_max, self.f_min, self.c_up, self.c_down))
+        object.__setattr__(self, "_tuple", values)
         object.__setattr__(self, "_c_struct", None)
+
+    def _range_text(self, name: str) -> str:
+        """What the tested range asks of one parameter (a rate through its ramp time f_max/c)."""
+        if name in ("c_up", "c_down"):
+            lo, hi = TESTED_RANGE["ramp"]
+            f = self.f_max
+            return (f"such that the ramp time f_max/{name} is in [{lo:g}, {hi:g}] s, i.e. in "
+                    f"[{f / hi:.6g}, {f / lo:.6g}] N/s for f_max = {f:g} N")
+        lo, hi = TESTED_RANGE[name]
+        return f"in [{lo:g}, {hi:g}] {PARAMETERS[name][1]} (the tested range)"
 
     def astuple(self) -> tuple[float, ...]:
         return self._tuple

@@ -3,7 +3,8 @@
  * stdin: one case per line, in C99 hex floats (%la: NaN, inf and denormals survive):
  *   a b f_max f_min c_up c_down z0 z5 w f_b t lambda phi D eta  regime direction  then 13 doubles of a
  *   garbage trajectory (z0 z5 t1 t3 t4 t5 z1 z3 z4 w1 w3 w4 peak_force)
- * stdout: one line per case with the codes; "VIOLATION <what>" for any broken promise of hugtot.h. */
+ * stdout: one line per case with the codes (plan, smc, plan_from, plan_paper, sample_paper); "VIOLATION <what>"
+ * for any broken promise of hugtot.h. */
 #include "hugtot.h"
 
 #include <math.h>
@@ -38,6 +39,24 @@ static void violation(const char *what, int line)
     ++violations;
 }
 
+/* A real plan with one field changed by more than its rounding is no plan of this vehicle. */
+#define N_PERTURB 9
+static void perturb(hugtot_trajectory *x, int which)
+{
+    const double scale = fabs(x->z5 - x->z0) + fabs(x->z0) + fabs(x->z5);
+    switch (which) {
+    case 0: x->t4 += 1e-6 * x->t5; break;                         /* the ramp down's length */
+    case 1: x->t5 *= 1.0 + 1e-6; break;                           /* the brake's length */
+    case 2: x->peak_force *= 1.0 - 1e-3; break;                   /* the peak force */
+    case 3: x->w4 *= 1.0 + 1e-3; break;                           /* the brake's entry speed */
+    case 4: x->z4 -= x->direction * 1e-6 * scale; break;          /* the brake's start */
+    case 5: x->regime = x->regime == HUGTOT_HOLD ? HUGTOT_PEAK : HUGTOT_HOLD; break;
+    case 6: x->direction = -x->direction; break;
+    case 7: x->w1 = -x->w1 - x->direction; break;             /* moving away from the target */
+    default: x->t1 = x->t3 * 1.5 + 1.0; break;                    /* times out of order */
+    }
+}
+
 /* Sample a plan at edge times; a success must be finite, a non-finite time an error. */
 static void sample_all(const hugtot_vehicle *v, const hugtot_trajectory *p, const hugtot_state *start, int line)
 {
@@ -70,7 +89,7 @@ int main(void)
         hugtot_state now, des, s;
         hugtot_smc_gains gains;
         double t2, zx, tx, f, sv, t;
-        int code, cf, cp, cs, i;
+        int code, cplan, cf, cp, cs, i;
         for (i = 0; i < 15; ++i)
             if (scanf("%la", &in[i]) != 1) goto done;
         if (scanf("%d %d", &regime, &direction) != 2) goto done;
@@ -81,12 +100,20 @@ int main(void)
         t = in[10];
         /* plan from rest */
         memset(&p, 0x5a, sizeof p);
-        code = hugtot_plan(&v, in[6], in[7], &p);
-        if (code == 0) {
+        cplan = hugtot_plan(&v, in[6], in[7], &p);
+        if (cplan == 0) {
             if (!finite_plan(&p)) violation("plan: success with a non-finite field", line);
             if (hugtot_check_plan(&v, &p) != 0) violation("plan: success that fails its own check", line);
             if (!(0.0 <= p.t1 && p.t1 <= p.t3 && p.t3 <= p.t4 && p.t4 <= p.t5)) violation("plan: times out of order", line);
             sample_all(&v, &p, NULL, line);
+            for (i = 0; i < N_PERTURB && p.regime != HUGTOT_NONE; ++i) {
+                hugtot_trajectory x = p;
+                perturb(&x, i);
+                if (hugtot_check_plan(&v, &x) == 0 || hugtot_sample(&v, &x, 0.5 * p.t5, &s) != HUGTOT_E_TRAJECTORY) {
+                    printf("changed field %d: ", i);
+                    violation("a plan with a changed field passes its check or is sampled", line);
+                }
+            }
         } else if (!cleared(&p)) {
             violation("plan: error without clearing *out", line);
         }
@@ -121,7 +148,7 @@ int main(void)
         else if (hugtot_sample(&v, &g, t, &s) == 0) violation("sample: success on a plan that fails its check", line);
         (void)hugtot_sample_from(&v, &now, &g, t, &s);
         (void)hugtot_strerror(regime * 7 - direction);
-        printf("%d %d %d %d %d\n", line, code, cf, cp, cs);
+        printf("%d %d %d %d %d %d\n", line, cplan, code, cf, cp, cs);
     }
 done:
     /* NULL pointers are refused, never dereferenced */
