@@ -851,7 +851,7 @@ def _names_read(stmts) -> set:
     out = set()
 
     def expr(e):
-        if isinstance(e, L_Var):
+        if isinstance(e, Var):
             out.add(e.name)
         for f in dataclasses.fields(e):
             v = getattr(e, f.name)
@@ -879,8 +879,6 @@ def _names_read(stmts) -> set:
     walk(stmts)
     return out
 
-
-L_Var = Var
 
 
 def _always_returns(stmts) -> bool:

@@ -90,6 +90,16 @@ GAINS = Layout("Gains", "hugtot_smc_gains", "Sliding mode controller gains, eqs.
 
 LAYOUTS = (VEHICLE, TRAJECTORY, STATE, GAINS)
 
+#: The fields of a State that a replan starts from (the rest are the planner's to compute)
+START = ("z", "w", "f_buoyancy")
+
+#: What the paper's recipe returns besides its trajectory (hugtot_plan_paper's out-pointers, in order)
+PAPER_EXTRAS = (
+    Field("t2", "double", "s", "the recipe's end of segment 2 (its hold switches to the terminal-velocity line)"),
+    Field("z5_exact_dynamics", "double", "m", "where the recipe's switching times stop the vehicle under eq. (2)"),
+    Field("t5_exact_dynamics", "double", "s", "when they stop it"),
+)
+
 
 @dataclasses.dataclass(frozen=True)
 class Enum:

@@ -35,10 +35,10 @@ def plan_batch(target, V, Z0, Z5):
         return codes, np.array([f[k] for k in hugtot_gen.FIELDS], dtype=float).T
     m = _c()
     if target == "c":
-        out, cv = m.ffi.new("hugtot_trajectory *"), m.ffi.new("hugtot_vehicle *")
+        out = m.ffi.new("hugtot_trajectory *")
         codes, rows = [], []
         for i in range(n):
-            cv.a, cv.b, cv.f_max, cv.f_min, cv.c_up, cv.c_down = (float(x) for x in V[i])
+            cv = backends.CBackend._vehicle(tuple(float(x) for x in V[i]))
             codes.append(m.lib.hugtot_plan(cv, float(Z0[i]), float(Z5[i]), out))
             rows.append(backends.TRAJECTORY_STRUCT.unpack(m.ffi.buffer(out)))
         return np.array(codes), np.array(rows, dtype=float)
@@ -56,11 +56,11 @@ def plan_from_batch(target, v, S, Z5):
         codes, f = hugtot_gen.plan_from_many(v, tuple(np.asarray(S).T), np.asarray(Z5))
         return codes, np.array([f[k] for k in hugtot_gen.FIELDS], dtype=float).T
     m = _c()
-    cv = m.ffi.new("hugtot_vehicle *")
-    cv.a, cv.b, cv.f_max, cv.f_min, cv.c_up, cv.c_down = v
+    cv = backends.CBackend._vehicle(tuple(float(x) for x in v))
     states = m.ffi.new("hugtot_state[]", n)
     for i in range(n):
-        states[i].z, states[i].w, states[i].f_buoyancy = (float(x) for x in S[i])
+        for name, x in zip(hugtot_gen.START_FIELDS, S[i]):
+            setattr(states[i], name, float(x))
     if target == "c":
         out = m.ffi.new("hugtot_trajectory *")
         codes, rows = [], []

@@ -265,9 +265,6 @@ class ScalarPrinter:
             self.ln.line(f"return {', '.join(vals)}" + ("," if len(vals) == 1 else ""))
 
 
-NP_FUNCS = {"isfinite": "isfinite"}
-
-
 class NumPyPrinter(ScalarPrinter):
     """One flow function over many lanes: every value an array (or a scalar that broadcasts)."""
 

@@ -15,8 +15,9 @@ def smc(v: Vehicle, g: Gains, desired: State, z: float, w: float) -> tuple[float
 
 def smc_checked(v: Vehicle, g: Gains, desired: State, z: float, w: float) -> tuple[int, float, float]:
     """smc() after checking every input: (0, f, s), or (code, NaN, NaN)."""
-    if validate_vehicle(v) != 0:
-        return validate_vehicle(v), math.nan, math.nan
+    code = validate_vehicle(v)
+    if code != 0:
+        return code, math.nan, math.nan
     if not valid_gains(g):
         return E.GAINS, math.nan, math.nan
     if not (math.isfinite(z) and math.isfinite(w) and math.isfinite(desired.z) and math.isfinite(desired.w)

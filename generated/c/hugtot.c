@@ -2038,10 +2038,12 @@ static void smc(const hugtot_vehicle *v, const hugtot_smc_gains *g, const hugtot
 /* smc() after checking every input: (0, f, s), or (code, NaN, NaN). */
 static void smc_checked(const hugtot_vehicle *v, const hugtot_smc_gains *g, const hugtot_state *desired, const double z, const double w, int *out_0, double *out_1, double *out_2)
 {
+    int code = 0;
     double f = 0.0;
     double s = 0.0;
-    if (validate_vehicle(v) != 0) {
-        *out_0 = validate_vehicle(v);
+    code = validate_vehicle(v);
+    if (code != 0) {
+        *out_0 = code;
         *out_1 = NAN;
         *out_2 = NAN;
         return;

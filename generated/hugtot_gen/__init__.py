@@ -21,7 +21,7 @@ from . import _blocks_np, _blocks_py, _scalar, _vector
 
 VERSION = "0.1.0"
 #: a digest of the derivations and flow program these modules were printed from (hugtot.h's HUGTOT_BUILD_ID)
-BUILD_ID = "fc0698d60cd8fea8"
+BUILD_ID = "5a3197b2d250447a"
 #: Heave model a w' + b |w| w = f + d and actuator limits (eq. 2).
 VEHICLE_FIELDS = ("a", "b", "f_max", "f_min", "c_up", "c_down",)
 VEHICLE_C_FIELDS = ("a", "b", "f_max", "f_min", "c_up", "c_down",)
@@ -47,6 +47,12 @@ GAINS_UNITS = ("1/s", "m/s", "N", "m/s^2",)
 GAINS_DOCS = ('slope of the sliding surface s = (w - w_d) + lambda (z - z_d); paper: 2', 'boundary layer width of sat(s/phi); paper: 0.1', 'disturbance bound in the switching gain K; paper: 2', 'reaching margin in K (times a_max = a); paper: 0.01',)
 GAINS_DTYPE = numpy.dtype([("lam", "f8"), ("phi", "f8"), ("D", "f8"), ("eta", "f8")])
 FIELDS = TRAJECTORY_FIELDS
+#: the fields of a State that a replan starts from: start = (z m, w m/s, f_buoyancy N)
+START_FIELDS = ("z", "w", "f_buoyancy", )
+#: what plan_paper returns besides the trajectory: (name, unit, meaning)
+PAPER_EXTRAS = ("t2", "z5_exact_dynamics", "t5_exact_dynamics", )
+PAPER_EXTRAS_UNITS = ("s", "m", "s", )
+PAPER_EXTRAS_DOCS = ("the recipe's end of segment 2 (its hold switches to the terminal-velocity line)", "where the recipe's switching times stop the vehicle under eq. (2)", 'when they stop it', )
 
 
 class Regime(enum.IntEnum):
@@ -122,10 +128,15 @@ RANGES = {
 _ARITHMETIC = (ArithmeticError, ValueError)  # what Python raises where C would give inf or NaN
 
 
+_START_AT = tuple(STATE_FIELDS.index(f) for f in START_FIELDS)
+
+
 def _state(start):
-    """A start state (z, w, f_b) as the fields of a hugtot_state."""
-    z, w, f_b = start
-    return z, w, 0.0, f_b, 0.0
+    """A start state (START_FIELDS) as the fields of a hugtot_state (the others zero)."""
+    out = [0.0] * len(STATE_FIELDS)
+    for i, x in zip(_START_AT, start):
+        out[i] = x
+    return out
 
 
 def _floats(*groups):

@@ -791,8 +791,9 @@ def smc(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_phi, g_D, g_eta, 
 
 def smc_checked(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_phi, g_D, g_eta, desired_z, desired_w, desired_w_dot, desired_f_buoyancy, desired_f_thrust, z, w):
     """smc() after checking every input: (0, f, s), or (code, NaN, NaN)."""
-    if validate_vehicle(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down) != 0:
-        return validate_vehicle(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down), math.nan, math.nan
+    code = validate_vehicle(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
+    if code != 0:
+        return code, math.nan, math.nan
     if not valid_gains(g_lam, g_phi, g_D, g_eta):
         return E_GAINS, math.nan, math.nan
     if not (math.isfinite(z) and math.isfinite(w) and math.isfinite(desired_z) and math.isfinite(desired_w) and math.isfinite(desired_w_dot)):

@@ -3408,15 +3408,17 @@ def smc(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_phi, g_D, g_e
 def smc_checked(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_phi, g_D, g_eta, desired_z, desired_w, desired_w_dot, desired_f_buoyancy, desired_f_thrust, z, w):
     """smc() after checking every input: (0, f, s), or (code, NaN, NaN)."""
     _live = _m
+    code = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     f = numpy.zeros(numpy.shape(_m))
     s = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     _r1 = numpy.zeros(numpy.shape(_m))
     _r2 = numpy.zeros(numpy.shape(_m))
-    _c1 = validate_vehicle(_live, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down) != 0
+    code = validate_vehicle(_live, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
+    _c1 = code != 0
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
-        _r0 = numpy.where(_m2, _on_lanes(validate_vehicle, True, _m2, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down), _r0)
+        _r0 = numpy.where(_m2, code, _r0)
         _r1 = numpy.where(_m2, numpy.nan, _r1)
         _r2 = numpy.where(_m2, numpy.nan, _r2)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))

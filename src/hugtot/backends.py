@@ -19,7 +19,13 @@ MESSAGES = hugtot_gen.MESSAGES
 E_OVERSHOOT = hugtot_gen.E_OVERSHOOT
 #: the bytes of one hugtot_trajectory (two ints, then doubles: no padding on the ABIs cffi builds for;
 #: checked against the compiled struct's size when the extension loads)
-_TRAJ = struct.Struct("=" + "".join("i" if c[1].endswith("i4") else "d" for c in hugtot_gen.TRAJECTORY_DTYPE.descr))
+def _struct(dtype) -> struct.Struct:
+    return struct.Struct("=" + "".join("i" if c[1].endswith("i4") else "d" for c in dtype.descr))
+
+
+_TRAJ = _struct(hugtot_gen.TRAJECTORY_DTYPE)
+_STATE = _struct(hugtot_gen.STATE_DTYPE)
+_NSTATE = len(hugtot_gen.STATE_FIELDS)
 
 TRAJECTORY_STRUCT = _TRAJ
 _CMOD = None
@@ -79,7 +85,7 @@ class NumpyBackend:
     @staticmethod
     def plan_paper(v, z0, z5):
         code, values, extra = hugtot_gen.plan_paper(v, z0, z5)
-        return code, values, dict(zip(("t2", "z5_exact_dynamics", "t5_exact_dynamics"), extra))
+        return code, values, dict(zip(hugtot_gen.PAPER_EXTRAS, extra))
 
     @staticmethod
     def plan_from(v, state, z5):
@@ -117,15 +123,29 @@ class CBackend:
     def _vehicle(v):
         """The C struct of a vehicle tuple (cached: a planner in a loop reuses its vehicle)."""
         cv = _CMOD.ffi.new("hugtot_vehicle *")
-        cv.a, cv.b, cv.f_max, cv.f_min, cv.c_up, cv.c_down = v
+        for name, x in zip(hugtot_gen.VEHICLE_C_FIELDS, v):
+            setattr(cv, name, x)
         return cv
-
 
     @staticmethod
     def _state(ffi, state):
         st = ffi.new("hugtot_state *")
-        st.z, st.w, st.f_buoyancy = state
+        for name, x in zip(hugtot_gen.START_FIELDS, state):
+            setattr(st, name, x)
         return st
+
+    @staticmethod
+    def _sample_each(call, t):
+        """call(t_i, out) over the times t: the state arrays and the codes of each sample."""
+        m = _CMOD or _c()
+        st = m.ffi.new("hugtot_state *")
+        flat = np.ravel(np.asarray(t, dtype=float))
+        out = np.empty((_NSTATE, flat.size))
+        codes = np.zeros(flat.size, dtype=int)
+        for i, x in enumerate(flat):
+            codes[i] = call(x, st)
+            out[:, i] = _STATE.unpack(m.ffi.buffer(st))
+        return _checked_states(codes, tuple(out))
 
     @classmethod
     def plan(cls, v, z0, z5):
@@ -149,8 +169,7 @@ class CBackend:
         out = m.ffi.new("hugtot_trajectory *")
         extra = m.ffi.new("double[3]")
         code = m.lib.hugtot_plan_paper(cls._vehicle(v), z0, z5, out, extra, extra + 1, extra + 2)
-        return code, _TRAJ.unpack(m.ffi.buffer(out)), {"t2": extra[0], "z5_exact_dynamics": extra[1],
-                                                        "t5_exact_dynamics": extra[2]}
+        return code, _TRAJ.unpack(m.ffi.buffer(out)), dict(zip(hugtot_gen.PAPER_EXTRAS, extra))
 
     @staticmethod
     def _many(call, n, shape):
@@ -178,18 +197,19 @@ class CBackend:
         shape = arrays[0].shape
         flat = [np.ascontiguousarray(a_.ravel()) for a_ in arrays]
         veh = np.zeros(flat[0].size, dtype=hugtot_gen.VEHICLE_DTYPE)
-        for k, col in zip(hugtot_gen.VEHICLE_FIELDS, flat[:6]):
+        nv = len(hugtot_gen.VEHICLE_FIELDS)
+        for k, col in zip(hugtot_gen.VEHICLE_FIELDS, flat[:nv]):
             veh[k] = col
         return cls._many(lambda ffi, out, codes: _CMOD.lib.hugtot_plan_each(
-            veh.size, ffi.cast("hugtot_vehicle *", ffi.from_buffer(veh)), ffi.from_buffer("double[]", flat[6]),
-            ffi.from_buffer("double[]", flat[7]), out, codes), veh.size, shape)
+            veh.size, ffi.cast("hugtot_vehicle *", ffi.from_buffer(veh)), ffi.from_buffer("double[]", flat[nv]),
+            ffi.from_buffer("double[]", flat[nv + 1]), out, codes), veh.size, shape)
 
     @classmethod
     def sample(cls, v, traj, t):
         m = _CMOD or _c()
         ffi = m.ffi
         flat = np.ascontiguousarray(np.ravel(t), dtype=float)
-        outs = [np.empty(flat.size) for _ in range(5)]
+        outs = [np.empty(flat.size) for _ in range(_NSTATE)]
         code = m.lib.hugtot_sample_many(cls._vehicle(v), traj.c_struct(), flat.size,
                                         ffi.from_buffer("double[]", flat), *(ffi.from_buffer("double[]", o) for o in outs))
         return _checked_states(code, outs)
@@ -197,29 +217,14 @@ class CBackend:
     @classmethod
     def sample_from(cls, v, traj, state, t):
         m = _CMOD or _c()
-        ffi = m.ffi
-        p, start, st = traj.c_struct(), cls._state(ffi, state), ffi.new("hugtot_state *")
-        cv = cls._vehicle(v)
-        flat = np.ravel(np.asarray(t, dtype=float))
-        out = np.empty((5, flat.size))
-        codes = np.zeros(flat.size, dtype=int)
-        for i, x in enumerate(flat):
-            codes[i] = m.lib.hugtot_sample_from(cv, start, p, x, st)
-            out[:, i] = (st.z, st.w, st.w_dot, st.f_buoyancy, st.f_thrust)
-        return _checked_states(codes, tuple(out))
+        p, start, cv = traj.c_struct(), cls._state(m.ffi, state), cls._vehicle(v)
+        return cls._sample_each(lambda x, st: m.lib.hugtot_sample_from(cv, start, p, x, st), t)
 
     @classmethod
     def sample_paper(cls, v, z0, z5, t):
         m = _CMOD or _c()
-        st = m.ffi.new("hugtot_state *")
         cv = cls._vehicle(v)
-        flat = np.ravel(np.asarray(t, dtype=float))
-        out = np.empty((5, flat.size))
-        codes = np.zeros(flat.size, dtype=int)
-        for i, x in enumerate(flat):
-            codes[i] = m.lib.hugtot_sample_paper(cv, z0, z5, x, st)
-            out[:, i] = (st.z, st.w, st.w_dot, st.f_buoyancy, st.f_thrust)
-        return _checked_states(codes, tuple(out))
+        return cls._sample_each(lambda x, st: m.lib.hugtot_sample_paper(cv, z0, z5, x, st), t)
 
 
 def c_vehicle(vehicle):

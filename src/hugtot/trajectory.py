@@ -21,16 +21,18 @@ REGIMES = {int(r): r.name.lower() for r in hugtot_gen.Regime if r >= 0}
 REGIME_CODES = {name: code for code, name in REGIMES.items()}
 #: the planner's fields, as printed by --json and as_dict()
 JSON_KEYS = hugtot_gen.FIELDS
-_META = ("vehicle", "method", "backend", "t2", "z5_exact_dynamics", "t5_exact_dynamics", "start")
+#: what the runtime keeps beside the planner's fields: the inputs, the paper recipe's extras, a replan's start
+_META = ("vehicle", "method", "backend", *hugtot_gen.PAPER_EXTRAS, "start")
+_EXTRAS = _META[3:]
 _NAMES = tuple(REGIMES[i] for i in range(len(REGIMES)))
 
 
-class Sample(NamedTuple):
-    z: np.ndarray  # depth, m (positive down)
-    w: np.ndarray  # heave velocity, m/s
-    w_dot: np.ndarray  # heave acceleration, m/s^2
-    f_buoyancy: np.ndarray  # net buoyancy force, N
-    f_thrust: np.ndarray  # thruster force, N
+#: The sampled state: the fields of hugtot_state (derivations/layouts.py), each an array over the times
+Sample = NamedTuple("Sample", [(name, np.ndarray) for name in hugtot_gen.STATE_FIELDS])
+Sample.__doc__ = "The state of a plan at the sample times: " + "; ".join(
+    f"{n}, {d} ({u})" for n, d, u in zip(hugtot_gen.STATE_FIELDS, hugtot_gen.STATE_DOCS, hugtot_gen.STATE_UNITS))
+for _name, _doc, _unit in zip(hugtot_gen.STATE_FIELDS, hugtot_gen.STATE_DOCS, hugtot_gen.STATE_UNITS):
+    getattr(Sample, _name).__doc__ = f"{_doc}, {_unit}"
 
 
 class Trajectory:
@@ -45,10 +47,14 @@ class Trajectory:
 
     __slots__ = ("_values", "_meta")
 
-    def __init__(self, vehicle, method, backend, regime, direction, z0, z5, t1, t3, t4, t5, z1, z3, z4, w1, w3, w4,
-                 peak_force, t2=None, z5_exact_dynamics=None, t5_exact_dynamics=None, start=None):
-        self._values = (REGIME_CODES[regime], direction, z0, z5, t1, t3, t4, t5, z1, z3, z4, w1, w3, w4, peak_force)
-        self._meta = (vehicle, method, backend, t2, z5_exact_dynamics, t5_exact_dynamics, start)
+    def __init__(self, vehicle, method, backend, **fields):
+        """Every planner field by name (regime as its name), and optionally the extras of _META."""
+        missing = [k for k in JSON_KEYS if k not in fields]
+        unknown = sorted(set(fields) - set(JSON_KEYS) - set(_EXTRAS))
+        if missing or unknown:
+            raise ParameterError((missing + unknown)[0], "a field of Trajectory: " + ", ".join(JSON_KEYS + _META))
+        self._values = tuple(REGIME_CODES[fields[k]] if k == "regime" else fields[k] for k in JSON_KEYS)
+        self._meta = (vehicle, method, backend, *(fields.get(k) for k in _EXTRAS))
 
     @classmethod
     def from_values(cls, vehicle, method, backend, values, extra=None) -> "Trajectory":
@@ -56,8 +62,7 @@ class Trajectory:
         obj = object.__new__(cls)
         obj._values = tuple(values)
         d = extra or {}
-        obj._meta = (vehicle, method, backend, d.get("t2"), d.get("z5_exact_dynamics"), d.get("t5_exact_dynamics"),
-                     d.get("start"))
+        obj._meta = (vehicle, method, backend, *(d.get(k) for k in _EXTRAS))
         return obj
 
     @property
@@ -75,8 +80,7 @@ class Trajectory:
     def as_dict(self) -> dict:
         d = {k: getattr(self, k) for k in JSON_KEYS}
         if self.method == "paper":
-            d["t2"] = self.t2
-            d["z5_exact_dynamics"] = self.z5_exact_dynamics
+            d.update({k: getattr(self, k) for k in hugtot_gen.PAPER_EXTRAS})
         return d
 
     def _asdict(self) -> dict:
@@ -87,7 +91,8 @@ class Trajectory:
         unknown = set(changes) - set(JSON_KEYS) - set(_META)
         if unknown:
             raise ParameterError(sorted(unknown)[0], "a field of Trajectory: " + ", ".join(JSON_KEYS + _META))
-        return Trajectory(**{**self._asdict(), **changes})
+        d = {**self._asdict(), **changes}
+        return Trajectory(d.pop("vehicle"), d.pop("method"), d.pop("backend"), **d)
 
     @property
     def duration(self) -> float:
@@ -142,15 +147,14 @@ class CTrajectory(Trajectory):
     def c_struct(self):
         return self._values
 
-    def __eq__(self, other):
-        return isinstance(other, Trajectory) and self.fields() == other.fields() and self._meta == other._meta
-
-    def __hash__(self):
-        return hash((self.fields(), self._meta[:3]))
+    # equality and hashing are Trajectory's: by fields() and the runtime's additions
+    __eq__ = Trajectory.__eq__
+    __hash__ = Trajectory.__hash__
 
 
 def _rebuild(fields: dict) -> Trajectory:
-    return Trajectory(**fields)
+    d = dict(fields)
+    return Trajectory(d.pop("vehicle"), d.pop("method"), d.pop("backend"), **d)
 
 
 for _i, _name in enumerate(JSON_KEYS):
