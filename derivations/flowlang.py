@@ -20,7 +20,8 @@ The language (everything else is refused with the file and line):
   ``table_index``, and reading a table
   ``TABLE[j]`` where ``j = table_index(x, len(TABLE))`` (so no target can read out of bounds);
 * names: locals and parameters, module constants, the tables and scalars of ``specs.tables()``,
-  ``RANGE_*`` limits, ``Regime.*`` and ``E.*`` (error codes).
+  ``RANGE_*`` limits, the enumerations of layouts.ENUMS (``Regime.*``, ``Mode.*``, ...) and ``E.*``
+  (error codes).
 
 Every local is assigned before it is read on every path, every function returns on every path,
 and a variable keeps one type: the checks a C compiler and Python would each make only in part.
@@ -116,7 +117,7 @@ class Var(Expr):
 class Const(Expr):
     """A named constant: module constant, table scalar, range limit, regime or error code."""
 
-    kind: str  # "const", "regime", "error"
+    kind: str  # "const", "enum", "error", "math"
     name: str
     value: object
 
@@ -328,7 +329,7 @@ C_KEYWORDS = {"auto", "break", "case", "char", "const", "continue", "default", "
               "volatile", "while", "lambda"}
 #: names a target's printed code uses besides the program's own: modules, the blocks' namespace, libm and
 #: the helpers of the C prelude, Python's builtins the printers call, C's NaN and infinity
-RESERVED = ({"math", "numpy", "B", "E", "Regime", "Struct", "sat", "fmin", "fmax", "NAN", "INFINITY", "len", "range",
+RESERVED = ({"math", "numpy", "B", "E", "Struct", *(en.name for en in layouts.ENUMS), "sat", "fmin", "fmax", "NAN", "INFINITY", "len", "range",
              "int", "bool", "tuple", "print", "True", "False", "None"} | set(MATH) | set(BUILTINS) | set(MATH_CONSTS))
 #: prefixes of the names the printers make up (out-pointers, discarded results, C types, the interface)
 RESERVED_PREFIXES = ("_", "out_", "unused_", "hugtot_", "HUGTOT_", "E_")
@@ -638,11 +639,12 @@ class _Checker:
     def attribute(self, node) -> Expr:
         if isinstance(node.value, ast.Name):
             base = node.value.id
-            if base == "Regime" and self.type_of_var(base) is None:
-                members = {m: v for m, v, _ in layouts.REGIME.members}
+            enum = next((en for en in layouts.ENUMS if en.name == base), None)
+            if enum is not None and self.type_of_var(base) is None:
+                members = {m: v for m, v, _ in enum.members}
                 if node.attr not in members:
-                    self.fail(node, f"no regime {node.attr}")
-                return Const("regime", node.attr, members[node.attr])
+                    self.fail(node, f"no {base}.{node.attr}")
+                return Const("enum", enum.py_name(node.attr), members[node.attr])
             if base == "E" and self.type_of_var(base) is None:
                 if node.attr not in layouts.ERROR_CODES:
                     self.fail(node, f"no error code {node.attr}")

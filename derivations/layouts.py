@@ -88,7 +88,38 @@ GAINS = Layout("Gains", "hugtot_smc_gains", "Sliding mode controller gains, eqs.
     Field("eta", "double", "m/s^2", "reaching margin in K (times a_max = a); paper: 0.01"),
 ))
 
-LAYOUTS = (VEHICLE, TRAJECTORY, STATE, GAINS)
+CONTROLLER = Layout("Controller", "hugtot_controller",
+                    "The online depth controller: its configuration (set by hugtot_controller_init) and its state "
+                    "between steps. Fixed size, no allocation; treat as opaque.", (
+    Field("a", "double", "kg", "nominal mass plus added mass"),
+    Field("b", "double", "kg/m", "nominal quadratic heave damping"),
+    Field("f_max", "double", "N", "nominal largest net buoyancy force"),
+    Field("f_min", "double", "N", "nominal thruster force, negative"),
+    Field("c_up", "double", "N/s", "nominal rate at which the buoyancy force may rise"),
+    Field("c_down", "double", "N/s", "nominal rate at which the buoyancy force may fall"),
+    Field("lambda", "double", "1/s", "the gains' lambda: the rate of the final hold", py_name="lam"),
+    Field("phi", "double", "m/s", "the gains' boundary layer (kept with them)"),
+    Field("D", "double", "N", "the gains' disturbance bound (kept with them)"),
+    Field("eta", "double", "m/s^2", "the gains' reaching margin (kept with them)"),
+    Field("z_target", "double", "m", "the target depth"),
+    Field("assist", "int", "", "HUGTOT_ASSIST_NONE or HUGTOT_ASSIST_THRUSTER"),
+    Field("mode", "int", "", "HUGTOT_MODE_CRUISE, _BRAKE or _HOLD"),
+    Field("steps", "int", "", "steps taken (saturates): 0 before the first"),
+    Field("z_start", "double", "m", "depth at the first step"),
+    Field("t_prev", "double", "s", "time of the previous step"),
+    Field("w_prev", "double", "m/s", "velocity measured at the previous step"),
+    Field("fb_prev", "double", "N", "buoyancy force measured at the previous step"),
+    Field("fb_cmd", "double", "N", "buoyancy command of the previous step"),
+    Field("ft_cmd", "double", "N", "thrust command of the previous step"),
+    Field("d_hat", "double", "N", "estimate of the lumped disturbance (current, swell, model error)"),
+    Field("d_seen", "double", "N", "largest |d_hat| seen lately (decays): the margin the plans keep"),
+    Field("f_max_eff", "double", "N", "the engine's largest force as observed (at most the nominal)"),
+    Field("c_up_eff", "double", "N/s", "the engine's rising rate as observed (at most the nominal)"),
+    Field("c_down_eff", "double", "N/s", "the engine's falling rate as observed (at most the nominal)"),
+    Field("rate_seen", "double", "N/s", "the previous step's move while short of its command (+ up, - down, 0 none)"),
+))
+
+LAYOUTS = (VEHICLE, TRAJECTORY, STATE, GAINS, CONTROLLER)
 
 #: The fields of a State that a replan starts from (the rest are the planner's to compute)
 START = ("z", "w", "f_buoyancy")
@@ -103,18 +134,38 @@ PAPER_EXTRAS = (
 
 @dataclasses.dataclass(frozen=True)
 class Enum:
-    name: str  # flow language name
-    c_prefix: str
+    name: str  # flow language name (Regime.HOLD) and Python class name
+    prefix: str  # of its members' names: Python module constants <prefix><MEMBER>, C HUGTOT_<prefix><MEMBER>
+    c_type: str  # the C enum's tag
     doc: str
     members: tuple[tuple[str, int, str], ...]
 
+    def py_name(self, member: str) -> str:
+        return self.prefix + member
 
-REGIME = Enum("Regime", "HUGTOT_", "Which limits the plan reaches (Ruckig's ReachedLimits, in our words).", (
+    def c_name(self, member: str) -> str:
+        return "HUGTOT_" + self.prefix + member
+
+
+REGIME = Enum("Regime", "", "hugtot_regime", "Which limits the plan reaches (Ruckig's ReachedLimits, in our words).", (
     ("INVALID", -1, "not a plan: what a failed call leaves in *out"),
     ("NONE", 0, "no move: z5 = z0"),
     ("HOLD", 1, "the buoyancy force reaches f_max and holds it (deep move)"),
     ("PEAK", 2, "the buoyancy force peaks at P < f_max and ramps down at once (short move, not in the paper)"),
 ))
+
+ASSIST = Enum("Assist", "ASSIST_", "hugtot_assist", "What the online controller may use the thruster for.", (
+    ("NONE", 0, "buoyancy first (the paper's philosophy): the thruster only brakes and holds at the end"),
+    ("THRUSTER", 1, "the thruster also rejects the disturbance on the way"),
+))
+
+MODE = Enum("Mode", "MODE_", "hugtot_mode", "What the online controller is doing.", (
+    ("CRUISE", 0, "following the plan from the measured state, replanned every step"),
+    ("BRAKE", 1, "braking with the thruster to stop at the target"),
+    ("HOLD", 2, "holding the target with the thruster, the buoyancy engine cancelling the disturbance"),
+))
+
+ENUMS = (REGIME, ASSIST, MODE)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -185,6 +236,11 @@ ERRORS = (
     (-18, "GAINS", "the SMC gains must be finite with lambda > 0 1/s, phi > 0 m/s, D >= 0 N and eta >= 0 m/s^2"),
     (-19, "SMC_STATE", "the SMC's measured state (z m, w m/s) and desired state (z, w, w_dot) must be finite and "
                        "give a finite force"),
+    (-20, "ASSIST", "assist must be HUGTOT_ASSIST_NONE (0) or HUGTOT_ASSIST_THRUSTER (1)"),
+    (-21, "TARGET", f"z_target (target depth) must be {_range_text('DEPTH')}"),
+    (-22, "MEASURED", f"the measured state must be finite: z {_range_text('DEPTH')}, w m/s, f_buoyancy N"),
+    (-23, "STEP_TIME", "t (s) must be finite and later than the previous step's"),
+    (-24, "CONTROLLER", "the controller is not initialised (hugtot_controller_init) or was overwritten"),
 )
 
 ERROR_CODES = {name: code for code, name, _ in ERRORS}

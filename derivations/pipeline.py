@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import functools
 
-from . import brake, errata, hold, junctions, model, paper, ramp, smc
+from . import brake, control, errata, hold, junctions, model, paper, ramp, smc
 
 
 @functools.lru_cache(maxsize=None)
@@ -32,6 +32,9 @@ def derive_all(oracles: bool = True) -> dict:
     out["hold_bracket"] = junctions.hold_bracket()
     out["peak_junction"] = junctions.peak_junction()
     out["smc"] = smc.smc_law()
+    out["control_stop"] = control.stop_force()
+    out["control_hold"] = control.hold_thrust()
+    out["control_observer"] = control.observer()
     out["paper"] = paper.paper_recipe()
     out["paper_segments"] = paper.paper_segments()
     if oracles:

@@ -15,7 +15,7 @@ import mpmath
 import sympy as sp
 from sympy.codegen.cfunctions import Cbrt, log1p
 
-from . import brake, junctions, paper, pipeline, ramp, smc
+from . import brake, control, junctions, paper, pipeline, ramp, smc
 from .common import DerivationError, a, b, check_zero, f_max, f_min, x
 
 
@@ -444,6 +444,23 @@ def smc_block() -> Block:
                  (("f", f), ("s", law["s"].subs(S.lam, lam))))
 
 
+def control_blocks() -> tuple[Block, ...]:
+    """The online controller's laws (derivations/control.py): the brake that stops at the target, the hold, and
+    one step of the disturbance observer."""
+    res = pipeline.derive_all()
+    C = control
+    stop = Block("stop_force", "the constant decelerating force that stops from w_0 in D, drag included",
+                 (a, b, C.w0, C.D_s), (("F", res["control_stop"]),))
+    lam = sp.Symbol("lam", positive=True)  # lambda is a Python keyword
+    hold = Block("hold_thrust", "thrust holding the target: critically damped error of rate lambda",
+                 (a, b, lam, C.z, C.w, C.z_t, C.f_b, C.d_hat), (("f_t", res["control_hold"].subs(C.lam, lam)),))
+    obs = res["control_observer"]
+    observe = Block("observer_step", "the lumped force of one step and its low-pass (the disturbance estimate)",
+                    (a, b, C.dt, C.tau, C.w_prev, C.w, C.fb_prev, C.f_b, C.ft_prev, C.d_prev),
+                    (("d", obs["d"]), ("d_hat", obs["d_hat"])))
+    return stop, hold, observe
+
+
 def paper_block() -> Block:
     rec = pipeline.derive_all()["paper"]
     ins = (a, b, f_max, f_min, paper.c_up, paper.c_down, paper.D)
@@ -472,7 +489,7 @@ def blocks() -> dict[str, Block]:
            ramp_through_block(), ramp_down_coeffs_block(), ramp_down_state_block(), *hold_trig_blocks(),
            hold_args_block(), hold_args_k_block(), hold_state_block(), *brake_blocks(), brake_time_block(), move_constants_block(),
            hold_residual_block(), hold_guess_block(), hold_bracket_block(), exponent_gap_block(), *peak_blocks(),
-           smc_block(), paper_block(), *paper_segment_blocks()]
+           smc_block(), *control_blocks(), paper_block(), *paper_segment_blocks()]
     for blk in out:
         allowed = set(blk.inputs)
         for name, expr in blk.outputs:

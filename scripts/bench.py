@@ -1,4 +1,5 @@
-"""make bench: the cost of every way to plan and sample a move, measured side by side in one run.
+"""make bench: the cost of every way to plan and sample a move, and of a step of the online controller, measured
+side by side in one run.
 
 Prints markdown tables and writes build/bench.json. All planners are timed on the same seeded
 moves of the paper vehicle: 1,000 moves of 5-305 m (both regimes), and hold (40-400 m) and peak
@@ -63,6 +64,89 @@ int main(int argc, char **argv) {
     return 0;
 }
 """
+
+
+C_CONTROLLER_BENCH = r"""
+#define _POSIX_C_SOURCE 199309L
+#include "hugtot.h"
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec * 1e9 + t.tv_nsec; }
+static int cmp(const void *a, const void *b) { double x = *(const double *)a, y = *(const double *)b; return (x > y) - (x < y); }
+static double times[12000];
+/* the online controller in a closed loop (the paper's dive 0 -> 40 m under its Simulation 2 swell, a limited
+ * engine, an Euler plant): each hugtot_controller_step timed alone; the best mean of five runs, and the 99.9th
+ * percentile and the slowest step of that run (the slowest is mostly the machine's other work) */
+int main(void) {
+    hugtot_vehicle v = {50.5, 10.0, 3.43, -10.0, 0.1715, 0.1715};
+    hugtot_smc_gains g = {2.0, 0.1, 2.0, 0.01};
+    hugtot_controller c;
+    hugtot_state m = {0.0, 0.0, 0.0, 0.0, 0.0};
+    double total = 0.0, best_mean = 1e30, p999 = 0.0, worst = 0.0, sink = 0.0;
+    int r; long k, n = 12000;
+    for (r = 0; r < 5; ++r) {
+        double z = 0.0, w = 0.0, fb = 0.0, dt = 0.01;
+        total = 0.0;
+        hugtot_controller_init(&c, &v, &g, 40.0, HUGTOT_ASSIST_NONE);
+        for (k = 0; k < n; ++k) {
+            double fbc, ftc, t0, el, t = k * dt, up, d = 0.2 * sin(2.0 * t / 3.141592653589793);
+            m.z = z; m.w = w; m.f_buoyancy = fb;
+            t0 = now();
+            hugtot_controller_step(&c, t, &m, &fbc, &ftc);
+            el = now() - t0;
+            total += el;
+            times[k] = el;
+            up = fmin(fmax(fbc - fb, -v.c_down * dt), v.c_up * dt);
+            fb = fmin(fmax(fb + up, -v.f_max), v.f_max);
+            w += dt * (fb + ftc + d - v.b * fabs(w) * w) / v.a;
+            z += dt * w;
+            sink += fbc;
+        }
+        if (total / n < best_mean) {
+            best_mean = total / n;
+            qsort(times, (size_t)n, sizeof times[0], cmp);
+            p999 = times[(n * 999) / 1000];
+            worst = times[n - 1];
+        }
+    }
+    printf("%.4f %.4f %.4f %g\n", best_mean / 1e3, p999 / 1e3, worst / 1e3, sink * 0);
+    return 0;
+}
+"""
+
+
+def c_controller_from_c():
+    """(mean, 99.9th percentile, slowest) microseconds of one hugtot_controller_step, from C."""
+    with tempfile.TemporaryDirectory() as tmp:
+        src = pathlib.Path(tmp) / "ctl.c"
+        src.write_text(C_CONTROLLER_BENCH)
+        exe = pathlib.Path(tmp) / "ctl"
+        subprocess.run(["gcc", "-std=c99", "-O2", "-I", str(C_DIR), str(src), str(C_DIR / "hugtot.c"), "-o", str(exe),
+                        "-lm"], check=True)
+        out = subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout.split()
+    return float(out[0]), float(out[1]), float(out[2])
+
+
+def python_controller(backend):
+    """(mean, 99.9th percentile, slowest) microseconds of one hugtot.Controller.step along a simulated dive (the
+    same measurements replayed into a fresh controller; the replay of the best mean of three)."""
+    v = PAPER_VEHICLE
+    r = hugtot.simulate(v, hugtot.plan(v, 0.0, 40.0), disturbance="0.2*sin(2*t/pi)", actuators="limited",
+                        t_end=120.0, backend=backend)
+    best = None
+    for _ in range(3):
+        ctl = hugtot.Controller(v, 40.0, backend=backend)
+        times = []
+        for t, z, w, fb in zip(r.t.tolist(), r.z.tolist(), r.w.tolist(), r.f_buoyancy.tolist()):
+            t0 = time.perf_counter()
+            ctl.step(t, z, w, fb)
+            times.append(time.perf_counter() - t0)
+        us = np.array(times) * 1e6
+        if best is None or us.mean() < best[0]:
+            best = (float(us.mean()), float(np.percentile(us, 99.9)), float(us.max()))
+    return best
 
 
 def best_of(fn, reps=7, inner=200):
@@ -186,6 +270,14 @@ def main() -> int:
               f"| hugtot_sample from C (one point per call, the plan checked and prepared each time) | {c_samples:.3g} |",
               f"| Trajectory.sample, backend='c' (hugtot_sample_many) | {sample_rate['c']:.3g} |",
               f"| Trajectory.sample, backend='numpy' | {sample_rate['numpy']:.3g} |"]
+    ctl_rows = [("C hugtot_controller_step, called from C", *c_controller_from_c()),
+                ("Python Controller.step, backend='c'", *python_controller("c")),
+                ("Python Controller.step, backend='numpy'", *python_controller("numpy"))]
+    lines += ["", "The online controller, one step (a plan from the measured state and the mode logic), along the",
+              "paper's dive 0 -> 40 m under its Simulation 2 swell with limited actuators (12,000 steps of 10 ms):", "",
+              "| controller step | mean (us) | 99.9 % of steps within (us) | slowest (us) |", "|---|---:|---:|---:|"]
+    lines += [f"| {name} | {mean:.3f} | {p999:.2f} | {worst:.1f} |" for name, mean, p999, worst in ctl_rows]
+    record["controller_step_us"] = [{"name": n_, "mean": m_, "p99.9": p_, "slowest": w_} for n_, m_, p_, w_ in ctl_rows]
     record["others"] = [{"name": n_, "us": us} for n_, us in others]
     record["sample_points_per_s"] = {"c_from_c": c_samples, **sample_rate}
     print("\n".join(lines))

@@ -71,6 +71,11 @@ def test_example_builds_with_cmake_and_follows_the_python_planner(tmp_path):
     assert_follows_the_python_planner(build / "hugtot_example")
     bad = subprocess.run([str(build / "hugtot_example"), "0", "1e308"], capture_output=True, text=True, timeout=10)
     assert bad.returncode == 2 and "11000" in bad.stderr and bad.stdout == ""
+    # the controller example flies its simulated vehicle (heavier, draggier, a slower engine, a current) there
+    for z_from, z_to in ((0.0, 40.0), (40.0, 10.0), (0.0, 1.0)):
+        run = subprocess.run([str(build / "hugtot_controller_example"), str(z_from), str(z_to)], capture_output=True,
+                             text=True, timeout=30)
+        assert run.returncode == 0 and f"settled within 1 cm of {z_to:g} m" in run.stdout, run.stdout[-500:]
 
 
 def test_installed_kit_through_find_package_and_pkg_config(tmp_path):

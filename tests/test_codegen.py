@@ -40,6 +40,23 @@ def printed_c():
     return [emit.print_block(b, "c") for b in specs.blocks().values() if "c" in b.targets]
 
 
+def _fly(v, z0, z5, steps=500):
+    """The online controller over a move against its nominal plant (Euler, the engine at its rates, a current of
+    5 % of f_max): its observer, brake and hold blocks with the arguments a flight gives them."""
+    code, ctl = hugtot_gen.controller_init(v, (2.0, 0.1, 2.0, 0.01), z5, 0)
+    assert code == 0
+    a, b, f_max, f_min, c_up, c_down = v
+    dt = max(0.05, 1.3 * hugtot_gen.plan(v, z0, z5)[1][hugtot_gen.FIELDS.index("t5")] / steps)
+    z, w, fb = z0, 0.0, 0.0
+    for k in range(steps):
+        code, ctl, fb_cmd, ft_cmd = hugtot_gen.controller_step(ctl, k * dt, z, w, fb)
+        if code:  # a step too long for Euler on a stiff vehicle: enough has been recorded
+            break
+        fb += min(max(fb_cmd - fb, -c_down * dt), c_up * dt)
+        w += dt * (fb + ft_cmd + 0.05 * f_max - b * abs(w) * w) / a
+        z += dt * w
+
+
 @pytest.fixture(scope="module")
 def recorded_calls():
     """Every block's arguments as the planner and sampler really call them, over seeded random moves."""
@@ -73,6 +90,8 @@ def recorded_calls():
                 for t in np.linspace(0, traj_p[hugtot_gen.FIELDS.index("t5")], 23):
                     _scalar.paper_sample(*v, z0, z5, float(t))
             hugtot_gen.smc(v, (2.0, 0.1, 2.0, 0.01), (z0, 0.05, 0.001), z0 + 0.01, 0.1)
+        for v, z0, z5 in moves[:4]:
+            _fly(v, z0, z5)
     finally:
         for name, f in originals.items():
             setattr(_blocks_py, name, f)
@@ -171,6 +190,10 @@ def test_c_blocks_under_sanitizers_match_plain_build(c_results):
     assert plain == san
 
 
+#: the force inputs of the controller's blocks (derivations/control.py), N
+CONTROL_FORCES = ("f_b", "dhat", "fb_prev", "ft_prev", "dhat_prev")
+
+
 def _mp_modules():
     return [{"log1p": lambda v: mpmath.log(1 + v), "expm1": lambda v: mpmath.expm1(v),
              "sat": lambda v: max(mpmath.mpf(-1), min(mpmath.mpf(1), v)), "cbrt": mpmath.cbrt,
@@ -192,6 +215,10 @@ def test_blocks_agree_c_numpy_python_and_30_digit_symbolic(c_results, recorded_c
         for k, (out, _) in enumerate(blocks[name].outputs):
             if out == "R" and "D" in names:  # a residual rounds to the size of its terms, the move D
                 scale[k] = max(scale[k], max(abs(args[names.index("D")]) for args, _ in rows))
+            # the controller's forces are sums of the forces handed in (the engine's cancels the estimate at
+            # rest): they round to the size of those terms
+            for force in (n_ for n_ in names if n_ in CONTROL_FORCES):
+                scale[k] = max(scale[k], max(abs(args[names.index(force)]) for args, _ in rows))
         for (args, c_out), py in zip(rows, py_all):
             npv = np.atleast_1d(getattr(_blocks_np, name)(*[np.float64(a) for a in args])).astype(float)
             with mpmath.workdps(30):

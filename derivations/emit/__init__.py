@@ -44,7 +44,7 @@ TARGETS = (
 
 #: The flow functions the C wrappers of hugtot.h call (everything they reach is printed, nothing else).
 C_ENTRIES = ("plan", "plan_from", "plan_paper", "valid_plan", "checked_prep_from_rest", "sample", "sample_prepared", "sample_from",
-             "paper_sample", "smc_checked")
+             "paper_sample", "smc_checked", "controller_init", "controller_step")
 
 
 # --------------------------------------------------------------------------- the flow program
@@ -120,7 +120,7 @@ def build_id(printed: dict, flow: dict) -> str:
         for name, b in sorted(printed[lang].items()):
             h.update(repr((name, b.args, b.temps, b.results)).encode())
         h.update(repr(flow[lang]).encode())
-    h.update(repr((layouts.LAYOUTS, layouts.ERRORS, layouts.RANGES, layouts.REGIME, constants(), version())).encode())
+    h.update(repr((layouts.LAYOUTS, layouts.ERRORS, layouts.RANGES, layouts.ENUMS, constants(), version())).encode())
     return h.hexdigest()[:16]
 
 

@@ -151,7 +151,7 @@ class CPrinter:
         raise L.FlowError(f"cannot print {type(e).__name__} in C")
 
     def const(self, e: L.Const) -> str:
-        if e.kind == "regime":
+        if e.kind == "enum":
             return f"HUGTOT_{e.name}"
         if e.kind == "error":
             return f"HUGTOT_E_{e.name}"

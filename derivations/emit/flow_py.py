@@ -109,7 +109,7 @@ class ScalarPrinter:
         raise L.FlowError(f"cannot print {type(e).__name__} here")
 
     def const(self, e: L.Const) -> str:
-        if e.kind == "regime":
+        if e.kind == "enum":
             return e.name
         if e.kind == "error":
             return f"E_{e.name}"

@@ -1,4 +1,5 @@
-# The hugtot C example: plan a dive, then step through it at 1 Hz as firmware would.
+# The hugtot C examples: plan a dive and step through it at 1 Hz as firmware would (hugtot_example), and
+# the online controller in a 10 Hz loop against a simulated vehicle (hugtot_controller_example).
 #
 #   cmake -S examples/c -B build/example && cmake --build build/example && build/example/hugtot_example 0 40
 #
@@ -19,3 +20,8 @@ endif()
 add_executable(hugtot_example main.c)
 set_target_properties(hugtot_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_link_libraries(hugtot_example PRIVATE hugtot::hugtot)
+
+# the online controller in a 10 Hz loop, against a simulated vehicle
+add_executable(hugtot_controller_example controller.c)
+set_target_properties(hugtot_controller_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_link_libraries(hugtot_controller_example PRIVATE hugtot::hugtot)

@@ -70,10 +70,10 @@ int main(int argc, char **argv)
         const double t = (double)k * LOOP_PERIOD_S; /* time since the start of the move, s */
         if (hugtot_sample(&vehicle, &plan, t, &desired) != 0)
             return 1;
-        /* The online controller goes here: read the depth and heave velocity sensors, compute the
-         * force that tracks `desired` (hugtot_smc_force(&vehicle, &gains, &desired, z, w), eqs. 71-73),
-         * and command the buoyancy engine before plan.t4, the thruster from plan.t4 on.
-         * This example only prints the reference the controller would track. */
+        /* A vehicle with ideal actuators could track `desired` with the paper's SMC
+         * (hugtot_smc_force(&vehicle, &gains, &desired, z, w), eqs. 71-73); a real one runs the online
+         * controller instead, which replans from the measured state every step: controller.c.
+         * This example only prints the plan. */
         printf("%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", t, desired.z, desired.w, desired.w_dot,
                desired.f_buoyancy, desired.f_thrust);
         if (t >= plan.t5)

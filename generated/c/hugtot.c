@@ -11,10 +11,20 @@
 
 #define ANCHOR_STEP 0.5
 #define ANCHOR_TERMS 20
+#define AWAY_SPEED 0.1
+#define BRAKE_EXIT 0.5
+#define BRAKE_RESERVE 0.3
 #define CONSISTENCY_TOL 1e-09
 #define COVER_TOL 1e-10
 #define DOUBLE_EPS 2.220446049250313e-16
+#define EXCURSION 0.01
+#define HOLD_ZONE 1.0
+#define HOLD_ZONE_FRACTION 0.05
+#define LAG_TOL 1e-09
+#define MARGIN_CAP 0.3
+#define MARGIN_MEMORY 60.0
 #define MAX_ITER 200
+#define NEUTRAL 0.01
 #define NEWTON_TOL 4e-16
 #define Q_STATE 0.75
 #define RAMP_ROUNDING 1e-15
@@ -34,9 +44,14 @@
 #define RANGE_RAMP_LO 0.1
 #define RANGE_SPEED_HI 10.0
 #define RANGE_SPEED_LO 0.0
+#define REPLAN_MIN 0.05
 #define RESIDUAL_NOISE 8e-16
 #define SEGMENT_TOL 1e-12
 #define STATE_TERMS 26
+#define STEP_COUNT_MAX 1000000
+#define TAU_D 5.0
+#define TAU_D_ASSIST 1.0
+#define TAU_D_HOLD 0.5
 #define X_SHORT 3.0
 #define X_STATE 1.0
 #define X_SWITCH 11.0
@@ -253,6 +268,12 @@ static void hold_state(const double a, const double b, const double F, const dou
     *out_wdot = 4.0*_tmp3*_tmp7*w_gap*(_tmp2 + 1.0)/((_tmp6*_tmp6)*((_tmp7 + 1.0)*(_tmp7 + 1.0)));
 }
 
+/* thrust holding the target: critically damped error of rate lambda (0 temporaries, 14 operations). */
+static double hold_thrust(const double a, const double b, const double lam, const double z, const double w, const double z_t, const double f_b, const double dhat)
+{
+    return a*(-(lam*lam)*(z - z_t) - 2.0*lam*w) + b*w*fabs(w) - dhat - f_b;
+}
+
 /* ln(cosh u + theta sinh u) and tanh u for u > 1 (1 temporaries, 15 operations). */
 static void hold_trig_large(const double u, const double theta, double *out_lcr, double *out_T)
 {
@@ -291,6 +312,15 @@ static void move_constants(const double a, const double b, const double f_max, c
     *out_k_h = _tmp7*_tmp8;
     *out_V_t = _tmp6*_tmp9;
     *out_k_t = _tmp8*_tmp9;
+}
+
+/* the lumped force of one step and its low-pass (the disturbance estimate) (2 temporaries, 22 operations). */
+static void observer_step(const double a, const double b, const double Delta_t, const double tau, const double w_prev, const double w, const double fb_prev, const double f_b, const double ft_prev, const double dhat_prev, double *out_d, double *out_d_hat)
+{
+    const double _tmp0 = (0.5)*w + (0.5)*w_prev;
+    const double _tmp1 = -_tmp0*b*fabs(_tmp0) + (0.5)*f_b + (0.5)*fb_prev + ft_prev - a*(w - w_prev)/Delta_t;
+    *out_d = -_tmp1;
+    *out_d_hat = Delta_t*(-_tmp1 - dhat_prev)/(Delta_t + tau) + dhat_prev;
 }
 
 /* the paper's recipe, eqs. (40)-(69), distances from z0 (49 temporaries, 183 operations). */
@@ -569,6 +599,12 @@ static void smc_force(const double a_hat, const double b_hat, const double lam, 
     *out_s = _tmp2;
 }
 
+/* the constant decelerating force that stops from w_0 in D, drag included (0 temporaries, 7 operations). */
+static double stop_force(const double a, const double b, const double w_0, const double D)
+{
+    return b*(w_0*w_0)/expm1(2.0*D*b/a);
+}
+
 /* (n+2)(n+1) c_{n+2} = x0 c_n + c_{n-1} (0 temporaries, 6 operations). */
 static double taylor_step(const double n, const double x0, const double c_n, const double c_nm1)
 {
@@ -713,6 +749,18 @@ typedef struct {
     double LX;
 } prep_t;
 
+static void controller_init(const hugtot_vehicle *v, const hugtot_smc_gains *g, const double z_target, const int assist, int *out_0, hugtot_controller *out_1);
+static hugtot_controller blank_controller(void);
+static hugtot_vehicle nominal(const hugtot_controller *c);
+static int valid_controller(const hugtot_controller *c);
+static void controller_step(const hugtot_controller *c, const double t, const double z, const double w, const double fb, int *out_0, hugtot_controller *out_1, double *out_2, double *out_3);
+static hugtot_controller learn(const hugtot_controller *c, const double t, const double w, const double fb);
+static double hold_zone(const hugtot_controller *c);
+static void command(const hugtot_controller *c, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2);
+static double hold_rate(const hugtot_controller *c, const double z, const double w);
+static void brake_thrust(const hugtot_controller *c, const double z, const double w, const double fb, double *out_0, int *out_1);
+static void cruise(const hugtot_controller *c, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2);
+static double force_at(const hugtot_trajectory *p, const double F0, const double c_up, const double c_down, const double t);
 static fg_t airy_fg(const double x);
 static ai_val_t airy_ai(const double x);
 static bi_val_t airy_bi(const double x);
@@ -765,6 +813,380 @@ static hugtot_state sample_rise(const hugtot_vehicle *v, const consts_t *c, cons
 static int valid_gains(const hugtot_smc_gains *g);
 static void smc(const hugtot_vehicle *v, const hugtot_smc_gains *g, const hugtot_state *desired, const double z, const double w, double *out_0, double *out_1);
 static void smc_checked(const hugtot_vehicle *v, const hugtot_smc_gains *g, const hugtot_state *desired, const double z, const double w, int *out_0, double *out_1, double *out_2);
+
+/* A controller for the nominal vehicle v toward z_target (m), or the code of the first bad input. */
+static void controller_init(const hugtot_vehicle *v, const hugtot_smc_gains *g, const double z_target, const int assist, int *out_0, hugtot_controller *out_1)
+{
+    int code = 0;
+    code = validate_vehicle(v);
+    if (code == 0 && !valid_gains(g)) {
+        code = HUGTOT_E_GAINS;
+    }
+    if (code == 0 && !in_depth_range(z_target)) {
+        code = HUGTOT_E_TARGET;
+    }
+    if (code == 0 && !(assist == HUGTOT_ASSIST_NONE || assist == HUGTOT_ASSIST_THRUSTER)) {
+        code = HUGTOT_E_ASSIST;
+    }
+    if (code != 0) {
+        *out_0 = code;
+        *out_1 = blank_controller();
+        return;
+    }
+    *out_0 = 0;
+    *out_1 = (hugtot_controller){v->a, v->b, v->f_max, v->f_min, v->c_up, v->c_down, g->lambda, g->phi, g->D, g->eta, z_target, assist, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v->f_max, v->c_up, v->c_down, 0.0};
+    return;
+}
+
+/*  */
+static hugtot_controller blank_controller(void)
+{
+    return (hugtot_controller){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, HUGTOT_ASSIST_NONE, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+}
+
+/*  */
+static hugtot_vehicle nominal(const hugtot_controller *c)
+{
+    return (hugtot_vehicle){c->a, c->b, c->f_max, c->f_min, c->c_up, c->c_down};
+}
+
+/* The configuration is one controller_init can have made and the state is finite and in its range
+ * (a struct overwritten by firmware is refused, not run). */
+static int valid_controller(const hugtot_controller *c)
+{
+    hugtot_vehicle v = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_smc_gains g = {0.0, 0.0, 0.0, 0.0};
+    v = nominal(c);
+    g = (hugtot_smc_gains){c->lambda, c->phi, c->D, c->eta};
+    if (validate_vehicle(&v) != 0 || !valid_gains(&g) || !in_depth_range(c->z_target)) {
+        return 0;
+    }
+    if (!((c->assist == HUGTOT_ASSIST_NONE || c->assist == HUGTOT_ASSIST_THRUSTER) && (c->mode == HUGTOT_MODE_CRUISE || c->mode == HUGTOT_MODE_BRAKE || c->mode == HUGTOT_MODE_HOLD))) {
+        return 0;
+    }
+    if (!(c->steps >= 0 && c->steps <= STEP_COUNT_MAX)) {
+        return 0;
+    }
+    if (!(isfinite(c->z_start) && isfinite(c->t_prev) && isfinite(c->w_prev) && isfinite(c->fb_prev) && isfinite(c->fb_cmd) && isfinite(c->ft_cmd) && isfinite(c->d_hat) && isfinite(c->d_seen) && isfinite(c->rate_seen))) {
+        return 0;
+    }
+    return c->f_max_eff > 0.0 && c->f_max_eff <= c->f_max && c->c_up_eff > 0.0 && c->c_up_eff <= c->c_up && c->c_down_eff > 0.0 && c->c_down_eff <= c->c_down;
+}
+
+/* One step at time t (s) from the measured depth z (m), velocity w (m/s) and engine force fb (N):
+ * (0, the new state, buoyancy command N, thrust command N), or (code, c unchanged, NaN, NaN). */
+static void controller_step(const hugtot_controller *c, const double t, const double z, const double w, const double fb, int *out_0, hugtot_controller *out_1, double *out_2, double *out_3)
+{
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double dt = 0.0;
+    double fb_cmd = 0.0;
+    double ft_cmd = 0.0;
+    int mode = 0;
+    if (!valid_controller(c)) {
+        *out_0 = HUGTOT_E_CONTROLLER;
+        *out_1 = *c;
+        *out_2 = NAN;
+        *out_3 = NAN;
+        return;
+    }
+    if (!(isfinite(z) && in_depth_range(z) && isfinite(w) && isfinite(fb))) {
+        *out_0 = HUGTOT_E_MEASURED;
+        *out_1 = *c;
+        *out_2 = NAN;
+        *out_3 = NAN;
+        return;
+    }
+    if (!(isfinite(t) && (c->steps == 0 || t > c->t_prev))) {
+        *out_0 = HUGTOT_E_STEP_TIME;
+        *out_1 = *c;
+        *out_2 = NAN;
+        *out_3 = NAN;
+        return;
+    }
+    n = learn(c, t, w, fb);
+    if (c->steps == 0) {
+        n.z_start = z;
+    }
+    dt = c->steps > 0 ? t - c->t_prev : 0.0;
+    command(&n, dt, z, w, fb, &fb_cmd, &ft_cmd, &mode);
+    n.mode = mode;
+    fb_cmd = fmin(fmax(fmin(fmax(fb_cmd, fb - n.c_down * dt), fb + n.c_up * dt), -n.f_max), n.f_max);
+    ft_cmd = fmin(fmax(ft_cmd, n.f_min), -n.f_min);
+    n.steps = c->steps < STEP_COUNT_MAX ? c->steps + 1 : STEP_COUNT_MAX;
+    n.t_prev = t;
+    n.w_prev = w;
+    n.fb_prev = fb;
+    n.fb_cmd = fb_cmd;
+    n.ft_cmd = ft_cmd;
+    *out_0 = 0;
+    *out_1 = n;
+    *out_2 = fb_cmd;
+    *out_3 = ft_cmd;
+    return;
+}
+
+/* What the last step taught: the lumped disturbance (block observer_step) and the engine's limits (an
+ * engine short of its command moved at its rate, or stood at its largest force). */
+static hugtot_controller learn(const hugtot_controller *c, const double t, const double w, const double fb)
+{
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double dt = 0.0;
+    int thrusting = 0;
+    double tau = 0.0;
+    double d_hat = 0.0;
+    double moved = 0.0;
+    double lag = 0.0;
+    double k = 0.0;
+    double unused_0 = 0.0;
+    n = *c;
+    if (c->steps == 0) {
+        return n;
+    }
+    dt = t - c->t_prev;
+    thrusting = c->mode == HUGTOT_MODE_HOLD || c->mode == HUGTOT_MODE_BRAKE;
+    tau = thrusting ? TAU_D_HOLD : c->assist == HUGTOT_ASSIST_THRUSTER ? TAU_D_ASSIST : TAU_D;
+    observer_step(c->a, c->b, dt, tau, c->w_prev, w, c->fb_prev, fb, c->ft_cmd, c->d_hat, &unused_0, &d_hat);
+    if (isfinite(d_hat)) {
+        n.d_hat = d_hat;
+        n.d_seen = fmax(fabs(d_hat), c->d_seen * exp(-dt / MARGIN_MEMORY));
+    }
+    moved = fb - c->fb_prev;
+    lag = c->fb_cmd - fb;
+    n.rate_seen = 0.0;
+    if (lag > LAG_TOL * c->f_max) {
+        if (moved > 1e-06 * c->c_up_eff * dt) {
+            if (c->rate_seen > 0.0) {
+                n.c_up_eff = fmax(fmin(c->c_up_eff, fmax(c->rate_seen, moved / dt)), 0.001 * c->c_up);
+            }
+            n.rate_seen = moved / dt;
+        } else if (fb > 0.0 && moved <= 0.0) {
+            n.f_max_eff = fmax(fmin(c->f_max_eff, fb), 0.001 * c->f_max);
+        }
+    } else if (lag < -LAG_TOL * c->f_max) {
+        if (-moved > 1e-06 * c->c_down_eff * dt) {
+            if (c->rate_seen < 0.0) {
+                n.c_down_eff = fmax(fmin(c->c_down_eff, fmax(-c->rate_seen, -moved / dt)), 0.001 * c->c_down);
+            }
+            n.rate_seen = moved / dt;
+        } else if (fb < 0.0 && moved >= 0.0) {
+            n.f_max_eff = fmax(fmin(c->f_max_eff, -fb), 0.001 * c->f_max);
+        }
+    }
+    k = fmin(n.c_up_eff / c->c_up, n.c_down_eff / c->c_down);
+    n.c_up_eff = fmin(n.c_up_eff, fmax(k, 0.001) * c->c_up);
+    n.c_down_eff = fmin(n.c_down_eff, fmax(k, 0.001) * c->c_down);
+    return n;
+}
+
+/*  */
+static double hold_zone(const hugtot_controller *c)
+{
+    return fmax(HOLD_ZONE, HOLD_ZONE_FRACTION * fabs(c->z_target - c->z_start));
+}
+
+/* (buoyancy command, thrust command, mode) for this step, from the mode the last step left. */
+static void command(const hugtot_controller *c, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2)
+{
+    int mode = 0;
+    double fb_cmd = 0.0;
+    double ft_cmd = 0.0;
+    int braking = 0;
+    double ft_brake = 0.0;
+    int stopping = 0;
+    double s = 0.0;
+    double e = 0.0;
+    double run_on = 0.0;
+    double ft_hold = 0.0;
+    double unused_0 = 0.0;
+    mode = c->mode;
+    if (mode == HUGTOT_MODE_HOLD && fabs(z - c->z_target) > hold_zone(c)) {
+        mode = HUGTOT_MODE_CRUISE;
+    }
+    if (mode == HUGTOT_MODE_CRUISE) {
+        cruise(c, dt, z, w, fb, &fb_cmd, &ft_cmd, &braking);
+        if (braking) {
+            brake_thrust(c, z, w, fb, &ft_brake, &stopping);
+            if (!stopping) {
+                mode = HUGTOT_MODE_HOLD;
+            } else if (fabs(ft_brake) >= (1.0 - BRAKE_RESERVE) * fabs(c->f_min)) {
+                mode = HUGTOT_MODE_BRAKE;
+            }
+        }
+        if (mode == HUGTOT_MODE_CRUISE) {
+            *out_0 = fb_cmd;
+            *out_1 = ft_cmd;
+            *out_2 = mode;
+            return;
+        }
+    }
+    if (mode == HUGTOT_MODE_BRAKE) {
+        brake_thrust(c, z, w, fb, &ft_brake, &stopping);
+        s = c->z_target > z ? 1.0 : -1.0;
+        if (stopping && fabs(ft_brake) < BRAKE_EXIT * (1.0 - BRAKE_RESERVE) * fabs(c->f_min) && s * (fb + c->d_hat) <= NEUTRAL * c->f_max && fabs(z - c->z_target) > REPLAN_MIN) {
+            cruise(c, dt, z, w, fb, &fb_cmd, &ft_cmd, &braking);
+            if (!braking) {
+                *out_0 = fb_cmd;
+                *out_1 = ft_cmd;
+                *out_2 = HUGTOT_MODE_CRUISE;
+                return;
+            }
+        }
+        if (stopping) {
+            *out_0 = -c->d_hat;
+            *out_1 = ft_brake;
+            *out_2 = mode;
+            return;
+        }
+        mode = HUGTOT_MODE_HOLD;
+    }
+    e = z - c->z_target;
+    brake_stop(c->a, c->b, c->f_min, fabs(w), &unused_0, &run_on);
+    if (w != 0.0 && e * w >= 0.0 && fabs(e) + run_on > EXCURSION) {
+        *out_0 = -c->d_hat;
+        *out_1 = w > 0.0 ? c->f_min : -c->f_min;
+        *out_2 = mode;
+        return;
+    }
+    ft_hold = hold_thrust(c->a, c->b, hold_rate(c, z, w), z, w, c->z_target, fb, c->d_hat);
+    *out_0 = -c->d_hat;
+    *out_1 = ft_hold;
+    *out_2 = mode;
+    return;
+}
+
+/* The hold's rate: the gains' lambda, or less where the thrust that lambda asks for (a lambda^2 |e| for
+ * the error, 2 a lambda |w| for the speed) would exceed what the thruster has beyond its reserve: a weak
+ * thruster holds with a slower, unsaturated loop instead of a bang-bang limit cycle. */
+static double hold_rate(const hugtot_controller *c, const double z, const double w)
+{
+    double f_hold = 0.0;
+    double e = 0.0;
+    f_hold = (1.0 - BRAKE_RESERVE) * fabs(c->f_min);
+    e = fmax(fabs(z - c->z_target), 1e-06);
+    return fmin(fmin(c->lambda, sqrt(f_hold / (c->a * e))), f_hold / (2.0 * c->a * fmax(fabs(w), 1e-09)));
+}
+
+/* The thrust that stops the vehicle at the target under a constant total force (block stop_force), the
+ * engine's force and the disturbance estimate counted; (0, False) when it is not moving toward the target. */
+static void brake_thrust(const hugtot_controller *c, const double z, const double w, const double fb, double *out_0, int *out_1)
+{
+    double s = 0.0;
+    double dist = 0.0;
+    double ws = 0.0;
+    double F = 0.0;
+    s = c->z_target > z ? 1.0 : -1.0;
+    dist = s * (c->z_target - z);
+    ws = s * w;
+    if (!(ws > 0.0)) {
+        *out_0 = 0.0;
+        *out_1 = 0;
+        return;
+    }
+    if (!(dist > 0.0)) {
+        *out_0 = -s * fabs(c->f_min);
+        *out_1 = 1;
+        return;
+    }
+    F = stop_force(c->a, c->b, ws, dist);
+    *out_0 = -s * F - fb - c->d_hat;
+    *out_1 = 1;
+    return;
+}
+
+/* The first instant of the plan from the measured state: (buoyancy command, thrust, whether the plan
+ * has reached its brake or cannot stop in time).
+ *
+ * The plan is made in the net force, the engine's plus the disturbance estimate's: the engine's limits
+ * f_max and f_min shift by the estimate (a current against the move leaves f_max - d of it), the engine is
+ * commanded the planned net force less the estimate. With the thruster assisting, the thruster takes the
+ * estimate against the move instead, and the plan has the engine's own limits. */
+static void cruise(const hugtot_controller *c, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2)
+{
+    double s = 0.0;
+    int assist = 0;
+    double cap = 0.0;
+    double d = 0.0;
+    double ft = 0.0;
+    double d_plan = 0.0;
+    double ds = 0.0;
+    double f_brake = 0.0;
+    double rise = 0.0;
+    double fall = 0.0;
+    hugtot_vehicle mv = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double ws = 0.0;
+    double Fs = 0.0;
+    int away = 0;
+    hugtot_state now = {0.0, 0.0, 0.0, 0.0, 0.0};
+    int code = 0;
+    hugtot_trajectory p = {0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double d_brake = 0.0;
+    int late = 0;
+    double F = 0.0;
+    double unused_0 = 0.0;
+    s = c->z_target > z ? 1.0 : -1.0;
+    assist = c->assist == HUGTOT_ASSIST_THRUSTER;
+    cap = MARGIN_CAP * c->f_max_eff;
+    d = fmin(fmax(c->d_hat, -cap), cap);
+    ft = 0.0;
+    d_plan = d;
+    if (assist && s * d < 0.0) {
+        ft = fmin(fmax(-d, c->f_min), -c->f_min);
+        d_plan = d + ft;
+    }
+    ds = s * d_plan;
+    f_brake = (1.0 - BRAKE_RESERVE) * c->f_min;
+    rise = s > 0.0 ? c->c_up_eff : c->c_down_eff;
+    fall = s > 0.0 ? c->c_down_eff : c->c_up_eff;
+    mv = (hugtot_vehicle){c->a, c->b, c->f_max_eff + ds, f_brake + fmin(c->d_seen, 0.5 * fabs(f_brake)), rise, fall};
+    if (validate_vehicle(&mv) != 0) {
+        mv = (hugtot_vehicle){c->a, c->b, c->f_max, c->f_min, s > 0.0 ? c->c_up : c->c_down, s > 0.0 ? c->c_down : c->c_up};
+    }
+    ws = fmax(s * w, 0.0);
+    Fs = fmin(fmax(s * fb + ds, 0.0), mv.f_max);
+    away = s * fb < 0.0 && s * (fb + c->d_hat) < 0.0;
+    if (s * w < 0.0 && (away || s * w < -AWAY_SPEED * sqrt(c->f_max / c->b))) {
+        ft = -s * c->f_min;
+    } else if (away) {
+        ft = s * fmin(-s * (fb + c->d_hat), -c->f_min);
+    }
+    now = (hugtot_state){z, s * ws, 0.0, s * Fs, 0.0};
+    plan_from(&mv, &now, c->z_target, &code, &p);
+    if (code == HUGTOT_E_OVERSHOOT) {
+        brake_stop(c->a, c->b, c->f_min, ws, &unused_0, &d_brake);
+        late = Fs <= 0.0 || s * (p.z4 - c->z_target) > BRAKE_RESERVE * d_brake;
+        *out_0 = s * (fmax(Fs - mv.c_down * dt, 0.0) - ds);
+        *out_1 = ft;
+        *out_2 = late;
+        return;
+    }
+    if (code != 0 || p.regime == HUGTOT_NONE) {
+        *out_0 = -s * ds;
+        *out_1 = ft;
+        *out_2 = 1;
+        return;
+    }
+    F = force_at(&p, Fs, mv.c_up, mv.c_down, dt);
+    *out_0 = s * (F - ds);
+    *out_1 = ft;
+    *out_2 = dt >= p.t4;
+    return;
+}
+
+/* The plan's net force along the move at time t (s) from its start (force F0): the ramp up, the hold,
+ * the ramp down, then none (the brake is the thruster's). */
+static double force_at(const hugtot_trajectory *p, const double F0, const double c_up, const double c_down, const double t)
+{
+    if (t <= p->t1) {
+        return fmin(F0 + c_up * t, p->peak_force);
+    }
+    if (t <= p->t3) {
+        return p->peak_force;
+    }
+    if (t <= p->t4) {
+        return fmax(p->peak_force - c_down * (t - p->t3), 0.0);
+    }
+    return 0.0;
+}
 
 /* The Maclaurin pair at x >= 0 (eqs. 10-11 carried to machine precision). */
 static fg_t airy_fg(const double x)
@@ -2218,6 +2640,34 @@ double hugtot_smc_force(const hugtot_vehicle *v, const hugtot_smc_gains *g, cons
     return f;
 }
 
+int hugtot_controller_init(hugtot_controller *c, const hugtot_vehicle *nominal, const hugtot_smc_gains *gains,
+                           double z_target, int assist)
+{
+    int code;
+    hugtot_controller n;
+    if (!c || !nominal || !gains) return HUGTOT_E_NULL;
+    controller_init(nominal, gains, z_target, assist, &code, &n);
+    if (code == 0) *c = n;
+    return code;
+}
+
+int hugtot_controller_step(hugtot_controller *c, double t, const hugtot_state *measured, double *f_buoyancy_cmd,
+                           double *f_thrust_cmd)
+{
+    int code;
+    double fb = NAN, ft = NAN;
+    hugtot_controller n;
+    if (!c || !measured) {
+        code = HUGTOT_E_NULL;
+    } else {
+        controller_step(c, t, measured->z, measured->w, measured->f_buoyancy, &code, &n, &fb, &ft);
+        if (code == 0) *c = n;
+    }
+    if (f_buoyancy_cmd) *f_buoyancy_cmd = fb;
+    if (f_thrust_cmd) *f_thrust_cmd = ft;
+    return code;
+}
+
 const char *hugtot_build_id(void)
 {
     return HUGTOT_BUILD_ID;
@@ -2246,6 +2696,11 @@ const char *hugtot_strerror(int code)
     case HUGTOT_E_CHECK: return "the plan failed its check (times ordered, depths inside the move, stop at the target): please report the inputs";
     case HUGTOT_E_GAINS: return "the SMC gains must be finite with lambda > 0 1/s, phi > 0 m/s, D >= 0 N and eta >= 0 m/s^2";
     case HUGTOT_E_SMC_STATE: return "the SMC's measured state (z m, w m/s) and desired state (z, w, w_dot) must be finite and give a finite force";
+    case HUGTOT_E_ASSIST: return "assist must be HUGTOT_ASSIST_NONE (0) or HUGTOT_ASSIST_THRUSTER (1)";
+    case HUGTOT_E_TARGET: return "z_target (target depth) must be in [-11000, 11000] m";
+    case HUGTOT_E_MEASURED: return "the measured state must be finite: z in [-11000, 11000] m, w m/s, f_buoyancy N";
+    case HUGTOT_E_STEP_TIME: return "t (s) must be finite and later than the previous step's";
+    case HUGTOT_E_CONTROLLER: return "the controller is not initialised (hugtot_controller_init) or was overwritten";
     default: return "unknown hugtot error code";
     }
 }

@@ -36,7 +36,7 @@ extern "C" {
 #define HUGTOT_VERSION_MINOR 1
 #define HUGTOT_VERSION_PATCH 0
 /* A digest of the derivations and flow program this code was printed from (hugtot_gen.BUILD_ID is the same). */
-#define HUGTOT_BUILD_ID "5a3197b2d250447a"
+#define HUGTOT_BUILD_ID "23438a0ac24745c0"
 
 /* The tested range: inputs outside are refused with the code of the parameter. */
 #define HUGTOT_RANGE_A_LO 1.0 /* a, kg */
@@ -64,6 +64,19 @@ enum hugtot_regime {
     HUGTOT_PEAK = 2 /* the buoyancy force peaks at P < f_max and ramps down at once (short move, not in the paper) */
 };
 
+/* What the online controller may use the thruster for. */
+enum hugtot_assist {
+    HUGTOT_ASSIST_NONE = 0, /* buoyancy first (the paper's philosophy): the thruster only brakes and holds at the end */
+    HUGTOT_ASSIST_THRUSTER = 1 /* the thruster also rejects the disturbance on the way */
+};
+
+/* What the online controller is doing. */
+enum hugtot_mode {
+    HUGTOT_MODE_CRUISE = 0, /* following the plan from the measured state, replanned every step */
+    HUGTOT_MODE_BRAKE = 1, /* braking with the thruster to stop at the target */
+    HUGTOT_MODE_HOLD = 2 /* holding the target with the thruster, the buoyancy engine cancelling the disturbance */
+};
+
 /* Error codes: 0 is success. */
 enum hugtot_error {
     HUGTOT_E_A = -1, /* a (mass plus added mass) must be in [1, 10000] kg */
@@ -84,7 +97,12 @@ enum hugtot_error {
     HUGTOT_E_TRAJECTORY = -16, /* the trajectory is not a valid plan for this vehicle (regime, times, depths or forces) */
     HUGTOT_E_CHECK = -17, /* the plan failed its check (times ordered, depths inside the move, stop at the target): please report the inputs */
     HUGTOT_E_GAINS = -18, /* the SMC gains must be finite with lambda > 0 1/s, phi > 0 m/s, D >= 0 N and eta >= 0 m/s^2 */
-    HUGTOT_E_SMC_STATE = -19 /* the SMC's measured state (z m, w m/s) and desired state (z, w, w_dot) must be finite and give a finite force */
+    HUGTOT_E_SMC_STATE = -19, /* the SMC's measured state (z m, w m/s) and desired state (z, w, w_dot) must be finite and give a finite force */
+    HUGTOT_E_ASSIST = -20, /* assist must be HUGTOT_ASSIST_NONE (0) or HUGTOT_ASSIST_THRUSTER (1) */
+    HUGTOT_E_TARGET = -21, /* z_target (target depth) must be in [-11000, 11000] m */
+    HUGTOT_E_MEASURED = -22, /* the measured state must be finite: z in [-11000, 11000] m, w m/s, f_buoyancy N */
+    HUGTOT_E_STEP_TIME = -23, /* t (s) must be finite and later than the previous step's */
+    HUGTOT_E_CONTROLLER = -24 /* the controller is not initialised (hugtot_controller_init) or was overwritten */
 };
 
 /* Heave model a w' + b |w| w = f + d and actuator limits (eq. 2). */
@@ -133,6 +151,36 @@ typedef struct {
     double eta; /* m/s^2: reaching margin in K (times a_max = a); paper: 0.01 */
 } hugtot_smc_gains;
 
+/* The online depth controller: its configuration (set by hugtot_controller_init) and its state between steps. Fixed size, no allocation; treat as opaque. */
+typedef struct {
+    double a; /* kg: nominal mass plus added mass */
+    double b; /* kg/m: nominal quadratic heave damping */
+    double f_max; /* N: nominal largest net buoyancy force */
+    double f_min; /* N: nominal thruster force, negative */
+    double c_up; /* N/s: nominal rate at which the buoyancy force may rise */
+    double c_down; /* N/s: nominal rate at which the buoyancy force may fall */
+    double lambda; /* 1/s: the gains' lambda: the rate of the final hold */
+    double phi; /* m/s: the gains' boundary layer (kept with them) */
+    double D; /* N: the gains' disturbance bound (kept with them) */
+    double eta; /* m/s^2: the gains' reaching margin (kept with them) */
+    double z_target; /* m: the target depth */
+    int assist; /* HUGTOT_ASSIST_NONE or HUGTOT_ASSIST_THRUSTER */
+    int mode; /* HUGTOT_MODE_CRUISE, _BRAKE or _HOLD */
+    int steps; /* steps taken (saturates): 0 before the first */
+    double z_start; /* m: depth at the first step */
+    double t_prev; /* s: time of the previous step */
+    double w_prev; /* m/s: velocity measured at the previous step */
+    double fb_prev; /* N: buoyancy force measured at the previous step */
+    double fb_cmd; /* N: buoyancy command of the previous step */
+    double ft_cmd; /* N: thrust command of the previous step */
+    double d_hat; /* N: estimate of the lumped disturbance (current, swell, model error) */
+    double d_seen; /* N: largest |d_hat| seen lately (decays): the margin the plans keep */
+    double f_max_eff; /* N: the engine's largest force as observed (at most the nominal) */
+    double c_up_eff; /* N/s: the engine's rising rate as observed (at most the nominal) */
+    double c_down_eff; /* N/s: the engine's falling rate as observed (at most the nominal) */
+    double rate_seen; /* N/s: the previous step's move while short of its command (+ up, - down, 0 none) */
+} hugtot_controller;
+
 /* The exact time-optimal plan from rest at depth z0 to rest at z5 (m): 0, or a negative HUGTOT_E_* code. */
 int hugtot_plan(const hugtot_vehicle *v, double z0, double z5, hugtot_trajectory *out);
 /* The state of a plan at time t (s): at rest at z0 before 0 and at z5 after t5. 0, HUGTOT_E_TIME for a
@@ -179,6 +227,21 @@ int hugtot_sample_from(const hugtot_vehicle *v, const hugtot_state *start, const
                        hugtot_state *out);
 /* 0 if p is a plan this vehicle can have made (what hugtot_sample checks first), else the code. */
 int hugtot_check_plan(const hugtot_vehicle *v, const hugtot_trajectory *p);
+
+/* ---- the online controller (docs/controller.md) ---- */
+/* A controller for the nominal vehicle toward z_target (m); assist HUGTOT_ASSIST_NONE (buoyancy first: the
+ * thruster only brakes and holds at the end) or HUGTOT_ASSIST_THRUSTER (it also rejects the disturbance on the
+ * way). The gains' lambda sets the final hold's rate. 0, or a negative code with *c unchanged. */
+int hugtot_controller_init(hugtot_controller *c, const hugtot_vehicle *nominal, const hugtot_smc_gains *gains,
+                           double z_target, int assist);
+/* One control step at time t (s, increasing) from measured->z (m), ->w (m/s) and ->f_buoyancy (N, the
+ * engine's present force; the other fields are not read): the buoyancy command (N) and the thrust command (N),
+ * both inside the nominal limits (the buoyancy within +-f_max always, and moving at most c_up, c_down over a
+ * step as long as the last from a measured force within +-f_max; the thrust within |f_min|). 0, or a negative
+ * code (NaN commands, *c unchanged). No allocation; about 2 us on a desktop core (one plan from the measured
+ * state; make bench). Not thread safe on one struct; separate structs are independent. */
+int hugtot_controller_step(hugtot_controller *c, double t, const hugtot_state *measured, double *f_buoyancy_cmd,
+                           double *f_thrust_cmd);
 
 #ifdef __cplusplus
 }

@@ -21,7 +21,7 @@ from . import _blocks_np, _blocks_py, _scalar, _vector
 
 VERSION = "0.1.0"
 #: a digest of the derivations and flow program these modules were printed from (hugtot.h's HUGTOT_BUILD_ID)
-BUILD_ID = "5a3197b2d250447a"
+BUILD_ID = "23438a0ac24745c0"
 #: Heave model a w' + b |w| w = f + d and actuator limits (eq. 2).
 VEHICLE_FIELDS = ("a", "b", "f_max", "f_min", "c_up", "c_down",)
 VEHICLE_C_FIELDS = ("a", "b", "f_max", "f_min", "c_up", "c_down",)
@@ -46,6 +46,12 @@ GAINS_C_FIELDS = ("lambda", "phi", "D", "eta",)
 GAINS_UNITS = ("1/s", "m/s", "N", "m/s^2",)
 GAINS_DOCS = ('slope of the sliding surface s = (w - w_d) + lambda (z - z_d); paper: 2', 'boundary layer width of sat(s/phi); paper: 0.1', 'disturbance bound in the switching gain K; paper: 2', 'reaching margin in K (times a_max = a); paper: 0.01',)
 GAINS_DTYPE = numpy.dtype([("lam", "f8"), ("phi", "f8"), ("D", "f8"), ("eta", "f8")])
+#: The online depth controller: its configuration (set by hugtot_controller_init) and its state between steps. Fixed size, no allocation; treat as opaque.
+CONTROLLER_FIELDS = ("a", "b", "f_max", "f_min", "c_up", "c_down", "lam", "phi", "D", "eta", "z_target", "assist", "mode", "steps", "z_start", "t_prev", "w_prev", "fb_prev", "fb_cmd", "ft_cmd", "d_hat", "d_seen", "f_max_eff", "c_up_eff", "c_down_eff", "rate_seen",)
+CONTROLLER_C_FIELDS = ("a", "b", "f_max", "f_min", "c_up", "c_down", "lambda", "phi", "D", "eta", "z_target", "assist", "mode", "steps", "z_start", "t_prev", "w_prev", "fb_prev", "fb_cmd", "ft_cmd", "d_hat", "d_seen", "f_max_eff", "c_up_eff", "c_down_eff", "rate_seen",)
+CONTROLLER_UNITS = ("kg", "kg/m", "N", "N", "N/s", "N/s", "1/s", "m/s", "N", "m/s^2", "m", "", "", "", "m", "s", "m/s", "N", "N", "N", "N", "N", "N", "N/s", "N/s", "N/s",)
+CONTROLLER_DOCS = ('nominal mass plus added mass', 'nominal quadratic heave damping', 'nominal largest net buoyancy force', 'nominal thruster force, negative', 'nominal rate at which the buoyancy force may rise', 'nominal rate at which the buoyancy force may fall', "the gains' lambda: the rate of the final hold", "the gains' boundary layer (kept with them)", "the gains' disturbance bound (kept with them)", "the gains' reaching margin (kept with them)", 'the target depth', 'HUGTOT_ASSIST_NONE or HUGTOT_ASSIST_THRUSTER', 'HUGTOT_MODE_CRUISE, _BRAKE or _HOLD', 'steps taken (saturates): 0 before the first', 'depth at the first step', 'time of the previous step', 'velocity measured at the previous step', 'buoyancy force measured at the previous step', 'buoyancy command of the previous step', 'thrust command of the previous step', 'estimate of the lumped disturbance (current, swell, model error)', 'largest |d_hat| seen lately (decays): the margin the plans keep', "the engine's largest force as observed (at most the nominal)", "the engine's rising rate as observed (at most the nominal)", "the engine's falling rate as observed (at most the nominal)", "the previous step's move while short of its command (+ up, - down, 0 none)",)
+CONTROLLER_DTYPE = numpy.dtype([("a", "f8"), ("b", "f8"), ("f_max", "f8"), ("f_min", "f8"), ("c_up", "f8"), ("c_down", "f8"), ("lam", "f8"), ("phi", "f8"), ("D", "f8"), ("eta", "f8"), ("z_target", "f8"), ("assist", "i4"), ("mode", "i4"), ("steps", "i4"), ("z_start", "f8"), ("t_prev", "f8"), ("w_prev", "f8"), ("fb_prev", "f8"), ("fb_cmd", "f8"), ("ft_cmd", "f8"), ("d_hat", "f8"), ("d_seen", "f8"), ("f_max_eff", "f8"), ("c_up_eff", "f8"), ("c_down_eff", "f8"), ("rate_seen", "f8")])
 FIELDS = TRAJECTORY_FIELDS
 #: the fields of a State that a replan starts from: start = (z m, w m/s, f_buoyancy N)
 START_FIELDS = ("z", "w", "f_buoyancy", )
@@ -64,11 +70,34 @@ class Regime(enum.IntEnum):
     PEAK = 2  # the buoyancy force peaks at P < f_max and ramps down at once (short move, not in the paper)
 
 
-# regimes (Which limits the plan reaches (Ruckig's ReachedLimits, in our words).)
+class Assist(enum.IntEnum):
+    """What the online controller may use the thruster for."""
+
+    NONE = 0  # buoyancy first (the paper's philosophy): the thruster only brakes and holds at the end
+    THRUSTER = 1  # the thruster also rejects the disturbance on the way
+
+
+class Mode(enum.IntEnum):
+    """What the online controller is doing."""
+
+    CRUISE = 0  # following the plan from the measured state, replanned every step
+    BRAKE = 1  # braking with the thruster to stop at the target
+    HOLD = 2  # holding the target with the thruster, the buoyancy engine cancelling the disturbance
+
+
+
+# Regime: Which limits the plan reaches (Ruckig's ReachedLimits, in our words).
 INVALID = -1  # not a plan: what a failed call leaves in *out
 NONE = 0  # no move: z5 = z0
 HOLD = 1  # the buoyancy force reaches f_max and holds it (deep move)
 PEAK = 2  # the buoyancy force peaks at P < f_max and ramps down at once (short move, not in the paper)
+# Assist: What the online controller may use the thruster for.
+ASSIST_NONE = 0  # buoyancy first (the paper's philosophy): the thruster only brakes and holds at the end
+ASSIST_THRUSTER = 1  # the thruster also rejects the disturbance on the way
+# Mode: What the online controller is doing.
+MODE_CRUISE = 0  # following the plan from the measured state, replanned every step
+MODE_BRAKE = 1  # braking with the thruster to stop at the target
+MODE_HOLD = 2  # holding the target with the thruster, the buoyancy engine cancelling the disturbance
 # error codes, as in hugtot.h
 E_A = -1
 E_B = -2
@@ -89,6 +118,11 @@ E_TRAJECTORY = -16
 E_CHECK = -17
 E_GAINS = -18
 E_SMC_STATE = -19
+E_ASSIST = -20
+E_TARGET = -21
+E_MEASURED = -22
+E_STEP_TIME = -23
+E_CONTROLLER = -24
 
 E_OK = 0
 MESSAGES = {
@@ -112,8 +146,13 @@ MESSAGES = {
     -17: "the plan failed its check (times ordered, depths inside the move, stop at the target): please report the inputs",
     -18: "the SMC gains must be finite with lambda > 0 1/s, phi > 0 m/s, D >= 0 N and eta >= 0 m/s^2",
     -19: "the SMC's measured state (z m, w m/s) and desired state (z, w, w_dot) must be finite and give a finite force",
+    -20: "assist must be HUGTOT_ASSIST_NONE (0) or HUGTOT_ASSIST_THRUSTER (1)",
+    -21: "z_target (target depth) must be in [-11000, 11000] m",
+    -22: "the measured state must be finite: z in [-11000, 11000] m, w m/s, f_buoyancy N",
+    -23: "t (s) must be finite and later than the previous step's",
+    -24: "the controller is not initialised (hugtot_controller_init) or was overwritten",
 }
-ERROR_NAMES = {-1: "A", -2: "B", -3: "F_MAX", -4: "F_MIN", -5: "C_UP", -6: "C_DOWN", -7: "Z0", -8: "Z5", -9: "NO_CONVERGENCE", -10: "PAPER_SHORT", -11: "NULL", -12: "STATE", -13: "OVERSHOOT", -14: "DISTANCE", -15: "TIME", -16: "TRAJECTORY", -17: "CHECK", -18: "GAINS", -19: "SMC_STATE"}
+ERROR_NAMES = {-1: "A", -2: "B", -3: "F_MAX", -4: "F_MIN", -5: "C_UP", -6: "C_DOWN", -7: "Z0", -8: "Z5", -9: "NO_CONVERGENCE", -10: "PAPER_SHORT", -11: "NULL", -12: "STATE", -13: "OVERSHOOT", -14: "DISTANCE", -15: "TIME", -16: "TRAJECTORY", -17: "CHECK", -18: "GAINS", -19: "SMC_STATE", -20: "ASSIST", -21: "TARGET", -22: "MEASURED", -23: "STEP_TIME", -24: "CONTROLLER"}
 #: The tested range: name -> (low, high, unit, what it bounds)
 RANGES = {
     "A": (1.0, 10000.0, "kg", "a"),
@@ -198,6 +237,26 @@ def smc(vehicle, gains, desired, z, w):
         return _scalar.smc_checked(*_floats(vehicle, gains, desired, (0.0, 0.0, z, w)))
     except _ARITHMETIC:
         return E_SMC_STATE, float("nan"), float("nan")
+
+
+def controller_init(vehicle, gains, z_target, assist):
+    """(code, controller state tuple of CONTROLLER_FIELDS) for the nominal vehicle toward z_target (m);
+    assist ASSIST_NONE or ASSIST_THRUSTER."""
+    try:
+        r = _scalar.controller_init(*_floats(vehicle, gains, (z_target,)), assist)
+    except _ARITHMETIC:
+        return E_CONTROLLER, _scalar.blank_controller()
+    return r[0], r[1:]
+
+
+def controller_step(state, t, z, w, f_buoyancy):
+    """(code, new state, buoyancy command N, thrust command N) of one step at time t (s) from the measured
+    depth z (m), velocity w (m/s) and the engine's force (N); on error the state comes back unchanged."""
+    try:
+        r = _scalar.controller_step(*state, *_floats((t, z, w, f_buoyancy)))
+    except _ARITHMETIC:
+        return E_CONTROLLER, tuple(state), float("nan"), float("nan")
+    return r[0], r[1:-2], r[-2], r[-1]
 
 
 # --------------------------------------------------------------------------- many at once (NumPy)
@@ -287,12 +346,22 @@ def sample_paper_many(vehicle, z0, z5, t):
     return codes, tuple(numpy.where(codes == 0, x, numpy.nan) for x in outs)
 
 
+def controller_step_many(state, t, z, w, f_buoyancy):
+    """controller_step over arrays (one controller per lane, e.g. a Monte Carlo campaign): state a tuple of
+    CONTROLLER_FIELDS arrays; returns (codes, new state arrays, buoyancy commands, thrust commands)."""
+    args = _arrays(*state, t, z, w, f_buoyancy)
+    dtypes = [int] + [d for _, d in CONTROLLER_DTYPE.descr] + [float, float]
+    outs = _lanes(_vector.controller_step, _shape(*args), args, dtypes)
+    return outs[0], tuple(outs[1:-2]), outs[-2], outs[-1]
+
+
 def smc_many(vehicle, gains, desired, z, w):
     """(codes, forces N, sliding variables m/s) of eqs. (71)-(73) over arrays."""
     args = _arrays(*vehicle, *gains, *desired, 0.0, 0.0, z, w)
     return tuple(_lanes(_vector.smc_checked, _shape(*args), args, [int, float, float]))
 
 
-__all__ = ["FIELDS", "MESSAGES", "RANGES", "Regime", "VERSION", "plan", "plan_from", "plan_from_many", "plan_many",
+__all__ = ["Assist", "FIELDS", "MESSAGES", "Mode", "RANGES", "Regime", "VERSION", "controller_init",
+           "controller_step", "controller_step_many", "plan", "plan_from", "plan_from_many", "plan_many",
            "plan_paper", "sample", "sample_from", "sample_from_many", "sample_many", "sample_paper_many", "smc",
            "smc_many", "_blocks_np", "_blocks_py", "_scalar", "_vector"]

@@ -190,6 +190,11 @@ def hold_state(a, b, F, w_in, s, lcr, w_gap):
     return _dz, _w, _wdot
 
 
+def hold_thrust(a, b, lam, z, w, z_t, f_b, dhat):
+    """thrust holding the target: critically damped error of rate lambda (0 temporaries, 14 operations)."""
+    return a*(-(lam*lam)*(z - z_t) - 2.0*lam*w) + b*w*abs(w) - dhat - f_b
+
+
 def hold_trig_large(u, theta):
     """ln(cosh u + theta sinh u) and tanh u for u > 1 (1 temporaries, 15 operations)."""
     _tmp0 = math.exp(-2.0*u)
@@ -228,6 +233,15 @@ def move_constants(a, b, f_max, f_min, c_up, c_down):
     _V_t = _tmp6*_tmp9
     _k_t = _tmp8*_tmp9
     return _T_u, _V_u, _T_d, _V_d, _V_h, _k_h, _V_t, _k_t
+
+
+def observer_step(a, b, Delta_t, tau, w_prev, w, fb_prev, f_b, ft_prev, dhat_prev):
+    """the lumped force of one step and its low-pass (the disturbance estimate) (2 temporaries, 22 operations)."""
+    _tmp0 = (0.5)*w + (0.5)*w_prev
+    _tmp1 = -_tmp0*b*abs(_tmp0) + (0.5)*f_b + (0.5)*fb_prev + ft_prev - a*(w - w_prev)/Delta_t
+    _d = -_tmp1
+    _d_hat = Delta_t*(-_tmp1 - dhat_prev)/(Delta_t + tau) + dhat_prev
+    return _d, _d_hat
 
 
 def paper_recipe(a, b, f_max, f_min, c_up, c_down, D):
@@ -503,6 +517,11 @@ def smc_force(a_hat, b_hat, lam, phi, D, eta, a_max, Delta_a, Delta_b, z, w, z_d
     _f = -_tmp1*a_hat + a_hat*wdot_d + b_hat*w*abs(w) - (D + Delta_a*abs(_tmp1 - wdot_d) + Delta_b*(w*w) + a_max*eta)*min(max(_tmp2/phi, -1.0), 1.0)
     _s = _tmp2
     return _f, _s
+
+
+def stop_force(a, b, w_0, D):
+    """the constant decelerating force that stops from w_0 in D, drag included (0 temporaries, 7 operations)."""
+    return b*(w_0*w_0)/math.expm1(2.0*D*b/a)
 
 
 def taylor_step(n, x0, c_n, c_nm1):

@@ -13,10 +13,20 @@ from . import _blocks_py as B
 # constants of the flow program and of the derivations (specs.tables), and the tested range
 ANCHOR_STEP = 0.5
 ANCHOR_TERMS = 20
+AWAY_SPEED = 0.1
+BRAKE_EXIT = 0.5
+BRAKE_RESERVE = 0.3
 CONSISTENCY_TOL = 1e-09
 COVER_TOL = 1e-10
 DOUBLE_EPS = 2.220446049250313e-16
+EXCURSION = 0.01
+HOLD_ZONE = 1.0
+HOLD_ZONE_FRACTION = 0.05
+LAG_TOL = 1e-09
+MARGIN_CAP = 0.3
+MARGIN_MEMORY = 60.0
 MAX_ITER = 200
+NEUTRAL = 0.01
 NEWTON_TOL = 4e-16
 Q_STATE = 0.75
 RAMP_ROUNDING = 1e-15
@@ -36,9 +46,14 @@ RANGE_RAMP_HI = 3600.0
 RANGE_RAMP_LO = 0.1
 RANGE_SPEED_HI = 10.0
 RANGE_SPEED_LO = 0.0
+REPLAN_MIN = 0.05
 RESIDUAL_NOISE = 8e-16
 SEGMENT_TOL = 1e-12
 STATE_TERMS = 26
+STEP_COUNT_MAX = 1000000
+TAU_D = 5.0
+TAU_D_ASSIST = 1.0
+TAU_D_HOLD = 0.5
 X_SHORT = 3.0
 X_STATE = 1.0
 X_SWITCH = 11.0
@@ -49,11 +64,18 @@ ANCHOR_AIP = (-0.2588194037928068, -0.2249105326646839, -0.1591474412967932, -0.
 ANCHOR_X = (0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 7.0, 7.5, 8.0, 8.5, 9.0, 9.5, 10.0, 10.5, 11.0,)
 
 
-# regimes (Which limits the plan reaches (Ruckig's ReachedLimits, in our words).)
+# Regime: Which limits the plan reaches (Ruckig's ReachedLimits, in our words).
 INVALID = -1  # not a plan: what a failed call leaves in *out
 NONE = 0  # no move: z5 = z0
 HOLD = 1  # the buoyancy force reaches f_max and holds it (deep move)
 PEAK = 2  # the buoyancy force peaks at P < f_max and ramps down at once (short move, not in the paper)
+# Assist: What the online controller may use the thruster for.
+ASSIST_NONE = 0  # buoyancy first (the paper's philosophy): the thruster only brakes and holds at the end
+ASSIST_THRUSTER = 1  # the thruster also rejects the disturbance on the way
+# Mode: What the online controller is doing.
+MODE_CRUISE = 0  # following the plan from the measured state, replanned every step
+MODE_BRAKE = 1  # braking with the thruster to stop at the target
+MODE_HOLD = 2  # holding the target with the thruster, the buoyancy engine cancelling the disturbance
 # error codes, as in hugtot.h
 E_A = -1
 E_B = -2
@@ -74,6 +96,11 @@ E_TRAJECTORY = -16
 E_CHECK = -17
 E_GAINS = -18
 E_SMC_STATE = -19
+E_ASSIST = -20
+E_TARGET = -21
+E_MEASURED = -22
+E_STEP_TIME = -23
+E_CONTROLLER = -24
 
 
 
@@ -90,6 +117,231 @@ def _fmin(a, b):
 def _fmax(a, b):
     """The larger of a and b; a NaN argument is ignored (C's fmax)."""
     return b if a != a or b > a else a
+
+
+def controller_init(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_phi, g_D, g_eta, z_target, assist):
+    """A controller for the nominal vehicle v toward z_target (m), or the code of the first bad input."""
+    code = validate_vehicle(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
+    if code == 0 and not valid_gains(g_lam, g_phi, g_D, g_eta):
+        code = E_GAINS
+    if code == 0 and not in_depth_range(z_target):
+        code = E_TARGET
+    if code == 0 and not (assist == ASSIST_NONE or assist == ASSIST_THRUSTER):
+        code = E_ASSIST
+    if code != 0:
+        return code, *blank_controller()
+    return 0, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_phi, g_D, g_eta, z_target, assist, MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v_f_max, v_c_up, v_c_down, 0.0
+
+
+def blank_controller():
+    """"""
+    return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, ASSIST_NONE, MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+
+
+def nominal(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen):
+    """"""
+    return c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down
+
+
+def valid_controller(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen):
+    """The configuration is one controller_init can have made and the state is finite and in its range
+    (a struct overwritten by firmware is refused, not run).
+    """
+    v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down = nominal(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen)
+    g_lam, g_phi, g_D, g_eta = c_lam, c_phi, c_D, c_eta
+    if validate_vehicle(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down) != 0 or not valid_gains(g_lam, g_phi, g_D, g_eta) or not in_depth_range(c_z_target):
+        return False
+    if not ((c_assist == ASSIST_NONE or c_assist == ASSIST_THRUSTER) and (c_mode == MODE_CRUISE or c_mode == MODE_BRAKE or c_mode == MODE_HOLD)):
+        return False
+    if not (c_steps >= 0 and c_steps <= STEP_COUNT_MAX):
+        return False
+    if not (math.isfinite(c_z_start) and math.isfinite(c_t_prev) and math.isfinite(c_w_prev) and math.isfinite(c_fb_prev) and math.isfinite(c_fb_cmd) and math.isfinite(c_ft_cmd) and math.isfinite(c_d_hat) and math.isfinite(c_d_seen) and math.isfinite(c_rate_seen)):
+        return False
+    return c_f_max_eff > 0.0 and c_f_max_eff <= c_f_max and c_c_up_eff > 0.0 and c_c_up_eff <= c_c_up and c_c_down_eff > 0.0 and c_c_down_eff <= c_c_down
+
+
+def controller_step(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, t, z, w, fb):
+    """One step at time t (s) from the measured depth z (m), velocity w (m/s) and engine force fb (N):
+    (0, the new state, buoyancy command N, thrust command N), or (code, c unchanged, NaN, NaN).
+    """
+    if not valid_controller(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen):
+        return E_CONTROLLER, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, math.nan, math.nan
+    if not (math.isfinite(z) and in_depth_range(z) and math.isfinite(w) and math.isfinite(fb)):
+        return E_MEASURED, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, math.nan, math.nan
+    if not (math.isfinite(t) and (c_steps == 0 or t > c_t_prev)):
+        return E_STEP_TIME, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, math.nan, math.nan
+    n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen = learn(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, t, w, fb)
+    if c_steps == 0:
+        n_z_start = z
+    dt = t - c_t_prev if c_steps > 0 else 0.0
+    fb_cmd, ft_cmd, mode = command(n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, dt, z, w, fb)
+    n_mode = mode
+    fb_cmd = _fmin(_fmax(_fmin(_fmax(fb_cmd, fb - n_c_down * dt), fb + n_c_up * dt), -n_f_max), n_f_max)
+    ft_cmd = _fmin(_fmax(ft_cmd, n_f_min), -n_f_min)
+    n_steps = c_steps + 1 if c_steps < STEP_COUNT_MAX else STEP_COUNT_MAX
+    n_t_prev = t
+    n_w_prev = w
+    n_fb_prev = fb
+    n_fb_cmd = fb_cmd
+    n_ft_cmd = ft_cmd
+    return 0, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, fb_cmd, ft_cmd
+
+
+def learn(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, t, w, fb):
+    """What the last step taught: the lumped disturbance (block observer_step) and the engine's limits (an
+    engine short of its command moved at its rate, or stood at its largest force).
+    """
+    n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen = c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen
+    if c_steps == 0:
+        return n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen
+    dt = t - c_t_prev
+    thrusting = c_mode == MODE_HOLD or c_mode == MODE_BRAKE
+    tau = TAU_D_HOLD if thrusting else TAU_D_ASSIST if c_assist == ASSIST_THRUSTER else TAU_D
+    _, d_hat = B.observer_step(c_a, c_b, dt, tau, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, c_d_hat)
+    if math.isfinite(d_hat):
+        n_d_hat = d_hat
+        n_d_seen = _fmax(abs(d_hat), c_d_seen * math.exp(-dt / MARGIN_MEMORY))
+    moved = fb - c_fb_prev
+    lag = c_fb_cmd - fb
+    n_rate_seen = 0.0
+    if lag > LAG_TOL * c_f_max:
+        if moved > 1e-06 * c_c_up_eff * dt:
+            if c_rate_seen > 0.0:
+                n_c_up_eff = _fmax(_fmin(c_c_up_eff, _fmax(c_rate_seen, moved / dt)), 0.001 * c_c_up)
+            n_rate_seen = moved / dt
+        elif fb > 0.0 and moved <= 0.0:
+            n_f_max_eff = _fmax(_fmin(c_f_max_eff, fb), 0.001 * c_f_max)
+    elif lag < -LAG_TOL * c_f_max:
+        if -moved > 1e-06 * c_c_down_eff * dt:
+            if c_rate_seen < 0.0:
+                n_c_down_eff = _fmax(_fmin(c_c_down_eff, _fmax(-c_rate_seen, -moved / dt)), 0.001 * c_c_down)
+            n_rate_seen = moved / dt
+        elif fb < 0.0 and moved >= 0.0:
+            n_f_max_eff = _fmax(_fmin(c_f_max_eff, -fb), 0.001 * c_f_max)
+    k = _fmin(n_c_up_eff / c_c_up, n_c_down_eff / c_c_down)
+    n_c_up_eff = _fmin(n_c_up_eff, _fmax(k, 0.001) * c_c_up)
+    n_c_down_eff = _fmin(n_c_down_eff, _fmax(k, 0.001) * c_c_down)
+    return n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen
+
+
+def hold_zone(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen):
+    """"""
+    return _fmax(HOLD_ZONE, HOLD_ZONE_FRACTION * abs(c_z_target - c_z_start))
+
+
+def command(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, dt, z, w, fb):
+    """(buoyancy command, thrust command, mode) for this step, from the mode the last step left."""
+    mode = c_mode
+    if mode == MODE_HOLD and abs(z - c_z_target) > hold_zone(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen):
+        mode = MODE_CRUISE
+    if mode == MODE_CRUISE:
+        fb_cmd, ft_cmd, braking = cruise(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, dt, z, w, fb)
+        if braking:
+            ft_brake, stopping = brake_thrust(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, z, w, fb)
+            if not stopping:
+                mode = MODE_HOLD
+            elif abs(ft_brake) >= (1.0 - BRAKE_RESERVE) * abs(c_f_min):
+                mode = MODE_BRAKE
+        if mode == MODE_CRUISE:
+            return fb_cmd, ft_cmd, mode
+    if mode == MODE_BRAKE:
+        ft_brake, stopping = brake_thrust(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, z, w, fb)
+        s = 1.0 if c_z_target > z else -1.0
+        if stopping and abs(ft_brake) < BRAKE_EXIT * (1.0 - BRAKE_RESERVE) * abs(c_f_min) and s * (fb + c_d_hat) <= NEUTRAL * c_f_max and abs(z - c_z_target) > REPLAN_MIN:
+            fb_cmd, ft_cmd, braking = cruise(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, dt, z, w, fb)
+            if not braking:
+                return fb_cmd, ft_cmd, MODE_CRUISE
+        if stopping:
+            return -c_d_hat, ft_brake, mode
+        mode = MODE_HOLD
+    e = z - c_z_target
+    _, run_on = B.brake_stop(c_a, c_b, c_f_min, abs(w))
+    if w != 0.0 and e * w >= 0.0 and abs(e) + run_on > EXCURSION:
+        return -c_d_hat, c_f_min if w > 0.0 else -c_f_min, mode
+    ft_hold = B.hold_thrust(c_a, c_b, hold_rate(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, z, w), z, w, c_z_target, fb, c_d_hat)
+    return -c_d_hat, ft_hold, mode
+
+
+def hold_rate(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, z, w):
+    """The hold's rate: the gains' lambda, or less where the thrust that lambda asks for (a lambda^2 |e| for
+    the error, 2 a lambda |w| for the speed) would exceed what the thruster has beyond its reserve: a weak
+    thruster holds with a slower, unsaturated loop instead of a bang-bang limit cycle.
+    """
+    f_hold = (1.0 - BRAKE_RESERVE) * abs(c_f_min)
+    e = _fmax(abs(z - c_z_target), 1e-06)
+    return _fmin(_fmin(c_lam, math.sqrt(f_hold / (c_a * e))), f_hold / (2.0 * c_a * _fmax(abs(w), 1e-09)))
+
+
+def brake_thrust(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, z, w, fb):
+    """The thrust that stops the vehicle at the target under a constant total force (block stop_force), the
+    engine's force and the disturbance estimate counted; (0, False) when it is not moving toward the target.
+    """
+    s = 1.0 if c_z_target > z else -1.0
+    dist = s * (c_z_target - z)
+    ws = s * w
+    if not ws > 0.0:
+        return 0.0, False
+    if not dist > 0.0:
+        return -s * abs(c_f_min), True
+    F = B.stop_force(c_a, c_b, ws, dist)
+    return -s * F - fb - c_d_hat, True
+
+
+def cruise(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, dt, z, w, fb):
+    """The first instant of the plan from the measured state: (buoyancy command, thrust, whether the plan
+    has reached its brake or cannot stop in time).
+    
+    The plan is made in the net force, the engine's plus the disturbance estimate's: the engine's limits
+    f_max and f_min shift by the estimate (a current against the move leaves f_max - d of it), the engine is
+    commanded the planned net force less the estimate. With the thruster assisting, the thruster takes the
+    estimate against the move instead, and the plan has the engine's own limits.
+    """
+    s = 1.0 if c_z_target > z else -1.0
+    assist = c_assist == ASSIST_THRUSTER
+    cap = MARGIN_CAP * c_f_max_eff
+    d = _fmin(_fmax(c_d_hat, -cap), cap)
+    ft = 0.0
+    d_plan = d
+    if assist and s * d < 0.0:
+        ft = _fmin(_fmax(-d, c_f_min), -c_f_min)
+        d_plan = d + ft
+    ds = s * d_plan
+    f_brake = (1.0 - BRAKE_RESERVE) * c_f_min
+    rise = c_c_up_eff if s > 0.0 else c_c_down_eff
+    fall = c_c_down_eff if s > 0.0 else c_c_up_eff
+    mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = c_a, c_b, c_f_max_eff + ds, f_brake + _fmin(c_d_seen, 0.5 * abs(f_brake)), rise, fall
+    if validate_vehicle(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down) != 0:
+        mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = c_a, c_b, c_f_max, c_f_min, c_c_up if s > 0.0 else c_c_down, c_c_down if s > 0.0 else c_c_up
+    ws = _fmax(s * w, 0.0)
+    Fs = _fmin(_fmax(s * fb + ds, 0.0), mv_f_max)
+    away = s * fb < 0.0 and s * (fb + c_d_hat) < 0.0
+    if s * w < 0.0 and (away or s * w < -AWAY_SPEED * math.sqrt(c_f_max / c_b)):
+        ft = -s * c_f_min
+    elif away:
+        ft = s * _fmin(-s * (fb + c_d_hat), -c_f_min)
+    now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust = z, s * ws, 0.0, s * Fs, 0.0
+    code, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = plan_from(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust, c_z_target)
+    if code == E_OVERSHOOT:
+        _, d_brake = B.brake_stop(c_a, c_b, c_f_min, ws)
+        late = Fs <= 0.0 or s * (p_z4 - c_z_target) > BRAKE_RESERVE * d_brake
+        return s * (_fmax(Fs - mv_c_down * dt, 0.0) - ds), ft, late
+    if code != 0 or p_regime == NONE:
+        return -s * ds, ft, True
+    F = force_at(p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, Fs, mv_c_up, mv_c_down, dt)
+    return s * (F - ds), ft, dt >= p_t4
+
+
+def force_at(p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, F0, c_up, c_down, t):
+    """The plan's net force along the move at time t (s) from its start (force F0): the ramp up, the hold,
+    the ramp down, then none (the brake is the thruster's).
+    """
+    if t <= p_t1:
+        return _fmin(F0 + c_up * t, p_peak_force)
+    if t <= p_t3:
+        return p_peak_force
+    if t <= p_t4:
+        return _fmax(p_peak_force - c_down * (t - p_t3), 0.0)
+    return 0.0
 
 
 def airy_fg(x):

@@ -15,10 +15,20 @@ from . import _blocks_np as B
 # constants of the flow program and of the derivations (specs.tables), and the tested range
 ANCHOR_STEP = 0.5
 ANCHOR_TERMS = 20
+AWAY_SPEED = 0.1
+BRAKE_EXIT = 0.5
+BRAKE_RESERVE = 0.3
 CONSISTENCY_TOL = 1e-09
 COVER_TOL = 1e-10
 DOUBLE_EPS = 2.220446049250313e-16
+EXCURSION = 0.01
+HOLD_ZONE = 1.0
+HOLD_ZONE_FRACTION = 0.05
+LAG_TOL = 1e-09
+MARGIN_CAP = 0.3
+MARGIN_MEMORY = 60.0
 MAX_ITER = 200
+NEUTRAL = 0.01
 NEWTON_TOL = 4e-16
 Q_STATE = 0.75
 RAMP_ROUNDING = 1e-15
@@ -38,9 +48,14 @@ RANGE_RAMP_HI = 3600.0
 RANGE_RAMP_LO = 0.1
 RANGE_SPEED_HI = 10.0
 RANGE_SPEED_LO = 0.0
+REPLAN_MIN = 0.05
 RESIDUAL_NOISE = 8e-16
 SEGMENT_TOL = 1e-12
 STATE_TERMS = 26
+STEP_COUNT_MAX = 1000000
+TAU_D = 5.0
+TAU_D_ASSIST = 1.0
+TAU_D_HOLD = 0.5
 X_SHORT = 3.0
 X_STATE = 1.0
 X_SWITCH = 11.0
@@ -48,11 +63,18 @@ ANCHOR_AI = numpy.array([0.3550280538878172, 0.23169360648083348, 0.135292416312
 ANCHOR_AIP = numpy.array([-0.2588194037928068, -0.2249105326646839, -0.1591474412967932, -0.09738201284230132, -0.05309038443365363, -0.026250881035903232, -0.011912976705951319, -0.005004413967952583, -0.001958640950204179, -0.0007178665675575089, -0.0002474138908684625, -8.046339130556515e-05, -2.4765200397034955e-05, -7.231931466601793e-06, -2.008150894738792e-06, -5.312713959720545e-07, -1.3414392979067865e-07, -3.237725440447602e-08, -7.480641389658946e-09, -1.6566394593740667e-09, -3.5206336767389237e-10, -7.187696781451567e-11, -1.4111441246628517e-11])
 ANCHOR_X = numpy.array([0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 7.0, 7.5, 8.0, 8.5, 9.0, 9.5, 10.0, 10.5, 11.0])
 
-# regimes (Which limits the plan reaches (Ruckig's ReachedLimits, in our words).)
+# Regime: Which limits the plan reaches (Ruckig's ReachedLimits, in our words).
 INVALID = -1  # not a plan: what a failed call leaves in *out
 NONE = 0  # no move: z5 = z0
 HOLD = 1  # the buoyancy force reaches f_max and holds it (deep move)
 PEAK = 2  # the buoyancy force peaks at P < f_max and ramps down at once (short move, not in the paper)
+# Assist: What the online controller may use the thruster for.
+ASSIST_NONE = 0  # buoyancy first (the paper's philosophy): the thruster only brakes and holds at the end
+ASSIST_THRUSTER = 1  # the thruster also rejects the disturbance on the way
+# Mode: What the online controller is doing.
+MODE_CRUISE = 0  # following the plan from the measured state, replanned every step
+MODE_BRAKE = 1  # braking with the thruster to stop at the target
+MODE_HOLD = 2  # holding the target with the thruster, the buoyancy engine cancelling the disturbance
 # error codes, as in hugtot.h
 E_A = -1
 E_B = -2
@@ -73,6 +95,11 @@ E_TRAJECTORY = -16
 E_CHECK = -17
 E_GAINS = -18
 E_SMC_STATE = -19
+E_ASSIST = -20
+E_TARGET = -21
+E_MEASURED = -22
+E_STEP_TIME = -23
+E_CONTROLLER = -24
 
 
 
@@ -102,6 +129,914 @@ def _table_index(x, n):
     x = numpy.asarray(x, dtype=float)
     inside = numpy.logical_and(x >= 0.0, x < n - 1)
     return numpy.where(inside, numpy.trunc(numpy.where(inside, x, 0.0)), numpy.where(x >= n - 1, n - 1, 0)).astype(int)
+
+
+def controller_init(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_phi, g_D, g_eta, z_target, assist):
+    """A controller for the nominal vehicle v toward z_target (m), or the code of the first bad input."""
+    _live = _m
+    code = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r0 = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r1_a = numpy.zeros(numpy.shape(_m))
+    _r1_b = numpy.zeros(numpy.shape(_m))
+    _r1_f_max = numpy.zeros(numpy.shape(_m))
+    _r1_f_min = numpy.zeros(numpy.shape(_m))
+    _r1_c_up = numpy.zeros(numpy.shape(_m))
+    _r1_c_down = numpy.zeros(numpy.shape(_m))
+    _r1_lam = numpy.zeros(numpy.shape(_m))
+    _r1_phi = numpy.zeros(numpy.shape(_m))
+    _r1_D = numpy.zeros(numpy.shape(_m))
+    _r1_eta = numpy.zeros(numpy.shape(_m))
+    _r1_z_target = numpy.zeros(numpy.shape(_m))
+    _r1_assist = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r1_mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r1_steps = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r1_z_start = numpy.zeros(numpy.shape(_m))
+    _r1_t_prev = numpy.zeros(numpy.shape(_m))
+    _r1_w_prev = numpy.zeros(numpy.shape(_m))
+    _r1_fb_prev = numpy.zeros(numpy.shape(_m))
+    _r1_fb_cmd = numpy.zeros(numpy.shape(_m))
+    _r1_ft_cmd = numpy.zeros(numpy.shape(_m))
+    _r1_d_hat = numpy.zeros(numpy.shape(_m))
+    _r1_d_seen = numpy.zeros(numpy.shape(_m))
+    _r1_f_max_eff = numpy.zeros(numpy.shape(_m))
+    _r1_c_up_eff = numpy.zeros(numpy.shape(_m))
+    _r1_c_down_eff = numpy.zeros(numpy.shape(_m))
+    _r1_rate_seen = numpy.zeros(numpy.shape(_m))
+    code = validate_vehicle(_live, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
+    _c1 = numpy.logical_and(code == 0, numpy.logical_not(valid_gains(_live, g_lam, g_phi, g_D, g_eta)))
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        code = numpy.where(_m2, E_GAINS, code)
+    _c3 = numpy.logical_and(code == 0, numpy.logical_not(in_depth_range(_live, z_target)))
+    _m4 = numpy.logical_and(_live, _c3)
+    if _m4.any():
+        code = numpy.where(_m4, E_TARGET, code)
+    _c5 = numpy.logical_and(code == 0, numpy.logical_not(numpy.logical_or(assist == ASSIST_NONE, assist == ASSIST_THRUSTER)))
+    _m6 = numpy.logical_and(_live, _c5)
+    if _m6.any():
+        code = numpy.where(_m6, E_ASSIST, code)
+    _c7 = code != 0
+    _m8 = numpy.logical_and(_live, _c7)
+    if _m8.any():
+        _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35 = code, *_on_lanes(blank_controller, True, _m8)
+        _r0 = numpy.where(_m8, _t9, _r0)
+        _r1_a = numpy.where(_m8, _t10, _r1_a)
+        _r1_b = numpy.where(_m8, _t11, _r1_b)
+        _r1_f_max = numpy.where(_m8, _t12, _r1_f_max)
+        _r1_f_min = numpy.where(_m8, _t13, _r1_f_min)
+        _r1_c_up = numpy.where(_m8, _t14, _r1_c_up)
+        _r1_c_down = numpy.where(_m8, _t15, _r1_c_down)
+        _r1_lam = numpy.where(_m8, _t16, _r1_lam)
+        _r1_phi = numpy.where(_m8, _t17, _r1_phi)
+        _r1_D = numpy.where(_m8, _t18, _r1_D)
+        _r1_eta = numpy.where(_m8, _t19, _r1_eta)
+        _r1_z_target = numpy.where(_m8, _t20, _r1_z_target)
+        _r1_assist = numpy.where(_m8, _t21, _r1_assist)
+        _r1_mode = numpy.where(_m8, _t22, _r1_mode)
+        _r1_steps = numpy.where(_m8, _t23, _r1_steps)
+        _r1_z_start = numpy.where(_m8, _t24, _r1_z_start)
+        _r1_t_prev = numpy.where(_m8, _t25, _r1_t_prev)
+        _r1_w_prev = numpy.where(_m8, _t26, _r1_w_prev)
+        _r1_fb_prev = numpy.where(_m8, _t27, _r1_fb_prev)
+        _r1_fb_cmd = numpy.where(_m8, _t28, _r1_fb_cmd)
+        _r1_ft_cmd = numpy.where(_m8, _t29, _r1_ft_cmd)
+        _r1_d_hat = numpy.where(_m8, _t30, _r1_d_hat)
+        _r1_d_seen = numpy.where(_m8, _t31, _r1_d_seen)
+        _r1_f_max_eff = numpy.where(_m8, _t32, _r1_f_max_eff)
+        _r1_c_up_eff = numpy.where(_m8, _t33, _r1_c_up_eff)
+        _r1_c_down_eff = numpy.where(_m8, _t34, _r1_c_down_eff)
+        _r1_rate_seen = numpy.where(_m8, _t35, _r1_rate_seen)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m8))
+    _r0 = numpy.where(_live, 0, _r0)
+    _r1_a = numpy.where(_live, v_a, _r1_a)
+    _r1_b = numpy.where(_live, v_b, _r1_b)
+    _r1_f_max = numpy.where(_live, v_f_max, _r1_f_max)
+    _r1_f_min = numpy.where(_live, v_f_min, _r1_f_min)
+    _r1_c_up = numpy.where(_live, v_c_up, _r1_c_up)
+    _r1_c_down = numpy.where(_live, v_c_down, _r1_c_down)
+    _r1_lam = numpy.where(_live, g_lam, _r1_lam)
+    _r1_phi = numpy.where(_live, g_phi, _r1_phi)
+    _r1_D = numpy.where(_live, g_D, _r1_D)
+    _r1_eta = numpy.where(_live, g_eta, _r1_eta)
+    _r1_z_target = numpy.where(_live, z_target, _r1_z_target)
+    _r1_assist = numpy.where(_live, assist, _r1_assist)
+    _r1_mode = numpy.where(_live, MODE_CRUISE, _r1_mode)
+    _r1_steps = numpy.where(_live, 0, _r1_steps)
+    _r1_z_start = numpy.where(_live, 0.0, _r1_z_start)
+    _r1_t_prev = numpy.where(_live, 0.0, _r1_t_prev)
+    _r1_w_prev = numpy.where(_live, 0.0, _r1_w_prev)
+    _r1_fb_prev = numpy.where(_live, 0.0, _r1_fb_prev)
+    _r1_fb_cmd = numpy.where(_live, 0.0, _r1_fb_cmd)
+    _r1_ft_cmd = numpy.where(_live, 0.0, _r1_ft_cmd)
+    _r1_d_hat = numpy.where(_live, 0.0, _r1_d_hat)
+    _r1_d_seen = numpy.where(_live, 0.0, _r1_d_seen)
+    _r1_f_max_eff = numpy.where(_live, v_f_max, _r1_f_max_eff)
+    _r1_c_up_eff = numpy.where(_live, v_c_up, _r1_c_up_eff)
+    _r1_c_down_eff = numpy.where(_live, v_c_down, _r1_c_down_eff)
+    _r1_rate_seen = numpy.where(_live, 0.0, _r1_rate_seen)
+    return _r0, _r1_a, _r1_b, _r1_f_max, _r1_f_min, _r1_c_up, _r1_c_down, _r1_lam, _r1_phi, _r1_D, _r1_eta, _r1_z_target, _r1_assist, _r1_mode, _r1_steps, _r1_z_start, _r1_t_prev, _r1_w_prev, _r1_fb_prev, _r1_fb_cmd, _r1_ft_cmd, _r1_d_hat, _r1_d_seen, _r1_f_max_eff, _r1_c_up_eff, _r1_c_down_eff, _r1_rate_seen
+
+
+def blank_controller(_m):
+    """"""
+    _live = _m
+    _r0_a = numpy.zeros(numpy.shape(_m))
+    _r0_b = numpy.zeros(numpy.shape(_m))
+    _r0_f_max = numpy.zeros(numpy.shape(_m))
+    _r0_f_min = numpy.zeros(numpy.shape(_m))
+    _r0_c_up = numpy.zeros(numpy.shape(_m))
+    _r0_c_down = numpy.zeros(numpy.shape(_m))
+    _r0_lam = numpy.zeros(numpy.shape(_m))
+    _r0_phi = numpy.zeros(numpy.shape(_m))
+    _r0_D = numpy.zeros(numpy.shape(_m))
+    _r0_eta = numpy.zeros(numpy.shape(_m))
+    _r0_z_target = numpy.zeros(numpy.shape(_m))
+    _r0_assist = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r0_mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r0_steps = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r0_z_start = numpy.zeros(numpy.shape(_m))
+    _r0_t_prev = numpy.zeros(numpy.shape(_m))
+    _r0_w_prev = numpy.zeros(numpy.shape(_m))
+    _r0_fb_prev = numpy.zeros(numpy.shape(_m))
+    _r0_fb_cmd = numpy.zeros(numpy.shape(_m))
+    _r0_ft_cmd = numpy.zeros(numpy.shape(_m))
+    _r0_d_hat = numpy.zeros(numpy.shape(_m))
+    _r0_d_seen = numpy.zeros(numpy.shape(_m))
+    _r0_f_max_eff = numpy.zeros(numpy.shape(_m))
+    _r0_c_up_eff = numpy.zeros(numpy.shape(_m))
+    _r0_c_down_eff = numpy.zeros(numpy.shape(_m))
+    _r0_rate_seen = numpy.zeros(numpy.shape(_m))
+    return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, ASSIST_NONE, MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+
+
+def nominal(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen):
+    """"""
+    _live = _m
+    _r0_a = numpy.zeros(numpy.shape(_m))
+    _r0_b = numpy.zeros(numpy.shape(_m))
+    _r0_f_max = numpy.zeros(numpy.shape(_m))
+    _r0_f_min = numpy.zeros(numpy.shape(_m))
+    _r0_c_up = numpy.zeros(numpy.shape(_m))
+    _r0_c_down = numpy.zeros(numpy.shape(_m))
+    return c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down
+
+
+def valid_controller(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen):
+    """The configuration is one controller_init can have made and the state is finite and in its range
+    (a struct overwritten by firmware is refused, not run).
+    """
+    _live = _m
+    v_a = numpy.zeros(numpy.shape(_m))
+    v_b = numpy.zeros(numpy.shape(_m))
+    v_f_max = numpy.zeros(numpy.shape(_m))
+    v_f_min = numpy.zeros(numpy.shape(_m))
+    v_c_up = numpy.zeros(numpy.shape(_m))
+    v_c_down = numpy.zeros(numpy.shape(_m))
+    g_lam = numpy.zeros(numpy.shape(_m))
+    g_phi = numpy.zeros(numpy.shape(_m))
+    g_D = numpy.zeros(numpy.shape(_m))
+    g_eta = numpy.zeros(numpy.shape(_m))
+    _r0 = numpy.zeros(numpy.shape(_m), dtype=bool)
+    v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down = nominal(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen)
+    g_lam, g_phi, g_D, g_eta = c_lam, c_phi, c_D, c_eta
+    _c1 = numpy.logical_or(numpy.logical_or(validate_vehicle(_live, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down) != 0, numpy.logical_not(valid_gains(_live, g_lam, g_phi, g_D, g_eta))), numpy.logical_not(in_depth_range(_live, c_z_target)))
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        _r0 = numpy.where(_m2, False, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m2))
+    _c3 = numpy.logical_not(numpy.logical_and(numpy.logical_or(c_assist == ASSIST_NONE, c_assist == ASSIST_THRUSTER), numpy.logical_or(numpy.logical_or(c_mode == MODE_CRUISE, c_mode == MODE_BRAKE), c_mode == MODE_HOLD)))
+    _m4 = numpy.logical_and(_live, _c3)
+    if _m4.any():
+        _r0 = numpy.where(_m4, False, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m4))
+    _c5 = numpy.logical_not(numpy.logical_and(c_steps >= 0, c_steps <= STEP_COUNT_MAX))
+    _m6 = numpy.logical_and(_live, _c5)
+    if _m6.any():
+        _r0 = numpy.where(_m6, False, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m6))
+    _c7 = numpy.logical_not(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.isfinite(c_z_start), numpy.isfinite(c_t_prev)), numpy.isfinite(c_w_prev)), numpy.isfinite(c_fb_prev)), numpy.isfinite(c_fb_cmd)), numpy.isfinite(c_ft_cmd)), numpy.isfinite(c_d_hat)), numpy.isfinite(c_d_seen)), numpy.isfinite(c_rate_seen)))
+    _m8 = numpy.logical_and(_live, _c7)
+    if _m8.any():
+        _r0 = numpy.where(_m8, False, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m8))
+    _r0 = numpy.where(_live, numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(c_f_max_eff > 0.0, c_f_max_eff <= c_f_max), c_c_up_eff > 0.0), c_c_up_eff <= c_c_up), c_c_down_eff > 0.0), c_c_down_eff <= c_c_down), _r0)
+    return _r0
+
+
+def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, t, z, w, fb):
+    """One step at time t (s) from the measured depth z (m), velocity w (m/s) and engine force fb (N):
+    (0, the new state, buoyancy command N, thrust command N), or (code, c unchanged, NaN, NaN).
+    """
+    _live = _m
+    n_a = numpy.zeros(numpy.shape(_m))
+    n_b = numpy.zeros(numpy.shape(_m))
+    n_f_max = numpy.zeros(numpy.shape(_m))
+    n_f_min = numpy.zeros(numpy.shape(_m))
+    n_c_up = numpy.zeros(numpy.shape(_m))
+    n_c_down = numpy.zeros(numpy.shape(_m))
+    n_lam = numpy.zeros(numpy.shape(_m))
+    n_phi = numpy.zeros(numpy.shape(_m))
+    n_D = numpy.zeros(numpy.shape(_m))
+    n_eta = numpy.zeros(numpy.shape(_m))
+    n_z_target = numpy.zeros(numpy.shape(_m))
+    n_assist = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    n_mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    n_steps = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    n_z_start = numpy.zeros(numpy.shape(_m))
+    n_t_prev = numpy.zeros(numpy.shape(_m))
+    n_w_prev = numpy.zeros(numpy.shape(_m))
+    n_fb_prev = numpy.zeros(numpy.shape(_m))
+    n_fb_cmd = numpy.zeros(numpy.shape(_m))
+    n_ft_cmd = numpy.zeros(numpy.shape(_m))
+    n_d_hat = numpy.zeros(numpy.shape(_m))
+    n_d_seen = numpy.zeros(numpy.shape(_m))
+    n_f_max_eff = numpy.zeros(numpy.shape(_m))
+    n_c_up_eff = numpy.zeros(numpy.shape(_m))
+    n_c_down_eff = numpy.zeros(numpy.shape(_m))
+    n_rate_seen = numpy.zeros(numpy.shape(_m))
+    dt = numpy.zeros(numpy.shape(_m))
+    fb_cmd = numpy.zeros(numpy.shape(_m))
+    ft_cmd = numpy.zeros(numpy.shape(_m))
+    mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r0 = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r1_a = numpy.zeros(numpy.shape(_m))
+    _r1_b = numpy.zeros(numpy.shape(_m))
+    _r1_f_max = numpy.zeros(numpy.shape(_m))
+    _r1_f_min = numpy.zeros(numpy.shape(_m))
+    _r1_c_up = numpy.zeros(numpy.shape(_m))
+    _r1_c_down = numpy.zeros(numpy.shape(_m))
+    _r1_lam = numpy.zeros(numpy.shape(_m))
+    _r1_phi = numpy.zeros(numpy.shape(_m))
+    _r1_D = numpy.zeros(numpy.shape(_m))
+    _r1_eta = numpy.zeros(numpy.shape(_m))
+    _r1_z_target = numpy.zeros(numpy.shape(_m))
+    _r1_assist = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r1_mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r1_steps = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r1_z_start = numpy.zeros(numpy.shape(_m))
+    _r1_t_prev = numpy.zeros(numpy.shape(_m))
+    _r1_w_prev = numpy.zeros(numpy.shape(_m))
+    _r1_fb_prev = numpy.zeros(numpy.shape(_m))
+    _r1_fb_cmd = numpy.zeros(numpy.shape(_m))
+    _r1_ft_cmd = numpy.zeros(numpy.shape(_m))
+    _r1_d_hat = numpy.zeros(numpy.shape(_m))
+    _r1_d_seen = numpy.zeros(numpy.shape(_m))
+    _r1_f_max_eff = numpy.zeros(numpy.shape(_m))
+    _r1_c_up_eff = numpy.zeros(numpy.shape(_m))
+    _r1_c_down_eff = numpy.zeros(numpy.shape(_m))
+    _r1_rate_seen = numpy.zeros(numpy.shape(_m))
+    _r2 = numpy.zeros(numpy.shape(_m))
+    _r3 = numpy.zeros(numpy.shape(_m))
+    _c1 = numpy.logical_not(valid_controller(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen))
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        _r0 = numpy.where(_m2, E_CONTROLLER, _r0)
+        _r1_a = numpy.where(_m2, c_a, _r1_a)
+        _r1_b = numpy.where(_m2, c_b, _r1_b)
+        _r1_f_max = numpy.where(_m2, c_f_max, _r1_f_max)
+        _r1_f_min = numpy.where(_m2, c_f_min, _r1_f_min)
+        _r1_c_up = numpy.where(_m2, c_c_up, _r1_c_up)
+        _r1_c_down = numpy.where(_m2, c_c_down, _r1_c_down)
+        _r1_lam = numpy.where(_m2, c_lam, _r1_lam)
+        _r1_phi = numpy.where(_m2, c_phi, _r1_phi)
+        _r1_D = numpy.where(_m2, c_D, _r1_D)
+        _r1_eta = numpy.where(_m2, c_eta, _r1_eta)
+        _r1_z_target = numpy.where(_m2, c_z_target, _r1_z_target)
+        _r1_assist = numpy.where(_m2, c_assist, _r1_assist)
+        _r1_mode = numpy.where(_m2, c_mode, _r1_mode)
+        _r1_steps = numpy.where(_m2, c_steps, _r1_steps)
+        _r1_z_start = numpy.where(_m2, c_z_start, _r1_z_start)
+        _r1_t_prev = numpy.where(_m2, c_t_prev, _r1_t_prev)
+        _r1_w_prev = numpy.where(_m2, c_w_prev, _r1_w_prev)
+        _r1_fb_prev = numpy.where(_m2, c_fb_prev, _r1_fb_prev)
+        _r1_fb_cmd = numpy.where(_m2, c_fb_cmd, _r1_fb_cmd)
+        _r1_ft_cmd = numpy.where(_m2, c_ft_cmd, _r1_ft_cmd)
+        _r1_d_hat = numpy.where(_m2, c_d_hat, _r1_d_hat)
+        _r1_d_seen = numpy.where(_m2, c_d_seen, _r1_d_seen)
+        _r1_f_max_eff = numpy.where(_m2, c_f_max_eff, _r1_f_max_eff)
+        _r1_c_up_eff = numpy.where(_m2, c_c_up_eff, _r1_c_up_eff)
+        _r1_c_down_eff = numpy.where(_m2, c_c_down_eff, _r1_c_down_eff)
+        _r1_rate_seen = numpy.where(_m2, c_rate_seen, _r1_rate_seen)
+        _r2 = numpy.where(_m2, numpy.nan, _r2)
+        _r3 = numpy.where(_m2, numpy.nan, _r3)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m2))
+    _c3 = numpy.logical_not(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.isfinite(z), _on_lanes(in_depth_range, True, _live, z)), numpy.isfinite(w)), numpy.isfinite(fb)))
+    _m4 = numpy.logical_and(_live, _c3)
+    if _m4.any():
+        _r0 = numpy.where(_m4, E_MEASURED, _r0)
+        _r1_a = numpy.where(_m4, c_a, _r1_a)
+        _r1_b = numpy.where(_m4, c_b, _r1_b)
+        _r1_f_max = numpy.where(_m4, c_f_max, _r1_f_max)
+        _r1_f_min = numpy.where(_m4, c_f_min, _r1_f_min)
+        _r1_c_up = numpy.where(_m4, c_c_up, _r1_c_up)
+        _r1_c_down = numpy.where(_m4, c_c_down, _r1_c_down)
+        _r1_lam = numpy.where(_m4, c_lam, _r1_lam)
+        _r1_phi = numpy.where(_m4, c_phi, _r1_phi)
+        _r1_D = numpy.where(_m4, c_D, _r1_D)
+        _r1_eta = numpy.where(_m4, c_eta, _r1_eta)
+        _r1_z_target = numpy.where(_m4, c_z_target, _r1_z_target)
+        _r1_assist = numpy.where(_m4, c_assist, _r1_assist)
+        _r1_mode = numpy.where(_m4, c_mode, _r1_mode)
+        _r1_steps = numpy.where(_m4, c_steps, _r1_steps)
+        _r1_z_start = numpy.where(_m4, c_z_start, _r1_z_start)
+        _r1_t_prev = numpy.where(_m4, c_t_prev, _r1_t_prev)
+        _r1_w_prev = numpy.where(_m4, c_w_prev, _r1_w_prev)
+        _r1_fb_prev = numpy.where(_m4, c_fb_prev, _r1_fb_prev)
+        _r1_fb_cmd = numpy.where(_m4, c_fb_cmd, _r1_fb_cmd)
+        _r1_ft_cmd = numpy.where(_m4, c_ft_cmd, _r1_ft_cmd)
+        _r1_d_hat = numpy.where(_m4, c_d_hat, _r1_d_hat)
+        _r1_d_seen = numpy.where(_m4, c_d_seen, _r1_d_seen)
+        _r1_f_max_eff = numpy.where(_m4, c_f_max_eff, _r1_f_max_eff)
+        _r1_c_up_eff = numpy.where(_m4, c_c_up_eff, _r1_c_up_eff)
+        _r1_c_down_eff = numpy.where(_m4, c_c_down_eff, _r1_c_down_eff)
+        _r1_rate_seen = numpy.where(_m4, c_rate_seen, _r1_rate_seen)
+        _r2 = numpy.where(_m4, numpy.nan, _r2)
+        _r3 = numpy.where(_m4, numpy.nan, _r3)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m4))
+    _c5 = numpy.logical_not(numpy.logical_and(numpy.isfinite(t), numpy.logical_or(c_steps == 0, t > c_t_prev)))
+    _m6 = numpy.logical_and(_live, _c5)
+    if _m6.any():
+        _r0 = numpy.where(_m6, E_STEP_TIME, _r0)
+        _r1_a = numpy.where(_m6, c_a, _r1_a)
+        _r1_b = numpy.where(_m6, c_b, _r1_b)
+        _r1_f_max = numpy.where(_m6, c_f_max, _r1_f_max)
+        _r1_f_min = numpy.where(_m6, c_f_min, _r1_f_min)
+        _r1_c_up = numpy.where(_m6, c_c_up, _r1_c_up)
+        _r1_c_down = numpy.where(_m6, c_c_down, _r1_c_down)
+        _r1_lam = numpy.where(_m6, c_lam, _r1_lam)
+        _r1_phi = numpy.where(_m6, c_phi, _r1_phi)
+        _r1_D = numpy.where(_m6, c_D, _r1_D)
+        _r1_eta = numpy.where(_m6, c_eta, _r1_eta)
+        _r1_z_target = numpy.where(_m6, c_z_target, _r1_z_target)
+        _r1_assist = numpy.where(_m6, c_assist, _r1_assist)
+        _r1_mode = numpy.where(_m6, c_mode, _r1_mode)
+        _r1_steps = numpy.where(_m6, c_steps, _r1_steps)
+        _r1_z_start = numpy.where(_m6, c_z_start, _r1_z_start)
+        _r1_t_prev = numpy.where(_m6, c_t_prev, _r1_t_prev)
+        _r1_w_prev = numpy.where(_m6, c_w_prev, _r1_w_prev)
+        _r1_fb_prev = numpy.where(_m6, c_fb_prev, _r1_fb_prev)
+        _r1_fb_cmd = numpy.where(_m6, c_fb_cmd, _r1_fb_cmd)
+        _r1_ft_cmd = numpy.where(_m6, c_ft_cmd, _r1_ft_cmd)
+        _r1_d_hat = numpy.where(_m6, c_d_hat, _r1_d_hat)
+        _r1_d_seen = numpy.where(_m6, c_d_seen, _r1_d_seen)
+        _r1_f_max_eff = numpy.where(_m6, c_f_max_eff, _r1_f_max_eff)
+        _r1_c_up_eff = numpy.where(_m6, c_c_up_eff, _r1_c_up_eff)
+        _r1_c_down_eff = numpy.where(_m6, c_c_down_eff, _r1_c_down_eff)
+        _r1_rate_seen = numpy.where(_m6, c_rate_seen, _r1_rate_seen)
+        _r2 = numpy.where(_m6, numpy.nan, _r2)
+        _r3 = numpy.where(_m6, numpy.nan, _r3)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m6))
+    _t7, _t8, _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32 = _on_lanes(learn, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, t, w, fb)
+    n_a = numpy.where(_live, _t7, n_a)
+    n_b = numpy.where(_live, _t8, n_b)
+    n_f_max = numpy.where(_live, _t9, n_f_max)
+    n_f_min = numpy.where(_live, _t10, n_f_min)
+    n_c_up = numpy.where(_live, _t11, n_c_up)
+    n_c_down = numpy.where(_live, _t12, n_c_down)
+    n_lam = numpy.where(_live, _t13, n_lam)
+    n_phi = numpy.where(_live, _t14, n_phi)
+    n_D = numpy.where(_live, _t15, n_D)
+    n_eta = numpy.where(_live, _t16, n_eta)
+    n_z_target = numpy.where(_live, _t17, n_z_target)
+    n_assist = numpy.where(_live, _t18, n_assist)
+    n_mode = numpy.where(_live, _t19, n_mode)
+    n_steps = numpy.where(_live, _t20, n_steps)
+    n_z_start = numpy.where(_live, _t21, n_z_start)
+    n_t_prev = numpy.where(_live, _t22, n_t_prev)
+    n_w_prev = numpy.where(_live, _t23, n_w_prev)
+    n_fb_prev = numpy.where(_live, _t24, n_fb_prev)
+    n_fb_cmd = numpy.where(_live, _t25, n_fb_cmd)
+    n_ft_cmd = numpy.where(_live, _t26, n_ft_cmd)
+    n_d_hat = numpy.where(_live, _t27, n_d_hat)
+    n_d_seen = numpy.where(_live, _t28, n_d_seen)
+    n_f_max_eff = numpy.where(_live, _t29, n_f_max_eff)
+    n_c_up_eff = numpy.where(_live, _t30, n_c_up_eff)
+    n_c_down_eff = numpy.where(_live, _t31, n_c_down_eff)
+    n_rate_seen = numpy.where(_live, _t32, n_rate_seen)
+    _c33 = c_steps == 0
+    _m34 = numpy.logical_and(_live, _c33)
+    if _m34.any():
+        n_z_start = numpy.where(_m34, z, n_z_start)
+    dt = numpy.where(_live, numpy.where(c_steps > 0, t - c_t_prev, 0.0), dt)
+    _t35, _t36, _t37 = _on_lanes(command, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, dt, z, w, fb)
+    fb_cmd = numpy.where(_live, _t35, fb_cmd)
+    ft_cmd = numpy.where(_live, _t36, ft_cmd)
+    mode = numpy.where(_live, _t37, mode)
+    n_mode = numpy.where(_live, mode, n_mode)
+    fb_cmd = numpy.where(_live, numpy.fmin(numpy.fmax(numpy.fmin(numpy.fmax(fb_cmd, fb - n_c_down * dt), fb + n_c_up * dt), -n_f_max), n_f_max), fb_cmd)
+    ft_cmd = numpy.where(_live, numpy.fmin(numpy.fmax(ft_cmd, n_f_min), -n_f_min), ft_cmd)
+    n_steps = numpy.where(_live, numpy.where(c_steps < STEP_COUNT_MAX, c_steps + 1, STEP_COUNT_MAX), n_steps)
+    n_t_prev = numpy.where(_live, t, n_t_prev)
+    n_w_prev = numpy.where(_live, w, n_w_prev)
+    n_fb_prev = numpy.where(_live, fb, n_fb_prev)
+    n_fb_cmd = numpy.where(_live, fb_cmd, n_fb_cmd)
+    n_ft_cmd = numpy.where(_live, ft_cmd, n_ft_cmd)
+    _r0 = numpy.where(_live, 0, _r0)
+    _r1_a = numpy.where(_live, n_a, _r1_a)
+    _r1_b = numpy.where(_live, n_b, _r1_b)
+    _r1_f_max = numpy.where(_live, n_f_max, _r1_f_max)
+    _r1_f_min = numpy.where(_live, n_f_min, _r1_f_min)
+    _r1_c_up = numpy.where(_live, n_c_up, _r1_c_up)
+    _r1_c_down = numpy.where(_live, n_c_down, _r1_c_down)
+    _r1_lam = numpy.where(_live, n_lam, _r1_lam)
+    _r1_phi = numpy.where(_live, n_phi, _r1_phi)
+    _r1_D = numpy.where(_live, n_D, _r1_D)
+    _r1_eta = numpy.where(_live, n_eta, _r1_eta)
+    _r1_z_target = numpy.where(_live, n_z_target, _r1_z_target)
+    _r1_assist = numpy.where(_live, n_assist, _r1_assist)
+    _r1_mode = numpy.where(_live, n_mode, _r1_mode)
+    _r1_steps = numpy.where(_live, n_steps, _r1_steps)
+    _r1_z_start = numpy.where(_live, n_z_start, _r1_z_start)
+    _r1_t_prev = numpy.where(_live, n_t_prev, _r1_t_prev)
+    _r1_w_prev = numpy.where(_live, n_w_prev, _r1_w_prev)
+    _r1_fb_prev = numpy.where(_live, n_fb_prev, _r1_fb_prev)
+    _r1_fb_cmd = numpy.where(_live, n_fb_cmd, _r1_fb_cmd)
+    _r1_ft_cmd = numpy.where(_live, n_ft_cmd, _r1_ft_cmd)
+    _r1_d_hat = numpy.where(_live, n_d_hat, _r1_d_hat)
+    _r1_d_seen = numpy.where(_live, n_d_seen, _r1_d_seen)
+    _r1_f_max_eff = numpy.where(_live, n_f_max_eff, _r1_f_max_eff)
+    _r1_c_up_eff = numpy.where(_live, n_c_up_eff, _r1_c_up_eff)
+    _r1_c_down_eff = numpy.where(_live, n_c_down_eff, _r1_c_down_eff)
+    _r1_rate_seen = numpy.where(_live, n_rate_seen, _r1_rate_seen)
+    _r2 = numpy.where(_live, fb_cmd, _r2)
+    _r3 = numpy.where(_live, ft_cmd, _r3)
+    return _r0, _r1_a, _r1_b, _r1_f_max, _r1_f_min, _r1_c_up, _r1_c_down, _r1_lam, _r1_phi, _r1_D, _r1_eta, _r1_z_target, _r1_assist, _r1_mode, _r1_steps, _r1_z_start, _r1_t_prev, _r1_w_prev, _r1_fb_prev, _r1_fb_cmd, _r1_ft_cmd, _r1_d_hat, _r1_d_seen, _r1_f_max_eff, _r1_c_up_eff, _r1_c_down_eff, _r1_rate_seen, _r2, _r3
+
+
+def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, t, w, fb):
+    """What the last step taught: the lumped disturbance (block observer_step) and the engine's limits (an
+    engine short of its command moved at its rate, or stood at its largest force).
+    """
+    _live = _m
+    n_a = numpy.zeros(numpy.shape(_m))
+    n_b = numpy.zeros(numpy.shape(_m))
+    n_f_max = numpy.zeros(numpy.shape(_m))
+    n_f_min = numpy.zeros(numpy.shape(_m))
+    n_c_up = numpy.zeros(numpy.shape(_m))
+    n_c_down = numpy.zeros(numpy.shape(_m))
+    n_lam = numpy.zeros(numpy.shape(_m))
+    n_phi = numpy.zeros(numpy.shape(_m))
+    n_D = numpy.zeros(numpy.shape(_m))
+    n_eta = numpy.zeros(numpy.shape(_m))
+    n_z_target = numpy.zeros(numpy.shape(_m))
+    n_assist = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    n_mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    n_steps = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    n_z_start = numpy.zeros(numpy.shape(_m))
+    n_t_prev = numpy.zeros(numpy.shape(_m))
+    n_w_prev = numpy.zeros(numpy.shape(_m))
+    n_fb_prev = numpy.zeros(numpy.shape(_m))
+    n_fb_cmd = numpy.zeros(numpy.shape(_m))
+    n_ft_cmd = numpy.zeros(numpy.shape(_m))
+    n_d_hat = numpy.zeros(numpy.shape(_m))
+    n_d_seen = numpy.zeros(numpy.shape(_m))
+    n_f_max_eff = numpy.zeros(numpy.shape(_m))
+    n_c_up_eff = numpy.zeros(numpy.shape(_m))
+    n_c_down_eff = numpy.zeros(numpy.shape(_m))
+    n_rate_seen = numpy.zeros(numpy.shape(_m))
+    dt = numpy.zeros(numpy.shape(_m))
+    thrusting = numpy.zeros(numpy.shape(_m), dtype=bool)
+    tau = numpy.zeros(numpy.shape(_m))
+    d_hat = numpy.zeros(numpy.shape(_m))
+    moved = numpy.zeros(numpy.shape(_m))
+    lag = numpy.zeros(numpy.shape(_m))
+    k = numpy.zeros(numpy.shape(_m))
+    _r0_a = numpy.zeros(numpy.shape(_m))
+    _r0_b = numpy.zeros(numpy.shape(_m))
+    _r0_f_max = numpy.zeros(numpy.shape(_m))
+    _r0_f_min = numpy.zeros(numpy.shape(_m))
+    _r0_c_up = numpy.zeros(numpy.shape(_m))
+    _r0_c_down = numpy.zeros(numpy.shape(_m))
+    _r0_lam = numpy.zeros(numpy.shape(_m))
+    _r0_phi = numpy.zeros(numpy.shape(_m))
+    _r0_D = numpy.zeros(numpy.shape(_m))
+    _r0_eta = numpy.zeros(numpy.shape(_m))
+    _r0_z_target = numpy.zeros(numpy.shape(_m))
+    _r0_assist = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r0_mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r0_steps = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r0_z_start = numpy.zeros(numpy.shape(_m))
+    _r0_t_prev = numpy.zeros(numpy.shape(_m))
+    _r0_w_prev = numpy.zeros(numpy.shape(_m))
+    _r0_fb_prev = numpy.zeros(numpy.shape(_m))
+    _r0_fb_cmd = numpy.zeros(numpy.shape(_m))
+    _r0_ft_cmd = numpy.zeros(numpy.shape(_m))
+    _r0_d_hat = numpy.zeros(numpy.shape(_m))
+    _r0_d_seen = numpy.zeros(numpy.shape(_m))
+    _r0_f_max_eff = numpy.zeros(numpy.shape(_m))
+    _r0_c_up_eff = numpy.zeros(numpy.shape(_m))
+    _r0_c_down_eff = numpy.zeros(numpy.shape(_m))
+    _r0_rate_seen = numpy.zeros(numpy.shape(_m))
+    n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen = c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen
+    _c1 = c_steps == 0
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        _r0_a = numpy.where(_m2, n_a, _r0_a)
+        _r0_b = numpy.where(_m2, n_b, _r0_b)
+        _r0_f_max = numpy.where(_m2, n_f_max, _r0_f_max)
+        _r0_f_min = numpy.where(_m2, n_f_min, _r0_f_min)
+        _r0_c_up = numpy.where(_m2, n_c_up, _r0_c_up)
+        _r0_c_down = numpy.where(_m2, n_c_down, _r0_c_down)
+        _r0_lam = numpy.where(_m2, n_lam, _r0_lam)
+        _r0_phi = numpy.where(_m2, n_phi, _r0_phi)
+        _r0_D = numpy.where(_m2, n_D, _r0_D)
+        _r0_eta = numpy.where(_m2, n_eta, _r0_eta)
+        _r0_z_target = numpy.where(_m2, n_z_target, _r0_z_target)
+        _r0_assist = numpy.where(_m2, n_assist, _r0_assist)
+        _r0_mode = numpy.where(_m2, n_mode, _r0_mode)
+        _r0_steps = numpy.where(_m2, n_steps, _r0_steps)
+        _r0_z_start = numpy.where(_m2, n_z_start, _r0_z_start)
+        _r0_t_prev = numpy.where(_m2, n_t_prev, _r0_t_prev)
+        _r0_w_prev = numpy.where(_m2, n_w_prev, _r0_w_prev)
+        _r0_fb_prev = numpy.where(_m2, n_fb_prev, _r0_fb_prev)
+        _r0_fb_cmd = numpy.where(_m2, n_fb_cmd, _r0_fb_cmd)
+        _r0_ft_cmd = numpy.where(_m2, n_ft_cmd, _r0_ft_cmd)
+        _r0_d_hat = numpy.where(_m2, n_d_hat, _r0_d_hat)
+        _r0_d_seen = numpy.where(_m2, n_d_seen, _r0_d_seen)
+        _r0_f_max_eff = numpy.where(_m2, n_f_max_eff, _r0_f_max_eff)
+        _r0_c_up_eff = numpy.where(_m2, n_c_up_eff, _r0_c_up_eff)
+        _r0_c_down_eff = numpy.where(_m2, n_c_down_eff, _r0_c_down_eff)
+        _r0_rate_seen = numpy.where(_m2, n_rate_seen, _r0_rate_seen)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m2))
+    dt = numpy.where(_live, t - c_t_prev, dt)
+    thrusting = numpy.where(_live, numpy.logical_or(c_mode == MODE_HOLD, c_mode == MODE_BRAKE), thrusting)
+    tau = numpy.where(_live, numpy.where(thrusting, TAU_D_HOLD, numpy.where(c_assist == ASSIST_THRUSTER, TAU_D_ASSIST, TAU_D)), tau)
+    _, _t4 = _on_lanes(B.observer_step, False, _live, c_a, c_b, dt, tau, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, c_d_hat)
+    d_hat = numpy.where(_live, _t4, d_hat)
+    _c5 = numpy.isfinite(d_hat)
+    _m6 = numpy.logical_and(_live, _c5)
+    if _m6.any():
+        n_d_hat = numpy.where(_m6, d_hat, n_d_hat)
+        n_d_seen = numpy.where(_m6, numpy.fmax(numpy.abs(d_hat), c_d_seen * numpy.exp(-dt / MARGIN_MEMORY)), n_d_seen)
+    moved = numpy.where(_live, fb - c_fb_prev, moved)
+    lag = numpy.where(_live, c_fb_cmd - fb, lag)
+    n_rate_seen = numpy.where(_live, 0.0, n_rate_seen)
+    _c7 = lag > LAG_TOL * c_f_max
+    _m8 = numpy.logical_and(_live, _c7)
+    if _m8.any():
+        _c9 = moved > 1e-06 * c_c_up_eff * dt
+        _m10 = numpy.logical_and(_m8, _c9)
+        if _m10.any():
+            _c11 = c_rate_seen > 0.0
+            _m12 = numpy.logical_and(_m10, _c11)
+            if _m12.any():
+                n_c_up_eff = numpy.where(_m12, numpy.fmax(numpy.fmin(c_c_up_eff, numpy.fmax(c_rate_seen, moved / dt)), 0.001 * c_c_up), n_c_up_eff)
+            n_rate_seen = numpy.where(_m10, moved / dt, n_rate_seen)
+        _m13 = numpy.logical_and(_m8, numpy.logical_not(_c9))
+        if _m13.any():
+            _c14 = numpy.logical_and(fb > 0.0, moved <= 0.0)
+            _m15 = numpy.logical_and(_m13, _c14)
+            if _m15.any():
+                n_f_max_eff = numpy.where(_m15, numpy.fmax(numpy.fmin(c_f_max_eff, fb), 0.001 * c_f_max), n_f_max_eff)
+    _m16 = numpy.logical_and(_live, numpy.logical_not(_c7))
+    if _m16.any():
+        _c17 = lag < -LAG_TOL * c_f_max
+        _m18 = numpy.logical_and(_m16, _c17)
+        if _m18.any():
+            _c19 = -moved > 1e-06 * c_c_down_eff * dt
+            _m20 = numpy.logical_and(_m18, _c19)
+            if _m20.any():
+                _c21 = c_rate_seen < 0.0
+                _m22 = numpy.logical_and(_m20, _c21)
+                if _m22.any():
+                    n_c_down_eff = numpy.where(_m22, numpy.fmax(numpy.fmin(c_c_down_eff, numpy.fmax(-c_rate_seen, -moved / dt)), 0.001 * c_c_down), n_c_down_eff)
+                n_rate_seen = numpy.where(_m20, moved / dt, n_rate_seen)
+            _m23 = numpy.logical_and(_m18, numpy.logical_not(_c19))
+            if _m23.any():
+                _c24 = numpy.logical_and(fb < 0.0, moved >= 0.0)
+                _m25 = numpy.logical_and(_m23, _c24)
+                if _m25.any():
+                    n_f_max_eff = numpy.where(_m25, numpy.fmax(numpy.fmin(c_f_max_eff, -fb), 0.001 * c_f_max), n_f_max_eff)
+    k = numpy.where(_live, numpy.fmin(n_c_up_eff / c_c_up, n_c_down_eff / c_c_down), k)
+    n_c_up_eff = numpy.where(_live, numpy.fmin(n_c_up_eff, numpy.fmax(k, 0.001) * c_c_up), n_c_up_eff)
+    n_c_down_eff = numpy.where(_live, numpy.fmin(n_c_down_eff, numpy.fmax(k, 0.001) * c_c_down), n_c_down_eff)
+    _r0_a = numpy.where(_live, n_a, _r0_a)
+    _r0_b = numpy.where(_live, n_b, _r0_b)
+    _r0_f_max = numpy.where(_live, n_f_max, _r0_f_max)
+    _r0_f_min = numpy.where(_live, n_f_min, _r0_f_min)
+    _r0_c_up = numpy.where(_live, n_c_up, _r0_c_up)
+    _r0_c_down = numpy.where(_live, n_c_down, _r0_c_down)
+    _r0_lam = numpy.where(_live, n_lam, _r0_lam)
+    _r0_phi = numpy.where(_live, n_phi, _r0_phi)
+    _r0_D = numpy.where(_live, n_D, _r0_D)
+    _r0_eta = numpy.where(_live, n_eta, _r0_eta)
+    _r0_z_target = numpy.where(_live, n_z_target, _r0_z_target)
+    _r0_assist = numpy.where(_live, n_assist, _r0_assist)
+    _r0_mode = numpy.where(_live, n_mode, _r0_mode)
+    _r0_steps = numpy.where(_live, n_steps, _r0_steps)
+    _r0_z_start = numpy.where(_live, n_z_start, _r0_z_start)
+    _r0_t_prev = numpy.where(_live, n_t_prev, _r0_t_prev)
+    _r0_w_prev = numpy.where(_live, n_w_prev, _r0_w_prev)
+    _r0_fb_prev = numpy.where(_live, n_fb_prev, _r0_fb_prev)
+    _r0_fb_cmd = numpy.where(_live, n_fb_cmd, _r0_fb_cmd)
+    _r0_ft_cmd = numpy.where(_live, n_ft_cmd, _r0_ft_cmd)
+    _r0_d_hat = numpy.where(_live, n_d_hat, _r0_d_hat)
+    _r0_d_seen = numpy.where(_live, n_d_seen, _r0_d_seen)
+    _r0_f_max_eff = numpy.where(_live, n_f_max_eff, _r0_f_max_eff)
+    _r0_c_up_eff = numpy.where(_live, n_c_up_eff, _r0_c_up_eff)
+    _r0_c_down_eff = numpy.where(_live, n_c_down_eff, _r0_c_down_eff)
+    _r0_rate_seen = numpy.where(_live, n_rate_seen, _r0_rate_seen)
+    return _r0_a, _r0_b, _r0_f_max, _r0_f_min, _r0_c_up, _r0_c_down, _r0_lam, _r0_phi, _r0_D, _r0_eta, _r0_z_target, _r0_assist, _r0_mode, _r0_steps, _r0_z_start, _r0_t_prev, _r0_w_prev, _r0_fb_prev, _r0_fb_cmd, _r0_ft_cmd, _r0_d_hat, _r0_d_seen, _r0_f_max_eff, _r0_c_up_eff, _r0_c_down_eff, _r0_rate_seen
+
+
+def hold_zone(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen):
+    """"""
+    _live = _m
+    _r0 = numpy.zeros(numpy.shape(_m))
+    return numpy.fmax(HOLD_ZONE, HOLD_ZONE_FRACTION * numpy.abs(c_z_target - c_z_start))
+
+
+def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, dt, z, w, fb):
+    """(buoyancy command, thrust command, mode) for this step, from the mode the last step left."""
+    _live = _m
+    mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    fb_cmd = numpy.zeros(numpy.shape(_m))
+    ft_cmd = numpy.zeros(numpy.shape(_m))
+    braking = numpy.zeros(numpy.shape(_m), dtype=bool)
+    ft_brake = numpy.zeros(numpy.shape(_m))
+    stopping = numpy.zeros(numpy.shape(_m), dtype=bool)
+    s = numpy.zeros(numpy.shape(_m))
+    e = numpy.zeros(numpy.shape(_m))
+    run_on = numpy.zeros(numpy.shape(_m))
+    ft_hold = numpy.zeros(numpy.shape(_m))
+    _r0 = numpy.zeros(numpy.shape(_m))
+    _r1 = numpy.zeros(numpy.shape(_m))
+    _r2 = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    mode = c_mode
+    _c1 = numpy.logical_and(mode == MODE_HOLD, numpy.abs(z - c_z_target) > hold_zone(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen))
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        mode = numpy.where(_m2, MODE_CRUISE, mode)
+    _c3 = mode == MODE_CRUISE
+    _m4 = numpy.logical_and(_live, _c3)
+    if _m4.any():
+        _t5, _t6, _t7 = _on_lanes(cruise, True, _m4, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, dt, z, w, fb)
+        fb_cmd = numpy.where(_m4, _t5, fb_cmd)
+        ft_cmd = numpy.where(_m4, _t6, ft_cmd)
+        braking = numpy.where(_m4, _t7, braking)
+        _c8 = braking
+        _m9 = numpy.logical_and(_m4, _c8)
+        if _m9.any():
+            _t10, _t11 = _on_lanes(brake_thrust, True, _m9, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, z, w, fb)
+            ft_brake = numpy.where(_m9, _t10, ft_brake)
+            stopping = numpy.where(_m9, _t11, stopping)
+            _c12 = numpy.logical_not(stopping)
+            _m13 = numpy.logical_and(_m9, _c12)
+            if _m13.any():
+                mode = numpy.where(_m13, MODE_HOLD, mode)
+            _m14 = numpy.logical_and(_m9, numpy.logical_not(_c12))
+            if _m14.any():
+                _c15 = numpy.abs(ft_brake) >= (1.0 - BRAKE_RESERVE) * numpy.abs(c_f_min)
+                _m16 = numpy.logical_and(_m14, _c15)
+                if _m16.any():
+                    mode = numpy.where(_m16, MODE_BRAKE, mode)
+        _c17 = mode == MODE_CRUISE
+        _m18 = numpy.logical_and(_m4, _c17)
+        if _m18.any():
+            _r0 = numpy.where(_m18, fb_cmd, _r0)
+            _r1 = numpy.where(_m18, ft_cmd, _r1)
+            _r2 = numpy.where(_m18, mode, _r2)
+            _live = numpy.logical_and(_live, numpy.logical_not(_m18))
+        _m4 = numpy.logical_and(_m4, _live)
+    _c19 = mode == MODE_BRAKE
+    _m20 = numpy.logical_and(_live, _c19)
+    if _m20.any():
+        _t21, _t22 = _on_lanes(brake_thrust, True, _m20, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, z, w, fb)
+        ft_brake = numpy.where(_m20, _t21, ft_brake)
+        stopping = numpy.where(_m20, _t22, stopping)
+        s = numpy.where(_m20, numpy.where(c_z_target > z, 1.0, -1.0), s)
+        _c23 = numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, numpy.abs(ft_brake) < BRAKE_EXIT * (1.0 - BRAKE_RESERVE) * numpy.abs(c_f_min)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
+        _m24 = numpy.logical_and(_m20, _c23)
+        if _m24.any():
+            _t25, _t26, _t27 = _on_lanes(cruise, True, _m24, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, dt, z, w, fb)
+            fb_cmd = numpy.where(_m24, _t25, fb_cmd)
+            ft_cmd = numpy.where(_m24, _t26, ft_cmd)
+            braking = numpy.where(_m24, _t27, braking)
+            _c28 = numpy.logical_not(braking)
+            _m29 = numpy.logical_and(_m24, _c28)
+            if _m29.any():
+                _r0 = numpy.where(_m29, fb_cmd, _r0)
+                _r1 = numpy.where(_m29, ft_cmd, _r1)
+                _r2 = numpy.where(_m29, MODE_CRUISE, _r2)
+                _live = numpy.logical_and(_live, numpy.logical_not(_m29))
+            _m24 = numpy.logical_and(_m24, _live)
+        _m20 = numpy.logical_and(_m20, _live)
+        _c30 = stopping
+        _m31 = numpy.logical_and(_m20, _c30)
+        if _m31.any():
+            _r0 = numpy.where(_m31, -c_d_hat, _r0)
+            _r1 = numpy.where(_m31, ft_brake, _r1)
+            _r2 = numpy.where(_m31, mode, _r2)
+            _live = numpy.logical_and(_live, numpy.logical_not(_m31))
+        _m20 = numpy.logical_and(_m20, _live)
+        mode = numpy.where(_m20, MODE_HOLD, mode)
+    e = numpy.where(_live, z - c_z_target, e)
+    _, _t33 = _on_lanes(B.brake_stop, False, _live, c_a, c_b, c_f_min, numpy.abs(w))
+    run_on = numpy.where(_live, _t33, run_on)
+    _c34 = numpy.logical_and(numpy.logical_and(w != 0.0, e * w >= 0.0), numpy.abs(e) + run_on > EXCURSION)
+    _m35 = numpy.logical_and(_live, _c34)
+    if _m35.any():
+        _r0 = numpy.where(_m35, -c_d_hat, _r0)
+        _r1 = numpy.where(_m35, numpy.where(w > 0.0, c_f_min, -c_f_min), _r1)
+        _r2 = numpy.where(_m35, mode, _r2)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m35))
+    ft_hold = numpy.where(_live, _on_lanes(B.hold_thrust, False, _live, c_a, c_b, _on_lanes(hold_rate, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, z, w), z, w, c_z_target, fb, c_d_hat), ft_hold)
+    _r0 = numpy.where(_live, -c_d_hat, _r0)
+    _r1 = numpy.where(_live, ft_hold, _r1)
+    _r2 = numpy.where(_live, mode, _r2)
+    return _r0, _r1, _r2
+
+
+def hold_rate(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, z, w):
+    """The hold's rate: the gains' lambda, or less where the thrust that lambda asks for (a lambda^2 |e| for
+    the error, 2 a lambda |w| for the speed) would exceed what the thruster has beyond its reserve: a weak
+    thruster holds with a slower, unsaturated loop instead of a bang-bang limit cycle.
+    """
+    _live = _m
+    f_hold = numpy.zeros(numpy.shape(_m))
+    e = numpy.zeros(numpy.shape(_m))
+    _r0 = numpy.zeros(numpy.shape(_m))
+    f_hold = (1.0 - BRAKE_RESERVE) * numpy.abs(c_f_min)
+    e = numpy.fmax(numpy.abs(z - c_z_target), 1e-06)
+    return numpy.fmin(numpy.fmin(c_lam, numpy.sqrt(f_hold / (c_a * e))), f_hold / (2.0 * c_a * numpy.fmax(numpy.abs(w), 1e-09)))
+
+
+def brake_thrust(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, z, w, fb):
+    """The thrust that stops the vehicle at the target under a constant total force (block stop_force), the
+    engine's force and the disturbance estimate counted; (0, False) when it is not moving toward the target.
+    """
+    _live = _m
+    s = numpy.zeros(numpy.shape(_m))
+    dist = numpy.zeros(numpy.shape(_m))
+    ws = numpy.zeros(numpy.shape(_m))
+    F = numpy.zeros(numpy.shape(_m))
+    _r0 = numpy.zeros(numpy.shape(_m))
+    _r1 = numpy.zeros(numpy.shape(_m), dtype=bool)
+    s = numpy.where(c_z_target > z, 1.0, -1.0)
+    dist = s * (c_z_target - z)
+    ws = s * w
+    _c1 = numpy.logical_not(ws > 0.0)
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        _r0 = numpy.where(_m2, 0.0, _r0)
+        _r1 = numpy.where(_m2, False, _r1)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m2))
+    _c3 = numpy.logical_not(dist > 0.0)
+    _m4 = numpy.logical_and(_live, _c3)
+    if _m4.any():
+        _r0 = numpy.where(_m4, -s * numpy.abs(c_f_min), _r0)
+        _r1 = numpy.where(_m4, True, _r1)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m4))
+    F = numpy.where(_live, _on_lanes(B.stop_force, False, _live, c_a, c_b, ws, dist), F)
+    _r0 = numpy.where(_live, -s * F - fb - c_d_hat, _r0)
+    _r1 = numpy.where(_live, True, _r1)
+    return _r0, _r1
+
+
+def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, dt, z, w, fb):
+    """The first instant of the plan from the measured state: (buoyancy command, thrust, whether the plan
+    has reached its brake or cannot stop in time).
+    
+    The plan is made in the net force, the engine's plus the disturbance estimate's: the engine's limits
+    f_max and f_min shift by the estimate (a current against the move leaves f_max - d of it), the engine is
+    commanded the planned net force less the estimate. With the thruster assisting, the thruster takes the
+    estimate against the move instead, and the plan has the engine's own limits.
+    """
+    _live = _m
+    s = numpy.zeros(numpy.shape(_m))
+    assist = numpy.zeros(numpy.shape(_m), dtype=bool)
+    cap = numpy.zeros(numpy.shape(_m))
+    d = numpy.zeros(numpy.shape(_m))
+    ft = numpy.zeros(numpy.shape(_m))
+    d_plan = numpy.zeros(numpy.shape(_m))
+    ds = numpy.zeros(numpy.shape(_m))
+    f_brake = numpy.zeros(numpy.shape(_m))
+    rise = numpy.zeros(numpy.shape(_m))
+    fall = numpy.zeros(numpy.shape(_m))
+    mv_a = numpy.zeros(numpy.shape(_m))
+    mv_b = numpy.zeros(numpy.shape(_m))
+    mv_f_max = numpy.zeros(numpy.shape(_m))
+    mv_f_min = numpy.zeros(numpy.shape(_m))
+    mv_c_up = numpy.zeros(numpy.shape(_m))
+    mv_c_down = numpy.zeros(numpy.shape(_m))
+    ws = numpy.zeros(numpy.shape(_m))
+    Fs = numpy.zeros(numpy.shape(_m))
+    away = numpy.zeros(numpy.shape(_m), dtype=bool)
+    now_z = numpy.zeros(numpy.shape(_m))
+    now_w = numpy.zeros(numpy.shape(_m))
+    now_w_dot = numpy.zeros(numpy.shape(_m))
+    now_f_buoyancy = numpy.zeros(numpy.shape(_m))
+    now_f_thrust = numpy.zeros(numpy.shape(_m))
+    code = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    p_regime = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    p_direction = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    p_z0 = numpy.zeros(numpy.shape(_m))
+    p_z5 = numpy.zeros(numpy.shape(_m))
+    p_t1 = numpy.zeros(numpy.shape(_m))
+    p_t3 = numpy.zeros(numpy.shape(_m))
+    p_t4 = numpy.zeros(numpy.shape(_m))
+    p_t5 = numpy.zeros(numpy.shape(_m))
+    p_z1 = numpy.zeros(numpy.shape(_m))
+    p_z3 = numpy.zeros(numpy.shape(_m))
+    p_z4 = numpy.zeros(numpy.shape(_m))
+    p_w1 = numpy.zeros(numpy.shape(_m))
+    p_w3 = numpy.zeros(numpy.shape(_m))
+    p_w4 = numpy.zeros(numpy.shape(_m))
+    p_peak_force = numpy.zeros(numpy.shape(_m))
+    d_brake = numpy.zeros(numpy.shape(_m))
+    late = numpy.zeros(numpy.shape(_m), dtype=bool)
+    F = numpy.zeros(numpy.shape(_m))
+    _r0 = numpy.zeros(numpy.shape(_m))
+    _r1 = numpy.zeros(numpy.shape(_m))
+    _r2 = numpy.zeros(numpy.shape(_m), dtype=bool)
+    s = numpy.where(c_z_target > z, 1.0, -1.0)
+    assist = c_assist == ASSIST_THRUSTER
+    cap = MARGIN_CAP * c_f_max_eff
+    d = numpy.fmin(numpy.fmax(c_d_hat, -cap), cap)
+    ft = 0.0
+    d_plan = d
+    _c1 = numpy.logical_and(assist, s * d < 0.0)
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        ft = numpy.where(_m2, numpy.fmin(numpy.fmax(-d, c_f_min), -c_f_min), ft)
+        d_plan = numpy.where(_m2, d + ft, d_plan)
+    ds = s * d_plan
+    f_brake = (1.0 - BRAKE_RESERVE) * c_f_min
+    rise = numpy.where(s > 0.0, c_c_up_eff, c_c_down_eff)
+    fall = numpy.where(s > 0.0, c_c_down_eff, c_c_up_eff)
+    mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = c_a, c_b, c_f_max_eff + ds, f_brake + numpy.fmin(c_d_seen, 0.5 * numpy.abs(f_brake)), rise, fall
+    _c3 = validate_vehicle(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down) != 0
+    _m4 = numpy.logical_and(_live, _c3)
+    if _m4.any():
+        _t5, _t6, _t7, _t8, _t9, _t10 = c_a, c_b, c_f_max, c_f_min, numpy.where(s > 0.0, c_c_up, c_c_down), numpy.where(s > 0.0, c_c_down, c_c_up)
+        mv_a = numpy.where(_m4, _t5, mv_a)
+        mv_b = numpy.where(_m4, _t6, mv_b)
+        mv_f_max = numpy.where(_m4, _t7, mv_f_max)
+        mv_f_min = numpy.where(_m4, _t8, mv_f_min)
+        mv_c_up = numpy.where(_m4, _t9, mv_c_up)
+        mv_c_down = numpy.where(_m4, _t10, mv_c_down)
+    ws = numpy.fmax(s * w, 0.0)
+    Fs = numpy.fmin(numpy.fmax(s * fb + ds, 0.0), mv_f_max)
+    away = numpy.logical_and(s * fb < 0.0, s * (fb + c_d_hat) < 0.0)
+    _c11 = numpy.logical_and(s * w < 0.0, numpy.logical_or(away, s * w < -AWAY_SPEED * numpy.sqrt(c_f_max / c_b)))
+    _m12 = numpy.logical_and(_live, _c11)
+    if _m12.any():
+        ft = numpy.where(_m12, -s * c_f_min, ft)
+    _m13 = numpy.logical_and(_live, numpy.logical_not(_c11))
+    if _m13.any():
+        _c14 = away
+        _m15 = numpy.logical_and(_m13, _c14)
+        if _m15.any():
+            ft = numpy.where(_m15, s * numpy.fmin(-s * (fb + c_d_hat), -c_f_min), ft)
+    now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust = z, s * ws, 0.0, s * Fs, 0.0
+    code, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = plan_from(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust, c_z_target)
+    _c16 = code == E_OVERSHOOT
+    _m17 = numpy.logical_and(_live, _c16)
+    if _m17.any():
+        _, _t19 = _on_lanes(B.brake_stop, False, _m17, c_a, c_b, c_f_min, ws)
+        d_brake = numpy.where(_m17, _t19, d_brake)
+        late = numpy.where(_m17, numpy.logical_or(Fs <= 0.0, s * (p_z4 - c_z_target) > BRAKE_RESERVE * d_brake), late)
+        _r0 = numpy.where(_m17, s * (numpy.fmax(Fs - mv_c_down * dt, 0.0) - ds), _r0)
+        _r1 = numpy.where(_m17, ft, _r1)
+        _r2 = numpy.where(_m17, late, _r2)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m17))
+    _c20 = numpy.logical_or(code != 0, p_regime == NONE)
+    _m21 = numpy.logical_and(_live, _c20)
+    if _m21.any():
+        _r0 = numpy.where(_m21, -s * ds, _r0)
+        _r1 = numpy.where(_m21, ft, _r1)
+        _r2 = numpy.where(_m21, True, _r2)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m21))
+    F = numpy.where(_live, _on_lanes(force_at, True, _live, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, Fs, mv_c_up, mv_c_down, dt), F)
+    _r0 = numpy.where(_live, s * (F - ds), _r0)
+    _r1 = numpy.where(_live, ft, _r1)
+    _r2 = numpy.where(_live, dt >= p_t4, _r2)
+    return _r0, _r1, _r2
+
+
+def force_at(_m, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, F0, c_up, c_down, t):
+    """The plan's net force along the move at time t (s) from its start (force F0): the ramp up, the hold,
+    the ramp down, then none (the brake is the thruster's).
+    """
+    _live = _m
+    _r0 = numpy.zeros(numpy.shape(_m))
+    _c1 = t <= p_t1
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        _r0 = numpy.where(_m2, numpy.fmin(F0 + c_up * t, p_peak_force), _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m2))
+    _c3 = t <= p_t3
+    _m4 = numpy.logical_and(_live, _c3)
+    if _m4.any():
+        _r0 = numpy.where(_m4, p_peak_force, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m4))
+    _c5 = t <= p_t4
+    _m6 = numpy.logical_and(_live, _c5)
+    if _m6.any():
+        _r0 = numpy.where(_m6, numpy.fmax(p_peak_force - c_down * (t - p_t3), 0.0), _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m6))
+    _r0 = numpy.where(_live, 0.0, _r0)
+    return _r0
 
 
 def airy_fg(_m, x):

@@ -10,9 +10,10 @@ import hugtot_gen
 from .errors import HugtotError, ParameterError, PlanningError
 from .planner import plan, plan_many
 from .closed_loop import PAPER_GAINS, Gains, SimResult, simulate
+from .controller import Controller, ControllerError
 from .trajectory import Sample, Trajectory
 from .vehicle import PAPER_VEHICLE, Vehicle
 
 __version__ = hugtot_gen.VERSION
-__all__ = ["Gains", "HugtotError", "PAPER_GAINS", "PAPER_VEHICLE", "ParameterError", "PlanningError", "Sample",
+__all__ = ["Controller", "ControllerError", "Gains", "HugtotError", "PAPER_GAINS", "PAPER_VEHICLE", "ParameterError", "PlanningError", "Sample",
            "SimResult", "Trajectory", "Vehicle", "plan", "plan_many", "simulate"]

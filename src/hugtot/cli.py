@@ -261,7 +261,7 @@ def cmd_plan(args) -> int:
 SIM_UNITS = {"max_abs_ez": "m", "max_abs_ew": "m/s", "max_abs_ea": "m/s^2", "buoyancy_hold_min": "N",
              "buoyancy_hold_max": "N", "thrust_after_min": "N", "thrust_after_max": "N", "final_z": "m",
              "settle_time": "s", "thruster_impulse": "N s", "buoyancy_saturated_s": "s", "buoyancy_slew_s": "s",
-             "thrust_saturated_s": "s", "replans": ""}
+             "thrust_saturated_s": "s", "replans": "", "overshoot": "m", "cruise_thruster_impulse": "N s"}
 SIM_COLUMNS = (("t", "t_s"), ("z", "z_m"), ("w", "w_m_per_s"), ("w_dot", "w_dot_m_per_s2"), ("z_d", "z_d_m"),
                ("w_d", "w_d_m_per_s"), ("w_dot_d", "w_dot_d_m_per_s2"), ("f_buoyancy_cmd", "f_buoyancy_cmd_N"),
                ("f_thrust_cmd", "f_thrust_cmd_N"), ("f_buoyancy", "f_buoyancy_N"), ("f_thrust", "f_thrust_N"),
@@ -276,19 +276,36 @@ def cmd_simulate(args) -> int:
     check_move(args.z_from, args.z_to)
     gains = Gains(lam=args.lam, phi=args.phi, D=args.D, eta=args.eta)
     traj = plan(v, args.z_from, args.z_to, method=args.method)
+    try:  # the true plant: the nominal vehicle, with the --plant-* values given
+        plant = v.replace(**{k: getattr(args, "plant_" + k) for k in PARAMETERS})
+    except ParameterError as e:
+        raise ParameterError("--plant-" + e.parameter.replace("_", "-"), e.valid, e.value) from None
     res = simulate(v, traj, gains=gains, disturbance=args.disturbance, actuators=args.actuators, t_end=args.t_end,
-                   dt=args.dt, replan_every=args.replan_every, replan_policy=args.replan_policy)
+                   dt=args.dt, replan_every=args.replan_every, replan_policy=args.replan_policy, plant=plant,
+                   assist=args.assist, controller=args.controller)
     result = require_finite({**{k: res.metrics[k] for k in METRIC_KEYS}, **res.limits}, "the simulation")
+    online = res.mode is not None
     if _summary_to_stdout(args):
         if args.json:
             _print_json(result)
         else:
-            print(f"hugtot simulate {traj.z0:g} m -> {traj.z5:g} m ({args.method} plan, {args.actuators} actuators)")
+            how = f"online controller, assist {args.assist}" if online else "SMC"
+            print(f"hugtot simulate {traj.z0:g} m -> {traj.z5:g} m ({args.method} plan, {args.actuators} actuators, "
+                  f"{how})")
             for k, val in result.items():
                 shown = "n/a" if val is None else f"{val:.6g}"
-                print(f"  {k:<20} {shown:>14} {SIM_UNITS[k]}")
+                print(f"  {k:<24} {shown:>14} {SIM_UNITS[k]}")
     if args.out:
-        _write_csv(args.out, ",".join(h for _, h in SIM_COLUMNS), [getattr(res, c) for c, _ in SIM_COLUMNS])
+        # the online controller has no sliding variable; it has a mode and a disturbance estimate instead
+        cols = [c for c in SIM_COLUMNS if not (online and c[0] == "s")]
+        data = [getattr(res, c) for c, _ in cols]
+        if online:
+            from .controller import MODES
+
+            code = {name: k for k, name in MODES.items()}
+            cols += [("mode", "mode_" + "_".join(f"{k}{MODES[k]}" for k in sorted(MODES))), ("d_hat", "d_hat_N")]
+            data += [[code[m] for m in res.mode], res.d_hat]
+        _write_csv(args.out, ",".join(h for _, h in cols), data)
     if args.plot:
         from . import figures
 
@@ -458,7 +475,8 @@ def build_parser() -> argparse.ArgumentParser:
     _add_vehicle_options(p)
     p.set_defaults(func=cmd_plan)
 
-    p = sub.add_parser("simulate", help="track the plan with the sliding mode controller in closed loop")
+    p = sub.add_parser("simulate", help="the move in closed loop: the paper's SMC tracking the plan (ideal actuators), "
+                                        "or the online controller against a true plant (limited actuators)")
     _add_move_options(p)
     p.add_argument("--method", choices=("exact", "paper"), default="exact", help="which plan to track")
     p.add_argument("--disturbance", metavar="EXPR", help="disturbance force in N as an expression of t in s, "
@@ -474,6 +492,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--dt", type=_finite, default=0.01,
                    help="integration step, s (default 0.01; at most 1,000,000 steps, and within RK4's stability "
                         "limit for the gains)")
+    p.add_argument("--controller", choices=("smc", "online"),
+                   help="the paper's SMC tracking the plan, or hugtot's online controller replanning every step "
+                        "(default: online with limited actuators, smc with ideal ones)")
+    p.add_argument("--assist", choices=("none", "thruster"), default="none",
+                   help="online controller: the thruster only brakes and holds at the end (none, default), or "
+                        "also takes the disturbance against the move (thruster)")
+    for name, (desc, _) in PARAMETERS.items():
+        p.add_argument("--plant-" + name.replace("_", "-"), dest="plant_" + name, type=_finite, metavar="X",
+                       help=f"the true plant's {desc} (default: the nominal vehicle's)")
     p.add_argument("--replan-every", type=_finite, metavar="T",
                    help="replan from the measured state every T s (T >= dt)")
     p.add_argument("--replan-policy", choices=("no_later", "always"), default="no_later",

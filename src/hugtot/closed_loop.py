@@ -34,7 +34,8 @@ DEFAULT_DT = 0.01  # s
 RK4_STABLE = 2.78  # classical RK4 is stable for h * rate <= 2.785 (real negative eigenvalue)
 
 METRIC_KEYS = ("max_abs_ez", "max_abs_ew", "max_abs_ea", "buoyancy_hold_min", "buoyancy_hold_max",
-               "thrust_after_min", "thrust_after_max", "final_z", "settle_time", "thruster_impulse")
+               "thrust_after_min", "thrust_after_max", "final_z", "settle_time", "thruster_impulse", "overshoot",
+               "cruise_thruster_impulse")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -82,6 +83,8 @@ class SimResult:
     s: np.ndarray
     metrics: dict
     limits: dict
+    mode: np.ndarray | None = None  # the online controller's mode at each step point (MODES), else None
+    d_hat: np.ndarray | None = None  # the online controller's disturbance estimate, N, else None
 
     @property
     def e_z(self):
@@ -125,11 +128,27 @@ class _Progress:
             sys.stderr.flush()
 
 
+CONTROLLERS = ("smc", "online")
+
+
 def simulate(vehicle: Vehicle, trajectory: Trajectory, gains: Gains = PAPER_GAINS, disturbance=None,
              actuators: str = "ideal", t_end: float | None = None, dt: float = DEFAULT_DT, plant: Vehicle | None = None,
              progress: bool | None = None, align_steps: bool = True,
-             replan_every: float | None = None, replan_policy: str = "no_later") -> SimResult:
-    """Track ``trajectory`` with the SMC on the plant (default: the planning ``vehicle``).
+             replan_every: float | None = None, replan_policy: str = "no_later", assist: str = "none",
+             controller: str | None = None, backend: str | None = None, start=None) -> SimResult:
+    """Move from trajectory.z0 to trajectory.z5 on the plant (default: the planning ``vehicle``) in closed loop.
+
+    controller: "smc" (the paper's: track ``trajectory`` with the sliding mode law) or "online" (hugtot's
+    online controller, hugtot.Controller, which replans from the measured state every step; the trajectory is
+    then the reference drawn beside it). The default is "online" with limited actuators and "smc" with ideal
+    ones (the paper's figures). With the online controller the plant is stepped as firmware would see it:
+    commands read once per step, the engine moving toward its command at most the plant's c_up, c_down and
+    saturating at its f_max, its force linear over the step, the thruster holding its command (saturated at
+    the plant's |f_min|); the controller is told the measured depth, velocity and the engine's force.
+    assist: "none" or "thruster" (online controller only). backend: the online controller's ("numpy" or
+    "c"; default the trajectory's). start: the plant's state at t = 0 for the online controller, (z m,
+    w m/s, f_b N), any state, one the target cannot be reached from without overshoot included (default: the
+    trajectory's start, rest at its z0 or the state it was replanned from).
 
     disturbance: None, a callable of t (s) returning N, or an expression string of t; a value that is not a
     finite real force at some time of the run raises ParameterError naming the disturbance and the time.
@@ -156,9 +175,26 @@ def simulate(vehicle: Vehicle, trajectory: Trajectory, gains: Gains = PAPER_GAIN
     plant = vehicle if plant is None else plant
     if not isinstance(plant, Vehicle):
         raise ParameterError("plant", "a hugtot.Vehicle", plant)
+    controller = ("online" if actuators == "limited" else "smc") if controller is None else controller
+    if controller not in CONTROLLERS:
+        raise ParameterError("controller", "one of " + ", ".join(repr(c) for c in CONTROLLERS), controller)
+    if controller == "smc" and assist != "none":
+        raise ParameterError("assist", "'none' with the SMC (assist is the online controller's)", assist)
     dt, t_end = _check_steps(dt, t_end, trajectory.t5)
-    _check_stable_step(dt, vehicle, gains)
     dist = as_function(disturbance)
+    if controller == "online":
+        if actuators != "limited":
+            raise ParameterError("actuators", "'limited' with the online controller (it is built for real "
+                                              "actuators; ideal ones are the paper's SMC case)", actuators)
+        if replan_every is not None:
+            raise ParameterError("replan_every", "None with the online controller (it replans every step)",
+                                 replan_every)
+        start = _check_start(trajectory, start)
+        return _simulate_online(vehicle, trajectory, gains, dist, disturbance, t_end, dt, plant, assist,
+                                backend or trajectory.backend, progress, start)
+    if start is not None:
+        raise ParameterError("start", "None with the SMC (it tracks the trajectory from its start)", start)
+    _check_stable_step(dt, vehicle, gains)
 
     if replan_every is not None:
         replan_every = check_number("replan_every", replan_every, +1, "s")
@@ -276,6 +312,78 @@ def simulate(vehicle: Vehicle, trajectory: Trajectory, gains: Gains = PAPER_GAIN
     return res
 
 
+def _check_start(trajectory: Trajectory, start) -> tuple[float, float, float]:
+    if start is None:
+        return tuple(trajectory.start) if trajectory.start is not None else (trajectory.z0, 0.0, 0.0)
+    if not isinstance(start, (tuple, list)) or len(start) != 3:
+        raise ParameterError("start", "(z in m, w in m/s, f_b in N)", start)
+    return (check_number("start.z", start[0], 0, "m"), check_number("start.w", start[1], 0, "m/s"),
+            check_number("start.f_b", start[2], 0, "N"))
+
+
+def _simulate_online(vehicle, trajectory, gains, dist, disturbance, t_end, dt, plant, assist, backend, progress,
+                     start):
+    """The online controller against the plant, step by step (the plant of tests/c/closed_loop.c)."""
+    from .controller import MODES, Controller
+
+    ctl = Controller(vehicle, trajectory.z5, gains, assist, backend=backend)
+    a_p, b_p = plant.a, plant.b
+    fmax, fthr, cup, cdn = plant.f_max, abs(plant.f_min), plant.c_up, plant.c_down
+    n = math.ceil(t_end / dt - 1e-9)
+    t_grid = np.arange(n + 1) * dt
+    ref = np.array(trajectory.sample(t_grid))
+    rows = []
+    modes, d_hats = [], []
+    lim = {"buoyancy_saturated_s": 0.0, "buoyancy_slew_s": 0.0, "thrust_saturated_s": 0.0}
+    z, w, fb = start
+    if abs(fb) > plant.f_max:
+        raise ParameterError("start.f_b", f"within the plant's +-f_max = {plant.f_max:g} N", fb)
+    bar = _Progress(progress)
+
+    def accel(tt, ww, f):
+        return (f + float(dist(tt)) - b_p * abs(ww) * ww) / a_p
+
+    for k in range(n + 1):
+        t = float(t_grid[k])
+        fb_c, ft_c = ctl.step(t, z, w, fb)
+        ft = min(max(ft_c, -fthr), fthr)
+        d0 = float(dist(t))
+        rows.append((t, z, w, (fb + ft + d0 - b_p * abs(w) * w) / a_p, ref[0][k], ref[1][k], ref[2][k], fb_c, ft_c,
+                     fb, ft, d0, math.nan))
+        st = ctl.state
+        modes.append(st["mode"])
+        d_hats.append(st["d_hat"])
+        if k == n:
+            break
+        h = dt
+        step = min(max(fb_c - fb, -cdn * h), cup * h)
+        fb1 = min(max(fb + step, -fmax), fmax)
+        lim["thrust_saturated_s"] += h * (ft != ft_c)
+        lim["buoyancy_slew_s"] += h * (step != fb_c - fb)
+        lim["buoyancy_saturated_s"] += h * (fb1 != fb + step)
+        fm = 0.5 * (fb + fb1)
+        # classical RK4, the engine's force linear over the step, the thrust held
+        k1z, k1w = w, accel(t, w, fb + ft)
+        k2z = w + 0.5 * h * k1w
+        k2w = accel(t + 0.5 * h, k2z, fm + ft)
+        k3z = w + 0.5 * h * k2w
+        k3w = accel(t + 0.5 * h, k3z, fm + ft)
+        k4z = w + h * k3w
+        k4w = accel(t + h, k4z, fb1 + ft)
+        z += h / 6.0 * (k1z + 2.0 * k2z + 2.0 * k3z + k4z)
+        w += h / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w)
+        fb = fb1
+        if not (math.isfinite(z) and math.isfinite(w)) or 2.0 * b_p * abs(w) * h / a_p > RK4_STABLE:
+            _diverged(t, h, disturbance, d0)
+        if k % 500 == 0:
+            bar.update(t / t_end)
+    bar.done()
+    cols = np.array(rows).T
+    res = SimResult(*cols, {}, lim, mode=np.array([MODES[int(m)] for m in modes]), d_hat=np.array(d_hats))
+    res.metrics = metrics(res, trajectory)
+    return res
+
+
 def _check_steps(dt, t_end, t5: float) -> tuple[float, float]:
     """dt and t_end (default t5 + max(10 s, 20 %)) checked: positive, finite, at most MAX_STEPS steps."""
     dt = check_number("dt", dt, +1, "s")
@@ -315,11 +423,15 @@ def metrics(r: SimResult, traj: Trajectory) -> dict:
     """The run's figures of merit (SI units); None where a window is empty."""
     hold = (r.t >= traj.t1) & (r.t <= traj.t3)
     after = r.t >= traj.t5
-    off = np.abs(r.z - traj.z5) >= 0.01
+    off = np.abs(r.z - traj.z5) > 0.01  # settled: within 1 cm from then on
     settle = float(r.t[np.nonzero(off)[0][-1] + 1]) if off.any() and np.nonzero(off)[0][-1] + 1 < r.t.size else (
         0.0 if not off.any() else None)
     ft = np.abs(r.f_thrust)
     impulse = float(np.sum(0.5 * (ft[1:] + ft[:-1]) * np.diff(r.t)))
+    # the thrust of each step (held over it with limited actuators) while farther than the cruise zone
+    s = 1.0 if traj.z5 >= traj.z0 else -1.0
+    far = np.abs(r.z[:-1] - traj.z5) > max(1.0, 0.05 * abs(traj.z5 - traj.z0))
+    cruise = float(np.sum(ft[:-1][far] * np.diff(r.t)[far]))
     pick = lambda arr, mask, fn: float(fn(arr[mask])) if mask.any() else None  # noqa: E731
     return {
         "max_abs_ez": float(np.max(np.abs(r.z - r.z_d))),
@@ -332,4 +444,6 @@ def metrics(r: SimResult, traj: Trajectory) -> dict:
         "final_z": float(r.z[-1]),
         "settle_time": settle,
         "thruster_impulse": impulse,
+        "overshoot": max(0.0, float(np.max(s * (r.z - traj.z5)))),
+        "cruise_thruster_impulse": cruise,
     }

@@ -135,7 +135,7 @@ def _tracking_panels(axs, res, traj):
     for ax, y, yd, lab in ((axs[0], res.z, res.z_d, "depth z (m), down"),
                            (axs[1], res.w, res.w_d, "heave velocity w (m/s)")):
         ax.plot(res.t, yd, label="time-optimal plan", **PLANNED)
-        ax.plot(res.t, y, label="vehicle (SMC)", **VEHICLE)
+        ax.plot(res.t, y, label="vehicle (online controller)" if res.mode is not None else "vehicle (SMC)", **VEHICLE)
         ax.set_ylabel(lab)
     axs[0].invert_yaxis()
     axs[0].legend(loc="best", fontsize=8)
@@ -161,6 +161,12 @@ def _disturbance_panel(ax, res):
 
 
 def _sliding_panel(ax, res, phi):
+    if res.mode is not None:  # the online controller has no sliding variable: its disturbance estimate instead
+        ax.plot(res.t, res.d, color="C4", lw=0.9, label="disturbance d")
+        ax.plot(res.t, res.d_hat, color="C5", lw=0.9, label="estimate d_hat (current, swell and model error)")
+        ax.set_ylabel("force (N)")
+        ax.legend(loc="best", fontsize=7)
+        return
     ax.plot(res.t, res.s, color="C5", lw=0.9, label="s = (w - w_d) + lambda (z - z_d)")
     if phi is not None:
         for sign in (1, -1):
@@ -316,6 +322,53 @@ def exact_vs_paper(vehicle, z_from, z_to, path):
     return _save(fig, path)
 
 
+def limited_figure(path, vehicle=None, z_from=0.0, z_to=40.0, disturbance="0.2*sin(2*t/pi)") -> pathlib.Path:
+    """The paper's SMC and the online controller with limited actuators, side by side: the same move, swell and
+    engine (rate and force limits drawn); the SMC asks for what the engine cannot give and overshoots."""
+    from .closed_loop import simulate
+    from .planner import plan
+    from .vehicle import PAPER_VEHICLE
+
+    plt = _plt()
+    v = vehicle or PAPER_VEHICLE
+    traj = plan(v, z_from, z_to)
+    runs = {"paper's SMC": simulate(v, traj, disturbance=disturbance, actuators="limited", controller="smc"),
+            "online controller": simulate(v, traj, disturbance=disturbance, actuators="limited")}
+    t_end = min(r.t[-1] for r in runs.values())
+    fig, axs = plt.subplots(4, 1, figsize=(7.5, 10.5), sharex=True)
+    styles = {"paper's SMC": {"color": "C1", "lw": 1.1}, "online controller": {"color": "C0", "lw": 1.1}}
+    axs[0].plot(runs["online controller"].t, runs["online controller"].z_d, label="time-optimal plan", **PLANNED)
+    for name, r in runs.items():
+        k = r.t <= t_end
+        m = r.metrics
+        settle = "never within 1 cm" if m["settle_time"] is None else f"settles at {m['settle_time']:.1f} s"
+        axs[0].plot(r.t[k], r.z[k], label=f"{name}: overshoot {m['overshoot'] * 100:.1f} cm, {settle}", **styles[name])
+        axs[1].plot(r.t[k], r.z[k] - traj.z5, **styles[name])
+        axs[2].plot(r.t[k], r.f_buoyancy_cmd[k], ls=":", color=styles[name]["color"], lw=0.9,
+                    label=f"{name}, commanded")
+        axs[2].plot(r.t[k], r.f_buoyancy[k], label=f"{name}, applied", **styles[name])
+        axs[3].plot(r.t[k], r.f_thrust[k], label=name, **styles[name])
+    axs[0].invert_yaxis()
+    axs[0].set_ylabel("depth z (m), down")
+    axs[0].legend(loc="best", fontsize=7)
+    axs[1].axhspan(-0.01, 0.01, color="0.85", label="settled: within 1 cm")
+    axs[1].set_ylim(-0.6, 0.6)
+    axs[1].set_ylabel(f"z - {traj.z5:g} m (m)")
+    axs[1].legend(loc="lower right", fontsize=7)
+    for sign in (1, -1):
+        axs[2].axhline(sign * v.f_max, label="engine limit +-f_max" if sign > 0 else None, **{**LIMIT, "color": "C3"})
+        axs[3].axhline(sign * v.f_min, label="thruster limit +-|f_min|" if sign > 0 else None,
+                       **{**LIMIT, "color": "C3"})
+    axs[2].set_ylabel("buoyancy force (N)")
+    axs[2].legend(loc="lower center", fontsize=7)
+    axs[2].text(0.01, 0.92, f"engine rate limits c_up = {v.c_up:g} N/s, c_down = {v.c_down:g} N/s",
+                transform=axs[2].transAxes, fontsize=7)
+    axs[3].set_ylabel("thruster force (N)")
+    axs[3].legend(loc="best", fontsize=7)
+    return _finish(fig, axs, traj, f"limited actuators, d = {disturbance} N: the paper's SMC beside the online "
+                                   f"controller", path)
+
+
 def paper_figures(out_dir, vehicle=None, z_from=0.0, z_to=40.0):
     """Figures 2, 5-7, 8-10 of the paper and the exact-vs-paper comparison; returns the paths."""
     from .closed_loop import PAPER_GAINS, simulate
@@ -332,4 +385,5 @@ def paper_figures(out_dir, vehicle=None, z_from=0.0, z_to=40.0):
     paths += tracking_figures(r2, traj, out, "disturbed_", (8, 9, 10), "with d = 0.2 sin(2t/pi) N",
                               phi=PAPER_GAINS.phi)
     paths.append(exact_vs_paper(v, z_from, z_to, out / "fig_exact_vs_paper.png"))
+    paths.append(limited_figure(out / "fig_limited_smc_vs_online.png", v, z_from, z_to))
     return paths

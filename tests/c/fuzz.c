@@ -79,6 +79,43 @@ static void sample_all(const hugtot_vehicle *v, const hugtot_trajectory *p, cons
     }
 }
 
+/* The online controller: an init that fails leaves the struct as it was; a step either succeeds with finite
+ * commands inside the nominal limits or returns a code, NaN commands and the struct as it was; a struct
+ * overwritten with garbage is refused or stepped safely. */
+static void control(const hugtot_vehicle *v, const hugtot_smc_gains *gains, const double *in, int assist, int line)
+{
+    hugtot_controller c, before;
+    hugtot_state m;
+    double fb, ft, t = in[10];
+    int code, k;
+    memset(&c, 0xa5, sizeof c);
+    memcpy(&before, &c, sizeof c); /* memcpy, not assignment: the padding counts in memcmp */
+    code = hugtot_controller_init(&c, v, gains, in[7], assist);
+    if (code != 0) {
+        if (memcmp(&c, &before, sizeof c) != 0) violation("controller_init: error that changes the struct", line);
+        /* a struct init never made: garbage fields from the case */
+        memcpy(&c, in + 15, sizeof c < 13 * sizeof in[0] ? sizeof c : 13 * sizeof in[0]);
+    }
+    m.w_dot = NAN;
+    m.f_thrust = NAN;
+    for (k = 0; k < 6; ++k) {
+        m.z = k % 2 ? in[6] : in[7] + 0.5 * k;
+        m.w = k % 3 ? in[8] : -in[8];
+        m.f_buoyancy = k < 3 ? in[9] : 0.0;
+        memcpy(&before, &c, sizeof c);
+        code = hugtot_controller_step(&c, t, &m, &fb, &ft);
+        if (code == 0) {
+            if (!(isfinite(fb) && isfinite(ft))) violation("controller_step: success with a non-finite command", line);
+            if (!(fabs(fb) <= v->f_max && fabs(ft) <= -v->f_min))
+                violation("controller_step: a command beyond the nominal limits", line);
+        } else {
+            if (!(isnan(fb) && isnan(ft))) violation("controller_step: error with a number", line);
+            if (memcmp(&c, &before, sizeof c) != 0) violation("controller_step: error that changes the struct", line);
+        }
+        t += k == 3 ? -1.0 : (k == 4 ? in[11] : 0.01);
+    }
+}
+
 int main(void)
 {
     double in[30];
@@ -148,6 +185,7 @@ int main(void)
         else if (hugtot_sample(&v, &g, t, &s) == 0) violation("sample: success on a plan that fails its check", line);
         (void)hugtot_sample_from(&v, &now, &g, t, &s);
         (void)hugtot_strerror(regime * 7 - direction);
+        control(&v, &gains, in, direction, line);
         printf("%d %d %d %d %d %d\n", line, cplan, code, cf, cp, cs);
     }
 done:

@@ -1,0 +1,300 @@
+"""The online depth controller: buoyancy first, replanned from the measured state at every step.
+
+Every step it plans the exact time-optimal policy from where the vehicle is (its depth, velocity and the
+engine's present force) with the nominal model and the limits it has seen the engine reach, less a
+margin for the disturbance it has seen, and commands the first instant of that plan: the ramp up, the
+hold or the ramp down. A model error or a current makes the vehicle drift off each plan a little, and the
+next plan starts from where it drifted to. Near the end it brakes with the thruster at the constant force
+that stops at the target (recomputed every step: block stop_force), keeping a reserve of the thrust for
+what the model misses, then holds the target with the thruster (block hold_thrust) while the engine takes
+over the disturbance. The lumped disturbance (current, swell, model error) is estimated from the motion
+(block observer_step); the engine's real rates and largest force are learnt from how it follows its
+commands. The commands never leave the nominal limits. docs/controller.md gives the reasoning.
+"""
+
+#: the disturbance estimate's time constant (s): long against the swell's noise, short against a dive; with
+#: the thruster assisting, short, since the thruster takes what the estimate sees at once
+TAU_D = 5.0
+TAU_D_ASSIST = 1.0
+#: braking and holding the target, shorter still: the thruster answers at once; a swell of period 10 s must
+#: be seen with little lag for the hold to stay within 1 cm, and under the brake's deceleration a mass error
+#: shows as a force (a 20 % heavier vehicle at 0.5 m/s^2: 0.1 a) that the brake must see before it ends
+TAU_D_HOLD = 0.5
+#: the margin the plans keep is the largest |d_hat| of the last this many seconds (decaying)
+MARGIN_MEMORY = 60.0
+#: the margin is at most this fraction of the engine's force (a larger estimate is model error, not a current)
+MARGIN_CAP = 0.3
+#: the plans brake with (1 - BRAKE_RESERVE) of the thrust, and the brake starts when the thrust that stops at
+#: the target reaches that much: the rest is the reserve for what the model misses (a 20 % heavier vehicle
+#: needs 20 % more force to stop in the same distance)
+BRAKE_RESERVE = 0.3
+#: and gives way to a new plan when that thrust falls below BRAKE_EXIT of where it started (hysteresis)
+BRAKE_EXIT = 0.5
+#: a brake that has slowed far more than the target needs gives way to a new plan only this far (m) from the
+#: target or farther: five settle bands; nearer, it ends stopped at the target and the hold takes over
+REPLAN_MIN = 0.05
+#: the hold gives way to a new plan beyond max(HOLD_ZONE, HOLD_ZONE_FRACTION of the move) from the target
+HOLD_ZONE = 1.0
+HOLD_ZONE_FRACTION = 0.05
+#: an excursion away from the target beyond this (m) is stopped with all the thrust (half the settle band's
+#: 1 cm would chatter with the hold; the overshoot bar is 2 cm)
+EXCURSION = 0.01
+#: moving away from the target faster than this fraction of the hold speed sqrt(f_max/b) is braked with
+#: the thruster even while the engine pushes back: ten times the drift a current of 10 % of f_max gives a
+#: paper-like vehicle before its engine has grown past it
+AWAY_SPEED = 0.1
+#: the engine is neutral (with the disturbance estimate) within this fraction of f_max
+NEUTRAL = 0.01
+#: an engine that lags its command by more than this fraction of f_max has met a limit
+LAG_TOL = 1e-9
+#: steps saturate here (only 0, 1 and "more" matter)
+STEP_COUNT_MAX = 1000000
+
+
+def controller_init(v: Vehicle, g: Gains, z_target: float, assist: int) -> tuple[int, Controller]:
+    """A controller for the nominal vehicle v toward z_target (m), or the code of the first bad input."""
+    code = validate_vehicle(v)
+    if code == 0 and not valid_gains(g):
+        code = E.GAINS
+    if code == 0 and not in_depth_range(z_target):
+        code = E.TARGET
+    if code == 0 and not (assist == Assist.NONE or assist == Assist.THRUSTER):
+        code = E.ASSIST
+    if code != 0:
+        return code, blank_controller()
+    return 0, Controller(v.a, v.b, v.f_max, v.f_min, v.c_up, v.c_down, g.lam, g.phi, g.D, g.eta, z_target, assist,
+                         Mode.CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v.f_max, v.c_up, v.c_down, 0.0)
+
+
+def blank_controller() -> Controller:
+    return Controller(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, Assist.NONE, Mode.CRUISE, 0, 0.0, 0.0,
+                      0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+def nominal(c: Controller) -> Vehicle:
+    return Vehicle(c.a, c.b, c.f_max, c.f_min, c.c_up, c.c_down)
+
+
+def valid_controller(c: Controller) -> bool:
+    """The configuration is one controller_init can have made and the state is finite and in its range
+    (a struct overwritten by firmware is refused, not run)."""
+    v = nominal(c)
+    g = Gains(c.lam, c.phi, c.D, c.eta)
+    if validate_vehicle(v) != 0 or not valid_gains(g) or not in_depth_range(c.z_target):
+        return False
+    if not ((c.assist == Assist.NONE or c.assist == Assist.THRUSTER) and (c.mode == Mode.CRUISE or c.mode == Mode.BRAKE
+                                                                          or c.mode == Mode.HOLD)):
+        return False
+    if not (c.steps >= 0 and c.steps <= STEP_COUNT_MAX):
+        return False
+    if not (math.isfinite(c.z_start) and math.isfinite(c.t_prev) and math.isfinite(c.w_prev)
+            and math.isfinite(c.fb_prev) and math.isfinite(c.fb_cmd) and math.isfinite(c.ft_cmd)
+            and math.isfinite(c.d_hat) and math.isfinite(c.d_seen) and math.isfinite(c.rate_seen)):
+        return False
+    return (c.f_max_eff > 0.0 and c.f_max_eff <= c.f_max and c.c_up_eff > 0.0 and c.c_up_eff <= c.c_up
+            and c.c_down_eff > 0.0 and c.c_down_eff <= c.c_down)
+
+
+def controller_step(c: Controller, t: float, z: float, w: float, fb: float) -> tuple[int, Controller, float, float]:
+    """One step at time t (s) from the measured depth z (m), velocity w (m/s) and engine force fb (N):
+    (0, the new state, buoyancy command N, thrust command N), or (code, c unchanged, NaN, NaN)."""
+    if not valid_controller(c):
+        return E.CONTROLLER, c, math.nan, math.nan
+    if not (math.isfinite(z) and in_depth_range(z) and math.isfinite(w) and math.isfinite(fb)):
+        return E.MEASURED, c, math.nan, math.nan
+    if not (math.isfinite(t) and (c.steps == 0 or t > c.t_prev)):
+        return E.STEP_TIME, c, math.nan, math.nan
+    n = learn(c, t, w, fb)
+    if c.steps == 0:
+        n.z_start = z
+    dt = t - c.t_prev if c.steps > 0 else 0.0
+    fb_cmd, ft_cmd, mode = command(n, dt, z, w, fb)
+    n.mode = mode
+    # the commands stay inside the nominal limits: the engine moving at most c_up, c_down over a step as long
+    # as the last one from where it is, and within +-f_max whatever it is measured at (a force measured beyond
+    # f_max is brought back at once: the force limit wins over the rate); the thruster within |f_min|
+    fb_cmd = min(max(min(max(fb_cmd, fb - n.c_down * dt), fb + n.c_up * dt), -n.f_max), n.f_max)
+    ft_cmd = min(max(ft_cmd, n.f_min), -n.f_min)
+    n.steps = c.steps + 1 if c.steps < STEP_COUNT_MAX else STEP_COUNT_MAX
+    n.t_prev = t
+    n.w_prev = w
+    n.fb_prev = fb
+    n.fb_cmd = fb_cmd
+    n.ft_cmd = ft_cmd
+    return 0, n, fb_cmd, ft_cmd
+
+
+def learn(c: Controller, t: float, w: float, fb: float) -> Controller:
+    """What the last step taught: the lumped disturbance (block observer_step) and the engine's limits (an
+    engine short of its command moved at its rate, or stood at its largest force)."""
+    n = c
+    if c.steps == 0:
+        return n
+    dt = t - c.t_prev
+    thrusting = c.mode == Mode.HOLD or c.mode == Mode.BRAKE
+    tau = TAU_D_HOLD if thrusting else (TAU_D_ASSIST if c.assist == Assist.THRUSTER else TAU_D)
+    _, d_hat = B.observer_step(c.a, c.b, dt, tau, c.w_prev, w, c.fb_prev, fb, c.ft_cmd, c.d_hat)
+    if math.isfinite(d_hat):
+        n.d_hat = d_hat
+        n.d_seen = max(abs(d_hat), c.d_seen * math.exp(-dt / MARGIN_MEMORY))
+    # an engine short of its command moved at its rate, unless it met its largest force during the step: a
+    # step's move is taken as the rate only once the engine is seen still moving the same way in the next
+    # step (it did not stop at a limit), and an engine that stands short of its command stands at its limit
+    moved = fb - c.fb_prev
+    lag = c.fb_cmd - fb
+    n.rate_seen = 0.0
+    if lag > LAG_TOL * c.f_max:
+        if moved > 1e-6 * c.c_up_eff * dt:
+            if c.rate_seen > 0.0:
+                n.c_up_eff = max(min(c.c_up_eff, max(c.rate_seen, moved / dt)), 1e-3 * c.c_up)
+            n.rate_seen = moved / dt
+        elif fb > 0.0 and moved <= 0.0:
+            n.f_max_eff = max(min(c.f_max_eff, fb), 1e-3 * c.f_max)
+    elif lag < -LAG_TOL * c.f_max:
+        if -moved > 1e-6 * c.c_down_eff * dt:
+            if c.rate_seen < 0.0:
+                n.c_down_eff = max(min(c.c_down_eff, max(-c.rate_seen, -moved / dt)), 1e-3 * c.c_down)
+            n.rate_seen = moved / dt
+        elif fb < 0.0 and moved >= 0.0:
+            n.f_max_eff = max(min(c.f_max_eff, -fb), 1e-3 * c.f_max)
+    # one pump moves both ways: a rate found short of the nominal is expected short the other way too, until
+    # that way is seen (a plan that reverses on the nominal rate of a slow engine overshoots)
+    k = min(n.c_up_eff / c.c_up, n.c_down_eff / c.c_down)
+    n.c_up_eff = min(n.c_up_eff, max(k, 1e-3) * c.c_up)
+    n.c_down_eff = min(n.c_down_eff, max(k, 1e-3) * c.c_down)
+    return n
+
+
+def hold_zone(c: Controller) -> float:
+    return max(HOLD_ZONE, HOLD_ZONE_FRACTION * abs(c.z_target - c.z_start))
+
+
+def command(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[float, float, int]:
+    """(buoyancy command, thrust command, mode) for this step, from the mode the last step left."""
+    mode = c.mode
+    if mode == Mode.HOLD and abs(z - c.z_target) > hold_zone(c):
+        mode = Mode.CRUISE  # pushed far off: plan again
+    if mode == Mode.CRUISE:
+        fb_cmd, ft_cmd, braking = cruise(c, dt, z, w, fb)
+        if braking:
+            ft_brake, stopping = brake_thrust(c, z, w, fb)
+            if not stopping:
+                mode = Mode.HOLD
+            elif abs(ft_brake) >= (1.0 - BRAKE_RESERVE) * abs(c.f_min):
+                mode = Mode.BRAKE
+        if mode == Mode.CRUISE:
+            return fb_cmd, ft_cmd, mode
+    if mode == Mode.BRAKE:
+        ft_brake, stopping = brake_thrust(c, z, w, fb)
+        s = 1.0 if c.z_target > z else -1.0
+        if (stopping and abs(ft_brake) < BRAKE_EXIT * (1.0 - BRAKE_RESERVE) * abs(c.f_min)
+                and s * (fb + c.d_hat) <= NEUTRAL * c.f_max and abs(z - c.z_target) > REPLAN_MIN):
+            # the engine is neutral and the vehicle has slowed far more than the target needs (drag, an early
+            # brake) while still off: plan again (not before the engine is neutral: raising it again would
+            # chatter; not at the target: the brake ends there, stopped, and the hold takes over)
+            fb_cmd, ft_cmd, braking = cruise(c, dt, z, w, fb)
+            if not braking:
+                return fb_cmd, ft_cmd, Mode.CRUISE
+        if stopping:
+            return -c.d_hat, ft_brake, mode
+        mode = Mode.HOLD
+    e = z - c.z_target
+    _, run_on = B.brake_stop(c.a, c.b, c.f_min, abs(w))
+    if w != 0.0 and e * w >= 0.0 and abs(e) + run_on > EXCURSION:
+        # moving away from the target and bound to end farther than the excursion allowed even under all the
+        # thrust (run_on: block brake_stop): stop it with all the thrust (the hold's gentler law would let it
+        # run on), then hold
+        return -c.d_hat, c.f_min if w > 0.0 else -c.f_min, mode
+    ft_hold = B.hold_thrust(c.a, c.b, hold_rate(c, z, w), z, w, c.z_target, fb, c.d_hat)
+    return -c.d_hat, ft_hold, mode
+
+
+def hold_rate(c: Controller, z: float, w: float) -> float:
+    """The hold's rate: the gains' lambda, or less where the thrust that lambda asks for (a lambda^2 |e| for
+    the error, 2 a lambda |w| for the speed) would exceed what the thruster has beyond its reserve: a weak
+    thruster holds with a slower, unsaturated loop instead of a bang-bang limit cycle."""
+    f_hold = (1.0 - BRAKE_RESERVE) * abs(c.f_min)
+    e = max(abs(z - c.z_target), 1e-6)
+    return min(min(c.lam, math.sqrt(f_hold / (c.a * e))), f_hold / (2.0 * c.a * max(abs(w), 1e-9)))
+
+
+def brake_thrust(c: Controller, z: float, w: float, fb: float) -> tuple[float, bool]:
+    """The thrust that stops the vehicle at the target under a constant total force (block stop_force), the
+    engine's force and the disturbance estimate counted; (0, False) when it is not moving toward the target."""
+    s = 1.0 if c.z_target > z else -1.0
+    dist = s * (c.z_target - z)
+    ws = s * w
+    if not (ws > 0.0):
+        return 0.0, False
+    if not (dist > 0.0):
+        return -s * abs(c.f_min), True  # at or past the target and still moving on: all the thrust
+    F = B.stop_force(c.a, c.b, ws, dist)
+    return -s * F - fb - c.d_hat, True
+
+
+def cruise(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[float, float, bool]:
+    """The first instant of the plan from the measured state: (buoyancy command, thrust, whether the plan
+    has reached its brake or cannot stop in time).
+
+    The plan is made in the net force, the engine's plus the disturbance estimate's: the engine's limits
+    f_max and f_min shift by the estimate (a current against the move leaves f_max - d of it), the engine is
+    commanded the planned net force less the estimate. With the thruster assisting, the thruster takes the
+    estimate against the move instead, and the plan has the engine's own limits."""
+    s = 1.0 if c.z_target > z else -1.0
+    assist = c.assist == Assist.THRUSTER
+    cap = MARGIN_CAP * c.f_max_eff
+    d = min(max(c.d_hat, -cap), cap)
+    ft = 0.0
+    d_plan = d
+    if assist and s * d < 0.0:
+        # the thruster takes the part of the estimate against the move (what helps it, drag the model
+        # overstates among it, is left to help)
+        ft = min(max(-d, c.f_min), -c.f_min)
+        d_plan = d + ft
+    ds = s * d_plan  # the estimate along the move
+    # the brake keeps its reserve, and the largest disturbance seen lately against it (it may turn by then).
+    # The engine's rates are the world's (f_b rising, falling); the planner's ascent is the mirror image of a
+    # descent, whose force toward the target rises as f_b falls: its rates swap
+    f_brake = (1.0 - BRAKE_RESERVE) * c.f_min
+    rise = c.c_up_eff if s > 0.0 else c.c_down_eff
+    fall = c.c_down_eff if s > 0.0 else c.c_up_eff
+    mv = Vehicle(c.a, c.b, c.f_max_eff + ds, f_brake + min(c.d_seen, 0.5 * abs(f_brake)), rise, fall)
+    if validate_vehicle(mv) != 0:  # the shifted limits would leave the tested range: the nominal ones
+        mv = Vehicle(c.a, c.b, c.f_max, c.f_min, c.c_up if s > 0.0 else c.c_down, c.c_down if s > 0.0 else c.c_up)
+    ws = max(s * w, 0.0)
+    Fs = min(max(s * fb + ds, 0.0), mv.f_max)
+    away = s * fb < 0.0 and s * (fb + c.d_hat) < 0.0  # the engine pushes away, beyond cancelling the estimate
+    if s * w < 0.0 and (away or s * w < -AWAY_SPEED * math.sqrt(c.f_max / c.b)):
+        # moving away from the target with the engine not pushing back yet, or fast: the planner starts from
+        # rest, so the motion is braked with all the thrust while the engine's plan turns (a slow drift away
+        # with the engine already pushing back, as a current against the move gives before the engine has
+        # grown past it, is left to the engine: buoyancy first)
+        ft = -s * c.f_min
+    elif away:
+        # at rest or moving on with the engine still pushing away (a move reversed): the thruster cancels that
+        # push until the engine's plan has turned it, so that the vehicle does not creep away from the target
+        ft = s * min(-s * (fb + c.d_hat), -c.f_min)
+    now = State(z, s * ws, 0.0, s * Fs, 0.0)
+    code, p = plan_from(mv, now, c.z_target)
+    if code == E.OVERSHOOT:
+        # too close to stop on the buoyancy alone: ramp down now; the thruster brakes at once unless the
+        # overshoot is within what the brake's reserve absorbs at the end
+        _, d_brake = B.brake_stop(c.a, c.b, c.f_min, ws)
+        late = Fs <= 0.0 or s * (p.z4 - c.z_target) > BRAKE_RESERVE * d_brake
+        return s * (max(Fs - mv.c_down * dt, 0.0) - ds), ft, late
+    if code != 0 or p.regime == Regime.NONE:
+        return -s * ds, ft, True
+    F = force_at(p, Fs, mv.c_up, mv.c_down, dt)
+    return s * (F - ds), ft, dt >= p.t4
+
+
+def force_at(p: Trajectory, F0: float, c_up: float, c_down: float, t: float) -> float:
+    """The plan's net force along the move at time t (s) from its start (force F0): the ramp up, the hold,
+    the ramp down, then none (the brake is the thruster's)."""
+    if t <= p.t1:
+        return min(F0 + c_up * t, p.peak_force)
+    if t <= p.t3:
+        return p.peak_force
+    if t <= p.t4:
+        return max(p.peak_force - c_down * (t - p.t3), 0.0)
+    return 0.0

@@ -1,0 +1,290 @@
+"""The online controller: one closed loop in C and in Python giving the same trajectory, bad input refused with
+the state unchanged, commands inside the nominal limits for any measurement, a target that cannot be reached
+without overshoot braked for at once, and the scenario matrix over the envelope holding the bars."""
+from __future__ import annotations
+
+import math
+import os
+import pathlib
+import random
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import hugtot
+import hugtot_gen
+import scenarios
+from hugtot import backends
+from hugtot.controller import ControllerError
+
+V = hugtot.PAPER_VEHICLE
+BACKENDS = ("numpy", "c")
+
+
+@pytest.fixture(scope="module")
+def loop_exe(tmp_path_factory):
+    return scenarios.exe(tmp_path_factory.mktemp("closed_loop"))
+
+
+def _slow(v: hugtot.Vehicle) -> hugtot.Vehicle:
+    """The envelope's slow corner: heavier, draggier, a weaker and slower engine."""
+    return hugtot.Vehicle(v.a * 1.2, v.b * 1.3, v.f_max * 0.9, v.f_min, v.c_up * 0.8, v.c_down * 0.8)
+
+
+AGREEMENT = [
+    scenarios.Scenario("dive under a swell, slow plant", V, _slow(V), 0.0, 40.0, scenarios.Disturbance(s1=0.3, p1=10.0)),
+    scenarios.Scenario("ascent against a current, thruster assisting", V, V, 60.0, 20.0,
+                       scenarios.Disturbance(d0=0.3), assist="thruster"),
+    scenarios.Scenario("short move, step and fast swell", V, _slow(V), 10.0, 13.0,
+                       scenarios.Disturbance(step=-0.3, t_step=5.0, s1=0.04, p1=2.0)),
+    scenarios.Scenario("random vehicle, long dive", scenarios.random_vehicle(random.Random(7)), None, 5.0, 305.0,
+                       scenarios.Disturbance(d0=0.05, s1=0.02, p1=60.0)),
+]
+
+
+@pytest.mark.parametrize("sc", AGREEMENT, ids=lambda sc: sc.name)
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_c_closed_loop_gives_the_python_trajectory(loop_exe, sc, backend):
+    """tests/c/closed_loop.c (hugtot_controller_step against an RK4 plant with a limited engine, all in C) and
+    hugtot.simulate (the Python plant, the controller on either backend) give the same depths to 1e-9 m."""
+    if sc.plant is None:
+        v = sc.nominal
+        sc = scenarios.Scenario(sc.name, v, hugtot.Vehicle(v.a * 0.8, v.b * 1.3, v.f_max, v.f_min, v.c_up * 1.1,
+                                                           v.c_down * 0.8), sc.z0, sc.z_to, sc.dist,
+                                sc.assist, scenarios.step_for(v, sc.move))
+    end = scenarios.t_end(sc)
+    (out,) = scenarios.run(loop_exe, [sc], trace=True, ends=[end])
+    assert out.code == 0
+    tr = hugtot.plan(sc.nominal, sc.z0, sc.z_to)
+    r = hugtot.simulate(sc.nominal, tr, disturbance=sc.dist, actuators="limited", plant=sc.plant, t_end=end,
+                        dt=sc.dt, assist=sc.assist, backend=backend)
+    n = len(out.trace)
+    assert n == len(r.t) - 1 and n > 1000
+    assert np.max(np.abs(r.z[:n] - out.trace[:, 1])) <= 1e-9
+    assert np.max(np.abs(r.f_buoyancy_cmd[:n] - out.trace[:, 5])) <= 1e-9 * sc.nominal.f_max
+    # and the run arrives: the figures the two report agree as well
+    assert out.settle is not None and r.metrics["settle_time"] == pytest.approx(out.settle, abs=1e-9)
+    assert r.metrics["overshoot"] == pytest.approx(out.overshoot, abs=1e-9)
+
+
+# ---------------------------------------------------------------------------------------------- bad input
+BAD_MEASUREMENTS = [("z", math.nan), ("z", math.inf), ("z", -2e4), ("w", math.nan), ("w", -math.inf),
+                    ("f_buoyancy", math.nan), ("f_buoyancy", math.inf)]
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("field, value", BAD_MEASUREMENTS)
+def test_a_bad_measurement_is_refused_and_changes_nothing(backend, field, value):
+    ctl = hugtot.Controller(V, 40.0, backend=backend)
+    ctl.step(0.0, 0.0, 0.0, 0.0)
+    ctl.step(0.1, 0.001, 0.01, 0.017)
+    before = ctl.state
+    meas = {"z": 0.002, "w": 0.02, "f_buoyancy": 0.034, field: value}
+    with pytest.raises(ControllerError) as e:
+        ctl.step(0.2, **meas)
+    assert e.value.code == hugtot_gen.E_MEASURED
+    assert ctl.state == before
+    ctl.step(0.2, 0.002, 0.02, 0.034)  # the controller goes on from where it was
+    assert ctl.state["steps"] == before["steps"] + 1
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("t", [0.1, 0.05, math.nan, math.inf])
+def test_a_time_that_does_not_advance_is_refused(backend, t):
+    ctl = hugtot.Controller(V, 40.0, backend=backend)
+    ctl.step(0.0, 0.0, 0.0, 0.0)
+    ctl.step(0.1, 0.0, 0.0, 0.017)
+    before = ctl.state
+    with pytest.raises(ControllerError) as e:
+        ctl.step(t, 0.0, 0.0, 0.03)
+    assert e.value.code == hugtot_gen.E_STEP_TIME and ctl.state == before
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_bad_configuration_names_the_parameter(backend):
+    with pytest.raises(hugtot.ParameterError, match="z_to"):
+        hugtot.Controller(V, 2e4, backend=backend)
+    with pytest.raises(hugtot.ParameterError, match="assist"):
+        hugtot.Controller(V, 40.0, assist="both", backend=backend)
+    with pytest.raises(hugtot.ParameterError, match="vehicle"):
+        hugtot.Controller("paper", 40.0, backend=backend)
+
+
+def _c():
+    m = backends._c()
+    return m, m.ffi, m.lib
+
+
+def test_c_init_refuses_bad_input_and_leaves_the_struct_alone():
+    m, ffi, lib = _c()
+    c = ffi.new("hugtot_controller *")
+    raw = ffi.buffer(c)
+    raw[:] = bytes(range(256)) * (len(raw) // 256) + bytes(len(raw) % 256)
+    before = bytes(raw)
+    g = ffi.new("hugtot_smc_gains *")
+    for name, x in zip(hugtot_gen.GAINS_C_FIELDS, (2.0, 0.1, 2.0, 0.01)):
+        setattr(g, name, x)
+    v = backends.c_vehicle(V)
+    bad_v = ffi.new("hugtot_vehicle *")  # all zero: a = 0 is out of range
+    cases = [(v, 40.0, 2, hugtot_gen.E_ASSIST), (v, math.nan, 0, hugtot_gen.E_TARGET),
+             (v, 1.2e4, 1, hugtot_gen.E_TARGET), (bad_v, 40.0, 0, hugtot_gen.E_A)]
+    for veh, z_t, assist, code in cases:
+        assert lib.hugtot_controller_init(c, veh, g, z_t, assist) == code
+        assert bytes(raw) == before
+    assert lib.hugtot_controller_init(ffi.NULL, v, g, 40.0, 0) == hugtot_gen.E_NULL
+    assert lib.hugtot_controller_init(c, ffi.NULL, g, 40.0, 0) == hugtot_gen.E_NULL
+
+
+def test_c_step_refuses_a_struct_it_did_not_make():
+    """Random bytes (a struct never initialised, or overwritten) are refused, never run; NaN commands."""
+    m, ffi, lib = _c()
+    c = ffi.new("hugtot_controller *")
+    meas = ffi.new("hugtot_state *")
+    out = ffi.new("double[2]")
+    raw = ffi.buffer(c)
+    rng = random.Random(3)
+    for _ in range(300):
+        raw[:] = bytes(rng.getrandbits(8) for _ in range(len(raw)))
+        before = bytes(raw)
+        code = lib.hugtot_controller_step(c, 1.0, meas, out, out + 1)
+        assert code == hugtot_gen.E_CONTROLLER
+        assert bytes(raw) == before and math.isnan(out[0]) and math.isnan(out[1])
+    assert lib.hugtot_controller_step(ffi.NULL, 1.0, meas, out, out + 1) == hugtot_gen.E_NULL
+    assert lib.hugtot_controller_step(c, 1.0, ffi.NULL, ffi.NULL, ffi.NULL) == hugtot_gen.E_NULL
+
+
+# ------------------------------------------------------------------------------------ commands and limits
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), assist=st.sampled_from(("none", "thruster")))
+def test_commands_stay_inside_the_nominal_limits_whatever_is_measured(seed, assist):
+    """Any sequence of measurements, however far from a plausible motion: the buoyancy command within +-f_max
+    and within c_up dt above and c_down dt below the engine's force, the thrust within |f_min|, all finite."""
+    rng = random.Random(seed)
+    v = scenarios.random_vehicle(rng) if seed % 2 else V
+    z_to = rng.uniform(0.0, 1000.0)
+    ctl = hugtot.Controller(v, z_to, assist=assist, backend="c" if seed % 3 == 0 else "numpy")
+    t = 0.0
+    vmax = math.sqrt(v.f_max / v.b)
+    dt_prev = 0.0
+    for _ in range(40):
+        z = max(0.0, z_to + rng.uniform(-3.0, 3.0) * rng.choice((0.01, 1.0, 100.0)))
+        w = rng.uniform(-2.0, 2.0) * vmax
+        fb = rng.uniform(-1.0, 1.0) * v.f_max
+        fb_cmd, ft_cmd = ctl.step(t, z, w, fb)
+        assert math.isfinite(fb_cmd) and math.isfinite(ft_cmd)
+        assert abs(fb_cmd) <= v.f_max and abs(ft_cmd) <= abs(v.f_min)
+        assert fb - v.c_down * dt_prev * (1 + 1e-12) <= fb_cmd + 1e-15 * v.f_max
+        assert fb_cmd <= fb + v.c_up * dt_prev * (1 + 1e-12) + 1e-15 * v.f_max
+        dt_prev = rng.choice((1e-3, 0.01, 0.1, 1.0))
+        t += dt_prev
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_the_c_and_python_steps_agree_bit_for_bit(backend):
+    """The same measurements through both printers of the controller give the same commands and state."""
+    rng = random.Random(11)
+    a, b = hugtot.Controller(V, 40.0), hugtot.Controller(V, 40.0, backend="c")
+    t = 0.0
+    for _ in range(200):
+        meas = (rng.uniform(30.0, 50.0), rng.uniform(-0.6, 0.6), rng.uniform(-3.43, 3.43))
+        assert a.step(t, *meas) == b.step(t, *meas)
+        assert a.state == b.state
+        t += rng.choice((0.01, 0.1))
+
+
+# --------------------------------------------------------------------------------- unreachable targets
+def _least_overshoot(v: hugtot.Vehicle, z0: float, w0: float, fb0: float, z_to: float, dt: float) -> float:
+    """How far past z_to the vehicle goes at least: full thrust against the motion and the engine ramping to
+    zero from the very first instant (what braking at once gives; RK4, the plant of the closed loop). The engine
+    pushes along the motion at the start."""
+    s = 1.0 if w0 > 0.0 else -1.0  # the direction of the motion
+    z, w, fb = z0, w0, fb0
+    most = s * (z - z_to)
+    while s * w > 0.0:
+        fb1 = fb - s * min(abs(fb), (v.c_down if s > 0 else v.c_up) * dt)
+        acc = lambda ww, f: (f + s * v.f_min - v.b * abs(ww) * ww) / v.a  # noqa: E731
+        k1z, k1w = w, acc(w, fb)
+        k2z = w + 0.5 * dt * k1w
+        k2w = acc(k2z, 0.5 * (fb + fb1))
+        k3z = w + 0.5 * dt * k2w
+        k3w = acc(k3z, 0.5 * (fb + fb1))
+        k4z, k4w = w + dt * k3w, acc(w + dt * k3w, fb1)
+        z += dt / 6.0 * (k1z + 2 * k2z + 2 * k3z + k4z)
+        w += dt / 6.0 * (k1w + 2 * k2w + 2 * k3w + k4w)
+        fb = fb1
+        most = max(most, s * (z - z_to))
+    return most
+
+
+UNREACHABLE = [("diving at speed, 30 cm short", 39.7, 0.58, 3.43, 40.0),
+               ("rising at speed, 20 cm short", 20.2, -0.58, -3.43, 20.0),
+               ("past the target, moving away", 41.0, 0.4, 2.0, 40.0),
+               ("at the target at full speed", 40.0, 0.58, 3.43, 40.0)]
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("name, z0, w0, fb0, z_to", UNREACHABLE, ids=[u[0] for u in UNREACHABLE])
+def test_an_unreachable_target_is_braked_for_at_once_and_reached(backend, name, z0, w0, fb0, z_to):
+    dt = 0.01
+    tr = hugtot.plan(V, z_to - 1.0 if w0 > 0 else z_to + 1.0, z_to)  # a reference only
+    r = hugtot.simulate(V, tr, actuators="limited", start=(z0, w0, fb0), t_end=120.0, dt=dt, backend=backend)
+    s = 1.0 if w0 > 0 else -1.0  # the direction of the motion, which is away from or past the target
+    # all the thrust against the motion from the first step, the engine driven toward neutral from the second
+    # (the first step has no length over which the engine may move)
+    assert r.f_thrust_cmd[0] == pytest.approx(-s * abs(V.f_min))
+    assert s * r.f_buoyancy_cmd[1] < s * fb0
+    # never the thruster off while the vehicle moves away from a target behind it
+    behind = (s * (r.z - z_to) > 0.01) & (s * r.w > 0.0)
+    assert behind.any() and np.all(s * r.f_thrust_cmd[behind] < 0.0)
+    # it comes back and stays, and goes past no farther than braking at once must
+    least = _least_overshoot(V, z0, w0, fb0, z_to, dt)
+    past = np.max(s * (r.z - z_to))
+    assert past <= least + 0.01
+    assert r.metrics["settle_time"] is not None and abs(r.z[-1] - z_to) <= scenarios.FINAL_BAND
+
+
+# --------------------------------------------------------------------------------- the scenario matrix
+def _paper_matrix(assist: str, n: int):
+    """A seeded sample of the paper vehicle's matrix: every move length both ways, every disturbance shape at
+    its bound, every corner of the plant error."""
+    return scenarios.matrix(0, seed=2026, assist=assist, per_vehicle=n)
+
+
+def _arrived(o) -> bool:
+    return (o.code == 0 and o.settle is not None and o.final <= scenarios.FINAL_BAND
+            and o.overshoot <= scenarios.OVERSHOOT_MAX and not o.violation)
+
+
+@pytest.mark.parametrize("assist", ("none", "thruster"))
+def test_the_paper_vehicle_arrives_stays_and_keeps_the_limits(loop_exe, assist):
+    """Within 1 cm from the settle time on, within 5 mm at the end, at most 2 cm past the target, no limit of
+    the plant exceeded and no command beyond the nominal limits, in every scenario of the sample."""
+    cases = _paper_matrix(assist, int(os.environ.get("HUGTOT_MATRIX", "60")))
+    bad = [scenarios.verdict(sc, o)[1] for sc, o in zip(cases, scenarios.run(loop_exe, cases)) if not _arrived(o)]
+    assert not bad, "\n".join(bad)
+
+
+def test_the_paper_vehicle_arrives_in_time_buoyancy_first(loop_exe):
+    """Moves of 40 m and more: settled within 1.05 times the reference (the exact plan of the true plant with
+    f_max - D and f_min + D, corrected where physics moves it: scenarios.reference) and at most 0.05 N s of
+    thrust in the cruise."""
+    cases = [sc for sc in _paper_matrix("none", None) if sc.move >= 40.0]
+    cases = random.Random(5).sample(cases, int(os.environ.get("HUGTOT_MATRIX", "60")))
+    bad = []
+    for sc, o in zip(cases, scenarios.run(loop_exe, cases)):
+        ok, line = scenarios.verdict(sc, o)
+        if not ok:
+            bad.append(line)
+    assert not bad, "\n".join(bad)
+
+
+@pytest.mark.xfail(strict=False, reason="not every random vehicle holds every bar yet: docs/controller.md gives the "
+                                        "measured share and the failing kinds (scripts/controller_matrix.py)")
+def test_random_vehicles_hold_every_bar(loop_exe):
+    cases = [sc for sc in scenarios.matrix(3, seed=2027, moves=(5.0, 40.0, 300.0), per_vehicle=10)
+             if sc.nominal is not hugtot.PAPER_VEHICLE]
+    bad = [scenarios.verdict(sc, o)[1] for sc, o in zip(cases, scenarios.run(loop_exe, cases))
+           if not scenarios.verdict(sc, o)[0]]
+    assert not bad, "\n".join(bad)
