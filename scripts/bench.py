@@ -117,16 +117,21 @@ int main(void) {
 """
 
 
-def c_controller_from_c():
-    """(mean, 99.9th percentile, slowest) microseconds of one hugtot_controller_step, from C."""
+def run_c(source: str, *args) -> list[float]:
+    """Compile a bench driver with the generated C (-O2) and run it: the numbers it prints."""
     with tempfile.TemporaryDirectory() as tmp:
-        src = pathlib.Path(tmp) / "ctl.c"
-        src.write_text(C_CONTROLLER_BENCH)
-        exe = pathlib.Path(tmp) / "ctl"
+        src = pathlib.Path(tmp) / "bench.c"
+        src.write_text(source)
+        exe = pathlib.Path(tmp) / "bench"
         subprocess.run(["gcc", "-std=c99", "-O2", "-I", str(C_DIR), str(src), str(C_DIR / "hugtot.c"), "-o", str(exe),
                         "-lm"], check=True)
-        out = subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout.split()
-    return float(out[0]), float(out[1]), float(out[2])
+        out = subprocess.run([str(exe), *map(str, args)], capture_output=True, text=True, check=True).stdout.split()
+    return [float(x) for x in out]
+
+
+def c_controller_from_c():
+    """(mean, 99.9th percentile, slowest) microseconds of one hugtot_controller_step, from C."""
+    return tuple(run_c(C_CONTROLLER_BENCH)[:3])
 
 
 def python_controller(backend):
@@ -161,14 +166,7 @@ def best_of(fn, reps=7, inner=200):
 
 
 def c_from_c(lo, hi):
-    with tempfile.TemporaryDirectory() as tmp:
-        src = pathlib.Path(tmp) / "bench.c"
-        src.write_text(C_BENCH)
-        exe = pathlib.Path(tmp) / "bench"
-        subprocess.run(["gcc", "-std=c99", "-O2", "-I", str(C_DIR), str(src), str(C_DIR / "hugtot.c"), "-o", str(exe),
-                        "-lm"], check=True)
-        out = subprocess.run([str(exe), str(lo), str(hi)], capture_output=True, text=True, check=True).stdout.split()
-    return float(out[0]), float(out[1]), float(out[2])
+    return tuple(run_c(C_BENCH, lo, hi)[:3])
 
 
 def python_plan(v, depths, backend):

@@ -89,10 +89,10 @@ def test_replanning_without_disturbance_changes_nothing():
 
 
 def test_replanning_helps_when_the_actuators_are_limited():
-    """With saturation and slew limits the plan cannot be tracked (it uses the engine at its limits);
+    """With saturation and slew limits the SMC cannot track the plan (it uses the engine at its limits);
     taking every replan from the engine's real force every 3 s settles much earlier (95.6 s vs 111.6 s)."""
     tr = hugtot.plan(PAPER_VEHICLE, 0.0, 40.0)
-    kw = {"disturbance": "0.2*sin(2*t/pi)", "actuators": "limited", "t_end": 130.0}
+    kw = {"disturbance": "0.2*sin(2*t/pi)", "actuators": "limited", "t_end": 130.0, "controller": "smc"}
     base = hugtot.simulate(PAPER_VEHICLE, tr, **kw)
     re = hugtot.simulate(PAPER_VEHICLE, tr, replan_every=3.0, replan_policy="always", **kw)
     assert re.metrics["settle_time"] < base.metrics["settle_time"] - 5.0

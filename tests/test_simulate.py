@@ -79,15 +79,21 @@ def test_simulation2_disturbance(exact):
     assert np.corrcoef(dev, -r.d[hold])[0, 1] > 0.9
 
 
-def test_limited_actuators_respect_their_limits(exact):
+@pytest.mark.parametrize("controller", ["smc", "online"])
+def test_limited_actuators_respect_their_limits(exact, controller):
     v = PAPER_VEHICLE
-    r = simulate(v, exact, disturbance=D_PAPER, actuators="limited")
+    r = simulate(v, exact, disturbance=D_PAPER, actuators="limited", controller=controller)
     assert np.all(np.abs(r.f_buoyancy) <= v.f_max + 1e-12)
     assert np.all(np.abs(r.f_thrust) <= abs(v.f_min) + 1e-12)
     slope = np.diff(r.f_buoyancy) / np.diff(r.t)
     assert slope.max() <= v.c_up * (1 + 1e-9) and slope.min() >= -v.c_down * (1 + 1e-9)
-    assert r.limits["buoyancy_slew_s"] > 0 and r.limits["buoyancy_saturated_s"] > 0
     assert set(r.limits) == {"buoyancy_saturated_s", "buoyancy_slew_s", "thrust_saturated_s"}
+    if controller == "smc":  # the SMC asks for more than the engine has; the simulator holds it to its limits
+        assert r.limits["buoyancy_slew_s"] > 0 and r.limits["buoyancy_saturated_s"] > 0
+        assert r.metrics["overshoot"] > 0.3 and r.metrics["settle_time"] is None
+    else:  # the online controller's commands are ones the engine can follow
+        assert r.limits["buoyancy_saturated_s"] == 0 and r.limits["thrust_saturated_s"] == 0
+        assert r.metrics["overshoot"] <= 0.02 and r.metrics["settle_time"] <= 1.05 * exact.t5
 
 
 def test_plant_differs_from_the_planning_vehicle(exact):
@@ -154,7 +160,8 @@ def test_cli_simulate_json(capsys):
     assert cli.main(["simulate", "--from", "0", "--to", "40", "--disturbance", D_PAPER, "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert list(d) == ["max_abs_ez", "max_abs_ew", "max_abs_ea", "buoyancy_hold_min", "buoyancy_hold_max",
-                       "thrust_after_min", "thrust_after_max", "final_z", "settle_time", "thruster_impulse"]
+                       "thrust_after_min", "thrust_after_max", "final_z", "settle_time", "thruster_impulse",
+                       "overshoot", "cruise_thruster_impulse"]
     assert 3.15 <= d["buoyancy_hold_min"] <= 3.3
 
 
@@ -174,5 +181,5 @@ def test_cli_figures(tmp_path, capsys):
     names = sorted(p.name for p in tmp_path.glob("*.png"))
     assert names == sorted(["fig2_plan.png", "fig5_tracking.png", "fig6_errors.png", "fig7_inputs.png",
                             "fig8_disturbed_tracking.png", "fig9_disturbed_errors.png", "fig10_disturbed_inputs.png",
-                            "fig_exact_vs_paper.png"])
+                            "fig_exact_vs_paper.png", "fig_limited_smc_vs_online.png"])
     assert all((tmp_path / n).read_bytes()[:4] == b"\x89PNG" for n in names)
