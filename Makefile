@@ -16,12 +16,14 @@ $(STAMP): pyproject.toml setup.py src/hugtot/_build_cffi.py generated/c/hugtot.c
 
 venv: $(STAMP)
 
-## demo: the paper's 0 -> 40 m dive with the paper vehicle, its Simulations 1 and 2, the audit, the figures
+## demo: the paper's 0 -> 40 m dive with the paper vehicle, its Simulations 1 and 2, Simulation 2 with real
+## actuators (the online controller), the audit, the figures
 demo: $(STAMP)
 	$(VENV)/bin/hugtot plan --from 0 --to 40
 	$(VENV)/bin/hugtot plan --from 0 --to 40 --method paper
 	$(VENV)/bin/hugtot simulate --from 0 --to 40
 	$(VENV)/bin/hugtot simulate --from 0 --to 40 --disturbance '0.2*sin(2*t/pi)'
+	$(VENV)/bin/hugtot simulate --from 0 --to 40 --disturbance '0.2*sin(2*t/pi)' --actuators limited
 	$(PY) -m derivations audit --out build/audit/derivations.tex --pdf
 	$(VENV)/bin/hugtot figures build/figures
 
