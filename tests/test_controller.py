@@ -288,3 +288,28 @@ def test_random_vehicles_hold_every_bar(loop_exe):
     bad = [scenarios.verdict(sc, o)[1] for sc, o in zip(cases, scenarios.run(loop_exe, cases))
            if not scenarios.verdict(sc, o)[0]]
     assert not bad, "\n".join(bad)
+
+
+def test_many_controllers_at_once_step_as_one_does():
+    """controller_step_many (one controller per NumPy lane, for campaigns) gives each lane's controller_step: the
+    same codes and modes, the same numbers to NumPy's own transcendentals (a few ulp from libm's, through the
+    plan's solves: tests/test_targets.py)."""
+    rng = random.Random(21)
+    lanes = 5
+    states = [hugtot_gen.controller_init(hugtot.PAPER_VEHICLE.astuple(), (2.0, 0.1, 2.0, 0.01), 40.0 + k, k % 2)[1]
+              for k in range(lanes)]
+    many = tuple(np.array(col) for col in zip(*states))
+    t = 0.0
+    for _ in range(50):
+        meas = [(rng.uniform(30.0, 50.0), rng.uniform(-0.6, 0.6), rng.uniform(-3.43, 3.43)) for _ in range(lanes)]
+        one = [hugtot_gen.controller_step(states[k], t, *meas[k]) for k in range(lanes)]
+        codes, many, fb, ft = hugtot_gen.controller_step_many(many, t, *(np.array(col) for col in zip(*meas)))
+        assert list(codes) == [r[0] for r in one] == [0] * lanes
+        np.testing.assert_allclose(fb, [r[2] for r in one], rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(ft, [r[3] for r in one], rtol=1e-9, atol=1e-12)
+        mode = hugtot_gen.CONTROLLER_FIELDS.index("mode")
+        assert list(many[mode]) == [r[1][mode] for r in one]
+        np.testing.assert_allclose(np.array(many, dtype=float).T, np.array([r[1] for r in one], dtype=float),
+                                   rtol=1e-9, atol=1e-12)
+        states = [r[1] for r in one]
+        t += rng.choice((0.01, 0.1))
