@@ -259,8 +259,12 @@ def cruise(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[flo
     rise = c.c_up_eff if s > 0.0 else c.c_down_eff
     fall = c.c_down_eff if s > 0.0 else c.c_up_eff
     mv = Vehicle(c.a, c.b, c.f_max_eff + ds, f_brake + min(c.d_seen, 0.5 * abs(f_brake)), rise, fall)
-    if validate_vehicle(mv) != 0:  # the shifted limits would leave the tested range: the nominal ones
+    k = force_scale(mv)
+    mk = scaled(mv, k)
+    if validate_vehicle(mk) != 0:  # the shifted limits would leave the tested range: the nominal ones
         mv = Vehicle(c.a, c.b, c.f_max, c.f_min, c.c_up if s > 0.0 else c.c_down, c.c_down if s > 0.0 else c.c_up)
+        k = 1.0
+        mk = mv
     ws = max(s * w, 0.0)
     Fs = min(max(s * fb + ds, 0.0), mv.f_max)
     away = s * fb < 0.0 and s * (fb + c.d_hat) < 0.0  # the engine pushes away, beyond cancelling the estimate
@@ -274,8 +278,8 @@ def cruise(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[flo
         # at rest or moving on with the engine still pushing away (a move reversed): the thruster cancels that
         # push until the engine's plan has turned it, so that the vehicle does not creep away from the target
         ft = s * min(-s * (fb + c.d_hat), -c.f_min)
-    now = State(z, s * ws, 0.0, s * Fs, 0.0)
-    code, p = plan_from(mv, now, c.z_target)
+    now = State(z, s * ws, 0.0, s * Fs * k, 0.0)
+    code, p = plan_from(mk, now, c.z_target)
     if code == E.OVERSHOOT:
         # too close to stop on the buoyancy alone: ramp down now; the thruster brakes at once unless the
         # overshoot is within what the brake's reserve absorbs at the end
@@ -284,8 +288,25 @@ def cruise(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[flo
         return s * (max(Fs - mv.c_down * dt, 0.0) - ds), ft, late
     if code != 0 or p.regime == Regime.NONE:
         return -s * ds, ft, True
-    F = force_at(p, Fs, mv.c_up, mv.c_down, dt)
+    F = force_at(p, Fs * k, mv.c_up * k, mv.c_down * k, dt) / k
     return s * (F - ds), ft, dt >= p.t4
+
+
+def force_scale(v: Vehicle) -> float:
+    """A factor k for a, b and every force and rate that brings a plan's forces back into the tested range when
+    the reserve and the margin have taken a small thruster or engine below it (1 when they are in it): the
+    heave dynamics a w' + b |w| w = f (eq. 2) are the same for (k a, k b, k f), so the plan's times and depths
+    are, and its forces are k times the vehicle's. The forces land at twice the range's lower end."""
+    if v.f_max >= RANGE_F_MAX_LO and v.f_min <= RANGE_F_MIN_HI:
+        return 1.0
+    if not (v.f_max > 0.0 and v.f_min < 0.0):
+        return 1.0
+    return 2.0 * max(RANGE_F_MAX_LO / v.f_max, RANGE_F_MIN_HI / v.f_min)
+
+
+def scaled(v: Vehicle, k: float) -> Vehicle:
+    """v with a, b and every force and rate times k (force_scale)."""
+    return Vehicle(k * v.a, k * v.b, k * v.f_max, k * v.f_min, k * v.c_up, k * v.c_down)
 
 
 def force_at(p: Trajectory, F0: float, c_up: float, c_down: float, t: float) -> float:

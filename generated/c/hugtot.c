@@ -760,6 +760,8 @@ static void command(const hugtot_controller *c, const double dt, const double z,
 static double hold_rate(const hugtot_controller *c, const double z, const double w);
 static void brake_thrust(const hugtot_controller *c, const double z, const double w, const double fb, double *out_0, int *out_1);
 static void cruise(const hugtot_controller *c, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2);
+static double force_scale(const hugtot_vehicle *v);
+static hugtot_vehicle scaled(const hugtot_vehicle *v, const double k);
 static double force_at(const hugtot_trajectory *p, const double F0, const double c_up, const double c_down, const double t);
 static fg_t airy_fg(const double x);
 static ai_val_t airy_ai(const double x);
@@ -1113,6 +1115,8 @@ static void cruise(const hugtot_controller *c, const double dt, const double z, 
     double rise = 0.0;
     double fall = 0.0;
     hugtot_vehicle mv = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double k = 0.0;
+    hugtot_vehicle mk = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double ws = 0.0;
     double Fs = 0.0;
     int away = 0;
@@ -1138,8 +1142,12 @@ static void cruise(const hugtot_controller *c, const double dt, const double z, 
     rise = s > 0.0 ? c->c_up_eff : c->c_down_eff;
     fall = s > 0.0 ? c->c_down_eff : c->c_up_eff;
     mv = (hugtot_vehicle){c->a, c->b, c->f_max_eff + ds, f_brake + fmin(c->d_seen, 0.5 * fabs(f_brake)), rise, fall};
-    if (validate_vehicle(&mv) != 0) {
+    k = force_scale(&mv);
+    mk = scaled(&mv, k);
+    if (validate_vehicle(&mk) != 0) {
         mv = (hugtot_vehicle){c->a, c->b, c->f_max, c->f_min, s > 0.0 ? c->c_up : c->c_down, s > 0.0 ? c->c_down : c->c_up};
+        k = 1.0;
+        mk = mv;
     }
     ws = fmax(s * w, 0.0);
     Fs = fmin(fmax(s * fb + ds, 0.0), mv.f_max);
@@ -1149,8 +1157,8 @@ static void cruise(const hugtot_controller *c, const double dt, const double z, 
     } else if (away) {
         ft = s * fmin(-s * (fb + c->d_hat), -c->f_min);
     }
-    now = (hugtot_state){z, s * ws, 0.0, s * Fs, 0.0};
-    plan_from(&mv, &now, c->z_target, &code, &p);
+    now = (hugtot_state){z, s * ws, 0.0, s * Fs * k, 0.0};
+    plan_from(&mk, &now, c->z_target, &code, &p);
     if (code == HUGTOT_E_OVERSHOOT) {
         brake_stop(c->a, c->b, c->f_min, ws, &unused_0, &d_brake);
         late = Fs <= 0.0 || s * (p.z4 - c->z_target) > BRAKE_RESERVE * d_brake;
@@ -1165,11 +1173,32 @@ static void cruise(const hugtot_controller *c, const double dt, const double z, 
         *out_2 = 1;
         return;
     }
-    F = force_at(&p, Fs, mv.c_up, mv.c_down, dt);
+    F = force_at(&p, Fs * k, mv.c_up * k, mv.c_down * k, dt) / k;
     *out_0 = s * (F - ds);
     *out_1 = ft;
     *out_2 = dt >= p.t4;
     return;
+}
+
+/* A factor k for a, b and every force and rate that brings a plan's forces back into the tested range when
+ * the reserve and the margin have taken a small thruster or engine below it (1 when they are in it): the
+ * heave dynamics a w' + b |w| w = f (eq. 2) are the same for (k a, k b, k f), so the plan's times and depths
+ * are, and its forces are k times the vehicle's. The forces land at twice the range's lower end. */
+static double force_scale(const hugtot_vehicle *v)
+{
+    if (v->f_max >= RANGE_F_MAX_LO && v->f_min <= RANGE_F_MIN_HI) {
+        return 1.0;
+    }
+    if (!(v->f_max > 0.0 && v->f_min < 0.0)) {
+        return 1.0;
+    }
+    return 2.0 * fmax(RANGE_F_MAX_LO / v->f_max, RANGE_F_MIN_HI / v->f_min);
+}
+
+/* v with a, b and every force and rate times k (force_scale). */
+static hugtot_vehicle scaled(const hugtot_vehicle *v, const double k)
+{
+    return (hugtot_vehicle){k * v->a, k * v->b, k * v->f_max, k * v->f_min, k * v->c_up, k * v->c_down};
 }
 
 /* The plan's net force along the move at time t (s) from its start (force F0): the ramp up, the hold,

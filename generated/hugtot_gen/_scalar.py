@@ -310,8 +310,12 @@ def cruise(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_et
     rise = c_c_up_eff if s > 0.0 else c_c_down_eff
     fall = c_c_down_eff if s > 0.0 else c_c_up_eff
     mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = c_a, c_b, c_f_max_eff + ds, f_brake + _fmin(c_d_seen, 0.5 * abs(f_brake)), rise, fall
-    if validate_vehicle(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down) != 0:
+    k = force_scale(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down)
+    mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, k)
+    if validate_vehicle(mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0:
         mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = c_a, c_b, c_f_max, c_f_min, c_c_up if s > 0.0 else c_c_down, c_c_down if s > 0.0 else c_c_up
+        k = 1.0
+        mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down
     ws = _fmax(s * w, 0.0)
     Fs = _fmin(_fmax(s * fb + ds, 0.0), mv_f_max)
     away = s * fb < 0.0 and s * (fb + c_d_hat) < 0.0
@@ -319,16 +323,34 @@ def cruise(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_et
         ft = -s * c_f_min
     elif away:
         ft = s * _fmin(-s * (fb + c_d_hat), -c_f_min)
-    now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust = z, s * ws, 0.0, s * Fs, 0.0
-    code, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = plan_from(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust, c_z_target)
+    now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust = z, s * ws, 0.0, s * Fs * k, 0.0
+    code, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = plan_from(mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down, now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust, c_z_target)
     if code == E_OVERSHOOT:
         _, d_brake = B.brake_stop(c_a, c_b, c_f_min, ws)
         late = Fs <= 0.0 or s * (p_z4 - c_z_target) > BRAKE_RESERVE * d_brake
         return s * (_fmax(Fs - mv_c_down * dt, 0.0) - ds), ft, late
     if code != 0 or p_regime == NONE:
         return -s * ds, ft, True
-    F = force_at(p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, Fs, mv_c_up, mv_c_down, dt)
+    F = force_at(p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, Fs * k, mv_c_up * k, mv_c_down * k, dt) / k
     return s * (F - ds), ft, dt >= p_t4
+
+
+def force_scale(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down):
+    """A factor k for a, b and every force and rate that brings a plan's forces back into the tested range when
+    the reserve and the margin have taken a small thruster or engine below it (1 when they are in it): the
+    heave dynamics a w' + b |w| w = f (eq. 2) are the same for (k a, k b, k f), so the plan's times and depths
+    are, and its forces are k times the vehicle's. The forces land at twice the range's lower end.
+    """
+    if v_f_max >= RANGE_F_MAX_LO and v_f_min <= RANGE_F_MIN_HI:
+        return 1.0
+    if not (v_f_max > 0.0 and v_f_min < 0.0):
+        return 1.0
+    return 2.0 * _fmax(RANGE_F_MAX_LO / v_f_max, RANGE_F_MIN_HI / v_f_min)
+
+
+def scaled(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k):
+    """v with a, b and every force and rate times k (force_scale)."""
+    return k * v_a, k * v_b, k * v_f_max, k * v_f_min, k * v_c_up, k * v_c_down
 
 
 def force_at(p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, F0, c_up, c_down, t):

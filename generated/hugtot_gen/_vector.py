@@ -919,6 +919,13 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     mv_f_min = numpy.zeros(numpy.shape(_m))
     mv_c_up = numpy.zeros(numpy.shape(_m))
     mv_c_down = numpy.zeros(numpy.shape(_m))
+    k = numpy.zeros(numpy.shape(_m))
+    mk_a = numpy.zeros(numpy.shape(_m))
+    mk_b = numpy.zeros(numpy.shape(_m))
+    mk_f_max = numpy.zeros(numpy.shape(_m))
+    mk_f_min = numpy.zeros(numpy.shape(_m))
+    mk_c_up = numpy.zeros(numpy.shape(_m))
+    mk_c_down = numpy.zeros(numpy.shape(_m))
     ws = numpy.zeros(numpy.shape(_m))
     Fs = numpy.zeros(numpy.shape(_m))
     away = numpy.zeros(numpy.shape(_m), dtype=bool)
@@ -965,7 +972,9 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     rise = numpy.where(s > 0.0, c_c_up_eff, c_c_down_eff)
     fall = numpy.where(s > 0.0, c_c_down_eff, c_c_up_eff)
     mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = c_a, c_b, c_f_max_eff + ds, f_brake + numpy.fmin(c_d_seen, 0.5 * numpy.abs(f_brake)), rise, fall
-    _c3 = validate_vehicle(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down) != 0
+    k = force_scale(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down)
+    mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, k)
+    _c3 = validate_vehicle(_live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0
     _m4 = numpy.logical_and(_live, _c3)
     if _m4.any():
         _t5, _t6, _t7, _t8, _t9, _t10 = c_a, c_b, c_f_max, c_f_min, numpy.where(s > 0.0, c_c_up, c_c_down), numpy.where(s > 0.0, c_c_down, c_c_up)
@@ -975,43 +984,85 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
         mv_f_min = numpy.where(_m4, _t8, mv_f_min)
         mv_c_up = numpy.where(_m4, _t9, mv_c_up)
         mv_c_down = numpy.where(_m4, _t10, mv_c_down)
+        k = numpy.where(_m4, 1.0, k)
+        _t11, _t12, _t13, _t14, _t15, _t16 = mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down
+        mk_a = numpy.where(_m4, _t11, mk_a)
+        mk_b = numpy.where(_m4, _t12, mk_b)
+        mk_f_max = numpy.where(_m4, _t13, mk_f_max)
+        mk_f_min = numpy.where(_m4, _t14, mk_f_min)
+        mk_c_up = numpy.where(_m4, _t15, mk_c_up)
+        mk_c_down = numpy.where(_m4, _t16, mk_c_down)
     ws = numpy.fmax(s * w, 0.0)
     Fs = numpy.fmin(numpy.fmax(s * fb + ds, 0.0), mv_f_max)
     away = numpy.logical_and(s * fb < 0.0, s * (fb + c_d_hat) < 0.0)
-    _c11 = numpy.logical_and(s * w < 0.0, numpy.logical_or(away, s * w < -AWAY_SPEED * numpy.sqrt(c_f_max / c_b)))
-    _m12 = numpy.logical_and(_live, _c11)
-    if _m12.any():
-        ft = numpy.where(_m12, -s * c_f_min, ft)
-    _m13 = numpy.logical_and(_live, numpy.logical_not(_c11))
-    if _m13.any():
-        _c14 = away
-        _m15 = numpy.logical_and(_m13, _c14)
-        if _m15.any():
-            ft = numpy.where(_m15, s * numpy.fmin(-s * (fb + c_d_hat), -c_f_min), ft)
-    now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust = z, s * ws, 0.0, s * Fs, 0.0
-    code, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = plan_from(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust, c_z_target)
-    _c16 = code == E_OVERSHOOT
-    _m17 = numpy.logical_and(_live, _c16)
-    if _m17.any():
-        _, _t19 = _on_lanes(B.brake_stop, False, _m17, c_a, c_b, c_f_min, ws)
-        d_brake = numpy.where(_m17, _t19, d_brake)
-        late = numpy.where(_m17, numpy.logical_or(Fs <= 0.0, s * (p_z4 - c_z_target) > BRAKE_RESERVE * d_brake), late)
-        _r0 = numpy.where(_m17, s * (numpy.fmax(Fs - mv_c_down * dt, 0.0) - ds), _r0)
-        _r1 = numpy.where(_m17, ft, _r1)
-        _r2 = numpy.where(_m17, late, _r2)
-        _live = numpy.logical_and(_live, numpy.logical_not(_m17))
-    _c20 = numpy.logical_or(code != 0, p_regime == NONE)
-    _m21 = numpy.logical_and(_live, _c20)
-    if _m21.any():
-        _r0 = numpy.where(_m21, -s * ds, _r0)
-        _r1 = numpy.where(_m21, ft, _r1)
-        _r2 = numpy.where(_m21, True, _r2)
-        _live = numpy.logical_and(_live, numpy.logical_not(_m21))
-    F = numpy.where(_live, _on_lanes(force_at, True, _live, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, Fs, mv_c_up, mv_c_down, dt), F)
+    _c17 = numpy.logical_and(s * w < 0.0, numpy.logical_or(away, s * w < -AWAY_SPEED * numpy.sqrt(c_f_max / c_b)))
+    _m18 = numpy.logical_and(_live, _c17)
+    if _m18.any():
+        ft = numpy.where(_m18, -s * c_f_min, ft)
+    _m19 = numpy.logical_and(_live, numpy.logical_not(_c17))
+    if _m19.any():
+        _c20 = away
+        _m21 = numpy.logical_and(_m19, _c20)
+        if _m21.any():
+            ft = numpy.where(_m21, s * numpy.fmin(-s * (fb + c_d_hat), -c_f_min), ft)
+    now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust = z, s * ws, 0.0, s * Fs * k, 0.0
+    code, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = plan_from(_live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down, now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust, c_z_target)
+    _c22 = code == E_OVERSHOOT
+    _m23 = numpy.logical_and(_live, _c22)
+    if _m23.any():
+        _, _t25 = _on_lanes(B.brake_stop, False, _m23, c_a, c_b, c_f_min, ws)
+        d_brake = numpy.where(_m23, _t25, d_brake)
+        late = numpy.where(_m23, numpy.logical_or(Fs <= 0.0, s * (p_z4 - c_z_target) > BRAKE_RESERVE * d_brake), late)
+        _r0 = numpy.where(_m23, s * (numpy.fmax(Fs - mv_c_down * dt, 0.0) - ds), _r0)
+        _r1 = numpy.where(_m23, ft, _r1)
+        _r2 = numpy.where(_m23, late, _r2)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m23))
+    _c26 = numpy.logical_or(code != 0, p_regime == NONE)
+    _m27 = numpy.logical_and(_live, _c26)
+    if _m27.any():
+        _r0 = numpy.where(_m27, -s * ds, _r0)
+        _r1 = numpy.where(_m27, ft, _r1)
+        _r2 = numpy.where(_m27, True, _r2)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m27))
+    F = numpy.where(_live, _on_lanes(force_at, True, _live, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, Fs * k, mv_c_up * k, mv_c_down * k, dt) / k, F)
     _r0 = numpy.where(_live, s * (F - ds), _r0)
     _r1 = numpy.where(_live, ft, _r1)
     _r2 = numpy.where(_live, dt >= p_t4, _r2)
     return _r0, _r1, _r2
+
+
+def force_scale(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down):
+    """A factor k for a, b and every force and rate that brings a plan's forces back into the tested range when
+    the reserve and the margin have taken a small thruster or engine below it (1 when they are in it): the
+    heave dynamics a w' + b |w| w = f (eq. 2) are the same for (k a, k b, k f), so the plan's times and depths
+    are, and its forces are k times the vehicle's. The forces land at twice the range's lower end.
+    """
+    _live = _m
+    _r0 = numpy.zeros(numpy.shape(_m))
+    _c1 = numpy.logical_and(v_f_max >= RANGE_F_MAX_LO, v_f_min <= RANGE_F_MIN_HI)
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        _r0 = numpy.where(_m2, 1.0, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m2))
+    _c3 = numpy.logical_not(numpy.logical_and(v_f_max > 0.0, v_f_min < 0.0))
+    _m4 = numpy.logical_and(_live, _c3)
+    if _m4.any():
+        _r0 = numpy.where(_m4, 1.0, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m4))
+    _r0 = numpy.where(_live, 2.0 * numpy.fmax(RANGE_F_MAX_LO / v_f_max, RANGE_F_MIN_HI / v_f_min), _r0)
+    return _r0
+
+
+def scaled(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k):
+    """v with a, b and every force and rate times k (force_scale)."""
+    _live = _m
+    _r0_a = numpy.zeros(numpy.shape(_m))
+    _r0_b = numpy.zeros(numpy.shape(_m))
+    _r0_f_max = numpy.zeros(numpy.shape(_m))
+    _r0_f_min = numpy.zeros(numpy.shape(_m))
+    _r0_c_up = numpy.zeros(numpy.shape(_m))
+    _r0_c_down = numpy.zeros(numpy.shape(_m))
+    return k * v_a, k * v_b, k * v_f_max, k * v_f_min, k * v_c_up, k * v_c_down
 
 
 def force_at(_m, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, F0, c_up, c_down, t):
