@@ -1,5 +1,5 @@
-"""make bench: the cost of every way to plan and sample a move, and of a step of the online controller, measured
-side by side in one run.
+"""make bench: the cost of every way to plan and sample a move, of a step of the online controller and of a
+campaign's closed-loop run against a hugtot.simulate call, measured side by side in one run.
 
 Prints markdown tables and writes build/bench.json. All planners are timed on the same seeded
 moves of the paper vehicle: 1,000 moves of 5-305 m (both regimes), and hold (40-400 m) and peak
@@ -216,6 +216,41 @@ def scipy_shooting(v, D):
     return brentq(stop, 0.0, D / np.sqrt(v.f_max / v.b), xtol=1e-10)
 
 
+def campaign_vs_simulate(runs: int = 1000) -> tuple[list, dict]:
+    """One hugtot.simulate call of the paper's dive (limited actuators, the online controller, its default
+    end) against one run of a 1,000-run campaign of the same move over the default envelope, in this process:
+    rows (name, seconds) and the ratios."""
+    v = PAPER_VEHICLE
+    tr = {b: hugtot.plan(v, 0.0, 40.0, backend=b) for b in ("numpy", "c")}
+    sim = {}
+    for b in ("numpy", "c"):  # the default backend is 'numpy'
+        secs = []
+        for _ in range(3):
+            t0 = time.perf_counter()
+            hugtot.simulate(v, tr[b], disturbance="0.2*sin(2*t/pi)", actuators="limited")
+            secs.append(time.perf_counter() - t0)
+        sim[b] = min(secs)
+    per_run = {}
+    for workers in (1, os.cpu_count() or 1):
+        res = hugtot.campaign(v, 0.0, 40.0, runs=runs, seed=1, workers=workers, progress=False)
+        per_run[workers] = res.elapsed / runs
+    # the same runs, each rerun from its record with hugtot.simulate: what the campaign does instead of that
+    reruns = []
+    for r in res.runs[:3]:
+        t0 = time.perf_counter()
+        res.rerun(r)
+        reruns.append(time.perf_counter() - t0)
+    one = per_run[1]
+    rows = [("hugtot.simulate, 0 -> 40 m, Simulation 2 swell, limited actuators, default end (backend='numpy', "
+             "the default)", sim["numpy"]),
+            ("hugtot.simulate, the same with backend='c'", sim["c"]),
+            ("hugtot.simulate of a campaign record (its plant, disturbance and end), mean of 3", statistics.mean(reruns))]
+    rows += [(f"one run of a {runs:,}-run campaign, 0 -> 40 m, workers={w}", sec) for w, sec in per_run.items()]
+    ratios = {"simulate_over_run": sim["numpy"] / one, "simulate_c_over_run": sim["c"] / one,
+              "rerun_over_run": statistics.mean(reruns) / one, "runs_per_hour_all_cores": 3600.0 / per_run[max(per_run)]}
+    return rows, ratios
+
+
 def main() -> int:
     v = PAPER_VEHICLE
     groups, libm, c_samples = [], None, None
@@ -276,6 +311,15 @@ def main() -> int:
               "| controller step | mean (us) | 99.9 % of steps within (us) | slowest (us) |", "|---|---:|---:|---:|"]
     lines += [f"| {name} | {mean:.3f} | {p999:.2f} | {worst:.1f} |" for name, mean, p999, worst in ctl_rows]
     record["controller_step_us"] = [{"name": n_, "mean": m_, "p99.9": p_, "slowest": w_} for n_, m_, p_, w_ in ctl_rows]
+    camp_rows, camp = campaign_vs_simulate()
+    lines += ["", "Campaigns: one closed-loop run (the online controller in C against the true plant, t_end = 1.5",
+              "reference + 30 s) against one hugtot.simulate call, in this process:", "",
+              "| closed loop | seconds | simulate (default) / this | simulate of a record / this |", "|---|---:|---:|---:|"]
+    lines += [f"| {name} | {sec:.4f} | {camp_rows[0][1] / sec:.1f} | {camp_rows[2][1] / sec:.1f} |"
+              for name, sec in camp_rows]
+    lines += ["", f"At that speed all cores run {camp['runs_per_hour_all_cores']:,.0f} runs an hour: 1e5 runs take "
+                  f"{1e5 / camp['runs_per_hour_all_cores']:.2f} h here."]
+    record["campaign"] = {"rows": [{"name": n_, "seconds": s_} for n_, s_ in camp_rows], **camp}
     record["others"] = [{"name": n_, "us": us} for n_, us in others]
     record["sample_points_per_s"] = {"c_from_c": c_samples, **sample_rate}
     print("\n".join(lines))

@@ -8,6 +8,7 @@ time each bar is measured against, and says why where physics moves it.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import random
 import subprocess
@@ -17,18 +18,20 @@ import numpy as np
 import cbuild
 import hugtot
 import hugtot_gen
+from hugtot import montecarlo
 from conftest import ROOT
 
-#: the envelope of the true plant around the nominal: (low, high) factors
-ENVELOPE = {"a": (0.8, 1.2), "b": (0.7, 1.3), "f_max": (0.9, 1.05), "rates": (0.8, 1.1)}
-D_FRACTION = 0.1  # |d| <= 10 % of f_max
-SETTLE_BAND, FINAL_BAND, OVERSHOOT_MAX, CRUISE_IMPULSE_MAX = 0.01, 0.005, 0.02, 0.05
-BAR = {"none": 1.05, "thruster": 1.02}
+#: the envelope of the true plant around the nominal: (low, high) factors (the campaigns' default errors)
+ENVELOPE = {k: (1.0 + lo, 1.0 + hi) for k, (lo, hi) in montecarlo.DEFAULT_ERRORS.items()}
+D_FRACTION = montecarlo.DEFAULT_BOUND_FRACTION  # |d| <= 10 % of f_max
+BAR = montecarlo.BARS
+FINAL_BAND, OVERSHOOT_MAX = montecarlo.FINAL_BAND, montecarlo.OVERSHOOT_MAX
 
 
 @dataclasses.dataclass(frozen=True)
 class Disturbance:
-    """d(t) = d0 + step [t >= t_step] + s1 sin(2 pi t / p1) + s2 sin(2 pi t / p2), N (p = 0: no sinusoid)."""
+    """d(t) = d0 + step [t >= t_step] + s1 sin(2 pi t / p1) + s2 sin(2 pi t / p2), N (p = 0: no sinusoid): the
+    campaigns' disturbance (hugtot.montecarlo.Disturbance) with at most two sinusoids of phase 0."""
 
     d0: float = 0.0
     step: float = 0.0
@@ -38,24 +41,21 @@ class Disturbance:
     s2: float = 0.0
     p2: float = 0.0
 
+    @functools.cached_property
+    def general(self) -> montecarlo.Disturbance:
+        sines = tuple((s, p, 0.0) for s, p in ((self.s1, self.p1), (self.s2, self.p2)) if p > 0.0)
+        return montecarlo.Disturbance(self.d0, self.step, self.t_step, sines)
+
     def __call__(self, t):
-        f = self.d0 + (self.step if t >= self.t_step else 0.0)
-        if self.p1 > 0.0:
-            f += self.s1 * math.sin(6.283185307179586 * t / self.p1)
-        if self.p2 > 0.0:
-            f += self.s2 * math.sin(6.283185307179586 * t / self.p2)
-        return f
+        return self.general(t)
 
     @property
     def bound(self) -> float:
-        return abs(self.d0) + abs(self.step) + abs(self.s1) + abs(self.s2)
+        return self.general.bound
 
     @property
     def constant(self) -> bool:
         return self.step == 0.0 and self.s1 == 0.0 and self.s2 == 0.0
-
-    def fields(self):
-        return (self.d0, self.step, self.t_step, self.s1, self.p1, self.s2, self.p2)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -150,49 +150,15 @@ def matrix(n_vehicles: int, seed: int, moves=(1.0, 5.0, 40.0, 300.0, 1000.0), as
 
 
 def reference(sc: Scenario) -> tuple[float, str]:
-    """The arrival time a bar is measured against, and what moved it from the issue's reference.
-
-    Buoyancy first: the exact plan for the true plant with f_max - D and f_min + D (D the disturbance's
-    bound); with the thruster: the exact plan for the true plant. Two physical facts enter:
-    * the commands stay inside the nominal limits, so a true engine stronger or faster than the nominal
-      cannot be used beyond the nominal: its f_max and rates enter as min(true, nominal);
-    * a constant current against the move at the start holds the vehicle until the engine's force has
-      grown past it (buoyancy first): the net force is min(c_up t, f_max) - D, exactly the reference
-      plan's ramp delayed by D / c_up, so no controller can arrive before t5 + D / c_up.
-    """
-    p, v, d = sc.plant, sc.nominal, sc.dist
-    notes = []
-    f_max, c_up, c_down = min(p.f_max, v.f_max), min(p.c_up, v.c_up), min(p.c_down, v.c_down)
-    if (f_max, c_up, c_down) != (p.f_max, p.c_up, p.c_down):
-        notes.append("nominal command limits")
-    D = d.bound if sc.assist == "none" else 0.0
-    s = 1.0 if sc.z_to > sc.z0 else -1.0
-    # the engine's rates are the world's (f_b rising, falling); the planner's ascent is the mirror image of a
-    # descent, whose force toward the target grows as f_b falls: for an ascent its rates swap
-    rise, fall = (c_up, c_down) if s > 0 else (c_down, c_up)
-    ref = hugtot.Vehicle(p.a, p.b, f_max - D, p.f_min + D, rise, fall)
-    t5 = hugtot.plan(ref, sc.z0, sc.z_to).t5
-    if sc.assist == "none" and d.constant and s * d.d0 < 0.0:
-        t5 += -s * d.d0 / rise
-        notes.append("start delay of a current against the move")
-    return t5, ", ".join(notes)
+    """The arrival time a bar is measured against, and what moved it from the issue's reference
+    (hugtot.montecarlo.reference: the campaigns' and these tests' one definition)."""
+    return montecarlo.reference(sc.nominal, sc.plant, sc.z0, sc.z_to, sc.assist, sc.dist.bound, sc.dist.d0)
 
 
 def cruise_floor(sc: Scenario) -> tuple[float, str]:
-    """The thruster impulse the exact plan itself spends farther than max(1 m, 5 % of the move) from the target:
-    a weak thruster brakes over more than that zone, and braking is the thruster's even buoyancy first."""
-    p = sc.plant
-    s = 1.0 if sc.z_to > sc.z0 else -1.0
-    rise, fall = (p.c_up, p.c_down) if s > 0 else (p.c_down, p.c_up)
-    tr = hugtot.plan(hugtot.Vehicle(p.a, p.b, p.f_max, p.f_min, rise, fall), sc.z0, sc.z_to)
-    zone = max(1.0, 0.05 * sc.move)
-    brake_span = abs(sc.z_to - tr.z4)
-    if brake_span <= zone:
-        return 0.0, ""
-    t = np.linspace(tr.t4, tr.t5, 2001)
-    z = tr.sample(t).z
-    far = np.abs(z - sc.z_to) > zone
-    return float(abs(p.f_min) * np.mean(far) * (tr.t5 - tr.t4)), "the plan itself brakes outside the cruise zone"
+    """The thruster impulse the exact plan itself spends outside the cruise zone (hugtot.montecarlo.cruise_floor)."""
+    floor = montecarlo.cruise_floor(sc.plant, sc.z0, sc.z_to)
+    return floor, "the plan itself brakes outside the cruise zone" if floor else ""
 
 
 def t_end(sc: Scenario) -> float:
@@ -203,8 +169,10 @@ def exe(tmp_path) -> str:
     """The closed-loop driver, compiled once per session directory."""
     out = tmp_path / "closed_loop"
     if not out.exists():
-        subprocess.run([cbuild.gcc(), "-std=c99", "-O2", "-I", str(cbuild.C_DIR), str(ROOT / "tests" / "c" / "closed_loop.c"),
-                        str(cbuild.C_DIR / "hugtot.c"), "-o", str(out), "-lm"], check=True, capture_output=True, text=True)
+        sim = ROOT / "src" / "hugtot" / "csrc"
+        subprocess.run([cbuild.gcc(), "-std=c99", "-O2", "-I", str(cbuild.C_DIR), "-I", str(sim),
+                        str(ROOT / "tests" / "c" / "closed_loop.c"), str(sim / "hugtot_sim.c"), str(cbuild.C_DIR / "hugtot.c"),
+                        "-o", str(out), "-lm"], check=True, capture_output=True, text=True)
     return str(out)
 
 
@@ -214,7 +182,9 @@ def _line(sc: Scenario, end: float, trace: int) -> str:
     vals = [v.a, v.b, v.f_max, v.f_min, v.c_up, v.c_down, p.a, p.b, p.f_max, p.f_min, p.c_up, p.c_down,
             g.lam, g.phi, g.D, g.eta, sc.z0, sc.z_to]
     head = " ".join(float(x).hex() for x in vals)
-    tail = " ".join(float(x).hex() for x in sc.dist.fields())
+    d = sc.dist.general
+    tail = " ".join([float(d.current).hex(), float(d.step).hex(), float(d.t_step).hex(), str(len(d.sines))]
+                    + [float(x).hex() for sine in d.sines for x in sine])
     return f"{head} {1 if sc.assist == 'thruster' else 0} {float(sc.dt).hex()} {float(end).hex()} {tail} {trace}"
 
 
@@ -255,11 +225,10 @@ def verdict(sc: Scenario, o: Outcome) -> tuple[bool, str]:
     t_ref, why = reference(sc)
     bar = BAR[sc.assist]
     floor, why_floor = cruise_floor(sc) if sc.assist == "none" else (0.0, "")
-    ok = (o.code == 0 and o.settle is not None and o.settle <= bar * t_ref and o.final <= FINAL_BAND
-          and o.overshoot <= OVERSHOOT_MAX and not o.violation
-          and (sc.assist == "thruster" or o.cruise_impulse <= CRUISE_IMPULSE_MAX + 1.5 * floor))
-    why = "; ".join(x for x in (why, why_floor) if x)
     ratio = o.settle / t_ref if o.settle is not None else math.inf
+    ok = montecarlo.holds(sc.assist, o.code, ratio if o.settle is not None else None, o.final, o.overshoot, not o.violation,
+                          o.cruise_impulse, floor)
+    why = "; ".join(x for x in (why, why_floor) if x)
     return ok, (f"{sc.name}: settle/reference {ratio:.4f} (bar {bar}{'; ' + why if why else ''}), overshoot "
                 f"{o.overshoot * 100:.2f} cm, final {o.final * 1000:.2f} mm, cruise impulse {o.cruise_impulse:.3f} N s"
                 f"{', limits exceeded' if o.violation else ''}{f', code {o.code}' if o.code else ''}")

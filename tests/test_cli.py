@@ -94,7 +94,7 @@ def test_version_and_bare_help():
     assert r.returncode == 0 and r.stdout.strip() == f"hugtot {hugtot.__version__}" and r.stderr == ""
     r = run_text()
     assert r.returncode == 0 and r.stdout.startswith("usage: hugtot") and r.stderr == ""
-    for name in ("plan", "simulate", "verify", "size", "sweep", "figures", "export-c"):
+    for name in ("plan", "simulate", "campaign", "verify", "size", "sweep", "figures", "export-c"):
         assert name in r.stdout
 
 
@@ -110,6 +110,9 @@ def test_every_subcommand_has_json_and_the_same_from_default():
         if "--from" in opts:
             assert opts["--from"].default == 0.0 and not opts["--from"].required, name
         for flag in ("--out", "--plot"):  # one meaning each: a CSV file, a PNG file ('-': stdout)
+            if name == "campaign" and flag == "--plot":  # three figures: a directory, as `figures DIR`
+                assert opts[flag].metavar == "DIR" and "into DIR" in opts[flag].help
+                continue
             if flag in opts:
                 assert opts[flag].metavar == ("FILE.csv" if flag == "--out" else "FILE.png"), (name, flag)
                 assert "'-': stdout" in opts[flag].help, (name, flag)

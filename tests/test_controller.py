@@ -61,7 +61,7 @@ def test_c_closed_loop_gives_the_python_trajectory(loop_exe, sc, backend):
     r = hugtot.simulate(sc.nominal, tr, disturbance=sc.dist, actuators="limited", plant=sc.plant, t_end=end,
                         dt=sc.dt, assist=sc.assist, backend=backend)
     n = len(out.trace)
-    assert n == len(r.t) - 1 and n > 1000
+    assert n == len(r.t) and n > 1000  # every step point, the last included
     assert np.max(np.abs(r.z[:n] - out.trace[:, 1])) <= 1e-9
     assert np.max(np.abs(r.f_buoyancy_cmd[:n] - out.trace[:, 5])) <= 1e-9 * sc.nominal.f_max
     # and the run arrives: the figures the two report agree as well

@@ -11,9 +11,10 @@ from .errors import HugtotError, ParameterError, PlanningError
 from .planner import plan, plan_many
 from .closed_loop import PAPER_GAINS, Gains, SimResult, simulate
 from .controller import Controller, ControllerError
+from .montecarlo import CampaignResult, campaign
 from .trajectory import Sample, Trajectory
 from .vehicle import PAPER_VEHICLE, Vehicle
 
 __version__ = hugtot_gen.VERSION
-__all__ = ["Controller", "ControllerError", "Gains", "HugtotError", "PAPER_GAINS", "PAPER_VEHICLE", "ParameterError", "PlanningError", "Sample",
-           "SimResult", "Trajectory", "Vehicle", "plan", "plan_many", "simulate"]
+__all__ = ["CampaignResult", "Controller", "ControllerError", "Gains", "HugtotError", "PAPER_GAINS", "PAPER_VEHICLE", "ParameterError", "PlanningError", "Sample",
+           "SimResult", "Trajectory", "Vehicle", "campaign", "plan", "plan_many", "simulate"]

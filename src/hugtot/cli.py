@@ -25,6 +25,7 @@ import sys
 
 from . import __version__
 from .errors import HugtotError, ParameterError
+from .montecarlo import DEFAULT_ERRORS
 from .vehicle import PAPER_VEHICLE, PARAMETERS, TESTED_RANGE, Vehicle
 
 DEPTH_LIMIT = TESTED_RANGE["depth"][1]  # m: the deepest ocean
@@ -53,7 +54,9 @@ class _Parser(argparse.ArgumentParser):
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
         # argparse takes "-1e4" for an option (its pattern knows only -1 and -1.5): --f-min -1e4 must work
-        self._negative_number_matcher = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.I)
+        # and so must a range that starts below zero: --f-max-error -0.1:0.05
+        num = r"(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?"
+        self._negative_number_matcher = re.compile(rf"^-{num}(:-?{num})?$|^-(inf|infinity|nan)$", re.I)
 
     def error(self, message):  # one line, exit 2 (argparse would print the usage too)
         raise UsageError(message)
@@ -422,6 +425,89 @@ def cmd_sweep(args) -> int:
     return 0
 
 
+# ----------------------------------------------------------------------------------------------- campaign
+def _error_text(lo: float, hi: float) -> str:
+    return f"{100 * lo:+g}..{100 * hi:+g} %"
+
+
+CAMPAIGN_OPTIONS = {k: "--" + k.replace("_", "-") for k in ("a_error", "b_error", "f_max_error", "rate_error",
+                                                              "disturbance_bound", "dt", "t_end", "runs", "seed",
+                                                              "workers")} | {"z_from": "--from", "z_to": "--to"}
+
+
+def cmd_campaign(args) -> int:
+    from .montecarlo import BARS, campaign
+
+    v = vehicle_from_args(args)
+    check_move(args.z_from, args.z_to)
+    try:
+        res = campaign(v, args.z_from, args.z_to, runs=args.runs, seed=args.seed, assist=args.assist,
+                       a_error=args.a_error, b_error=args.b_error, f_max_error=args.f_max_error,
+                       rate_error=args.rate_error, disturbance_bound=args.disturbance_bound, dt=args.dt,
+                       t_end=args.t_end, workers=args.workers, progress=args.progress)
+    except ParameterError as e:  # the API's names, as the options that set them
+        if e.parameter in CAMPAIGN_OPTIONS:
+            raise ParameterError(CAMPAIGN_OPTIONS[e.parameter], e.valid, e.value) from None
+        raise
+    s = res.summary
+    if _summary_to_stdout(args):
+        if args.json:
+            print(res.to_json())
+        else:
+            d = s["dispersions"]
+            print(f"hugtot campaign {args.z_from:g} m -> {args.z_to:g} m: {s['runs']} runs, seed {s['seed']}, assist "
+                  f"{s['assist']}, vehicle {v.name or 'custom'} ({res.elapsed:.1f} s)")
+            print(f"  dispersions   a {_error_text(*d['a_error'])}, b {_error_text(*d['b_error'])}, f_max "
+                  f"{_error_text(*d['f_max_error'])}, rates {_error_text(*d['rate_error'])}, |d| <= "
+                  f"{d['disturbance_bound']:.6g} N")
+            print(f"  settled       {100 * s['settled_share']:6.2f} %   within 1 cm from a time on to the end")
+            print(f"  hold the bars {100 * s['holds_share']:6.2f} %   settle <= {BARS[s['assist']]:g} x reference, "
+                  "overshoot <= 2 cm, final <= 5 mm" + (", cruise thrust <= 0.05 N s" if s["assist"] == "none" else ""))
+            print(f"  {'':<26} {'p50':>11} {'p95':>11} {'max':>11}")
+            for key, label, unit in (("settle_ratio", "settle time / reference", "1"), ("overshoot", "overshoot", "m"),
+                                     ("thruster_impulse", "thruster impulse", "N s"),
+                                     ("cruise_thruster_impulse", "  of it in the cruise", "N s")):
+                st = s[key]
+                row = " ".join(f"{st[q]:11.5g}" for q in ("p50", "p95", "max")) if st else f"{'n/a':>11}"
+                print(f"  {label:<26} {row} {unit}")
+            w = s["worst"]
+            how = "never settles" if w["settle_time"] is None else (
+                f"settles at {w['settle_time']:.2f} s = {w['settle_ratio']:.4f} x its reference "
+                f"{w['reference_t5']:.2f} s")
+            print(f"  worst run     {w['run']}: {how}, overshoot {w['overshoot']:.4g} m; disturbance "
+                  f"{w['disturbance']} N")
+    if args.out:
+        with _text_out(args.out) as fh:
+            res.write_csv(fh)
+    if args.plot:
+        paths = res.plot(args.plot)
+        if _summary_to_stdout(args) and not args.json:
+            print(f"  wrote {', '.join(p.name for p in paths)} to {args.plot}/")
+    return 0
+
+
+def _fraction_or_range(text: str):
+    from .montecarlo import error_range
+
+    try:
+        return error_range("error", text)
+    except ParameterError as exc:
+        raise argparse.ArgumentTypeError(f"{exc.valid}: {text!r}") from None
+
+
+def _count(lo: int, hi: int):
+    def parse(text: str) -> int:
+        try:
+            n = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+        if not lo <= n <= hi:
+            raise argparse.ArgumentTypeError(f"must be an integer from {lo:,} to {hi:,}: {text!r}")
+        return n
+
+    return parse
+
+
 # ----------------------------------------------------------------------------------------------- files
 def cmd_figures(args) -> int:
     from . import figures
@@ -542,6 +628,37 @@ def build_parser() -> argparse.ArgumentParser:
     _add_plot(p, "the contours of t5 with the deadline and the vehicle")
     _add_vehicle_options(p, skip=("f_max", "c_up", "c_down"))  # those are the swept axes
     p.set_defaults(func=cmd_sweep)
+
+    p = sub.add_parser("campaign", help="Monte Carlo: the online controller in closed loop over drawn model errors "
+                                        "and disturbances, summarised")
+    _add_move_options(p)
+    p.add_argument("--runs", type=_count(1, 1_000_000), default=1000, help="closed-loop runs (default 1000)")
+    p.add_argument("--seed", type=_count(0, 2**63 - 1), default=0, help="seed of the draws (default 0); run i draws "
+                                                                       "from (seed, i)")
+    for opt, key, what in (("--a-error", "a", "mass plus added mass a"), ("--b-error", "b", "heave damping b"),
+                           ("--f-max-error", "f_max", "engine's largest force f_max"),
+                           ("--rate-error", "rates", "engine's rates c_up, c_down (each drawn)")):
+        lo, hi = DEFAULT_ERRORS[key]
+        p.add_argument(opt, dest=opt[2:].replace("-", "_"), type=_fraction_or_range, default=(lo, hi), metavar="E|LO:HI",
+                       help=f"relative error of the true {what}: E for -E..+E or LO:HI, as fractions (default "
+                            f"{lo:g}:{hi:g})")
+    p.add_argument("--disturbance-bound", type=_finite, metavar="D",
+                   help="bound on |d(t)|, N: a current, a step and 1-3 sinusoids of period 2-200 s share it (default "
+                        "10 %% of f_max)")
+    p.add_argument("--assist", choices=("none", "thruster"), default="none",
+                   help="buoyancy first (none, default) or the thruster also taking the disturbance (thruster)")
+    p.add_argument("--dt", type=_finite, default=0.01, help="control and integration step, s (default 0.01)")
+    p.add_argument("--t-end", dest="t_end", type=_finite, metavar="T",
+                   help="length of every run, s (default 1.5 x its reference arrival + 30 s)")
+    p.add_argument("--workers", type=_count(0, 1024), default=1, help="processes, 0 for one per core (default 1)")
+    p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                   help="a progress bar on stderr (default: on a terminal)")
+    p.add_argument("--json", action="store_true", help="print the summary and every run's record as one JSON object")
+    _add_out(p, "one row per run (plant, disturbance, settle time and ratio, overshoot, impulses)")
+    p.add_argument("--plot", metavar="DIR", help="write the settle ratio's histogram, its scatter against each "
+                                                  "dispersion and the worst run's time series (PNG) into DIR")
+    _add_vehicle_options(p)
+    p.set_defaults(func=cmd_campaign)
 
     p = sub.add_parser("figures", help="write the paper's figures (2, 5-10) and the exact-vs-paper comparison")
     p.add_argument("dir", type=pathlib.Path, metavar="DIR", help="output directory (created if needed)")

@@ -107,24 +107,26 @@ def _grid(traj: Trajectory, t_end: float, dt: float, t_start: float = 0.0, offse
 
 
 class _Progress:
-    """A one-line progress bar on a terminal, shown once a run has taken more than a second."""
+    """A one-line progress bar on a terminal (stderr), shown once the work has taken more than a second."""
 
-    def __init__(self, enabled):
+    def __init__(self, enabled, label: str = "simulating"):
         self.enabled = sys.stderr.isatty() if enabled is None else enabled
+        self.label = label
         self.start = time.monotonic()
-        self.shown = False
+        self.width = 0
 
-    def update(self, frac):
+    def update(self, frac, text: str = ""):
         if not self.enabled or time.monotonic() - self.start < 1.0:
             return
-        self.shown = True
         bar = "#" * int(30 * frac)
-        sys.stderr.write(f"\rsimulating [{bar:<30}] {100 * frac:5.1f}%")
+        line = f"\r{self.label} [{bar:<30}] {100 * frac:5.1f}%{' ' + text if text else ''}"
+        self.width = max(self.width, len(line))
+        sys.stderr.write(line)
         sys.stderr.flush()
 
     def done(self):
-        if self.shown:
-            sys.stderr.write("\r" + " " * 52 + "\r")
+        if self.width:
+            sys.stderr.write("\r" + " " * self.width + "\r")
             sys.stderr.flush()
 
 
@@ -427,7 +429,10 @@ def metrics(r: SimResult, traj: Trajectory) -> dict:
     settle = float(r.t[np.nonzero(off)[0][-1] + 1]) if off.any() and np.nonzero(off)[0][-1] + 1 < r.t.size else (
         0.0 if not off.any() else None)
     ft = np.abs(r.f_thrust)
-    impulse = float(np.sum(0.5 * (ft[1:] + ft[:-1]) * np.diff(r.t)))
+    # limited actuators hold each step's thrust over the step (zero-order hold): the impulse is the sum of the
+    # rectangles, exactly; ideal ones apply a continuous force: the trapezoid rule
+    held = bool(r.limits)
+    impulse = float(np.sum(ft[:-1] * np.diff(r.t)) if held else np.sum(0.5 * (ft[1:] + ft[:-1]) * np.diff(r.t)))
     # the thrust of each step (held over it with limited actuators) while farther than the cruise zone
     s = 1.0 if traj.z5 >= traj.z0 else -1.0
     far = np.abs(r.z[:-1] - traj.z5) > max(1.0, 0.05 * abs(traj.z5 - traj.z0))

@@ -21,6 +21,16 @@ ASSISTS = {"none": hugtot_gen.ASSIST_NONE, "thruster": hugtot_gen.ASSIST_THRUSTE
 MODES = {int(m): m.name.lower() for m in hugtot_gen.Mode}
 
 
+def check_setup(vehicle, gains, assist) -> None:
+    """The nominal vehicle, the gains and the assist mode of a controller, checked (ParameterError)."""
+    if not isinstance(vehicle, Vehicle):
+        raise ParameterError("vehicle", "a hugtot.Vehicle", vehicle)
+    if not isinstance(gains, Gains):
+        raise ParameterError("gains", "a hugtot.Gains", gains)
+    if assist not in ASSISTS:
+        raise ParameterError("assist", "one of " + ", ".join(repr(a) for a in ASSISTS), assist)
+
+
 class ControllerError(HugtotError, ValueError):
     """A step was refused (a non-finite measurement, a time that does not advance); the state is unchanged."""
 
@@ -42,12 +52,7 @@ class Controller:
 
     def __init__(self, vehicle: Vehicle, z_to: float, gains: Gains = PAPER_GAINS, assist: str = "none",
                  backend: str = "numpy"):
-        if not isinstance(vehicle, Vehicle):
-            raise ParameterError("vehicle", "a hugtot.Vehicle", vehicle)
-        if not isinstance(gains, Gains):
-            raise ParameterError("gains", "a hugtot.Gains", gains)
-        if assist not in ASSISTS:
-            raise ParameterError("assist", "one of " + ", ".join(repr(a) for a in ASSISTS), assist)
+        check_setup(vehicle, gains, assist)
         z_to = check_number("z_to", z_to, 0, "m")
         self.vehicle, self.gains, self.z_to, self.assist = vehicle, gains, z_to, assist
         self.backend = backends.check_backend(backend)

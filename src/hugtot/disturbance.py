@@ -1,7 +1,7 @@
 """Disturbance forces d(t) in N: None, a callable of t, or a safely parsed expression string of t.
 
 The expression language is arithmetic on numbers, ``t`` (s), ``pi`` and ``e`` with ``+ - * / ** %``,
-parentheses and the functions below; anything else (names, attributes, calls of other things,
+parentheses and the functions below (``step(x)`` is 1 for x >= 0, else 0: a step at T s is ``step(t - T)``); anything else (names, attributes, calls of other things,
 subscripts, lambdas) is refused with a message that says what is allowed. Nothing is passed to ``eval``.
 
 Every value is checked where it is used: a disturbance that fails or turns non-finite (or complex) at
@@ -17,7 +17,7 @@ from .errors import ParameterError
 
 FUNCTIONS = {"sin": math.sin, "cos": math.cos, "tan": math.tan, "exp": math.exp, "log": math.log,
              "sqrt": math.sqrt, "abs": abs, "tanh": math.tanh, "sinh": math.sinh, "cosh": math.cosh,
-             "atan": math.atan, "min": min, "max": max}
+             "atan": math.atan, "min": min, "max": max, "step": lambda x: 1.0 if x >= 0.0 else 0.0}
 #: how many arguments each function takes (min and max: two or more)
 ARITY = {name: (2, None) if name in ("min", "max") else (1, 1) for name in FUNCTIONS}
 CONSTANTS = {"pi": math.pi, "e": math.e}

@@ -387,3 +387,111 @@ def paper_figures(out_dir, vehicle=None, z_from=0.0, z_to=40.0):
     paths.append(exact_vs_paper(v, z_from, z_to, out / "fig_exact_vs_paper.png"))
     paths.append(limited_figure(out / "fig_limited_smc_vs_online.png", v, z_from, z_to))
     return paths
+
+
+# ----------------------------------------------------------------------------------------------- campaigns
+CAMPAIGN_AXES = (("a", "error of a (%)"), ("b", "error of b (%)"), ("f_max", "error of the engine's f_max (%)"),
+                 ("c_up", "error of the rising rate c_up (%)"), ("c_down", "error of the falling rate c_down (%)"))
+
+
+def campaign_figures(result, out_dir) -> list[pathlib.Path]:
+    """A campaign's three figures in out_dir: the settle ratio's histogram (campaign_settle_ratio.png), its
+    scatter against each dispersion (campaign_dispersions.png) and the worst run's time series, rerun with
+    hugtot.simulate (campaign_worst_run.png); returns the paths."""
+    out = pathlib.Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise ParameterError("--plot", "a directory for the campaign's figures", str(out_dir))
+    return [_campaign_histogram(result, out / "campaign_settle_ratio.png"),
+            _campaign_scatter(result, out / "campaign_dispersions.png"),
+            _campaign_worst(result, out / "campaign_worst_run.png")]
+
+
+def _campaign_title(result) -> str:
+    s = result.summary
+    return (f"{s['runs']} runs, {s['z_from']:g} m -> {s['z_to']:g} m, assist {s['assist']}, seed {s['seed']}: "
+            f"{100 * s['settled_share']:.1f} % settled, {100 * s['holds_share']:.1f} % hold every bar")
+
+
+def _campaign_histogram(result, path):
+    plt = _plt()
+    s = result.summary
+    ratios = np.array([r["settle_ratio"] for r in result.runs if r["settle_ratio"] is not None])
+    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    if ratios.size:
+        ax.hist(ratios, bins=min(60, max(10, ratios.size // 10)), color="C0", alpha=0.8,
+                label=f"settled runs ({ratios.size}); p50 {np.percentile(ratios, 50):.3f}, p95 "
+                      f"{np.percentile(ratios, 95):.3f}, max {ratios.max():.3f}")
+    ax.axvline(1.0, color="0.3", lw=1.0, ls=":", label="the reference's arrival")
+    ax.axvline(s["bar"], color="C3", lw=1.2, ls="-.", label=f"the bar, {s['bar']:g} x reference")
+    unsettled = s["runs"] - ratios.size
+    if unsettled:
+        ax.text(0.99, 0.95, f"{unsettled} run(s) never settled", transform=ax.transAxes, ha="right", color="C3")
+    ax.set_xlabel("settle time / reference t5 (1)")
+    ax.set_ylabel("runs")
+    ax.legend(fontsize=7, loc="upper left")
+    ax.set_title(_campaign_title(result), fontsize=8)
+    return _save(fig, path)
+
+
+def _campaign_scatter(result, path):
+    plt = _plt()
+    s = result.summary
+    fig, axs = plt.subplots(2, 3, figsize=(10.5, 6.5), sharey=True)
+    ratio = np.array([r["settle_ratio"] if r["settle_ratio"] is not None else np.nan for r in result.runs])
+    holds = np.array([r["holds"] for r in result.runs])
+    top = np.nanmax(ratio) if np.isfinite(ratio).any() else s["bar"]
+    shown = np.where(np.isfinite(ratio), ratio, 1.05 * max(top, s["bar"]))  # unsettled: drawn above the rest
+    columns = [(100.0 * np.array([r["errors"][k] for r in result.runs]), label) for k, label in CAMPAIGN_AXES]
+    sign = 1.0 if s["z_to"] > s["z_from"] else -1.0
+    columns.append((np.array([sign * r["current"] for r in result.runs]), "current along the move (N)"))
+    for ax, (x, label) in zip(axs.flat, columns):
+        ax.scatter(x[holds], shown[holds], s=6, color="C0", label="holds every bar")
+        ax.scatter(x[~holds], shown[~holds], s=10, color="C3", marker="x", label="misses a bar (or unsettled: top)")
+        ax.axhline(s["bar"], color="C3", lw=1.0, ls="-.")
+        ax.set_xlabel(label)
+    for ax in axs[:, 0]:
+        ax.set_ylabel("settle time / reference t5 (1)")
+    axs[0, 0].legend(fontsize=7, loc="best")
+    fig.suptitle(_campaign_title(result), fontsize=9)
+    return _save(fig, path)
+
+
+def _campaign_worst(result, path):
+    plt = _plt()
+    w = result.worst
+    sim = result.rerun(w)
+    z_to = w["z_to"]
+    p = w["plant"]
+    fig, axs = plt.subplots(4, 1, figsize=(7.5, 9.5), sharex=True)
+    axs[0].plot(sim.t, sim.z_d, label="nominal time-optimal plan", **PLANNED)
+    settle = "never settles" if w["settle_time"] is None else f"settles at {w['settle_time']:.2f} s"
+    axs[0].plot(sim.t, sim.z, label=f"run {w['run']}: {settle}, reference {w['reference_t5']:.2f} s", **VEHICLE)
+    axs[0].invert_yaxis()
+    axs[0].set_ylabel("depth z (m), down")
+    axs[0].legend(fontsize=7, loc="best")
+    axs[1].axhspan(-0.01, 0.01, color="0.85", label="settled: within 1 cm")
+    axs[1].plot(sim.t, sim.z - z_to, **VEHICLE)
+    axs[1].set_ylim(-0.1, 0.1)
+    axs[1].set_ylabel(f"z - {z_to:g} m (m)")
+    axs[1].legend(fontsize=7, loc="lower right")
+    axs[2].plot(sim.t, sim.f_buoyancy, label="buoyancy engine", color="C0", lw=1.0)
+    axs[2].plot(sim.t, sim.f_thrust, label="thruster", color="C2", lw=0.9)
+    for sign in (1, -1):
+        axs[2].axhline(sign * p["f_max"], label="true engine limit +-f_max" if sign > 0 else None,
+                       **{**LIMIT, "color": "C0"})
+        axs[2].axhline(sign * p["f_min"], label="thruster limit +-|f_min|" if sign > 0 else None,
+                       **{**LIMIT, "color": "C2"})
+    axs[2].set_ylabel("force (N)")
+    axs[2].legend(fontsize=7, loc="best")
+    axs[3].plot(sim.t, sim.d, color="C4", lw=0.9, label="disturbance d(t)")
+    axs[3].plot(sim.t, sim.d_hat, color="C1", lw=0.9, label="controller's estimate (current, swell, model error)")
+    axs[3].axhline(w["disturbance_bound"], color="C3", lw=0.8, ls=":", label="the bound +-D")
+    axs[3].axhline(-w["disturbance_bound"], color="C3", lw=0.8, ls=":")
+    axs[3].set_ylabel("force (N)")
+    axs[3].set_xlabel("time t (s)")
+    axs[3].legend(fontsize=7, loc="best")
+    e = w["errors"]
+    axs[0].set_title(f"worst run of {result.summary['runs']}: errors a {100 * e['a']:+.0f} %, b {100 * e['b']:+.0f} %, "
+                     f"f_max {100 * e['f_max']:+.0f} %, c_up {100 * e['c_up']:+.0f} %, c_down {100 * e['c_down']:+.0f} %",
+                     fontsize=8)
+    return _save(fig, path)

@@ -1,0 +1,312 @@
+"""Dispersion campaigns: the same seed gives the same campaign, a record reruns with hugtot.simulate to the same
+settle time and overshoot, the summary is the records', the draws stay inside the envelope they are given, the
+closed loop in C refuses bad arguments without crashing, and over the controller's envelope the runs settle."""
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import random
+
+import numpy as np
+import pytest
+
+import hugtot
+from hugtot import backends, montecarlo
+from hugtot.closed_loop import _Progress
+from hugtot.disturbance import parse
+
+V = hugtot.PAPER_VEHICLE
+ISSUE_KEYS = ("plant", "disturbance", "assist", "t_end", "settle_time", "overshoot", "thruster_impulse",
+              "cruise_thruster_impulse", "settle_ratio")
+
+
+@pytest.fixture(scope="module")
+def small():
+    return hugtot.campaign(V, 0.0, 40.0, runs=16, seed=5)
+
+
+# ---------------------------------------------------------------------------------------------- reproducible
+def test_the_same_seed_gives_the_same_campaign(small):
+    again = hugtot.campaign(V, 0.0, 40.0, runs=16, seed=5)
+    assert again.runs == small.runs and again.summary == small.summary
+    other = hugtot.campaign(V, 0.0, 40.0, runs=16, seed=6)
+    assert [r["disturbance"] for r in other.runs] != [r["disturbance"] for r in small.runs]
+
+
+def test_a_campaign_is_a_prefix_of_a_longer_one_and_does_not_depend_on_the_workers(small):
+    """Run i draws from (seed, i): the first runs of a longer campaign are the shorter one's, whatever the
+    number of processes."""
+    longer = hugtot.campaign(V, 0.0, 40.0, runs=24, seed=5, workers=2)
+    assert longer.runs[:16] == small.runs
+
+
+def test_records_hold_what_a_rerun_needs(small):
+    for r in small.runs:
+        for key in ISSUE_KEYS:
+            assert key in r
+        assert set(r["plant"]) == {"a", "b", "f_max", "f_min", "c_up", "c_down"}
+        hugtot.Vehicle(**r["plant"])
+        parse(r["disturbance"])
+        json.dumps(r, allow_nan=False)
+
+
+# ---------------------------------------------------------------------------------------------- reruns
+def _sampled(res, k, seed):
+    picks = random.Random(seed).sample(range(len(res.runs)), k)
+    return [res.runs[i] for i in picks] + [res.worst]
+
+
+@pytest.mark.parametrize("z_from, z_to, assist", [(0.0, 40.0, "none"), (60.0, 20.0, "thruster"), (10.0, 13.0, "none")])
+def test_a_record_reruns_with_simulate_to_the_same_settle_time_and_overshoot(z_from, z_to, assist):
+    """The issue's rerun, as written: hugtot.simulate with the record's plant, disturbance, t_end and assist, on
+    the nominal plan (the Python plant and the generated Python controller, not the campaign's C loop)."""
+    res = hugtot.campaign(V, z_from, z_to, runs=10, seed=3, assist=assist)
+    for r in _sampled(res, 2, seed=int(z_to)):
+        sim = hugtot.simulate(V, hugtot.plan(V, z_from, z_to), disturbance=r["disturbance"], actuators="limited",
+                              plant=hugtot.Vehicle(**r["plant"]), t_end=r["t_end"], assist=r["assist"])
+        m = sim.metrics
+        assert r["settle_time"] is not None and m["settle_time"] is not None
+        assert abs(m["settle_time"] - r["settle_time"]) <= 0.01
+        assert abs(m["overshoot"] - r["overshoot"]) <= 1e-3
+        # the same loop, so the rest agrees too
+        assert m["thruster_impulse"] == pytest.approx(r["thruster_impulse"], rel=1e-9, abs=1e-9)
+        assert m["cruise_thruster_impulse"] == pytest.approx(r["cruise_thruster_impulse"], rel=1e-9, abs=1e-9)
+        assert abs(sim.z[-1] - z_to) == pytest.approx(r["final_error"], abs=1e-9)
+
+
+# ---------------------------------------------------------------------------------------------- summary
+def test_the_summary_is_the_records(small):
+    s, runs = small.summary, small.runs
+    assert s["runs"] == len(runs) == 16
+    assert s["settled_share"] == sum(r["settle_time"] is not None for r in runs) / len(runs)
+    assert s["holds_share"] == sum(r["holds"] for r in runs) / len(runs)
+    for key in ("settle_ratio", "overshoot", "thruster_impulse", "cruise_thruster_impulse"):
+        x = np.array([r[key] for r in runs if r[key] is not None])
+        assert s[key]["p50"] == pytest.approx(np.median(x), rel=1e-12, abs=1e-15)
+        assert s[key]["p95"] == pytest.approx(np.percentile(x, 95), rel=1e-12, abs=1e-15)
+        assert s[key]["max"] == x.max()
+        assert min(x) <= s[key]["p50"] <= s[key]["p95"] <= s[key]["max"]
+    worst = s["worst"]
+    assert worst in runs
+    settled = [r for r in runs if r["settle_time"] is not None]
+    if len(settled) == len(runs):
+        assert worst["settle_ratio"] == max(r["settle_ratio"] for r in runs)
+    for r in runs:
+        assert r["settle_ratio"] == pytest.approx(r["settle_time"] / r["reference_t5"], rel=1e-15)
+
+
+def test_a_record_holds_exactly_when_it_meets_every_bar(small):
+    for r in small.runs:
+        meets = (r["code"] == 0 and r["settle_ratio"] is not None and r["settle_ratio"] <= montecarlo.BARS[r["assist"]]
+                 and r["final_error"] <= 0.005 and r["overshoot"] <= 0.02 and r["commands_within_limits"])
+        if r["holds"]:
+            assert meets
+        elif meets:  # only the cruise thrust can have failed it
+            assert r["cruise_thruster_impulse"] > montecarlo.CRUISE_IMPULSE_MAX
+
+
+# ---------------------------------------------------------------------------------------------- the draws
+def test_the_disturbances_stay_within_the_bound_and_simulate_reads_the_same_forces():
+    disp = montecarlo.dispersions(V)
+    D = disp.disturbance_bound
+    assert D == pytest.approx(0.1 * V.f_max)
+    t = np.linspace(0.0, 400.0, 4001)
+    for i in range(200):
+        _, dist = montecarlo.draw(np.random.default_rng([11, i]), V, disp, 90.0)
+        assert 1 <= len(dist.sines) <= 3
+        assert all(2.0 <= p <= 200.0 and 0.0 <= ph <= 2 * math.pi for _, p, ph in dist.sines)
+        assert 0.0 <= dist.t_step <= 90.0
+        assert dist.bound <= D and dist.bound == pytest.approx(D, rel=1e-4)  # the components share the bound
+        expr = parse(dist.expression())
+        values = np.array([dist(x) for x in t])
+        assert np.array_equal(values, [expr(x) for x in t])  # the expression gives the same bits
+        assert np.max(np.abs(values)) <= D
+
+
+def test_the_plants_stay_within_the_errors_given():
+    disp = montecarlo.dispersions(V, a_error=0.1, b_error=(-0.05, 0.2), f_max_error=(-0.1, 0.0), rate_error=0.05)
+    boxes = {"a": disp.a, "b": disp.b, "f_max": disp.f_max, "c_up": disp.rates, "c_down": disp.rates}
+    seen = {k: [] for k in boxes}
+    for i in range(300):
+        errors, _ = montecarlo.draw(np.random.default_rng([2, i]), V, disp, 90.0)
+        plant = montecarlo.true_plant(V, errors)
+        for k, (lo, hi) in boxes.items():
+            assert lo <= errors[k] <= hi
+            assert getattr(plant, k) == pytest.approx(getattr(V, k) * (1 + errors[k]), rel=1e-15)
+            seen[k].append(errors[k])
+        assert plant.f_min == V.f_min  # the thruster is the nominal one
+    for k, (lo, hi) in boxes.items():  # the draws fill the box
+        assert min(seen[k]) < lo + 0.1 * (hi - lo) and max(seen[k]) > hi - 0.1 * (hi - lo)
+
+
+@pytest.mark.parametrize("kwargs, name", [
+    ({"a_error": -0.1}, "a_error"), ({"b_error": (0.3, 0.1)}, "b_error"), ({"f_max_error": (-1.5, 0.0)}, "f_max_error"),
+    ({"rate_error": "x:y"}, "rate_error"), ({"a_error": 0.9999}, "a_error"), ({"disturbance_bound": 3.2}, "disturbance_bound"),
+    ({"disturbance_bound": -0.1}, "disturbance_bound"), ({"runs": 0}, "runs"), ({"runs": 2.5}, "runs"),
+    ({"seed": -1}, "seed"), ({"assist": "sail"}, "assist"), ({"workers": -2}, "workers"), ({"dt": 0.0}, "dt"),
+    ({"t_end": math.nan}, "t_end"), ({"t_end": 1e9}, "t_end"), ({"z_to": 0.0}, "z_to")])
+def test_bad_campaign_arguments_are_named(kwargs, name):
+    args = {"z_to": 40.0, "runs": 3, **kwargs}
+    with pytest.raises(hugtot.ParameterError) as exc:
+        hugtot.campaign(V, 0.0, args.pop("z_to"), **args)
+    assert exc.value.parameter == name
+
+
+# ---------------------------------------------------------------------------------------------- the C loop
+def _sim_args(m, **over):
+    ffi = m.ffi
+    nom = ffi.new("hugtot_vehicle *", dict(zip(montecarlo.PLANT_KEYS, V.astuple())))
+    pl = ffi.new("hugtot_vehicle *", dict(zip(montecarlo.PLANT_KEYS, V.astuple())))
+    g = ffi.new("hugtot_smc_gains *", {"lambda": 2.0, "phi": 0.1, "D": 2.0, "eta": 0.01})
+    d = ffi.new("hugtot_sim_disturbance *", {"current": 0.1, "n_sines": 1, "amp": [0.1], "period": [10.0]})
+    out = ffi.new("hugtot_sim_result *")
+    args = {"nominal": nom, "plant": pl, "gains": g, "assist": 0, "z0": 0.0, "w0": 0.0, "fb0": 0.0, "z_to": 5.0,
+            "dt": 0.01, "t_end": 60.0, "d": d, "out": out, "trace": ffi.NULL}
+    args.update(over)
+    return args
+
+
+def _bad_cases(m):
+    ffi = m.ffi
+    nan = math.nan
+    return {
+        "no result": {"out": ffi.NULL}, "no plant": {"plant": ffi.NULL}, "no disturbance": {"d": ffi.NULL},
+        "no nominal": {"nominal": ffi.NULL}, "no gains": {"gains": ffi.NULL},
+        "NaN start": {"z0": nan}, "infinite speed": {"w0": math.inf}, "engine beyond the plant's f_max": {"fb0": 4.0},
+        "NaN target": {"z_to": nan}, "zero step": {"dt": 0.0}, "negative step": {"dt": -0.01}, "NaN end": {"t_end": nan},
+        "too many steps": {"dt": 1e-9, "t_end": 1e4}, "bad assist": {"assist": 7},
+        "nine sinusoids": {"d": ffi.new("hugtot_sim_disturbance *", {"n_sines": 9})},
+        "negative sinusoids": {"d": ffi.new("hugtot_sim_disturbance *", {"n_sines": -1})},
+        "zero period": {"d": ffi.new("hugtot_sim_disturbance *", {"n_sines": 1, "amp": [0.1], "period": [0.0]})},
+        "NaN current": {"d": ffi.new("hugtot_sim_disturbance *", {"current": nan})},
+        "plant without drag": {"plant": ffi.new("hugtot_vehicle *", {"a": 50.5, "b": 0.0, "f_max": 3.43, "f_min": -10.0,
+                                                                     "c_up": 0.1715, "c_down": 0.1715})},
+        "nominal outside the range": {"nominal": ffi.new("hugtot_vehicle *", {"a": -1.0, "b": 10.0, "f_max": 3.43,
+                                                                             "f_min": -10.0, "c_up": 0.1715,
+                                                                             "c_down": 0.1715})},
+    }
+
+
+def test_the_c_closed_loop_refuses_bad_arguments_without_crashing():
+    m = backends._c()
+    lib = m.lib
+    ok = _sim_args(m)
+    assert lib.hugtot_sim_online(*ok.values()) == 0 and ok["out"].settled == 1
+    for name, over in _bad_cases(m).items():
+        args = _sim_args(m, **over)
+        code = lib.hugtot_sim_online(*args.values())
+        assert code < 0, name
+        if args["out"] != m.ffi.NULL:
+            out = args["out"]
+            assert out.code == code and out.settled == 0 and out.steps == 0 and math.isnan(out.settle_time), name
+
+
+def test_a_diverging_plant_is_cut_with_its_code():
+    """A plant whose drag is too stiff for the step (RK4 unstable) ends with HUGTOT_SIM_E_DIVERGED, as
+    hugtot.simulate raises SimulationError."""
+    m = backends._c()
+    stiff = m.ffi.new("hugtot_vehicle *", {"a": 1.0, "b": 500.0, "f_max": 3.43, "f_min": -10.0, "c_up": 0.1715,
+                                          "c_down": 0.1715})
+    args = _sim_args(m, plant=stiff, w0=2.0, dt=0.1)
+    assert m.lib.hugtot_sim_online(*args.values()) == m.lib.HUGTOT_SIM_E_DIVERGED
+    with pytest.raises(hugtot.closed_loop.SimulationError):
+        hugtot.simulate(V, hugtot.plan(V, 0.0, 5.0), actuators="limited", dt=0.1, t_end=60.0,
+                        plant=hugtot.Vehicle(1.0, 500.0, 3.43, -10.0, 0.1715, 0.1715), start=(0.0, 2.0, 0.0))
+
+
+# ---------------------------------------------------------------------------------------------- output
+def test_csv_has_a_row_per_run_and_units_in_the_header(small):
+    buf = io.StringIO()
+    small.write_csv(buf)
+    rows = list(csv.DictReader(io.StringIO(buf.getvalue())))
+    assert len(rows) == 16
+    assert "settle_time_s" in rows[0] and "overshoot_m" in rows[0] and "plant_c_up_N/s" in rows[0]
+    for r, rec in zip(rows, small.runs):
+        assert float(r["settle_time_s"]) == rec["settle_time"] and r["disturbance"] == rec["disturbance"]
+
+
+def test_progress_bar_counts_runs(capsys):
+    bar = _Progress(True, "campaign")
+    bar.start -= 2.0  # shown once the work has taken a second
+    bar.update(0.5, "8/16 runs")
+    bar.done()
+    err = capsys.readouterr().err
+    assert "campaign [###" in err and "50.0%" in err and "8/16 runs" in err
+    hugtot.campaign(V, 0.0, 5.0, runs=2, seed=1, progress=False)
+    assert capsys.readouterr().err == ""
+
+
+def test_plots_are_written(tmp_path, small):
+    paths = small.plot(tmp_path / "plots")
+    assert [p.name for p in paths] == ["campaign_settle_ratio.png", "campaign_dispersions.png", "campaign_worst_run.png"]
+    assert all(p.stat().st_size > 10_000 for p in paths)
+
+
+# ---------------------------------------------------------------------------------------------- the envelope
+ENVELOPE_CAMPAIGNS = [
+    # (z_from, z_to, assist, runs): the paper's dive in full, and both directions, short and long moves, both assists
+    (0.0, 40.0, "none", 1000),
+    (40.0, 0.0, "none", 200),
+    (10.0, 11.0, "none", 200),
+    (0.0, 300.0, "none", 100),
+    (0.0, 40.0, "thruster", 200),
+    (120.0, 100.0, "thruster", 200),
+]
+
+
+@pytest.mark.parametrize("z_from, z_to, assist, runs", ENVELOPE_CAMPAIGNS)
+def test_over_the_envelope_at_least_99_percent_settle(z_from, z_to, assist, runs):
+    """The default dispersions are the controller's envelope (a +-20 %, b +-30 %, f_max -10..+5 %, rates
+    -20..+10 %, |d| <= 10 % of f_max, a current, a step and sinusoids of 2-200 s): at least 99 % of the runs
+    settle within 1 cm and stay, none fails, none leaves the nominal limits, and none overshoots by more
+    than 2 cm."""
+    res = hugtot.campaign(V, z_from, z_to, runs=runs, seed=2026, assist=assist, workers=2)
+    s = res.summary
+    assert s["settled_share"] >= 0.99, json.dumps(s["worst"])
+    assert s["failed_runs"] == 0
+    assert all(r["commands_within_limits"] for r in res.runs)
+    assert s["overshoot"]["max"] <= montecarlo.OVERSHOOT_MAX, json.dumps(s["worst"])
+    assert s["settle_ratio"]["p95"] <= 1.1, json.dumps(s["worst"])
+
+
+# ---------------------------------------------------------------------------------------------- the command line
+def test_cli_campaign_json_holds_the_summary_and_the_records(capsys):
+    from hugtot import cli
+
+    assert cli.main(["campaign", "--to", "40", "--runs", "4", "--seed", "1", "--f-max-error", "-0.1:0.05",
+                     "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["summary"]["runs"] == 4 and len(out["runs"]) == 4
+    assert out["summary"]["dispersions"]["f_max_error"] == [-0.1, 0.05]
+    assert out["runs"] == hugtot.campaign(V, 0.0, 40.0, runs=4, seed=1).runs
+
+
+def test_cli_campaign_table_csv_and_plots(tmp_path, capsys):
+    from hugtot import cli
+
+    csv_path, plots = tmp_path / "runs.csv", tmp_path / "plots"
+    assert cli.main(["campaign", "--from", "10", "--to", "13", "--runs", "3", "--assist", "thruster", "--csv",
+                     str(csv_path), "--plot", str(plots)]) == 0
+    text = capsys.readouterr().out
+    assert "settled" in text and "worst run" in text and " m\n" in text and " N s\n" in text
+    assert len(list(csv.DictReader(csv_path.open()))) == 3
+    assert sorted(p.name for p in plots.iterdir()) == ["campaign_dispersions.png", "campaign_settle_ratio.png",
+                                                       "campaign_worst_run.png"]
+
+
+@pytest.mark.parametrize("args, option", [
+    (["--runs", "0"], "--runs"), (["--a-error", "-0.2"], "--a-error"), (["--f-max-error", "0.1:-0.1"], "--f-max-error"),
+    (["--rate-error", "1:2:3"], "--rate-error"), (["--disturbance-bound", "-1"], "--disturbance-bound"),
+    (["--disturbance-bound", "nan"], "--disturbance-bound"), (["--workers", "-1"], "--workers"),
+    (["--dt", "0"], "--dt"), (["--b-error", "0.995"], "--b-error"), (["--from", "40"], "--to")])
+def test_cli_campaign_bad_input_is_one_line_and_status_2(args, option):
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-m", "hugtot", "campaign", "--to", "40", "--runs", "2", *args],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and r.stdout == ""
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and option in lines[0] and "Traceback" not in r.stderr
