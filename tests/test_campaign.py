@@ -310,3 +310,26 @@ def test_cli_campaign_bad_input_is_one_line_and_status_2(args, option):
     assert r.returncode == 2 and r.stdout == ""
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and option in lines[0] and "Traceback" not in r.stderr
+
+
+def test_a_run_that_diverges_is_a_failed_record_and_the_json_stays_valid():
+    """A stiff vehicle (drag b/a = 300 /m) at dt = 0.01 s leaves RK4's stability in some runs: they are recorded
+    with the code, never as settled or holding, and the campaign's JSON has no NaN."""
+    stiff = hugtot.Vehicle(2.0, 600.0, 100.0, -100.0, 50.0, 50.0)
+    res = hugtot.campaign(stiff, 0.0, 40.0, runs=6, seed=1)
+    failed = [r for r in res.runs if r["code"]]
+    assert failed and res.summary["failed_runs"] == len(failed)
+    assert all(r["code"] == backends._c().lib.HUGTOT_SIM_E_DIVERGED for r in failed)
+    assert all(r["settle_time"] is None and not r["holds"] for r in failed)
+    assert res.summary["worst"]["code"] != 0
+    json.loads(res.to_json())
+    assert "diverged" in montecarlo.failure_message(failed[0]["code"])
+
+
+def test_a_run_longer_than_the_step_limit_asks_for_a_longer_step():
+    slow = hugtot.Vehicle(74.0, 9.36, 0.0564, -0.024, 0.000479, 0.00412)  # 0.08 m/s: 1 km takes 3.6 h
+    with pytest.raises(hugtot.ParameterError) as exc:
+        hugtot.campaign(slow, 0.0, 1000.0, runs=2)
+    assert exc.value.parameter == "dt" and "at least" in str(exc.value)
+    res = hugtot.campaign(slow, 0.0, 1000.0, runs=1, dt=0.05)
+    assert res.runs[0]["dt"] == 0.05

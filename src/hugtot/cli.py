@@ -463,6 +463,12 @@ def cmd_campaign(args) -> int:
             print(f"  settled       {100 * s['settled_share']:6.2f} %   within 1 cm from a time on to the end")
             print(f"  hold the bars {100 * s['holds_share']:6.2f} %   settle <= {BARS[s['assist']]:g} x reference, "
                   "overshoot <= 2 cm, final <= 5 mm" + (", cruise thrust <= 0.05 N s" if s["assist"] == "none" else ""))
+            if s["failed_runs"]:
+                from .montecarlo import failure_message
+
+                codes = sorted({r["code"] for r in res.runs if r["code"]})
+                print(f"  failed        {s['failed_runs']} run(s): " + "; ".join(f"code {c}, {failure_message(c)}"
+                                                                         for c in codes))
             print(f"  {'':<26} {'p50':>11} {'p95':>11} {'max':>11}")
             for key, label, unit in (("settle_ratio", "settle time / reference", "1"), ("overshoot", "overshoot", "m"),
                                      ("thruster_impulse", "thruster impulse", "N s"),

@@ -54,6 +54,17 @@ PLANT_KEYS = ("a", "b", "f_max", "f_min", "c_up", "c_down")
 ERROR_KEYS = ("a", "b", "f_max", "c_up", "c_down")
 
 
+#: what a failed run's code means (the controller's own codes are in hugtot_gen.MESSAGES)
+SIM_MESSAGES = {-40: "a bad argument to the C closed loop",
+                -41: "the plant diverged: the step is too long for RK4 at this vehicle's drag (give a smaller dt)"}
+
+
+def failure_message(code: int) -> str:
+    import hugtot_gen
+
+    return SIM_MESSAGES.get(code) or hugtot_gen.MESSAGES.get(code, f"error {code}")
+
+
 class CampaignError(HugtotError, RuntimeError):
     """A campaign could not run (the C extension is missing, a worker failed)."""
 
@@ -301,11 +312,17 @@ def _fly(nominal: tuple, gains: tuple, assist: int, z_from: float, z_to: float, 
     return results
 
 
+def _finite(x: float):
+    """x, or None where a failed run (one that diverged) left it non-finite: records are always valid JSON."""
+    return x if math.isfinite(x) else None
+
+
 def _record(sp: _Spec, raw: dict, assist: str, z_from: float, z_to: float, dt: float) -> dict:
+    raw = {k: _finite(v) if isinstance(v, float) else v for k, v in raw.items()}
     settled = raw["settled"]
     ratio = raw["settle_time"] / sp.reference if settled else None
-    ok = holds(assist, raw["code"], ratio, raw["final_error"], raw["overshoot"], raw["commands_within_limits"],
-               raw["cruise_thruster_impulse"], sp.floor)
+    ok = raw["code"] == 0 and holds(assist, raw["code"], ratio, raw["final_error"], raw["overshoot"],
+                                    raw["commands_within_limits"], raw["cruise_thruster_impulse"], sp.floor)
     return {
         "run": sp.index,
         "plant": dict(zip(PLANT_KEYS, sp.plant)),
@@ -343,7 +360,7 @@ def _stats(values) -> dict | None:
 
 def worst_key(r: dict):
     """Order of badness: a failed or unsettled run first, then the larger settle ratio, then the overshoot."""
-    return (r["code"] != 0, r["settle_time"] is None, r["settle_ratio"] or 0.0, r["overshoot"])
+    return (r["code"] != 0, r["settle_time"] is None, r["settle_ratio"] or 0.0, r["overshoot"] or 0.0)
 
 
 def summarize(records: list[dict], meta: dict) -> dict:
@@ -456,10 +473,12 @@ def campaign(vehicle: Vehicle, z_from: float, z_to: float, runs: int = 1000, see
         plant = true_plant(vehicle, errors)
         ref, notes = reference(vehicle, plant, z_from, z_to, assist, dist.bound, dist.current)
         end = 1.5 * ref + 30.0 if t_end is None else t_end
-        if end / dt > MAX_STEPS:
-            raise ParameterError("t_end" if t_end is not None else "dt",
-                                 f"at most {MAX_STEPS:,} steps per run (run {i} needs t_end = {end:.6g} s)",
-                                 t_end if t_end is not None else dt)
+        if end / dt > MAX_STEPS:  # as hugtot.simulate, which reruns the records, refuses it
+            if t_end is not None:
+                raise ParameterError("t_end", f"at most {MAX_STEPS:,} steps of dt = {dt:g} s, i.e. <= "
+                                              f"{MAX_STEPS * dt:.6g} s", t_end)
+            raise ParameterError("dt", f"at least {end / MAX_STEPS:.6g} s: run {i} lasts 1.5 x its reference + 30 s = "
+                                       f"{end:.6g} s, and a run has at most {MAX_STEPS:,} steps (or give t_end)", dt)
         floor = cruise_floor(plant, z_from, z_to) if assist == "none" else 0.0
         specs.append(_Spec(i, plant.astuple(), errors, dist, end, ref, notes, floor))
     args = (vehicle.astuple(), (gains.lam, gains.phi, gains.D, gains.eta), ASSISTS[assist], z_from, z_to, dt)

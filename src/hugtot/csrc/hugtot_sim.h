@@ -26,8 +26,9 @@ extern "C" {
 
 /* at most this many sinusoids in a disturbance */
 #define HUGTOT_SIM_SINES 8
-/* at most this many steps in a run (hugtot.simulate's MAX_STEPS) */
-#define HUGTOT_SIM_MAX_STEPS 1000000L
+/* at most this many steps in a run (a bound on the loop, about two minutes; nothing is allocated per step).
+ * hugtot.campaign keeps its runs within hugtot.simulate's 1,000,000 so that every record can be rerun there. */
+#define HUGTOT_SIM_MAX_STEPS 100000000L
 /* codes beyond the controller's: a bad argument (named by the message) */
 #define HUGTOT_SIM_E_ARGUMENT (-40)
 /* the plant's state turned non-finite or too fast for the step (RK4 stability), the run is cut there */
