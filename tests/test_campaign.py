@@ -333,3 +333,12 @@ def test_a_run_longer_than_the_step_limit_asks_for_a_longer_step():
     assert exc.value.parameter == "dt" and "at least" in str(exc.value)
     res = hugtot.campaign(slow, 0.0, 1000.0, runs=1, dt=0.05)
     assert res.runs[0]["dt"] == 0.05
+
+
+def test_a_small_thruster_whose_margin_leaves_the_range_still_has_a_reference():
+    """f_min + D above the tested range's -0.01 N: the reference is the same motion scaled into the range."""
+    small = hugtot.Vehicle(40.0, 8.0, 0.06, -0.012, 0.003, 0.003)
+    res = hugtot.campaign(small, 0.0, 5.0, runs=2, seed=1, disturbance_bound=0.005)
+    scaled = hugtot.Vehicle(40.0 * 4, 8.0 * 4, 0.06 * 4, -0.012 * 4, 0.003 * 4, 0.003 * 4)
+    assert hugtot.plan(scaled, 0.0, 5.0).t5 == pytest.approx(hugtot.plan(small, 0.0, 5.0).t5, rel=1e-9)
+    assert all(r["reference_t5"] > hugtot.plan(small, 0.0, 5.0).t5 for r in res.runs)

@@ -39,7 +39,7 @@ from .closed_loop import DEFAULT_DT, MAX_STEPS, PAPER_GAINS, Gains, _Progress
 from .controller import ASSISTS, check_setup
 from .errors import HugtotError, ParameterError
 from .planner import plan
-from .vehicle import Vehicle, check_number
+from .vehicle import TESTED_RANGE, Vehicle, check_number
 
 #: the envelope of the controller (relative errors of the true plant, (low, high)) and of the sea
 DEFAULT_ERRORS = {"a": (-0.2, 0.2), "b": (-0.3, 0.3), "f_max": (-0.1, 0.05), "rates": (-0.2, 0.1)}
@@ -223,12 +223,19 @@ def reference(nominal: Vehicle, plant: Vehicle, z_from: float, z_to: float, assi
     # the engine's rates are the world's (f_b rising, falling); the planner's ascent is the mirror image of a
     # descent, whose force toward the target grows as f_b falls: for an ascent its rates swap
     rise, fall = (c_up, c_down) if s > 0 else (c_down, c_up)
-    ref = Vehicle(plant.a, plant.b, f_max - D, plant.f_min + D, rise, fall)
-    t5 = plan(ref, z_from, z_to, backend=_backend()).t5
+    t5 = _t5(plant.a, plant.b, f_max - D, plant.f_min + D, rise, fall, z_from, z_to)
     if assist == "none" and s * current < 0.0:
         t5 += -s * current / rise
         notes.append("start delay of a current against the move")
     return t5, ", ".join(notes)
+
+
+def _t5(a, b, f_max, f_min, c_up, c_down, z_from, z_to) -> float:
+    """t5 of the exact plan, the vehicle scaled into the tested range where the margins took a small force
+    below it: a w' + b |w| w = f is the same motion for (k a, k b, k f), so t5 is too (the controller's
+    force_scale)."""
+    k = max(1.0, 2.0 * TESTED_RANGE["f_max"][0] / f_max, 2.0 * TESTED_RANGE["f_min"][1] / f_min)
+    return plan(Vehicle(k * a, k * b, k * f_max, k * f_min, k * c_up, k * c_down), z_from, z_to, backend=_backend()).t5
 
 
 def cruise_floor(plant: Vehicle, z_from: float, z_to: float) -> float:

@@ -158,22 +158,3 @@ int hugtot_sim_online(const hugtot_vehicle *nominal, const hugtot_vehicle *plant
     if (!out->settled) out->settle_time = NAN;
     return out->code;
 }
-
-size_t hugtot_sim_online_many(size_t n, const hugtot_vehicle *nominal, const hugtot_vehicle *plants,
-                              const hugtot_smc_gains *gains, int assist, const double *z0, const double *z_to,
-                              double dt, const double *t_end, const hugtot_sim_disturbance *d,
-                              hugtot_sim_result *out)
-{
-    size_t i, failed = 0;
-    if (!out) return n;
-    for (i = 0; i < n; ++i) {
-        if (!plants || !z0 || !z_to || !t_end || !d) {
-            clear(out + i, HUGTOT_SIM_E_ARGUMENT);
-            ++failed;
-            continue;
-        }
-        failed += hugtot_sim_online(nominal, plants + i, gains, assist, z0[i], 0.0, 0.0, z_to[i], dt, t_end[i], d + i,
-                                    out + i, NULL) != 0;
-    }
-    return failed;
-}

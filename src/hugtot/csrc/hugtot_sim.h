@@ -64,13 +64,6 @@ int hugtot_sim_online(const hugtot_vehicle *nominal, const hugtot_vehicle *plant
                       int assist, double z0, double w0, double fb0, double z_to, double dt, double t_end,
                       const hugtot_sim_disturbance *d, hugtot_sim_result *out, double *trace);
 
-/* n independent runs, each with its own plant, disturbance and target (out[i] as above); the rest shared.
- * Returns the number of runs whose code is not 0. */
-size_t hugtot_sim_online_many(size_t n, const hugtot_vehicle *nominal, const hugtot_vehicle *plants,
-                              const hugtot_smc_gains *gains, int assist, const double *z0, const double *z_to,
-                              double dt, const double *t_end, const hugtot_sim_disturbance *d,
-                              hugtot_sim_result *out);
-
 #ifdef __cplusplus
 }
 #endif
