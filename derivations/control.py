@@ -9,13 +9,18 @@ Three results, each checked by substitution into the heave model a w' + b |w| w 
   around the target, with the buoyancy force and the disturbance estimate fed forward.
 * ``observer``: the lumped force a step of the measured motion implies, the plant solved for d over
   one step (trapezoidal in the forces); its first-order low-pass is the disturbance estimate.
+* ``fit``: what the lumped force says about the model: with the true plant a/(1 - p), (1 + q) b/(1 - p)
+  and a current, each step's lumped force is linear in (current, p, q) with the applied force and the
+  drag as regressors (not the acceleration, which a swell drives: a regression on it would read the swell
+  as mass); a least-squares fit with forgetting, kept as running weighted moments (West's update) and
+  solved with a ridge that holds a parameter at the nominal until the motion has shown it.
 """
 from __future__ import annotations
 
 import sympy as sp
 from sympy.codegen.cfunctions import expm1
 
-from .common import a, b, check_zero, register, supports
+from .common import a, b, check_zero, f_max as f_max_s, register, supports
 
 # descent frame of the stop: u = w^2 as a function of the distance travelled x toward the target
 x_s, w0, D_s, F_s = sp.symbols("x w_0 D F", positive=True)
@@ -92,3 +97,99 @@ def observer() -> dict[str, sp.Expr]:
              note=r"Not in the paper. $d$ lumps the current, the swell and the model's error in $a$ and $b$: the "
                   r"controller plans with the nominal model and lets replanning and the brake absorb the rest.")
     return {"d": d_step, "d_hat": d_new}
+
+
+# the model fit: regressors of one step and the moments that carry the fit from step to step
+T_fit, r_a, r_b = sp.symbols("T_fit r_p r_q", positive=True)
+alpha, beta, c_fit = sp.symbols("p q c_fit", real=True)
+W_prev = sp.Symbol("W_prev", nonnegative=True)
+MOMENTS = ("m1", "m2", "my", "S11", "S12", "S22", "S1y", "S2y")
+m_prev = dict(zip(MOMENTS, sp.symbols([n + "_prev" for n in MOMENTS], real=True)))
+m_new = dict(zip(MOMENTS, sp.symbols(MOMENTS, real=True)))
+W_new = sp.Symbol("W", nonnegative=True)
+
+
+def regressors() -> tuple[sp.Expr, sp.Expr]:
+    """The step's regressors, in units of f_max: x1 = -fbar/f_max, the applied force over the step as the
+    observer takes it (what a force-gain error p adds to the lumped force per unit p), and x2 = -b |wm| wm/f_max
+    at the observer's mean speed (a drag error's)."""
+    wm = (w_prev + w) / 2
+    return -((fb_prev + f_b) / 2 + ft_prev) / f_max_s, -b * sp.Abs(wm) * wm / f_max_s
+
+
+@supports("control.fit")
+def fit() -> dict[str, sp.Expr]:
+    """The fit's moment update and its solve.
+
+    Update (exponential forgetting of memory T_fit, each step weighted by its length dt): W = l W_prev + dt
+    with l = exp(-dt/T_fit), the weighted means m <- m + (dt/W) delta, the centered scatter
+    S_ij <- l S_ij + (dt l W_prev / W) delta_i delta_j (delta = x - m_prev): West's update, which never forms
+    the raw moments whose difference would cancel.
+    Solve: (S + W diag(r_p, r_q)) (p, q) = (S1y, S2y), c_fit = my - p m1 - q m2, the minimiser of the weighted
+    squared residual plus W (r_p p^2 + r_q q^2): the ridge holds each parameter at the nominal until the record
+    shows it (and returns it there when the record has forgotten what showed it: a long steady cruise, where
+    a drag error and a current look the same and the disturbance estimate takes both). r is the regressor
+    variance below
+    which a parameter stays near the nominal (an information threshold), and it bounds the condition number."""
+    x1, x2 = regressors()
+    d_s = sp.Symbol("d", real=True)
+    y = d_s / f_max_s
+    # the regressors: the lumped force of a step of the true plant is linear in (current, alpha, beta)
+    cur = sp.Symbol("c_cur", real=True)
+    wm = (w_prev + w) / 2
+    f_bar = (fb_prev + f_b) / 2 + ft_prev
+    plant_d = a * (w - w_prev) / dt + b * sp.Abs(wm) * wm - f_bar  # the observer's lumped force, nominal
+    # a step of the true plant a_t w' + b_t |wm| wm = fbar + current, a_t = a/(1-p), b_t = (1+q) b/(1-p): its
+    # applied force is fbar = a_t w' + b_t |wm| wm - current, which fixes f_b given the rest
+    a_t, b_t = a / (1 - alpha), (1 + beta) * b / (1 - alpha)
+    fb_true = sp.solve(sp.Eq(f_bar, a_t * (w - w_prev) / dt + b_t * sp.Abs(wm) * wm - cur), f_b)[0]
+    check_zero((plant_d - f_max_s * ((1 - alpha) * cur / f_max_s + alpha * x1 + beta * x2)).subs(f_b, fb_true),
+               r"a step of the plant $a/(1-p)$, $(1+q)b/(1-p)$ with a current $c$ has the lumped force "
+               r"$f_{\max}((1-p)c/f_{\max}+p x_1+q x_2)$")
+    lf = sp.exp(-dt / T_fit)
+    W = lf * W_prev + dt
+    xs = {"1": x1, "2": x2, "y": y}
+    mp = {k: m_prev["m" + k] for k in xs}
+    delta = {k: xs[k] - mp[k] for k in xs}
+    means = {k: mp[k] + dt / W * delta[k] for k in xs}
+    scatter = {}
+    for i, j in (("1", "1"), ("1", "2"), ("2", "2"), ("1", "y"), ("2", "y")):
+        S_old = m_prev["S" + i + j]
+        scatter["S" + i + j] = lf * S_old + dt * lf * W_prev / W * delta[i] * delta[j]
+        # West's update is the forgetting recursion of the raw moments: S + W m m^T = l (S' + W' m' m'^T) + dt x x^T
+        check_zero(scatter["S" + i + j] + W * means[i] * means[j]
+                   - (lf * (S_old + W_prev * mp[i] * mp[j]) + dt * xs[i] * xs[j]),
+                   rf"the scatter $S_{{{i}{j}}}$ and the means are those of the forgotten sums")
+    for k in xs:
+        check_zero(W * means[k] - (lf * W_prev * mp[k] + dt * xs[k]), rf"the mean $m_{k}$ of the forgotten sums")
+    # the solve: substitution into the ridge objective's gradient
+    M = {k: m_new[k] for k in MOMENTS}
+    det = (M["S11"] + W_new * r_a) * (M["S22"] + W_new * r_b) - M["S12"] ** 2
+    al = ((M["S22"] + W_new * r_b) * M["S1y"] - M["S12"] * M["S2y"]) / det
+    be = ((M["S11"] + W_new * r_a) * M["S2y"] - M["S12"] * M["S1y"]) / det
+    cf = M["my"] - al * M["m1"] - be * M["m2"]
+    # J/W = (my - c - alpha m1 - beta m2)^2 + (Syy - 2 alpha S1y - 2 beta S2y + alpha^2 S11 + 2 alpha beta S12
+    #       + beta^2 S22)/W + r_alpha alpha^2 + r_beta beta^2, the weighted mean squared residual with the ridge
+    Syy = sp.Symbol("S_yy", nonnegative=True)
+    J = (W_new * (M["my"] - c_fit - alpha * M["m1"] - beta * M["m2"]) ** 2 + Syy - 2 * alpha * M["S1y"]
+         - 2 * beta * M["S2y"] + alpha**2 * M["S11"] + 2 * alpha * beta * M["S12"] + beta**2 * M["S22"]
+         + W_new * (r_a * alpha**2 + r_b * beta**2))
+    sol = {alpha: al, beta: be, c_fit: cf}
+    for v_ in (c_fit, alpha, beta):
+        check_zero(J.diff(v_).subs(sol), rf"$\partial J/\partial {sp.latex(v_)}=0$ at the solution")
+    register("control.fit", "The model fit",
+             solution=((W_new, W), *((m_new["m" + k], means[k]) for k in xs),
+                       *((m_new[k], scatter[k]) for k in scatter), (alpha, al), (beta, be), (c_fit, cf)),
+             symbols=(((sp.Symbol("x_1"), sp.Symbol("x_2")), "the step's regressors: $-\\bar f/f_\\max$, "
+                                                             "$-b|\\bar w|\\bar w/f_\\max$"),
+                      (T_fit, "the fit's memory (s)"),
+                      ((W_prev, *m_prev.values()), "the fit's weight (s), means and scatters before the step"), ((r_a, r_b), "the ridge: regressor variances below which "
+                                                                    "a parameter stays near the nominal"),
+                      ((alpha, beta), "the model's errors: the true plant is $a/(1-p)$, $(1+q)b/(1-p)$"),
+                      (c_fit, "the current times $1-p$, in $f_\\max$")),
+             substituted=r"the true plant into the observer's lumped force; West's update into the forgotten sums; "
+                         r"the solution into the gradient of the ridge objective.",
+             note=r"Not in the paper. The fitted $a/(1-p)$, $(1+q)b/(1-p)$ are the model the controller plans, "
+                  r"brakes and holds with; the disturbance estimate is then what that model misses. The regressors "
+                  r"are the applied force and the drag, not the acceleration, which the swell drives.")
+    return {"x1": x1, "x2": x2, "W": W, **{"m" + k: means[k] for k in xs}, **scatter, "p": al, "q": be, "c_fit": cf}

@@ -117,6 +117,17 @@ CONTROLLER = Layout("Controller", "hugtot_controller",
     Field("c_up_eff", "double", "N/s", "the engine's rising rate as observed (at most the nominal)"),
     Field("c_down_eff", "double", "N/s", "the engine's falling rate as observed (at most the nominal)"),
     Field("rate_seen", "double", "N/s", "the previous step's move while short of its command (+ up, - down, 0 none)"),
+    Field("fit_W", "double", "s", "the model fit's weight: its record's length, forgotten with its memory"),
+    Field("fit_m1", "double", "", "the fit's weighted mean of the force regressor -f/f_max"),
+    Field("fit_m2", "double", "", "the fit's weighted mean of the drag regressor -b |w| w/f_max"),
+    Field("fit_my", "double", "", "the fit's weighted mean of the lumped force over f_max"),
+    Field("fit_S11", "double", "s", "the fit's centered scatter of the force regressor"),
+    Field("fit_S12", "double", "s", "the fit's centered scatter of the force and drag regressors"),
+    Field("fit_S22", "double", "s", "the fit's centered scatter of the drag regressor"),
+    Field("fit_S1y", "double", "s", "the fit's centered scatter of the force regressor and the lumped force"),
+    Field("fit_S2y", "double", "s", "the fit's centered scatter of the drag regressor and the lumped force"),
+    Field("fit_p", "double", "", "the fitted force-gain error: the model's mass is a/(1 - p)"),
+    Field("fit_q", "double", "", "the fitted drag error: the model's damping is (1 + q) b/(1 - p)"),
 ))
 
 LAYOUTS = (VEHICLE, TRAJECTORY, STATE, GAINS, CONTROLLER)

@@ -35,6 +35,7 @@ def derive_all(oracles: bool = True) -> dict:
     out["control_stop"] = control.stop_force()
     out["control_hold"] = control.hold_thrust()
     out["control_observer"] = control.observer()
+    out["control_fit"] = control.fit()
     out["paper"] = paper.paper_recipe()
     out["paper_segments"] = paper.paper_segments()
     if oracles:

@@ -458,7 +458,16 @@ def control_blocks() -> tuple[Block, ...]:
     observe = Block("observer_step", "the lumped force of one step and its low-pass (the disturbance estimate)",
                     (a, b, C.dt, C.tau, C.w_prev, C.w, C.fb_prev, C.f_b, C.ft_prev, C.d_prev),
                     (("d", obs["d"]), ("d_hat", obs["d_hat"])))
-    return stop, hold, observe
+    fit = res["control_fit"]
+    d = sp.Symbol("d", real=True)
+    update = Block("fit_update", "one step's regressors into the model fit's forgotten moments (West's update)",
+                   (b, f_max, C.dt, C.T_fit, C.w_prev, C.w, C.fb_prev, C.f_b, C.ft_prev, d, C.W_prev,
+                    *C.m_prev.values()),
+                   (("W", fit["W"]), *((k, fit[k]) for k in C.MOMENTS)))
+    solve = Block("fit_solve", "the model fit: its force-gain and drag errors p, q and the current, ridge solve",
+                  (C.W_new, *C.m_new.values(), C.r_a, C.r_b),
+                  (("p", fit["p"]), ("q", fit["q"]), ("c_fit", fit["c_fit"])))
+    return stop, hold, observe, update, solve
 
 
 def paper_block() -> Block:

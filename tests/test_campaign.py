@@ -246,24 +246,28 @@ def test_plots_are_written(tmp_path, small):
 
 # ---------------------------------------------------------------------------------------------- the envelope
 ENVELOPE_CAMPAIGNS = [
-    # (z_from, z_to, assist, runs): the paper's dive in full, and both directions, short and long moves, both assists
-    (0.0, 40.0, "none", 1000),
-    (40.0, 0.0, "none", 200),
-    (10.0, 11.0, "none", 200),
-    (0.0, 300.0, "none", 100),
-    (0.0, 40.0, "thruster", 200),
-    (120.0, 100.0, "thruster", 200),
+    # (z_from, z_to, assist, runs, the share of runs that must hold every bar): the paper's dive in full, and both
+    # directions, short and long moves, both assists. A 1 m move is all ramps and ends before the model fit has
+    # a record (docs/controller.md): its share is lower
+    (0.0, 40.0, "none", 1000, 0.99),
+    (40.0, 0.0, "none", 200, 0.99),
+    (10.0, 11.0, "none", 200, 0.9),
+    (0.0, 300.0, "none", 100, 0.99),
+    (0.0, 40.0, "thruster", 200, 0.95),
+    (120.0, 100.0, "thruster", 200, 0.95),
 ]
 
 
-@pytest.mark.parametrize("z_from, z_to, assist, runs", ENVELOPE_CAMPAIGNS)
-def test_over_the_envelope_at_least_99_percent_settle(z_from, z_to, assist, runs):
+@pytest.mark.parametrize("z_from, z_to, assist, runs, holding", ENVELOPE_CAMPAIGNS)
+def test_over_the_envelope_at_least_99_percent_settle(z_from, z_to, assist, runs, holding):
     """The default dispersions are the controller's envelope (a +-20 %, b +-30 %, f_max -10..+5 %, rates
     -20..+10 %, |d| <= 10 % of f_max, a current, a step and sinusoids of 2-200 s): at least 99 % of the runs
     settle within 1 cm and stay, none fails, none leaves the nominal limits, and none overshoots by more
-    than 2 cm."""
+    than 2 cm; and the share of runs that hold every bar (the settle-time bars against the reference among
+    them) is at least the case's."""
     res = hugtot.campaign(V, z_from, z_to, runs=runs, seed=2026, assist=assist, workers=2)
     s = res.summary
+    assert s["holds_share"] >= holding, json.dumps(s["worst"])
     assert s["settled_share"] >= 0.99, json.dumps(s["worst"])
     assert s["failed_runs"] == 0
     assert all(r["commands_within_limits"] for r in res.runs)

@@ -280,6 +280,40 @@ def test_the_paper_vehicle_arrives_in_time_buoyancy_first(loop_exe):
     assert not bad, "\n".join(bad)
 
 
+FIT_CASES = [
+    # (mass factor, drag factor, constant current and a 2 s swell's amplitude, both in f_max)
+    (1.2, 1.3, -0.1, 0.0),
+    (0.8, 0.7, 0.1, 0.0),
+    (1.0, 1.0, 0.0, 0.1),
+    (1.2, 1.3, 0.0, 0.1),
+    (0.8, 0.7, 0.05, 0.05),
+]
+
+
+@pytest.mark.parametrize("ka, kb, current, swell", FIT_CASES)
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_the_fit_learns_the_true_plant_on_the_first_ramp(backend, ka, kb, current, swell):
+    """The paper's dive toward 300 m against a plant off the nominal by the envelope's corners, under a current
+    and a 2 s swell: 40 s in (the first ramp and the start of the hold), the model the controller plans with has
+    the true a and b within 3 %. The regressors are the applied force and the drag: a regression on the
+    acceleration, which the swell drives, reads a swell of 10 % of f_max as a 50 % mass error."""
+    ctl = hugtot.Controller(V, 300.0, backend=backend)
+    a, b = V.a * ka, V.b * kb
+    z = w = fb = 0.0
+    dt = 0.1
+    for k in range(400):
+        t = k * dt
+        fb_cmd, ft_cmd = ctl.step(t, z, w, fb)
+        fb += min(max(fb_cmd - fb, -V.c_down * dt), V.c_up * dt)
+        d = V.f_max * (current + swell * math.sin(math.pi * t))
+        for _ in range(10):  # the plant, finer than the controller's step
+            w += dt / 10 * (fb + ft_cmd + d - b * abs(w) * w) / a
+            z += dt / 10 * w
+    model = ctl.model
+    assert ctl.mode == "cruise"
+    assert model["a"] == pytest.approx(a, rel=0.03) and model["b"] == pytest.approx(b, rel=0.03), model
+
+
 @pytest.mark.xfail(strict=False, reason="not every random vehicle holds every bar yet: docs/controller.md gives the "
                                         "measured share and the failing kinds (scripts/controller_matrix.py)")
 def test_random_vehicles_hold_every_bar(loop_exe):

@@ -1,15 +1,17 @@
 """The online depth controller: buoyancy first, replanned from the measured state at every step.
 
 Every step it plans the exact time-optimal policy from where the vehicle is (its depth, velocity and the
-engine's present force) with the nominal model and the limits it has seen the engine reach, less a
+engine's present force) with the fitted model and the limits it has seen the engine reach, less a
 margin for the disturbance it has seen, and commands the first instant of that plan: the ramp up, the
 hold or the ramp down. A model error or a current makes the vehicle drift off each plan a little, and the
 next plan starts from where it drifted to. Near the end it brakes with the thruster at the constant force
 that stops at the target (recomputed every step: block stop_force), keeping a reserve of the thrust for
 what the model misses, then holds the target with the thruster (block hold_thrust) while the engine takes
-over the disturbance. The lumped disturbance (current, swell, model error) is estimated from the motion
-(block observer_step); the engine's real rates and largest force are learnt from how it follows its
-commands. The commands never leave the nominal limits. docs/controller.md gives the reasoning.
+over the disturbance. The model's errors of mass and drag are fitted from the motion (blocks fit_update,
+fit_solve) and the plans, the brake and the hold use the fitted model; what it misses (current, swell) is
+estimated as a lumped disturbance (block observer_step); the engine's real rates and largest force are
+learnt from how it follows its commands. The commands never leave the nominal limits.
+docs/controller.md gives the reasoning.
 """
 
 #: the disturbance estimate's time constant (s): long against the swell's noise, short against a dive; with
@@ -47,6 +49,18 @@ AWAY_SPEED = 0.1
 NEUTRAL = 0.01
 #: an engine that lags its command by more than this fraction of f_max has met a limit
 LAG_TOL = 1e-9
+#: the model fit's memory (s): a model error is constant, a current may step; long against a ramp, so that the
+#: ramp's acceleration and speed are both in the record when the ramp down is planned
+FIT_MEMORY = 60.0
+#: the fit's ridge: the variance a regressor (in units of f_max) must show before its parameter moves far from
+#: the nominal; a ramp of the paper's dive shows about 0.1 in both, a steady cruise none (where the parameters
+#: drift back to the nominal as the record forgets the ramp: measured better on the scenario matrix, 347 + 268
+#: of 800, than holding the last estimate, 329 + 270, on the weak-thruster vehicles)
+FIT_RIDGE_P = 0.002
+FIT_RIDGE_Q = 0.002
+#: the fitted errors are kept within this (the envelope, a +-20 % and b +-30 %, gives |p| <= 0.17, |q| <= 0.6)
+FIT_BOUND_P = 0.4
+FIT_BOUND_Q = 0.8
 #: steps saturate here (only 0, 1 and "more" matter)
 STEP_COUNT_MAX = 1000000
 
@@ -63,12 +77,14 @@ def controller_init(v: Vehicle, g: Gains, z_target: float, assist: int) -> tuple
     if code != 0:
         return code, blank_controller()
     return 0, Controller(v.a, v.b, v.f_max, v.f_min, v.c_up, v.c_down, g.lam, g.phi, g.D, g.eta, z_target, assist,
-                         Mode.CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v.f_max, v.c_up, v.c_down, 0.0)
+                         Mode.CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v.f_max, v.c_up, v.c_down, 0.0,
+                         0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 def blank_controller() -> Controller:
     return Controller(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, Assist.NONE, Mode.CRUISE, 0, 0.0, 0.0,
-                      0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+                      0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+                      0.0, 0.0)
 
 
 def nominal(c: Controller) -> Vehicle:
@@ -90,6 +106,13 @@ def valid_controller(c: Controller) -> bool:
     if not (math.isfinite(c.z_start) and math.isfinite(c.t_prev) and math.isfinite(c.w_prev)
             and math.isfinite(c.fb_prev) and math.isfinite(c.fb_cmd) and math.isfinite(c.ft_cmd)
             and math.isfinite(c.d_hat) and math.isfinite(c.d_seen) and math.isfinite(c.rate_seen)):
+        return False
+    if not (math.isfinite(c.fit_W) and c.fit_W >= 0.0 and math.isfinite(c.fit_m1) and math.isfinite(c.fit_m2)
+            and math.isfinite(c.fit_my) and math.isfinite(c.fit_S11) and c.fit_S11 >= 0.0
+            and math.isfinite(c.fit_S12) and math.isfinite(c.fit_S22) and c.fit_S22 >= 0.0
+            and math.isfinite(c.fit_S1y) and math.isfinite(c.fit_S2y)):
+        return False
+    if not (abs(c.fit_p) <= FIT_BOUND_P and abs(c.fit_q) <= FIT_BOUND_Q):
         return False
     return (c.f_max_eff > 0.0 and c.f_max_eff <= c.f_max and c.c_up_eff > 0.0 and c.c_up_eff <= c.c_up
             and c.c_down_eff > 0.0 and c.c_down_eff <= c.c_down)
@@ -125,15 +148,17 @@ def controller_step(c: Controller, t: float, z: float, w: float, fb: float) -> t
 
 
 def learn(c: Controller, t: float, w: float, fb: float) -> Controller:
-    """What the last step taught: the lumped disturbance (block observer_step) and the engine's limits (an
-    engine short of its command moved at its rate, or stood at its largest force)."""
+    """What the last step taught: the model (fit), the lumped disturbance that model misses (block
+    observer_step) and the engine's limits (an engine short of its command moved at its rate, or stood at its
+    largest force)."""
     n = c
     if c.steps == 0:
         return n
     dt = t - c.t_prev
     thrusting = c.mode == Mode.HOLD or c.mode == Mode.BRAKE
     tau = TAU_D_HOLD if thrusting else (TAU_D_ASSIST if c.assist == Assist.THRUSTER else TAU_D)
-    _, d_hat = B.observer_step(c.a, c.b, dt, tau, c.w_prev, w, c.fb_prev, fb, c.ft_cmd, c.d_hat)
+    n = fit(c, dt, w, fb)
+    _, d_hat = B.observer_step(mass(n), drag(n), dt, tau, c.w_prev, w, c.fb_prev, fb, c.ft_cmd, c.d_hat)
     if math.isfinite(d_hat):
         n.d_hat = d_hat
         n.d_seen = max(abs(d_hat), c.d_seen * math.exp(-dt / MARGIN_MEMORY))
@@ -163,6 +188,60 @@ def learn(c: Controller, t: float, w: float, fb: float) -> Controller:
     n.c_up_eff = min(n.c_up_eff, max(k, 1e-3) * c.c_up)
     n.c_down_eff = min(n.c_down_eff, max(k, 1e-3) * c.c_down)
     return n
+
+
+def fit(c: Controller, dt: float, w: float, fb: float) -> Controller:
+    """The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
+    the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds gives
+    the model the controller plans, brakes and holds with. Only the cruise's steps enter: there the applied
+    force is the plan's, while the brake's and the hold's thrust answers the disturbance estimate, so that a
+    swell would be read as a force-gain error. A step whose numbers are not finite leaves the fit as it was."""
+    n = c
+    if not (c.mode == Mode.CRUISE and c.ft_cmd == 0.0):
+        return n
+    d, _ = B.observer_step(c.a, c.b, dt, TAU_D, c.w_prev, w, c.fb_prev, fb, c.ft_cmd, c.d_hat)
+    W, m1, m2, my, S11, S12, S22, S1y, S2y = B.fit_update(
+        c.b, c.f_max, dt, FIT_MEMORY, c.w_prev, w, c.fb_prev, fb, c.ft_cmd, d, c.fit_W, c.fit_m1, c.fit_m2,
+        c.fit_my, c.fit_S11, c.fit_S12, c.fit_S22, c.fit_S1y, c.fit_S2y)
+    p, q, _ = B.fit_solve(W, m1, m2, my, S11, S12, S22, S1y, S2y, FIT_RIDGE_P, FIT_RIDGE_Q)
+    if not (math.isfinite(W) and math.isfinite(m1) and math.isfinite(m2) and math.isfinite(my)
+            and math.isfinite(S11) and math.isfinite(S12) and math.isfinite(S22) and math.isfinite(S1y)
+            and math.isfinite(S2y) and math.isfinite(p) and math.isfinite(q)):
+        return n
+    n.fit_W = W
+    n.fit_m1 = m1
+    n.fit_m2 = m2
+    n.fit_my = my
+    n.fit_S11 = max(S11, 0.0)
+    n.fit_S12 = S12
+    n.fit_S22 = max(S22, 0.0)
+    n.fit_S1y = S1y
+    n.fit_S2y = S2y
+    # the bound is the controller's, not the data's: an estimate beyond it is a swell read as a model error
+    n.fit_p = min(max(p, -FIT_BOUND_P), FIT_BOUND_P)
+    n.fit_q = min(max(q, -FIT_BOUND_Q), FIT_BOUND_Q)
+    return n
+
+
+def mass(c: Controller) -> float:
+    """The model's mass plus added mass (kg): the nominal, corrected by the fit."""
+    return c.a / (1.0 - c.fit_p)
+
+
+def brake_mass(c: Controller) -> float:
+    """The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than the nominal.
+    The assisting thruster answers the disturbance estimate, so its steps are left out of the fit (fit), which
+    then rests on fewer, and a swell read as a lighter vehicle would brake late and overshoot (measured: 2.4 cm
+    on a campaign's ascent); a heavier reading brakes a little early, which the brake's recomputation corrects.
+    Buoyancy first, the fit has the whole cruise, and the nominal floor only makes a light vehicle late."""
+    if c.assist == Assist.THRUSTER:
+        return max(mass(c), c.a)
+    return mass(c)
+
+
+def drag(c: Controller) -> float:
+    """The model's quadratic heave damping (kg/m): the nominal, corrected by the fit."""
+    return c.b * (1.0 + c.fit_q) / (1.0 - c.fit_p)
 
 
 def hold_zone(c: Controller) -> float:
@@ -199,13 +278,13 @@ def command(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[fl
             return -c.d_hat, ft_brake, mode
         mode = Mode.HOLD
     e = z - c.z_target
-    _, run_on = B.brake_stop(c.a, c.b, c.f_min, abs(w))
+    _, run_on = B.brake_stop(brake_mass(c), drag(c), c.f_min, abs(w))
     if w != 0.0 and e * w >= 0.0 and abs(e) + run_on > EXCURSION:
         # moving away from the target and bound to end farther than the excursion allowed even under all the
         # thrust (run_on: block brake_stop): stop it with all the thrust (the hold's gentler law would let it
         # run on), then hold
         return -c.d_hat, c.f_min if w > 0.0 else -c.f_min, mode
-    ft_hold = B.hold_thrust(c.a, c.b, hold_rate(c, z, w), z, w, c.z_target, fb, c.d_hat)
+    ft_hold = B.hold_thrust(mass(c), drag(c), hold_rate(c, z, w), z, w, c.z_target, fb, c.d_hat)
     return -c.d_hat, ft_hold, mode
 
 
@@ -215,7 +294,7 @@ def hold_rate(c: Controller, z: float, w: float) -> float:
     thruster holds with a slower, unsaturated loop instead of a bang-bang limit cycle."""
     f_hold = (1.0 - BRAKE_RESERVE) * abs(c.f_min)
     e = max(abs(z - c.z_target), 1e-6)
-    return min(min(c.lam, math.sqrt(f_hold / (c.a * e))), f_hold / (2.0 * c.a * max(abs(w), 1e-9)))
+    return min(min(c.lam, math.sqrt(f_hold / (mass(c) * e))), f_hold / (2.0 * mass(c) * max(abs(w), 1e-9)))
 
 
 def brake_thrust(c: Controller, z: float, w: float, fb: float) -> tuple[float, bool]:
@@ -228,7 +307,7 @@ def brake_thrust(c: Controller, z: float, w: float, fb: float) -> tuple[float, b
         return 0.0, False
     if not (dist > 0.0):
         return -s * abs(c.f_min), True  # at or past the target and still moving on: all the thrust
-    F = B.stop_force(c.a, c.b, ws, dist)
+    F = B.stop_force(brake_mass(c), drag(c), ws, dist)
     return -s * F - fb - c.d_hat, True
 
 
@@ -258,7 +337,7 @@ def cruise(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[flo
     f_brake = (1.0 - BRAKE_RESERVE) * c.f_min
     rise = c.c_up_eff if s > 0.0 else c.c_down_eff
     fall = c.c_down_eff if s > 0.0 else c.c_up_eff
-    mv = Vehicle(c.a, c.b, c.f_max_eff + ds, f_brake + min(c.d_seen, 0.5 * abs(f_brake)), rise, fall)
+    mv = Vehicle(mass(c), drag(c), c.f_max_eff + ds, f_brake + min(c.d_seen, 0.5 * abs(f_brake)), rise, fall)
     k = force_scale(mv)
     mk = scaled(mv, k)
     if validate_vehicle(mk) != 0:  # the shifted limits would leave the tested range: the nominal ones
@@ -268,7 +347,7 @@ def cruise(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[flo
     ws = max(s * w, 0.0)
     Fs = min(max(s * fb + ds, 0.0), mv.f_max)
     away = s * fb < 0.0 and s * (fb + c.d_hat) < 0.0  # the engine pushes away, beyond cancelling the estimate
-    if s * w < 0.0 and (away or s * w < -AWAY_SPEED * math.sqrt(c.f_max / c.b)):
+    if s * w < 0.0 and (away or s * w < -AWAY_SPEED * math.sqrt(c.f_max / drag(c))):
         # moving away from the target with the engine not pushing back yet, or fast: the planner starts from
         # rest, so the motion is braked with all the thrust while the engine's plan turns (a slow drift away
         # with the engine already pushing back, as a current against the move gives before the engine has
@@ -283,7 +362,7 @@ def cruise(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[flo
     if code == E.OVERSHOOT:
         # too close to stop on the buoyancy alone: ramp down now; the thruster brakes at once unless the
         # overshoot is within what the brake's reserve absorbs at the end
-        _, d_brake = B.brake_stop(c.a, c.b, c.f_min, ws)
+        _, d_brake = B.brake_stop(mass(c), drag(c), c.f_min, ws)
         late = Fs <= 0.0 or s * (p.z4 - c.z_target) > BRAKE_RESERVE * d_brake
         return s * (max(Fs - mv.c_down * dt, 0.0) - ds), ft, late
     if code != 0 or p.regime == Regime.NONE:

@@ -18,6 +18,11 @@
 #define COVER_TOL 1e-10
 #define DOUBLE_EPS 2.220446049250313e-16
 #define EXCURSION 0.01
+#define FIT_BOUND_P 0.4
+#define FIT_BOUND_Q 0.8
+#define FIT_MEMORY 60.0
+#define FIT_RIDGE_P 0.002
+#define FIT_RIDGE_Q 0.002
 #define HOLD_ZONE 1.0
 #define HOLD_ZONE_FRACTION 0.05
 #define LAG_TOL 1e-09
@@ -192,6 +197,46 @@ static void fg_from_airy(const double q, const double xi, const double ai_s, con
     *out_gpm1 = 0.6439496584270346*_tmp0*bip_s - _tmp5*aip_s - 1.0;
     *out_rgap = (_tmp1*bgap_s + _tmp3*(ai_s*(q*q) - aip_s))/_tmp4;
     *out_W = _tmp2;
+}
+
+/* the model fit: its force-gain and drag errors p, q and the current, ridge solve (5 temporaries, 20 operations). */
+static void fit_solve(const double W, const double m1, const double m2, const double my, const double S11, const double S12, const double S22, const double S1y, const double S2y, const double r_p, const double r_q, double *out_p, double *out_q, double *out_c_fit)
+{
+    const double _tmp0 = S22 + W*r_q;
+    const double _tmp1 = S11 + W*r_p;
+    const double _tmp2 = 1.0/((-(S12*S12) + _tmp0*_tmp1));
+    const double _tmp3 = _tmp2*(-S12*S2y + S1y*_tmp0);
+    const double _tmp4 = _tmp2*(-S12*S1y + S2y*_tmp1);
+    *out_p = _tmp3;
+    *out_q = _tmp4;
+    *out_c_fit = -_tmp3*m1 - _tmp4*m2 + my;
+}
+
+/* one step's regressors into the model fit's forgotten moments (West's update) (13 temporaries, 51 operations). */
+static void fit_update(const double b, const double f_max, const double Delta_t, const double T_fit, const double w_prev, const double w, const double fb_prev, const double f_b, const double ft_prev, const double d, const double W_prev, const double m1_prev, const double m2_prev, const double my_prev, const double S11_prev, const double S12_prev, const double S22_prev, const double S1y_prev, const double S2y_prev, double *out_W, double *out_m1, double *out_m2, double *out_my, double *out_S11, double *out_S12, double *out_S22, double *out_S1y, double *out_S2y)
+{
+    const double _tmp0 = exp(-Delta_t/T_fit);
+    const double _tmp1 = W_prev*_tmp0;
+    const double _tmp2 = Delta_t + _tmp1;
+    const double _tmp3 = 1.0/(f_max);
+    const double _tmp4 = _tmp3*(-0.5*f_b - 0.5*fb_prev - ft_prev) - m1_prev;
+    const double _tmp5 = Delta_t/_tmp2;
+    const double _tmp6 = _tmp4*_tmp5;
+    const double _tmp7 = (0.5)*w + (0.5)*w_prev;
+    const double _tmp8 = -_tmp3*_tmp7*b*fabs(_tmp7) - m2_prev;
+    const double _tmp9 = _tmp5*_tmp8;
+    const double _tmp10 = _tmp3*d - my_prev;
+    const double _tmp11 = _tmp1*_tmp5;
+    const double _tmp12 = _tmp1*_tmp6;
+    *out_W = _tmp2;
+    *out_m1 = _tmp6 + m1_prev;
+    *out_m2 = _tmp9 + m2_prev;
+    *out_my = _tmp10*_tmp5 + my_prev;
+    *out_S11 = S11_prev*_tmp0 + _tmp11*(_tmp4*_tmp4);
+    *out_S12 = S12_prev*_tmp0 + _tmp12*_tmp8;
+    *out_S22 = S22_prev*_tmp0 + _tmp11*(_tmp8*_tmp8);
+    *out_S1y = S1y_prev*_tmp0 + _tmp10*_tmp12;
+    *out_S2y = S2y_prev*_tmp0 + _tmp1*_tmp10*_tmp9;
 }
 
 /* u = k s and theta = w_in/V of the hold (2 temporaries, 9 operations). */
@@ -755,6 +800,10 @@ static hugtot_vehicle nominal(const hugtot_controller *c);
 static int valid_controller(const hugtot_controller *c);
 static void controller_step(const hugtot_controller *c, const double t, const double z, const double w, const double fb, int *out_0, hugtot_controller *out_1, double *out_2, double *out_3);
 static hugtot_controller learn(const hugtot_controller *c, const double t, const double w, const double fb);
+static hugtot_controller fit(const hugtot_controller *c, const double dt, const double w, const double fb);
+static double mass(const hugtot_controller *c);
+static double brake_mass(const hugtot_controller *c);
+static double drag(const hugtot_controller *c);
 static double hold_zone(const hugtot_controller *c);
 static void command(const hugtot_controller *c, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2);
 static double hold_rate(const hugtot_controller *c, const double z, const double w);
@@ -836,14 +885,14 @@ static void controller_init(const hugtot_vehicle *v, const hugtot_smc_gains *g, 
         return;
     }
     *out_0 = 0;
-    *out_1 = (hugtot_controller){v->a, v->b, v->f_max, v->f_min, v->c_up, v->c_down, g->lambda, g->phi, g->D, g->eta, z_target, assist, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v->f_max, v->c_up, v->c_down, 0.0};
+    *out_1 = (hugtot_controller){v->a, v->b, v->f_max, v->f_min, v->c_up, v->c_down, g->lambda, g->phi, g->D, g->eta, z_target, assist, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v->f_max, v->c_up, v->c_down, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     return;
 }
 
 /*  */
 static hugtot_controller blank_controller(void)
 {
-    return (hugtot_controller){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, HUGTOT_ASSIST_NONE, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    return (hugtot_controller){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, HUGTOT_ASSIST_NONE, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
 }
 
 /*  */
@@ -872,6 +921,12 @@ static int valid_controller(const hugtot_controller *c)
     if (!(isfinite(c->z_start) && isfinite(c->t_prev) && isfinite(c->w_prev) && isfinite(c->fb_prev) && isfinite(c->fb_cmd) && isfinite(c->ft_cmd) && isfinite(c->d_hat) && isfinite(c->d_seen) && isfinite(c->rate_seen))) {
         return 0;
     }
+    if (!(isfinite(c->fit_W) && c->fit_W >= 0.0 && isfinite(c->fit_m1) && isfinite(c->fit_m2) && isfinite(c->fit_my) && isfinite(c->fit_S11) && c->fit_S11 >= 0.0 && isfinite(c->fit_S12) && isfinite(c->fit_S22) && c->fit_S22 >= 0.0 && isfinite(c->fit_S1y) && isfinite(c->fit_S2y))) {
+        return 0;
+    }
+    if (!(fabs(c->fit_p) <= FIT_BOUND_P && fabs(c->fit_q) <= FIT_BOUND_Q)) {
+        return 0;
+    }
     return c->f_max_eff > 0.0 && c->f_max_eff <= c->f_max && c->c_up_eff > 0.0 && c->c_up_eff <= c->c_up && c->c_down_eff > 0.0 && c->c_down_eff <= c->c_down;
 }
 
@@ -879,7 +934,7 @@ static int valid_controller(const hugtot_controller *c)
  * (0, the new state, buoyancy command N, thrust command N), or (code, c unchanged, NaN, NaN). */
 static void controller_step(const hugtot_controller *c, const double t, const double z, const double w, const double fb, int *out_0, hugtot_controller *out_1, double *out_2, double *out_3)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dt = 0.0;
     double fb_cmd = 0.0;
     double ft_cmd = 0.0;
@@ -927,11 +982,12 @@ static void controller_step(const hugtot_controller *c, const double t, const do
     return;
 }
 
-/* What the last step taught: the lumped disturbance (block observer_step) and the engine's limits (an
- * engine short of its command moved at its rate, or stood at its largest force). */
+/* What the last step taught: the model (fit), the lumped disturbance that model misses (block
+ * observer_step) and the engine's limits (an engine short of its command moved at its rate, or stood at its
+ * largest force). */
 static hugtot_controller learn(const hugtot_controller *c, const double t, const double w, const double fb)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dt = 0.0;
     int thrusting = 0;
     double tau = 0.0;
@@ -947,7 +1003,8 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
     dt = t - c->t_prev;
     thrusting = c->mode == HUGTOT_MODE_HOLD || c->mode == HUGTOT_MODE_BRAKE;
     tau = thrusting ? TAU_D_HOLD : c->assist == HUGTOT_ASSIST_THRUSTER ? TAU_D_ASSIST : TAU_D;
-    observer_step(c->a, c->b, dt, tau, c->w_prev, w, c->fb_prev, fb, c->ft_cmd, c->d_hat, &unused_0, &d_hat);
+    n = fit(c, dt, w, fb);
+    observer_step(mass(&n), drag(&n), dt, tau, c->w_prev, w, c->fb_prev, fb, c->ft_cmd, c->d_hat, &unused_0, &d_hat);
     if (isfinite(d_hat)) {
         n.d_hat = d_hat;
         n.d_seen = fmax(fabs(d_hat), c->d_seen * exp(-dt / MARGIN_MEMORY));
@@ -978,6 +1035,77 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
     n.c_up_eff = fmin(n.c_up_eff, fmax(k, 0.001) * c->c_up);
     n.c_down_eff = fmin(n.c_down_eff, fmax(k, 0.001) * c->c_down);
     return n;
+}
+
+/* The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
+ * the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds gives
+ * the model the controller plans, brakes and holds with. Only the cruise's steps enter: there the applied
+ * force is the plan's, while the brake's and the hold's thrust answers the disturbance estimate, so that a
+ * swell would be read as a force-gain error. A step whose numbers are not finite leaves the fit as it was. */
+static hugtot_controller fit(const hugtot_controller *c, const double dt, const double w, const double fb)
+{
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double d = 0.0;
+    double W = 0.0;
+    double m1 = 0.0;
+    double m2 = 0.0;
+    double my = 0.0;
+    double S11 = 0.0;
+    double S12 = 0.0;
+    double S22 = 0.0;
+    double S1y = 0.0;
+    double S2y = 0.0;
+    double p = 0.0;
+    double q = 0.0;
+    double unused_0 = 0.0;
+    double unused_1 = 0.0;
+    n = *c;
+    if (!(c->mode == HUGTOT_MODE_CRUISE && c->ft_cmd == 0.0)) {
+        return n;
+    }
+    observer_step(c->a, c->b, dt, TAU_D, c->w_prev, w, c->fb_prev, fb, c->ft_cmd, c->d_hat, &d, &unused_0);
+    fit_update(c->b, c->f_max, dt, FIT_MEMORY, c->w_prev, w, c->fb_prev, fb, c->ft_cmd, d, c->fit_W, c->fit_m1, c->fit_m2, c->fit_my, c->fit_S11, c->fit_S12, c->fit_S22, c->fit_S1y, c->fit_S2y, &W, &m1, &m2, &my, &S11, &S12, &S22, &S1y, &S2y);
+    fit_solve(W, m1, m2, my, S11, S12, S22, S1y, S2y, FIT_RIDGE_P, FIT_RIDGE_Q, &p, &q, &unused_1);
+    if (!(isfinite(W) && isfinite(m1) && isfinite(m2) && isfinite(my) && isfinite(S11) && isfinite(S12) && isfinite(S22) && isfinite(S1y) && isfinite(S2y) && isfinite(p) && isfinite(q))) {
+        return n;
+    }
+    n.fit_W = W;
+    n.fit_m1 = m1;
+    n.fit_m2 = m2;
+    n.fit_my = my;
+    n.fit_S11 = fmax(S11, 0.0);
+    n.fit_S12 = S12;
+    n.fit_S22 = fmax(S22, 0.0);
+    n.fit_S1y = S1y;
+    n.fit_S2y = S2y;
+    n.fit_p = fmin(fmax(p, -FIT_BOUND_P), FIT_BOUND_P);
+    n.fit_q = fmin(fmax(q, -FIT_BOUND_Q), FIT_BOUND_Q);
+    return n;
+}
+
+/* The model's mass plus added mass (kg): the nominal, corrected by the fit. */
+static double mass(const hugtot_controller *c)
+{
+    return c->a / (1.0 - c->fit_p);
+}
+
+/* The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than the nominal.
+ * The assisting thruster answers the disturbance estimate, so its steps are left out of the fit (fit), which
+ * then rests on fewer, and a swell read as a lighter vehicle would brake late and overshoot (measured: 2.4 cm
+ * on a campaign's ascent); a heavier reading brakes a little early, which the brake's recomputation corrects.
+ * Buoyancy first, the fit has the whole cruise, and the nominal floor only makes a light vehicle late. */
+static double brake_mass(const hugtot_controller *c)
+{
+    if (c->assist == HUGTOT_ASSIST_THRUSTER) {
+        return fmax(mass(c), c->a);
+    }
+    return mass(c);
+}
+
+/* The model's quadratic heave damping (kg/m): the nominal, corrected by the fit. */
+static double drag(const hugtot_controller *c)
+{
+    return c->b * (1.0 + c->fit_q) / (1.0 - c->fit_p);
 }
 
 /*  */
@@ -1042,14 +1170,14 @@ static void command(const hugtot_controller *c, const double dt, const double z,
         mode = HUGTOT_MODE_HOLD;
     }
     e = z - c->z_target;
-    brake_stop(c->a, c->b, c->f_min, fabs(w), &unused_0, &run_on);
+    brake_stop(brake_mass(c), drag(c), c->f_min, fabs(w), &unused_0, &run_on);
     if (w != 0.0 && e * w >= 0.0 && fabs(e) + run_on > EXCURSION) {
         *out_0 = -c->d_hat;
         *out_1 = w > 0.0 ? c->f_min : -c->f_min;
         *out_2 = mode;
         return;
     }
-    ft_hold = hold_thrust(c->a, c->b, hold_rate(c, z, w), z, w, c->z_target, fb, c->d_hat);
+    ft_hold = hold_thrust(mass(c), drag(c), hold_rate(c, z, w), z, w, c->z_target, fb, c->d_hat);
     *out_0 = -c->d_hat;
     *out_1 = ft_hold;
     *out_2 = mode;
@@ -1065,7 +1193,7 @@ static double hold_rate(const hugtot_controller *c, const double z, const double
     double e = 0.0;
     f_hold = (1.0 - BRAKE_RESERVE) * fabs(c->f_min);
     e = fmax(fabs(z - c->z_target), 1e-06);
-    return fmin(fmin(c->lambda, sqrt(f_hold / (c->a * e))), f_hold / (2.0 * c->a * fmax(fabs(w), 1e-09)));
+    return fmin(fmin(c->lambda, sqrt(f_hold / (mass(c) * e))), f_hold / (2.0 * mass(c) * fmax(fabs(w), 1e-09)));
 }
 
 /* The thrust that stops the vehicle at the target under a constant total force (block stop_force), the
@@ -1089,7 +1217,7 @@ static void brake_thrust(const hugtot_controller *c, const double z, const doubl
         *out_1 = 1;
         return;
     }
-    F = stop_force(c->a, c->b, ws, dist);
+    F = stop_force(brake_mass(c), drag(c), ws, dist);
     *out_0 = -s * F - fb - c->d_hat;
     *out_1 = 1;
     return;
@@ -1141,7 +1269,7 @@ static void cruise(const hugtot_controller *c, const double dt, const double z, 
     f_brake = (1.0 - BRAKE_RESERVE) * c->f_min;
     rise = s > 0.0 ? c->c_up_eff : c->c_down_eff;
     fall = s > 0.0 ? c->c_down_eff : c->c_up_eff;
-    mv = (hugtot_vehicle){c->a, c->b, c->f_max_eff + ds, f_brake + fmin(c->d_seen, 0.5 * fabs(f_brake)), rise, fall};
+    mv = (hugtot_vehicle){mass(c), drag(c), c->f_max_eff + ds, f_brake + fmin(c->d_seen, 0.5 * fabs(f_brake)), rise, fall};
     k = force_scale(&mv);
     mk = scaled(&mv, k);
     if (validate_vehicle(&mk) != 0) {
@@ -1152,7 +1280,7 @@ static void cruise(const hugtot_controller *c, const double dt, const double z, 
     ws = fmax(s * w, 0.0);
     Fs = fmin(fmax(s * fb + ds, 0.0), mv.f_max);
     away = s * fb < 0.0 && s * (fb + c->d_hat) < 0.0;
-    if (s * w < 0.0 && (away || s * w < -AWAY_SPEED * sqrt(c->f_max / c->b))) {
+    if (s * w < 0.0 && (away || s * w < -AWAY_SPEED * sqrt(c->f_max / drag(c)))) {
         ft = -s * c->f_min;
     } else if (away) {
         ft = s * fmin(-s * (fb + c->d_hat), -c->f_min);
@@ -1160,7 +1288,7 @@ static void cruise(const hugtot_controller *c, const double dt, const double z, 
     now = (hugtot_state){z, s * ws, 0.0, s * Fs * k, 0.0};
     plan_from(&mk, &now, c->z_target, &code, &p);
     if (code == HUGTOT_E_OVERSHOOT) {
-        brake_stop(c->a, c->b, c->f_min, ws, &unused_0, &d_brake);
+        brake_stop(mass(c), drag(c), c->f_min, ws, &unused_0, &d_brake);
         late = Fs <= 0.0 || s * (p.z4 - c->z_target) > BRAKE_RESERVE * d_brake;
         *out_0 = s * (fmax(Fs - mv.c_down * dt, 0.0) - ds);
         *out_1 = ft;

@@ -36,7 +36,7 @@ extern "C" {
 #define HUGTOT_VERSION_MINOR 1
 #define HUGTOT_VERSION_PATCH 0
 /* A digest of the derivations and flow program this code was printed from (hugtot_gen.BUILD_ID is the same). */
-#define HUGTOT_BUILD_ID "1ef1aff2a907bb08"
+#define HUGTOT_BUILD_ID "4133d5cebeaeeeaf"
 
 /* The tested range: inputs outside are refused with the code of the parameter. */
 #define HUGTOT_RANGE_A_LO 1.0 /* a, kg */
@@ -179,6 +179,17 @@ typedef struct {
     double c_up_eff; /* N/s: the engine's rising rate as observed (at most the nominal) */
     double c_down_eff; /* N/s: the engine's falling rate as observed (at most the nominal) */
     double rate_seen; /* N/s: the previous step's move while short of its command (+ up, - down, 0 none) */
+    double fit_W; /* s: the model fit's weight: its record's length, forgotten with its memory */
+    double fit_m1; /* the fit's weighted mean of the force regressor -f/f_max */
+    double fit_m2; /* the fit's weighted mean of the drag regressor -b |w| w/f_max */
+    double fit_my; /* the fit's weighted mean of the lumped force over f_max */
+    double fit_S11; /* s: the fit's centered scatter of the force regressor */
+    double fit_S12; /* s: the fit's centered scatter of the force and drag regressors */
+    double fit_S22; /* s: the fit's centered scatter of the drag regressor */
+    double fit_S1y; /* s: the fit's centered scatter of the force regressor and the lumped force */
+    double fit_S2y; /* s: the fit's centered scatter of the drag regressor and the lumped force */
+    double fit_p; /* the fitted force-gain error: the model's mass is a/(1 - p) */
+    double fit_q; /* the fitted drag error: the model's damping is (1 + q) b/(1 - p) */
 } hugtot_controller;
 
 /* The exact time-optimal plan from rest at depth z0 to rest at z5 (m): 0, or a negative HUGTOT_E_* code. */

@@ -118,6 +118,46 @@ def fg_from_airy(q, xi, ai_s, aip_s, bi_s, bip_s, bgap_s):
     return _fm1, _fp, _g, _gpm1, _rgap, _W
 
 
+def fit_solve(W, m1, m2, my, S11, S12, S22, S1y, S2y, r_p, r_q):
+    """the model fit: its force-gain and drag errors p, q and the current, ridge solve (5 temporaries, 20 operations)."""
+    _tmp0 = S22 + W*r_q
+    _tmp1 = S11 + W*r_p
+    _tmp2 = 1.0/((-(S12*S12) + _tmp0*_tmp1))
+    _tmp3 = _tmp2*(-S12*S2y + S1y*_tmp0)
+    _tmp4 = _tmp2*(-S12*S1y + S2y*_tmp1)
+    _p = _tmp3
+    _q = _tmp4
+    _c_fit = -_tmp3*m1 - _tmp4*m2 + my
+    return _p, _q, _c_fit
+
+
+def fit_update(b, f_max, Delta_t, T_fit, w_prev, w, fb_prev, f_b, ft_prev, d, W_prev, m1_prev, m2_prev, my_prev, S11_prev, S12_prev, S22_prev, S1y_prev, S2y_prev):
+    """one step's regressors into the model fit's forgotten moments (West's update) (13 temporaries, 51 operations)."""
+    _tmp0 = math.exp(-Delta_t/T_fit)
+    _tmp1 = W_prev*_tmp0
+    _tmp2 = Delta_t + _tmp1
+    _tmp3 = 1.0/(f_max)
+    _tmp4 = _tmp3*(-0.5*f_b - 0.5*fb_prev - ft_prev) - m1_prev
+    _tmp5 = Delta_t/_tmp2
+    _tmp6 = _tmp4*_tmp5
+    _tmp7 = (0.5)*w + (0.5)*w_prev
+    _tmp8 = -_tmp3*_tmp7*b*abs(_tmp7) - m2_prev
+    _tmp9 = _tmp5*_tmp8
+    _tmp10 = _tmp3*d - my_prev
+    _tmp11 = _tmp1*_tmp5
+    _tmp12 = _tmp1*_tmp6
+    _W = _tmp2
+    _m1 = _tmp6 + m1_prev
+    _m2 = _tmp9 + m2_prev
+    _my = _tmp10*_tmp5 + my_prev
+    _S11 = S11_prev*_tmp0 + _tmp11*(_tmp4*_tmp4)
+    _S12 = S12_prev*_tmp0 + _tmp12*_tmp8
+    _S22 = S22_prev*_tmp0 + _tmp11*(_tmp8*_tmp8)
+    _S1y = S1y_prev*_tmp0 + _tmp10*_tmp12
+    _S2y = S2y_prev*_tmp0 + _tmp1*_tmp10*_tmp9
+    return _W, _m1, _m2, _my, _S11, _S12, _S22, _S1y, _S2y
+
+
 def hold_args(a, b, F, w_in, s):
     """u = k s and theta = w_in/V of the hold (2 temporaries, 9 operations)."""
     _tmp0 = math.sqrt(F)

@@ -22,6 +22,11 @@ CONSISTENCY_TOL = 1e-09
 COVER_TOL = 1e-10
 DOUBLE_EPS = 2.220446049250313e-16
 EXCURSION = 0.01
+FIT_BOUND_P = 0.4
+FIT_BOUND_Q = 0.8
+FIT_MEMORY = 60.0
+FIT_RIDGE_P = 0.002
+FIT_RIDGE_Q = 0.002
 HOLD_ZONE = 1.0
 HOLD_ZONE_FRACTION = 0.05
 LAG_TOL = 1e-09
@@ -162,6 +167,17 @@ def controller_init(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_p
     _r1_c_up_eff = numpy.zeros(numpy.shape(_m))
     _r1_c_down_eff = numpy.zeros(numpy.shape(_m))
     _r1_rate_seen = numpy.zeros(numpy.shape(_m))
+    _r1_fit_W = numpy.zeros(numpy.shape(_m))
+    _r1_fit_m1 = numpy.zeros(numpy.shape(_m))
+    _r1_fit_m2 = numpy.zeros(numpy.shape(_m))
+    _r1_fit_my = numpy.zeros(numpy.shape(_m))
+    _r1_fit_S11 = numpy.zeros(numpy.shape(_m))
+    _r1_fit_S12 = numpy.zeros(numpy.shape(_m))
+    _r1_fit_S22 = numpy.zeros(numpy.shape(_m))
+    _r1_fit_S1y = numpy.zeros(numpy.shape(_m))
+    _r1_fit_S2y = numpy.zeros(numpy.shape(_m))
+    _r1_fit_p = numpy.zeros(numpy.shape(_m))
+    _r1_fit_q = numpy.zeros(numpy.shape(_m))
     code = validate_vehicle(_live, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
     _c1 = numpy.logical_and(code == 0, numpy.logical_not(valid_gains(_live, g_lam, g_phi, g_D, g_eta)))
     _m2 = numpy.logical_and(_live, _c1)
@@ -178,7 +194,7 @@ def controller_init(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_p
     _c7 = code != 0
     _m8 = numpy.logical_and(_live, _c7)
     if _m8.any():
-        _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35 = code, *_on_lanes(blank_controller, True, _m8)
+        _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35, _t36, _t37, _t38, _t39, _t40, _t41, _t42, _t43, _t44, _t45, _t46 = code, *_on_lanes(blank_controller, True, _m8)
         _r0 = numpy.where(_m8, _t9, _r0)
         _r1_a = numpy.where(_m8, _t10, _r1_a)
         _r1_b = numpy.where(_m8, _t11, _r1_b)
@@ -206,6 +222,17 @@ def controller_init(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_p
         _r1_c_up_eff = numpy.where(_m8, _t33, _r1_c_up_eff)
         _r1_c_down_eff = numpy.where(_m8, _t34, _r1_c_down_eff)
         _r1_rate_seen = numpy.where(_m8, _t35, _r1_rate_seen)
+        _r1_fit_W = numpy.where(_m8, _t36, _r1_fit_W)
+        _r1_fit_m1 = numpy.where(_m8, _t37, _r1_fit_m1)
+        _r1_fit_m2 = numpy.where(_m8, _t38, _r1_fit_m2)
+        _r1_fit_my = numpy.where(_m8, _t39, _r1_fit_my)
+        _r1_fit_S11 = numpy.where(_m8, _t40, _r1_fit_S11)
+        _r1_fit_S12 = numpy.where(_m8, _t41, _r1_fit_S12)
+        _r1_fit_S22 = numpy.where(_m8, _t42, _r1_fit_S22)
+        _r1_fit_S1y = numpy.where(_m8, _t43, _r1_fit_S1y)
+        _r1_fit_S2y = numpy.where(_m8, _t44, _r1_fit_S2y)
+        _r1_fit_p = numpy.where(_m8, _t45, _r1_fit_p)
+        _r1_fit_q = numpy.where(_m8, _t46, _r1_fit_q)
         _live = numpy.logical_and(_live, numpy.logical_not(_m8))
     _r0 = numpy.where(_live, 0, _r0)
     _r1_a = numpy.where(_live, v_a, _r1_a)
@@ -234,7 +261,18 @@ def controller_init(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_p
     _r1_c_up_eff = numpy.where(_live, v_c_up, _r1_c_up_eff)
     _r1_c_down_eff = numpy.where(_live, v_c_down, _r1_c_down_eff)
     _r1_rate_seen = numpy.where(_live, 0.0, _r1_rate_seen)
-    return _r0, _r1_a, _r1_b, _r1_f_max, _r1_f_min, _r1_c_up, _r1_c_down, _r1_lam, _r1_phi, _r1_D, _r1_eta, _r1_z_target, _r1_assist, _r1_mode, _r1_steps, _r1_z_start, _r1_t_prev, _r1_w_prev, _r1_fb_prev, _r1_fb_cmd, _r1_ft_cmd, _r1_d_hat, _r1_d_seen, _r1_f_max_eff, _r1_c_up_eff, _r1_c_down_eff, _r1_rate_seen
+    _r1_fit_W = numpy.where(_live, 0.0, _r1_fit_W)
+    _r1_fit_m1 = numpy.where(_live, 0.0, _r1_fit_m1)
+    _r1_fit_m2 = numpy.where(_live, 0.0, _r1_fit_m2)
+    _r1_fit_my = numpy.where(_live, 0.0, _r1_fit_my)
+    _r1_fit_S11 = numpy.where(_live, 0.0, _r1_fit_S11)
+    _r1_fit_S12 = numpy.where(_live, 0.0, _r1_fit_S12)
+    _r1_fit_S22 = numpy.where(_live, 0.0, _r1_fit_S22)
+    _r1_fit_S1y = numpy.where(_live, 0.0, _r1_fit_S1y)
+    _r1_fit_S2y = numpy.where(_live, 0.0, _r1_fit_S2y)
+    _r1_fit_p = numpy.where(_live, 0.0, _r1_fit_p)
+    _r1_fit_q = numpy.where(_live, 0.0, _r1_fit_q)
+    return _r0, _r1_a, _r1_b, _r1_f_max, _r1_f_min, _r1_c_up, _r1_c_down, _r1_lam, _r1_phi, _r1_D, _r1_eta, _r1_z_target, _r1_assist, _r1_mode, _r1_steps, _r1_z_start, _r1_t_prev, _r1_w_prev, _r1_fb_prev, _r1_fb_cmd, _r1_ft_cmd, _r1_d_hat, _r1_d_seen, _r1_f_max_eff, _r1_c_up_eff, _r1_c_down_eff, _r1_rate_seen, _r1_fit_W, _r1_fit_m1, _r1_fit_m2, _r1_fit_my, _r1_fit_S11, _r1_fit_S12, _r1_fit_S22, _r1_fit_S1y, _r1_fit_S2y, _r1_fit_p, _r1_fit_q
 
 
 def blank_controller(_m):
@@ -266,10 +304,21 @@ def blank_controller(_m):
     _r0_c_up_eff = numpy.zeros(numpy.shape(_m))
     _r0_c_down_eff = numpy.zeros(numpy.shape(_m))
     _r0_rate_seen = numpy.zeros(numpy.shape(_m))
-    return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, ASSIST_NONE, MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    _r0_fit_W = numpy.zeros(numpy.shape(_m))
+    _r0_fit_m1 = numpy.zeros(numpy.shape(_m))
+    _r0_fit_m2 = numpy.zeros(numpy.shape(_m))
+    _r0_fit_my = numpy.zeros(numpy.shape(_m))
+    _r0_fit_S11 = numpy.zeros(numpy.shape(_m))
+    _r0_fit_S12 = numpy.zeros(numpy.shape(_m))
+    _r0_fit_S22 = numpy.zeros(numpy.shape(_m))
+    _r0_fit_S1y = numpy.zeros(numpy.shape(_m))
+    _r0_fit_S2y = numpy.zeros(numpy.shape(_m))
+    _r0_fit_p = numpy.zeros(numpy.shape(_m))
+    _r0_fit_q = numpy.zeros(numpy.shape(_m))
+    return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, ASSIST_NONE, MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
 
 
-def nominal(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen):
+def nominal(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q):
     """"""
     _live = _m
     _r0_a = numpy.zeros(numpy.shape(_m))
@@ -281,7 +330,7 @@ def nominal(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     return c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down
 
 
-def valid_controller(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen):
+def valid_controller(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q):
     """The configuration is one controller_init can have made and the state is finite and in its range
     (a struct overwritten by firmware is refused, not run).
     """
@@ -297,7 +346,7 @@ def valid_controller(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_
     g_D = numpy.zeros(numpy.shape(_m))
     g_eta = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m), dtype=bool)
-    v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down = nominal(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen)
+    v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down = nominal(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q)
     g_lam, g_phi, g_D, g_eta = c_lam, c_phi, c_D, c_eta
     _c1 = numpy.logical_or(numpy.logical_or(validate_vehicle(_live, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down) != 0, numpy.logical_not(valid_gains(_live, g_lam, g_phi, g_D, g_eta))), numpy.logical_not(in_depth_range(_live, c_z_target)))
     _m2 = numpy.logical_and(_live, _c1)
@@ -319,11 +368,21 @@ def valid_controller(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_
     if _m8.any():
         _r0 = numpy.where(_m8, False, _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m8))
+    _c9 = numpy.logical_not(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.isfinite(c_fit_W), c_fit_W >= 0.0), numpy.isfinite(c_fit_m1)), numpy.isfinite(c_fit_m2)), numpy.isfinite(c_fit_my)), numpy.isfinite(c_fit_S11)), c_fit_S11 >= 0.0), numpy.isfinite(c_fit_S12)), numpy.isfinite(c_fit_S22)), c_fit_S22 >= 0.0), numpy.isfinite(c_fit_S1y)), numpy.isfinite(c_fit_S2y)))
+    _m10 = numpy.logical_and(_live, _c9)
+    if _m10.any():
+        _r0 = numpy.where(_m10, False, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m10))
+    _c11 = numpy.logical_not(numpy.logical_and(numpy.abs(c_fit_p) <= FIT_BOUND_P, numpy.abs(c_fit_q) <= FIT_BOUND_Q))
+    _m12 = numpy.logical_and(_live, _c11)
+    if _m12.any():
+        _r0 = numpy.where(_m12, False, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m12))
     _r0 = numpy.where(_live, numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(c_f_max_eff > 0.0, c_f_max_eff <= c_f_max), c_c_up_eff > 0.0), c_c_up_eff <= c_c_up), c_c_down_eff > 0.0), c_c_down_eff <= c_c_down), _r0)
     return _r0
 
 
-def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, t, z, w, fb):
+def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, t, z, w, fb):
     """One step at time t (s) from the measured depth z (m), velocity w (m/s) and engine force fb (N):
     (0, the new state, buoyancy command N, thrust command N), or (code, c unchanged, NaN, NaN).
     """
@@ -354,6 +413,17 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
     n_c_up_eff = numpy.zeros(numpy.shape(_m))
     n_c_down_eff = numpy.zeros(numpy.shape(_m))
     n_rate_seen = numpy.zeros(numpy.shape(_m))
+    n_fit_W = numpy.zeros(numpy.shape(_m))
+    n_fit_m1 = numpy.zeros(numpy.shape(_m))
+    n_fit_m2 = numpy.zeros(numpy.shape(_m))
+    n_fit_my = numpy.zeros(numpy.shape(_m))
+    n_fit_S11 = numpy.zeros(numpy.shape(_m))
+    n_fit_S12 = numpy.zeros(numpy.shape(_m))
+    n_fit_S22 = numpy.zeros(numpy.shape(_m))
+    n_fit_S1y = numpy.zeros(numpy.shape(_m))
+    n_fit_S2y = numpy.zeros(numpy.shape(_m))
+    n_fit_p = numpy.zeros(numpy.shape(_m))
+    n_fit_q = numpy.zeros(numpy.shape(_m))
     dt = numpy.zeros(numpy.shape(_m))
     fb_cmd = numpy.zeros(numpy.shape(_m))
     ft_cmd = numpy.zeros(numpy.shape(_m))
@@ -385,9 +455,20 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
     _r1_c_up_eff = numpy.zeros(numpy.shape(_m))
     _r1_c_down_eff = numpy.zeros(numpy.shape(_m))
     _r1_rate_seen = numpy.zeros(numpy.shape(_m))
+    _r1_fit_W = numpy.zeros(numpy.shape(_m))
+    _r1_fit_m1 = numpy.zeros(numpy.shape(_m))
+    _r1_fit_m2 = numpy.zeros(numpy.shape(_m))
+    _r1_fit_my = numpy.zeros(numpy.shape(_m))
+    _r1_fit_S11 = numpy.zeros(numpy.shape(_m))
+    _r1_fit_S12 = numpy.zeros(numpy.shape(_m))
+    _r1_fit_S22 = numpy.zeros(numpy.shape(_m))
+    _r1_fit_S1y = numpy.zeros(numpy.shape(_m))
+    _r1_fit_S2y = numpy.zeros(numpy.shape(_m))
+    _r1_fit_p = numpy.zeros(numpy.shape(_m))
+    _r1_fit_q = numpy.zeros(numpy.shape(_m))
     _r2 = numpy.zeros(numpy.shape(_m))
     _r3 = numpy.zeros(numpy.shape(_m))
-    _c1 = numpy.logical_not(valid_controller(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen))
+    _c1 = numpy.logical_not(valid_controller(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q))
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
         _r0 = numpy.where(_m2, E_CONTROLLER, _r0)
@@ -417,6 +498,17 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
         _r1_c_up_eff = numpy.where(_m2, c_c_up_eff, _r1_c_up_eff)
         _r1_c_down_eff = numpy.where(_m2, c_c_down_eff, _r1_c_down_eff)
         _r1_rate_seen = numpy.where(_m2, c_rate_seen, _r1_rate_seen)
+        _r1_fit_W = numpy.where(_m2, c_fit_W, _r1_fit_W)
+        _r1_fit_m1 = numpy.where(_m2, c_fit_m1, _r1_fit_m1)
+        _r1_fit_m2 = numpy.where(_m2, c_fit_m2, _r1_fit_m2)
+        _r1_fit_my = numpy.where(_m2, c_fit_my, _r1_fit_my)
+        _r1_fit_S11 = numpy.where(_m2, c_fit_S11, _r1_fit_S11)
+        _r1_fit_S12 = numpy.where(_m2, c_fit_S12, _r1_fit_S12)
+        _r1_fit_S22 = numpy.where(_m2, c_fit_S22, _r1_fit_S22)
+        _r1_fit_S1y = numpy.where(_m2, c_fit_S1y, _r1_fit_S1y)
+        _r1_fit_S2y = numpy.where(_m2, c_fit_S2y, _r1_fit_S2y)
+        _r1_fit_p = numpy.where(_m2, c_fit_p, _r1_fit_p)
+        _r1_fit_q = numpy.where(_m2, c_fit_q, _r1_fit_q)
         _r2 = numpy.where(_m2, numpy.nan, _r2)
         _r3 = numpy.where(_m2, numpy.nan, _r3)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
@@ -450,6 +542,17 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
         _r1_c_up_eff = numpy.where(_m4, c_c_up_eff, _r1_c_up_eff)
         _r1_c_down_eff = numpy.where(_m4, c_c_down_eff, _r1_c_down_eff)
         _r1_rate_seen = numpy.where(_m4, c_rate_seen, _r1_rate_seen)
+        _r1_fit_W = numpy.where(_m4, c_fit_W, _r1_fit_W)
+        _r1_fit_m1 = numpy.where(_m4, c_fit_m1, _r1_fit_m1)
+        _r1_fit_m2 = numpy.where(_m4, c_fit_m2, _r1_fit_m2)
+        _r1_fit_my = numpy.where(_m4, c_fit_my, _r1_fit_my)
+        _r1_fit_S11 = numpy.where(_m4, c_fit_S11, _r1_fit_S11)
+        _r1_fit_S12 = numpy.where(_m4, c_fit_S12, _r1_fit_S12)
+        _r1_fit_S22 = numpy.where(_m4, c_fit_S22, _r1_fit_S22)
+        _r1_fit_S1y = numpy.where(_m4, c_fit_S1y, _r1_fit_S1y)
+        _r1_fit_S2y = numpy.where(_m4, c_fit_S2y, _r1_fit_S2y)
+        _r1_fit_p = numpy.where(_m4, c_fit_p, _r1_fit_p)
+        _r1_fit_q = numpy.where(_m4, c_fit_q, _r1_fit_q)
         _r2 = numpy.where(_m4, numpy.nan, _r2)
         _r3 = numpy.where(_m4, numpy.nan, _r3)
         _live = numpy.logical_and(_live, numpy.logical_not(_m4))
@@ -483,10 +586,21 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
         _r1_c_up_eff = numpy.where(_m6, c_c_up_eff, _r1_c_up_eff)
         _r1_c_down_eff = numpy.where(_m6, c_c_down_eff, _r1_c_down_eff)
         _r1_rate_seen = numpy.where(_m6, c_rate_seen, _r1_rate_seen)
+        _r1_fit_W = numpy.where(_m6, c_fit_W, _r1_fit_W)
+        _r1_fit_m1 = numpy.where(_m6, c_fit_m1, _r1_fit_m1)
+        _r1_fit_m2 = numpy.where(_m6, c_fit_m2, _r1_fit_m2)
+        _r1_fit_my = numpy.where(_m6, c_fit_my, _r1_fit_my)
+        _r1_fit_S11 = numpy.where(_m6, c_fit_S11, _r1_fit_S11)
+        _r1_fit_S12 = numpy.where(_m6, c_fit_S12, _r1_fit_S12)
+        _r1_fit_S22 = numpy.where(_m6, c_fit_S22, _r1_fit_S22)
+        _r1_fit_S1y = numpy.where(_m6, c_fit_S1y, _r1_fit_S1y)
+        _r1_fit_S2y = numpy.where(_m6, c_fit_S2y, _r1_fit_S2y)
+        _r1_fit_p = numpy.where(_m6, c_fit_p, _r1_fit_p)
+        _r1_fit_q = numpy.where(_m6, c_fit_q, _r1_fit_q)
         _r2 = numpy.where(_m6, numpy.nan, _r2)
         _r3 = numpy.where(_m6, numpy.nan, _r3)
         _live = numpy.logical_and(_live, numpy.logical_not(_m6))
-    _t7, _t8, _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32 = _on_lanes(learn, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, t, w, fb)
+    _t7, _t8, _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35, _t36, _t37, _t38, _t39, _t40, _t41, _t42, _t43 = _on_lanes(learn, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, t, w, fb)
     n_a = numpy.where(_live, _t7, n_a)
     n_b = numpy.where(_live, _t8, n_b)
     n_f_max = numpy.where(_live, _t9, n_f_max)
@@ -513,15 +627,26 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
     n_c_up_eff = numpy.where(_live, _t30, n_c_up_eff)
     n_c_down_eff = numpy.where(_live, _t31, n_c_down_eff)
     n_rate_seen = numpy.where(_live, _t32, n_rate_seen)
-    _c33 = c_steps == 0
-    _m34 = numpy.logical_and(_live, _c33)
-    if _m34.any():
-        n_z_start = numpy.where(_m34, z, n_z_start)
+    n_fit_W = numpy.where(_live, _t33, n_fit_W)
+    n_fit_m1 = numpy.where(_live, _t34, n_fit_m1)
+    n_fit_m2 = numpy.where(_live, _t35, n_fit_m2)
+    n_fit_my = numpy.where(_live, _t36, n_fit_my)
+    n_fit_S11 = numpy.where(_live, _t37, n_fit_S11)
+    n_fit_S12 = numpy.where(_live, _t38, n_fit_S12)
+    n_fit_S22 = numpy.where(_live, _t39, n_fit_S22)
+    n_fit_S1y = numpy.where(_live, _t40, n_fit_S1y)
+    n_fit_S2y = numpy.where(_live, _t41, n_fit_S2y)
+    n_fit_p = numpy.where(_live, _t42, n_fit_p)
+    n_fit_q = numpy.where(_live, _t43, n_fit_q)
+    _c44 = c_steps == 0
+    _m45 = numpy.logical_and(_live, _c44)
+    if _m45.any():
+        n_z_start = numpy.where(_m45, z, n_z_start)
     dt = numpy.where(_live, numpy.where(c_steps > 0, t - c_t_prev, 0.0), dt)
-    _t35, _t36, _t37 = _on_lanes(command, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, dt, z, w, fb)
-    fb_cmd = numpy.where(_live, _t35, fb_cmd)
-    ft_cmd = numpy.where(_live, _t36, ft_cmd)
-    mode = numpy.where(_live, _t37, mode)
+    _t46, _t47, _t48 = _on_lanes(command, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_p, n_fit_q, dt, z, w, fb)
+    fb_cmd = numpy.where(_live, _t46, fb_cmd)
+    ft_cmd = numpy.where(_live, _t47, ft_cmd)
+    mode = numpy.where(_live, _t48, mode)
     n_mode = numpy.where(_live, mode, n_mode)
     fb_cmd = numpy.where(_live, numpy.fmin(numpy.fmax(numpy.fmin(numpy.fmax(fb_cmd, fb - n_c_down * dt), fb + n_c_up * dt), -n_f_max), n_f_max), fb_cmd)
     ft_cmd = numpy.where(_live, numpy.fmin(numpy.fmax(ft_cmd, n_f_min), -n_f_min), ft_cmd)
@@ -558,14 +683,26 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
     _r1_c_up_eff = numpy.where(_live, n_c_up_eff, _r1_c_up_eff)
     _r1_c_down_eff = numpy.where(_live, n_c_down_eff, _r1_c_down_eff)
     _r1_rate_seen = numpy.where(_live, n_rate_seen, _r1_rate_seen)
+    _r1_fit_W = numpy.where(_live, n_fit_W, _r1_fit_W)
+    _r1_fit_m1 = numpy.where(_live, n_fit_m1, _r1_fit_m1)
+    _r1_fit_m2 = numpy.where(_live, n_fit_m2, _r1_fit_m2)
+    _r1_fit_my = numpy.where(_live, n_fit_my, _r1_fit_my)
+    _r1_fit_S11 = numpy.where(_live, n_fit_S11, _r1_fit_S11)
+    _r1_fit_S12 = numpy.where(_live, n_fit_S12, _r1_fit_S12)
+    _r1_fit_S22 = numpy.where(_live, n_fit_S22, _r1_fit_S22)
+    _r1_fit_S1y = numpy.where(_live, n_fit_S1y, _r1_fit_S1y)
+    _r1_fit_S2y = numpy.where(_live, n_fit_S2y, _r1_fit_S2y)
+    _r1_fit_p = numpy.where(_live, n_fit_p, _r1_fit_p)
+    _r1_fit_q = numpy.where(_live, n_fit_q, _r1_fit_q)
     _r2 = numpy.where(_live, fb_cmd, _r2)
     _r3 = numpy.where(_live, ft_cmd, _r3)
-    return _r0, _r1_a, _r1_b, _r1_f_max, _r1_f_min, _r1_c_up, _r1_c_down, _r1_lam, _r1_phi, _r1_D, _r1_eta, _r1_z_target, _r1_assist, _r1_mode, _r1_steps, _r1_z_start, _r1_t_prev, _r1_w_prev, _r1_fb_prev, _r1_fb_cmd, _r1_ft_cmd, _r1_d_hat, _r1_d_seen, _r1_f_max_eff, _r1_c_up_eff, _r1_c_down_eff, _r1_rate_seen, _r2, _r3
+    return _r0, _r1_a, _r1_b, _r1_f_max, _r1_f_min, _r1_c_up, _r1_c_down, _r1_lam, _r1_phi, _r1_D, _r1_eta, _r1_z_target, _r1_assist, _r1_mode, _r1_steps, _r1_z_start, _r1_t_prev, _r1_w_prev, _r1_fb_prev, _r1_fb_cmd, _r1_ft_cmd, _r1_d_hat, _r1_d_seen, _r1_f_max_eff, _r1_c_up_eff, _r1_c_down_eff, _r1_rate_seen, _r1_fit_W, _r1_fit_m1, _r1_fit_m2, _r1_fit_my, _r1_fit_S11, _r1_fit_S12, _r1_fit_S22, _r1_fit_S1y, _r1_fit_S2y, _r1_fit_p, _r1_fit_q, _r2, _r3
 
 
-def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, t, w, fb):
-    """What the last step taught: the lumped disturbance (block observer_step) and the engine's limits (an
-    engine short of its command moved at its rate, or stood at its largest force).
+def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, t, w, fb):
+    """What the last step taught: the model (fit), the lumped disturbance that model misses (block
+    observer_step) and the engine's limits (an engine short of its command moved at its rate, or stood at its
+    largest force).
     """
     _live = _m
     n_a = numpy.zeros(numpy.shape(_m))
@@ -594,6 +731,17 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
     n_c_up_eff = numpy.zeros(numpy.shape(_m))
     n_c_down_eff = numpy.zeros(numpy.shape(_m))
     n_rate_seen = numpy.zeros(numpy.shape(_m))
+    n_fit_W = numpy.zeros(numpy.shape(_m))
+    n_fit_m1 = numpy.zeros(numpy.shape(_m))
+    n_fit_m2 = numpy.zeros(numpy.shape(_m))
+    n_fit_my = numpy.zeros(numpy.shape(_m))
+    n_fit_S11 = numpy.zeros(numpy.shape(_m))
+    n_fit_S12 = numpy.zeros(numpy.shape(_m))
+    n_fit_S22 = numpy.zeros(numpy.shape(_m))
+    n_fit_S1y = numpy.zeros(numpy.shape(_m))
+    n_fit_S2y = numpy.zeros(numpy.shape(_m))
+    n_fit_p = numpy.zeros(numpy.shape(_m))
+    n_fit_q = numpy.zeros(numpy.shape(_m))
     dt = numpy.zeros(numpy.shape(_m))
     thrusting = numpy.zeros(numpy.shape(_m), dtype=bool)
     tau = numpy.zeros(numpy.shape(_m))
@@ -627,7 +775,18 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
     _r0_c_up_eff = numpy.zeros(numpy.shape(_m))
     _r0_c_down_eff = numpy.zeros(numpy.shape(_m))
     _r0_rate_seen = numpy.zeros(numpy.shape(_m))
-    n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen = c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen
+    _r0_fit_W = numpy.zeros(numpy.shape(_m))
+    _r0_fit_m1 = numpy.zeros(numpy.shape(_m))
+    _r0_fit_m2 = numpy.zeros(numpy.shape(_m))
+    _r0_fit_my = numpy.zeros(numpy.shape(_m))
+    _r0_fit_S11 = numpy.zeros(numpy.shape(_m))
+    _r0_fit_S12 = numpy.zeros(numpy.shape(_m))
+    _r0_fit_S22 = numpy.zeros(numpy.shape(_m))
+    _r0_fit_S1y = numpy.zeros(numpy.shape(_m))
+    _r0_fit_S2y = numpy.zeros(numpy.shape(_m))
+    _r0_fit_p = numpy.zeros(numpy.shape(_m))
+    _r0_fit_q = numpy.zeros(numpy.shape(_m))
+    n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_p, n_fit_q = c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q
     _c1 = c_steps == 0
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
@@ -657,56 +816,105 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
         _r0_c_up_eff = numpy.where(_m2, n_c_up_eff, _r0_c_up_eff)
         _r0_c_down_eff = numpy.where(_m2, n_c_down_eff, _r0_c_down_eff)
         _r0_rate_seen = numpy.where(_m2, n_rate_seen, _r0_rate_seen)
+        _r0_fit_W = numpy.where(_m2, n_fit_W, _r0_fit_W)
+        _r0_fit_m1 = numpy.where(_m2, n_fit_m1, _r0_fit_m1)
+        _r0_fit_m2 = numpy.where(_m2, n_fit_m2, _r0_fit_m2)
+        _r0_fit_my = numpy.where(_m2, n_fit_my, _r0_fit_my)
+        _r0_fit_S11 = numpy.where(_m2, n_fit_S11, _r0_fit_S11)
+        _r0_fit_S12 = numpy.where(_m2, n_fit_S12, _r0_fit_S12)
+        _r0_fit_S22 = numpy.where(_m2, n_fit_S22, _r0_fit_S22)
+        _r0_fit_S1y = numpy.where(_m2, n_fit_S1y, _r0_fit_S1y)
+        _r0_fit_S2y = numpy.where(_m2, n_fit_S2y, _r0_fit_S2y)
+        _r0_fit_p = numpy.where(_m2, n_fit_p, _r0_fit_p)
+        _r0_fit_q = numpy.where(_m2, n_fit_q, _r0_fit_q)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
     dt = numpy.where(_live, t - c_t_prev, dt)
     thrusting = numpy.where(_live, numpy.logical_or(c_mode == MODE_HOLD, c_mode == MODE_BRAKE), thrusting)
     tau = numpy.where(_live, numpy.where(thrusting, TAU_D_HOLD, numpy.where(c_assist == ASSIST_THRUSTER, TAU_D_ASSIST, TAU_D)), tau)
-    _, _t4 = _on_lanes(B.observer_step, False, _live, c_a, c_b, dt, tau, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, c_d_hat)
-    d_hat = numpy.where(_live, _t4, d_hat)
-    _c5 = numpy.isfinite(d_hat)
-    _m6 = numpy.logical_and(_live, _c5)
-    if _m6.any():
-        n_d_hat = numpy.where(_m6, d_hat, n_d_hat)
-        n_d_seen = numpy.where(_m6, numpy.fmax(numpy.abs(d_hat), c_d_seen * numpy.exp(-dt / MARGIN_MEMORY)), n_d_seen)
+    _t3, _t4, _t5, _t6, _t7, _t8, _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35, _t36, _t37, _t38, _t39 = _on_lanes(fit, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, dt, w, fb)
+    n_a = numpy.where(_live, _t3, n_a)
+    n_b = numpy.where(_live, _t4, n_b)
+    n_f_max = numpy.where(_live, _t5, n_f_max)
+    n_f_min = numpy.where(_live, _t6, n_f_min)
+    n_c_up = numpy.where(_live, _t7, n_c_up)
+    n_c_down = numpy.where(_live, _t8, n_c_down)
+    n_lam = numpy.where(_live, _t9, n_lam)
+    n_phi = numpy.where(_live, _t10, n_phi)
+    n_D = numpy.where(_live, _t11, n_D)
+    n_eta = numpy.where(_live, _t12, n_eta)
+    n_z_target = numpy.where(_live, _t13, n_z_target)
+    n_assist = numpy.where(_live, _t14, n_assist)
+    n_mode = numpy.where(_live, _t15, n_mode)
+    n_steps = numpy.where(_live, _t16, n_steps)
+    n_z_start = numpy.where(_live, _t17, n_z_start)
+    n_t_prev = numpy.where(_live, _t18, n_t_prev)
+    n_w_prev = numpy.where(_live, _t19, n_w_prev)
+    n_fb_prev = numpy.where(_live, _t20, n_fb_prev)
+    n_fb_cmd = numpy.where(_live, _t21, n_fb_cmd)
+    n_ft_cmd = numpy.where(_live, _t22, n_ft_cmd)
+    n_d_hat = numpy.where(_live, _t23, n_d_hat)
+    n_d_seen = numpy.where(_live, _t24, n_d_seen)
+    n_f_max_eff = numpy.where(_live, _t25, n_f_max_eff)
+    n_c_up_eff = numpy.where(_live, _t26, n_c_up_eff)
+    n_c_down_eff = numpy.where(_live, _t27, n_c_down_eff)
+    n_rate_seen = numpy.where(_live, _t28, n_rate_seen)
+    n_fit_W = numpy.where(_live, _t29, n_fit_W)
+    n_fit_m1 = numpy.where(_live, _t30, n_fit_m1)
+    n_fit_m2 = numpy.where(_live, _t31, n_fit_m2)
+    n_fit_my = numpy.where(_live, _t32, n_fit_my)
+    n_fit_S11 = numpy.where(_live, _t33, n_fit_S11)
+    n_fit_S12 = numpy.where(_live, _t34, n_fit_S12)
+    n_fit_S22 = numpy.where(_live, _t35, n_fit_S22)
+    n_fit_S1y = numpy.where(_live, _t36, n_fit_S1y)
+    n_fit_S2y = numpy.where(_live, _t37, n_fit_S2y)
+    n_fit_p = numpy.where(_live, _t38, n_fit_p)
+    n_fit_q = numpy.where(_live, _t39, n_fit_q)
+    _, _t41 = _on_lanes(B.observer_step, False, _live, _on_lanes(mass, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_p, n_fit_q), _on_lanes(drag, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_p, n_fit_q), dt, tau, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, c_d_hat)
+    d_hat = numpy.where(_live, _t41, d_hat)
+    _c42 = numpy.isfinite(d_hat)
+    _m43 = numpy.logical_and(_live, _c42)
+    if _m43.any():
+        n_d_hat = numpy.where(_m43, d_hat, n_d_hat)
+        n_d_seen = numpy.where(_m43, numpy.fmax(numpy.abs(d_hat), c_d_seen * numpy.exp(-dt / MARGIN_MEMORY)), n_d_seen)
     moved = numpy.where(_live, fb - c_fb_prev, moved)
     lag = numpy.where(_live, c_fb_cmd - fb, lag)
     n_rate_seen = numpy.where(_live, 0.0, n_rate_seen)
-    _c7 = lag > LAG_TOL * c_f_max
-    _m8 = numpy.logical_and(_live, _c7)
-    if _m8.any():
-        _c9 = moved > 1e-06 * c_c_up_eff * dt
-        _m10 = numpy.logical_and(_m8, _c9)
-        if _m10.any():
-            _c11 = c_rate_seen > 0.0
-            _m12 = numpy.logical_and(_m10, _c11)
-            if _m12.any():
-                n_c_up_eff = numpy.where(_m12, numpy.fmax(numpy.fmin(c_c_up_eff, numpy.fmax(c_rate_seen, moved / dt)), 0.001 * c_c_up), n_c_up_eff)
-            n_rate_seen = numpy.where(_m10, moved / dt, n_rate_seen)
-        _m13 = numpy.logical_and(_m8, numpy.logical_not(_c9))
-        if _m13.any():
-            _c14 = numpy.logical_and(fb > 0.0, moved <= 0.0)
-            _m15 = numpy.logical_and(_m13, _c14)
-            if _m15.any():
-                n_f_max_eff = numpy.where(_m15, numpy.fmax(numpy.fmin(c_f_max_eff, fb), 0.001 * c_f_max), n_f_max_eff)
-    _m16 = numpy.logical_and(_live, numpy.logical_not(_c7))
-    if _m16.any():
-        _c17 = lag < -LAG_TOL * c_f_max
-        _m18 = numpy.logical_and(_m16, _c17)
-        if _m18.any():
-            _c19 = -moved > 1e-06 * c_c_down_eff * dt
-            _m20 = numpy.logical_and(_m18, _c19)
-            if _m20.any():
-                _c21 = c_rate_seen < 0.0
-                _m22 = numpy.logical_and(_m20, _c21)
-                if _m22.any():
-                    n_c_down_eff = numpy.where(_m22, numpy.fmax(numpy.fmin(c_c_down_eff, numpy.fmax(-c_rate_seen, -moved / dt)), 0.001 * c_c_down), n_c_down_eff)
-                n_rate_seen = numpy.where(_m20, moved / dt, n_rate_seen)
-            _m23 = numpy.logical_and(_m18, numpy.logical_not(_c19))
-            if _m23.any():
-                _c24 = numpy.logical_and(fb < 0.0, moved >= 0.0)
-                _m25 = numpy.logical_and(_m23, _c24)
-                if _m25.any():
-                    n_f_max_eff = numpy.where(_m25, numpy.fmax(numpy.fmin(c_f_max_eff, -fb), 0.001 * c_f_max), n_f_max_eff)
+    _c44 = lag > LAG_TOL * c_f_max
+    _m45 = numpy.logical_and(_live, _c44)
+    if _m45.any():
+        _c46 = moved > 1e-06 * c_c_up_eff * dt
+        _m47 = numpy.logical_and(_m45, _c46)
+        if _m47.any():
+            _c48 = c_rate_seen > 0.0
+            _m49 = numpy.logical_and(_m47, _c48)
+            if _m49.any():
+                n_c_up_eff = numpy.where(_m49, numpy.fmax(numpy.fmin(c_c_up_eff, numpy.fmax(c_rate_seen, moved / dt)), 0.001 * c_c_up), n_c_up_eff)
+            n_rate_seen = numpy.where(_m47, moved / dt, n_rate_seen)
+        _m50 = numpy.logical_and(_m45, numpy.logical_not(_c46))
+        if _m50.any():
+            _c51 = numpy.logical_and(fb > 0.0, moved <= 0.0)
+            _m52 = numpy.logical_and(_m50, _c51)
+            if _m52.any():
+                n_f_max_eff = numpy.where(_m52, numpy.fmax(numpy.fmin(c_f_max_eff, fb), 0.001 * c_f_max), n_f_max_eff)
+    _m53 = numpy.logical_and(_live, numpy.logical_not(_c44))
+    if _m53.any():
+        _c54 = lag < -LAG_TOL * c_f_max
+        _m55 = numpy.logical_and(_m53, _c54)
+        if _m55.any():
+            _c56 = -moved > 1e-06 * c_c_down_eff * dt
+            _m57 = numpy.logical_and(_m55, _c56)
+            if _m57.any():
+                _c58 = c_rate_seen < 0.0
+                _m59 = numpy.logical_and(_m57, _c58)
+                if _m59.any():
+                    n_c_down_eff = numpy.where(_m59, numpy.fmax(numpy.fmin(c_c_down_eff, numpy.fmax(-c_rate_seen, -moved / dt)), 0.001 * c_c_down), n_c_down_eff)
+                n_rate_seen = numpy.where(_m57, moved / dt, n_rate_seen)
+            _m60 = numpy.logical_and(_m55, numpy.logical_not(_c56))
+            if _m60.any():
+                _c61 = numpy.logical_and(fb < 0.0, moved >= 0.0)
+                _m62 = numpy.logical_and(_m60, _c61)
+                if _m62.any():
+                    n_f_max_eff = numpy.where(_m62, numpy.fmax(numpy.fmin(c_f_max_eff, -fb), 0.001 * c_f_max), n_f_max_eff)
     k = numpy.where(_live, numpy.fmin(n_c_up_eff / c_c_up, n_c_down_eff / c_c_down), k)
     n_c_up_eff = numpy.where(_live, numpy.fmin(n_c_up_eff, numpy.fmax(k, 0.001) * c_c_up), n_c_up_eff)
     n_c_down_eff = numpy.where(_live, numpy.fmin(n_c_down_eff, numpy.fmax(k, 0.001) * c_c_down), n_c_down_eff)
@@ -736,17 +944,303 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
     _r0_c_up_eff = numpy.where(_live, n_c_up_eff, _r0_c_up_eff)
     _r0_c_down_eff = numpy.where(_live, n_c_down_eff, _r0_c_down_eff)
     _r0_rate_seen = numpy.where(_live, n_rate_seen, _r0_rate_seen)
-    return _r0_a, _r0_b, _r0_f_max, _r0_f_min, _r0_c_up, _r0_c_down, _r0_lam, _r0_phi, _r0_D, _r0_eta, _r0_z_target, _r0_assist, _r0_mode, _r0_steps, _r0_z_start, _r0_t_prev, _r0_w_prev, _r0_fb_prev, _r0_fb_cmd, _r0_ft_cmd, _r0_d_hat, _r0_d_seen, _r0_f_max_eff, _r0_c_up_eff, _r0_c_down_eff, _r0_rate_seen
+    _r0_fit_W = numpy.where(_live, n_fit_W, _r0_fit_W)
+    _r0_fit_m1 = numpy.where(_live, n_fit_m1, _r0_fit_m1)
+    _r0_fit_m2 = numpy.where(_live, n_fit_m2, _r0_fit_m2)
+    _r0_fit_my = numpy.where(_live, n_fit_my, _r0_fit_my)
+    _r0_fit_S11 = numpy.where(_live, n_fit_S11, _r0_fit_S11)
+    _r0_fit_S12 = numpy.where(_live, n_fit_S12, _r0_fit_S12)
+    _r0_fit_S22 = numpy.where(_live, n_fit_S22, _r0_fit_S22)
+    _r0_fit_S1y = numpy.where(_live, n_fit_S1y, _r0_fit_S1y)
+    _r0_fit_S2y = numpy.where(_live, n_fit_S2y, _r0_fit_S2y)
+    _r0_fit_p = numpy.where(_live, n_fit_p, _r0_fit_p)
+    _r0_fit_q = numpy.where(_live, n_fit_q, _r0_fit_q)
+    return _r0_a, _r0_b, _r0_f_max, _r0_f_min, _r0_c_up, _r0_c_down, _r0_lam, _r0_phi, _r0_D, _r0_eta, _r0_z_target, _r0_assist, _r0_mode, _r0_steps, _r0_z_start, _r0_t_prev, _r0_w_prev, _r0_fb_prev, _r0_fb_cmd, _r0_ft_cmd, _r0_d_hat, _r0_d_seen, _r0_f_max_eff, _r0_c_up_eff, _r0_c_down_eff, _r0_rate_seen, _r0_fit_W, _r0_fit_m1, _r0_fit_m2, _r0_fit_my, _r0_fit_S11, _r0_fit_S12, _r0_fit_S22, _r0_fit_S1y, _r0_fit_S2y, _r0_fit_p, _r0_fit_q
 
 
-def hold_zone(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen):
+def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, dt, w, fb):
+    """The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
+    the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds gives
+    the model the controller plans, brakes and holds with. Only the cruise's steps enter: there the applied
+    force is the plan's, while the brake's and the hold's thrust answers the disturbance estimate, so that a
+    swell would be read as a force-gain error. A step whose numbers are not finite leaves the fit as it was.
+    """
+    _live = _m
+    n_a = numpy.zeros(numpy.shape(_m))
+    n_b = numpy.zeros(numpy.shape(_m))
+    n_f_max = numpy.zeros(numpy.shape(_m))
+    n_f_min = numpy.zeros(numpy.shape(_m))
+    n_c_up = numpy.zeros(numpy.shape(_m))
+    n_c_down = numpy.zeros(numpy.shape(_m))
+    n_lam = numpy.zeros(numpy.shape(_m))
+    n_phi = numpy.zeros(numpy.shape(_m))
+    n_D = numpy.zeros(numpy.shape(_m))
+    n_eta = numpy.zeros(numpy.shape(_m))
+    n_z_target = numpy.zeros(numpy.shape(_m))
+    n_assist = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    n_mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    n_steps = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    n_z_start = numpy.zeros(numpy.shape(_m))
+    n_t_prev = numpy.zeros(numpy.shape(_m))
+    n_w_prev = numpy.zeros(numpy.shape(_m))
+    n_fb_prev = numpy.zeros(numpy.shape(_m))
+    n_fb_cmd = numpy.zeros(numpy.shape(_m))
+    n_ft_cmd = numpy.zeros(numpy.shape(_m))
+    n_d_hat = numpy.zeros(numpy.shape(_m))
+    n_d_seen = numpy.zeros(numpy.shape(_m))
+    n_f_max_eff = numpy.zeros(numpy.shape(_m))
+    n_c_up_eff = numpy.zeros(numpy.shape(_m))
+    n_c_down_eff = numpy.zeros(numpy.shape(_m))
+    n_rate_seen = numpy.zeros(numpy.shape(_m))
+    n_fit_W = numpy.zeros(numpy.shape(_m))
+    n_fit_m1 = numpy.zeros(numpy.shape(_m))
+    n_fit_m2 = numpy.zeros(numpy.shape(_m))
+    n_fit_my = numpy.zeros(numpy.shape(_m))
+    n_fit_S11 = numpy.zeros(numpy.shape(_m))
+    n_fit_S12 = numpy.zeros(numpy.shape(_m))
+    n_fit_S22 = numpy.zeros(numpy.shape(_m))
+    n_fit_S1y = numpy.zeros(numpy.shape(_m))
+    n_fit_S2y = numpy.zeros(numpy.shape(_m))
+    n_fit_p = numpy.zeros(numpy.shape(_m))
+    n_fit_q = numpy.zeros(numpy.shape(_m))
+    d = numpy.zeros(numpy.shape(_m))
+    W = numpy.zeros(numpy.shape(_m))
+    m1 = numpy.zeros(numpy.shape(_m))
+    m2 = numpy.zeros(numpy.shape(_m))
+    my = numpy.zeros(numpy.shape(_m))
+    S11 = numpy.zeros(numpy.shape(_m))
+    S12 = numpy.zeros(numpy.shape(_m))
+    S22 = numpy.zeros(numpy.shape(_m))
+    S1y = numpy.zeros(numpy.shape(_m))
+    S2y = numpy.zeros(numpy.shape(_m))
+    p = numpy.zeros(numpy.shape(_m))
+    q = numpy.zeros(numpy.shape(_m))
+    _r0_a = numpy.zeros(numpy.shape(_m))
+    _r0_b = numpy.zeros(numpy.shape(_m))
+    _r0_f_max = numpy.zeros(numpy.shape(_m))
+    _r0_f_min = numpy.zeros(numpy.shape(_m))
+    _r0_c_up = numpy.zeros(numpy.shape(_m))
+    _r0_c_down = numpy.zeros(numpy.shape(_m))
+    _r0_lam = numpy.zeros(numpy.shape(_m))
+    _r0_phi = numpy.zeros(numpy.shape(_m))
+    _r0_D = numpy.zeros(numpy.shape(_m))
+    _r0_eta = numpy.zeros(numpy.shape(_m))
+    _r0_z_target = numpy.zeros(numpy.shape(_m))
+    _r0_assist = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r0_mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r0_steps = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r0_z_start = numpy.zeros(numpy.shape(_m))
+    _r0_t_prev = numpy.zeros(numpy.shape(_m))
+    _r0_w_prev = numpy.zeros(numpy.shape(_m))
+    _r0_fb_prev = numpy.zeros(numpy.shape(_m))
+    _r0_fb_cmd = numpy.zeros(numpy.shape(_m))
+    _r0_ft_cmd = numpy.zeros(numpy.shape(_m))
+    _r0_d_hat = numpy.zeros(numpy.shape(_m))
+    _r0_d_seen = numpy.zeros(numpy.shape(_m))
+    _r0_f_max_eff = numpy.zeros(numpy.shape(_m))
+    _r0_c_up_eff = numpy.zeros(numpy.shape(_m))
+    _r0_c_down_eff = numpy.zeros(numpy.shape(_m))
+    _r0_rate_seen = numpy.zeros(numpy.shape(_m))
+    _r0_fit_W = numpy.zeros(numpy.shape(_m))
+    _r0_fit_m1 = numpy.zeros(numpy.shape(_m))
+    _r0_fit_m2 = numpy.zeros(numpy.shape(_m))
+    _r0_fit_my = numpy.zeros(numpy.shape(_m))
+    _r0_fit_S11 = numpy.zeros(numpy.shape(_m))
+    _r0_fit_S12 = numpy.zeros(numpy.shape(_m))
+    _r0_fit_S22 = numpy.zeros(numpy.shape(_m))
+    _r0_fit_S1y = numpy.zeros(numpy.shape(_m))
+    _r0_fit_S2y = numpy.zeros(numpy.shape(_m))
+    _r0_fit_p = numpy.zeros(numpy.shape(_m))
+    _r0_fit_q = numpy.zeros(numpy.shape(_m))
+    n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_p, n_fit_q = c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q
+    _c1 = numpy.logical_not(numpy.logical_and(c_mode == MODE_CRUISE, c_ft_cmd == 0.0))
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        _r0_a = numpy.where(_m2, n_a, _r0_a)
+        _r0_b = numpy.where(_m2, n_b, _r0_b)
+        _r0_f_max = numpy.where(_m2, n_f_max, _r0_f_max)
+        _r0_f_min = numpy.where(_m2, n_f_min, _r0_f_min)
+        _r0_c_up = numpy.where(_m2, n_c_up, _r0_c_up)
+        _r0_c_down = numpy.where(_m2, n_c_down, _r0_c_down)
+        _r0_lam = numpy.where(_m2, n_lam, _r0_lam)
+        _r0_phi = numpy.where(_m2, n_phi, _r0_phi)
+        _r0_D = numpy.where(_m2, n_D, _r0_D)
+        _r0_eta = numpy.where(_m2, n_eta, _r0_eta)
+        _r0_z_target = numpy.where(_m2, n_z_target, _r0_z_target)
+        _r0_assist = numpy.where(_m2, n_assist, _r0_assist)
+        _r0_mode = numpy.where(_m2, n_mode, _r0_mode)
+        _r0_steps = numpy.where(_m2, n_steps, _r0_steps)
+        _r0_z_start = numpy.where(_m2, n_z_start, _r0_z_start)
+        _r0_t_prev = numpy.where(_m2, n_t_prev, _r0_t_prev)
+        _r0_w_prev = numpy.where(_m2, n_w_prev, _r0_w_prev)
+        _r0_fb_prev = numpy.where(_m2, n_fb_prev, _r0_fb_prev)
+        _r0_fb_cmd = numpy.where(_m2, n_fb_cmd, _r0_fb_cmd)
+        _r0_ft_cmd = numpy.where(_m2, n_ft_cmd, _r0_ft_cmd)
+        _r0_d_hat = numpy.where(_m2, n_d_hat, _r0_d_hat)
+        _r0_d_seen = numpy.where(_m2, n_d_seen, _r0_d_seen)
+        _r0_f_max_eff = numpy.where(_m2, n_f_max_eff, _r0_f_max_eff)
+        _r0_c_up_eff = numpy.where(_m2, n_c_up_eff, _r0_c_up_eff)
+        _r0_c_down_eff = numpy.where(_m2, n_c_down_eff, _r0_c_down_eff)
+        _r0_rate_seen = numpy.where(_m2, n_rate_seen, _r0_rate_seen)
+        _r0_fit_W = numpy.where(_m2, n_fit_W, _r0_fit_W)
+        _r0_fit_m1 = numpy.where(_m2, n_fit_m1, _r0_fit_m1)
+        _r0_fit_m2 = numpy.where(_m2, n_fit_m2, _r0_fit_m2)
+        _r0_fit_my = numpy.where(_m2, n_fit_my, _r0_fit_my)
+        _r0_fit_S11 = numpy.where(_m2, n_fit_S11, _r0_fit_S11)
+        _r0_fit_S12 = numpy.where(_m2, n_fit_S12, _r0_fit_S12)
+        _r0_fit_S22 = numpy.where(_m2, n_fit_S22, _r0_fit_S22)
+        _r0_fit_S1y = numpy.where(_m2, n_fit_S1y, _r0_fit_S1y)
+        _r0_fit_S2y = numpy.where(_m2, n_fit_S2y, _r0_fit_S2y)
+        _r0_fit_p = numpy.where(_m2, n_fit_p, _r0_fit_p)
+        _r0_fit_q = numpy.where(_m2, n_fit_q, _r0_fit_q)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m2))
+    _t3, _ = _on_lanes(B.observer_step, False, _live, c_a, c_b, dt, TAU_D, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, c_d_hat)
+    d = numpy.where(_live, _t3, d)
+    _t5, _t6, _t7, _t8, _t9, _t10, _t11, _t12, _t13 = _on_lanes(B.fit_update, False, _live, c_b, c_f_max, dt, FIT_MEMORY, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, d, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y)
+    W = numpy.where(_live, _t5, W)
+    m1 = numpy.where(_live, _t6, m1)
+    m2 = numpy.where(_live, _t7, m2)
+    my = numpy.where(_live, _t8, my)
+    S11 = numpy.where(_live, _t9, S11)
+    S12 = numpy.where(_live, _t10, S12)
+    S22 = numpy.where(_live, _t11, S22)
+    S1y = numpy.where(_live, _t12, S1y)
+    S2y = numpy.where(_live, _t13, S2y)
+    _t14, _t15, _ = _on_lanes(B.fit_solve, False, _live, W, m1, m2, my, S11, S12, S22, S1y, S2y, FIT_RIDGE_P, FIT_RIDGE_Q)
+    p = numpy.where(_live, _t14, p)
+    q = numpy.where(_live, _t15, q)
+    _c17 = numpy.logical_not(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.isfinite(W), numpy.isfinite(m1)), numpy.isfinite(m2)), numpy.isfinite(my)), numpy.isfinite(S11)), numpy.isfinite(S12)), numpy.isfinite(S22)), numpy.isfinite(S1y)), numpy.isfinite(S2y)), numpy.isfinite(p)), numpy.isfinite(q)))
+    _m18 = numpy.logical_and(_live, _c17)
+    if _m18.any():
+        _r0_a = numpy.where(_m18, n_a, _r0_a)
+        _r0_b = numpy.where(_m18, n_b, _r0_b)
+        _r0_f_max = numpy.where(_m18, n_f_max, _r0_f_max)
+        _r0_f_min = numpy.where(_m18, n_f_min, _r0_f_min)
+        _r0_c_up = numpy.where(_m18, n_c_up, _r0_c_up)
+        _r0_c_down = numpy.where(_m18, n_c_down, _r0_c_down)
+        _r0_lam = numpy.where(_m18, n_lam, _r0_lam)
+        _r0_phi = numpy.where(_m18, n_phi, _r0_phi)
+        _r0_D = numpy.where(_m18, n_D, _r0_D)
+        _r0_eta = numpy.where(_m18, n_eta, _r0_eta)
+        _r0_z_target = numpy.where(_m18, n_z_target, _r0_z_target)
+        _r0_assist = numpy.where(_m18, n_assist, _r0_assist)
+        _r0_mode = numpy.where(_m18, n_mode, _r0_mode)
+        _r0_steps = numpy.where(_m18, n_steps, _r0_steps)
+        _r0_z_start = numpy.where(_m18, n_z_start, _r0_z_start)
+        _r0_t_prev = numpy.where(_m18, n_t_prev, _r0_t_prev)
+        _r0_w_prev = numpy.where(_m18, n_w_prev, _r0_w_prev)
+        _r0_fb_prev = numpy.where(_m18, n_fb_prev, _r0_fb_prev)
+        _r0_fb_cmd = numpy.where(_m18, n_fb_cmd, _r0_fb_cmd)
+        _r0_ft_cmd = numpy.where(_m18, n_ft_cmd, _r0_ft_cmd)
+        _r0_d_hat = numpy.where(_m18, n_d_hat, _r0_d_hat)
+        _r0_d_seen = numpy.where(_m18, n_d_seen, _r0_d_seen)
+        _r0_f_max_eff = numpy.where(_m18, n_f_max_eff, _r0_f_max_eff)
+        _r0_c_up_eff = numpy.where(_m18, n_c_up_eff, _r0_c_up_eff)
+        _r0_c_down_eff = numpy.where(_m18, n_c_down_eff, _r0_c_down_eff)
+        _r0_rate_seen = numpy.where(_m18, n_rate_seen, _r0_rate_seen)
+        _r0_fit_W = numpy.where(_m18, n_fit_W, _r0_fit_W)
+        _r0_fit_m1 = numpy.where(_m18, n_fit_m1, _r0_fit_m1)
+        _r0_fit_m2 = numpy.where(_m18, n_fit_m2, _r0_fit_m2)
+        _r0_fit_my = numpy.where(_m18, n_fit_my, _r0_fit_my)
+        _r0_fit_S11 = numpy.where(_m18, n_fit_S11, _r0_fit_S11)
+        _r0_fit_S12 = numpy.where(_m18, n_fit_S12, _r0_fit_S12)
+        _r0_fit_S22 = numpy.where(_m18, n_fit_S22, _r0_fit_S22)
+        _r0_fit_S1y = numpy.where(_m18, n_fit_S1y, _r0_fit_S1y)
+        _r0_fit_S2y = numpy.where(_m18, n_fit_S2y, _r0_fit_S2y)
+        _r0_fit_p = numpy.where(_m18, n_fit_p, _r0_fit_p)
+        _r0_fit_q = numpy.where(_m18, n_fit_q, _r0_fit_q)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m18))
+    n_fit_W = numpy.where(_live, W, n_fit_W)
+    n_fit_m1 = numpy.where(_live, m1, n_fit_m1)
+    n_fit_m2 = numpy.where(_live, m2, n_fit_m2)
+    n_fit_my = numpy.where(_live, my, n_fit_my)
+    n_fit_S11 = numpy.where(_live, numpy.fmax(S11, 0.0), n_fit_S11)
+    n_fit_S12 = numpy.where(_live, S12, n_fit_S12)
+    n_fit_S22 = numpy.where(_live, numpy.fmax(S22, 0.0), n_fit_S22)
+    n_fit_S1y = numpy.where(_live, S1y, n_fit_S1y)
+    n_fit_S2y = numpy.where(_live, S2y, n_fit_S2y)
+    n_fit_p = numpy.where(_live, numpy.fmin(numpy.fmax(p, -FIT_BOUND_P), FIT_BOUND_P), n_fit_p)
+    n_fit_q = numpy.where(_live, numpy.fmin(numpy.fmax(q, -FIT_BOUND_Q), FIT_BOUND_Q), n_fit_q)
+    _r0_a = numpy.where(_live, n_a, _r0_a)
+    _r0_b = numpy.where(_live, n_b, _r0_b)
+    _r0_f_max = numpy.where(_live, n_f_max, _r0_f_max)
+    _r0_f_min = numpy.where(_live, n_f_min, _r0_f_min)
+    _r0_c_up = numpy.where(_live, n_c_up, _r0_c_up)
+    _r0_c_down = numpy.where(_live, n_c_down, _r0_c_down)
+    _r0_lam = numpy.where(_live, n_lam, _r0_lam)
+    _r0_phi = numpy.where(_live, n_phi, _r0_phi)
+    _r0_D = numpy.where(_live, n_D, _r0_D)
+    _r0_eta = numpy.where(_live, n_eta, _r0_eta)
+    _r0_z_target = numpy.where(_live, n_z_target, _r0_z_target)
+    _r0_assist = numpy.where(_live, n_assist, _r0_assist)
+    _r0_mode = numpy.where(_live, n_mode, _r0_mode)
+    _r0_steps = numpy.where(_live, n_steps, _r0_steps)
+    _r0_z_start = numpy.where(_live, n_z_start, _r0_z_start)
+    _r0_t_prev = numpy.where(_live, n_t_prev, _r0_t_prev)
+    _r0_w_prev = numpy.where(_live, n_w_prev, _r0_w_prev)
+    _r0_fb_prev = numpy.where(_live, n_fb_prev, _r0_fb_prev)
+    _r0_fb_cmd = numpy.where(_live, n_fb_cmd, _r0_fb_cmd)
+    _r0_ft_cmd = numpy.where(_live, n_ft_cmd, _r0_ft_cmd)
+    _r0_d_hat = numpy.where(_live, n_d_hat, _r0_d_hat)
+    _r0_d_seen = numpy.where(_live, n_d_seen, _r0_d_seen)
+    _r0_f_max_eff = numpy.where(_live, n_f_max_eff, _r0_f_max_eff)
+    _r0_c_up_eff = numpy.where(_live, n_c_up_eff, _r0_c_up_eff)
+    _r0_c_down_eff = numpy.where(_live, n_c_down_eff, _r0_c_down_eff)
+    _r0_rate_seen = numpy.where(_live, n_rate_seen, _r0_rate_seen)
+    _r0_fit_W = numpy.where(_live, n_fit_W, _r0_fit_W)
+    _r0_fit_m1 = numpy.where(_live, n_fit_m1, _r0_fit_m1)
+    _r0_fit_m2 = numpy.where(_live, n_fit_m2, _r0_fit_m2)
+    _r0_fit_my = numpy.where(_live, n_fit_my, _r0_fit_my)
+    _r0_fit_S11 = numpy.where(_live, n_fit_S11, _r0_fit_S11)
+    _r0_fit_S12 = numpy.where(_live, n_fit_S12, _r0_fit_S12)
+    _r0_fit_S22 = numpy.where(_live, n_fit_S22, _r0_fit_S22)
+    _r0_fit_S1y = numpy.where(_live, n_fit_S1y, _r0_fit_S1y)
+    _r0_fit_S2y = numpy.where(_live, n_fit_S2y, _r0_fit_S2y)
+    _r0_fit_p = numpy.where(_live, n_fit_p, _r0_fit_p)
+    _r0_fit_q = numpy.where(_live, n_fit_q, _r0_fit_q)
+    return _r0_a, _r0_b, _r0_f_max, _r0_f_min, _r0_c_up, _r0_c_down, _r0_lam, _r0_phi, _r0_D, _r0_eta, _r0_z_target, _r0_assist, _r0_mode, _r0_steps, _r0_z_start, _r0_t_prev, _r0_w_prev, _r0_fb_prev, _r0_fb_cmd, _r0_ft_cmd, _r0_d_hat, _r0_d_seen, _r0_f_max_eff, _r0_c_up_eff, _r0_c_down_eff, _r0_rate_seen, _r0_fit_W, _r0_fit_m1, _r0_fit_m2, _r0_fit_my, _r0_fit_S11, _r0_fit_S12, _r0_fit_S22, _r0_fit_S1y, _r0_fit_S2y, _r0_fit_p, _r0_fit_q
+
+
+def mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q):
+    """The model's mass plus added mass (kg): the nominal, corrected by the fit."""
+    _live = _m
+    _r0 = numpy.zeros(numpy.shape(_m))
+    return c_a / (1.0 - c_fit_p)
+
+
+def brake_mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q):
+    """The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than the nominal.
+    The assisting thruster answers the disturbance estimate, so its steps are left out of the fit (fit), which
+    then rests on fewer, and a swell read as a lighter vehicle would brake late and overshoot (measured: 2.4 cm
+    on a campaign's ascent); a heavier reading brakes a little early, which the brake's recomputation corrects.
+    Buoyancy first, the fit has the whole cruise, and the nominal floor only makes a light vehicle late.
+    """
+    _live = _m
+    _r0 = numpy.zeros(numpy.shape(_m))
+    _c1 = c_assist == ASSIST_THRUSTER
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        _r0 = numpy.where(_m2, numpy.fmax(_on_lanes(mass, True, _m2, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), c_a), _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m2))
+    _r0 = numpy.where(_live, _on_lanes(mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), _r0)
+    return _r0
+
+
+def drag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q):
+    """The model's quadratic heave damping (kg/m): the nominal, corrected by the fit."""
+    _live = _m
+    _r0 = numpy.zeros(numpy.shape(_m))
+    return c_b * (1.0 + c_fit_q) / (1.0 - c_fit_p)
+
+
+def hold_zone(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q):
     """"""
     _live = _m
     _r0 = numpy.zeros(numpy.shape(_m))
     return numpy.fmax(HOLD_ZONE, HOLD_ZONE_FRACTION * numpy.abs(c_z_target - c_z_start))
 
 
-def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, dt, z, w, fb):
+def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, dt, z, w, fb):
     """(buoyancy command, thrust command, mode) for this step, from the mode the last step left."""
     _live = _m
     mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
@@ -763,21 +1257,21 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     _r1 = numpy.zeros(numpy.shape(_m))
     _r2 = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     mode = c_mode
-    _c1 = numpy.logical_and(mode == MODE_HOLD, numpy.abs(z - c_z_target) > hold_zone(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen))
+    _c1 = numpy.logical_and(mode == MODE_HOLD, numpy.abs(z - c_z_target) > hold_zone(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q))
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
         mode = numpy.where(_m2, MODE_CRUISE, mode)
     _c3 = mode == MODE_CRUISE
     _m4 = numpy.logical_and(_live, _c3)
     if _m4.any():
-        _t5, _t6, _t7 = _on_lanes(cruise, True, _m4, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, dt, z, w, fb)
+        _t5, _t6, _t7 = _on_lanes(cruise, True, _m4, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, dt, z, w, fb)
         fb_cmd = numpy.where(_m4, _t5, fb_cmd)
         ft_cmd = numpy.where(_m4, _t6, ft_cmd)
         braking = numpy.where(_m4, _t7, braking)
         _c8 = braking
         _m9 = numpy.logical_and(_m4, _c8)
         if _m9.any():
-            _t10, _t11 = _on_lanes(brake_thrust, True, _m9, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, z, w, fb)
+            _t10, _t11 = _on_lanes(brake_thrust, True, _m9, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z, w, fb)
             ft_brake = numpy.where(_m9, _t10, ft_brake)
             stopping = numpy.where(_m9, _t11, stopping)
             _c12 = numpy.logical_not(stopping)
@@ -801,14 +1295,14 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     _c19 = mode == MODE_BRAKE
     _m20 = numpy.logical_and(_live, _c19)
     if _m20.any():
-        _t21, _t22 = _on_lanes(brake_thrust, True, _m20, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, z, w, fb)
+        _t21, _t22 = _on_lanes(brake_thrust, True, _m20, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z, w, fb)
         ft_brake = numpy.where(_m20, _t21, ft_brake)
         stopping = numpy.where(_m20, _t22, stopping)
         s = numpy.where(_m20, numpy.where(c_z_target > z, 1.0, -1.0), s)
         _c23 = numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, numpy.abs(ft_brake) < BRAKE_EXIT * (1.0 - BRAKE_RESERVE) * numpy.abs(c_f_min)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
         _m24 = numpy.logical_and(_m20, _c23)
         if _m24.any():
-            _t25, _t26, _t27 = _on_lanes(cruise, True, _m24, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, dt, z, w, fb)
+            _t25, _t26, _t27 = _on_lanes(cruise, True, _m24, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, dt, z, w, fb)
             fb_cmd = numpy.where(_m24, _t25, fb_cmd)
             ft_cmd = numpy.where(_m24, _t26, ft_cmd)
             braking = numpy.where(_m24, _t27, braking)
@@ -831,7 +1325,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         _m20 = numpy.logical_and(_m20, _live)
         mode = numpy.where(_m20, MODE_HOLD, mode)
     e = numpy.where(_live, z - c_z_target, e)
-    _, _t33 = _on_lanes(B.brake_stop, False, _live, c_a, c_b, c_f_min, numpy.abs(w))
+    _, _t33 = _on_lanes(B.brake_stop, False, _live, _on_lanes(brake_mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), c_f_min, numpy.abs(w))
     run_on = numpy.where(_live, _t33, run_on)
     _c34 = numpy.logical_and(numpy.logical_and(w != 0.0, e * w >= 0.0), numpy.abs(e) + run_on > EXCURSION)
     _m35 = numpy.logical_and(_live, _c34)
@@ -840,14 +1334,14 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         _r1 = numpy.where(_m35, numpy.where(w > 0.0, c_f_min, -c_f_min), _r1)
         _r2 = numpy.where(_m35, mode, _r2)
         _live = numpy.logical_and(_live, numpy.logical_not(_m35))
-    ft_hold = numpy.where(_live, _on_lanes(B.hold_thrust, False, _live, c_a, c_b, _on_lanes(hold_rate, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, z, w), z, w, c_z_target, fb, c_d_hat), ft_hold)
+    ft_hold = numpy.where(_live, _on_lanes(B.hold_thrust, False, _live, _on_lanes(mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), _on_lanes(hold_rate, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z, w), z, w, c_z_target, fb, c_d_hat), ft_hold)
     _r0 = numpy.where(_live, -c_d_hat, _r0)
     _r1 = numpy.where(_live, ft_hold, _r1)
     _r2 = numpy.where(_live, mode, _r2)
     return _r0, _r1, _r2
 
 
-def hold_rate(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, z, w):
+def hold_rate(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z, w):
     """The hold's rate: the gains' lambda, or less where the thrust that lambda asks for (a lambda^2 |e| for
     the error, 2 a lambda |w| for the speed) would exceed what the thruster has beyond its reserve: a weak
     thruster holds with a slower, unsaturated loop instead of a bang-bang limit cycle.
@@ -858,10 +1352,10 @@ def hold_rate(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_
     _r0 = numpy.zeros(numpy.shape(_m))
     f_hold = (1.0 - BRAKE_RESERVE) * numpy.abs(c_f_min)
     e = numpy.fmax(numpy.abs(z - c_z_target), 1e-06)
-    return numpy.fmin(numpy.fmin(c_lam, numpy.sqrt(f_hold / (c_a * e))), f_hold / (2.0 * c_a * numpy.fmax(numpy.abs(w), 1e-09)))
+    return numpy.fmin(numpy.fmin(c_lam, numpy.sqrt(f_hold / (mass(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q) * e))), f_hold / (2.0 * mass(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q) * numpy.fmax(numpy.abs(w), 1e-09)))
 
 
-def brake_thrust(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, z, w, fb):
+def brake_thrust(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z, w, fb):
     """The thrust that stops the vehicle at the target under a constant total force (block stop_force), the
     engine's force and the disturbance estimate counted; (0, False) when it is not moving toward the target.
     """
@@ -887,13 +1381,13 @@ def brake_thrust(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
         _r0 = numpy.where(_m4, -s * numpy.abs(c_f_min), _r0)
         _r1 = numpy.where(_m4, True, _r1)
         _live = numpy.logical_and(_live, numpy.logical_not(_m4))
-    F = numpy.where(_live, _on_lanes(B.stop_force, False, _live, c_a, c_b, ws, dist), F)
+    F = numpy.where(_live, _on_lanes(B.stop_force, False, _live, _on_lanes(brake_mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), ws, dist), F)
     _r0 = numpy.where(_live, -s * F - fb - c_d_hat, _r0)
     _r1 = numpy.where(_live, True, _r1)
     return _r0, _r1
 
 
-def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, dt, z, w, fb):
+def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, dt, z, w, fb):
     """The first instant of the plan from the measured state: (buoyancy command, thrust, whether the plan
     has reached its brake or cannot stop in time).
     
@@ -971,7 +1465,7 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     f_brake = (1.0 - BRAKE_RESERVE) * c_f_min
     rise = numpy.where(s > 0.0, c_c_up_eff, c_c_down_eff)
     fall = numpy.where(s > 0.0, c_c_down_eff, c_c_up_eff)
-    mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = c_a, c_b, c_f_max_eff + ds, f_brake + numpy.fmin(c_d_seen, 0.5 * numpy.abs(f_brake)), rise, fall
+    mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = mass(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), drag(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), c_f_max_eff + ds, f_brake + numpy.fmin(c_d_seen, 0.5 * numpy.abs(f_brake)), rise, fall
     k = force_scale(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down)
     mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, k)
     _c3 = validate_vehicle(_live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0
@@ -995,7 +1489,7 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     ws = numpy.fmax(s * w, 0.0)
     Fs = numpy.fmin(numpy.fmax(s * fb + ds, 0.0), mv_f_max)
     away = numpy.logical_and(s * fb < 0.0, s * (fb + c_d_hat) < 0.0)
-    _c17 = numpy.logical_and(s * w < 0.0, numpy.logical_or(away, s * w < -AWAY_SPEED * numpy.sqrt(c_f_max / c_b)))
+    _c17 = numpy.logical_and(s * w < 0.0, numpy.logical_or(away, s * w < -AWAY_SPEED * numpy.sqrt(c_f_max / drag(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q))))
     _m18 = numpy.logical_and(_live, _c17)
     if _m18.any():
         ft = numpy.where(_m18, -s * c_f_min, ft)
@@ -1010,7 +1504,7 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     _c22 = code == E_OVERSHOOT
     _m23 = numpy.logical_and(_live, _c22)
     if _m23.any():
-        _, _t25 = _on_lanes(B.brake_stop, False, _m23, c_a, c_b, c_f_min, ws)
+        _, _t25 = _on_lanes(B.brake_stop, False, _m23, _on_lanes(mass, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), _on_lanes(drag, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), c_f_min, ws)
         d_brake = numpy.where(_m23, _t25, d_brake)
         late = numpy.where(_m23, numpy.logical_or(Fs <= 0.0, s * (p_z4 - c_z_target) > BRAKE_RESERVE * d_brake), late)
         _r0 = numpy.where(_m23, s * (numpy.fmax(Fs - mv_c_down * dt, 0.0) - ds), _r0)

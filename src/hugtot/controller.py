@@ -11,6 +11,7 @@ of hugtot_controller.
 from __future__ import annotations
 
 import hugtot_gen
+from hugtot_gen import _scalar
 
 from . import backends
 from .closed_loop import PAPER_GAINS, Gains
@@ -106,6 +107,13 @@ class Controller:
     def d_hat(self) -> float:
         """The estimate of the lumped disturbance (current, swell, model error), N."""
         return float(self.state["d_hat"])
+
+    @property
+    def model(self) -> dict:
+        """The model the controller plans, brakes and holds with: the nominal a (kg) and b (kg/m) as corrected
+        by its online fit of the lumped force (docs/controller.md, "Fit the model")."""
+        fields = [self.state[k] for k in hugtot_gen.CONTROLLER_FIELDS]
+        return {"a": float(_scalar.mass(*fields)), "b": float(_scalar.drag(*fields))}
 
     def __repr__(self):
         return (f"Controller(vehicle={self.vehicle.name or 'custom'}, z_to={self.z_to:g} m, assist={self.assist!r}, "
