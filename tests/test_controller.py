@@ -314,6 +314,25 @@ def test_the_fit_learns_the_true_plant_on_the_first_ramp(backend, ka, kb, curren
     assert model["a"] == pytest.approx(a, rel=0.03) and model["b"] == pytest.approx(b, rel=0.03), model
 
 
+#: a heavy, draggy vehicle whose thruster is a fifth of its engine (|f_min| = 0.22 f_max)
+WEAK_THRUSTER = hugtot.Vehicle(a=2286.0, b=981.0, f_max=20.2, f_min=-4.43, c_up=0.33, c_down=1.717)
+BRAKE_CASES = [
+    # an ascent against a current of 2.02 N (10 % of f_max, half the thrust), the thruster assisting on the way: the current brakes too,
+    # and an engine handed the current during the brake would push toward the target instead
+    scenarios.Scenario("ascent against a current, weak thruster", WEAK_THRUSTER, WEAK_THRUSTER, 308.0, 8.0,
+                       scenarios.Disturbance(d0=2.02), assist="thruster"),
+    scenarios.Scenario("dive against a current, weak thruster", WEAK_THRUSTER, WEAK_THRUSTER, 8.0, 308.0,
+                       scenarios.Disturbance(d0=-2.02), assist="thruster"),
+]
+
+
+@pytest.mark.parametrize("sc", BRAKE_CASES, ids=lambda sc: sc.name)
+def test_a_weak_thruster_brakes_to_the_target_without_overshoot(loop_exe, sc):
+    """Settled, within 2 cm past the target at most, and every limit kept, on the brakes that last longest."""
+    o = scenarios.run(loop_exe, [sc])[0]
+    assert _arrived(o), scenarios.verdict(sc, o)[1]
+
+
 @pytest.mark.xfail(strict=False, reason="not every random vehicle holds every bar yet: docs/controller.md gives the "
                                         "measured share and the failing kinds (scripts/controller_matrix.py)")
 def test_random_vehicles_hold_every_bar(loop_exe):

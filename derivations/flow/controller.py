@@ -30,7 +30,9 @@ MARGIN_CAP = 0.3
 #: the target reaches that much: the rest is the reserve for what the model misses (a 20 % heavier vehicle
 #: needs 20 % more force to stop in the same distance)
 BRAKE_RESERVE = 0.3
-#: and gives way to a new plan when that thrust falls below BRAKE_EXIT of where it started (hysteresis)
+#: with the thruster assisting, whose bar is the exact plan braking with all the thrust, less
+BRAKE_RESERVE_ASSIST = 0.25
+#: the brake gives way to a new plan when its thrust falls below BRAKE_EXIT of where it started (hysteresis)
 BRAKE_EXIT = 0.5
 #: a brake that has slowed far more than the target needs gives way to a new plan only this far (m) from the
 #: target or farther: five settle bands; nearer, it ends stopped at the target and the hold takes over
@@ -58,6 +60,9 @@ FIT_MEMORY = 60.0
 #: of 800, than holding the last estimate, 329 + 270, on the weak-thruster vehicles)
 FIT_RIDGE_P = 0.002
 FIT_RIDGE_Q = 0.002
+#: the fit takes the cruise's steps whose thrust is at most this fraction of f_max: a larger thrust answers the
+#: disturbance estimate (the assist, a braked excursion) and would carry the swell into the force regressor
+FIT_THRUST = 0.02
 #: the fitted errors are kept within this (the envelope, a +-20 % and b +-30 %, gives |p| <= 0.17, |q| <= 0.6)
 FIT_BOUND_P = 0.4
 FIT_BOUND_Q = 0.8
@@ -197,7 +202,7 @@ def fit(c: Controller, dt: float, w: float, fb: float) -> Controller:
     force is the plan's, while the brake's and the hold's thrust answers the disturbance estimate, so that a
     swell would be read as a force-gain error. A step whose numbers are not finite leaves the fit as it was."""
     n = c
-    if not (c.mode == Mode.CRUISE and c.ft_cmd == 0.0):
+    if not (c.mode == Mode.CRUISE and abs(c.ft_cmd) <= FIT_THRUST * c.f_max):
         return n
     d, _ = B.observer_step(c.a, c.b, dt, TAU_D, c.w_prev, w, c.fb_prev, fb, c.ft_cmd, c.d_hat)
     W, m1, m2, my, S11, S12, S22, S1y, S2y = B.fit_update(
@@ -244,6 +249,11 @@ def drag(c: Controller) -> float:
     return c.b * (1.0 + c.fit_q) / (1.0 - c.fit_p)
 
 
+def brake_reserve(c: Controller) -> float:
+    """The share of the thrust the plans and the brake keep back for what the model misses."""
+    return BRAKE_RESERVE_ASSIST if c.assist == Assist.THRUSTER else BRAKE_RESERVE
+
+
 def hold_zone(c: Controller) -> float:
     return max(HOLD_ZONE, HOLD_ZONE_FRACTION * abs(c.z_target - c.z_start))
 
@@ -259,14 +269,14 @@ def command(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[fl
             ft_brake, stopping = brake_thrust(c, z, w, fb)
             if not stopping:
                 mode = Mode.HOLD
-            elif abs(ft_brake) >= (1.0 - BRAKE_RESERVE) * abs(c.f_min):
+            elif abs(ft_brake) >= (1.0 - brake_reserve(c)) * abs(c.f_min):
                 mode = Mode.BRAKE
         if mode == Mode.CRUISE:
             return fb_cmd, ft_cmd, mode
     if mode == Mode.BRAKE:
         ft_brake, stopping = brake_thrust(c, z, w, fb)
         s = 1.0 if c.z_target > z else -1.0
-        if (stopping and abs(ft_brake) < BRAKE_EXIT * (1.0 - BRAKE_RESERVE) * abs(c.f_min)
+        if (stopping and abs(ft_brake) < BRAKE_EXIT * (1.0 - brake_reserve(c)) * abs(c.f_min)
                 and s * (fb + c.d_hat) <= NEUTRAL * c.f_max and abs(z - c.z_target) > REPLAN_MIN):
             # the engine is neutral and the vehicle has slowed far more than the target needs (drag, an early
             # brake) while still off: plan again (not before the engine is neutral: raising it again would
@@ -275,7 +285,11 @@ def command(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[fl
             if not braking:
                 return fb_cmd, ft_cmd, Mode.CRUISE
         if stopping:
-            return -c.d_hat, ft_brake, mode
+            # the engine hands the disturbance over from the thruster (-d_hat) only where that helps the brake:
+            # a disturbance against the move is braking already, and an engine driven to cancel it would push
+            # toward the target with the force the thruster then has to brake (measured: 3.6 cm past the target
+            # on an ascent against a current of half the thrust); the engine stays neutral until the hold
+            return s * min(-s * c.d_hat, 0.0), ft_brake, mode
         mode = Mode.HOLD
     e = z - c.z_target
     _, run_on = B.brake_stop(brake_mass(c), drag(c), c.f_min, abs(w))
@@ -292,7 +306,7 @@ def hold_rate(c: Controller, z: float, w: float) -> float:
     """The hold's rate: the gains' lambda, or less where the thrust that lambda asks for (a lambda^2 |e| for
     the error, 2 a lambda |w| for the speed) would exceed what the thruster has beyond its reserve: a weak
     thruster holds with a slower, unsaturated loop instead of a bang-bang limit cycle."""
-    f_hold = (1.0 - BRAKE_RESERVE) * abs(c.f_min)
+    f_hold = (1.0 - brake_reserve(c)) * abs(c.f_min)
     e = max(abs(z - c.z_target), 1e-6)
     return min(min(c.lam, math.sqrt(f_hold / (mass(c) * e))), f_hold / (2.0 * mass(c) * max(abs(w), 1e-9)))
 
@@ -334,7 +348,7 @@ def cruise(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[flo
     # the brake keeps its reserve, and the largest disturbance seen lately against it (it may turn by then).
     # The engine's rates are the world's (f_b rising, falling); the planner's ascent is the mirror image of a
     # descent, whose force toward the target rises as f_b falls: its rates swap
-    f_brake = (1.0 - BRAKE_RESERVE) * c.f_min
+    f_brake = (1.0 - brake_reserve(c)) * c.f_min
     rise = c.c_up_eff if s > 0.0 else c.c_down_eff
     fall = c.c_down_eff if s > 0.0 else c.c_up_eff
     mv = Vehicle(mass(c), drag(c), c.f_max_eff + ds, f_brake + min(c.d_seen, 0.5 * abs(f_brake)), rise, fall)
@@ -363,7 +377,9 @@ def cruise(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[flo
         # too close to stop on the buoyancy alone: ramp down now; the thruster brakes at once unless the
         # overshoot is within what the brake's reserve absorbs at the end
         _, d_brake = B.brake_stop(mass(c), drag(c), c.f_min, ws)
-        late = Fs <= 0.0 or s * (p.z4 - c.z_target) > BRAKE_RESERVE * d_brake
+        # an engine already neutral (within NEUTRAL of f_max: it follows the estimate's wander there, and a
+        # force of a thousandth of f_max that never quite reaches 0 must not hold the brake back) brakes now
+        late = Fs <= NEUTRAL * c.f_max or s * (p.z4 - c.z_target) > brake_reserve(c) * d_brake
         return s * (max(Fs - mv.c_down * dt, 0.0) - ds), ft, late
     if code != 0 or p.regime == Regime.NONE:
         return -s * ds, ft, True

@@ -14,6 +14,7 @@
 #define AWAY_SPEED 0.1
 #define BRAKE_EXIT 0.5
 #define BRAKE_RESERVE 0.3
+#define BRAKE_RESERVE_ASSIST 0.25
 #define CONSISTENCY_TOL 1e-09
 #define COVER_TOL 1e-10
 #define DOUBLE_EPS 2.220446049250313e-16
@@ -23,6 +24,7 @@
 #define FIT_MEMORY 60.0
 #define FIT_RIDGE_P 0.002
 #define FIT_RIDGE_Q 0.002
+#define FIT_THRUST 0.02
 #define HOLD_ZONE 1.0
 #define HOLD_ZONE_FRACTION 0.05
 #define LAG_TOL 1e-09
@@ -804,6 +806,7 @@ static hugtot_controller fit(const hugtot_controller *c, const double dt, const 
 static double mass(const hugtot_controller *c);
 static double brake_mass(const hugtot_controller *c);
 static double drag(const hugtot_controller *c);
+static double brake_reserve(const hugtot_controller *c);
 static double hold_zone(const hugtot_controller *c);
 static void command(const hugtot_controller *c, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2);
 static double hold_rate(const hugtot_controller *c, const double z, const double w);
@@ -1060,7 +1063,7 @@ static hugtot_controller fit(const hugtot_controller *c, const double dt, const 
     double unused_0 = 0.0;
     double unused_1 = 0.0;
     n = *c;
-    if (!(c->mode == HUGTOT_MODE_CRUISE && c->ft_cmd == 0.0)) {
+    if (!(c->mode == HUGTOT_MODE_CRUISE && fabs(c->ft_cmd) <= FIT_THRUST * c->f_max)) {
         return n;
     }
     observer_step(c->a, c->b, dt, TAU_D, c->w_prev, w, c->fb_prev, fb, c->ft_cmd, c->d_hat, &d, &unused_0);
@@ -1108,6 +1111,12 @@ static double drag(const hugtot_controller *c)
     return c->b * (1.0 + c->fit_q) / (1.0 - c->fit_p);
 }
 
+/* The share of the thrust the plans and the brake keep back for what the model misses. */
+static double brake_reserve(const hugtot_controller *c)
+{
+    return c->assist == HUGTOT_ASSIST_THRUSTER ? BRAKE_RESERVE_ASSIST : BRAKE_RESERVE;
+}
+
 /*  */
 static double hold_zone(const hugtot_controller *c)
 {
@@ -1138,7 +1147,7 @@ static void command(const hugtot_controller *c, const double dt, const double z,
             brake_thrust(c, z, w, fb, &ft_brake, &stopping);
             if (!stopping) {
                 mode = HUGTOT_MODE_HOLD;
-            } else if (fabs(ft_brake) >= (1.0 - BRAKE_RESERVE) * fabs(c->f_min)) {
+            } else if (fabs(ft_brake) >= (1.0 - brake_reserve(c)) * fabs(c->f_min)) {
                 mode = HUGTOT_MODE_BRAKE;
             }
         }
@@ -1152,7 +1161,7 @@ static void command(const hugtot_controller *c, const double dt, const double z,
     if (mode == HUGTOT_MODE_BRAKE) {
         brake_thrust(c, z, w, fb, &ft_brake, &stopping);
         s = c->z_target > z ? 1.0 : -1.0;
-        if (stopping && fabs(ft_brake) < BRAKE_EXIT * (1.0 - BRAKE_RESERVE) * fabs(c->f_min) && s * (fb + c->d_hat) <= NEUTRAL * c->f_max && fabs(z - c->z_target) > REPLAN_MIN) {
+        if (stopping && fabs(ft_brake) < BRAKE_EXIT * (1.0 - brake_reserve(c)) * fabs(c->f_min) && s * (fb + c->d_hat) <= NEUTRAL * c->f_max && fabs(z - c->z_target) > REPLAN_MIN) {
             cruise(c, dt, z, w, fb, &fb_cmd, &ft_cmd, &braking);
             if (!braking) {
                 *out_0 = fb_cmd;
@@ -1162,7 +1171,7 @@ static void command(const hugtot_controller *c, const double dt, const double z,
             }
         }
         if (stopping) {
-            *out_0 = -c->d_hat;
+            *out_0 = s * fmin(-s * c->d_hat, 0.0);
             *out_1 = ft_brake;
             *out_2 = mode;
             return;
@@ -1191,7 +1200,7 @@ static double hold_rate(const hugtot_controller *c, const double z, const double
 {
     double f_hold = 0.0;
     double e = 0.0;
-    f_hold = (1.0 - BRAKE_RESERVE) * fabs(c->f_min);
+    f_hold = (1.0 - brake_reserve(c)) * fabs(c->f_min);
     e = fmax(fabs(z - c->z_target), 1e-06);
     return fmin(fmin(c->lambda, sqrt(f_hold / (mass(c) * e))), f_hold / (2.0 * mass(c) * fmax(fabs(w), 1e-09)));
 }
@@ -1266,7 +1275,7 @@ static void cruise(const hugtot_controller *c, const double dt, const double z, 
         d_plan = d + ft;
     }
     ds = s * d_plan;
-    f_brake = (1.0 - BRAKE_RESERVE) * c->f_min;
+    f_brake = (1.0 - brake_reserve(c)) * c->f_min;
     rise = s > 0.0 ? c->c_up_eff : c->c_down_eff;
     fall = s > 0.0 ? c->c_down_eff : c->c_up_eff;
     mv = (hugtot_vehicle){mass(c), drag(c), c->f_max_eff + ds, f_brake + fmin(c->d_seen, 0.5 * fabs(f_brake)), rise, fall};
@@ -1289,7 +1298,7 @@ static void cruise(const hugtot_controller *c, const double dt, const double z, 
     plan_from(&mk, &now, c->z_target, &code, &p);
     if (code == HUGTOT_E_OVERSHOOT) {
         brake_stop(mass(c), drag(c), c->f_min, ws, &unused_0, &d_brake);
-        late = Fs <= 0.0 || s * (p.z4 - c->z_target) > BRAKE_RESERVE * d_brake;
+        late = Fs <= NEUTRAL * c->f_max || s * (p.z4 - c->z_target) > brake_reserve(c) * d_brake;
         *out_0 = s * (fmax(Fs - mv.c_down * dt, 0.0) - ds);
         *out_1 = ft;
         *out_2 = late;

@@ -16,6 +16,7 @@ ANCHOR_TERMS = 20
 AWAY_SPEED = 0.1
 BRAKE_EXIT = 0.5
 BRAKE_RESERVE = 0.3
+BRAKE_RESERVE_ASSIST = 0.25
 CONSISTENCY_TOL = 1e-09
 COVER_TOL = 1e-10
 DOUBLE_EPS = 2.220446049250313e-16
@@ -25,6 +26,7 @@ FIT_BOUND_Q = 0.8
 FIT_MEMORY = 60.0
 FIT_RIDGE_P = 0.002
 FIT_RIDGE_Q = 0.002
+FIT_THRUST = 0.02
 HOLD_ZONE = 1.0
 HOLD_ZONE_FRACTION = 0.05
 LAG_TOL = 1e-09
@@ -243,7 +245,7 @@ def fit(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, 
     swell would be read as a force-gain error. A step whose numbers are not finite leaves the fit as it was.
     """
     n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_p, n_fit_q = c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q
-    if not (c_mode == MODE_CRUISE and c_ft_cmd == 0.0):
+    if not (c_mode == MODE_CRUISE and abs(c_ft_cmd) <= FIT_THRUST * c_f_max):
         return n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_p, n_fit_q
     d, _ = B.observer_step(c_a, c_b, dt, TAU_D, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, c_d_hat)
     W, m1, m2, my, S11, S12, S22, S1y, S2y = B.fit_update(c_b, c_f_max, dt, FIT_MEMORY, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, d, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y)
@@ -286,6 +288,11 @@ def drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta,
     return c_b * (1.0 + c_fit_q) / (1.0 - c_fit_p)
 
 
+def brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q):
+    """The share of the thrust the plans and the brake keep back for what the model misses."""
+    return BRAKE_RESERVE_ASSIST if c_assist == ASSIST_THRUSTER else BRAKE_RESERVE
+
+
 def hold_zone(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q):
     """"""
     return _fmax(HOLD_ZONE, HOLD_ZONE_FRACTION * abs(c_z_target - c_z_start))
@@ -302,19 +309,19 @@ def command(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
             ft_brake, stopping = brake_thrust(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z, w, fb)
             if not stopping:
                 mode = MODE_HOLD
-            elif abs(ft_brake) >= (1.0 - BRAKE_RESERVE) * abs(c_f_min):
+            elif abs(ft_brake) >= (1.0 - brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q)) * abs(c_f_min):
                 mode = MODE_BRAKE
         if mode == MODE_CRUISE:
             return fb_cmd, ft_cmd, mode
     if mode == MODE_BRAKE:
         ft_brake, stopping = brake_thrust(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z, w, fb)
         s = 1.0 if c_z_target > z else -1.0
-        if stopping and abs(ft_brake) < BRAKE_EXIT * (1.0 - BRAKE_RESERVE) * abs(c_f_min) and s * (fb + c_d_hat) <= NEUTRAL * c_f_max and abs(z - c_z_target) > REPLAN_MIN:
+        if stopping and abs(ft_brake) < BRAKE_EXIT * (1.0 - brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q)) * abs(c_f_min) and s * (fb + c_d_hat) <= NEUTRAL * c_f_max and abs(z - c_z_target) > REPLAN_MIN:
             fb_cmd, ft_cmd, braking = cruise(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, dt, z, w, fb)
             if not braking:
                 return fb_cmd, ft_cmd, MODE_CRUISE
         if stopping:
-            return -c_d_hat, ft_brake, mode
+            return s * _fmin(-s * c_d_hat, 0.0), ft_brake, mode
         mode = MODE_HOLD
     e = z - c_z_target
     _, run_on = B.brake_stop(brake_mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), c_f_min, abs(w))
@@ -329,7 +336,7 @@ def hold_rate(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
     the error, 2 a lambda |w| for the speed) would exceed what the thruster has beyond its reserve: a weak
     thruster holds with a slower, unsaturated loop instead of a bang-bang limit cycle.
     """
-    f_hold = (1.0 - BRAKE_RESERVE) * abs(c_f_min)
+    f_hold = (1.0 - brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q)) * abs(c_f_min)
     e = _fmax(abs(z - c_z_target), 1e-06)
     return _fmin(_fmin(c_lam, math.sqrt(f_hold / (mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q) * e))), f_hold / (2.0 * mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q) * _fmax(abs(w), 1e-09)))
 
@@ -368,7 +375,7 @@ def cruise(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_et
         ft = _fmin(_fmax(-d, c_f_min), -c_f_min)
         d_plan = d + ft
     ds = s * d_plan
-    f_brake = (1.0 - BRAKE_RESERVE) * c_f_min
+    f_brake = (1.0 - brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q)) * c_f_min
     rise = c_c_up_eff if s > 0.0 else c_c_down_eff
     fall = c_c_down_eff if s > 0.0 else c_c_up_eff
     mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), c_f_max_eff + ds, f_brake + _fmin(c_d_seen, 0.5 * abs(f_brake)), rise, fall
@@ -389,7 +396,7 @@ def cruise(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_et
     code, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = plan_from(mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down, now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust, c_z_target)
     if code == E_OVERSHOOT:
         _, d_brake = B.brake_stop(mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), c_f_min, ws)
-        late = Fs <= 0.0 or s * (p_z4 - c_z_target) > BRAKE_RESERVE * d_brake
+        late = Fs <= NEUTRAL * c_f_max or s * (p_z4 - c_z_target) > brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q) * d_brake
         return s * (_fmax(Fs - mv_c_down * dt, 0.0) - ds), ft, late
     if code != 0 or p_regime == NONE:
         return -s * ds, ft, True

@@ -18,6 +18,7 @@ ANCHOR_TERMS = 20
 AWAY_SPEED = 0.1
 BRAKE_EXIT = 0.5
 BRAKE_RESERVE = 0.3
+BRAKE_RESERVE_ASSIST = 0.25
 CONSISTENCY_TOL = 1e-09
 COVER_TOL = 1e-10
 DOUBLE_EPS = 2.220446049250313e-16
@@ -27,6 +28,7 @@ FIT_BOUND_Q = 0.8
 FIT_MEMORY = 60.0
 FIT_RIDGE_P = 0.002
 FIT_RIDGE_Q = 0.002
+FIT_THRUST = 0.02
 HOLD_ZONE = 1.0
 HOLD_ZONE_FRACTION = 0.05
 LAG_TOL = 1e-09
@@ -1053,7 +1055,7 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     _r0_fit_p = numpy.zeros(numpy.shape(_m))
     _r0_fit_q = numpy.zeros(numpy.shape(_m))
     n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_p, n_fit_q = c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q
-    _c1 = numpy.logical_not(numpy.logical_and(c_mode == MODE_CRUISE, c_ft_cmd == 0.0))
+    _c1 = numpy.logical_not(numpy.logical_and(c_mode == MODE_CRUISE, numpy.abs(c_ft_cmd) <= FIT_THRUST * c_f_max))
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
         _r0_a = numpy.where(_m2, n_a, _r0_a)
@@ -1233,6 +1235,13 @@ def drag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_
     return c_b * (1.0 + c_fit_q) / (1.0 - c_fit_p)
 
 
+def brake_reserve(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q):
+    """The share of the thrust the plans and the brake keep back for what the model misses."""
+    _live = _m
+    _r0 = numpy.zeros(numpy.shape(_m))
+    return numpy.where(c_assist == ASSIST_THRUSTER, BRAKE_RESERVE_ASSIST, BRAKE_RESERVE)
+
+
 def hold_zone(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q):
     """"""
     _live = _m
@@ -1280,7 +1289,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
                 mode = numpy.where(_m13, MODE_HOLD, mode)
             _m14 = numpy.logical_and(_m9, numpy.logical_not(_c12))
             if _m14.any():
-                _c15 = numpy.abs(ft_brake) >= (1.0 - BRAKE_RESERVE) * numpy.abs(c_f_min)
+                _c15 = numpy.abs(ft_brake) >= (1.0 - _on_lanes(brake_reserve, True, _m14, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q)) * numpy.abs(c_f_min)
                 _m16 = numpy.logical_and(_m14, _c15)
                 if _m16.any():
                     mode = numpy.where(_m16, MODE_BRAKE, mode)
@@ -1299,7 +1308,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         ft_brake = numpy.where(_m20, _t21, ft_brake)
         stopping = numpy.where(_m20, _t22, stopping)
         s = numpy.where(_m20, numpy.where(c_z_target > z, 1.0, -1.0), s)
-        _c23 = numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, numpy.abs(ft_brake) < BRAKE_EXIT * (1.0 - BRAKE_RESERVE) * numpy.abs(c_f_min)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
+        _c23 = numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, numpy.abs(ft_brake) < BRAKE_EXIT * (1.0 - _on_lanes(brake_reserve, True, _m20, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q)) * numpy.abs(c_f_min)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
         _m24 = numpy.logical_and(_m20, _c23)
         if _m24.any():
             _t25, _t26, _t27 = _on_lanes(cruise, True, _m24, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, dt, z, w, fb)
@@ -1318,7 +1327,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         _c30 = stopping
         _m31 = numpy.logical_and(_m20, _c30)
         if _m31.any():
-            _r0 = numpy.where(_m31, -c_d_hat, _r0)
+            _r0 = numpy.where(_m31, s * numpy.fmin(-s * c_d_hat, 0.0), _r0)
             _r1 = numpy.where(_m31, ft_brake, _r1)
             _r2 = numpy.where(_m31, mode, _r2)
             _live = numpy.logical_and(_live, numpy.logical_not(_m31))
@@ -1350,7 +1359,7 @@ def hold_rate(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_
     f_hold = numpy.zeros(numpy.shape(_m))
     e = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
-    f_hold = (1.0 - BRAKE_RESERVE) * numpy.abs(c_f_min)
+    f_hold = (1.0 - brake_reserve(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q)) * numpy.abs(c_f_min)
     e = numpy.fmax(numpy.abs(z - c_z_target), 1e-06)
     return numpy.fmin(numpy.fmin(c_lam, numpy.sqrt(f_hold / (mass(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q) * e))), f_hold / (2.0 * mass(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q) * numpy.fmax(numpy.abs(w), 1e-09)))
 
@@ -1462,7 +1471,7 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
         ft = numpy.where(_m2, numpy.fmin(numpy.fmax(-d, c_f_min), -c_f_min), ft)
         d_plan = numpy.where(_m2, d + ft, d_plan)
     ds = s * d_plan
-    f_brake = (1.0 - BRAKE_RESERVE) * c_f_min
+    f_brake = (1.0 - brake_reserve(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q)) * c_f_min
     rise = numpy.where(s > 0.0, c_c_up_eff, c_c_down_eff)
     fall = numpy.where(s > 0.0, c_c_down_eff, c_c_up_eff)
     mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = mass(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), drag(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), c_f_max_eff + ds, f_brake + numpy.fmin(c_d_seen, 0.5 * numpy.abs(f_brake)), rise, fall
@@ -1506,7 +1515,7 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     if _m23.any():
         _, _t25 = _on_lanes(B.brake_stop, False, _m23, _on_lanes(mass, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), _on_lanes(drag, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), c_f_min, ws)
         d_brake = numpy.where(_m23, _t25, d_brake)
-        late = numpy.where(_m23, numpy.logical_or(Fs <= 0.0, s * (p_z4 - c_z_target) > BRAKE_RESERVE * d_brake), late)
+        late = numpy.where(_m23, numpy.logical_or(Fs <= NEUTRAL * c_f_max, s * (p_z4 - c_z_target) > _on_lanes(brake_reserve, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q) * d_brake), late)
         _r0 = numpy.where(_m23, s * (numpy.fmax(Fs - mv_c_down * dt, 0.0) - ds), _r0)
         _r1 = numpy.where(_m23, ft, _r1)
         _r2 = numpy.where(_m23, late, _r2)
