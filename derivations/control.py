@@ -125,12 +125,13 @@ def fit() -> dict[str, sp.Expr]:
     with l = exp(-dt/T_fit), the weighted means m <- m + (dt/W) delta, the centered scatter
     S_ij <- l S_ij + (dt l W_prev / W) delta_i delta_j (delta = x - m_prev): West's update, which never forms
     the raw moments whose difference would cancel.
-    Solve: (S + W diag(r_p, r_q)) (p, q) = (S1y, S2y), c_fit = my - p m1 - q m2, the minimiser of the weighted
-    squared residual plus W (r_p p^2 + r_q q^2): the ridge holds each parameter at the nominal until the record
+    Solve: (S + diag(r_p, r_q)) (p, q) = (S1y, S2y), c_fit = my - p m1 - q m2, the minimiser of the weighted
+    squared residual plus r_p p^2 + r_q q^2: the ridge holds each parameter at the nominal until the record
     shows it (and returns it there when the record has forgotten what showed it: a long steady cruise, where
-    a drag error and a current look the same and the disturbance estimate takes both). r is the regressor
-    variance below
-    which a parameter stays near the nominal (an information threshold), and it bounds the condition number."""
+    a drag error and a current look the same and the disturbance estimate takes both). r (s) is a scatter: a
+    regressor's variance times the seconds of record below which a parameter stays near the nominal (an
+    information threshold, the same at the first step as after a memory's worth of record), and it bounds
+    the condition number."""
     x1, x2 = regressors()
     d_s = sp.Symbol("d", real=True)
     y = d_s / f_max_s
@@ -164,16 +165,16 @@ def fit() -> dict[str, sp.Expr]:
         check_zero(W * means[k] - (lf * W_prev * mp[k] + dt * xs[k]), rf"the mean $m_{k}$ of the forgotten sums")
     # the solve: substitution into the ridge objective's gradient
     M = {k: m_new[k] for k in MOMENTS}
-    det = (M["S11"] + W_new * r_a) * (M["S22"] + W_new * r_b) - M["S12"] ** 2
-    al = ((M["S22"] + W_new * r_b) * M["S1y"] - M["S12"] * M["S2y"]) / det
-    be = ((M["S11"] + W_new * r_a) * M["S2y"] - M["S12"] * M["S1y"]) / det
+    det = (M["S11"] + r_a) * (M["S22"] + r_b) - M["S12"] ** 2
+    al = ((M["S22"] + r_b) * M["S1y"] - M["S12"] * M["S2y"]) / det
+    be = ((M["S11"] + r_a) * M["S2y"] - M["S12"] * M["S1y"]) / det
     cf = M["my"] - al * M["m1"] - be * M["m2"]
     # J/W = (my - c - alpha m1 - beta m2)^2 + (Syy - 2 alpha S1y - 2 beta S2y + alpha^2 S11 + 2 alpha beta S12
     #       + beta^2 S22)/W + r_alpha alpha^2 + r_beta beta^2, the weighted mean squared residual with the ridge
     Syy = sp.Symbol("S_yy", nonnegative=True)
     J = (W_new * (M["my"] - c_fit - alpha * M["m1"] - beta * M["m2"]) ** 2 + Syy - 2 * alpha * M["S1y"]
          - 2 * beta * M["S2y"] + alpha**2 * M["S11"] + 2 * alpha * beta * M["S12"] + beta**2 * M["S22"]
-         + W_new * (r_a * alpha**2 + r_b * beta**2))
+         + r_a * alpha**2 + r_b * beta**2)
     sol = {alpha: al, beta: be, c_fit: cf}
     for v_ in (c_fit, alpha, beta):
         check_zero(J.diff(v_).subs(sol), rf"$\partial J/\partial {sp.latex(v_)}=0$ at the solution")
@@ -183,7 +184,7 @@ def fit() -> dict[str, sp.Expr]:
              symbols=(((sp.Symbol("x_1"), sp.Symbol("x_2")), "the step's regressors: $-\\bar f/f_\\max$, "
                                                              "$-b|\\bar w|\\bar w/f_\\max$"),
                       (T_fit, "the fit's memory (s)"),
-                      ((W_prev, *m_prev.values()), "the fit's weight (s), means and scatters before the step"), ((r_a, r_b), "the ridge: regressor variances below which "
+                      ((W_prev, *m_prev.values()), "the fit's weight (s), means and scatters before the step"), ((r_a, r_b), "the ridge (s): the scatter below which "
                                                                     "a parameter stays near the nominal"),
                       ((alpha, beta), "the model's errors: the true plant is $a/(1-p)$, $(1+q)b/(1-p)$"),
                       (c_fit, "the current times $1-p$, in $f_\\max$")),

@@ -465,7 +465,7 @@ def control_blocks() -> tuple[Block, ...]:
                     *C.m_prev.values()),
                    (("W", fit["W"]), *((k, fit[k]) for k in C.MOMENTS)))
     solve = Block("fit_solve", "the model fit: its force-gain and drag errors p, q and the current, ridge solve",
-                  (C.W_new, *C.m_new.values(), C.r_a, C.r_b),
+                  (*C.m_new.values(), C.r_a, C.r_b),
                   (("p", fit["p"]), ("q", fit["q"]), ("c_fit", fit["c_fit"])))
     return stop, hold, observe, update, solve
 

@@ -275,6 +275,18 @@ def test_over_the_envelope_at_least_99_percent_settle(z_from, z_to, assist, runs
     assert s["settle_ratio"]["p95"] <= 1.1, json.dumps(s["worst"])
 
 
+def test_a_slow_vehicle_with_a_weak_thruster_stops_at_the_target_when_a_current_helps_it_brake():
+    """A slow vehicle (ramps of 100 s) whose thruster is a quarter of its engine, the thruster assisting: the
+    campaign's run 1 (a plant 16 % heavier than believed, a current stepping to 40 % of the thrust against the
+    dive) brakes with the current's help and must keep the reserve on the whole braking force (it passed the
+    target by 11 cm when the reserve was kept on the thrust alone)."""
+    v = hugtot.Vehicle(a=1130.6097438209847, b=14.343659921198336, f_max=0.11525297758689848,
+                       f_min=-0.02637717907345275, c_up=0.0010330793945166812, c_down=0.0011095245185285163)
+    res = hugtot.campaign(v, 0.0, 300.0, runs=2, seed=2, assist="thruster")
+    run = res.runs[1]
+    assert run["settle_time"] is not None and run["overshoot"] <= montecarlo.OVERSHOOT_MAX, json.dumps(run)
+
+
 # ---------------------------------------------------------------------------------------------- the command line
 def test_cli_campaign_json_holds_the_summary_and_the_records(capsys):
     from hugtot import cli

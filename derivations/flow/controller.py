@@ -54,12 +54,14 @@ LAG_TOL = 1e-9
 #: the model fit's memory (s): a model error is constant, a current may step; long against a ramp, so that the
 #: ramp's acceleration and speed are both in the record when the ramp down is planned
 FIT_MEMORY = 60.0
-#: the fit's ridge: the variance a regressor (in units of f_max) must show before its parameter moves far from
-#: the nominal; a ramp of the paper's dive shows about 0.1 in both, a steady cruise none (where the parameters
-#: drift back to the nominal as the record forgets the ramp: measured better on the scenario matrix, 347 + 268
-#: of 800, than holding the last estimate, 329 + 270, on the weak-thruster vehicles)
-FIT_RIDGE_P = 0.002
-FIT_RIDGE_Q = 0.002
+#: the fit's ridge: the variance a regressor (in units of f_max) must show over a memory's worth of record
+#: (FIT_MEMORY times this is the prior's scatter, the same at the first step as later: a few seconds of record
+#: under a swell move nothing far) before its parameter moves far from the nominal; a ramp of the paper's dive
+#: shows about 0.1 in both, a steady cruise none (where the parameters drift back to the nominal as the record
+#: forgets the ramp: measured better on the scenario matrix, 347 + 268 of 800, than holding the last
+#: estimate, 329 + 270, on the weak-thruster vehicles)
+FIT_RIDGE_P = 0.001
+FIT_RIDGE_Q = 0.001
 #: the fit takes the cruise's steps whose thrust is at most this fraction of f_max: a larger thrust answers the
 #: disturbance estimate (the assist, a braked excursion) and would carry the swell into the force regressor
 FIT_THRUST = 0.02
@@ -208,7 +210,7 @@ def fit(c: Controller, dt: float, w: float, fb: float) -> Controller:
     W, m1, m2, my, S11, S12, S22, S1y, S2y = B.fit_update(
         c.b, c.f_max, dt, FIT_MEMORY, c.w_prev, w, c.fb_prev, fb, c.ft_cmd, d, c.fit_W, c.fit_m1, c.fit_m2,
         c.fit_my, c.fit_S11, c.fit_S12, c.fit_S22, c.fit_S1y, c.fit_S2y)
-    p, q, _ = B.fit_solve(W, m1, m2, my, S11, S12, S22, S1y, S2y, FIT_RIDGE_P, FIT_RIDGE_Q)
+    p, q, _ = B.fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, FIT_RIDGE_P * FIT_MEMORY, FIT_RIDGE_Q * FIT_MEMORY)
     if not (math.isfinite(W) and math.isfinite(m1) and math.isfinite(m2) and math.isfinite(my)
             and math.isfinite(S11) and math.isfinite(S12) and math.isfinite(S22) and math.isfinite(S1y)
             and math.isfinite(S2y) and math.isfinite(p) and math.isfinite(q)):
@@ -254,6 +256,17 @@ def brake_reserve(c: Controller) -> float:
     return BRAKE_RESERVE_ASSIST if c.assist == Assist.THRUSTER else BRAKE_RESERVE
 
 
+def brake_due(c: Controller, z: float) -> float:
+    """The thrust (N) at which the brake starts: (1 - reserve) of the thrust, less the reserve's share of a
+    disturbance against the move. Such a disturbance brakes too, so the stopping force is the thrust plus its
+    help, and a mass the model misses asks for a share of that whole force: the reserve is kept on the whole
+    (a vehicle 16 % heavier than believed, braked by a thruster with a current of 40 % of its force helping,
+    passed the target by 11 cm with the reserve kept on the thrust alone)."""
+    s = 1.0 if c.z_target > z else -1.0
+    r = brake_reserve(c)
+    return (1.0 - r) * abs(c.f_min) - r * max(-s * c.d_hat, 0.0)
+
+
 def hold_zone(c: Controller) -> float:
     return max(HOLD_ZONE, HOLD_ZONE_FRACTION * abs(c.z_target - c.z_start))
 
@@ -269,7 +282,7 @@ def command(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[fl
             ft_brake, stopping = brake_thrust(c, z, w, fb)
             if not stopping:
                 mode = Mode.HOLD
-            elif abs(ft_brake) >= (1.0 - brake_reserve(c)) * abs(c.f_min):
+            elif abs(ft_brake) >= brake_due(c, z):
                 mode = Mode.BRAKE
         if mode == Mode.CRUISE:
             return fb_cmd, ft_cmd, mode

@@ -22,8 +22,8 @@
 #define FIT_BOUND_P 0.4
 #define FIT_BOUND_Q 0.8
 #define FIT_MEMORY 60.0
-#define FIT_RIDGE_P 0.002
-#define FIT_RIDGE_Q 0.002
+#define FIT_RIDGE_P 0.001
+#define FIT_RIDGE_Q 0.001
 #define FIT_THRUST 0.02
 #define HOLD_ZONE 1.0
 #define HOLD_ZONE_FRACTION 0.05
@@ -201,11 +201,11 @@ static void fg_from_airy(const double q, const double xi, const double ai_s, con
     *out_W = _tmp2;
 }
 
-/* the model fit: its force-gain and drag errors p, q and the current, ridge solve (5 temporaries, 20 operations). */
-static void fit_solve(const double W, const double m1, const double m2, const double my, const double S11, const double S12, const double S22, const double S1y, const double S2y, const double r_p, const double r_q, double *out_p, double *out_q, double *out_c_fit)
+/* the model fit: its force-gain and drag errors p, q and the current, ridge solve (5 temporaries, 18 operations). */
+static void fit_solve(const double m1, const double m2, const double my, const double S11, const double S12, const double S22, const double S1y, const double S2y, const double r_p, const double r_q, double *out_p, double *out_q, double *out_c_fit)
 {
-    const double _tmp0 = S22 + W*r_q;
-    const double _tmp1 = S11 + W*r_p;
+    const double _tmp0 = S22 + r_q;
+    const double _tmp1 = S11 + r_p;
     const double _tmp2 = 1.0/((-(S12*S12) + _tmp0*_tmp1));
     const double _tmp3 = _tmp2*(-S12*S2y + S1y*_tmp0);
     const double _tmp4 = _tmp2*(-S12*S1y + S2y*_tmp1);
@@ -807,6 +807,7 @@ static double mass(const hugtot_controller *c);
 static double brake_mass(const hugtot_controller *c);
 static double drag(const hugtot_controller *c);
 static double brake_reserve(const hugtot_controller *c);
+static double brake_due(const hugtot_controller *c, const double z);
 static double hold_zone(const hugtot_controller *c);
 static void command(const hugtot_controller *c, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2);
 static double hold_rate(const hugtot_controller *c, const double z, const double w);
@@ -1068,7 +1069,7 @@ static hugtot_controller fit(const hugtot_controller *c, const double dt, const 
     }
     observer_step(c->a, c->b, dt, TAU_D, c->w_prev, w, c->fb_prev, fb, c->ft_cmd, c->d_hat, &d, &unused_0);
     fit_update(c->b, c->f_max, dt, FIT_MEMORY, c->w_prev, w, c->fb_prev, fb, c->ft_cmd, d, c->fit_W, c->fit_m1, c->fit_m2, c->fit_my, c->fit_S11, c->fit_S12, c->fit_S22, c->fit_S1y, c->fit_S2y, &W, &m1, &m2, &my, &S11, &S12, &S22, &S1y, &S2y);
-    fit_solve(W, m1, m2, my, S11, S12, S22, S1y, S2y, FIT_RIDGE_P, FIT_RIDGE_Q, &p, &q, &unused_1);
+    fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, FIT_RIDGE_P * FIT_MEMORY, FIT_RIDGE_Q * FIT_MEMORY, &p, &q, &unused_1);
     if (!(isfinite(W) && isfinite(m1) && isfinite(m2) && isfinite(my) && isfinite(S11) && isfinite(S12) && isfinite(S22) && isfinite(S1y) && isfinite(S2y) && isfinite(p) && isfinite(q))) {
         return n;
     }
@@ -1117,6 +1118,20 @@ static double brake_reserve(const hugtot_controller *c)
     return c->assist == HUGTOT_ASSIST_THRUSTER ? BRAKE_RESERVE_ASSIST : BRAKE_RESERVE;
 }
 
+/* The thrust (N) at which the brake starts: (1 - reserve) of the thrust, less the reserve's share of a
+ * disturbance against the move. Such a disturbance brakes too, so the stopping force is the thrust plus its
+ * help, and a mass the model misses asks for a share of that whole force: the reserve is kept on the whole
+ * (a vehicle 16 % heavier than believed, braked by a thruster with a current of 40 % of its force helping,
+ * passed the target by 11 cm with the reserve kept on the thrust alone). */
+static double brake_due(const hugtot_controller *c, const double z)
+{
+    double s = 0.0;
+    double r = 0.0;
+    s = c->z_target > z ? 1.0 : -1.0;
+    r = brake_reserve(c);
+    return (1.0 - r) * fabs(c->f_min) - r * fmax(-s * c->d_hat, 0.0);
+}
+
 /*  */
 static double hold_zone(const hugtot_controller *c)
 {
@@ -1147,7 +1162,7 @@ static void command(const hugtot_controller *c, const double dt, const double z,
             brake_thrust(c, z, w, fb, &ft_brake, &stopping);
             if (!stopping) {
                 mode = HUGTOT_MODE_HOLD;
-            } else if (fabs(ft_brake) >= (1.0 - brake_reserve(c)) * fabs(c->f_min)) {
+            } else if (fabs(ft_brake) >= brake_due(c, z)) {
                 mode = HUGTOT_MODE_BRAKE;
             }
         }

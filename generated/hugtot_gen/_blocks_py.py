@@ -118,10 +118,10 @@ def fg_from_airy(q, xi, ai_s, aip_s, bi_s, bip_s, bgap_s):
     return _fm1, _fp, _g, _gpm1, _rgap, _W
 
 
-def fit_solve(W, m1, m2, my, S11, S12, S22, S1y, S2y, r_p, r_q):
-    """the model fit: its force-gain and drag errors p, q and the current, ridge solve (5 temporaries, 20 operations)."""
-    _tmp0 = S22 + W*r_q
-    _tmp1 = S11 + W*r_p
+def fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, r_p, r_q):
+    """the model fit: its force-gain and drag errors p, q and the current, ridge solve (5 temporaries, 18 operations)."""
+    _tmp0 = S22 + r_q
+    _tmp1 = S11 + r_p
     _tmp2 = 1.0/((-(S12*S12) + _tmp0*_tmp1))
     _tmp3 = _tmp2*(-S12*S2y + S1y*_tmp0)
     _tmp4 = _tmp2*(-S12*S1y + S2y*_tmp1)

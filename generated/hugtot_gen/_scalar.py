@@ -24,8 +24,8 @@ EXCURSION = 0.01
 FIT_BOUND_P = 0.4
 FIT_BOUND_Q = 0.8
 FIT_MEMORY = 60.0
-FIT_RIDGE_P = 0.002
-FIT_RIDGE_Q = 0.002
+FIT_RIDGE_P = 0.001
+FIT_RIDGE_Q = 0.001
 FIT_THRUST = 0.02
 HOLD_ZONE = 1.0
 HOLD_ZONE_FRACTION = 0.05
@@ -249,7 +249,7 @@ def fit(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, 
         return n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_p, n_fit_q
     d, _ = B.observer_step(c_a, c_b, dt, TAU_D, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, c_d_hat)
     W, m1, m2, my, S11, S12, S22, S1y, S2y = B.fit_update(c_b, c_f_max, dt, FIT_MEMORY, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, d, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y)
-    p, q, _ = B.fit_solve(W, m1, m2, my, S11, S12, S22, S1y, S2y, FIT_RIDGE_P, FIT_RIDGE_Q)
+    p, q, _ = B.fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, FIT_RIDGE_P * FIT_MEMORY, FIT_RIDGE_Q * FIT_MEMORY)
     if not (math.isfinite(W) and math.isfinite(m1) and math.isfinite(m2) and math.isfinite(my) and math.isfinite(S11) and math.isfinite(S12) and math.isfinite(S22) and math.isfinite(S1y) and math.isfinite(S2y) and math.isfinite(p) and math.isfinite(q)):
         return n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_p, n_fit_q
     n_fit_W = W
@@ -293,6 +293,18 @@ def brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_
     return BRAKE_RESERVE_ASSIST if c_assist == ASSIST_THRUSTER else BRAKE_RESERVE
 
 
+def brake_due(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z):
+    """The thrust (N) at which the brake starts: (1 - reserve) of the thrust, less the reserve's share of a
+    disturbance against the move. Such a disturbance brakes too, so the stopping force is the thrust plus its
+    help, and a mass the model misses asks for a share of that whole force: the reserve is kept on the whole
+    (a vehicle 16 % heavier than believed, braked by a thruster with a current of 40 % of its force helping,
+    passed the target by 11 cm with the reserve kept on the thrust alone).
+    """
+    s = 1.0 if c_z_target > z else -1.0
+    r = brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q)
+    return (1.0 - r) * abs(c_f_min) - r * _fmax(-s * c_d_hat, 0.0)
+
+
 def hold_zone(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q):
     """"""
     return _fmax(HOLD_ZONE, HOLD_ZONE_FRACTION * abs(c_z_target - c_z_start))
@@ -309,7 +321,7 @@ def command(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
             ft_brake, stopping = brake_thrust(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z, w, fb)
             if not stopping:
                 mode = MODE_HOLD
-            elif abs(ft_brake) >= (1.0 - brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q)) * abs(c_f_min):
+            elif abs(ft_brake) >= brake_due(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z):
                 mode = MODE_BRAKE
         if mode == MODE_CRUISE:
             return fb_cmd, ft_cmd, mode

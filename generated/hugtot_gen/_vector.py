@@ -26,8 +26,8 @@ EXCURSION = 0.01
 FIT_BOUND_P = 0.4
 FIT_BOUND_Q = 0.8
 FIT_MEMORY = 60.0
-FIT_RIDGE_P = 0.002
-FIT_RIDGE_Q = 0.002
+FIT_RIDGE_P = 0.001
+FIT_RIDGE_Q = 0.001
 FIT_THRUST = 0.02
 HOLD_ZONE = 1.0
 HOLD_ZONE_FRACTION = 0.05
@@ -1108,7 +1108,7 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     S22 = numpy.where(_live, _t11, S22)
     S1y = numpy.where(_live, _t12, S1y)
     S2y = numpy.where(_live, _t13, S2y)
-    _t14, _t15, _ = _on_lanes(B.fit_solve, False, _live, W, m1, m2, my, S11, S12, S22, S1y, S2y, FIT_RIDGE_P, FIT_RIDGE_Q)
+    _t14, _t15, _ = _on_lanes(B.fit_solve, False, _live, m1, m2, my, S11, S12, S22, S1y, S2y, FIT_RIDGE_P * FIT_MEMORY, FIT_RIDGE_Q * FIT_MEMORY)
     p = numpy.where(_live, _t14, p)
     q = numpy.where(_live, _t15, q)
     _c17 = numpy.logical_not(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.isfinite(W), numpy.isfinite(m1)), numpy.isfinite(m2)), numpy.isfinite(my)), numpy.isfinite(S11)), numpy.isfinite(S12)), numpy.isfinite(S22)), numpy.isfinite(S1y)), numpy.isfinite(S2y)), numpy.isfinite(p)), numpy.isfinite(q)))
@@ -1242,6 +1242,22 @@ def brake_reserve(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi
     return numpy.where(c_assist == ASSIST_THRUSTER, BRAKE_RESERVE_ASSIST, BRAKE_RESERVE)
 
 
+def brake_due(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z):
+    """The thrust (N) at which the brake starts: (1 - reserve) of the thrust, less the reserve's share of a
+    disturbance against the move. Such a disturbance brakes too, so the stopping force is the thrust plus its
+    help, and a mass the model misses asks for a share of that whole force: the reserve is kept on the whole
+    (a vehicle 16 % heavier than believed, braked by a thruster with a current of 40 % of its force helping,
+    passed the target by 11 cm with the reserve kept on the thrust alone).
+    """
+    _live = _m
+    s = numpy.zeros(numpy.shape(_m))
+    r = numpy.zeros(numpy.shape(_m))
+    _r0 = numpy.zeros(numpy.shape(_m))
+    s = numpy.where(c_z_target > z, 1.0, -1.0)
+    r = brake_reserve(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q)
+    return (1.0 - r) * numpy.abs(c_f_min) - r * numpy.fmax(-s * c_d_hat, 0.0)
+
+
 def hold_zone(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q):
     """"""
     _live = _m
@@ -1289,7 +1305,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
                 mode = numpy.where(_m13, MODE_HOLD, mode)
             _m14 = numpy.logical_and(_m9, numpy.logical_not(_c12))
             if _m14.any():
-                _c15 = numpy.abs(ft_brake) >= (1.0 - _on_lanes(brake_reserve, True, _m14, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q)) * numpy.abs(c_f_min)
+                _c15 = numpy.abs(ft_brake) >= _on_lanes(brake_due, True, _m14, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z)
                 _m16 = numpy.logical_and(_m14, _c15)
                 if _m16.any():
                     mode = numpy.where(_m16, MODE_BRAKE, mode)
