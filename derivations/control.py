@@ -7,6 +7,7 @@ Three results, each checked by substitution into the heave model a w' + b |w| w 
   every step from the measured state, so that a braking started late or early still ends at the target.
 * ``hold``: the thruster force that gives the depth error critically damped dynamics of rate lambda
   around the target, with the buoyancy force and the disturbance estimate fed forward.
+* ``hold_rate``: the largest rate of the hold whose error and speed terms each stay within a thrust F.
 * ``observer``: the lumped force a step of the measured motion implies, the plant solved for d over
   one step (trapezoidal in the forces); its first-order low-pass is the disturbance estimate.
 * ``fit``: what the lumped force says about the model: with the true plant a/(1 - p), (1 + q) b/(1 - p)
@@ -194,3 +195,35 @@ def fit() -> dict[str, sp.Expr]:
                   r"brakes and holds with; the disturbance estimate is then what that model misses. The regressors "
                   r"are the applied force and the drag, not the acceleration, which the swell drives.")
     return {"x1": x1, "x2": x2, "W": W, **{"m" + k: means[k] for k in xs}, **scatter, "p": al, "q": be, "c_fit": cf}
+
+
+F_h, e_abs, w_abs = sp.symbols("F_h e_abs w_abs", positive=True)
+
+
+@supports("control.hold_rate")
+def hold_rate_bounds() -> dict[str, sp.Expr]:
+    """The hold's thrust (control.hold) has an error term a lambda^2 (z - z_t) and a speed term 2 a lambda w: the
+    rate at which each alone asks for exactly the thrust F_h is lambda_e = sqrt(F_h / (a |e|)) and
+    lambda_w = F_h / (2 a |w|); below both, neither term alone saturates the thruster."""
+    lam_e = sp.sqrt(F_h / (a * e_abs))
+    lam_w = F_h / (2 * a * w_abs)
+    ft = hold_thrust()  # the law itself (its checks are its own result's)
+    err_term = a * lam**2 * e_abs  # |a (-lambda^2 (z - z_t))| with |z - z_t| = e_abs
+    speed_term = 2 * a * lam * w_abs  # |a (-2 lambda w)| with |w| = w_abs
+    if ft is not None:
+        # the two terms are the hold law's, with the drag, the buoyancy and the estimate set aside
+        rest = ft.subs({z: z_t + e_abs, w: 0}) + f_b + d_hat
+        check_zero(rest + err_term, r"the hold's error term is $-a\lambda^2|e|$ at $z=z_t+|e|$, $w=0$")
+    check_zero(err_term.subs(lam, lam_e) - F_h, r"$a\lambda_e^2|e|=F_h$")
+    check_zero(speed_term.subs(lam, lam_w) - F_h, r"$2a\lambda_w|w|=F_h$")
+    register("control.hold_rate", "The rate of a hold within the thrust",
+             solution=((sp.Symbol("lambda_e"), lam_e), (sp.Symbol("lambda_w"), lam_w)),
+             symbols=((F_h, "the thrust the hold may use (N): the thruster's less its reserve"),
+                      (e_abs, "the distance from the target (m)"), (w_abs, "the speed (m/s)"),
+                      ((sp.Symbol("lambda_e"), sp.Symbol("lambda_w")), "the rates at which the error term, "
+                                                                        "the speed term, asks for $F_h$ (1/s)")),
+             substituted=r"$\lambda_e$ into the error term $a\lambda^2|e|$, $\lambda_w$ into the speed term "
+                         r"$2a\lambda|w|$ of the hold (control.hold).",
+             note=r"Not in the paper. The hold runs at $\min(\lambda, \lambda_e, \lambda_w)$: a weak thruster "
+                  r"holds with a slower, unsaturated loop instead of a bang-bang limit cycle.")
+    return {"lam_e": lam_e, "lam_w": lam_w}

@@ -467,7 +467,10 @@ def control_blocks() -> tuple[Block, ...]:
     solve = Block("fit_solve", "the model fit: its force-gain and drag errors p, q and the current, ridge solve",
                   (*C.m_new.values(), C.r_a, C.r_b),
                   (("p", fit["p"]), ("q", fit["q"]), ("c_fit", fit["c_fit"])))
-    return stop, hold, observe, update, solve
+    rate = res["control_hold_rate"]
+    hold_rate = Block("hold_rate_bounds", "the hold's rates at which its error term, its speed term, asks for F_h",
+                      (a, C.F_h, C.e_abs, C.w_abs), (("lam_e", rate["lam_e"]), ("lam_w", rate["lam_w"])))
+    return stop, hold, observe, update, solve, hold_rate
 
 
 def paper_block() -> Block:

@@ -317,11 +317,11 @@ def command(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[fl
 
 def hold_rate(c: Controller, z: float, w: float) -> float:
     """The hold's rate: the gains' lambda, or less where the thrust that lambda asks for (a lambda^2 |e| for
-    the error, 2 a lambda |w| for the speed) would exceed what the thruster has beyond its reserve: a weak
-    thruster holds with a slower, unsaturated loop instead of a bang-bang limit cycle."""
+    the error, 2 a lambda |w| for the speed: block hold_rate_bounds) would exceed what the thruster has beyond
+    its reserve: a weak thruster holds with a slower, unsaturated loop instead of a bang-bang limit cycle."""
     f_hold = (1.0 - brake_reserve(c)) * abs(c.f_min)
-    e = max(abs(z - c.z_target), 1e-6)
-    return min(min(c.lam, math.sqrt(f_hold / (mass(c) * e))), f_hold / (2.0 * mass(c) * max(abs(w), 1e-9)))
+    lam_e, lam_w = B.hold_rate_bounds(mass(c), f_hold, max(abs(z - c.z_target), 1e-6), max(abs(w), 1e-9))
+    return min(min(c.lam, lam_e), lam_w)
 
 
 def brake_thrust(c: Controller, z: float, w: float, fb: float) -> tuple[float, bool]:

@@ -272,6 +272,13 @@ static double hold_guess(const double a, const double b, const double V_h, const
     return (D - _tmp0*(L_d + log1p(_tmp2)) - _tmp0*log((0.5)*theta1 + 0.5) - 0.5*_tmp0*log1p((V_d*V_d)*((F_d*_tmp1 + Fp_d)*(F_d*_tmp1 + Fp_d))/((V_t*V_t)*((_tmp2 + 1.0)*(_tmp2 + 1.0)))) - dz_up)/V_h;
 }
 
+/* the hold's rates at which its error term, its speed term, asks for F_h (0 temporaries, 11 operations). */
+static void hold_rate_bounds(const double a, const double F_h, const double e_abs, const double w_abs, double *out_lam_e, double *out_lam_w)
+{
+    *out_lam_e = sqrt(F_h)/(sqrt(a)*sqrt(e_abs));
+    *out_lam_w = (0.5)*F_h/(a*w_abs);
+}
+
 /* hold regime residual R(tau), dR/dtau and the plan at tau (junction) (15 temporaries, 55 operations). */
 static void hold_residual(const double a, const double b, const double f_max, const double V_h, const double V_d, const double V_t, const double dz_up, const double theta1, const double T_h, const double lcr, const double L_d, const double W_d, const double F_d, const double Fp_d, const double G_d, const double Gpm1_d, const double D, double *out_R, double *out_dR, double *out_w3, double *out_w4, double *out_dz_hold, double *out_dz_down, double *out_dz_brake)
 {
@@ -1209,15 +1216,16 @@ static void command(const hugtot_controller *c, const double dt, const double z,
 }
 
 /* The hold's rate: the gains' lambda, or less where the thrust that lambda asks for (a lambda^2 |e| for
- * the error, 2 a lambda |w| for the speed) would exceed what the thruster has beyond its reserve: a weak
- * thruster holds with a slower, unsaturated loop instead of a bang-bang limit cycle. */
+ * the error, 2 a lambda |w| for the speed: block hold_rate_bounds) would exceed what the thruster has beyond
+ * its reserve: a weak thruster holds with a slower, unsaturated loop instead of a bang-bang limit cycle. */
 static double hold_rate(const hugtot_controller *c, const double z, const double w)
 {
     double f_hold = 0.0;
-    double e = 0.0;
+    double lam_e = 0.0;
+    double lam_w = 0.0;
     f_hold = (1.0 - brake_reserve(c)) * fabs(c->f_min);
-    e = fmax(fabs(z - c->z_target), 1e-06);
-    return fmin(fmin(c->lambda, sqrt(f_hold / (mass(c) * e))), f_hold / (2.0 * mass(c) * fmax(fabs(w), 1e-09)));
+    hold_rate_bounds(mass(c), f_hold, fmax(fabs(z - c->z_target), 1e-06), fmax(fabs(w), 1e-09), &lam_e, &lam_w);
+    return fmin(fmin(c->lambda, lam_e), lam_w);
 }
 
 /* The thrust that stops the vehicle at the target under a constant total force (block stop_force), the

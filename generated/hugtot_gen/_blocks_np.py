@@ -187,6 +187,13 @@ def hold_guess(a, b, V_h, V_d, V_t, dz_up, theta1, L_d, F_d, Fp_d, G_d, Gpm1_d, 
     return (D - _tmp0*(L_d + numpy.log1p(_tmp2)) - _tmp0*numpy.log((0.5)*theta1 + 0.5) - 0.5*_tmp0*numpy.log1p((V_d*V_d)*((F_d*_tmp1 + Fp_d)*(F_d*_tmp1 + Fp_d))/((V_t*V_t)*((_tmp2 + 1.0)*(_tmp2 + 1.0)))) - dz_up)/V_h
 
 
+def hold_rate_bounds(a, F_h, e_abs, w_abs):
+    """the hold's rates at which its error term, its speed term, asks for F_h (0 temporaries, 11 operations)."""
+    _lam_e = numpy.sqrt(F_h)/(numpy.sqrt(a)*numpy.sqrt(e_abs))
+    _lam_w = (0.5)*F_h/(a*w_abs)
+    return _lam_e, _lam_w
+
+
 def hold_residual(a, b, f_max, V_h, V_d, V_t, dz_up, theta1, T_h, lcr, L_d, W_d, F_d, Fp_d, G_d, Gpm1_d, D):
     """hold regime residual R(tau), dR/dtau and the plan at tau (junction) (15 temporaries, 55 operations)."""
     _tmp0 = a/b
