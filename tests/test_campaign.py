@@ -275,6 +275,46 @@ def test_over_the_envelope_at_least_99_percent_settle(z_from, z_to, assist, runs
     assert s["settle_ratio"]["p95"] <= 1.1, json.dumps(s["worst"])
 
 
+def test_the_drift_of_a_current_against_the_move_is_the_heave_model_integrated():
+    """drift_back against two oracles: without drag the motion is a polynomial (w = (c t^2/2 - C t)/a: at rest
+    again at 2 C/c, 2 C^3 / (3 a c^2) away, net force C), and with drag scipy's solve_ivp (rtol 1e-11) to the
+    instant the speed returns to zero."""
+    from scipy.integrate import solve_ivp
+
+    a, C, c = 134.0, 5.6, 0.58
+    t_back, away, force = montecarlo.drift_back(a, 0.0, C, c)
+    assert t_back == pytest.approx(2 * C / c, rel=1e-9)
+    assert away == pytest.approx(2 * C**3 / (3 * a * c**2), rel=1e-9)
+    assert force == pytest.approx(C, rel=1e-9)
+    for a, b, C, c in ((134.0, 6.3, 5.6, 0.58), (50.5, 10.0, 0.343, 0.1715), (2286.0, 981.0, 2.02, 0.33)):
+        def rhs(t, y):
+            return [y[1], (c * t - C - b * abs(y[1]) * y[1]) / a]
+
+        def back(t, y):
+            return y[1] if t > C / c else -1.0
+        back.terminal, back.direction = True, 1
+        sol = solve_ivp(rhs, (0.0, 4 * C / c), [0.0, 0.0], events=back, rtol=1e-11, atol=1e-14)
+        t_ref, x_ref = sol.t_events[0][0], sol.y_events[0][0][0]
+        t_back, away, force = montecarlo.drift_back(a, b, C, c)
+        assert t_back == pytest.approx(t_ref, rel=1e-8) and away == pytest.approx(-x_ref, rel=1e-8)
+        assert force == pytest.approx(c * t_ref - C, rel=1e-8)
+
+
+def test_a_current_against_the_move_moves_the_reference_by_its_drift():
+    """Buoyancy first against a current, the reference is the drift back plus the exact plan from where the
+    drift ends: later than the plan alone by at least the time the net force takes to turn, and for a current
+    too small to move the vehicle (the paper's, 0.343 N against a 3.43 N engine) within 1 % of the ramp's
+    delay alone, t5 + C / c_up."""
+    plain, _ = montecarlo.reference(V, V, 0.0, 40.0, "none", 0.343, 0.0)
+    drift, notes = montecarlo.reference(V, V, 0.0, 40.0, "none", 0.343, -0.343)
+    assert "drift" in notes
+    assert drift == pytest.approx(plain + 0.343 / V.c_up, rel=0.01)
+    fast = hugtot.Vehicle(a=134.0, b=6.3, f_max=56.0, f_min=-114.0, c_up=11.0, c_down=0.58)
+    plain, _ = montecarlo.reference(fast, fast, 25.0, 20.0, "none", 5.6, 0.0)
+    drift, _ = montecarlo.reference(fast, fast, 25.0, 20.0, "none", 5.6, 5.6)
+    assert drift > plain + 5.6 / 0.58
+
+
 def test_a_slow_vehicle_with_a_weak_thruster_stops_at_the_target_when_a_current_helps_it_brake():
     """A slow vehicle (ramps of 100 s) whose thruster is a quarter of its engine, the thruster assisting: the
     campaign's run 1 (a plant 16 % heavier than believed, a current stepping to 40 % of the thrust against the

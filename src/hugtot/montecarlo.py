@@ -209,9 +209,11 @@ def reference(nominal: Vehicle, plant: Vehicle, z_from: float, z_to: float, assi
     with the thruster: the exact plan for the true plant. Two physical facts enter:
     * the commands stay inside the nominal limits, so a true engine stronger or faster than the nominal
       cannot be used beyond the nominal: its f_max and rates enter as min(true, nominal);
-    * a current against the move holds the vehicle at the start until the engine's force has grown past it
-      (buoyancy first): its net force min(c_up t, f_max) - |current| is the reference's ramp delayed by
-      |current| / c_up, so no controller arrives before t5 + |current| / c_up.
+    * a current against the move pushes the vehicle away at the start until the engine's force has grown
+      past it (buoyancy first): with the engine ramping at its full rate from the first instant, the fastest
+      any engine can, the vehicle drifts away, stops, and is then at rest farther from the target with a net
+      force already toward it (`drift_back`); the reference is that time plus the exact plan from there. A
+      current too small to move the vehicle far gives t5 + |current| / c_up: the ramp delayed.
     """
     notes = []
     f_max, c_up, c_down = min(plant.f_max, nominal.f_max), min(plant.c_up, nominal.c_up), min(plant.c_down,
@@ -223,19 +225,65 @@ def reference(nominal: Vehicle, plant: Vehicle, z_from: float, z_to: float, assi
     # the engine's rates are the world's (f_b rising, falling); the planner's ascent is the mirror image of a
     # descent, whose force toward the target grows as f_b falls: for an ascent its rates swap
     rise, fall = (c_up, c_down) if s > 0 else (c_down, c_up)
-    t5 = _t5(plant.a, plant.b, f_max - D, plant.f_min + D, rise, fall, z_from, z_to)
     if assist == "none" and s * current < 0.0:
-        t5 += -s * current / rise
-        notes.append("start delay of a current against the move")
+        t_back, away, force = drift_back(plant.a, plant.b, -s * current, rise)
+        force = min(force, f_max - D)
+        t5 = t_back + _t5(plant.a, plant.b, f_max - D, plant.f_min + D, rise, fall, (z_from - s * away, 0.0,
+                                                                                      s * force), z_to)
+        notes.append("start delay and drift of a current against the move")
+    else:
+        t5 = _t5(plant.a, plant.b, f_max - D, plant.f_min + D, rise, fall, z_from, z_to)
     return t5, ", ".join(notes)
 
 
-def _t5(a, b, f_max, f_min, c_up, c_down, z_from, z_to) -> float:
-    """t5 of the exact plan, the vehicle scaled into the tested range where the margins took a small force
-    below it: a w' + b |w| w = f is the same motion for (k a, k b, k f), so t5 is too (the controller's
-    force_scale)."""
+def drift_back(a: float, b: float, current: float, rate: float, steps: int = 400) -> tuple[float, float, float]:
+    """A vehicle at rest, pushed away from its target by a constant current (N) while its engine's force
+    toward the target grows at rate (N/s) from zero: (the time it is at rest again, s; how far away it has
+    drifted, m; the net force toward the target then, N). The heave model a w' + b |w| w = rate t - current
+    (eq. 2) integrated by RK4 in steps of 1/steps of the time the net force takes to turn, the instant the
+    speed is zero again found inside its step by regula falsi on one RK4 sub-step; it comes before twice that
+    time (past the turn, the net force toward the target grows as the push away shrank before it, and the
+    drag opposes the drift too)."""
+    t_turn = current / rate
+    h = t_turn / steps
+
+    def accel(t, w):
+        return (rate * t - current - b * abs(w) * w) / a
+
+    def rk4(t, x, w, h):
+        k1 = accel(t, w)
+        k2 = accel(t + h / 2, w + h / 2 * k1)
+        k3 = accel(t + h / 2, w + h / 2 * k2)
+        k4 = accel(t + h, w + h * k3)
+        return x + h / 6 * (w + 2 * (w + h / 2 * k1) + 2 * (w + h / 2 * k2) + (w + h * k3)), \
+            w + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+    t = x = w = 0.0
+    for _ in range(4 * steps):
+        x_next, w_next = rk4(t, x, w, h)
+        if t > t_turn and w_next >= 0.0:
+            # at rest again within this step: the sub-step that ends at w = 0, by the secant on one RK4 step
+            lo, hi, w_lo, w_hi = 0.0, h, w, w_next
+            for _ in range(30):
+                mid = lo - w_lo * (hi - lo) / (w_hi - w_lo) if w_hi != w_lo else hi
+                w_mid = rk4(t, x, w, mid)[1]
+                if abs(w_mid) <= 1e-15 * abs(w) or hi - lo <= 1e-15 * h:
+                    break
+                lo, w_lo, hi, w_hi = (mid, w_mid, hi, w_hi) if w_mid < 0.0 else (lo, w_lo, mid, w_mid)
+            t, x = t + mid, rk4(t, x, w, mid)[0]
+            return t, -x, rate * t - current
+        t, x, w = t + h, x_next, w_next
+    return t, -x, rate * t - current  # not reached: the bound of the docstring makes this unreachable
+
+
+def _t5(a, b, f_max, f_min, c_up, c_down, start, z_to) -> float:
+    """t5 of the exact plan from start (a depth, m, from rest, or (z, w, f_b)), the vehicle scaled into the
+    tested range where the margins took a small force below it: a w' + b |w| w = f is the same motion for
+    (k a, k b, k f), so t5 is too (the controller's force_scale)."""
     k = max(1.0, 2.0 * TESTED_RANGE["f_max"][0] / f_max, 2.0 * TESTED_RANGE["f_min"][1] / f_min)
-    return plan(Vehicle(k * a, k * b, k * f_max, k * f_min, k * c_up, k * c_down), z_from, z_to, backend=_backend()).t5
+    if isinstance(start, tuple):
+        start = (start[0], start[1], k * start[2])
+    return plan(Vehicle(k * a, k * b, k * f_max, k * f_min, k * c_up, k * c_down), start, z_to, backend=_backend()).t5
 
 
 def cruise_floor(plant: Vehicle, z_from: float, z_to: float) -> float:
