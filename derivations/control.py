@@ -210,10 +210,12 @@ def hold_rate_bounds() -> dict[str, sp.Expr]:
     ft = hold_thrust()  # the law itself (its checks are its own result's)
     err_term = a * lam**2 * e_abs  # |a (-lambda^2 (z - z_t))| with |z - z_t| = e_abs
     speed_term = 2 * a * lam * w_abs  # |a (-2 lambda w)| with |w| = w_abs
-    if ft is not None:
-        # the two terms are the hold law's, with the drag, the buoyancy and the estimate set aside
-        rest = ft.subs({z: z_t + e_abs, w: 0}) + f_b + d_hat
-        check_zero(rest + err_term, r"the hold's error term is $-a\lambda^2|e|$ at $z=z_t+|e|$, $w=0$")
+    # the two terms are the hold law's: with the buoyancy and the estimate set aside, the law at rest |e| off
+    # the target is the error term alone, and at the target moving at |w| (its drag set aside) the speed term
+    check_zero(ft.subs({z: z_t + e_abs, w: 0}) + f_b + d_hat + err_term,
+               r"the hold's error term is $-a\lambda^2|e|$ at $z=z_t+|e|$, $w=0$")
+    check_zero(ft.subs({z: z_t, w: w_abs}) + f_b + d_hat - b * w_abs**2 + speed_term,
+               r"the hold's speed term is $-2a\lambda|w|$ at $z=z_t$, $w=|w|$")
     check_zero(err_term.subs(lam, lam_e) - F_h, r"$a\lambda_e^2|e|=F_h$")
     check_zero(speed_term.subs(lam, lam_w) - F_h, r"$2a\lambda_w|w|=F_h$")
     register("control.hold_rate", "The rate of a hold within the thrust",

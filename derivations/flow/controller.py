@@ -200,9 +200,10 @@ def learn(c: Controller, t: float, w: float, fb: float) -> Controller:
 def fit(c: Controller, dt: float, w: float, fb: float) -> Controller:
     """The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
     the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds gives
-    the model the controller plans, brakes and holds with. Only the cruise's steps enter: there the applied
-    force is the plan's, while the brake's and the hold's thrust answers the disturbance estimate, so that a
-    swell would be read as a force-gain error. A step whose numbers are not finite leaves the fit as it was."""
+    the model the controller plans, brakes and holds with. Only the cruise's steps with a thrust within
+    FIT_THRUST of f_max enter: there the applied force is the plan's, while the brake's, the hold's and the
+    assisting thruster's force answers the disturbance estimate, so that a swell would be read as a
+    force-gain error. A step whose numbers are not finite leaves the fit as it was."""
     n = c
     if not (c.mode == Mode.CRUISE and abs(c.ft_cmd) <= FIT_THRUST * c.f_max):
         return n
@@ -289,7 +290,7 @@ def command(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[fl
     if mode == Mode.BRAKE:
         ft_brake, stopping = brake_thrust(c, z, w, fb)
         s = 1.0 if c.z_target > z else -1.0
-        if (stopping and abs(ft_brake) < BRAKE_EXIT * (1.0 - brake_reserve(c)) * abs(c.f_min)
+        if (stopping and abs(ft_brake) < BRAKE_EXIT * brake_due(c, z)
                 and s * (fb + c.d_hat) <= NEUTRAL * c.f_max and abs(z - c.z_target) > REPLAN_MIN):
             # the engine is neutral and the vehicle has slowed far more than the target needs (drag, an early
             # brake) while still off: plan again (not before the engine is neutral: raising it again would

@@ -1050,9 +1050,10 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
 
 /* The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
  * the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds gives
- * the model the controller plans, brakes and holds with. Only the cruise's steps enter: there the applied
- * force is the plan's, while the brake's and the hold's thrust answers the disturbance estimate, so that a
- * swell would be read as a force-gain error. A step whose numbers are not finite leaves the fit as it was. */
+ * the model the controller plans, brakes and holds with. Only the cruise's steps with a thrust within
+ * FIT_THRUST of f_max enter: there the applied force is the plan's, while the brake's, the hold's and the
+ * assisting thruster's force answers the disturbance estimate, so that a swell would be read as a
+ * force-gain error. A step whose numbers are not finite leaves the fit as it was. */
 static hugtot_controller fit(const hugtot_controller *c, const double dt, const double w, const double fb)
 {
     hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
@@ -1183,7 +1184,7 @@ static void command(const hugtot_controller *c, const double dt, const double z,
     if (mode == HUGTOT_MODE_BRAKE) {
         brake_thrust(c, z, w, fb, &ft_brake, &stopping);
         s = c->z_target > z ? 1.0 : -1.0;
-        if (stopping && fabs(ft_brake) < BRAKE_EXIT * (1.0 - brake_reserve(c)) * fabs(c->f_min) && s * (fb + c->d_hat) <= NEUTRAL * c->f_max && fabs(z - c->z_target) > REPLAN_MIN) {
+        if (stopping && fabs(ft_brake) < BRAKE_EXIT * brake_due(c, z) && s * (fb + c->d_hat) <= NEUTRAL * c->f_max && fabs(z - c->z_target) > REPLAN_MIN) {
             cruise(c, dt, z, w, fb, &fb_cmd, &ft_cmd, &braking);
             if (!braking) {
                 *out_0 = fb_cmd;

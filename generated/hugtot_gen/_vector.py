@@ -963,9 +963,10 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
 def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, dt, w, fb):
     """The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
     the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds gives
-    the model the controller plans, brakes and holds with. Only the cruise's steps enter: there the applied
-    force is the plan's, while the brake's and the hold's thrust answers the disturbance estimate, so that a
-    swell would be read as a force-gain error. A step whose numbers are not finite leaves the fit as it was.
+    the model the controller plans, brakes and holds with. Only the cruise's steps with a thrust within
+    FIT_THRUST of f_max enter: there the applied force is the plan's, while the brake's, the hold's and the
+    assisting thruster's force answers the disturbance estimate, so that a swell would be read as a
+    force-gain error. A step whose numbers are not finite leaves the fit as it was.
     """
     _live = _m
     n_a = numpy.zeros(numpy.shape(_m))
@@ -1324,7 +1325,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         ft_brake = numpy.where(_m20, _t21, ft_brake)
         stopping = numpy.where(_m20, _t22, stopping)
         s = numpy.where(_m20, numpy.where(c_z_target > z, 1.0, -1.0), s)
-        _c23 = numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, numpy.abs(ft_brake) < BRAKE_EXIT * (1.0 - _on_lanes(brake_reserve, True, _m20, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q)) * numpy.abs(c_f_min)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
+        _c23 = numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, numpy.abs(ft_brake) < BRAKE_EXIT * _on_lanes(brake_due, True, _m20, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
         _m24 = numpy.logical_and(_m20, _c23)
         if _m24.any():
             _t25, _t26, _t27 = _on_lanes(cruise, True, _m24, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, dt, z, w, fb)

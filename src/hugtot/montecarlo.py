@@ -262,7 +262,7 @@ def drift_back(a: float, b: float, current: float, rate: float, steps: int = 400
     for _ in range(4 * steps):
         x_next, w_next = rk4(t, x, w, h)
         if t > t_turn and w_next >= 0.0:
-            # at rest again within this step: the sub-step that ends at w = 0, by the secant on one RK4 step
+            # at rest again within this step: the sub-step that ends at w = 0, by regula falsi on one RK4 step
             lo, hi, w_lo, w_hi = 0.0, h, w, w_next
             for _ in range(30):
                 mid = lo - w_lo * (hi - lo) / (w_hi - w_lo) if w_hi != w_lo else hi
@@ -376,8 +376,8 @@ def _record(sp: _Spec, raw: dict, assist: str, z_from: float, z_to: float, dt: f
     raw = {k: _finite(v) if isinstance(v, float) else v for k, v in raw.items()}
     settled = raw["settled"]
     ratio = raw["settle_time"] / sp.reference if settled else None
-    ok = raw["code"] == 0 and holds(assist, raw["code"], ratio, raw["final_error"], raw["overshoot"],
-                                    raw["commands_within_limits"], raw["cruise_thruster_impulse"], sp.floor)
+    ok = holds(assist, raw["code"], ratio, raw["final_error"], raw["overshoot"], raw["commands_within_limits"],
+               raw["cruise_thruster_impulse"], sp.floor)
     return {
         "run": sp.index,
         "plant": dict(zip(PLANT_KEYS, sp.plant)),
