@@ -390,7 +390,7 @@ def cruise(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[flo
     if code == E.OVERSHOOT:
         # too close to stop on the buoyancy alone: ramp down now; the thruster brakes at once unless the
         # overshoot is within what the brake's reserve absorbs at the end
-        _, d_brake = B.brake_stop(mass(c), drag(c), c.f_min, ws)
+        _, d_brake = B.brake_stop(brake_mass(c), drag(c), c.f_min, ws)
         # an engine already neutral (within NEUTRAL of f_max: it follows the estimate's wander there, and a
         # force of a thousandth of f_max that never quite reaches 0 must not hold the brake back) brakes now
         late = Fs <= NEUTRAL * c.f_max or s * (p.z4 - c.z_target) > brake_reserve(c) * d_brake

@@ -1321,7 +1321,7 @@ static void cruise(const hugtot_controller *c, const double dt, const double z, 
     now = (hugtot_state){z, s * ws, 0.0, s * Fs * k, 0.0};
     plan_from(&mk, &now, c->z_target, &code, &p);
     if (code == HUGTOT_E_OVERSHOOT) {
-        brake_stop(mass(c), drag(c), c->f_min, ws, &unused_0, &d_brake);
+        brake_stop(brake_mass(c), drag(c), c->f_min, ws, &unused_0, &d_brake);
         late = Fs <= NEUTRAL * c->f_max || s * (p.z4 - c->z_target) > brake_reserve(c) * d_brake;
         *out_0 = s * (fmax(Fs - mv.c_down * dt, 0.0) - ds);
         *out_1 = ft;
