@@ -4,9 +4,9 @@ Every step it plans the exact time-optimal policy from where the vehicle is (its
 engine's present force) with the fitted model and the limits it has seen the engine reach, less a
 margin for the disturbance it has seen, and commands the first instant of that plan: the ramp up, the
 hold or the ramp down. A model error or a current makes the vehicle drift off each plan a little, and the
-next plan starts from where it drifted to. Near the end it brakes with the thruster at the constant force
-that stops at the target (recomputed every step: block stop_force), keeping a reserve of the thrust for
-what the model misses, then holds the target with the thruster (block hold_thrust) while the engine takes
+next plan starts from where it drifted to. Near the end it brakes with the thruster along the constant force
+that stops at the target (recomputed every step: block stop_force), held on the thrust at which the brake
+was due and keeping a reserve of the thrust for what the model misses, then holds the target with the thruster (block hold_thrust) while the engine takes
 over the disturbance. The model's errors of mass and drag are fitted from the motion (blocks fit_update,
 fit_solve) and the plans, the brake and the hold use the fitted model; what it misses (current, swell) is
 estimated as a lumped disturbance (block observer_step); the engine's real rates and largest force are
@@ -31,9 +31,17 @@ MARGIN_CAP = 0.3
 #: needs 20 % more force to stop in the same distance)
 BRAKE_RESERVE = 0.3
 #: with the thruster assisting, whose bar is the exact plan braking with all the thrust, less
-BRAKE_RESERVE_ASSIST = 0.25
+BRAKE_RESERVE_ASSIST = 0.2
+#: ... or this share of the largest disturbance seen lately, relative to the thrust, up to BRAKE_RESERVE_MAX
+BRAKE_RESERVE_SWELL = 0.8
+BRAKE_RESERVE_MAX = 0.5
 #: the brake gives way to a new plan when its thrust falls below BRAKE_EXIT of where it started (hysteresis)
 BRAKE_EXIT = 0.5
+#: the brake commands the stopping thrust plus BRAKE_GAIN times its excess over the thrust at which the brake
+#: is due: a vehicle that stops sooner than the target (braked early, lighter or draggier than believed) eases
+#: off until it needs the due thrust again, one that stops later brakes harder, and the stopping thrust returns
+#: to the due one as (remaining distance)^BRAKE_GAIN instead of drifting with the remaining distance
+BRAKE_GAIN = 4.0
 #: a brake that has slowed far more than the target needs gives way to a new plan only this far (m) from the
 #: target or farther: five settle bands; nearer, it ends stopped at the target and the hold takes over
 REPLAN_MIN = 0.05
@@ -47,6 +55,9 @@ EXCURSION = 0.01
 #: the thruster even while the engine pushes back: ten times the drift a current of 10 % of f_max gives a
 #: paper-like vehicle before its engine has grown past it
 AWAY_SPEED = 0.1
+#: with the thruster assisting, the brake stops at least this share of the nominal mass (brake_mass): the
+#: envelope's lightest plant is 0.8
+BRAKE_MASS_FLOOR = 0.9
 #: the engine is neutral (with the disturbance estimate) within this fraction of f_max
 NEUTRAL = 0.01
 #: an engine that lags its command by more than this fraction of f_max has met a limit
@@ -65,9 +76,15 @@ FIT_RIDGE_Q = 0.001
 #: the fit takes the cruise's steps whose thrust is at most this fraction of f_max: a larger thrust answers the
 #: disturbance estimate (the assist, a braked excursion) and would carry the swell into the force regressor
 FIT_THRUST = 0.02
-#: the fitted errors are kept within this (the envelope, a +-20 % and b +-30 %, gives |p| <= 0.17, |q| <= 0.6)
+#: the fitted mass and drag stay within these shares of the nominal: the design envelope (a +-20 %, b +-30 %)
+#: and a twentieth of the nominal beyond it
+FIT_MASS_LO = 0.75
+FIT_MASS_HI = 1.25
+FIT_DRAG_LO = 0.65
+FIT_DRAG_HI = 1.35
+#: a controller whose fitted errors lie beyond these is refused (the bounds above give |p| <= 0.34, |q| <= 0.8)
 FIT_BOUND_P = 0.4
-FIT_BOUND_Q = 0.8
+FIT_BOUND_Q = 1.0
 #: steps saturate here (only 0, 1 and "more" matter)
 STEP_COUNT_MAX = 1000000
 
@@ -225,9 +242,12 @@ def fit(c: Controller, dt: float, w: float, fb: float) -> Controller:
     n.fit_S22 = max(S22, 0.0)
     n.fit_S1y = S1y
     n.fit_S2y = S2y
-    # the bound is the controller's, not the data's: an estimate beyond it is a swell read as a model error
-    n.fit_p = min(max(p, -FIT_BOUND_P), FIT_BOUND_P)
-    n.fit_q = min(max(q, -FIT_BOUND_Q), FIT_BOUND_Q)
+    # the bounds are the controller's design envelope, not the data's: a mass or a drag read beyond them is a
+    # swell read as a model error (a swell of period 200 s moves the speed, and so the drag regressor, with it)
+    k_a = min(max(1.0 / (1.0 - p), FIT_MASS_LO), FIT_MASS_HI) if p < 1.0 else FIT_MASS_HI
+    n.fit_p = 1.0 - 1.0 / k_a
+    k_b = min(max((1.0 + q) / (1.0 - p), FIT_DRAG_LO), FIT_DRAG_HI) if p < 1.0 else 1.0
+    n.fit_q = k_b * (1.0 - n.fit_p) - 1.0
     return n
 
 
@@ -237,13 +257,15 @@ def mass(c: Controller) -> float:
 
 
 def brake_mass(c: Controller) -> float:
-    """The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than the nominal.
-    The assisting thruster answers the disturbance estimate, so its steps are left out of the fit (fit), which
-    then rests on fewer, and a swell read as a lighter vehicle would brake late and overshoot (measured: 2.4 cm
-    on a campaign's ascent); a heavier reading brakes a little early, which the brake's recomputation corrects.
-    Buoyancy first, the fit has the whole cruise, and the nominal floor only makes a light vehicle late."""
+    """The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than
+    BRAKE_MASS_FLOOR of the nominal. The assisting thruster answers the disturbance estimate, so its steps are
+    left out of the fit (fit), which then rests on fewer, and a swell read as a lighter vehicle would brake late
+    and overshoot (measured: 2.4 cm on a campaign's ascent without a floor); a heavier reading brakes a little
+    early, which the brake (brake_command) eases off again. The whole nominal as the floor made a vehicle 20 %
+    lighter brake far too early (matrix, seed 1: 298 of 400 on time against 301). Buoyancy first, the fit has
+    the whole cruise, and a floor only makes a light vehicle late."""
     if c.assist == Assist.THRUSTER:
-        return max(mass(c), c.a)
+        return max(mass(c), BRAKE_MASS_FLOOR * c.a)
     return mass(c)
 
 
@@ -253,8 +275,15 @@ def drag(c: Controller) -> float:
 
 
 def brake_reserve(c: Controller) -> float:
-    """The share of the thrust the plans and the brake keep back for what the model misses."""
-    return BRAKE_RESERVE_ASSIST if c.assist == Assist.THRUSTER else BRAKE_RESERVE
+    """The share of the thrust the plans and the brake keep back for what the model misses: buoyancy first,
+    BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_ASSIST, or more where the disturbance seen lately
+    (d_seen) is a large share of the thrust: a swell that turns against the brake takes that share from it
+    (measured: a swell of 46 % of the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve).
+    Buoyancy first its reserve is larger than the swell's share in the envelope, and d_seen there also holds
+    the model's error before the fit has seen it (a larger reserve only made long moves late)."""
+    if c.assist != Assist.THRUSTER:
+        return BRAKE_RESERVE
+    return min(max(BRAKE_RESERVE_ASSIST, BRAKE_RESERVE_SWELL * c.d_seen / abs(c.f_min)), BRAKE_RESERVE_MAX)
 
 
 def brake_due(c: Controller, z: float) -> float:
@@ -299,6 +328,7 @@ def command(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[fl
             if not braking:
                 return fb_cmd, ft_cmd, Mode.CRUISE
         if stopping:
+            ft_brake = brake_command(c, z, ft_brake)
             # the engine hands the disturbance over from the thruster (-d_hat) only where that helps the brake:
             # a disturbance against the move is braking already, and an engine driven to cancel it would push
             # toward the target with the force the thruster then has to brake (measured: 3.6 cm past the target
@@ -337,6 +367,19 @@ def brake_thrust(c: Controller, z: float, w: float, fb: float) -> tuple[float, b
         return -s * abs(c.f_min), True  # at or past the target and still moving on: all the thrust
     F = B.stop_force(brake_mass(c), drag(c), ws, dist)
     return -s * F - fb - c.d_hat, True
+
+
+def brake_command(c: Controller, z: float, ft_stop: float) -> float:
+    """The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus
+    BRAKE_GAIN times its excess over the due one (brake_due), never pushing toward the target. A constant
+    stopping force recomputed every step drifts with the remaining distance when the vehicle decelerates
+    otherwise than the model says (measured: a vehicle 20 % lighter than the brake's mass, braked from 0.075 N
+    down to 0.03 N over 1,400 s, arrived 1.24 times later than its exact plan); held on the due thrust, the
+    brake stays on the curve the plan brakes along."""
+    s = 1.0 if c.z_target > z else -1.0
+    T_stop = -s * ft_stop
+    T = max(T_stop + BRAKE_GAIN * (T_stop - brake_due(c, z)), 0.0)
+    return -s * T
 
 
 def cruise(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[float, float, bool]:

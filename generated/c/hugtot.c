@@ -13,14 +13,22 @@
 #define ANCHOR_TERMS 20
 #define AWAY_SPEED 0.1
 #define BRAKE_EXIT 0.5
+#define BRAKE_GAIN 4.0
+#define BRAKE_MASS_FLOOR 0.9
 #define BRAKE_RESERVE 0.3
-#define BRAKE_RESERVE_ASSIST 0.25
+#define BRAKE_RESERVE_ASSIST 0.2
+#define BRAKE_RESERVE_MAX 0.5
+#define BRAKE_RESERVE_SWELL 0.8
 #define CONSISTENCY_TOL 1e-09
 #define COVER_TOL 1e-10
 #define DOUBLE_EPS 2.220446049250313e-16
 #define EXCURSION 0.01
 #define FIT_BOUND_P 0.4
-#define FIT_BOUND_Q 0.8
+#define FIT_BOUND_Q 1.0
+#define FIT_DRAG_HI 1.35
+#define FIT_DRAG_LO 0.65
+#define FIT_MASS_HI 1.25
+#define FIT_MASS_LO 0.75
 #define FIT_MEMORY 60.0
 #define FIT_RIDGE_P 0.001
 #define FIT_RIDGE_Q 0.001
@@ -819,6 +827,7 @@ static double hold_zone(const hugtot_controller *c);
 static void command(const hugtot_controller *c, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2);
 static double hold_rate(const hugtot_controller *c, const double z, const double w);
 static void brake_thrust(const hugtot_controller *c, const double z, const double w, const double fb, double *out_0, int *out_1);
+static double brake_command(const hugtot_controller *c, const double z, const double ft_stop);
 static void cruise(const hugtot_controller *c, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2);
 static double force_scale(const hugtot_vehicle *v);
 static hugtot_vehicle scaled(const hugtot_vehicle *v, const double k);
@@ -1069,6 +1078,8 @@ static hugtot_controller fit(const hugtot_controller *c, const double dt, const 
     double S2y = 0.0;
     double p = 0.0;
     double q = 0.0;
+    double k_a = 0.0;
+    double k_b = 0.0;
     double unused_0 = 0.0;
     double unused_1 = 0.0;
     n = *c;
@@ -1090,8 +1101,10 @@ static hugtot_controller fit(const hugtot_controller *c, const double dt, const 
     n.fit_S22 = fmax(S22, 0.0);
     n.fit_S1y = S1y;
     n.fit_S2y = S2y;
-    n.fit_p = fmin(fmax(p, -FIT_BOUND_P), FIT_BOUND_P);
-    n.fit_q = fmin(fmax(q, -FIT_BOUND_Q), FIT_BOUND_Q);
+    k_a = p < 1.0 ? fmin(fmax(1.0 / (1.0 - p), FIT_MASS_LO), FIT_MASS_HI) : FIT_MASS_HI;
+    n.fit_p = 1.0 - 1.0 / k_a;
+    k_b = p < 1.0 ? fmin(fmax((1.0 + q) / (1.0 - p), FIT_DRAG_LO), FIT_DRAG_HI) : 1.0;
+    n.fit_q = k_b * (1.0 - n.fit_p) - 1.0;
     return n;
 }
 
@@ -1101,15 +1114,17 @@ static double mass(const hugtot_controller *c)
     return c->a / (1.0 - c->fit_p);
 }
 
-/* The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than the nominal.
- * The assisting thruster answers the disturbance estimate, so its steps are left out of the fit (fit), which
- * then rests on fewer, and a swell read as a lighter vehicle would brake late and overshoot (measured: 2.4 cm
- * on a campaign's ascent); a heavier reading brakes a little early, which the brake's recomputation corrects.
- * Buoyancy first, the fit has the whole cruise, and the nominal floor only makes a light vehicle late. */
+/* The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than
+ * BRAKE_MASS_FLOOR of the nominal. The assisting thruster answers the disturbance estimate, so its steps are
+ * left out of the fit (fit), which then rests on fewer, and a swell read as a lighter vehicle would brake late
+ * and overshoot (measured: 2.4 cm on a campaign's ascent without a floor); a heavier reading brakes a little
+ * early, which the brake (brake_command) eases off again. The whole nominal as the floor made a vehicle 20 %
+ * lighter brake far too early (matrix, seed 1: 298 of 400 on time against 301). Buoyancy first, the fit has
+ * the whole cruise, and a floor only makes a light vehicle late. */
 static double brake_mass(const hugtot_controller *c)
 {
     if (c->assist == HUGTOT_ASSIST_THRUSTER) {
-        return fmax(mass(c), c->a);
+        return fmax(mass(c), BRAKE_MASS_FLOOR * c->a);
     }
     return mass(c);
 }
@@ -1120,10 +1135,18 @@ static double drag(const hugtot_controller *c)
     return c->b * (1.0 + c->fit_q) / (1.0 - c->fit_p);
 }
 
-/* The share of the thrust the plans and the brake keep back for what the model misses. */
+/* The share of the thrust the plans and the brake keep back for what the model misses: buoyancy first,
+ * BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_ASSIST, or more where the disturbance seen lately
+ * (d_seen) is a large share of the thrust: a swell that turns against the brake takes that share from it
+ * (measured: a swell of 46 % of the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve).
+ * Buoyancy first its reserve is larger than the swell's share in the envelope, and d_seen there also holds
+ * the model's error before the fit has seen it (a larger reserve only made long moves late). */
 static double brake_reserve(const hugtot_controller *c)
 {
-    return c->assist == HUGTOT_ASSIST_THRUSTER ? BRAKE_RESERVE_ASSIST : BRAKE_RESERVE;
+    if (c->assist != HUGTOT_ASSIST_THRUSTER) {
+        return BRAKE_RESERVE;
+    }
+    return fmin(fmax(BRAKE_RESERVE_ASSIST, BRAKE_RESERVE_SWELL * c->d_seen / fabs(c->f_min)), BRAKE_RESERVE_MAX);
 }
 
 /* The thrust (N) at which the brake starts: (1 - reserve) of the thrust, less the reserve's share of a
@@ -1194,6 +1217,7 @@ static void command(const hugtot_controller *c, const double dt, const double z,
             }
         }
         if (stopping) {
+            ft_brake = brake_command(c, z, ft_brake);
             *out_0 = s * fmin(-s * c->d_hat, 0.0);
             *out_1 = ft_brake;
             *out_2 = mode;
@@ -1254,6 +1278,23 @@ static void brake_thrust(const hugtot_controller *c, const double z, const doubl
     *out_0 = -s * F - fb - c->d_hat;
     *out_1 = 1;
     return;
+}
+
+/* The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus
+ * BRAKE_GAIN times its excess over the due one (brake_due), never pushing toward the target. A constant
+ * stopping force recomputed every step drifts with the remaining distance when the vehicle decelerates
+ * otherwise than the model says (measured: a vehicle 20 % lighter than the brake's mass, braked from 0.075 N
+ * down to 0.03 N over 1,400 s, arrived 1.24 times later than its exact plan); held on the due thrust, the
+ * brake stays on the curve the plan brakes along. */
+static double brake_command(const hugtot_controller *c, const double z, const double ft_stop)
+{
+    double s = 0.0;
+    double T_stop = 0.0;
+    double T = 0.0;
+    s = c->z_target > z ? 1.0 : -1.0;
+    T_stop = -s * ft_stop;
+    T = fmax(T_stop + BRAKE_GAIN * (T_stop - brake_due(c, z)), 0.0);
+    return -s * T;
 }
 
 /* The first instant of the plan from the measured state: (buoyancy command, thrust, whether the plan

@@ -15,14 +15,22 @@ ANCHOR_STEP = 0.5
 ANCHOR_TERMS = 20
 AWAY_SPEED = 0.1
 BRAKE_EXIT = 0.5
+BRAKE_GAIN = 4.0
+BRAKE_MASS_FLOOR = 0.9
 BRAKE_RESERVE = 0.3
-BRAKE_RESERVE_ASSIST = 0.25
+BRAKE_RESERVE_ASSIST = 0.2
+BRAKE_RESERVE_MAX = 0.5
+BRAKE_RESERVE_SWELL = 0.8
 CONSISTENCY_TOL = 1e-09
 COVER_TOL = 1e-10
 DOUBLE_EPS = 2.220446049250313e-16
 EXCURSION = 0.01
 FIT_BOUND_P = 0.4
-FIT_BOUND_Q = 0.8
+FIT_BOUND_Q = 1.0
+FIT_DRAG_HI = 1.35
+FIT_DRAG_LO = 0.65
+FIT_MASS_HI = 1.25
+FIT_MASS_LO = 0.75
 FIT_MEMORY = 60.0
 FIT_RIDGE_P = 0.001
 FIT_RIDGE_Q = 0.001
@@ -262,8 +270,10 @@ def fit(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, 
     n_fit_S22 = _fmax(S22, 0.0)
     n_fit_S1y = S1y
     n_fit_S2y = S2y
-    n_fit_p = _fmin(_fmax(p, -FIT_BOUND_P), FIT_BOUND_P)
-    n_fit_q = _fmin(_fmax(q, -FIT_BOUND_Q), FIT_BOUND_Q)
+    k_a = _fmin(_fmax(1.0 / (1.0 - p), FIT_MASS_LO), FIT_MASS_HI) if p < 1.0 else FIT_MASS_HI
+    n_fit_p = 1.0 - 1.0 / k_a
+    k_b = _fmin(_fmax((1.0 + q) / (1.0 - p), FIT_DRAG_LO), FIT_DRAG_HI) if p < 1.0 else 1.0
+    n_fit_q = k_b * (1.0 - n_fit_p) - 1.0
     return n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_p, n_fit_q
 
 
@@ -273,14 +283,16 @@ def mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta,
 
 
 def brake_mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q):
-    """The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than the nominal.
-    The assisting thruster answers the disturbance estimate, so its steps are left out of the fit (fit), which
-    then rests on fewer, and a swell read as a lighter vehicle would brake late and overshoot (measured: 2.4 cm
-    on a campaign's ascent); a heavier reading brakes a little early, which the brake's recomputation corrects.
-    Buoyancy first, the fit has the whole cruise, and the nominal floor only makes a light vehicle late.
+    """The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than
+    BRAKE_MASS_FLOOR of the nominal. The assisting thruster answers the disturbance estimate, so its steps are
+    left out of the fit (fit), which then rests on fewer, and a swell read as a lighter vehicle would brake late
+    and overshoot (measured: 2.4 cm on a campaign's ascent without a floor); a heavier reading brakes a little
+    early, which the brake (brake_command) eases off again. The whole nominal as the floor made a vehicle 20 %
+    lighter brake far too early (matrix, seed 1: 298 of 400 on time against 301). Buoyancy first, the fit has
+    the whole cruise, and a floor only makes a light vehicle late.
     """
     if c_assist == ASSIST_THRUSTER:
-        return _fmax(mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), c_a)
+        return _fmax(mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), BRAKE_MASS_FLOOR * c_a)
     return mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q)
 
 
@@ -290,8 +302,16 @@ def drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta,
 
 
 def brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q):
-    """The share of the thrust the plans and the brake keep back for what the model misses."""
-    return BRAKE_RESERVE_ASSIST if c_assist == ASSIST_THRUSTER else BRAKE_RESERVE
+    """The share of the thrust the plans and the brake keep back for what the model misses: buoyancy first,
+    BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_ASSIST, or more where the disturbance seen lately
+    (d_seen) is a large share of the thrust: a swell that turns against the brake takes that share from it
+    (measured: a swell of 46 % of the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve).
+    Buoyancy first its reserve is larger than the swell's share in the envelope, and d_seen there also holds
+    the model's error before the fit has seen it (a larger reserve only made long moves late).
+    """
+    if c_assist != ASSIST_THRUSTER:
+        return BRAKE_RESERVE
+    return _fmin(_fmax(BRAKE_RESERVE_ASSIST, BRAKE_RESERVE_SWELL * c_d_seen / abs(c_f_min)), BRAKE_RESERVE_MAX)
 
 
 def brake_due(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z):
@@ -334,6 +354,7 @@ def command(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
             if not braking:
                 return fb_cmd, ft_cmd, MODE_CRUISE
         if stopping:
+            ft_brake = brake_command(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z, ft_brake)
             return s * _fmin(-s * c_d_hat, 0.0), ft_brake, mode
         mode = MODE_HOLD
     e = z - c_z_target
@@ -367,6 +388,20 @@ def brake_thrust(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D
         return -s * abs(c_f_min), True
     F = B.stop_force(brake_mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), ws, dist)
     return -s * F - fb - c_d_hat, True
+
+
+def brake_command(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z, ft_stop):
+    """The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus
+    BRAKE_GAIN times its excess over the due one (brake_due), never pushing toward the target. A constant
+    stopping force recomputed every step drifts with the remaining distance when the vehicle decelerates
+    otherwise than the model says (measured: a vehicle 20 % lighter than the brake's mass, braked from 0.075 N
+    down to 0.03 N over 1,400 s, arrived 1.24 times later than its exact plan); held on the due thrust, the
+    brake stays on the curve the plan brakes along.
+    """
+    s = 1.0 if c_z_target > z else -1.0
+    T_stop = -s * ft_stop
+    T = _fmax(T_stop + BRAKE_GAIN * (T_stop - brake_due(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z)), 0.0)
+    return -s * T
 
 
 def cruise(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, dt, z, w, fb):

@@ -17,14 +17,22 @@ ANCHOR_STEP = 0.5
 ANCHOR_TERMS = 20
 AWAY_SPEED = 0.1
 BRAKE_EXIT = 0.5
+BRAKE_GAIN = 4.0
+BRAKE_MASS_FLOOR = 0.9
 BRAKE_RESERVE = 0.3
-BRAKE_RESERVE_ASSIST = 0.25
+BRAKE_RESERVE_ASSIST = 0.2
+BRAKE_RESERVE_MAX = 0.5
+BRAKE_RESERVE_SWELL = 0.8
 CONSISTENCY_TOL = 1e-09
 COVER_TOL = 1e-10
 DOUBLE_EPS = 2.220446049250313e-16
 EXCURSION = 0.01
 FIT_BOUND_P = 0.4
-FIT_BOUND_Q = 0.8
+FIT_BOUND_Q = 1.0
+FIT_DRAG_HI = 1.35
+FIT_DRAG_LO = 0.65
+FIT_MASS_HI = 1.25
+FIT_MASS_LO = 0.75
 FIT_MEMORY = 60.0
 FIT_RIDGE_P = 0.001
 FIT_RIDGE_Q = 0.001
@@ -1018,6 +1026,8 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     S2y = numpy.zeros(numpy.shape(_m))
     p = numpy.zeros(numpy.shape(_m))
     q = numpy.zeros(numpy.shape(_m))
+    k_a = numpy.zeros(numpy.shape(_m))
+    k_b = numpy.zeros(numpy.shape(_m))
     _r0_a = numpy.zeros(numpy.shape(_m))
     _r0_b = numpy.zeros(numpy.shape(_m))
     _r0_f_max = numpy.zeros(numpy.shape(_m))
@@ -1162,8 +1172,10 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     n_fit_S22 = numpy.where(_live, numpy.fmax(S22, 0.0), n_fit_S22)
     n_fit_S1y = numpy.where(_live, S1y, n_fit_S1y)
     n_fit_S2y = numpy.where(_live, S2y, n_fit_S2y)
-    n_fit_p = numpy.where(_live, numpy.fmin(numpy.fmax(p, -FIT_BOUND_P), FIT_BOUND_P), n_fit_p)
-    n_fit_q = numpy.where(_live, numpy.fmin(numpy.fmax(q, -FIT_BOUND_Q), FIT_BOUND_Q), n_fit_q)
+    k_a = numpy.where(_live, numpy.where(p < 1.0, numpy.fmin(numpy.fmax(1.0 / (1.0 - p), FIT_MASS_LO), FIT_MASS_HI), FIT_MASS_HI), k_a)
+    n_fit_p = numpy.where(_live, 1.0 - 1.0 / k_a, n_fit_p)
+    k_b = numpy.where(_live, numpy.where(p < 1.0, numpy.fmin(numpy.fmax((1.0 + q) / (1.0 - p), FIT_DRAG_LO), FIT_DRAG_HI), 1.0), k_b)
+    n_fit_q = numpy.where(_live, k_b * (1.0 - n_fit_p) - 1.0, n_fit_q)
     _r0_a = numpy.where(_live, n_a, _r0_a)
     _r0_b = numpy.where(_live, n_b, _r0_b)
     _r0_f_max = numpy.where(_live, n_f_max, _r0_f_max)
@@ -1212,18 +1224,20 @@ def mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_
 
 
 def brake_mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q):
-    """The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than the nominal.
-    The assisting thruster answers the disturbance estimate, so its steps are left out of the fit (fit), which
-    then rests on fewer, and a swell read as a lighter vehicle would brake late and overshoot (measured: 2.4 cm
-    on a campaign's ascent); a heavier reading brakes a little early, which the brake's recomputation corrects.
-    Buoyancy first, the fit has the whole cruise, and the nominal floor only makes a light vehicle late.
+    """The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than
+    BRAKE_MASS_FLOOR of the nominal. The assisting thruster answers the disturbance estimate, so its steps are
+    left out of the fit (fit), which then rests on fewer, and a swell read as a lighter vehicle would brake late
+    and overshoot (measured: 2.4 cm on a campaign's ascent without a floor); a heavier reading brakes a little
+    early, which the brake (brake_command) eases off again. The whole nominal as the floor made a vehicle 20 %
+    lighter brake far too early (matrix, seed 1: 298 of 400 on time against 301). Buoyancy first, the fit has
+    the whole cruise, and a floor only makes a light vehicle late.
     """
     _live = _m
     _r0 = numpy.zeros(numpy.shape(_m))
     _c1 = c_assist == ASSIST_THRUSTER
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
-        _r0 = numpy.where(_m2, numpy.fmax(_on_lanes(mass, True, _m2, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), c_a), _r0)
+        _r0 = numpy.where(_m2, numpy.fmax(_on_lanes(mass, True, _m2, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), BRAKE_MASS_FLOOR * c_a), _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
     _r0 = numpy.where(_live, _on_lanes(mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), _r0)
     return _r0
@@ -1237,10 +1251,22 @@ def drag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_
 
 
 def brake_reserve(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q):
-    """The share of the thrust the plans and the brake keep back for what the model misses."""
+    """The share of the thrust the plans and the brake keep back for what the model misses: buoyancy first,
+    BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_ASSIST, or more where the disturbance seen lately
+    (d_seen) is a large share of the thrust: a swell that turns against the brake takes that share from it
+    (measured: a swell of 46 % of the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve).
+    Buoyancy first its reserve is larger than the swell's share in the envelope, and d_seen there also holds
+    the model's error before the fit has seen it (a larger reserve only made long moves late).
+    """
     _live = _m
     _r0 = numpy.zeros(numpy.shape(_m))
-    return numpy.where(c_assist == ASSIST_THRUSTER, BRAKE_RESERVE_ASSIST, BRAKE_RESERVE)
+    _c1 = c_assist != ASSIST_THRUSTER
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        _r0 = numpy.where(_m2, BRAKE_RESERVE, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m2))
+    _r0 = numpy.where(_live, numpy.fmin(numpy.fmax(BRAKE_RESERVE_ASSIST, BRAKE_RESERVE_SWELL * c_d_seen / numpy.abs(c_f_min)), BRAKE_RESERVE_MAX), _r0)
+    return _r0
 
 
 def brake_due(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z):
@@ -1344,6 +1370,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         _c30 = stopping
         _m31 = numpy.logical_and(_m20, _c30)
         if _m31.any():
+            ft_brake = numpy.where(_m31, _on_lanes(brake_command, True, _m31, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z, ft_brake), ft_brake)
             _r0 = numpy.where(_m31, s * numpy.fmin(-s * c_d_hat, 0.0), _r0)
             _r1 = numpy.where(_m31, ft_brake, _r1)
             _r2 = numpy.where(_m31, mode, _r2)
@@ -1412,6 +1439,25 @@ def brake_thrust(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
     _r0 = numpy.where(_live, -s * F - fb - c_d_hat, _r0)
     _r1 = numpy.where(_live, True, _r1)
     return _r0, _r1
+
+
+def brake_command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z, ft_stop):
+    """The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus
+    BRAKE_GAIN times its excess over the due one (brake_due), never pushing toward the target. A constant
+    stopping force recomputed every step drifts with the remaining distance when the vehicle decelerates
+    otherwise than the model says (measured: a vehicle 20 % lighter than the brake's mass, braked from 0.075 N
+    down to 0.03 N over 1,400 s, arrived 1.24 times later than its exact plan); held on the due thrust, the
+    brake stays on the curve the plan brakes along.
+    """
+    _live = _m
+    s = numpy.zeros(numpy.shape(_m))
+    T_stop = numpy.zeros(numpy.shape(_m))
+    T = numpy.zeros(numpy.shape(_m))
+    _r0 = numpy.zeros(numpy.shape(_m))
+    s = numpy.where(c_z_target > z, 1.0, -1.0)
+    T_stop = -s * ft_stop
+    T = numpy.fmax(T_stop + BRAKE_GAIN * (T_stop - brake_due(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z)), 0.0)
+    return -s * T
 
 
 def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, dt, z, w, fb):
