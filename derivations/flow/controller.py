@@ -1,16 +1,16 @@
 """The online depth controller: buoyancy first, replanned from the measured state at every step.
 
 Every step it plans the exact time-optimal policy from where the vehicle is (its depth, velocity and the
-engine's present force) with the fitted model and the limits it has seen the engine reach, less a
-margin for the disturbance it has seen, and commands the first instant of that plan: the ramp up, the
-hold or the ramp down. A model error or a current makes the vehicle drift off each plan a little, and the
-next plan starts from where it drifted to. Near the end it brakes with the thruster along the constant force
-that stops at the target (recomputed every step: block stop_force), held on the thrust at which the brake
-was due and keeping a reserve of the thrust for what the model misses, then holds the target with the thruster (block hold_thrust) while the engine takes
-over the disturbance. The model's errors of mass and drag are fitted from the motion (blocks fit_update,
-fit_solve) and the plans, the brake and the hold use the fitted model; what it misses (current, swell) is
-estimated as a lumped disturbance (block observer_step); the engine's real rates and largest force are
-learnt from how it follows its commands. The commands never leave the nominal limits.
+engine's present force) with the fitted model and the limits it has seen the engine reach, less a margin for
+the disturbance it has seen, and commands the first instant of that plan: the ramp up, the hold or the ramp
+down. A model error or a current makes the vehicle drift off each plan a little, and the next plan starts from
+where it drifted to. Near the end it brakes with the thruster along the constant force that stops at the
+target (recomputed every step: block stop_force), held on the thrust at which the brake was due and keeping a
+reserve of the thrust for what the model misses, then holds the target with the thruster (block hold_thrust)
+while the engine takes over the disturbance. The model's errors of mass and drag are fitted from the motion
+(blocks fit_update, fit_solve) and the plans, the brake and the hold use the fitted model; what it misses
+(current, swell) is estimated as a lumped disturbance (block observer_step); the engine's real rates and
+largest force are learnt from how it follows its commands. The commands never leave the nominal limits.
 docs/controller.md gives the reasoning.
 """
 
@@ -38,9 +38,12 @@ BRAKE_RESERVE_MAX = 0.5
 #: the brake gives way to a new plan when its thrust falls below BRAKE_EXIT of where it started (hysteresis)
 BRAKE_EXIT = 0.5
 #: the brake commands the stopping thrust plus BRAKE_GAIN times its excess over the thrust at which the brake
-#: is due: a vehicle that stops sooner than the target (braked early, lighter or draggier than believed) eases
-#: off until it needs the due thrust again, one that stops later brakes harder, and the stopping thrust returns
-#: to the due one as (remaining distance)^BRAKE_GAIN instead of drifting with the remaining distance
+#: is due: a vehicle that would stop short of the target (braked early, lighter or draggier than believed) eases
+#: off until it needs the due thrust again, one that would run on brakes harder (with the model right, the
+#: stopping thrust returns to the due one as (remaining distance)^BRAKE_GAIN instead of drifting with the
+#: remaining distance). Not harder while the engine still pushes toward the target: the stopping thrust counts
+#: that push as constant, and braking harder on it stopped a vehicle whose engine ramps down for 63 s 27 m short,
+#: in a limit cycle with the next plan
 BRAKE_GAIN = 4.0
 #: a brake that has slowed far more than the target needs gives way to a new plan only this far (m) from the
 #: target or farther: five settle bands; nearer, it ends stopped at the target and the hold takes over
@@ -55,9 +58,8 @@ EXCURSION = 0.01
 #: the thruster even while the engine pushes back: ten times the drift a current of 10 % of f_max gives a
 #: paper-like vehicle before its engine has grown past it
 AWAY_SPEED = 0.1
-#: with the thruster assisting, the brake stops at least this share of the nominal mass (brake_mass): the
-#: envelope's lightest plant is 0.8
-BRAKE_MASS_FLOOR = 0.9
+#: with the thruster assisting, the brake stops at least this share of the nominal mass (brake_mass)
+BRAKE_MASS_FLOOR = 1.0
 #: the engine is neutral (with the disturbance estimate) within this fraction of f_max
 NEUTRAL = 0.01
 #: an engine that lags its command by more than this fraction of f_max has met a limit
@@ -82,9 +84,10 @@ FIT_MASS_LO = 0.75
 FIT_MASS_HI = 1.25
 FIT_DRAG_LO = 0.65
 FIT_DRAG_HI = 1.35
-#: a controller whose fitted errors lie beyond these is refused (the bounds above give |p| <= 0.34, |q| <= 0.8)
+#: a controller whose fitted errors lie beyond these is refused (the bounds above give -1/3 <= p <= 0.2 and
+#: -0.48 <= q <= 0.8; q = -1 would be no drag at all)
 FIT_BOUND_P = 0.4
-FIT_BOUND_Q = 1.0
+FIT_BOUND_Q = 0.9
 #: steps saturate here (only 0, 1 and "more" matter)
 STEP_COUNT_MAX = 1000000
 
@@ -244,6 +247,7 @@ def fit(c: Controller, dt: float, w: float, fb: float) -> Controller:
     n.fit_S2y = S2y
     # the bounds are the controller's design envelope, not the data's: a mass or a drag read beyond them is a
     # swell read as a model error (a swell of period 200 s moves the speed, and so the drag regressor, with it)
+    # (p >= 1 is a mass beyond any bound: the heaviest allowed, and the drag the nominal's)
     k_a = min(max(1.0 / (1.0 - p), FIT_MASS_LO), FIT_MASS_HI) if p < 1.0 else FIT_MASS_HI
     n.fit_p = 1.0 - 1.0 / k_a
     k_b = min(max((1.0 + q) / (1.0 - p), FIT_DRAG_LO), FIT_DRAG_HI) if p < 1.0 else 1.0
@@ -260,10 +264,10 @@ def brake_mass(c: Controller) -> float:
     """The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than
     BRAKE_MASS_FLOOR of the nominal. The assisting thruster answers the disturbance estimate, so its steps are
     left out of the fit (fit), which then rests on fewer, and a swell read as a lighter vehicle would brake late
-    and overshoot (measured: 2.4 cm on a campaign's ascent without a floor); a heavier reading brakes a little
-    early, which the brake (brake_command) eases off again. The whole nominal as the floor made a vehicle 20 %
-    lighter brake far too early (matrix, seed 1: 298 of 400 on time against 301). Buoyancy first, the fit has
-    the whole cruise, and a floor only makes a light vehicle late."""
+    and overshoot (measured: 2.4 cm on a campaign's ascent without a floor; 2.6 cm on the paper vehicle's 5 m
+    ascent under a 10 s swell with 0.9 of the nominal); a heavier reading brakes early, which the brake
+    (brake_command) eases off again. Buoyancy first, the fit has the whole cruise, and a floor only makes a
+    light vehicle late."""
     if c.assist == Assist.THRUSTER:
         return max(mass(c), BRAKE_MASS_FLOOR * c.a)
     return mass(c)
@@ -279,8 +283,8 @@ def brake_reserve(c: Controller) -> float:
     BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_ASSIST, or more where the disturbance seen lately
     (d_seen) is a large share of the thrust: a swell that turns against the brake takes that share from it
     (measured: a swell of 46 % of the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve).
-    Buoyancy first its reserve is larger than the swell's share in the envelope, and d_seen there also holds
-    the model's error before the fit has seen it (a larger reserve only made long moves late)."""
+    Buoyancy first, where d_seen also holds the model's error before the fit has seen it, the same rule only
+    made long moves late (matrix, seed 1: 353 of 400 against 356)."""
     if c.assist != Assist.THRUSTER:
         return BRAKE_RESERVE
     return min(max(BRAKE_RESERVE_ASSIST, BRAKE_RESERVE_SWELL * c.d_seen / abs(c.f_min)), BRAKE_RESERVE_MAX)
@@ -294,7 +298,7 @@ def brake_due(c: Controller, z: float) -> float:
     passed the target by 11 cm with the reserve kept on the thrust alone)."""
     s = 1.0 if c.z_target > z else -1.0
     r = brake_reserve(c)
-    return (1.0 - r) * abs(c.f_min) - r * max(-s * c.d_hat, 0.0)
+    return max((1.0 - r) * abs(c.f_min) - r * max(-s * c.d_hat, 0.0), 0.0)
 
 
 def hold_zone(c: Controller) -> float:
@@ -319,16 +323,17 @@ def command(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[fl
     if mode == Mode.BRAKE:
         ft_brake, stopping = brake_thrust(c, z, w, fb)
         s = 1.0 if c.z_target > z else -1.0
-        if (stopping and abs(ft_brake) < BRAKE_EXIT * brake_due(c, z)
+        if (stopping and -s * ft_brake < BRAKE_EXIT * brake_due(c, z)
                 and s * (fb + c.d_hat) <= NEUTRAL * c.f_max and abs(z - c.z_target) > REPLAN_MIN):
             # the engine is neutral and the vehicle has slowed far more than the target needs (drag, an early
-            # brake) while still off: plan again (not before the engine is neutral: raising it again would
+            # brake, a current against the move that brakes more than the stop needs: a stopping thrust toward
+            # the target, which is less than any thrust the brake is due at) while still off: plan again (not before the engine is neutral: raising it again would
             # chatter; not at the target: the brake ends there, stopped, and the hold takes over)
             fb_cmd, ft_cmd, braking = cruise(c, dt, z, w, fb)
             if not braking:
                 return fb_cmd, ft_cmd, Mode.CRUISE
         if stopping:
-            ft_brake = brake_command(c, z, ft_brake)
+            ft_brake = brake_command(c, z, fb, ft_brake)
             # the engine hands the disturbance over from the thruster (-d_hat) only where that helps the brake:
             # a disturbance against the move is braking already, and an engine driven to cancel it would push
             # toward the target with the force the thruster then has to brake (measured: 3.6 cm past the target
@@ -369,16 +374,26 @@ def brake_thrust(c: Controller, z: float, w: float, fb: float) -> tuple[float, b
     return -s * F - fb - c.d_hat, True
 
 
-def brake_command(c: Controller, z: float, ft_stop: float) -> float:
-    """The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus
-    BRAKE_GAIN times its excess over the due one (brake_due), never pushing toward the target. A constant
-    stopping force recomputed every step drifts with the remaining distance when the vehicle decelerates
-    otherwise than the model says (measured: a vehicle 20 % lighter than the brake's mass, braked from 0.075 N
-    down to 0.03 N over 1,400 s, arrived 1.24 times later than its exact plan); held on the due thrust, the
-    brake stays on the curve the plan brakes along."""
+def brake_command(c: Controller, z: float, fb: float, ft_stop: float) -> float:
+    """The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus BRAKE_GAIN
+    times its excess over the due one (brake_due; only its shortfall while the engine, at fb N, still pushes
+    toward the target), never pushing toward the target while the stop asks for a brake. A constant stopping
+    force recomputed every step drifts with the remaining distance when the vehicle decelerates otherwise than
+    the model says (measured: a vehicle 20 % lighter than the brake's mass, braked from 0.072 N down to 0.03 N
+    over 1,400 s, arrived 1.24 times later than its exact plan); held on the due thrust, the brake comes back to
+    the curve the plan brakes along. Where a disturbance against the move brakes more than the stop needs (a
+    stopping thrust toward the target), the thruster gives just that: left off, a current of 40 % of the thrust
+    stopped a vehicle 60 cm short, to creep the rest in the hold."""
     s = 1.0 if c.z_target > z else -1.0
     T_stop = -s * ft_stop
-    T = max(T_stop + BRAKE_GAIN * (T_stop - brake_due(c, z)), 0.0)
+    if T_stop <= 0.0:
+        return ft_stop
+    excess = T_stop - brake_due(c, z)
+    if s * fb > NEUTRAL * c.f_max:
+        # the engine still pushes toward the target as it ramps down, and the stopping thrust counts that push
+        # as if it stayed: more than the stop needs, so it is not raised further
+        excess = min(excess, 0.0)
+    T = max(T_stop + BRAKE_GAIN * excess, 0.0)
     return -s * T
 
 

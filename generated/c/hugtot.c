@@ -14,7 +14,7 @@
 #define AWAY_SPEED 0.1
 #define BRAKE_EXIT 0.5
 #define BRAKE_GAIN 4.0
-#define BRAKE_MASS_FLOOR 0.9
+#define BRAKE_MASS_FLOOR 1.0
 #define BRAKE_RESERVE 0.3
 #define BRAKE_RESERVE_ASSIST 0.2
 #define BRAKE_RESERVE_MAX 0.5
@@ -24,7 +24,7 @@
 #define DOUBLE_EPS 2.220446049250313e-16
 #define EXCURSION 0.01
 #define FIT_BOUND_P 0.4
-#define FIT_BOUND_Q 1.0
+#define FIT_BOUND_Q 0.9
 #define FIT_DRAG_HI 1.35
 #define FIT_DRAG_LO 0.65
 #define FIT_MASS_HI 1.25
@@ -827,7 +827,7 @@ static double hold_zone(const hugtot_controller *c);
 static void command(const hugtot_controller *c, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2);
 static double hold_rate(const hugtot_controller *c, const double z, const double w);
 static void brake_thrust(const hugtot_controller *c, const double z, const double w, const double fb, double *out_0, int *out_1);
-static double brake_command(const hugtot_controller *c, const double z, const double ft_stop);
+static double brake_command(const hugtot_controller *c, const double z, const double fb, const double ft_stop);
 static void cruise(const hugtot_controller *c, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2);
 static double force_scale(const hugtot_vehicle *v);
 static hugtot_vehicle scaled(const hugtot_vehicle *v, const double k);
@@ -1117,10 +1117,10 @@ static double mass(const hugtot_controller *c)
 /* The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than
  * BRAKE_MASS_FLOOR of the nominal. The assisting thruster answers the disturbance estimate, so its steps are
  * left out of the fit (fit), which then rests on fewer, and a swell read as a lighter vehicle would brake late
- * and overshoot (measured: 2.4 cm on a campaign's ascent without a floor); a heavier reading brakes a little
- * early, which the brake (brake_command) eases off again. The whole nominal as the floor made a vehicle 20 %
- * lighter brake far too early (matrix, seed 1: 298 of 400 on time against 301). Buoyancy first, the fit has
- * the whole cruise, and a floor only makes a light vehicle late. */
+ * and overshoot (measured: 2.4 cm on a campaign's ascent without a floor; 2.6 cm on the paper vehicle's 5 m
+ * ascent under a 10 s swell with 0.9 of the nominal); a heavier reading brakes early, which the brake
+ * (brake_command) eases off again. Buoyancy first, the fit has the whole cruise, and a floor only makes a
+ * light vehicle late. */
 static double brake_mass(const hugtot_controller *c)
 {
     if (c->assist == HUGTOT_ASSIST_THRUSTER) {
@@ -1139,8 +1139,8 @@ static double drag(const hugtot_controller *c)
  * BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_ASSIST, or more where the disturbance seen lately
  * (d_seen) is a large share of the thrust: a swell that turns against the brake takes that share from it
  * (measured: a swell of 46 % of the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve).
- * Buoyancy first its reserve is larger than the swell's share in the envelope, and d_seen there also holds
- * the model's error before the fit has seen it (a larger reserve only made long moves late). */
+ * Buoyancy first, where d_seen also holds the model's error before the fit has seen it, the same rule only
+ * made long moves late (matrix, seed 1: 353 of 400 against 356). */
 static double brake_reserve(const hugtot_controller *c)
 {
     if (c->assist != HUGTOT_ASSIST_THRUSTER) {
@@ -1160,7 +1160,7 @@ static double brake_due(const hugtot_controller *c, const double z)
     double r = 0.0;
     s = c->z_target > z ? 1.0 : -1.0;
     r = brake_reserve(c);
-    return (1.0 - r) * fabs(c->f_min) - r * fmax(-s * c->d_hat, 0.0);
+    return fmax((1.0 - r) * fabs(c->f_min) - r * fmax(-s * c->d_hat, 0.0), 0.0);
 }
 
 /*  */
@@ -1207,7 +1207,7 @@ static void command(const hugtot_controller *c, const double dt, const double z,
     if (mode == HUGTOT_MODE_BRAKE) {
         brake_thrust(c, z, w, fb, &ft_brake, &stopping);
         s = c->z_target > z ? 1.0 : -1.0;
-        if (stopping && fabs(ft_brake) < BRAKE_EXIT * brake_due(c, z) && s * (fb + c->d_hat) <= NEUTRAL * c->f_max && fabs(z - c->z_target) > REPLAN_MIN) {
+        if (stopping && -s * ft_brake < BRAKE_EXIT * brake_due(c, z) && s * (fb + c->d_hat) <= NEUTRAL * c->f_max && fabs(z - c->z_target) > REPLAN_MIN) {
             cruise(c, dt, z, w, fb, &fb_cmd, &ft_cmd, &braking);
             if (!braking) {
                 *out_0 = fb_cmd;
@@ -1217,7 +1217,7 @@ static void command(const hugtot_controller *c, const double dt, const double z,
             }
         }
         if (stopping) {
-            ft_brake = brake_command(c, z, ft_brake);
+            ft_brake = brake_command(c, z, fb, ft_brake);
             *out_0 = s * fmin(-s * c->d_hat, 0.0);
             *out_1 = ft_brake;
             *out_2 = mode;
@@ -1280,20 +1280,31 @@ static void brake_thrust(const hugtot_controller *c, const double z, const doubl
     return;
 }
 
-/* The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus
- * BRAKE_GAIN times its excess over the due one (brake_due), never pushing toward the target. A constant
- * stopping force recomputed every step drifts with the remaining distance when the vehicle decelerates
- * otherwise than the model says (measured: a vehicle 20 % lighter than the brake's mass, braked from 0.075 N
- * down to 0.03 N over 1,400 s, arrived 1.24 times later than its exact plan); held on the due thrust, the
- * brake stays on the curve the plan brakes along. */
-static double brake_command(const hugtot_controller *c, const double z, const double ft_stop)
+/* The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus BRAKE_GAIN
+ * times its excess over the due one (brake_due; only its shortfall while the engine, at fb N, still pushes
+ * toward the target), never pushing toward the target while the stop asks for a brake. A constant stopping
+ * force recomputed every step drifts with the remaining distance when the vehicle decelerates otherwise than
+ * the model says (measured: a vehicle 20 % lighter than the brake's mass, braked from 0.072 N down to 0.03 N
+ * over 1,400 s, arrived 1.24 times later than its exact plan); held on the due thrust, the brake comes back to
+ * the curve the plan brakes along. Where a disturbance against the move brakes more than the stop needs (a
+ * stopping thrust toward the target), the thruster gives just that: left off, a current of 40 % of the thrust
+ * stopped a vehicle 60 cm short, to creep the rest in the hold. */
+static double brake_command(const hugtot_controller *c, const double z, const double fb, const double ft_stop)
 {
     double s = 0.0;
     double T_stop = 0.0;
+    double excess = 0.0;
     double T = 0.0;
     s = c->z_target > z ? 1.0 : -1.0;
     T_stop = -s * ft_stop;
-    T = fmax(T_stop + BRAKE_GAIN * (T_stop - brake_due(c, z)), 0.0);
+    if (T_stop <= 0.0) {
+        return ft_stop;
+    }
+    excess = T_stop - brake_due(c, z);
+    if (s * fb > NEUTRAL * c->f_max) {
+        excess = fmin(excess, 0.0);
+    }
+    T = fmax(T_stop + BRAKE_GAIN * excess, 0.0);
     return -s * T;
 }
 

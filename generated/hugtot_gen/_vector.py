@@ -18,7 +18,7 @@ ANCHOR_TERMS = 20
 AWAY_SPEED = 0.1
 BRAKE_EXIT = 0.5
 BRAKE_GAIN = 4.0
-BRAKE_MASS_FLOOR = 0.9
+BRAKE_MASS_FLOOR = 1.0
 BRAKE_RESERVE = 0.3
 BRAKE_RESERVE_ASSIST = 0.2
 BRAKE_RESERVE_MAX = 0.5
@@ -28,7 +28,7 @@ COVER_TOL = 1e-10
 DOUBLE_EPS = 2.220446049250313e-16
 EXCURSION = 0.01
 FIT_BOUND_P = 0.4
-FIT_BOUND_Q = 1.0
+FIT_BOUND_Q = 0.9
 FIT_DRAG_HI = 1.35
 FIT_DRAG_LO = 0.65
 FIT_MASS_HI = 1.25
@@ -1227,10 +1227,10 @@ def brake_mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c
     """The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than
     BRAKE_MASS_FLOOR of the nominal. The assisting thruster answers the disturbance estimate, so its steps are
     left out of the fit (fit), which then rests on fewer, and a swell read as a lighter vehicle would brake late
-    and overshoot (measured: 2.4 cm on a campaign's ascent without a floor); a heavier reading brakes a little
-    early, which the brake (brake_command) eases off again. The whole nominal as the floor made a vehicle 20 %
-    lighter brake far too early (matrix, seed 1: 298 of 400 on time against 301). Buoyancy first, the fit has
-    the whole cruise, and a floor only makes a light vehicle late.
+    and overshoot (measured: 2.4 cm on a campaign's ascent without a floor; 2.6 cm on the paper vehicle's 5 m
+    ascent under a 10 s swell with 0.9 of the nominal); a heavier reading brakes early, which the brake
+    (brake_command) eases off again. Buoyancy first, the fit has the whole cruise, and a floor only makes a
+    light vehicle late.
     """
     _live = _m
     _r0 = numpy.zeros(numpy.shape(_m))
@@ -1255,8 +1255,8 @@ def brake_reserve(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi
     BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_ASSIST, or more where the disturbance seen lately
     (d_seen) is a large share of the thrust: a swell that turns against the brake takes that share from it
     (measured: a swell of 46 % of the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve).
-    Buoyancy first its reserve is larger than the swell's share in the envelope, and d_seen there also holds
-    the model's error before the fit has seen it (a larger reserve only made long moves late).
+    Buoyancy first, where d_seen also holds the model's error before the fit has seen it, the same rule only
+    made long moves late (matrix, seed 1: 353 of 400 against 356).
     """
     _live = _m
     _r0 = numpy.zeros(numpy.shape(_m))
@@ -1282,7 +1282,7 @@ def brake_due(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_
     _r0 = numpy.zeros(numpy.shape(_m))
     s = numpy.where(c_z_target > z, 1.0, -1.0)
     r = brake_reserve(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q)
-    return (1.0 - r) * numpy.abs(c_f_min) - r * numpy.fmax(-s * c_d_hat, 0.0)
+    return numpy.fmax((1.0 - r) * numpy.abs(c_f_min) - r * numpy.fmax(-s * c_d_hat, 0.0), 0.0)
 
 
 def hold_zone(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q):
@@ -1351,7 +1351,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         ft_brake = numpy.where(_m20, _t21, ft_brake)
         stopping = numpy.where(_m20, _t22, stopping)
         s = numpy.where(_m20, numpy.where(c_z_target > z, 1.0, -1.0), s)
-        _c23 = numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, numpy.abs(ft_brake) < BRAKE_EXIT * _on_lanes(brake_due, True, _m20, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
+        _c23 = numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, -s * ft_brake < BRAKE_EXIT * _on_lanes(brake_due, True, _m20, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
         _m24 = numpy.logical_and(_m20, _c23)
         if _m24.any():
             _t25, _t26, _t27 = _on_lanes(cruise, True, _m24, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, dt, z, w, fb)
@@ -1370,7 +1370,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         _c30 = stopping
         _m31 = numpy.logical_and(_m20, _c30)
         if _m31.any():
-            ft_brake = numpy.where(_m31, _on_lanes(brake_command, True, _m31, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z, ft_brake), ft_brake)
+            ft_brake = numpy.where(_m31, _on_lanes(brake_command, True, _m31, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z, fb, ft_brake), ft_brake)
             _r0 = numpy.where(_m31, s * numpy.fmin(-s * c_d_hat, 0.0), _r0)
             _r1 = numpy.where(_m31, ft_brake, _r1)
             _r2 = numpy.where(_m31, mode, _r2)
@@ -1441,23 +1441,38 @@ def brake_thrust(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
     return _r0, _r1
 
 
-def brake_command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z, ft_stop):
-    """The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus
-    BRAKE_GAIN times its excess over the due one (brake_due), never pushing toward the target. A constant
-    stopping force recomputed every step drifts with the remaining distance when the vehicle decelerates
-    otherwise than the model says (measured: a vehicle 20 % lighter than the brake's mass, braked from 0.075 N
-    down to 0.03 N over 1,400 s, arrived 1.24 times later than its exact plan); held on the due thrust, the
-    brake stays on the curve the plan brakes along.
+def brake_command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z, fb, ft_stop):
+    """The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus BRAKE_GAIN
+    times its excess over the due one (brake_due; only its shortfall while the engine, at fb N, still pushes
+    toward the target), never pushing toward the target while the stop asks for a brake. A constant stopping
+    force recomputed every step drifts with the remaining distance when the vehicle decelerates otherwise than
+    the model says (measured: a vehicle 20 % lighter than the brake's mass, braked from 0.072 N down to 0.03 N
+    over 1,400 s, arrived 1.24 times later than its exact plan); held on the due thrust, the brake comes back to
+    the curve the plan brakes along. Where a disturbance against the move brakes more than the stop needs (a
+    stopping thrust toward the target), the thruster gives just that: left off, a current of 40 % of the thrust
+    stopped a vehicle 60 cm short, to creep the rest in the hold.
     """
     _live = _m
     s = numpy.zeros(numpy.shape(_m))
     T_stop = numpy.zeros(numpy.shape(_m))
+    excess = numpy.zeros(numpy.shape(_m))
     T = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
     s = numpy.where(c_z_target > z, 1.0, -1.0)
     T_stop = -s * ft_stop
-    T = numpy.fmax(T_stop + BRAKE_GAIN * (T_stop - brake_due(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z)), 0.0)
-    return -s * T
+    _c1 = T_stop <= 0.0
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        _r0 = numpy.where(_m2, ft_stop, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m2))
+    excess = numpy.where(_live, T_stop - _on_lanes(brake_due, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, z), excess)
+    _c3 = s * fb > NEUTRAL * c_f_max
+    _m4 = numpy.logical_and(_live, _c3)
+    if _m4.any():
+        excess = numpy.where(_m4, numpy.fmin(excess, 0.0), excess)
+    T = numpy.where(_live, numpy.fmax(T_stop + BRAKE_GAIN * excess, 0.0), T)
+    _r0 = numpy.where(_live, -s * T, _r0)
+    return _r0
 
 
 def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q, dt, z, w, fb):
