@@ -334,21 +334,17 @@ def test_a_weak_thruster_brakes_to_the_target_without_overshoot(loop_exe, sc):
 
 
 #: scenarios of random vehicles (scenarios.matrix seeds 2 and 3) on which the brake and the fit once failed to
-#: arrive: a swell of period 200 s read as a 50 % drag error (1.5 m past the target), a swell of 38-46 % of a
-#: weak thruster turning against the brake (2-8 cm past), an engine ramping down more slowly than its thrust
-#: can hold, braked against in a limit cycle that never settled
+#: arrive: a swell of period 200 s read as a 50 % drag error (1.5 m past the target), a swell of a third to a
+#: half of the thrust turning against the brake (2-8 cm past), an engine ramping down more slowly than its
+#: thrust can hold, braked against in a limit cycle that never settled
 ARRIVAL_CASES = {
     2: ("vehicle 1 weak engine sin200 300 m", "vehicle 1 weak engine sin200 -40 m", "vehicle 1 slow sin200 -40 m",
         "vehicle 1 fast sin200 -1000 m", "vehicle 1 strong engine sin10 -1 m", "vehicle 1 slow step- -1000 m",
         "vehicle 1 slow sin200 1000 m"),
     3: ("vehicle 2 light, draggy sin2 -1 m", "vehicle 2 light, draggy step- -1 m", "vehicle 2 fast sin2 -5 m",
-        "vehicle 2 strong engine sum- -1 m", "vehicle 2 light, draggy none -1 m", "vehicle 2 slow current- -1 m"),
+        "vehicle 2 strong engine sum- -1 m", "vehicle 2 light, draggy none -1 m", "vehicle 2 slow current- -1 m",
+        "vehicle 3 slow sin10 1 m"),
 }
-
-
-#: what still passes the target by more than 2 cm (docs/controller.md, "Where it stands"): a 1 m dive of a plant
-#: 20 % heavier than believed under a 10 s swell of 31 % of the thrust, the thruster assisting
-KNOWN_OVERSHOOTS = {("thruster", "vehicle 3 slow sin10 1 m")}
 
 
 @pytest.mark.parametrize("seed", sorted(ARRIVAL_CASES))
@@ -359,8 +355,7 @@ def test_random_vehicles_arrive_and_stay(loop_exe, seed, assist):
     cases = scenarios.matrix(3, seed, assist=assist, per_vehicle=100)
     named = [sc for sc in cases if sc.name in ARRIVAL_CASES[seed]]
     assert len(named) == len(ARRIVAL_CASES[seed])
-    rest = [sc for sc in cases if sc not in named and (assist, sc.name) not in KNOWN_OVERSHOOTS]
-    cases = named + random.Random(seed).sample(rest, 30)
+    cases = named + random.Random(seed).sample([sc for sc in cases if sc not in named], 30)
     bad = [scenarios.verdict(sc, o)[1] for sc, o in zip(cases, scenarios.run(loop_exe, cases)) if not _arrived(o)]
     assert not bad, "\n".join(bad)
 

@@ -33,7 +33,7 @@ BRAKE_RESERVE = 0.3
 #: with the thruster assisting, whose bar is the exact plan braking with all the thrust, less
 BRAKE_RESERVE_ASSIST = 0.2
 #: ... or this share of the largest disturbance seen lately, relative to the thrust, up to BRAKE_RESERVE_MAX
-BRAKE_RESERVE_SWELL = 0.8
+BRAKE_RESERVE_SWELL = 0.9
 BRAKE_RESERVE_MAX = 0.5
 #: the brake gives way to a new plan when its thrust falls below BRAKE_EXIT of where it started (hysteresis)
 BRAKE_EXIT = 0.5
@@ -282,7 +282,8 @@ def brake_reserve(c: Controller) -> float:
     """The share of the thrust the plans and the brake keep back for what the model misses: buoyancy first,
     BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_ASSIST, or more where the disturbance seen lately
     (d_seen) is a large share of the thrust: a swell that turns against the brake takes that share from it
-    (measured: a swell of 46 % of the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve).
+    (measured: a swell of 46 % of the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve;
+    one of 31 % on a plant 20 % heavier than believed, by 2.4 cm with 0.8 of the swell's share).
     Buoyancy first, where d_seen also holds the model's error before the fit has seen it, the same rule only
     made long moves late (matrix, seed 1: 353 of 400 against 356)."""
     if c.assist != Assist.THRUSTER:

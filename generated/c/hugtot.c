@@ -18,7 +18,7 @@
 #define BRAKE_RESERVE 0.3
 #define BRAKE_RESERVE_ASSIST 0.2
 #define BRAKE_RESERVE_MAX 0.5
-#define BRAKE_RESERVE_SWELL 0.8
+#define BRAKE_RESERVE_SWELL 0.9
 #define CONSISTENCY_TOL 1e-09
 #define COVER_TOL 1e-10
 #define DOUBLE_EPS 2.220446049250313e-16
@@ -1138,7 +1138,8 @@ static double drag(const hugtot_controller *c)
 /* The share of the thrust the plans and the brake keep back for what the model misses: buoyancy first,
  * BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_ASSIST, or more where the disturbance seen lately
  * (d_seen) is a large share of the thrust: a swell that turns against the brake takes that share from it
- * (measured: a swell of 46 % of the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve).
+ * (measured: a swell of 46 % of the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve;
+ * one of 31 % on a plant 20 % heavier than believed, by 2.4 cm with 0.8 of the swell's share).
  * Buoyancy first, where d_seen also holds the model's error before the fit has seen it, the same rule only
  * made long moves late (matrix, seed 1: 353 of 400 against 356). */
 static double brake_reserve(const hugtot_controller *c)
