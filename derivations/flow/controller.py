@@ -58,8 +58,6 @@ EXCURSION = 0.01
 #: the thruster even while the engine pushes back: ten times the drift a current of 10 % of f_max gives a
 #: paper-like vehicle before its engine has grown past it
 AWAY_SPEED = 0.1
-#: with the thruster assisting, the brake stops at least this share of the nominal mass (brake_mass)
-BRAKE_MASS_FLOOR = 1.0
 #: the engine is neutral (with the disturbance estimate) within this fraction of f_max
 NEUTRAL = 0.01
 #: an engine that lags its command by more than this fraction of f_max has met a limit
@@ -261,15 +259,14 @@ def mass(c: Controller) -> float:
 
 
 def brake_mass(c: Controller) -> float:
-    """The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than
-    BRAKE_MASS_FLOOR of the nominal. The assisting thruster answers the disturbance estimate, so its steps are
-    left out of the fit (fit), which then rests on fewer, and a swell read as a lighter vehicle would brake late
-    and overshoot (measured: 2.4 cm on a campaign's ascent without a floor; 2.6 cm on the paper vehicle's 5 m
+    """The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than the
+    nominal. The assisting thruster answers the disturbance estimate, so its steps are left out of the fit
+    (fit), which then rests on fewer, and a swell read as a lighter vehicle would brake late and overshoot (measured: 2.4 cm on a campaign's ascent without a floor; 2.6 cm on the paper vehicle's 5 m
     ascent under a 10 s swell with 0.9 of the nominal); a heavier reading brakes early, which the brake
     (brake_command) eases off again. Buoyancy first, the fit has the whole cruise, and a floor only makes a
     light vehicle late."""
     if c.assist == Assist.THRUSTER:
-        return max(mass(c), BRAKE_MASS_FLOOR * c.a)
+        return max(mass(c), c.a)
     return mass(c)
 
 
@@ -328,8 +325,9 @@ def command(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[fl
                 and s * (fb + c.d_hat) <= NEUTRAL * c.f_max and abs(z - c.z_target) > REPLAN_MIN):
             # the engine is neutral and the vehicle has slowed far more than the target needs (drag, an early
             # brake, a current against the move that brakes more than the stop needs: a stopping thrust toward
-            # the target, which is less than any thrust the brake is due at) while still off: plan again (not before the engine is neutral: raising it again would
-            # chatter; not at the target: the brake ends there, stopped, and the hold takes over)
+            # the target, which is less than any thrust the brake is due at) while still off: plan again (not
+            # before the engine is neutral: raising it again would chatter; not at the target: the brake ends
+            # there, stopped, and the hold takes over)
             fb_cmd, ft_cmd, braking = cruise(c, dt, z, w, fb)
             if not braking:
                 return fb_cmd, ft_cmd, Mode.CRUISE

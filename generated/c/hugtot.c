@@ -14,7 +14,6 @@
 #define AWAY_SPEED 0.1
 #define BRAKE_EXIT 0.5
 #define BRAKE_GAIN 4.0
-#define BRAKE_MASS_FLOOR 1.0
 #define BRAKE_RESERVE 0.3
 #define BRAKE_RESERVE_ASSIST 0.2
 #define BRAKE_RESERVE_MAX 0.5
@@ -1114,17 +1113,16 @@ static double mass(const hugtot_controller *c)
     return c->a / (1.0 - c->fit_p);
 }
 
-/* The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than
- * BRAKE_MASS_FLOOR of the nominal. The assisting thruster answers the disturbance estimate, so its steps are
- * left out of the fit (fit), which then rests on fewer, and a swell read as a lighter vehicle would brake late
- * and overshoot (measured: 2.4 cm on a campaign's ascent without a floor; 2.6 cm on the paper vehicle's 5 m
+/* The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than the
+ * nominal. The assisting thruster answers the disturbance estimate, so its steps are left out of the fit
+ * (fit), which then rests on fewer, and a swell read as a lighter vehicle would brake late and overshoot (measured: 2.4 cm on a campaign's ascent without a floor; 2.6 cm on the paper vehicle's 5 m
  * ascent under a 10 s swell with 0.9 of the nominal); a heavier reading brakes early, which the brake
  * (brake_command) eases off again. Buoyancy first, the fit has the whole cruise, and a floor only makes a
  * light vehicle late. */
 static double brake_mass(const hugtot_controller *c)
 {
     if (c->assist == HUGTOT_ASSIST_THRUSTER) {
-        return fmax(mass(c), BRAKE_MASS_FLOOR * c->a);
+        return fmax(mass(c), c->a);
     }
     return mass(c);
 }

@@ -16,7 +16,6 @@ ANCHOR_TERMS = 20
 AWAY_SPEED = 0.1
 BRAKE_EXIT = 0.5
 BRAKE_GAIN = 4.0
-BRAKE_MASS_FLOOR = 1.0
 BRAKE_RESERVE = 0.3
 BRAKE_RESERVE_ASSIST = 0.2
 BRAKE_RESERVE_MAX = 0.5
@@ -283,16 +282,15 @@ def mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta,
 
 
 def brake_mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q):
-    """The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than
-    BRAKE_MASS_FLOOR of the nominal. The assisting thruster answers the disturbance estimate, so its steps are
-    left out of the fit (fit), which then rests on fewer, and a swell read as a lighter vehicle would brake late
-    and overshoot (measured: 2.4 cm on a campaign's ascent without a floor; 2.6 cm on the paper vehicle's 5 m
+    """The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than the
+    nominal. The assisting thruster answers the disturbance estimate, so its steps are left out of the fit
+    (fit), which then rests on fewer, and a swell read as a lighter vehicle would brake late and overshoot (measured: 2.4 cm on a campaign's ascent without a floor; 2.6 cm on the paper vehicle's 5 m
     ascent under a 10 s swell with 0.9 of the nominal); a heavier reading brakes early, which the brake
     (brake_command) eases off again. Buoyancy first, the fit has the whole cruise, and a floor only makes a
     light vehicle late.
     """
     if c_assist == ASSIST_THRUSTER:
-        return _fmax(mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), BRAKE_MASS_FLOOR * c_a)
+        return _fmax(mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q), c_a)
     return mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_p, c_fit_q)
 
 
