@@ -104,7 +104,7 @@ def observer() -> dict[str, sp.Expr]:
 T_fit, r_a, r_b = sp.symbols("T_fit r_p r_q", positive=True)
 alpha, beta, c_fit = sp.symbols("p q c_fit", real=True)
 W_prev = sp.Symbol("W_prev", nonnegative=True)
-MOMENTS = ("m1", "m2", "my", "S11", "S12", "S22", "S1y", "S2y")
+MOMENTS = ("m1", "m2", "my", "S11", "S12", "S22", "S1y", "S2y", "Syy")
 m_prev = dict(zip(MOMENTS, sp.symbols([n + "_prev" for n in MOMENTS], real=True)))
 m_new = dict(zip(MOMENTS, sp.symbols(MOMENTS, real=True)))
 W_new = sp.Symbol("W", nonnegative=True)
@@ -155,7 +155,7 @@ def fit() -> dict[str, sp.Expr]:
     delta = {k: xs[k] - mp[k] for k in xs}
     means = {k: mp[k] + dt / W * delta[k] for k in xs}
     scatter = {}
-    for i, j in (("1", "1"), ("1", "2"), ("2", "2"), ("1", "y"), ("2", "y")):
+    for i, j in (("1", "1"), ("1", "2"), ("2", "2"), ("1", "y"), ("2", "y"), ("y", "y")):
         S_old = m_prev["S" + i + j]
         scatter["S" + i + j] = lf * S_old + dt * lf * W_prev / W * delta[i] * delta[j]
         # West's update is the forgetting recursion of the raw moments: S + W m m^T = l (S' + W' m' m'^T) + dt x x^T
@@ -172,29 +172,43 @@ def fit() -> dict[str, sp.Expr]:
     cf = M["my"] - al * M["m1"] - be * M["m2"]
     # J/W = (my - c - alpha m1 - beta m2)^2 + (Syy - 2 alpha S1y - 2 beta S2y + alpha^2 S11 + 2 alpha beta S12
     #       + beta^2 S22)/W + r_alpha alpha^2 + r_beta beta^2, the weighted mean squared residual with the ridge
-    Syy = sp.Symbol("S_yy", nonnegative=True)
-    J = (W_new * (M["my"] - c_fit - alpha * M["m1"] - beta * M["m2"]) ** 2 + Syy - 2 * alpha * M["S1y"]
-         - 2 * beta * M["S2y"] + alpha**2 * M["S11"] + 2 * alpha * beta * M["S12"] + beta**2 * M["S22"]
-         + r_a * alpha**2 + r_b * beta**2)
+    J_data = (W_new * (M["my"] - c_fit - alpha * M["m1"] - beta * M["m2"]) ** 2 + M["Syy"] - 2 * alpha * M["S1y"]
+              - 2 * beta * M["S2y"] + alpha**2 * M["S11"] + 2 * alpha * beta * M["S12"] + beta**2 * M["S22"])
+    J = J_data + r_a * alpha**2 + r_b * beta**2
     sol = {alpha: al, beta: be, c_fit: cf}
     for v_ in (c_fit, alpha, beta):
         check_zero(J.diff(v_).subs(sol), rf"$\partial J/\partial {sp.latex(v_)}=0$ at the solution")
+    # what the fitted model leaves unexplained: the weighted squared residual of the record at the solution
+    # (the mean term vanishes there), and the (1, 1) entry of the ridge-regularised inverse scatter, whose
+    # product bounds the force-gain error a residual that persists over the whole record can hide
+    rss = M["Syy"] - 2 * al * M["S1y"] - 2 * be * M["S2y"] + al**2 * M["S11"] + 2 * al * be * M["S12"] + be**2 * M["S22"]
+    check_zero(rss - J_data.subs(sol), r"the residual sum $R$ is the data term of $J$ at the solution")
+    P11 = (M["S22"] + r_b) / det
+    P12 = -M["S12"] / det
+    check_zero((M["S11"] + r_a) * P11 + M["S12"] * P12 - 1, r"$P_{11}$ is the inverse's: $(S+\mathrm{diag}(r))P=I$, row 1")
+    check_zero(M["S12"] * P11 + (M["S22"] + r_b) * P12, r"$P_{11}$ is the inverse's: $(S+\mathrm{diag}(r))P=I$, row 2")
     register("control.fit", "The model fit",
              solution=((W_new, W), *((m_new["m" + k], means[k]) for k in xs),
-                       *((m_new[k], scatter[k]) for k in scatter), (alpha, al), (beta, be), (c_fit, cf)),
+                       *((m_new[k], scatter[k]) for k in scatter), (alpha, al), (beta, be), (c_fit, cf),
+                       (sp.Symbol("R"), rss), (sp.Symbol("P_11"), P11), (sp.Symbol("P_12"), P12)),
              symbols=(((sp.Symbol("x_1"), sp.Symbol("x_2")), "the step's regressors: $-\\bar f/f_\\max$, "
                                                              "$-b|\\bar w|\\bar w/f_\\max$"),
                       (T_fit, "the fit's memory (s)"),
                       ((W_prev, *m_prev.values()), "the fit's weight (s), means and scatters before the step"), ((r_a, r_b), "the ridge (s): the scatter below which "
                                                                     "a parameter stays near the nominal"),
                       ((alpha, beta), "the model's errors: the true plant is $a/(1-p)$, $(1+q)b/(1-p)$"),
-                      (c_fit, "the current times $1-p$, in $f_\\max$")),
+                      (c_fit, "the current times $1-p$, in $f_\\max$"),
+                      (sp.Symbol("R"), "the record's weighted squared residual at the solution ($f_\\max^2$ s)"),
+                      ((sp.Symbol("P_11"), sp.Symbol("P_12")), "the force-gain row of the inverse of the scatter "
+                                                                   "with the ridge (1/s)")),
              substituted=r"the true plant into the observer's lumped force; West's update into the forgotten sums; "
-                         r"the solution into the gradient of the ridge objective.",
+                         r"the solution into the gradient of the ridge objective and into its data term; $P$ into "
+                         r"$(S+\mathrm{diag}(r))P=I$.",
              note=r"Not in the paper. The fitted $a/(1-p)$, $(1+q)b/(1-p)$ are the model the controller plans, "
                   r"brakes and holds with; the disturbance estimate is then what that model misses. The regressors "
                   r"are the applied force and the drag, not the acceleration, which the swell drives.")
-    return {"x1": x1, "x2": x2, "W": W, **{"m" + k: means[k] for k in xs}, **scatter, "p": al, "q": be, "c_fit": cf}
+    return {"x1": x1, "x2": x2, "W": W, **{"m" + k: means[k] for k in xs}, **scatter, "p": al, "q": be, "c_fit": cf,
+            "rss": rss, "P11": P11, "P12": P12}
 
 
 F_h, e_abs, w_abs = sp.symbols("F_h e_abs w_abs", positive=True)

@@ -18,6 +18,7 @@ import hugtot_gen
 import scenarios
 from hugtot import backends
 from hugtot.controller import ControllerError
+from hugtot_gen import _scalar
 
 V = hugtot.PAPER_VEHICLE
 BACKENDS = ("numpy", "c")
@@ -360,22 +361,83 @@ def test_random_vehicles_arrive_and_stay(loop_exe, seed, assist):
     assert not bad, "\n".join(bad)
 
 
-def test_a_vehicle_lighter_than_its_brake_believes_brakes_on_the_due_thrust(loop_exe):
-    """A weak thruster's brake of some 1,400 s on the envelope's fast corner (a vehicle 20 % lighter and 30 %
-    slicker than the nominal, a stronger, faster engine), the thruster assisting, whose brake stops at least the
-    nominal mass (brake_mass): held on the due thrust for that mass, a fifth of the thrust in reserve (the least
-    the assist keeps: BRAKE_RESERVE_ASSIST, derivations/flow/controller.py), the brake decelerates the true
-    vehicle as 0.8 a/a_nominal of the thrust would, and arrives within 1.02 times the exact plan braking with
-    that. A stopping thrust recomputed every step without the easing fell with the distance left (from 0.072 N
-    to 0.03 N) and arrived 1.07 times that plan's time (1.15 times the plan braking with 80 % of the thrust)."""
+def _at_brake(sc: scenarios.Scenario) -> hugtot.Controller:
+    """The controller (C backend) flown against the scenario's plant (the plant of tests/c/closed_loop.c: RK4,
+    the engine's force linear over the step within its rates and force, the thrust held) up to the first step
+    it brakes at: the fit it brakes with (the fit is frozen while braking and holding)."""
+    ctl = hugtot.Controller(sc.nominal, sc.z_to, assist=sc.assist, backend="c")
+    p, h = sc.plant, sc.dt
+    z, w, fb, t = sc.z0, 0.0, 0.0, 0.0
+
+    def accel(tt, ww, f):
+        return (f + sc.dist(tt) - p.b * abs(ww) * ww) / p.a
+
+    for k in range(int(scenarios.t_end(sc) / h)):
+        t = k * h
+        fb_c, ft_c = ctl.step(t, z, w, fb)
+        if ctl.mode == "brake":
+            return ctl
+        ft = min(max(ft_c, p.f_min), -p.f_min)
+        fb1 = min(max(fb + min(max(fb_c - fb, -p.c_down * h), p.c_up * h), -p.f_max), p.f_max)
+        fm = 0.5 * (fb + fb1)
+        k1w = accel(t, w, fb + ft)
+        k2w = accel(t + 0.5 * h, w + 0.5 * h * k1w, fm + ft)
+        k3w = accel(t + 0.5 * h, w + 0.5 * h * k2w, fm + ft)
+        k4w = accel(t + h, w + h * k3w, fb1 + ft)
+        z += h / 6.0 * (w + 2.0 * (w + 0.5 * h * k1w) + 2.0 * (w + 0.5 * h * k2w) + w + h * k3w)
+        w += h / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w)
+        fb = fb1
+    raise AssertionError(f"{sc.name}: never braked")
+
+
+def _brake_figures(ctl: hugtot.Controller) -> tuple[float, float, float]:
+    """(the mass the brake stops, kg; the share of the thrust it keeps in reserve; the fit's doubt on the mass)."""
+    fields = [ctl.state[k] for k in hugtot_gen.CONTROLLER_FIELDS]
+    return (float(_scalar.brake_mass(*fields)), float(_scalar.brake_reserve(*fields)),
+            float(ctl.state["fit_doubt"]))
+
+
+def test_a_brake_stops_the_mass_the_fit_has_seen_and_holds_on_the_due_thrust(loop_exe):
+    """A weak thruster's brake of some 1,100 s on the envelope's fast corner (a vehicle 20 % lighter and 30 %
+    slicker than the nominal, a stronger, faster engine), the thruster assisting. The fit has seen the mass on
+    the ramps (its doubt is small), so the brake stops the fitted mass, not the nominal one, and keeps little of
+    the thrust in reserve; held on the due thrust for that mass and reserve, the brake decelerates the true
+    vehicle as (1 - reserve) a/brake mass of the thrust would, and arrives within 1.02 times the exact plan
+    braking with that. (Stopping at least the nominal mass with a fifth of the thrust in reserve, whatever the
+    fit had seen, this scenario arrived 1.156 times its reference; a stopping thrust recomputed every step
+    without the easing fell with the distance left, from 0.072 N to 0.03 N.)"""
     sc = next(sc for sc in scenarios.matrix(3, 1, assist="thruster", per_vehicle=100)
               if sc.name == "vehicle 1 fast none -40 m")
+    p = sc.plant
+    ctl = _at_brake(sc)
+    m_brake, reserve, doubt = _brake_figures(ctl)
+    assert doubt < 0.5 * _scalar.FIT_DOUBT_SPAN, doubt
+    assert abs(ctl.model["a"] / p.a - 1.0) < 0.03, (ctl.model, p.a)
+    assert m_brake < 0.9 * sc.nominal.a, (m_brake, sc.nominal.a)  # the fitted mass, not the nominal
+    assert reserve < _scalar.BRAKE_RESERVE_SURE + _scalar.BRAKE_RESERVE_DOUBT * 0.5 * _scalar.FIT_DOUBT_SPAN
     o = scenarios.run(loop_exe, [sc])[0]
     assert _arrived(o), scenarios.verdict(sc, o)[1]
-    p = sc.plant
-    held = hugtot.Vehicle(p.a, p.b, p.f_max, 0.8 * p.a / sc.nominal.a * p.f_min, p.c_up, p.c_down)
+    held = hugtot.Vehicle(p.a, p.b, p.f_max, (1.0 - reserve) * p.a / m_brake * p.f_min, p.c_up, p.c_down)
     t_held, _ = hugtot.montecarlo.reference(sc.nominal, held, sc.z0, sc.z_to, "thruster", 0.0)
     assert o.settle <= 1.02 * t_held, (o.settle, t_held)
+
+
+def test_a_step_read_on_a_ramp_as_a_lighter_vehicle_is_doubted(loop_exe):
+    """A step of the disturbance toward the target (10 % of f_max) arrives while the engine ramps up: the fit
+    reads it as a vehicle lighter than the nominal (the fit's envelope's lightest), but what the model then
+    leaves unexplained shows in its residual, the doubt is large, and the brake stops the fitted mass raised by
+    it, close to the nominal (the true one), and keeps the full reserve. Trusting the fitted mass, the vehicle
+    passed its target by 1 m."""
+    sc = next(sc for sc in scenarios.matrix(3, 2, assist="thruster", per_vehicle=100)
+              if sc.name == "vehicle 3 weak engine step+ 300 m")
+    ctl = _at_brake(sc)
+    m_brake, reserve, doubt = _brake_figures(ctl)
+    assert ctl.model["a"] < 0.9 * sc.nominal.a  # the misreading this is about
+    assert doubt >= _scalar.FIT_DOUBT_SPAN
+    assert m_brake >= 0.98 * sc.plant.a, (m_brake, sc.plant.a)
+    assert reserve >= _scalar.BRAKE_RESERVE_SURE + _scalar.BRAKE_RESERVE_DOUBT * _scalar.FIT_DOUBT_SPAN - 1e-12
+    o = scenarios.run(loop_exe, [sc])[0]
+    assert _arrived(o), scenarios.verdict(sc, o)[1]
 
 
 @pytest.mark.xfail(strict=False, reason="not every random vehicle holds every bar yet: docs/controller.md gives the "

@@ -30,8 +30,11 @@ MARGIN_CAP = 0.3
 #: the target reaches that much: the rest is the reserve for what the model misses (a 20 % heavier vehicle
 #: needs 20 % more force to stop in the same distance)
 BRAKE_RESERVE = 0.3
-#: with the thruster assisting, whose bar is the exact plan braking with all the thrust, less
-BRAKE_RESERVE_ASSIST = 0.2
+#: with the thruster assisting, whose bar is the exact plan braking with all the thrust, less: BRAKE_RESERVE_SURE
+#: with a model the fit is sure of, and BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt, up to
+#: FIT_DOUBT_SPAN: a fifth of the thrust with no record, which covers a vehicle 25 % heavier than believed)
+BRAKE_RESERVE_SURE = 0.05
+BRAKE_RESERVE_DOUBT = 0.6
 #: ... or this share of the largest disturbance seen lately, relative to the thrust, up to BRAKE_RESERVE_MAX
 BRAKE_RESERVE_SWELL = 0.9
 BRAKE_RESERVE_MAX = 0.5
@@ -86,6 +89,11 @@ FIT_DRAG_HI = 1.35
 #: -0.48 <= q <= 0.8; q = -1 would be no drag at all)
 FIT_BOUND_P = 0.4
 FIT_BOUND_Q = 0.9
+#: the spans of the force-gain and drag errors p and q over the design envelope (the ridge's pull toward the
+#: nominal is at most its share of these: doubt), and the largest doubt kept
+FIT_DOUBT_SPAN = 0.25
+FIT_DOUBT_SPAN_Q = 0.5
+FIT_DOUBT_MAX = 1.0
 #: steps saturate here (only 0, 1 and "more" matter)
 STEP_COUNT_MAX = 1000000
 
@@ -103,13 +111,13 @@ def controller_init(v: Vehicle, g: Gains, z_target: float, assist: int) -> tuple
         return code, blank_controller()
     return 0, Controller(v.a, v.b, v.f_max, v.f_min, v.c_up, v.c_down, g.lam, g.phi, g.D, g.eta, z_target, assist,
                          Mode.CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v.f_max, v.c_up, v.c_down, 0.0,
-                         0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+                         0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN)
 
 
 def blank_controller() -> Controller:
     return Controller(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, Assist.NONE, Mode.CRUISE, 0, 0.0, 0.0,
                       0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-                      0.0, 0.0)
+                      0.0, 0.0, 0.0, 0.0)
 
 
 def nominal(c: Controller) -> Vehicle:
@@ -135,7 +143,9 @@ def valid_controller(c: Controller) -> bool:
     if not (math.isfinite(c.fit_W) and c.fit_W >= 0.0 and math.isfinite(c.fit_m1) and math.isfinite(c.fit_m2)
             and math.isfinite(c.fit_my) and math.isfinite(c.fit_S11) and c.fit_S11 >= 0.0
             and math.isfinite(c.fit_S12) and math.isfinite(c.fit_S22) and c.fit_S22 >= 0.0
-            and math.isfinite(c.fit_S1y) and math.isfinite(c.fit_S2y)):
+            and math.isfinite(c.fit_S1y) and math.isfinite(c.fit_S2y) and math.isfinite(c.fit_Syy)
+            and c.fit_Syy >= 0.0 and math.isfinite(c.fit_doubt) and c.fit_doubt >= 0.0
+            and c.fit_doubt <= FIT_DOUBT_MAX):
         return False
     if not (abs(c.fit_p) <= FIT_BOUND_P and abs(c.fit_q) <= FIT_BOUND_Q):
         return False
@@ -226,13 +236,15 @@ def fit(c: Controller, dt: float, w: float, fb: float) -> Controller:
     if not (c.mode == Mode.CRUISE and abs(c.ft_cmd) <= FIT_THRUST * c.f_max):
         return n
     d, _ = B.observer_step(c.a, c.b, dt, TAU_D, c.w_prev, w, c.fb_prev, fb, c.ft_cmd, c.d_hat)
-    W, m1, m2, my, S11, S12, S22, S1y, S2y = B.fit_update(
+    W, m1, m2, my, S11, S12, S22, S1y, S2y, Syy = B.fit_update(
         c.b, c.f_max, dt, FIT_MEMORY, c.w_prev, w, c.fb_prev, fb, c.ft_cmd, d, c.fit_W, c.fit_m1, c.fit_m2,
-        c.fit_my, c.fit_S11, c.fit_S12, c.fit_S22, c.fit_S1y, c.fit_S2y)
-    p, q, _ = B.fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, FIT_RIDGE_P * FIT_MEMORY, FIT_RIDGE_Q * FIT_MEMORY)
+        c.fit_my, c.fit_S11, c.fit_S12, c.fit_S22, c.fit_S1y, c.fit_S2y, c.fit_Syy)
+    r_p = FIT_RIDGE_P * FIT_MEMORY
+    p, q, _, rss, P11, P12 = B.fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, Syy, r_p, FIT_RIDGE_Q * FIT_MEMORY)
     if not (math.isfinite(W) and math.isfinite(m1) and math.isfinite(m2) and math.isfinite(my)
             and math.isfinite(S11) and math.isfinite(S12) and math.isfinite(S22) and math.isfinite(S1y)
-            and math.isfinite(S2y) and math.isfinite(p) and math.isfinite(q)):
+            and math.isfinite(S2y) and math.isfinite(Syy) and math.isfinite(p) and math.isfinite(q)
+            and math.isfinite(rss) and math.isfinite(P11) and math.isfinite(P12)):
         return n
     n.fit_W = W
     n.fit_m1 = m1
@@ -243,6 +255,8 @@ def fit(c: Controller, dt: float, w: float, fb: float) -> Controller:
     n.fit_S22 = max(S22, 0.0)
     n.fit_S1y = S1y
     n.fit_S2y = S2y
+    n.fit_Syy = max(Syy, 0.0)
+    n.fit_doubt = min(doubt(rss, P11, P12, r_p, FIT_RIDGE_Q * FIT_MEMORY), FIT_DOUBT_MAX)
     # the bounds are the controller's design envelope, not the data's: a mass or a drag read beyond them is a
     # swell read as a model error (a swell of period 200 s moves the speed, and so the drag regressor, with it)
     # (p >= 1 is a mass beyond any bound: the heaviest allowed, and the drag the nominal's)
@@ -253,20 +267,33 @@ def fit(c: Controller, dt: float, w: float, fb: float) -> Controller:
     return n
 
 
+def doubt(rss: float, P11: float, P12: float, r_p: float, r_q: float) -> float:
+    """The force-gain (mass) error the fit may hide, from its residual sum rss and the force-gain row (P11,
+    P12) of its ridge-regularised inverse scatter (block fit_solve): a residual that persists over the whole
+    record (a step, a slow swell read on a ramp) moves p by up to sqrt(rss P11); the ridge holds p back toward
+    the nominal by P11 r_p p + P12 r_q q, at most the envelope's spans of p and q (in a quasi-steady cruise the
+    force and drag regressors move together, P12 is as large as P11, and only a blend of p and q is seen)."""
+    return (math.sqrt(max(rss, 0.0) * max(P11, 0.0)) + max(P11, 0.0) * r_p * FIT_DOUBT_SPAN
+            + abs(P12) * r_q * FIT_DOUBT_SPAN_Q)
+
+
 def mass(c: Controller) -> float:
     """The model's mass plus added mass (kg): the nominal, corrected by the fit."""
     return c.a / (1.0 - c.fit_p)
 
 
 def brake_mass(c: Controller) -> float:
-    """The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than the
-    nominal. The assisting thruster answers the disturbance estimate, so its steps are left out of the fit
-    (fit), which then rests on fewer, and a swell read as a lighter vehicle would brake late and overshoot (measured: 2.4 cm on a campaign's ascent without a floor; 2.6 cm on the paper vehicle's 5 m
-    ascent under a 10 s swell with 0.9 of the nominal); a heavier reading brakes early, which the brake
+    """The mass the brake stops (kg): the fitted one; with the thruster assisting, at least the nominal where the
+    fit's doubt (fit_doubt) reaches from the fitted mass up to it. The assisting thruster answers the disturbance
+    estimate, so its steps are left out of the fit (fit), which then rests on fewer, and a disturbance read as
+    a lighter vehicle would brake late and overshoot: a step toward the target during the ramp up, read as a
+    vehicle 25 % lighter, passed the target by 1 m trusting the fitted mass; a swell, by 2.4-2.6 cm. A fit that
+    has seen the mass and explains the record brakes on it: a vehicle 20 % lighter than the nominal, braked as
+    the nominal, arrived 1.156 times its reference. A heavier reading brakes early, which the brake
     (brake_command) eases off again. Buoyancy first, the fit has the whole cruise, and a floor only makes a
     light vehicle late."""
     if c.assist == Assist.THRUSTER:
-        return max(mass(c), c.a)
+        return c.a / (1.0 - max(c.fit_p, min(c.fit_p + c.fit_doubt, 0.0)))
     return mass(c)
 
 
@@ -277,15 +304,18 @@ def drag(c: Controller) -> float:
 
 def brake_reserve(c: Controller) -> float:
     """The share of the thrust the plans and the brake keep back for what the model misses: buoyancy first,
-    BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_ASSIST, or more where the disturbance seen lately
-    (d_seen) is a large share of the thrust: a swell that turns against the brake takes that share from it
-    (measured: a swell of 46 % of the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve;
-    one of 31 % on a plant 20 % heavier than believed, by 2.4 cm with 0.8 of the swell's share).
+    BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_SURE plus BRAKE_RESERVE_DOUBT of the mass error
+    the fit may hide (fit_doubt: a vehicle heavier than its fit needs that much more force to stop in the same
+    distance), or more where the disturbance seen lately (d_seen) is a large share of the thrust: a swell that
+    turns against the brake takes that share from it (measured: a swell of 46 % of the thrust passed the target
+    by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier than believed, by
+    2.4 cm with 0.8 of the swell's share).
     Buoyancy first, where d_seen also holds the model's error before the fit has seen it, the same rule only
     made long moves late (matrix, seed 1: 353 of 400 against 356)."""
     if c.assist != Assist.THRUSTER:
         return BRAKE_RESERVE
-    return min(max(BRAKE_RESERVE_ASSIST, BRAKE_RESERVE_SWELL * c.d_seen / abs(c.f_min)), BRAKE_RESERVE_MAX)
+    base = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * min(c.fit_doubt, FIT_DOUBT_SPAN)
+    return min(max(base, BRAKE_RESERVE_SWELL * c.d_seen / abs(c.f_min)), BRAKE_RESERVE_MAX)
 
 
 def brake_due(c: Controller, z: float) -> float:

@@ -15,8 +15,9 @@
 #define BRAKE_EXIT 0.5
 #define BRAKE_GAIN 4.0
 #define BRAKE_RESERVE 0.3
-#define BRAKE_RESERVE_ASSIST 0.2
+#define BRAKE_RESERVE_DOUBT 0.6
 #define BRAKE_RESERVE_MAX 0.5
+#define BRAKE_RESERVE_SURE 0.05
 #define BRAKE_RESERVE_SWELL 0.9
 #define CONSISTENCY_TOL 1e-09
 #define COVER_TOL 1e-10
@@ -24,6 +25,9 @@
 #define EXCURSION 0.01
 #define FIT_BOUND_P 0.4
 #define FIT_BOUND_Q 0.9
+#define FIT_DOUBT_MAX 1.0
+#define FIT_DOUBT_SPAN 0.25
+#define FIT_DOUBT_SPAN_Q 0.5
 #define FIT_DRAG_HI 1.35
 #define FIT_DRAG_LO 0.65
 #define FIT_MASS_HI 1.25
@@ -208,21 +212,28 @@ static void fg_from_airy(const double q, const double xi, const double ai_s, con
     *out_W = _tmp2;
 }
 
-/* the model fit: its force-gain and drag errors p, q and the current, ridge solve (5 temporaries, 18 operations). */
-static void fit_solve(const double m1, const double m2, const double my, const double S11, const double S12, const double S22, const double S1y, const double S2y, const double r_p, const double r_q, double *out_p, double *out_q, double *out_c_fit)
+/* the model fit: its force-gain and drag errors p, q, the current (ridge solve); residual, P row 1 (9 temporaries, 42 operations). */
+static void fit_solve(const double m1, const double m2, const double my, const double S11, const double S12, const double S22, const double S1y, const double S2y, const double Syy, const double r_p, const double r_q, double *out_p, double *out_q, double *out_c_fit, double *out_rss, double *out_P11, double *out_P12)
 {
     const double _tmp0 = S22 + r_q;
-    const double _tmp1 = S11 + r_p;
-    const double _tmp2 = 1.0/((-(S12*S12) + _tmp0*_tmp1));
-    const double _tmp3 = _tmp2*(-S12*S2y + S1y*_tmp0);
-    const double _tmp4 = _tmp2*(-S12*S1y + S2y*_tmp1);
-    *out_p = _tmp3;
-    *out_q = _tmp4;
-    *out_c_fit = -_tmp3*m1 - _tmp4*m2 + my;
+    const double _tmp1 = -S12*S2y + S1y*_tmp0;
+    const double _tmp2 = S11 + r_p;
+    const double _tmp3 = -(S12*S12) + _tmp0*_tmp2;
+    const double _tmp4 = 1.0/(_tmp3);
+    const double _tmp5 = _tmp1*_tmp4;
+    const double _tmp6 = -S12*S1y + S2y*_tmp2;
+    const double _tmp7 = _tmp4*_tmp6;
+    const double _tmp8 = 1.0/((_tmp3*_tmp3));
+    *out_p = _tmp5;
+    *out_q = _tmp7;
+    *out_c_fit = -_tmp5*m1 - _tmp7*m2 + my;
+    *out_rss = S11*(_tmp1*_tmp1)*_tmp8 + 2.0*S12*_tmp1*_tmp6*_tmp8 - 2.0*S1y*_tmp5 + S22*(_tmp6*_tmp6)*_tmp8 - 2.0*S2y*_tmp7 + Syy;
+    *out_P11 = _tmp0*_tmp4;
+    *out_P12 = -S12*_tmp4;
 }
 
-/* one step's regressors into the model fit's forgotten moments (West's update) (13 temporaries, 51 operations). */
-static void fit_update(const double b, const double f_max, const double Delta_t, const double T_fit, const double w_prev, const double w, const double fb_prev, const double f_b, const double ft_prev, const double d, const double W_prev, const double m1_prev, const double m2_prev, const double my_prev, const double S11_prev, const double S12_prev, const double S22_prev, const double S1y_prev, const double S2y_prev, double *out_W, double *out_m1, double *out_m2, double *out_my, double *out_S11, double *out_S12, double *out_S22, double *out_S1y, double *out_S2y)
+/* one step's regressors into the model fit's forgotten moments (West's update) (13 temporaries, 55 operations). */
+static void fit_update(const double b, const double f_max, const double Delta_t, const double T_fit, const double w_prev, const double w, const double fb_prev, const double f_b, const double ft_prev, const double d, const double W_prev, const double m1_prev, const double m2_prev, const double my_prev, const double S11_prev, const double S12_prev, const double S22_prev, const double S1y_prev, const double S2y_prev, const double Syy_prev, double *out_W, double *out_m1, double *out_m2, double *out_my, double *out_S11, double *out_S12, double *out_S22, double *out_S1y, double *out_S2y, double *out_Syy)
 {
     const double _tmp0 = exp(-Delta_t/T_fit);
     const double _tmp1 = W_prev*_tmp0;
@@ -246,6 +257,7 @@ static void fit_update(const double b, const double f_max, const double Delta_t,
     *out_S22 = S22_prev*_tmp0 + _tmp11*(_tmp8*_tmp8);
     *out_S1y = S1y_prev*_tmp0 + _tmp10*_tmp12;
     *out_S2y = S2y_prev*_tmp0 + _tmp1*_tmp10*_tmp9;
+    *out_Syy = Syy_prev*_tmp0 + (_tmp10*_tmp10)*_tmp11;
 }
 
 /* u = k s and theta = w_in/V of the hold (2 temporaries, 9 operations). */
@@ -817,6 +829,7 @@ static int valid_controller(const hugtot_controller *c);
 static void controller_step(const hugtot_controller *c, const double t, const double z, const double w, const double fb, int *out_0, hugtot_controller *out_1, double *out_2, double *out_3);
 static hugtot_controller learn(const hugtot_controller *c, const double t, const double w, const double fb);
 static hugtot_controller fit(const hugtot_controller *c, const double dt, const double w, const double fb);
+static double doubt(const double rss, const double P11, const double P12, const double r_p, const double r_q);
 static double mass(const hugtot_controller *c);
 static double brake_mass(const hugtot_controller *c);
 static double drag(const hugtot_controller *c);
@@ -904,14 +917,14 @@ static void controller_init(const hugtot_vehicle *v, const hugtot_smc_gains *g, 
         return;
     }
     *out_0 = 0;
-    *out_1 = (hugtot_controller){v->a, v->b, v->f_max, v->f_min, v->c_up, v->c_down, g->lambda, g->phi, g->D, g->eta, z_target, assist, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v->f_max, v->c_up, v->c_down, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    *out_1 = (hugtot_controller){v->a, v->b, v->f_max, v->f_min, v->c_up, v->c_down, g->lambda, g->phi, g->D, g->eta, z_target, assist, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v->f_max, v->c_up, v->c_down, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN};
     return;
 }
 
 /*  */
 static hugtot_controller blank_controller(void)
 {
-    return (hugtot_controller){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, HUGTOT_ASSIST_NONE, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    return (hugtot_controller){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, HUGTOT_ASSIST_NONE, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
 }
 
 /*  */
@@ -940,7 +953,7 @@ static int valid_controller(const hugtot_controller *c)
     if (!(isfinite(c->z_start) && isfinite(c->t_prev) && isfinite(c->w_prev) && isfinite(c->fb_prev) && isfinite(c->fb_cmd) && isfinite(c->ft_cmd) && isfinite(c->d_hat) && isfinite(c->d_seen) && isfinite(c->rate_seen))) {
         return 0;
     }
-    if (!(isfinite(c->fit_W) && c->fit_W >= 0.0 && isfinite(c->fit_m1) && isfinite(c->fit_m2) && isfinite(c->fit_my) && isfinite(c->fit_S11) && c->fit_S11 >= 0.0 && isfinite(c->fit_S12) && isfinite(c->fit_S22) && c->fit_S22 >= 0.0 && isfinite(c->fit_S1y) && isfinite(c->fit_S2y))) {
+    if (!(isfinite(c->fit_W) && c->fit_W >= 0.0 && isfinite(c->fit_m1) && isfinite(c->fit_m2) && isfinite(c->fit_my) && isfinite(c->fit_S11) && c->fit_S11 >= 0.0 && isfinite(c->fit_S12) && isfinite(c->fit_S22) && c->fit_S22 >= 0.0 && isfinite(c->fit_S1y) && isfinite(c->fit_S2y) && isfinite(c->fit_Syy) && c->fit_Syy >= 0.0 && isfinite(c->fit_doubt) && c->fit_doubt >= 0.0 && c->fit_doubt <= FIT_DOUBT_MAX)) {
         return 0;
     }
     if (!(fabs(c->fit_p) <= FIT_BOUND_P && fabs(c->fit_q) <= FIT_BOUND_Q)) {
@@ -953,7 +966,7 @@ static int valid_controller(const hugtot_controller *c)
  * (0, the new state, buoyancy command N, thrust command N), or (code, c unchanged, NaN, NaN). */
 static void controller_step(const hugtot_controller *c, const double t, const double z, const double w, const double fb, int *out_0, hugtot_controller *out_1, double *out_2, double *out_3)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dt = 0.0;
     double fb_cmd = 0.0;
     double ft_cmd = 0.0;
@@ -1006,7 +1019,7 @@ static void controller_step(const hugtot_controller *c, const double t, const do
  * largest force). */
 static hugtot_controller learn(const hugtot_controller *c, const double t, const double w, const double fb)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dt = 0.0;
     int thrusting = 0;
     double tau = 0.0;
@@ -1064,7 +1077,7 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
  * force-gain error. A step whose numbers are not finite leaves the fit as it was. */
 static hugtot_controller fit(const hugtot_controller *c, const double dt, const double w, const double fb)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double d = 0.0;
     double W = 0.0;
     double m1 = 0.0;
@@ -1075,8 +1088,13 @@ static hugtot_controller fit(const hugtot_controller *c, const double dt, const 
     double S22 = 0.0;
     double S1y = 0.0;
     double S2y = 0.0;
+    double Syy = 0.0;
+    double r_p = 0.0;
     double p = 0.0;
     double q = 0.0;
+    double rss = 0.0;
+    double P11 = 0.0;
+    double P12 = 0.0;
     double k_a = 0.0;
     double k_b = 0.0;
     double unused_0 = 0.0;
@@ -1086,9 +1104,10 @@ static hugtot_controller fit(const hugtot_controller *c, const double dt, const 
         return n;
     }
     observer_step(c->a, c->b, dt, TAU_D, c->w_prev, w, c->fb_prev, fb, c->ft_cmd, c->d_hat, &d, &unused_0);
-    fit_update(c->b, c->f_max, dt, FIT_MEMORY, c->w_prev, w, c->fb_prev, fb, c->ft_cmd, d, c->fit_W, c->fit_m1, c->fit_m2, c->fit_my, c->fit_S11, c->fit_S12, c->fit_S22, c->fit_S1y, c->fit_S2y, &W, &m1, &m2, &my, &S11, &S12, &S22, &S1y, &S2y);
-    fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, FIT_RIDGE_P * FIT_MEMORY, FIT_RIDGE_Q * FIT_MEMORY, &p, &q, &unused_1);
-    if (!(isfinite(W) && isfinite(m1) && isfinite(m2) && isfinite(my) && isfinite(S11) && isfinite(S12) && isfinite(S22) && isfinite(S1y) && isfinite(S2y) && isfinite(p) && isfinite(q))) {
+    fit_update(c->b, c->f_max, dt, FIT_MEMORY, c->w_prev, w, c->fb_prev, fb, c->ft_cmd, d, c->fit_W, c->fit_m1, c->fit_m2, c->fit_my, c->fit_S11, c->fit_S12, c->fit_S22, c->fit_S1y, c->fit_S2y, c->fit_Syy, &W, &m1, &m2, &my, &S11, &S12, &S22, &S1y, &S2y, &Syy);
+    r_p = FIT_RIDGE_P * FIT_MEMORY;
+    fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, Syy, r_p, FIT_RIDGE_Q * FIT_MEMORY, &p, &q, &unused_1, &rss, &P11, &P12);
+    if (!(isfinite(W) && isfinite(m1) && isfinite(m2) && isfinite(my) && isfinite(S11) && isfinite(S12) && isfinite(S22) && isfinite(S1y) && isfinite(S2y) && isfinite(Syy) && isfinite(p) && isfinite(q) && isfinite(rss) && isfinite(P11) && isfinite(P12))) {
         return n;
     }
     n.fit_W = W;
@@ -1100,11 +1119,23 @@ static hugtot_controller fit(const hugtot_controller *c, const double dt, const 
     n.fit_S22 = fmax(S22, 0.0);
     n.fit_S1y = S1y;
     n.fit_S2y = S2y;
+    n.fit_Syy = fmax(Syy, 0.0);
+    n.fit_doubt = fmin(doubt(rss, P11, P12, r_p, FIT_RIDGE_Q * FIT_MEMORY), FIT_DOUBT_MAX);
     k_a = p < 1.0 ? fmin(fmax(1.0 / (1.0 - p), FIT_MASS_LO), FIT_MASS_HI) : FIT_MASS_HI;
     n.fit_p = 1.0 - 1.0 / k_a;
     k_b = p < 1.0 ? fmin(fmax((1.0 + q) / (1.0 - p), FIT_DRAG_LO), FIT_DRAG_HI) : 1.0;
     n.fit_q = k_b * (1.0 - n.fit_p) - 1.0;
     return n;
+}
+
+/* The force-gain (mass) error the fit may hide, from its residual sum rss and the force-gain row (P11,
+ * P12) of its ridge-regularised inverse scatter (block fit_solve): a residual that persists over the whole
+ * record (a step, a slow swell read on a ramp) moves p by up to sqrt(rss P11); the ridge holds p back toward
+ * the nominal by P11 r_p p + P12 r_q q, at most the envelope's spans of p and q (in a quasi-steady cruise the
+ * force and drag regressors move together, P12 is as large as P11, and only a blend of p and q is seen). */
+static double doubt(const double rss, const double P11, const double P12, const double r_p, const double r_q)
+{
+    return sqrt(fmax(rss, 0.0) * fmax(P11, 0.0)) + fmax(P11, 0.0) * r_p * FIT_DOUBT_SPAN + fabs(P12) * r_q * FIT_DOUBT_SPAN_Q;
 }
 
 /* The model's mass plus added mass (kg): the nominal, corrected by the fit. */
@@ -1113,16 +1144,19 @@ static double mass(const hugtot_controller *c)
     return c->a / (1.0 - c->fit_p);
 }
 
-/* The mass the brake stops (kg): the fitted one; with the thruster assisting, never less than the
- * nominal. The assisting thruster answers the disturbance estimate, so its steps are left out of the fit
- * (fit), which then rests on fewer, and a swell read as a lighter vehicle would brake late and overshoot (measured: 2.4 cm on a campaign's ascent without a floor; 2.6 cm on the paper vehicle's 5 m
- * ascent under a 10 s swell with 0.9 of the nominal); a heavier reading brakes early, which the brake
+/* The mass the brake stops (kg): the fitted one; with the thruster assisting, at least the nominal where the
+ * fit's doubt (fit_doubt) reaches from the fitted mass up to it. The assisting thruster answers the disturbance
+ * estimate, so its steps are left out of the fit (fit), which then rests on fewer, and a disturbance read as
+ * a lighter vehicle would brake late and overshoot: a step toward the target during the ramp up, read as a
+ * vehicle 25 % lighter, passed the target by 1 m trusting the fitted mass; a swell, by 2.4-2.6 cm. A fit that
+ * has seen the mass and explains the record brakes on it: a vehicle 20 % lighter than the nominal, braked as
+ * the nominal, arrived 1.156 times its reference. A heavier reading brakes early, which the brake
  * (brake_command) eases off again. Buoyancy first, the fit has the whole cruise, and a floor only makes a
  * light vehicle late. */
 static double brake_mass(const hugtot_controller *c)
 {
     if (c->assist == HUGTOT_ASSIST_THRUSTER) {
-        return fmax(mass(c), c->a);
+        return c->a / (1.0 - fmax(c->fit_p, fmin(c->fit_p + c->fit_doubt, 0.0)));
     }
     return mass(c);
 }
@@ -1134,18 +1168,22 @@ static double drag(const hugtot_controller *c)
 }
 
 /* The share of the thrust the plans and the brake keep back for what the model misses: buoyancy first,
- * BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_ASSIST, or more where the disturbance seen lately
- * (d_seen) is a large share of the thrust: a swell that turns against the brake takes that share from it
- * (measured: a swell of 46 % of the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve;
- * one of 31 % on a plant 20 % heavier than believed, by 2.4 cm with 0.8 of the swell's share).
+ * BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_SURE plus BRAKE_RESERVE_DOUBT of the mass error
+ * the fit may hide (fit_doubt: a vehicle heavier than its fit needs that much more force to stop in the same
+ * distance), or more where the disturbance seen lately (d_seen) is a large share of the thrust: a swell that
+ * turns against the brake takes that share from it (measured: a swell of 46 % of the thrust passed the target
+ * by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier than believed, by
+ * 2.4 cm with 0.8 of the swell's share).
  * Buoyancy first, where d_seen also holds the model's error before the fit has seen it, the same rule only
  * made long moves late (matrix, seed 1: 353 of 400 against 356). */
 static double brake_reserve(const hugtot_controller *c)
 {
+    double base = 0.0;
     if (c->assist != HUGTOT_ASSIST_THRUSTER) {
         return BRAKE_RESERVE;
     }
-    return fmin(fmax(BRAKE_RESERVE_ASSIST, BRAKE_RESERVE_SWELL * c->d_seen / fabs(c->f_min)), BRAKE_RESERVE_MAX);
+    base = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * fmin(c->fit_doubt, FIT_DOUBT_SPAN);
+    return fmin(fmax(base, BRAKE_RESERVE_SWELL * c->d_seen / fabs(c->f_min)), BRAKE_RESERVE_MAX);
 }
 
 /* The thrust (N) at which the brake starts: (1 - reserve) of the thrust, less the reserve's share of a

@@ -36,7 +36,7 @@ extern "C" {
 #define HUGTOT_VERSION_MINOR 1
 #define HUGTOT_VERSION_PATCH 0
 /* A digest of the derivations and flow program this code was printed from (hugtot_gen.BUILD_ID is the same). */
-#define HUGTOT_BUILD_ID "74883155eb2457cb"
+#define HUGTOT_BUILD_ID "5ca64d09b0fa2eda"
 
 /* The tested range: inputs outside are refused with the code of the parameter. */
 #define HUGTOT_RANGE_A_LO 1.0 /* a, kg */
@@ -188,8 +188,10 @@ typedef struct {
     double fit_S22; /* s: the fit's centered scatter of the drag regressor */
     double fit_S1y; /* s: the fit's centered scatter of the force regressor and the lumped force */
     double fit_S2y; /* s: the fit's centered scatter of the drag regressor and the lumped force */
+    double fit_Syy; /* s: the fit's centered scatter of the lumped force */
     double fit_p; /* the fitted force-gain error: the model's mass is a/(1 - p) */
     double fit_q; /* the fitted drag error: the model's damping is (1 + q) b/(1 - p) */
+    double fit_doubt; /* the mass error the fit may hide, relative (from its residual and its ridge) */
 } hugtot_controller;
 
 /* The exact time-optimal plan from rest at depth z0 to rest at z5 (m): 0, or a negative HUGTOT_E_* code. */

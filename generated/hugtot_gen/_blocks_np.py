@@ -118,21 +118,28 @@ def fg_from_airy(q, xi, ai_s, aip_s, bi_s, bip_s, bgap_s):
     return _fm1, _fp, _g, _gpm1, _rgap, _W
 
 
-def fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, r_p, r_q):
-    """the model fit: its force-gain and drag errors p, q and the current, ridge solve (5 temporaries, 18 operations)."""
+def fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, Syy, r_p, r_q):
+    """the model fit: its force-gain and drag errors p, q, the current (ridge solve); residual, P row 1 (9 temporaries, 42 operations)."""
     _tmp0 = S22 + r_q
-    _tmp1 = S11 + r_p
-    _tmp2 = 1.0/((-(S12*S12) + _tmp0*_tmp1))
-    _tmp3 = _tmp2*(-S12*S2y + S1y*_tmp0)
-    _tmp4 = _tmp2*(-S12*S1y + S2y*_tmp1)
-    _p = _tmp3
-    _q = _tmp4
-    _c_fit = -_tmp3*m1 - _tmp4*m2 + my
-    return _p, _q, _c_fit
+    _tmp1 = -S12*S2y + S1y*_tmp0
+    _tmp2 = S11 + r_p
+    _tmp3 = -(S12*S12) + _tmp0*_tmp2
+    _tmp4 = 1.0/(_tmp3)
+    _tmp5 = _tmp1*_tmp4
+    _tmp6 = -S12*S1y + S2y*_tmp2
+    _tmp7 = _tmp4*_tmp6
+    _tmp8 = 1.0/((_tmp3*_tmp3))
+    _p = _tmp5
+    _q = _tmp7
+    _c_fit = -_tmp5*m1 - _tmp7*m2 + my
+    _rss = S11*(_tmp1*_tmp1)*_tmp8 + 2.0*S12*_tmp1*_tmp6*_tmp8 - 2.0*S1y*_tmp5 + S22*(_tmp6*_tmp6)*_tmp8 - 2.0*S2y*_tmp7 + Syy
+    _P11 = _tmp0*_tmp4
+    _P12 = -S12*_tmp4
+    return _p, _q, _c_fit, _rss, _P11, _P12
 
 
-def fit_update(b, f_max, Delta_t, T_fit, w_prev, w, fb_prev, f_b, ft_prev, d, W_prev, m1_prev, m2_prev, my_prev, S11_prev, S12_prev, S22_prev, S1y_prev, S2y_prev):
-    """one step's regressors into the model fit's forgotten moments (West's update) (13 temporaries, 51 operations)."""
+def fit_update(b, f_max, Delta_t, T_fit, w_prev, w, fb_prev, f_b, ft_prev, d, W_prev, m1_prev, m2_prev, my_prev, S11_prev, S12_prev, S22_prev, S1y_prev, S2y_prev, Syy_prev):
+    """one step's regressors into the model fit's forgotten moments (West's update) (13 temporaries, 55 operations)."""
     _tmp0 = numpy.exp(-Delta_t/T_fit)
     _tmp1 = W_prev*_tmp0
     _tmp2 = Delta_t + _tmp1
@@ -155,7 +162,8 @@ def fit_update(b, f_max, Delta_t, T_fit, w_prev, w, fb_prev, f_b, ft_prev, d, W_
     _S22 = S22_prev*_tmp0 + _tmp11*(_tmp8*_tmp8)
     _S1y = S1y_prev*_tmp0 + _tmp10*_tmp12
     _S2y = S2y_prev*_tmp0 + _tmp1*_tmp10*_tmp9
-    return _W, _m1, _m2, _my, _S11, _S12, _S22, _S1y, _S2y
+    _Syy = Syy_prev*_tmp0 + (_tmp10*_tmp10)*_tmp11
+    return _W, _m1, _m2, _my, _S11, _S12, _S22, _S1y, _S2y, _Syy
 
 
 def hold_args(a, b, F, w_in, s):
