@@ -10,6 +10,8 @@ Three results, each checked by substitution into the heave model a w' + b |w| w 
 * ``hold_rate``: the largest rate of the hold whose error and speed terms each stay within a thrust F.
 * ``observer``: the lumped force a step of the measured motion implies, the plant solved for d over
   one step (trapezoidal in the forces); its first-order low-pass is the disturbance estimate.
+* ``fade``: the constant force that does the work of the engine's push as it ramps to neutral under the
+  brake (its mean over the distance of a stop at constant deceleration).
 * ``fit``: what the lumped force says about the model: with the true plant a/(1 - p), (1 + q) b/(1 - p)
   and a current, each step's lumped force is linear in (current, p, q) with the applied force and the
   drag as regressors (not the acceleration, which a swell drives: a regression on it would read the swell
@@ -175,18 +177,28 @@ def fit() -> dict[str, sp.Expr]:
     J_data = (W_new * (M["my"] - c_fit - alpha * M["m1"] - beta * M["m2"]) ** 2 + M["Syy"] - 2 * alpha * M["S1y"]
               - 2 * beta * M["S2y"] + alpha**2 * M["S11"] + 2 * alpha * beta * M["S12"] + beta**2 * M["S22"])
     J = J_data + r_a * alpha**2 + r_b * beta**2
+    # J_data is the record's weighted squared residual: with the raw moments Q_ij = S_ij + W m_i m_j (the
+    # forgotten sums of x_i x_j dt), sum (y - c - p x1 - q x2)^2 dt expands to exactly J_data
+    Q = {ij: M["S" + ij] + W_new * M["m" + ij[0]] * M["m" + ij[1]] for ij in ("11", "12", "22", "1y", "2y", "yy")}
+    raw = (Q["yy"] + c_fit**2 * W_new + alpha**2 * Q["11"] + beta**2 * Q["22"] - 2 * c_fit * W_new * M["my"]
+           - 2 * alpha * Q["1y"] - 2 * beta * Q["2y"] + 2 * c_fit * alpha * W_new * M["m1"]
+           + 2 * c_fit * beta * W_new * M["m2"] + 2 * alpha * beta * Q["12"])
+    check_zero(raw - J_data, r"the data term of $J$ is the forgotten sum of the squared residuals")
     sol = {alpha: al, beta: be, c_fit: cf}
     for v_ in (c_fit, alpha, beta):
         check_zero(J.diff(v_).subs(sol), rf"$\partial J/\partial {sp.latex(v_)}=0$ at the solution")
     # what the fitted model leaves unexplained: the weighted squared residual of the record at the solution
-    # (the mean term vanishes there), and the (1, 1) entry of the ridge-regularised inverse scatter, whose
-    # product bounds the force-gain error a residual that persists over the whole record can hide
-    rss = M["Syy"] - 2 * al * M["S1y"] - 2 * be * M["S2y"] + al**2 * M["S11"] + 2 * al * be * M["S12"] + be**2 * M["S22"]
+    # (the mean term vanishes there), and the force-gain row (P11, P12) of the ridge-regularised inverse
+    # scatter: R P11 bounds the force-gain error a residual persisting over the whole record can hide
+    rss = (M["Syy"] - 2 * al * M["S1y"] - 2 * be * M["S2y"] + al**2 * M["S11"] + 2 * al * be * M["S12"]
+           + be**2 * M["S22"])
     check_zero(rss - J_data.subs(sol), r"the residual sum $R$ is the data term of $J$ at the solution")
     P11 = (M["S22"] + r_b) / det
     P12 = -M["S12"] / det
-    check_zero((M["S11"] + r_a) * P11 + M["S12"] * P12 - 1, r"$P_{11}$ is the inverse's: $(S+\mathrm{diag}(r))P=I$, row 1")
-    check_zero(M["S12"] * P11 + (M["S22"] + r_b) * P12, r"$P_{11}$ is the inverse's: $(S+\mathrm{diag}(r))P=I$, row 2")
+    check_zero((M["S11"] + r_a) * P11 + M["S12"] * P12 - 1,
+               r"$(P_{11},P_{12})$ is the inverse's first column: $(S+\mathrm{diag}(r))P=I$, row 1")
+    check_zero(M["S12"] * P11 + (M["S22"] + r_b) * P12,
+               r"$(P_{11},P_{12})$ is the inverse's first column: $(S+\mathrm{diag}(r))P=I$, row 2")
     register("control.fit", "The model fit",
              solution=((W_new, W), *((m_new["m" + k], means[k]) for k in xs),
                        *((m_new[k], scatter[k]) for k in scatter), (alpha, al), (beta, be), (c_fit, cf),
@@ -198,7 +210,8 @@ def fit() -> dict[str, sp.Expr]:
                                                                     "a parameter stays near the nominal"),
                       ((alpha, beta), "the model's errors: the true plant is $a/(1-p)$, $(1+q)b/(1-p)$"),
                       (c_fit, "the current times $1-p$, in $f_\\max$"),
-                      (sp.Symbol("R"), "the record's weighted squared residual at the solution ($f_\\max^2$ s)"),
+                      (sp.Symbol("R"), "the record's weighted squared residual at the solution, the force in "
+                                       "$f_\\max$ (s)"),
                       ((sp.Symbol("P_11"), sp.Symbol("P_12")), "the force-gain row of the inverse of the scatter "
                                                                    "with the ridge (1/s)")),
              substituted=r"the true plant into the observer's lumped force; West's update into the forgotten sums; "
@@ -209,6 +222,44 @@ def fit() -> dict[str, sp.Expr]:
                   r"are the applied force and the drag, not the acceleration, which the swell drives.")
     return {"x1": x1, "x2": x2, "W": W, **{"m" + k: means[k] for k in xs}, **scatter, "p": al, "q": be, "c_fit": cf,
             "rss": rss, "P11": P11, "P12": P12}
+
+
+# the engine's push fading under the brake: its ramp's time to neutral over the stop's time
+r_fade, t_stop, t_time = sp.symbols("r t_s t", positive=True)
+E0_s = sp.Symbol("E_0", positive=True)
+
+
+@supports("control.fade")
+def engine_fade() -> dict[str, sp.Expr]:
+    """The constant force that does the work of an engine push fading under the brake: at the brake's start
+    the engine pushes E0 toward the target and ramps to neutral in t_e; the brake stops the vehicle in t_s at
+    a near-constant deceleration, w = w0 (1 - t/t_s) over D = w0 t_s/2. The stop's energy balance asks for the
+    work the push does over the distance, so the push counts as its mean over the distance travelled,
+    E0 g(r), r = t_e/t_s: g = r - r^2/3 if the push has faded before the stop (r <= 1), 1 - 1/(3 r) if not.
+    Counted as constant (g = 1), a slow engine's fading push asked the brake for more thrust than the stop
+    needs, so the brake started early and the vehicle stopped short, to creep the rest."""
+    g_short = r_fade - r_fade**2 / 3
+    g_long = 1 - 1 / (3 * r_fade)
+    t_e = r_fade * t_stop
+    w_rel = 1 - t_time / t_stop  # w/w0
+    dist = t_stop / 2  # D/w0
+    push_short = sp.integrate(E0_s * (1 - t_time / t_e) * w_rel, (t_time, 0, t_e)) / dist
+    push_long = sp.integrate(E0_s * (1 - t_time / t_e) * w_rel, (t_time, 0, t_stop)) / dist
+    check_zero(push_short - E0_s * g_short, r"$\frac{1}{D}\int_0^{t_e}E\,w\,\mathrm{d}t=E_0(r-r^2/3)$ for $r\le1$")
+    check_zero(push_long - E0_s * g_long, r"$\frac{1}{D}\int_0^{t_s}E\,w\,\mathrm{d}t=E_0(1-\frac{1}{3r})$ for $r\ge1$")
+    check_zero(g_short.subs(r_fade, 1) - g_long.subs(r_fade, 1), r"the two forms meet at $r=1$")
+    check_zero(sp.integrate(w_rel, (t_time, 0, t_stop)) - dist, r"$\int_0^{t_s}w\,\mathrm{d}t=D$")
+    register("control.fade", "The engine's push fading under the brake",
+             solution=((sp.Symbol("g_<"), g_short), (sp.Symbol("g_>"), g_long)),
+             symbols=((E0_s, "the engine's push toward the target as the brake starts (N)"),
+                      (r_fade, "the engine's time to neutral at its rate, over the stop's time $2D/w_0$"),
+                      ((sp.Symbol("g_<"), sp.Symbol("g_>")), "the share of $E_0$ that does the push's work over "
+                                                            "the stop, the push faded before it ($r\\le1$) or not")),
+             substituted=r"$E=E_0(1-t/t_e)$ and $w=w_0(1-t/t_s)$ into $\frac{1}{D}\int E\,w\,\mathrm{d}t$, "
+                         r"$D=w_0t_s/2$, integrated to the push's end or the stop's.",
+             note=r"Not in the paper. The brake counts the engine's push as $E_0g$ instead of $E_0$: the stop's "
+                  r"energy balance with the push's work over the distance.")
+    return {"g_short": g_short, "g_long": g_long}
 
 
 F_h, e_abs, w_abs = sp.symbols("F_h e_abs w_abs", positive=True)

@@ -129,7 +129,7 @@ CONTROLLER = Layout("Controller", "hugtot_controller",
     Field("fit_Syy", "double", "s", "the fit's centered scatter of the lumped force"),
     Field("fit_p", "double", "", "the fitted force-gain error: the model's mass is a/(1 - p)"),
     Field("fit_q", "double", "", "the fitted drag error: the model's damping is (1 + q) b/(1 - p)"),
-    Field("fit_doubt", "double", "", "the mass error the fit may hide, relative (from its residual and its ridge)"),
+    Field("fit_doubt", "double", "", "the force-gain error p the fit may hide (from its residual and its ridge)"),
 ))
 
 LAYOUTS = (VEHICLE, TRAJECTORY, STATE, GAINS, CONTROLLER)

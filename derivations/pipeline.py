@@ -37,6 +37,7 @@ def derive_all(oracles: bool = True) -> dict:
     out["control_observer"] = control.observer()
     out["control_fit"] = control.fit()
     out["control_hold_rate"] = control.hold_rate_bounds()
+    out["control_fade"] = control.engine_fade()
     out["paper"] = paper.paper_recipe()
     out["paper_segments"] = paper.paper_segments()
     if oracles:

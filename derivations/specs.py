@@ -464,14 +464,17 @@ def control_blocks() -> tuple[Block, ...]:
                    (b, f_max, C.dt, C.T_fit, C.w_prev, C.w, C.fb_prev, C.f_b, C.ft_prev, d, C.W_prev,
                     *C.m_prev.values()),
                    (("W", fit["W"]), *((k, fit[k]) for k in C.MOMENTS)))
-    solve = Block("fit_solve", "the model fit: its force-gain and drag errors p, q, the current (ridge solve); residual, P row 1",
+    solve = Block("fit_solve", "the model fit (ridge solve): p, q, the current, the residual, P's first row",
                   (*C.m_new.values(), C.r_a, C.r_b),
                   (("p", fit["p"]), ("q", fit["q"]), ("c_fit", fit["c_fit"]), ("rss", fit["rss"]), ("P11", fit["P11"]),
                    ("P12", fit["P12"])))
     rate = res["control_hold_rate"]
     hold_rate = Block("hold_rate_bounds", "the hold's rates at which its error term, its speed term, asks for F_h",
                       (a, C.F_h, C.e_abs, C.w_abs), (("lam_e", rate["lam_e"]), ("lam_w", rate["lam_w"])))
-    return stop, hold, observe, update, solve, hold_rate
+    fade = res["control_fade"]
+    engine = Block("engine_fade", "the share of the engine's fading push that does its work over the stop",
+                   (C.r_fade,), (("g_short", fade["g_short"]), ("g_long", fade["g_long"])))
+    return stop, hold, observe, update, solve, hold_rate, engine
 
 
 def paper_block() -> Block:

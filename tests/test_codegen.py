@@ -194,6 +194,24 @@ def test_c_blocks_under_sanitizers_match_plain_build(c_results):
 CONTROL_FORCES = ("f_b", "dhat", "fb_prev", "ft_prev", "dhat_prev")
 
 
+def _fit_solve_rounding(x: dict) -> list[float]:
+    """The size each output of fit_solve rounds to at one call: its terms' magnitudes, times the conditioning
+    of the 2 x 2 system (the determinant cancels when the force and drag regressors move together, as in a
+    quasi-steady cruise: the solve is then ill conditioned, whatever formula is printed)."""
+    A11, A22, A12 = x["S11"] + x["r_p"], x["S22"] + x["r_q"], x["S12"]
+    det = A11 * A22 - A12**2
+    kappa = A11 * A22 / abs(det)
+    p = (A22 * x["S1y"] - A12 * x["S2y"]) / det
+    q = (A11 * x["S2y"] - A12 * x["S1y"]) / det
+    size_p = kappa * (abs(A22 * x["S1y"]) + abs(A12 * x["S2y"])) / abs(det)
+    size_q = kappa * (abs(A11 * x["S2y"]) + abs(A12 * x["S1y"])) / abs(det)
+    size_c = abs(x["my"]) + abs(x["m1"]) * (abs(p) + size_p) + abs(x["m2"]) * (abs(q) + size_q)
+    size_r = (x["Syy"] + 2 * abs(p * x["S1y"]) + 2 * abs(q * x["S2y"]) + p**2 * x["S11"] + 2 * abs(p * q * x["S12"])
+              + q**2 * x["S22"]) + 2 * (abs(x["S1y"]) + abs(p * x["S11"]) + abs(q * x["S12"])) * size_p \
+        + 2 * (abs(x["S2y"]) + abs(q * x["S22"]) + abs(p * x["S12"])) * size_q
+    return [size_p, size_q, size_c, size_r, kappa * A22 / abs(det), kappa * abs(A12) / abs(det)]
+
+
 def _mp_modules():
     return [{"log1p": lambda v: mpmath.log(1 + v), "expm1": lambda v: mpmath.expm1(v),
              "sat": lambda v: max(mpmath.mpf(-1), min(mpmath.mpf(1), v)), "cbrt": mpmath.cbrt,
@@ -223,11 +241,14 @@ def test_blocks_agree_c_numpy_python_and_30_digit_symbolic(c_results, recorded_c
             npv = np.atleast_1d(getattr(_blocks_np, name)(*[np.float64(a) for a in args])).astype(float)
             with mpmath.workdps(30):
                 sym = [float(v) for v in lam[name](*[mpmath.mpf(a) for a in args])]
+            row_scale = scale
+            if name == "fit_solve":  # the model fit's solve rounds to its terms times its conditioning
+                row_scale = np.maximum(scale, _fit_solve_rounding(dict(zip(names, args))))
             for k in range(len(py)):
                 if c_out is not None:
-                    assert _close(c_out[k], py[k], scale[k]), (name, k, args, c_out[k], py[k])
-                assert _close(npv[k], py[k], scale[k]), (name, k, args, npv[k], py[k])
-                assert _close(py[k], sym[k], scale[k]), (name, k, args, py[k], sym[k])
+                    assert _close(c_out[k], py[k], row_scale[k]), (name, k, args, c_out[k], py[k])
+                assert _close(npv[k], py[k], row_scale[k]), (name, k, args, npv[k], py[k])
+                assert _close(py[k], sym[k], row_scale[k]), (name, k, args, py[k], sym[k])
                 worst[name] = max(worst.get(name, 0.0), abs(py[k] - sym[k]) / max(abs(sym[k]), 1e-300))
     assert set(by_block) == set(blocks)  # every block was exercised
 

@@ -362,9 +362,10 @@ def test_random_vehicles_arrive_and_stay(loop_exe, seed, assist):
 
 
 def _at_brake(sc: scenarios.Scenario) -> hugtot.Controller:
-    """The controller (C backend) flown against the scenario's plant (the plant of tests/c/closed_loop.c: RK4,
-    the engine's force linear over the step within its rates and force, the thrust held) up to the first step
-    it brakes at: the fit it brakes with (the fit is frozen while braking and holding)."""
+    """The controller (C backend) flown against the scenario's plant (the plant of src/hugtot/csrc/hugtot_sim.c,
+    which tests/c/closed_loop.c drives: RK4, the engine's force linear over the step within its rates and
+    force, the thrust held) up to the first step it brakes at: the fit it brakes with (the fit is frozen while
+    braking and holding). The scenario's outcome itself is the C loop's (scenarios.run)."""
     ctl = hugtot.Controller(sc.nominal, sc.z_to, assist=sc.assist, backend="c")
     p, h = sc.plant, sc.dt
     z, w, fb, t = sc.z0, 0.0, 0.0, 0.0
@@ -424,20 +425,38 @@ def test_a_brake_stops_the_mass_the_fit_has_seen_and_holds_on_the_due_thrust(loo
 
 def test_a_step_read_on_a_ramp_as_a_lighter_vehicle_is_doubted(loop_exe):
     """A step of the disturbance toward the target (10 % of f_max) arrives while the engine ramps up: the fit
-    reads it as a vehicle lighter than the nominal (the fit's envelope's lightest), but what the model then
-    leaves unexplained shows in its residual, the doubt is large, and the brake stops the fitted mass raised by
-    it, close to the nominal (the true one), and keeps the full reserve. Trusting the fitted mass, the vehicle
-    passed its target by 1 m."""
+    reads it as a vehicle more than 20 % lighter than the nominal, but what the model then leaves unexplained
+    shows in its residual, the doubt covers nearly all of the misreading, and the brake stops the fitted mass
+    raised by it, close to the nominal (the true one). Trusting the fitted mass, the vehicle passed its target
+    by 1 m."""
     sc = next(sc for sc in scenarios.matrix(3, 2, assist="thruster", per_vehicle=100)
               if sc.name == "vehicle 3 weak engine step+ 300 m")
     ctl = _at_brake(sc)
     m_brake, reserve, doubt = _brake_figures(ctl)
-    assert ctl.model["a"] < 0.9 * sc.nominal.a  # the misreading this is about
-    assert doubt >= _scalar.FIT_DOUBT_SPAN
+    p_fit = ctl.state["fit_p"]
+    assert ctl.model["a"] < 0.8 * sc.nominal.a  # the misreading this is about
+    assert doubt >= 0.9 * abs(p_fit), (doubt, p_fit)
     assert m_brake >= 0.98 * sc.plant.a, (m_brake, sc.plant.a)
     assert reserve >= _scalar.BRAKE_RESERVE_SURE + _scalar.BRAKE_RESERVE_DOUBT * _scalar.FIT_DOUBT_SPAN - 1e-12
     o = scenarios.run(loop_exe, [sc])[0]
     assert _arrived(o), scenarios.verdict(sc, o)[1]
+
+
+#: 1 m ascents of a vehicle whose engine ramps down in 118 s against a thruster of 0.42 f_max (matrix seed 3):
+#: with the engine's fading push counted as constant they settled 1.41-1.59 times their reference
+FADING_PUSH = ("vehicle 2 light, draggy none -1 m", "vehicle 2 light, draggy step- -1 m",
+               "vehicle 2 strong engine sum- -1 m", "vehicle 2 light, draggy sin2 -1 m")
+
+
+def test_a_slow_engines_fading_push_is_counted_by_the_brake(loop_exe):
+    """Buoyancy first, the brake counts the engine's push toward the target as the work it does while it ramps
+    to neutral (engine_push, block engine_fade), not as a constant force: these short ascents, whose brake
+    starts with the engine still pushing, hold every bar."""
+    cases = [sc for sc in scenarios.matrix(3, 3, assist="none", per_vehicle=100) if sc.name in FADING_PUSH]
+    assert len(cases) == len(FADING_PUSH)
+    bad = [line for ok, line in (scenarios.verdict(sc, o) for sc, o in zip(cases, scenarios.run(loop_exe, cases)))
+           if not ok]
+    assert not bad, "\n".join(bad)
 
 
 @pytest.mark.xfail(strict=False, reason="not every random vehicle holds every bar yet: docs/controller.md gives the "

@@ -36,7 +36,7 @@ BRAKE_RESERVE = 0.3
 BRAKE_RESERVE_SURE = 0.05
 BRAKE_RESERVE_DOUBT = 0.6
 #: ... or this share of the largest disturbance seen lately, relative to the thrust, up to BRAKE_RESERVE_MAX
-BRAKE_RESERVE_SWELL = 0.9
+BRAKE_RESERVE_SWELL = 0.95
 BRAKE_RESERVE_MAX = 0.5
 #: the brake gives way to a new plan when its thrust falls below BRAKE_EXIT of where it started (hysteresis)
 BRAKE_EXIT = 0.5
@@ -89,8 +89,9 @@ FIT_DRAG_HI = 1.35
 #: -0.48 <= q <= 0.8; q = -1 would be no drag at all)
 FIT_BOUND_P = 0.4
 FIT_BOUND_Q = 0.9
-#: the spans of the force-gain and drag errors p and q over the design envelope (the ridge's pull toward the
-#: nominal is at most its share of these: doubt), and the largest doubt kept
+#: the largest force-gain error p the doubt counts the ridge as holding back (a vehicle 25 % heavier than
+#: believed: also the doubt with no record, and the most of it the reserve follows), the same for the drag error
+#: q (the envelope's q spans -0.42..0.63: a round value inside it, not tuned), and the largest doubt kept
 FIT_DOUBT_SPAN = 0.25
 FIT_DOUBT_SPAN_Q = 0.5
 FIT_DOUBT_MAX = 1.0
@@ -309,13 +310,13 @@ def brake_reserve(c: Controller) -> float:
     distance), or more where the disturbance seen lately (d_seen) is a large share of the thrust: a swell that
     turns against the brake takes that share from it (measured: a swell of 46 % of the thrust passed the target
     by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier than believed, by
-    2.4 cm with 0.8 of the swell's share).
+    2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9).
     Buoyancy first, where d_seen also holds the model's error before the fit has seen it, the same rule only
     made long moves late (matrix, seed 1: 353 of 400 against 356)."""
     if c.assist != Assist.THRUSTER:
         return BRAKE_RESERVE
-    base = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * min(c.fit_doubt, FIT_DOUBT_SPAN)
-    return min(max(base, BRAKE_RESERVE_SWELL * c.d_seen / abs(c.f_min)), BRAKE_RESERVE_MAX)
+    for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * min(c.fit_doubt, FIT_DOUBT_SPAN)
+    return min(max(for_mass, BRAKE_RESERVE_SWELL * c.d_seen / abs(c.f_min)), BRAKE_RESERVE_MAX)
 
 
 def brake_due(c: Controller, z: float) -> float:
@@ -391,7 +392,8 @@ def hold_rate(c: Controller, z: float, w: float) -> float:
 
 def brake_thrust(c: Controller, z: float, w: float, fb: float) -> tuple[float, bool]:
     """The thrust that stops the vehicle at the target under a constant total force (block stop_force), the
-    engine's force and the disturbance estimate counted; (0, False) when it is not moving toward the target."""
+    engine's force (its push fading as it ramps down: engine_push) and the disturbance estimate counted; (0,
+    False) when it is not moving toward the target."""
     s = 1.0 if c.z_target > z else -1.0
     dist = s * (c.z_target - z)
     ws = s * w
@@ -400,7 +402,22 @@ def brake_thrust(c: Controller, z: float, w: float, fb: float) -> tuple[float, b
     if not (dist > 0.0):
         return -s * abs(c.f_min), True  # at or past the target and still moving on: all the thrust
     F = B.stop_force(brake_mass(c), drag(c), ws, dist)
-    return -s * F - fb - c.d_hat, True
+    return -s * F - engine_push(c, s, fb, ws, dist) - c.d_hat, True
+
+
+def engine_push(c: Controller, s: float, fb: float, ws: float, dist: float) -> float:
+    """The engine's force (N) the brake counts: a push toward the target ramps to neutral under the brake (at
+    the rate learnt, in t_e), and what it does over the stop is its work over the distance, the constant E0 g of
+    block engine_fade (r = t_e over the stop's time 2 dist/ws at constant deceleration); a force away from the
+    target is counted as it is (the engine holds it against the estimate)."""
+    E0 = max(s * fb, 0.0)
+    if not (E0 > 0.0):
+        return fb
+    rate = c.c_down_eff if s > 0.0 else c.c_up_eff
+    r = (E0 / rate) / (2.0 * dist / ws)
+    g_short, g_long = B.engine_fade(r)
+    g = g_short if r <= 1.0 else g_long
+    return s * E0 * g
 
 
 def brake_command(c: Controller, z: float, fb: float, ft_stop: float) -> float:
@@ -420,7 +437,8 @@ def brake_command(c: Controller, z: float, fb: float, ft_stop: float) -> float:
     excess = T_stop - brake_due(c, z)
     if s * fb > NEUTRAL * c.f_max:
         # the engine still pushes toward the target as it ramps down, and the stopping thrust counts that push
-        # as if it stayed: more than the stop needs, so it is not raised further
+        # as fading at the rate learnt, which an engine slower than it is not yet seen to be does not keep:
+        # braking harder on it stopped a vehicle 27 m short when the push was counted as constant
         excess = min(excess, 0.0)
     T = max(T_stop + BRAKE_GAIN * excess, 0.0)
     return -s * T

@@ -18,7 +18,7 @@
 #define BRAKE_RESERVE_DOUBT 0.6
 #define BRAKE_RESERVE_MAX 0.5
 #define BRAKE_RESERVE_SURE 0.05
-#define BRAKE_RESERVE_SWELL 0.9
+#define BRAKE_RESERVE_SWELL 0.95
 #define CONSISTENCY_TOL 1e-09
 #define COVER_TOL 1e-10
 #define DOUBLE_EPS 2.220446049250313e-16
@@ -189,6 +189,13 @@ static double brake_time(const double V_t, const double k_t, const double w4)
     return atan(w4/V_t)/k_t;
 }
 
+/* the share of the engine's fading push that does its work over the stop (0 temporaries, 6 operations). */
+static void engine_fade(const double r, double *out_g_short, double *out_g_long)
+{
+    *out_g_short = -0.3333333333333333*(r*r) + r;
+    *out_g_long = 1.0 - (0.3333333333333333)/r;
+}
+
 /* xi(x1) - xi(x0) of the asymptotic forms from h = x1 - x0 (no cancellation) (0 temporaries, 15 operations). */
 static double exponent_gap(const double x_0, const double x_1, const double h)
 {
@@ -212,7 +219,7 @@ static void fg_from_airy(const double q, const double xi, const double ai_s, con
     *out_W = _tmp2;
 }
 
-/* the model fit: its force-gain and drag errors p, q, the current (ridge solve); residual, P row 1 (9 temporaries, 42 operations). */
+/* the model fit (ridge solve): p, q, the current, the residual, P's first row (9 temporaries, 42 operations). */
 static void fit_solve(const double m1, const double m2, const double my, const double S11, const double S12, const double S22, const double S1y, const double S2y, const double Syy, const double r_p, const double r_q, double *out_p, double *out_q, double *out_c_fit, double *out_rss, double *out_P11, double *out_P12)
 {
     const double _tmp0 = S22 + r_q;
@@ -839,6 +846,7 @@ static double hold_zone(const hugtot_controller *c);
 static void command(const hugtot_controller *c, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2);
 static double hold_rate(const hugtot_controller *c, const double z, const double w);
 static void brake_thrust(const hugtot_controller *c, const double z, const double w, const double fb, double *out_0, int *out_1);
+static double engine_push(const hugtot_controller *c, const double s, const double fb, const double ws, const double dist);
 static double brake_command(const hugtot_controller *c, const double z, const double fb, const double ft_stop);
 static void cruise(const hugtot_controller *c, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2);
 static double force_scale(const hugtot_vehicle *v);
@@ -1173,17 +1181,17 @@ static double drag(const hugtot_controller *c)
  * distance), or more where the disturbance seen lately (d_seen) is a large share of the thrust: a swell that
  * turns against the brake takes that share from it (measured: a swell of 46 % of the thrust passed the target
  * by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier than believed, by
- * 2.4 cm with 0.8 of the swell's share).
+ * 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9).
  * Buoyancy first, where d_seen also holds the model's error before the fit has seen it, the same rule only
  * made long moves late (matrix, seed 1: 353 of 400 against 356). */
 static double brake_reserve(const hugtot_controller *c)
 {
-    double base = 0.0;
+    double for_mass = 0.0;
     if (c->assist != HUGTOT_ASSIST_THRUSTER) {
         return BRAKE_RESERVE;
     }
-    base = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * fmin(c->fit_doubt, FIT_DOUBT_SPAN);
-    return fmin(fmax(base, BRAKE_RESERVE_SWELL * c->d_seen / fabs(c->f_min)), BRAKE_RESERVE_MAX);
+    for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * fmin(c->fit_doubt, FIT_DOUBT_SPAN);
+    return fmin(fmax(for_mass, BRAKE_RESERVE_SWELL * c->d_seen / fabs(c->f_min)), BRAKE_RESERVE_MAX);
 }
 
 /* The thrust (N) at which the brake starts: (1 - reserve) of the thrust, less the reserve's share of a
@@ -1291,7 +1299,8 @@ static double hold_rate(const hugtot_controller *c, const double z, const double
 }
 
 /* The thrust that stops the vehicle at the target under a constant total force (block stop_force), the
- * engine's force and the disturbance estimate counted; (0, False) when it is not moving toward the target. */
+ * engine's force (its push fading as it ramps down: engine_push) and the disturbance estimate counted; (0,
+ * False) when it is not moving toward the target. */
 static void brake_thrust(const hugtot_controller *c, const double z, const double w, const double fb, double *out_0, int *out_1)
 {
     double s = 0.0;
@@ -1312,9 +1321,32 @@ static void brake_thrust(const hugtot_controller *c, const double z, const doubl
         return;
     }
     F = stop_force(brake_mass(c), drag(c), ws, dist);
-    *out_0 = -s * F - fb - c->d_hat;
+    *out_0 = -s * F - engine_push(c, s, fb, ws, dist) - c->d_hat;
     *out_1 = 1;
     return;
+}
+
+/* The engine's force (N) the brake counts: a push toward the target ramps to neutral under the brake (at
+ * the rate learnt, in t_e), and what it does over the stop is its work over the distance, the constant E0 g of
+ * block engine_fade (r = t_e over the stop's time 2 dist/ws at constant deceleration); a force away from the
+ * target is counted as it is (the engine holds it against the estimate). */
+static double engine_push(const hugtot_controller *c, const double s, const double fb, const double ws, const double dist)
+{
+    double E0 = 0.0;
+    double rate = 0.0;
+    double r = 0.0;
+    double g_short = 0.0;
+    double g_long = 0.0;
+    double g = 0.0;
+    E0 = fmax(s * fb, 0.0);
+    if (!(E0 > 0.0)) {
+        return fb;
+    }
+    rate = s > 0.0 ? c->c_down_eff : c->c_up_eff;
+    r = E0 / rate / (2.0 * dist / ws);
+    engine_fade(r, &g_short, &g_long);
+    g = r <= 1.0 ? g_short : g_long;
+    return s * E0 * g;
 }
 
 /* The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus BRAKE_GAIN

@@ -96,6 +96,13 @@ def brake_time(V_t, k_t, w4):
     return numpy.arctan(w4/V_t)/k_t
 
 
+def engine_fade(r):
+    """the share of the engine's fading push that does its work over the stop (0 temporaries, 6 operations)."""
+    _g_short = -0.3333333333333333*(r*r) + r
+    _g_long = 1.0 - (0.3333333333333333)/r
+    return _g_short, _g_long
+
+
 def exponent_gap(x_0, x_1, h):
     """xi(x1) - xi(x0) of the asymptotic forms from h = x1 - x0 (no cancellation) (0 temporaries, 15 operations)."""
     return (0.6666666666666666)*h*((x_0*x_0) + x_0*x_1 + (x_1*x_1))/((x_0*numpy.sqrt(x_0)) + (x_1*numpy.sqrt(x_1)))
@@ -119,7 +126,7 @@ def fg_from_airy(q, xi, ai_s, aip_s, bi_s, bip_s, bgap_s):
 
 
 def fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, Syy, r_p, r_q):
-    """the model fit: its force-gain and drag errors p, q, the current (ridge solve); residual, P row 1 (9 temporaries, 42 operations)."""
+    """the model fit (ridge solve): p, q, the current, the residual, P's first row (9 temporaries, 42 operations)."""
     _tmp0 = S22 + r_q
     _tmp1 = -S12*S2y + S1y*_tmp0
     _tmp2 = S11 + r_p

@@ -20,7 +20,7 @@ BRAKE_RESERVE = 0.3
 BRAKE_RESERVE_DOUBT = 0.6
 BRAKE_RESERVE_MAX = 0.5
 BRAKE_RESERVE_SURE = 0.05
-BRAKE_RESERVE_SWELL = 0.9
+BRAKE_RESERVE_SWELL = 0.95
 CONSISTENCY_TOL = 1e-09
 COVER_TOL = 1e-10
 DOUBLE_EPS = 2.220446049250313e-16
@@ -326,14 +326,14 @@ def brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_
     distance), or more where the disturbance seen lately (d_seen) is a large share of the thrust: a swell that
     turns against the brake takes that share from it (measured: a swell of 46 % of the thrust passed the target
     by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier than believed, by
-    2.4 cm with 0.8 of the swell's share).
+    2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9).
     Buoyancy first, where d_seen also holds the model's error before the fit has seen it, the same rule only
     made long moves late (matrix, seed 1: 353 of 400 against 356).
     """
     if c_assist != ASSIST_THRUSTER:
         return BRAKE_RESERVE
-    base = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * _fmin(c_fit_doubt, FIT_DOUBT_SPAN)
-    return _fmin(_fmax(base, BRAKE_RESERVE_SWELL * c_d_seen / abs(c_f_min)), BRAKE_RESERVE_MAX)
+    for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * _fmin(c_fit_doubt, FIT_DOUBT_SPAN)
+    return _fmin(_fmax(for_mass, BRAKE_RESERVE_SWELL * c_d_seen / abs(c_f_min)), BRAKE_RESERVE_MAX)
 
 
 def brake_due(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, z):
@@ -399,7 +399,8 @@ def hold_rate(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
 
 def brake_thrust(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, z, w, fb):
     """The thrust that stops the vehicle at the target under a constant total force (block stop_force), the
-    engine's force and the disturbance estimate counted; (0, False) when it is not moving toward the target.
+    engine's force (its push fading as it ramps down: engine_push) and the disturbance estimate counted; (0,
+    False) when it is not moving toward the target.
     """
     s = 1.0 if c_z_target > z else -1.0
     dist = s * (c_z_target - z)
@@ -409,7 +410,23 @@ def brake_thrust(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D
     if not dist > 0.0:
         return -s * abs(c_f_min), True
     F = B.stop_force(brake_mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt), drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt), ws, dist)
-    return -s * F - fb - c_d_hat, True
+    return -s * F - engine_push(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, s, fb, ws, dist) - c_d_hat, True
+
+
+def engine_push(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, s, fb, ws, dist):
+    """The engine's force (N) the brake counts: a push toward the target ramps to neutral under the brake (at
+    the rate learnt, in t_e), and what it does over the stop is its work over the distance, the constant E0 g of
+    block engine_fade (r = t_e over the stop's time 2 dist/ws at constant deceleration); a force away from the
+    target is counted as it is (the engine holds it against the estimate).
+    """
+    E0 = _fmax(s * fb, 0.0)
+    if not E0 > 0.0:
+        return fb
+    rate = c_c_down_eff if s > 0.0 else c_c_up_eff
+    r = E0 / rate / (2.0 * dist / ws)
+    g_short, g_long = B.engine_fade(r)
+    g = g_short if r <= 1.0 else g_long
+    return s * E0 * g
 
 
 def brake_command(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, z, fb, ft_stop):

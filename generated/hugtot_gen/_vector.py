@@ -22,7 +22,7 @@ BRAKE_RESERVE = 0.3
 BRAKE_RESERVE_DOUBT = 0.6
 BRAKE_RESERVE_MAX = 0.5
 BRAKE_RESERVE_SURE = 0.05
-BRAKE_RESERVE_SWELL = 0.9
+BRAKE_RESERVE_SWELL = 0.95
 CONSISTENCY_TOL = 1e-09
 COVER_TOL = 1e-10
 DOUBLE_EPS = 2.220446049250313e-16
@@ -1328,20 +1328,20 @@ def brake_reserve(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi
     distance), or more where the disturbance seen lately (d_seen) is a large share of the thrust: a swell that
     turns against the brake takes that share from it (measured: a swell of 46 % of the thrust passed the target
     by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier than believed, by
-    2.4 cm with 0.8 of the swell's share).
+    2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9).
     Buoyancy first, where d_seen also holds the model's error before the fit has seen it, the same rule only
     made long moves late (matrix, seed 1: 353 of 400 against 356).
     """
     _live = _m
-    base = numpy.zeros(numpy.shape(_m))
+    for_mass = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
     _c1 = c_assist != ASSIST_THRUSTER
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
         _r0 = numpy.where(_m2, BRAKE_RESERVE, _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
-    base = numpy.where(_live, BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * numpy.fmin(c_fit_doubt, FIT_DOUBT_SPAN), base)
-    _r0 = numpy.where(_live, numpy.fmin(numpy.fmax(base, BRAKE_RESERVE_SWELL * c_d_seen / numpy.abs(c_f_min)), BRAKE_RESERVE_MAX), _r0)
+    for_mass = numpy.where(_live, BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * numpy.fmin(c_fit_doubt, FIT_DOUBT_SPAN), for_mass)
+    _r0 = numpy.where(_live, numpy.fmin(numpy.fmax(for_mass, BRAKE_RESERVE_SWELL * c_d_seen / numpy.abs(c_f_min)), BRAKE_RESERVE_MAX), _r0)
     return _r0
 
 
@@ -1487,7 +1487,8 @@ def hold_rate(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_
 
 def brake_thrust(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, z, w, fb):
     """The thrust that stops the vehicle at the target under a constant total force (block stop_force), the
-    engine's force and the disturbance estimate counted; (0, False) when it is not moving toward the target.
+    engine's force (its push fading as it ramps down: engine_push) and the disturbance estimate counted; (0,
+    False) when it is not moving toward the target.
     """
     _live = _m
     s = numpy.zeros(numpy.shape(_m))
@@ -1512,9 +1513,39 @@ def brake_thrust(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
         _r1 = numpy.where(_m4, True, _r1)
         _live = numpy.logical_and(_live, numpy.logical_not(_m4))
     F = numpy.where(_live, _on_lanes(B.stop_force, False, _live, _on_lanes(brake_mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt), ws, dist), F)
-    _r0 = numpy.where(_live, -s * F - fb - c_d_hat, _r0)
+    _r0 = numpy.where(_live, -s * F - _on_lanes(engine_push, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, s, fb, ws, dist) - c_d_hat, _r0)
     _r1 = numpy.where(_live, True, _r1)
     return _r0, _r1
+
+
+def engine_push(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, s, fb, ws, dist):
+    """The engine's force (N) the brake counts: a push toward the target ramps to neutral under the brake (at
+    the rate learnt, in t_e), and what it does over the stop is its work over the distance, the constant E0 g of
+    block engine_fade (r = t_e over the stop's time 2 dist/ws at constant deceleration); a force away from the
+    target is counted as it is (the engine holds it against the estimate).
+    """
+    _live = _m
+    E0 = numpy.zeros(numpy.shape(_m))
+    rate = numpy.zeros(numpy.shape(_m))
+    r = numpy.zeros(numpy.shape(_m))
+    g_short = numpy.zeros(numpy.shape(_m))
+    g_long = numpy.zeros(numpy.shape(_m))
+    g = numpy.zeros(numpy.shape(_m))
+    _r0 = numpy.zeros(numpy.shape(_m))
+    E0 = numpy.fmax(s * fb, 0.0)
+    _c1 = numpy.logical_not(E0 > 0.0)
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        _r0 = numpy.where(_m2, fb, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m2))
+    rate = numpy.where(_live, numpy.where(s > 0.0, c_c_down_eff, c_c_up_eff), rate)
+    r = numpy.where(_live, E0 / rate / (2.0 * dist / ws), r)
+    _t3, _t4 = _on_lanes(B.engine_fade, False, _live, r)
+    g_short = numpy.where(_live, _t3, g_short)
+    g_long = numpy.where(_live, _t4, g_long)
+    g = numpy.where(_live, numpy.where(r <= 1.0, g_short, g_long), g)
+    _r0 = numpy.where(_live, s * E0 * g, _r0)
+    return _r0
 
 
 def brake_command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, z, fb, ft_stop):
