@@ -130,6 +130,9 @@ CONTROLLER = Layout("Controller", "hugtot_controller",
     Field("fit_p", "double", "", "the fitted force-gain error: the model's mass is a/(1 - p)"),
     Field("fit_q", "double", "", "the fitted drag error: the model's damping is (1 + q) b/(1 - p)"),
     Field("fit_doubt", "double", "", "the force-gain error p the fit may hide (from its residual and its ridge)"),
+    Field("d_slow", "double", "N", "the disturbance estimate as an engine at its learnt rates can follow it"),
+    Field("d_fast_seen", "double", "N", "largest |d_hat - d_slow| seen lately (decays): what the engine cannot take"),
+    Field("help_seen", "double", "N", "largest disturbance against the move seen lately (decays): help that may go"),
 ))
 
 LAYOUTS = (VEHICLE, TRAJECTORY, STATE, GAINS, CONTROLLER)

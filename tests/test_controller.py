@@ -442,6 +442,29 @@ def test_a_step_read_on_a_ramp_as_a_lighter_vehicle_is_doubted(loop_exe):
     assert _arrived(o), scenarios.verdict(sc, o)[1]
 
 
+#: currents toward the target of 10 % of f_max, 22 % and 46 % of these weak thrusters (matrix seed 1, the thruster
+#: assisting): with the largest disturbance seen held back from the brake they arrived late (1.04 and 1.09 times)
+ENGINE_TAKES = ("vehicle 1 slow current+ 40 m", "vehicle 2 strong engine current+ 5 m")
+
+
+@pytest.mark.parametrize("name", ENGINE_TAKES)
+def test_a_disturbance_the_engine_can_take_is_not_held_back_from_the_brake(loop_exe, name):
+    """With the thruster assisting, the brake's reserve holds what the engine cannot take from it: the part of
+    the estimate faster than the engine's learnt rates can follow (the engine takes the rest toward the target
+    while the thruster brakes), and any help from a disturbance against the move, which may go. A current toward
+    the target is taken by the engine: the reserve is the fit's alone, well below the largest disturbance seen,
+    and the move holds every bar."""
+    sc = next(sc for sc in scenarios.matrix(3, 1, assist="thruster", per_vehicle=100) if sc.name == name)
+    ctl = _at_brake(sc)
+    _, reserve, doubt = _brake_figures(ctl)
+    thrust = abs(sc.nominal.f_min)
+    assert reserve < _scalar.BRAKE_RESERVE_SWELL * ctl.state["d_seen"] / thrust - 0.03, (reserve, ctl.state)
+    assert reserve <= _scalar.BRAKE_RESERVE_SURE + _scalar.BRAKE_RESERVE_DOUBT * min(doubt, _scalar.FIT_DOUBT_SPAN) \
+        + _scalar.BRAKE_RESERVE_SWELL * 0.1 + 1e-12, (reserve, ctl.state)
+    ok, line = scenarios.verdict(sc, scenarios.run(loop_exe, [sc])[0])
+    assert ok, line
+
+
 #: 1 m ascents of a vehicle whose engine ramps down in 118 s against a thruster of 0.42 f_max (matrix seed 3):
 #: with the engine's fading push counted as constant they settled 1.41-1.59 times their reference
 FADING_PUSH = ("vehicle 2 light, draggy none -1 m", "vehicle 2 light, draggy step- -1 m",

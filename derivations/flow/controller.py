@@ -112,13 +112,13 @@ def controller_init(v: Vehicle, g: Gains, z_target: float, assist: int) -> tuple
         return code, blank_controller()
     return 0, Controller(v.a, v.b, v.f_max, v.f_min, v.c_up, v.c_down, g.lam, g.phi, g.D, g.eta, z_target, assist,
                          Mode.CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v.f_max, v.c_up, v.c_down, 0.0,
-                         0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN)
+                         0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN, 0.0, 0.0, 0.0)
 
 
 def blank_controller() -> Controller:
     return Controller(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, Assist.NONE, Mode.CRUISE, 0, 0.0, 0.0,
                       0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-                      0.0, 0.0, 0.0, 0.0)
+                      0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 def nominal(c: Controller) -> Vehicle:
@@ -139,7 +139,9 @@ def valid_controller(c: Controller) -> bool:
         return False
     if not (math.isfinite(c.z_start) and math.isfinite(c.t_prev) and math.isfinite(c.w_prev)
             and math.isfinite(c.fb_prev) and math.isfinite(c.fb_cmd) and math.isfinite(c.ft_cmd)
-            and math.isfinite(c.d_hat) and math.isfinite(c.d_seen) and math.isfinite(c.rate_seen)):
+            and math.isfinite(c.d_hat) and math.isfinite(c.d_seen) and math.isfinite(c.rate_seen)
+            and math.isfinite(c.d_slow) and math.isfinite(c.d_fast_seen) and c.d_fast_seen >= 0.0
+            and math.isfinite(c.help_seen) and c.help_seen >= 0.0):
         return False
     if not (math.isfinite(c.fit_W) and c.fit_W >= 0.0 and math.isfinite(c.fit_m1) and math.isfinite(c.fit_m2)
             and math.isfinite(c.fit_my) and math.isfinite(c.fit_S11) and c.fit_S11 >= 0.0
@@ -198,6 +200,15 @@ def learn(c: Controller, t: float, w: float, fb: float) -> Controller:
     if math.isfinite(d_hat):
         n.d_hat = d_hat
         n.d_seen = max(abs(d_hat), c.d_seen * math.exp(-dt / MARGIN_MEMORY))
+        # the part of the estimate an engine at its learnt rates can follow, and the largest of the rest lately:
+        # the engine takes the first under the brake where it pushes toward the target, the thruster's reserve
+        # must hold the second, and the help of a disturbance against the move, which the brake counts and the
+        # engine leaves (help_seen)
+        rate = min(c.c_up_eff, c.c_down_eff) * dt
+        n.d_slow = c.d_slow + min(max(d_hat - c.d_slow, -rate), rate)
+        n.d_fast_seen = max(abs(d_hat - n.d_slow), c.d_fast_seen * math.exp(-dt / MARGIN_MEMORY))
+        s = 1.0 if c.z_target > c.z_start else -1.0
+        n.help_seen = max(max(-s * d_hat, 0.0), c.help_seen * math.exp(-dt / MARGIN_MEMORY))
     # an engine short of its command moved at its rate, unless it met its largest force during the step: a
     # step's move is taken as the rate only once the engine is seen still moving the same way in the next
     # step (it did not stop at a limit), and an engine that stands short of its command stands at its limit
@@ -307,16 +318,20 @@ def brake_reserve(c: Controller) -> float:
     """The share of the thrust the plans and the brake keep back for what the model misses: buoyancy first,
     BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_SURE plus BRAKE_RESERVE_DOUBT of the mass error
     the fit may hide (fit_doubt: a vehicle heavier than its fit needs that much more force to stop in the same
-    distance), or more where the disturbance seen lately (d_seen) is a large share of the thrust: a swell that
-    turns against the brake takes that share from it (measured: a swell of 46 % of the thrust passed the target
-    by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier than believed, by
-    2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9).
+    distance), or more where what the engine cannot take from the brake is a large share of the thrust: the
+    part of the estimate faster than the engine's learnt rates follow (d_fast_seen; the engine takes the rest
+    toward the target while the thruster brakes) and the help of a disturbance against the move (help_seen),
+    which may go: a swell that turns against the brake takes that share from it (measured: a swell of 46 % of
+    the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 %
+    heavier than believed, by 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9). Counting what the engine
+    can follow but leaving out the help that may go, a 200 s swell of a weak thruster passed by 4.9 cm.
     Buoyancy first, where d_seen also holds the model's error before the fit has seen it, the same rule only
     made long moves late (matrix, seed 1: 353 of 400 against 356)."""
     if c.assist != Assist.THRUSTER:
         return BRAKE_RESERVE
     for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * min(c.fit_doubt, FIT_DOUBT_SPAN)
-    return min(max(for_mass, BRAKE_RESERVE_SWELL * c.d_seen / abs(c.f_min)), BRAKE_RESERVE_MAX)
+    return min(max(for_mass, BRAKE_RESERVE_SWELL * max(c.d_fast_seen, c.help_seen) / abs(c.f_min)),
+               BRAKE_RESERVE_MAX)
 
 
 def brake_due(c: Controller, z: float) -> float:

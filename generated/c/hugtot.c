@@ -925,14 +925,14 @@ static void controller_init(const hugtot_vehicle *v, const hugtot_smc_gains *g, 
         return;
     }
     *out_0 = 0;
-    *out_1 = (hugtot_controller){v->a, v->b, v->f_max, v->f_min, v->c_up, v->c_down, g->lambda, g->phi, g->D, g->eta, z_target, assist, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v->f_max, v->c_up, v->c_down, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN};
+    *out_1 = (hugtot_controller){v->a, v->b, v->f_max, v->f_min, v->c_up, v->c_down, g->lambda, g->phi, g->D, g->eta, z_target, assist, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v->f_max, v->c_up, v->c_down, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN, 0.0, 0.0, 0.0};
     return;
 }
 
 /*  */
 static hugtot_controller blank_controller(void)
 {
-    return (hugtot_controller){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, HUGTOT_ASSIST_NONE, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    return (hugtot_controller){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, HUGTOT_ASSIST_NONE, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
 }
 
 /*  */
@@ -958,7 +958,7 @@ static int valid_controller(const hugtot_controller *c)
     if (!(c->steps >= 0 && c->steps <= STEP_COUNT_MAX)) {
         return 0;
     }
-    if (!(isfinite(c->z_start) && isfinite(c->t_prev) && isfinite(c->w_prev) && isfinite(c->fb_prev) && isfinite(c->fb_cmd) && isfinite(c->ft_cmd) && isfinite(c->d_hat) && isfinite(c->d_seen) && isfinite(c->rate_seen))) {
+    if (!(isfinite(c->z_start) && isfinite(c->t_prev) && isfinite(c->w_prev) && isfinite(c->fb_prev) && isfinite(c->fb_cmd) && isfinite(c->ft_cmd) && isfinite(c->d_hat) && isfinite(c->d_seen) && isfinite(c->rate_seen) && isfinite(c->d_slow) && isfinite(c->d_fast_seen) && c->d_fast_seen >= 0.0 && isfinite(c->help_seen) && c->help_seen >= 0.0)) {
         return 0;
     }
     if (!(isfinite(c->fit_W) && c->fit_W >= 0.0 && isfinite(c->fit_m1) && isfinite(c->fit_m2) && isfinite(c->fit_my) && isfinite(c->fit_S11) && c->fit_S11 >= 0.0 && isfinite(c->fit_S12) && isfinite(c->fit_S22) && c->fit_S22 >= 0.0 && isfinite(c->fit_S1y) && isfinite(c->fit_S2y) && isfinite(c->fit_Syy) && c->fit_Syy >= 0.0 && isfinite(c->fit_doubt) && c->fit_doubt >= 0.0 && c->fit_doubt <= FIT_DOUBT_MAX)) {
@@ -974,7 +974,7 @@ static int valid_controller(const hugtot_controller *c)
  * (0, the new state, buoyancy command N, thrust command N), or (code, c unchanged, NaN, NaN). */
 static void controller_step(const hugtot_controller *c, const double t, const double z, const double w, const double fb, int *out_0, hugtot_controller *out_1, double *out_2, double *out_3)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dt = 0.0;
     double fb_cmd = 0.0;
     double ft_cmd = 0.0;
@@ -1027,11 +1027,13 @@ static void controller_step(const hugtot_controller *c, const double t, const do
  * largest force). */
 static hugtot_controller learn(const hugtot_controller *c, const double t, const double w, const double fb)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dt = 0.0;
     int thrusting = 0;
     double tau = 0.0;
     double d_hat = 0.0;
+    double rate = 0.0;
+    double s = 0.0;
     double moved = 0.0;
     double lag = 0.0;
     double k = 0.0;
@@ -1048,6 +1050,11 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
     if (isfinite(d_hat)) {
         n.d_hat = d_hat;
         n.d_seen = fmax(fabs(d_hat), c->d_seen * exp(-dt / MARGIN_MEMORY));
+        rate = fmin(c->c_up_eff, c->c_down_eff) * dt;
+        n.d_slow = c->d_slow + fmin(fmax(d_hat - c->d_slow, -rate), rate);
+        n.d_fast_seen = fmax(fabs(d_hat - n.d_slow), c->d_fast_seen * exp(-dt / MARGIN_MEMORY));
+        s = c->z_target > c->z_start ? 1.0 : -1.0;
+        n.help_seen = fmax(fmax(-s * d_hat, 0.0), c->help_seen * exp(-dt / MARGIN_MEMORY));
     }
     moved = fb - c->fb_prev;
     lag = c->fb_cmd - fb;
@@ -1085,7 +1092,7 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
  * force-gain error. A step whose numbers are not finite leaves the fit as it was. */
 static hugtot_controller fit(const hugtot_controller *c, const double dt, const double w, const double fb)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double d = 0.0;
     double W = 0.0;
     double m1 = 0.0;
@@ -1178,10 +1185,13 @@ static double drag(const hugtot_controller *c)
 /* The share of the thrust the plans and the brake keep back for what the model misses: buoyancy first,
  * BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_SURE plus BRAKE_RESERVE_DOUBT of the mass error
  * the fit may hide (fit_doubt: a vehicle heavier than its fit needs that much more force to stop in the same
- * distance), or more where the disturbance seen lately (d_seen) is a large share of the thrust: a swell that
- * turns against the brake takes that share from it (measured: a swell of 46 % of the thrust passed the target
- * by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier than believed, by
- * 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9).
+ * distance), or more where what the engine cannot take from the brake is a large share of the thrust: the
+ * part of the estimate faster than the engine's learnt rates follow (d_fast_seen; the engine takes the rest
+ * toward the target while the thruster brakes) and the help of a disturbance against the move (help_seen),
+ * which may go: a swell that turns against the brake takes that share from it (measured: a swell of 46 % of
+ * the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 %
+ * heavier than believed, by 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9). Counting what the engine
+ * can follow but leaving out the help that may go, a 200 s swell of a weak thruster passed by 4.9 cm.
  * Buoyancy first, where d_seen also holds the model's error before the fit has seen it, the same rule only
  * made long moves late (matrix, seed 1: 353 of 400 against 356). */
 static double brake_reserve(const hugtot_controller *c)
@@ -1191,7 +1201,7 @@ static double brake_reserve(const hugtot_controller *c)
         return BRAKE_RESERVE;
     }
     for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * fmin(c->fit_doubt, FIT_DOUBT_SPAN);
-    return fmin(fmax(for_mass, BRAKE_RESERVE_SWELL * c->d_seen / fabs(c->f_min)), BRAKE_RESERVE_MAX);
+    return fmin(fmax(for_mass, BRAKE_RESERVE_SWELL * fmax(c->d_fast_seen, c->help_seen) / fabs(c->f_min)), BRAKE_RESERVE_MAX);
 }
 
 /* The thrust (N) at which the brake starts: (1 - reserve) of the thrust, less the reserve's share of a

@@ -36,7 +36,7 @@ extern "C" {
 #define HUGTOT_VERSION_MINOR 1
 #define HUGTOT_VERSION_PATCH 0
 /* A digest of the derivations and flow program this code was printed from (hugtot_gen.BUILD_ID is the same). */
-#define HUGTOT_BUILD_ID "96dc88b40413b56f"
+#define HUGTOT_BUILD_ID "7baf14343b418370"
 
 /* The tested range: inputs outside are refused with the code of the parameter. */
 #define HUGTOT_RANGE_A_LO 1.0 /* a, kg */
@@ -192,6 +192,9 @@ typedef struct {
     double fit_p; /* the fitted force-gain error: the model's mass is a/(1 - p) */
     double fit_q; /* the fitted drag error: the model's damping is (1 + q) b/(1 - p) */
     double fit_doubt; /* the force-gain error p the fit may hide (from its residual and its ridge) */
+    double d_slow; /* N: the disturbance estimate as an engine at its learnt rates can follow it */
+    double d_fast_seen; /* N: largest |d_hat - d_slow| seen lately (decays): what the engine cannot take */
+    double help_seen; /* N: largest disturbance against the move seen lately (decays): help that may go */
 } hugtot_controller;
 
 /* The exact time-optimal plan from rest at depth z0 to rest at z5 (m): 0, or a negative HUGTOT_E_* code. */

@@ -193,6 +193,9 @@ def controller_init(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_p
     _r1_fit_p = numpy.zeros(numpy.shape(_m))
     _r1_fit_q = numpy.zeros(numpy.shape(_m))
     _r1_fit_doubt = numpy.zeros(numpy.shape(_m))
+    _r1_d_slow = numpy.zeros(numpy.shape(_m))
+    _r1_d_fast_seen = numpy.zeros(numpy.shape(_m))
+    _r1_help_seen = numpy.zeros(numpy.shape(_m))
     code = validate_vehicle(_live, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
     _c1 = numpy.logical_and(code == 0, numpy.logical_not(valid_gains(_live, g_lam, g_phi, g_D, g_eta)))
     _m2 = numpy.logical_and(_live, _c1)
@@ -209,7 +212,7 @@ def controller_init(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_p
     _c7 = code != 0
     _m8 = numpy.logical_and(_live, _c7)
     if _m8.any():
-        _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35, _t36, _t37, _t38, _t39, _t40, _t41, _t42, _t43, _t44, _t45, _t46, _t47, _t48 = code, *_on_lanes(blank_controller, True, _m8)
+        _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35, _t36, _t37, _t38, _t39, _t40, _t41, _t42, _t43, _t44, _t45, _t46, _t47, _t48, _t49, _t50, _t51 = code, *_on_lanes(blank_controller, True, _m8)
         _r0 = numpy.where(_m8, _t9, _r0)
         _r1_a = numpy.where(_m8, _t10, _r1_a)
         _r1_b = numpy.where(_m8, _t11, _r1_b)
@@ -250,6 +253,9 @@ def controller_init(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_p
         _r1_fit_p = numpy.where(_m8, _t46, _r1_fit_p)
         _r1_fit_q = numpy.where(_m8, _t47, _r1_fit_q)
         _r1_fit_doubt = numpy.where(_m8, _t48, _r1_fit_doubt)
+        _r1_d_slow = numpy.where(_m8, _t49, _r1_d_slow)
+        _r1_d_fast_seen = numpy.where(_m8, _t50, _r1_d_fast_seen)
+        _r1_help_seen = numpy.where(_m8, _t51, _r1_help_seen)
         _live = numpy.logical_and(_live, numpy.logical_not(_m8))
     _r0 = numpy.where(_live, 0, _r0)
     _r1_a = numpy.where(_live, v_a, _r1_a)
@@ -291,7 +297,10 @@ def controller_init(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_p
     _r1_fit_p = numpy.where(_live, 0.0, _r1_fit_p)
     _r1_fit_q = numpy.where(_live, 0.0, _r1_fit_q)
     _r1_fit_doubt = numpy.where(_live, FIT_DOUBT_SPAN, _r1_fit_doubt)
-    return _r0, _r1_a, _r1_b, _r1_f_max, _r1_f_min, _r1_c_up, _r1_c_down, _r1_lam, _r1_phi, _r1_D, _r1_eta, _r1_z_target, _r1_assist, _r1_mode, _r1_steps, _r1_z_start, _r1_t_prev, _r1_w_prev, _r1_fb_prev, _r1_fb_cmd, _r1_ft_cmd, _r1_d_hat, _r1_d_seen, _r1_f_max_eff, _r1_c_up_eff, _r1_c_down_eff, _r1_rate_seen, _r1_fit_W, _r1_fit_m1, _r1_fit_m2, _r1_fit_my, _r1_fit_S11, _r1_fit_S12, _r1_fit_S22, _r1_fit_S1y, _r1_fit_S2y, _r1_fit_Syy, _r1_fit_p, _r1_fit_q, _r1_fit_doubt
+    _r1_d_slow = numpy.where(_live, 0.0, _r1_d_slow)
+    _r1_d_fast_seen = numpy.where(_live, 0.0, _r1_d_fast_seen)
+    _r1_help_seen = numpy.where(_live, 0.0, _r1_help_seen)
+    return _r0, _r1_a, _r1_b, _r1_f_max, _r1_f_min, _r1_c_up, _r1_c_down, _r1_lam, _r1_phi, _r1_D, _r1_eta, _r1_z_target, _r1_assist, _r1_mode, _r1_steps, _r1_z_start, _r1_t_prev, _r1_w_prev, _r1_fb_prev, _r1_fb_cmd, _r1_ft_cmd, _r1_d_hat, _r1_d_seen, _r1_f_max_eff, _r1_c_up_eff, _r1_c_down_eff, _r1_rate_seen, _r1_fit_W, _r1_fit_m1, _r1_fit_m2, _r1_fit_my, _r1_fit_S11, _r1_fit_S12, _r1_fit_S22, _r1_fit_S1y, _r1_fit_S2y, _r1_fit_Syy, _r1_fit_p, _r1_fit_q, _r1_fit_doubt, _r1_d_slow, _r1_d_fast_seen, _r1_help_seen
 
 
 def blank_controller(_m):
@@ -336,10 +345,13 @@ def blank_controller(_m):
     _r0_fit_p = numpy.zeros(numpy.shape(_m))
     _r0_fit_q = numpy.zeros(numpy.shape(_m))
     _r0_fit_doubt = numpy.zeros(numpy.shape(_m))
-    return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, ASSIST_NONE, MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    _r0_d_slow = numpy.zeros(numpy.shape(_m))
+    _r0_d_fast_seen = numpy.zeros(numpy.shape(_m))
+    _r0_help_seen = numpy.zeros(numpy.shape(_m))
+    return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, ASSIST_NONE, MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
 
 
-def nominal(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt):
+def nominal(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
     """"""
     _live = _m
     _r0_a = numpy.zeros(numpy.shape(_m))
@@ -351,7 +363,7 @@ def nominal(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     return c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down
 
 
-def valid_controller(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt):
+def valid_controller(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
     """The configuration is one controller_init can have made and the state is finite and in its range
     (a struct overwritten by firmware is refused, not run).
     """
@@ -367,7 +379,7 @@ def valid_controller(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_
     g_D = numpy.zeros(numpy.shape(_m))
     g_eta = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m), dtype=bool)
-    v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down = nominal(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt)
+    v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down = nominal(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen)
     g_lam, g_phi, g_D, g_eta = c_lam, c_phi, c_D, c_eta
     _c1 = numpy.logical_or(numpy.logical_or(validate_vehicle(_live, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down) != 0, numpy.logical_not(valid_gains(_live, g_lam, g_phi, g_D, g_eta))), numpy.logical_not(in_depth_range(_live, c_z_target)))
     _m2 = numpy.logical_and(_live, _c1)
@@ -384,7 +396,7 @@ def valid_controller(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_
     if _m6.any():
         _r0 = numpy.where(_m6, False, _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m6))
-    _c7 = numpy.logical_not(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.isfinite(c_z_start), numpy.isfinite(c_t_prev)), numpy.isfinite(c_w_prev)), numpy.isfinite(c_fb_prev)), numpy.isfinite(c_fb_cmd)), numpy.isfinite(c_ft_cmd)), numpy.isfinite(c_d_hat)), numpy.isfinite(c_d_seen)), numpy.isfinite(c_rate_seen)))
+    _c7 = numpy.logical_not(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.isfinite(c_z_start), numpy.isfinite(c_t_prev)), numpy.isfinite(c_w_prev)), numpy.isfinite(c_fb_prev)), numpy.isfinite(c_fb_cmd)), numpy.isfinite(c_ft_cmd)), numpy.isfinite(c_d_hat)), numpy.isfinite(c_d_seen)), numpy.isfinite(c_rate_seen)), numpy.isfinite(c_d_slow)), numpy.isfinite(c_d_fast_seen)), c_d_fast_seen >= 0.0), numpy.isfinite(c_help_seen)), c_help_seen >= 0.0))
     _m8 = numpy.logical_and(_live, _c7)
     if _m8.any():
         _r0 = numpy.where(_m8, False, _r0)
@@ -403,7 +415,7 @@ def valid_controller(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_
     return _r0
 
 
-def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, t, z, w, fb):
+def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, t, z, w, fb):
     """One step at time t (s) from the measured depth z (m), velocity w (m/s) and engine force fb (N):
     (0, the new state, buoyancy command N, thrust command N), or (code, c unchanged, NaN, NaN).
     """
@@ -447,6 +459,9 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
     n_fit_p = numpy.zeros(numpy.shape(_m))
     n_fit_q = numpy.zeros(numpy.shape(_m))
     n_fit_doubt = numpy.zeros(numpy.shape(_m))
+    n_d_slow = numpy.zeros(numpy.shape(_m))
+    n_d_fast_seen = numpy.zeros(numpy.shape(_m))
+    n_help_seen = numpy.zeros(numpy.shape(_m))
     dt = numpy.zeros(numpy.shape(_m))
     fb_cmd = numpy.zeros(numpy.shape(_m))
     ft_cmd = numpy.zeros(numpy.shape(_m))
@@ -491,9 +506,12 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
     _r1_fit_p = numpy.zeros(numpy.shape(_m))
     _r1_fit_q = numpy.zeros(numpy.shape(_m))
     _r1_fit_doubt = numpy.zeros(numpy.shape(_m))
+    _r1_d_slow = numpy.zeros(numpy.shape(_m))
+    _r1_d_fast_seen = numpy.zeros(numpy.shape(_m))
+    _r1_help_seen = numpy.zeros(numpy.shape(_m))
     _r2 = numpy.zeros(numpy.shape(_m))
     _r3 = numpy.zeros(numpy.shape(_m))
-    _c1 = numpy.logical_not(valid_controller(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt))
+    _c1 = numpy.logical_not(valid_controller(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen))
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
         _r0 = numpy.where(_m2, E_CONTROLLER, _r0)
@@ -536,6 +554,9 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
         _r1_fit_p = numpy.where(_m2, c_fit_p, _r1_fit_p)
         _r1_fit_q = numpy.where(_m2, c_fit_q, _r1_fit_q)
         _r1_fit_doubt = numpy.where(_m2, c_fit_doubt, _r1_fit_doubt)
+        _r1_d_slow = numpy.where(_m2, c_d_slow, _r1_d_slow)
+        _r1_d_fast_seen = numpy.where(_m2, c_d_fast_seen, _r1_d_fast_seen)
+        _r1_help_seen = numpy.where(_m2, c_help_seen, _r1_help_seen)
         _r2 = numpy.where(_m2, numpy.nan, _r2)
         _r3 = numpy.where(_m2, numpy.nan, _r3)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
@@ -582,6 +603,9 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
         _r1_fit_p = numpy.where(_m4, c_fit_p, _r1_fit_p)
         _r1_fit_q = numpy.where(_m4, c_fit_q, _r1_fit_q)
         _r1_fit_doubt = numpy.where(_m4, c_fit_doubt, _r1_fit_doubt)
+        _r1_d_slow = numpy.where(_m4, c_d_slow, _r1_d_slow)
+        _r1_d_fast_seen = numpy.where(_m4, c_d_fast_seen, _r1_d_fast_seen)
+        _r1_help_seen = numpy.where(_m4, c_help_seen, _r1_help_seen)
         _r2 = numpy.where(_m4, numpy.nan, _r2)
         _r3 = numpy.where(_m4, numpy.nan, _r3)
         _live = numpy.logical_and(_live, numpy.logical_not(_m4))
@@ -628,10 +652,13 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
         _r1_fit_p = numpy.where(_m6, c_fit_p, _r1_fit_p)
         _r1_fit_q = numpy.where(_m6, c_fit_q, _r1_fit_q)
         _r1_fit_doubt = numpy.where(_m6, c_fit_doubt, _r1_fit_doubt)
+        _r1_d_slow = numpy.where(_m6, c_d_slow, _r1_d_slow)
+        _r1_d_fast_seen = numpy.where(_m6, c_d_fast_seen, _r1_d_fast_seen)
+        _r1_help_seen = numpy.where(_m6, c_help_seen, _r1_help_seen)
         _r2 = numpy.where(_m6, numpy.nan, _r2)
         _r3 = numpy.where(_m6, numpy.nan, _r3)
         _live = numpy.logical_and(_live, numpy.logical_not(_m6))
-    _t7, _t8, _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35, _t36, _t37, _t38, _t39, _t40, _t41, _t42, _t43, _t44, _t45 = _on_lanes(learn, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, t, w, fb)
+    _t7, _t8, _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35, _t36, _t37, _t38, _t39, _t40, _t41, _t42, _t43, _t44, _t45, _t46, _t47, _t48 = _on_lanes(learn, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, t, w, fb)
     n_a = numpy.where(_live, _t7, n_a)
     n_b = numpy.where(_live, _t8, n_b)
     n_f_max = numpy.where(_live, _t9, n_f_max)
@@ -671,15 +698,18 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
     n_fit_p = numpy.where(_live, _t43, n_fit_p)
     n_fit_q = numpy.where(_live, _t44, n_fit_q)
     n_fit_doubt = numpy.where(_live, _t45, n_fit_doubt)
-    _c46 = c_steps == 0
-    _m47 = numpy.logical_and(_live, _c46)
-    if _m47.any():
-        n_z_start = numpy.where(_m47, z, n_z_start)
+    n_d_slow = numpy.where(_live, _t46, n_d_slow)
+    n_d_fast_seen = numpy.where(_live, _t47, n_d_fast_seen)
+    n_help_seen = numpy.where(_live, _t48, n_help_seen)
+    _c49 = c_steps == 0
+    _m50 = numpy.logical_and(_live, _c49)
+    if _m50.any():
+        n_z_start = numpy.where(_m50, z, n_z_start)
     dt = numpy.where(_live, numpy.where(c_steps > 0, t - c_t_prev, 0.0), dt)
-    _t48, _t49, _t50 = _on_lanes(command, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, dt, z, w, fb)
-    fb_cmd = numpy.where(_live, _t48, fb_cmd)
-    ft_cmd = numpy.where(_live, _t49, ft_cmd)
-    mode = numpy.where(_live, _t50, mode)
+    _t51, _t52, _t53 = _on_lanes(command, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen, dt, z, w, fb)
+    fb_cmd = numpy.where(_live, _t51, fb_cmd)
+    ft_cmd = numpy.where(_live, _t52, ft_cmd)
+    mode = numpy.where(_live, _t53, mode)
     n_mode = numpy.where(_live, mode, n_mode)
     fb_cmd = numpy.where(_live, numpy.fmin(numpy.fmax(numpy.fmin(numpy.fmax(fb_cmd, fb - n_c_down * dt), fb + n_c_up * dt), -n_f_max), n_f_max), fb_cmd)
     ft_cmd = numpy.where(_live, numpy.fmin(numpy.fmax(ft_cmd, n_f_min), -n_f_min), ft_cmd)
@@ -729,12 +759,15 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
     _r1_fit_p = numpy.where(_live, n_fit_p, _r1_fit_p)
     _r1_fit_q = numpy.where(_live, n_fit_q, _r1_fit_q)
     _r1_fit_doubt = numpy.where(_live, n_fit_doubt, _r1_fit_doubt)
+    _r1_d_slow = numpy.where(_live, n_d_slow, _r1_d_slow)
+    _r1_d_fast_seen = numpy.where(_live, n_d_fast_seen, _r1_d_fast_seen)
+    _r1_help_seen = numpy.where(_live, n_help_seen, _r1_help_seen)
     _r2 = numpy.where(_live, fb_cmd, _r2)
     _r3 = numpy.where(_live, ft_cmd, _r3)
-    return _r0, _r1_a, _r1_b, _r1_f_max, _r1_f_min, _r1_c_up, _r1_c_down, _r1_lam, _r1_phi, _r1_D, _r1_eta, _r1_z_target, _r1_assist, _r1_mode, _r1_steps, _r1_z_start, _r1_t_prev, _r1_w_prev, _r1_fb_prev, _r1_fb_cmd, _r1_ft_cmd, _r1_d_hat, _r1_d_seen, _r1_f_max_eff, _r1_c_up_eff, _r1_c_down_eff, _r1_rate_seen, _r1_fit_W, _r1_fit_m1, _r1_fit_m2, _r1_fit_my, _r1_fit_S11, _r1_fit_S12, _r1_fit_S22, _r1_fit_S1y, _r1_fit_S2y, _r1_fit_Syy, _r1_fit_p, _r1_fit_q, _r1_fit_doubt, _r2, _r3
+    return _r0, _r1_a, _r1_b, _r1_f_max, _r1_f_min, _r1_c_up, _r1_c_down, _r1_lam, _r1_phi, _r1_D, _r1_eta, _r1_z_target, _r1_assist, _r1_mode, _r1_steps, _r1_z_start, _r1_t_prev, _r1_w_prev, _r1_fb_prev, _r1_fb_cmd, _r1_ft_cmd, _r1_d_hat, _r1_d_seen, _r1_f_max_eff, _r1_c_up_eff, _r1_c_down_eff, _r1_rate_seen, _r1_fit_W, _r1_fit_m1, _r1_fit_m2, _r1_fit_my, _r1_fit_S11, _r1_fit_S12, _r1_fit_S22, _r1_fit_S1y, _r1_fit_S2y, _r1_fit_Syy, _r1_fit_p, _r1_fit_q, _r1_fit_doubt, _r1_d_slow, _r1_d_fast_seen, _r1_help_seen, _r2, _r3
 
 
-def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, t, w, fb):
+def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, t, w, fb):
     """What the last step taught: the model (fit), the lumped disturbance that model misses (block
     observer_step) and the engine's limits (an engine short of its command moved at its rate, or stood at its
     largest force).
@@ -779,10 +812,15 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
     n_fit_p = numpy.zeros(numpy.shape(_m))
     n_fit_q = numpy.zeros(numpy.shape(_m))
     n_fit_doubt = numpy.zeros(numpy.shape(_m))
+    n_d_slow = numpy.zeros(numpy.shape(_m))
+    n_d_fast_seen = numpy.zeros(numpy.shape(_m))
+    n_help_seen = numpy.zeros(numpy.shape(_m))
     dt = numpy.zeros(numpy.shape(_m))
     thrusting = numpy.zeros(numpy.shape(_m), dtype=bool)
     tau = numpy.zeros(numpy.shape(_m))
     d_hat = numpy.zeros(numpy.shape(_m))
+    rate = numpy.zeros(numpy.shape(_m))
+    s = numpy.zeros(numpy.shape(_m))
     moved = numpy.zeros(numpy.shape(_m))
     lag = numpy.zeros(numpy.shape(_m))
     k = numpy.zeros(numpy.shape(_m))
@@ -825,7 +863,10 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
     _r0_fit_p = numpy.zeros(numpy.shape(_m))
     _r0_fit_q = numpy.zeros(numpy.shape(_m))
     _r0_fit_doubt = numpy.zeros(numpy.shape(_m))
-    n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt = c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt
+    _r0_d_slow = numpy.zeros(numpy.shape(_m))
+    _r0_d_fast_seen = numpy.zeros(numpy.shape(_m))
+    _r0_help_seen = numpy.zeros(numpy.shape(_m))
+    n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen = c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen
     _c1 = c_steps == 0
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
@@ -868,11 +909,14 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
         _r0_fit_p = numpy.where(_m2, n_fit_p, _r0_fit_p)
         _r0_fit_q = numpy.where(_m2, n_fit_q, _r0_fit_q)
         _r0_fit_doubt = numpy.where(_m2, n_fit_doubt, _r0_fit_doubt)
+        _r0_d_slow = numpy.where(_m2, n_d_slow, _r0_d_slow)
+        _r0_d_fast_seen = numpy.where(_m2, n_d_fast_seen, _r0_d_fast_seen)
+        _r0_help_seen = numpy.where(_m2, n_help_seen, _r0_help_seen)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
     dt = numpy.where(_live, t - c_t_prev, dt)
     thrusting = numpy.where(_live, numpy.logical_or(c_mode == MODE_HOLD, c_mode == MODE_BRAKE), thrusting)
     tau = numpy.where(_live, numpy.where(thrusting, TAU_D_HOLD, numpy.where(c_assist == ASSIST_THRUSTER, TAU_D_ASSIST, TAU_D)), tau)
-    _t3, _t4, _t5, _t6, _t7, _t8, _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35, _t36, _t37, _t38, _t39, _t40, _t41 = _on_lanes(fit, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, dt, w, fb)
+    _t3, _t4, _t5, _t6, _t7, _t8, _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35, _t36, _t37, _t38, _t39, _t40, _t41, _t42, _t43, _t44 = _on_lanes(fit, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, dt, w, fb)
     n_a = numpy.where(_live, _t3, n_a)
     n_b = numpy.where(_live, _t4, n_b)
     n_f_max = numpy.where(_live, _t5, n_f_max)
@@ -912,52 +956,60 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
     n_fit_p = numpy.where(_live, _t39, n_fit_p)
     n_fit_q = numpy.where(_live, _t40, n_fit_q)
     n_fit_doubt = numpy.where(_live, _t41, n_fit_doubt)
-    _, _t43 = _on_lanes(B.observer_step, False, _live, _on_lanes(mass, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt), _on_lanes(drag, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt), dt, tau, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, c_d_hat)
-    d_hat = numpy.where(_live, _t43, d_hat)
-    _c44 = numpy.isfinite(d_hat)
-    _m45 = numpy.logical_and(_live, _c44)
-    if _m45.any():
-        n_d_hat = numpy.where(_m45, d_hat, n_d_hat)
-        n_d_seen = numpy.where(_m45, numpy.fmax(numpy.abs(d_hat), c_d_seen * numpy.exp(-dt / MARGIN_MEMORY)), n_d_seen)
+    n_d_slow = numpy.where(_live, _t42, n_d_slow)
+    n_d_fast_seen = numpy.where(_live, _t43, n_d_fast_seen)
+    n_help_seen = numpy.where(_live, _t44, n_help_seen)
+    _, _t46 = _on_lanes(B.observer_step, False, _live, _on_lanes(mass, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen), _on_lanes(drag, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen), dt, tau, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, c_d_hat)
+    d_hat = numpy.where(_live, _t46, d_hat)
+    _c47 = numpy.isfinite(d_hat)
+    _m48 = numpy.logical_and(_live, _c47)
+    if _m48.any():
+        n_d_hat = numpy.where(_m48, d_hat, n_d_hat)
+        n_d_seen = numpy.where(_m48, numpy.fmax(numpy.abs(d_hat), c_d_seen * numpy.exp(-dt / MARGIN_MEMORY)), n_d_seen)
+        rate = numpy.where(_m48, numpy.fmin(c_c_up_eff, c_c_down_eff) * dt, rate)
+        n_d_slow = numpy.where(_m48, c_d_slow + numpy.fmin(numpy.fmax(d_hat - c_d_slow, -rate), rate), n_d_slow)
+        n_d_fast_seen = numpy.where(_m48, numpy.fmax(numpy.abs(d_hat - n_d_slow), c_d_fast_seen * numpy.exp(-dt / MARGIN_MEMORY)), n_d_fast_seen)
+        s = numpy.where(_m48, numpy.where(c_z_target > c_z_start, 1.0, -1.0), s)
+        n_help_seen = numpy.where(_m48, numpy.fmax(numpy.fmax(-s * d_hat, 0.0), c_help_seen * numpy.exp(-dt / MARGIN_MEMORY)), n_help_seen)
     moved = numpy.where(_live, fb - c_fb_prev, moved)
     lag = numpy.where(_live, c_fb_cmd - fb, lag)
     n_rate_seen = numpy.where(_live, 0.0, n_rate_seen)
-    _c46 = lag > LAG_TOL * c_f_max
-    _m47 = numpy.logical_and(_live, _c46)
-    if _m47.any():
-        _c48 = moved > 1e-06 * c_c_up_eff * dt
-        _m49 = numpy.logical_and(_m47, _c48)
-        if _m49.any():
-            _c50 = c_rate_seen > 0.0
-            _m51 = numpy.logical_and(_m49, _c50)
-            if _m51.any():
-                n_c_up_eff = numpy.where(_m51, numpy.fmax(numpy.fmin(c_c_up_eff, numpy.fmax(c_rate_seen, moved / dt)), 0.001 * c_c_up), n_c_up_eff)
-            n_rate_seen = numpy.where(_m49, moved / dt, n_rate_seen)
-        _m52 = numpy.logical_and(_m47, numpy.logical_not(_c48))
+    _c49 = lag > LAG_TOL * c_f_max
+    _m50 = numpy.logical_and(_live, _c49)
+    if _m50.any():
+        _c51 = moved > 1e-06 * c_c_up_eff * dt
+        _m52 = numpy.logical_and(_m50, _c51)
         if _m52.any():
-            _c53 = numpy.logical_and(fb > 0.0, moved <= 0.0)
+            _c53 = c_rate_seen > 0.0
             _m54 = numpy.logical_and(_m52, _c53)
             if _m54.any():
-                n_f_max_eff = numpy.where(_m54, numpy.fmax(numpy.fmin(c_f_max_eff, fb), 0.001 * c_f_max), n_f_max_eff)
-    _m55 = numpy.logical_and(_live, numpy.logical_not(_c46))
-    if _m55.any():
-        _c56 = lag < -LAG_TOL * c_f_max
-        _m57 = numpy.logical_and(_m55, _c56)
-        if _m57.any():
-            _c58 = -moved > 1e-06 * c_c_down_eff * dt
-            _m59 = numpy.logical_and(_m57, _c58)
-            if _m59.any():
-                _c60 = c_rate_seen < 0.0
-                _m61 = numpy.logical_and(_m59, _c60)
-                if _m61.any():
-                    n_c_down_eff = numpy.where(_m61, numpy.fmax(numpy.fmin(c_c_down_eff, numpy.fmax(-c_rate_seen, -moved / dt)), 0.001 * c_c_down), n_c_down_eff)
-                n_rate_seen = numpy.where(_m59, moved / dt, n_rate_seen)
-            _m62 = numpy.logical_and(_m57, numpy.logical_not(_c58))
+                n_c_up_eff = numpy.where(_m54, numpy.fmax(numpy.fmin(c_c_up_eff, numpy.fmax(c_rate_seen, moved / dt)), 0.001 * c_c_up), n_c_up_eff)
+            n_rate_seen = numpy.where(_m52, moved / dt, n_rate_seen)
+        _m55 = numpy.logical_and(_m50, numpy.logical_not(_c51))
+        if _m55.any():
+            _c56 = numpy.logical_and(fb > 0.0, moved <= 0.0)
+            _m57 = numpy.logical_and(_m55, _c56)
+            if _m57.any():
+                n_f_max_eff = numpy.where(_m57, numpy.fmax(numpy.fmin(c_f_max_eff, fb), 0.001 * c_f_max), n_f_max_eff)
+    _m58 = numpy.logical_and(_live, numpy.logical_not(_c49))
+    if _m58.any():
+        _c59 = lag < -LAG_TOL * c_f_max
+        _m60 = numpy.logical_and(_m58, _c59)
+        if _m60.any():
+            _c61 = -moved > 1e-06 * c_c_down_eff * dt
+            _m62 = numpy.logical_and(_m60, _c61)
             if _m62.any():
-                _c63 = numpy.logical_and(fb < 0.0, moved >= 0.0)
+                _c63 = c_rate_seen < 0.0
                 _m64 = numpy.logical_and(_m62, _c63)
                 if _m64.any():
-                    n_f_max_eff = numpy.where(_m64, numpy.fmax(numpy.fmin(c_f_max_eff, -fb), 0.001 * c_f_max), n_f_max_eff)
+                    n_c_down_eff = numpy.where(_m64, numpy.fmax(numpy.fmin(c_c_down_eff, numpy.fmax(-c_rate_seen, -moved / dt)), 0.001 * c_c_down), n_c_down_eff)
+                n_rate_seen = numpy.where(_m62, moved / dt, n_rate_seen)
+            _m65 = numpy.logical_and(_m60, numpy.logical_not(_c61))
+            if _m65.any():
+                _c66 = numpy.logical_and(fb < 0.0, moved >= 0.0)
+                _m67 = numpy.logical_and(_m65, _c66)
+                if _m67.any():
+                    n_f_max_eff = numpy.where(_m67, numpy.fmax(numpy.fmin(c_f_max_eff, -fb), 0.001 * c_f_max), n_f_max_eff)
     k = numpy.where(_live, numpy.fmin(n_c_up_eff / c_c_up, n_c_down_eff / c_c_down), k)
     n_c_up_eff = numpy.where(_live, numpy.fmin(n_c_up_eff, numpy.fmax(k, 0.001) * c_c_up), n_c_up_eff)
     n_c_down_eff = numpy.where(_live, numpy.fmin(n_c_down_eff, numpy.fmax(k, 0.001) * c_c_down), n_c_down_eff)
@@ -1000,10 +1052,13 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
     _r0_fit_p = numpy.where(_live, n_fit_p, _r0_fit_p)
     _r0_fit_q = numpy.where(_live, n_fit_q, _r0_fit_q)
     _r0_fit_doubt = numpy.where(_live, n_fit_doubt, _r0_fit_doubt)
-    return _r0_a, _r0_b, _r0_f_max, _r0_f_min, _r0_c_up, _r0_c_down, _r0_lam, _r0_phi, _r0_D, _r0_eta, _r0_z_target, _r0_assist, _r0_mode, _r0_steps, _r0_z_start, _r0_t_prev, _r0_w_prev, _r0_fb_prev, _r0_fb_cmd, _r0_ft_cmd, _r0_d_hat, _r0_d_seen, _r0_f_max_eff, _r0_c_up_eff, _r0_c_down_eff, _r0_rate_seen, _r0_fit_W, _r0_fit_m1, _r0_fit_m2, _r0_fit_my, _r0_fit_S11, _r0_fit_S12, _r0_fit_S22, _r0_fit_S1y, _r0_fit_S2y, _r0_fit_Syy, _r0_fit_p, _r0_fit_q, _r0_fit_doubt
+    _r0_d_slow = numpy.where(_live, n_d_slow, _r0_d_slow)
+    _r0_d_fast_seen = numpy.where(_live, n_d_fast_seen, _r0_d_fast_seen)
+    _r0_help_seen = numpy.where(_live, n_help_seen, _r0_help_seen)
+    return _r0_a, _r0_b, _r0_f_max, _r0_f_min, _r0_c_up, _r0_c_down, _r0_lam, _r0_phi, _r0_D, _r0_eta, _r0_z_target, _r0_assist, _r0_mode, _r0_steps, _r0_z_start, _r0_t_prev, _r0_w_prev, _r0_fb_prev, _r0_fb_cmd, _r0_ft_cmd, _r0_d_hat, _r0_d_seen, _r0_f_max_eff, _r0_c_up_eff, _r0_c_down_eff, _r0_rate_seen, _r0_fit_W, _r0_fit_m1, _r0_fit_m2, _r0_fit_my, _r0_fit_S11, _r0_fit_S12, _r0_fit_S22, _r0_fit_S1y, _r0_fit_S2y, _r0_fit_Syy, _r0_fit_p, _r0_fit_q, _r0_fit_doubt, _r0_d_slow, _r0_d_fast_seen, _r0_help_seen
 
 
-def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, dt, w, fb):
+def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, dt, w, fb):
     """The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
     the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds gives
     the model the controller plans, brakes and holds with. Only the cruise's steps with a thrust within
@@ -1051,6 +1106,9 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     n_fit_p = numpy.zeros(numpy.shape(_m))
     n_fit_q = numpy.zeros(numpy.shape(_m))
     n_fit_doubt = numpy.zeros(numpy.shape(_m))
+    n_d_slow = numpy.zeros(numpy.shape(_m))
+    n_d_fast_seen = numpy.zeros(numpy.shape(_m))
+    n_help_seen = numpy.zeros(numpy.shape(_m))
     d = numpy.zeros(numpy.shape(_m))
     W = numpy.zeros(numpy.shape(_m))
     m1 = numpy.zeros(numpy.shape(_m))
@@ -1109,7 +1167,10 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     _r0_fit_p = numpy.zeros(numpy.shape(_m))
     _r0_fit_q = numpy.zeros(numpy.shape(_m))
     _r0_fit_doubt = numpy.zeros(numpy.shape(_m))
-    n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt = c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt
+    _r0_d_slow = numpy.zeros(numpy.shape(_m))
+    _r0_d_fast_seen = numpy.zeros(numpy.shape(_m))
+    _r0_help_seen = numpy.zeros(numpy.shape(_m))
+    n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen = c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen
     _c1 = numpy.logical_not(numpy.logical_and(c_mode == MODE_CRUISE, numpy.abs(c_ft_cmd) <= FIT_THRUST * c_f_max))
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
@@ -1152,6 +1213,9 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
         _r0_fit_p = numpy.where(_m2, n_fit_p, _r0_fit_p)
         _r0_fit_q = numpy.where(_m2, n_fit_q, _r0_fit_q)
         _r0_fit_doubt = numpy.where(_m2, n_fit_doubt, _r0_fit_doubt)
+        _r0_d_slow = numpy.where(_m2, n_d_slow, _r0_d_slow)
+        _r0_d_fast_seen = numpy.where(_m2, n_d_fast_seen, _r0_d_fast_seen)
+        _r0_help_seen = numpy.where(_m2, n_help_seen, _r0_help_seen)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
     _t3, _ = _on_lanes(B.observer_step, False, _live, c_a, c_b, dt, TAU_D, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, c_d_hat)
     d = numpy.where(_live, _t3, d)
@@ -1215,6 +1279,9 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
         _r0_fit_p = numpy.where(_m22, n_fit_p, _r0_fit_p)
         _r0_fit_q = numpy.where(_m22, n_fit_q, _r0_fit_q)
         _r0_fit_doubt = numpy.where(_m22, n_fit_doubt, _r0_fit_doubt)
+        _r0_d_slow = numpy.where(_m22, n_d_slow, _r0_d_slow)
+        _r0_d_fast_seen = numpy.where(_m22, n_d_fast_seen, _r0_d_fast_seen)
+        _r0_help_seen = numpy.where(_m22, n_help_seen, _r0_help_seen)
         _live = numpy.logical_and(_live, numpy.logical_not(_m22))
     n_fit_W = numpy.where(_live, W, n_fit_W)
     n_fit_m1 = numpy.where(_live, m1, n_fit_m1)
@@ -1270,7 +1337,10 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     _r0_fit_p = numpy.where(_live, n_fit_p, _r0_fit_p)
     _r0_fit_q = numpy.where(_live, n_fit_q, _r0_fit_q)
     _r0_fit_doubt = numpy.where(_live, n_fit_doubt, _r0_fit_doubt)
-    return _r0_a, _r0_b, _r0_f_max, _r0_f_min, _r0_c_up, _r0_c_down, _r0_lam, _r0_phi, _r0_D, _r0_eta, _r0_z_target, _r0_assist, _r0_mode, _r0_steps, _r0_z_start, _r0_t_prev, _r0_w_prev, _r0_fb_prev, _r0_fb_cmd, _r0_ft_cmd, _r0_d_hat, _r0_d_seen, _r0_f_max_eff, _r0_c_up_eff, _r0_c_down_eff, _r0_rate_seen, _r0_fit_W, _r0_fit_m1, _r0_fit_m2, _r0_fit_my, _r0_fit_S11, _r0_fit_S12, _r0_fit_S22, _r0_fit_S1y, _r0_fit_S2y, _r0_fit_Syy, _r0_fit_p, _r0_fit_q, _r0_fit_doubt
+    _r0_d_slow = numpy.where(_live, n_d_slow, _r0_d_slow)
+    _r0_d_fast_seen = numpy.where(_live, n_d_fast_seen, _r0_d_fast_seen)
+    _r0_help_seen = numpy.where(_live, n_help_seen, _r0_help_seen)
+    return _r0_a, _r0_b, _r0_f_max, _r0_f_min, _r0_c_up, _r0_c_down, _r0_lam, _r0_phi, _r0_D, _r0_eta, _r0_z_target, _r0_assist, _r0_mode, _r0_steps, _r0_z_start, _r0_t_prev, _r0_w_prev, _r0_fb_prev, _r0_fb_cmd, _r0_ft_cmd, _r0_d_hat, _r0_d_seen, _r0_f_max_eff, _r0_c_up_eff, _r0_c_down_eff, _r0_rate_seen, _r0_fit_W, _r0_fit_m1, _r0_fit_m2, _r0_fit_my, _r0_fit_S11, _r0_fit_S12, _r0_fit_S22, _r0_fit_S1y, _r0_fit_S2y, _r0_fit_Syy, _r0_fit_p, _r0_fit_q, _r0_fit_doubt, _r0_d_slow, _r0_d_fast_seen, _r0_help_seen
 
 
 def doubt(_m, rss, P11, P12, r_p, r_q):
@@ -1285,14 +1355,14 @@ def doubt(_m, rss, P11, P12, r_p, r_q):
     return numpy.sqrt(numpy.fmax(rss, 0.0) * numpy.fmax(P11, 0.0)) + numpy.fmax(P11, 0.0) * r_p * FIT_DOUBT_SPAN + numpy.abs(P12) * r_q * FIT_DOUBT_SPAN_Q
 
 
-def mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt):
+def mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
     """The model's mass plus added mass (kg): the nominal, corrected by the fit."""
     _live = _m
     _r0 = numpy.zeros(numpy.shape(_m))
     return c_a / (1.0 - c_fit_p)
 
 
-def brake_mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt):
+def brake_mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
     """The mass the brake stops (kg): the fitted one; with the thruster assisting, at least the nominal where the
     fit's doubt (fit_doubt) reaches from the fitted mass up to it. The assisting thruster answers the disturbance
     estimate, so its steps are left out of the fit (fit), which then rests on fewer, and a disturbance read as
@@ -1310,25 +1380,28 @@ def brake_mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c
     if _m2.any():
         _r0 = numpy.where(_m2, c_a / (1.0 - numpy.fmax(c_fit_p, numpy.fmin(c_fit_p + c_fit_doubt, 0.0))), _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
-    _r0 = numpy.where(_live, _on_lanes(mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt), _r0)
+    _r0 = numpy.where(_live, _on_lanes(mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), _r0)
     return _r0
 
 
-def drag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt):
+def drag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
     """The model's quadratic heave damping (kg/m): the nominal, corrected by the fit."""
     _live = _m
     _r0 = numpy.zeros(numpy.shape(_m))
     return c_b * (1.0 + c_fit_q) / (1.0 - c_fit_p)
 
 
-def brake_reserve(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt):
+def brake_reserve(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
     """The share of the thrust the plans and the brake keep back for what the model misses: buoyancy first,
     BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_SURE plus BRAKE_RESERVE_DOUBT of the mass error
     the fit may hide (fit_doubt: a vehicle heavier than its fit needs that much more force to stop in the same
-    distance), or more where the disturbance seen lately (d_seen) is a large share of the thrust: a swell that
-    turns against the brake takes that share from it (measured: a swell of 46 % of the thrust passed the target
-    by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier than believed, by
-    2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9).
+    distance), or more where what the engine cannot take from the brake is a large share of the thrust: the
+    part of the estimate faster than the engine's learnt rates follow (d_fast_seen; the engine takes the rest
+    toward the target while the thruster brakes) and the help of a disturbance against the move (help_seen),
+    which may go: a swell that turns against the brake takes that share from it (measured: a swell of 46 % of
+    the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 %
+    heavier than believed, by 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9). Counting what the engine
+    can follow but leaving out the help that may go, a 200 s swell of a weak thruster passed by 4.9 cm.
     Buoyancy first, where d_seen also holds the model's error before the fit has seen it, the same rule only
     made long moves late (matrix, seed 1: 353 of 400 against 356).
     """
@@ -1341,11 +1414,11 @@ def brake_reserve(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi
         _r0 = numpy.where(_m2, BRAKE_RESERVE, _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
     for_mass = numpy.where(_live, BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * numpy.fmin(c_fit_doubt, FIT_DOUBT_SPAN), for_mass)
-    _r0 = numpy.where(_live, numpy.fmin(numpy.fmax(for_mass, BRAKE_RESERVE_SWELL * c_d_seen / numpy.abs(c_f_min)), BRAKE_RESERVE_MAX), _r0)
+    _r0 = numpy.where(_live, numpy.fmin(numpy.fmax(for_mass, BRAKE_RESERVE_SWELL * numpy.fmax(c_d_fast_seen, c_help_seen) / numpy.abs(c_f_min)), BRAKE_RESERVE_MAX), _r0)
     return _r0
 
 
-def brake_due(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, z):
+def brake_due(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z):
     """The thrust (N) at which the brake starts: (1 - reserve) of the thrust, less the reserve's share of a
     disturbance against the move. Such a disturbance brakes too, so the stopping force is the thrust plus its
     help, and a mass the model misses asks for a share of that whole force: the reserve is kept on the whole
@@ -1357,18 +1430,18 @@ def brake_due(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_
     r = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
     s = numpy.where(c_z_target > z, 1.0, -1.0)
-    r = brake_reserve(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt)
+    r = brake_reserve(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen)
     return numpy.fmax((1.0 - r) * numpy.abs(c_f_min) - r * numpy.fmax(-s * c_d_hat, 0.0), 0.0)
 
 
-def hold_zone(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt):
+def hold_zone(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
     """"""
     _live = _m
     _r0 = numpy.zeros(numpy.shape(_m))
     return numpy.fmax(HOLD_ZONE, HOLD_ZONE_FRACTION * numpy.abs(c_z_target - c_z_start))
 
 
-def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, dt, z, w, fb):
+def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, dt, z, w, fb):
     """(buoyancy command, thrust command, mode) for this step, from the mode the last step left."""
     _live = _m
     mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
@@ -1385,21 +1458,21 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     _r1 = numpy.zeros(numpy.shape(_m))
     _r2 = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     mode = c_mode
-    _c1 = numpy.logical_and(mode == MODE_HOLD, numpy.abs(z - c_z_target) > hold_zone(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt))
+    _c1 = numpy.logical_and(mode == MODE_HOLD, numpy.abs(z - c_z_target) > hold_zone(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen))
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
         mode = numpy.where(_m2, MODE_CRUISE, mode)
     _c3 = mode == MODE_CRUISE
     _m4 = numpy.logical_and(_live, _c3)
     if _m4.any():
-        _t5, _t6, _t7 = _on_lanes(cruise, True, _m4, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, dt, z, w, fb)
+        _t5, _t6, _t7 = _on_lanes(cruise, True, _m4, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, dt, z, w, fb)
         fb_cmd = numpy.where(_m4, _t5, fb_cmd)
         ft_cmd = numpy.where(_m4, _t6, ft_cmd)
         braking = numpy.where(_m4, _t7, braking)
         _c8 = braking
         _m9 = numpy.logical_and(_m4, _c8)
         if _m9.any():
-            _t10, _t11 = _on_lanes(brake_thrust, True, _m9, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, z, w, fb)
+            _t10, _t11 = _on_lanes(brake_thrust, True, _m9, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z, w, fb)
             ft_brake = numpy.where(_m9, _t10, ft_brake)
             stopping = numpy.where(_m9, _t11, stopping)
             _c12 = numpy.logical_not(stopping)
@@ -1408,7 +1481,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
                 mode = numpy.where(_m13, MODE_HOLD, mode)
             _m14 = numpy.logical_and(_m9, numpy.logical_not(_c12))
             if _m14.any():
-                _c15 = numpy.abs(ft_brake) >= _on_lanes(brake_due, True, _m14, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, z)
+                _c15 = numpy.abs(ft_brake) >= _on_lanes(brake_due, True, _m14, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z)
                 _m16 = numpy.logical_and(_m14, _c15)
                 if _m16.any():
                     mode = numpy.where(_m16, MODE_BRAKE, mode)
@@ -1423,14 +1496,14 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     _c19 = mode == MODE_BRAKE
     _m20 = numpy.logical_and(_live, _c19)
     if _m20.any():
-        _t21, _t22 = _on_lanes(brake_thrust, True, _m20, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, z, w, fb)
+        _t21, _t22 = _on_lanes(brake_thrust, True, _m20, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z, w, fb)
         ft_brake = numpy.where(_m20, _t21, ft_brake)
         stopping = numpy.where(_m20, _t22, stopping)
         s = numpy.where(_m20, numpy.where(c_z_target > z, 1.0, -1.0), s)
-        _c23 = numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, -s * ft_brake < BRAKE_EXIT * _on_lanes(brake_due, True, _m20, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, z)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
+        _c23 = numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, -s * ft_brake < BRAKE_EXIT * _on_lanes(brake_due, True, _m20, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
         _m24 = numpy.logical_and(_m20, _c23)
         if _m24.any():
-            _t25, _t26, _t27 = _on_lanes(cruise, True, _m24, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, dt, z, w, fb)
+            _t25, _t26, _t27 = _on_lanes(cruise, True, _m24, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, dt, z, w, fb)
             fb_cmd = numpy.where(_m24, _t25, fb_cmd)
             ft_cmd = numpy.where(_m24, _t26, ft_cmd)
             braking = numpy.where(_m24, _t27, braking)
@@ -1446,7 +1519,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         _c30 = stopping
         _m31 = numpy.logical_and(_m20, _c30)
         if _m31.any():
-            ft_brake = numpy.where(_m31, _on_lanes(brake_command, True, _m31, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, z, fb, ft_brake), ft_brake)
+            ft_brake = numpy.where(_m31, _on_lanes(brake_command, True, _m31, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z, fb, ft_brake), ft_brake)
             _r0 = numpy.where(_m31, s * numpy.fmin(-s * c_d_hat, 0.0), _r0)
             _r1 = numpy.where(_m31, ft_brake, _r1)
             _r2 = numpy.where(_m31, mode, _r2)
@@ -1454,7 +1527,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         _m20 = numpy.logical_and(_m20, _live)
         mode = numpy.where(_m20, MODE_HOLD, mode)
     e = numpy.where(_live, z - c_z_target, e)
-    _, _t33 = _on_lanes(B.brake_stop, False, _live, _on_lanes(brake_mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt), c_f_min, numpy.abs(w))
+    _, _t33 = _on_lanes(B.brake_stop, False, _live, _on_lanes(brake_mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), c_f_min, numpy.abs(w))
     run_on = numpy.where(_live, _t33, run_on)
     _c34 = numpy.logical_and(numpy.logical_and(w != 0.0, e * w >= 0.0), numpy.abs(e) + run_on > EXCURSION)
     _m35 = numpy.logical_and(_live, _c34)
@@ -1463,14 +1536,14 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         _r1 = numpy.where(_m35, numpy.where(w > 0.0, c_f_min, -c_f_min), _r1)
         _r2 = numpy.where(_m35, mode, _r2)
         _live = numpy.logical_and(_live, numpy.logical_not(_m35))
-    ft_hold = numpy.where(_live, _on_lanes(B.hold_thrust, False, _live, _on_lanes(mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt), _on_lanes(hold_rate, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, z, w), z, w, c_z_target, fb, c_d_hat), ft_hold)
+    ft_hold = numpy.where(_live, _on_lanes(B.hold_thrust, False, _live, _on_lanes(mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), _on_lanes(hold_rate, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z, w), z, w, c_z_target, fb, c_d_hat), ft_hold)
     _r0 = numpy.where(_live, -c_d_hat, _r0)
     _r1 = numpy.where(_live, ft_hold, _r1)
     _r2 = numpy.where(_live, mode, _r2)
     return _r0, _r1, _r2
 
 
-def hold_rate(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, z, w):
+def hold_rate(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z, w):
     """The hold's rate: the gains' lambda, or less where the thrust that lambda asks for (a lambda^2 |e| for
     the error, 2 a lambda |w| for the speed: block hold_rate_bounds) would exceed what the thruster has beyond
     its reserve: a weak thruster holds with a slower, unsaturated loop instead of a bang-bang limit cycle.
@@ -1480,12 +1553,12 @@ def hold_rate(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_
     lam_e = numpy.zeros(numpy.shape(_m))
     lam_w = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
-    f_hold = (1.0 - brake_reserve(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt)) * numpy.abs(c_f_min)
-    lam_e, lam_w = B.hold_rate_bounds(mass(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt), f_hold, numpy.fmax(numpy.abs(z - c_z_target), 1e-06), numpy.fmax(numpy.abs(w), 1e-09))
+    f_hold = (1.0 - brake_reserve(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen)) * numpy.abs(c_f_min)
+    lam_e, lam_w = B.hold_rate_bounds(mass(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), f_hold, numpy.fmax(numpy.abs(z - c_z_target), 1e-06), numpy.fmax(numpy.abs(w), 1e-09))
     return numpy.fmin(numpy.fmin(c_lam, lam_e), lam_w)
 
 
-def brake_thrust(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, z, w, fb):
+def brake_thrust(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z, w, fb):
     """The thrust that stops the vehicle at the target under a constant total force (block stop_force), the
     engine's force (its push fading as it ramps down: engine_push) and the disturbance estimate counted; (0,
     False) when it is not moving toward the target.
@@ -1512,13 +1585,13 @@ def brake_thrust(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
         _r0 = numpy.where(_m4, -s * numpy.abs(c_f_min), _r0)
         _r1 = numpy.where(_m4, True, _r1)
         _live = numpy.logical_and(_live, numpy.logical_not(_m4))
-    F = numpy.where(_live, _on_lanes(B.stop_force, False, _live, _on_lanes(brake_mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt), ws, dist), F)
-    _r0 = numpy.where(_live, -s * F - _on_lanes(engine_push, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, s, fb, ws, dist) - c_d_hat, _r0)
+    F = numpy.where(_live, _on_lanes(B.stop_force, False, _live, _on_lanes(brake_mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), ws, dist), F)
+    _r0 = numpy.where(_live, -s * F - _on_lanes(engine_push, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, s, fb, ws, dist) - c_d_hat, _r0)
     _r1 = numpy.where(_live, True, _r1)
     return _r0, _r1
 
 
-def engine_push(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, s, fb, ws, dist):
+def engine_push(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, s, fb, ws, dist):
     """The engine's force (N) the brake counts: a push toward the target ramps to neutral under the brake (at
     the rate learnt, in t_e), and what it does over the stop is its work over the distance, the constant E0 g of
     block engine_fade (r = t_e over the stop's time 2 dist/ws at constant deceleration); a force away from the
@@ -1548,7 +1621,7 @@ def engine_push(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, 
     return _r0
 
 
-def brake_command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, z, fb, ft_stop):
+def brake_command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z, fb, ft_stop):
     """The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus BRAKE_GAIN
     times its excess over the due one (brake_due; only its shortfall while the engine, at fb N, still pushes
     toward the target), never pushing toward the target while the stop asks for a brake. A constant stopping
@@ -1572,7 +1645,7 @@ def brake_command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi
     if _m2.any():
         _r0 = numpy.where(_m2, ft_stop, _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
-    excess = numpy.where(_live, T_stop - _on_lanes(brake_due, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, z), excess)
+    excess = numpy.where(_live, T_stop - _on_lanes(brake_due, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z), excess)
     _c3 = s * fb > NEUTRAL * c_f_max
     _m4 = numpy.logical_and(_live, _c3)
     if _m4.any():
@@ -1582,7 +1655,7 @@ def brake_command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi
     return _r0
 
 
-def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, dt, z, w, fb):
+def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, dt, z, w, fb):
     """The first instant of the plan from the measured state: (buoyancy command, thrust, whether the plan
     has reached its brake or cannot stop in time).
     
@@ -1657,10 +1730,10 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
         ft = numpy.where(_m2, numpy.fmin(numpy.fmax(-d, c_f_min), -c_f_min), ft)
         d_plan = numpy.where(_m2, d + ft, d_plan)
     ds = s * d_plan
-    f_brake = (1.0 - brake_reserve(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt)) * c_f_min
+    f_brake = (1.0 - brake_reserve(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen)) * c_f_min
     rise = numpy.where(s > 0.0, c_c_up_eff, c_c_down_eff)
     fall = numpy.where(s > 0.0, c_c_down_eff, c_c_up_eff)
-    mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = mass(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt), drag(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt), c_f_max_eff + ds, f_brake + numpy.fmin(c_d_seen, 0.5 * numpy.abs(f_brake)), rise, fall
+    mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = mass(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), drag(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), c_f_max_eff + ds, f_brake + numpy.fmin(c_d_seen, 0.5 * numpy.abs(f_brake)), rise, fall
     k = force_scale(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down)
     mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, k)
     _c3 = validate_vehicle(_live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0
@@ -1684,7 +1757,7 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     ws = numpy.fmax(s * w, 0.0)
     Fs = numpy.fmin(numpy.fmax(s * fb + ds, 0.0), mv_f_max)
     away = numpy.logical_and(s * fb < 0.0, s * (fb + c_d_hat) < 0.0)
-    _c17 = numpy.logical_and(s * w < 0.0, numpy.logical_or(away, s * w < -AWAY_SPEED * numpy.sqrt(c_f_max / drag(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt))))
+    _c17 = numpy.logical_and(s * w < 0.0, numpy.logical_or(away, s * w < -AWAY_SPEED * numpy.sqrt(c_f_max / drag(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen))))
     _m18 = numpy.logical_and(_live, _c17)
     if _m18.any():
         ft = numpy.where(_m18, -s * c_f_min, ft)
@@ -1699,9 +1772,9 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     _c22 = code == E_OVERSHOOT
     _m23 = numpy.logical_and(_live, _c22)
     if _m23.any():
-        _, _t25 = _on_lanes(B.brake_stop, False, _m23, _on_lanes(brake_mass, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt), _on_lanes(drag, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt), c_f_min, ws)
+        _, _t25 = _on_lanes(B.brake_stop, False, _m23, _on_lanes(brake_mass, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), _on_lanes(drag, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), c_f_min, ws)
         d_brake = numpy.where(_m23, _t25, d_brake)
-        late = numpy.where(_m23, numpy.logical_or(Fs <= NEUTRAL * c_f_max, s * (p_z4 - c_z_target) > _on_lanes(brake_reserve, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt) * d_brake), late)
+        late = numpy.where(_m23, numpy.logical_or(Fs <= NEUTRAL * c_f_max, s * (p_z4 - c_z_target) > _on_lanes(brake_reserve, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen) * d_brake), late)
         _r0 = numpy.where(_m23, s * (numpy.fmax(Fs - mv_c_down * dt, 0.0) - ds), _r0)
         _r1 = numpy.where(_m23, ft, _r1)
         _r2 = numpy.where(_m23, late, _r2)
