@@ -229,6 +229,11 @@ r_fade, t_stop, t_time = sp.symbols("r t_s t", positive=True)
 E0_s = sp.Symbol("E_0", positive=True)
 
 
+def fade_shares() -> tuple[sp.Expr, sp.Expr]:
+    """g(r) for a push that has faded before the stop (r <= 1) and for one that has not (r >= 1)."""
+    return r_fade - r_fade**2 / 3, 1 - 1 / (3 * r_fade)
+
+
 @supports("control.fade")
 def engine_fade() -> dict[str, sp.Expr]:
     """The constant force that does the work of an engine push fading under the brake: at the brake's start
@@ -238,8 +243,7 @@ def engine_fade() -> dict[str, sp.Expr]:
     E0 g(r), r = t_e/t_s: g = r - r^2/3 if the push has faded before the stop (r <= 1), 1 - 1/(3 r) if not.
     Counted as constant (g = 1), a slow engine's fading push asked the brake for more thrust than the stop
     needs, so the brake started early and the vehicle stopped short, to creep the rest."""
-    g_short = r_fade - r_fade**2 / 3
-    g_long = 1 - 1 / (3 * r_fade)
+    g_short, g_long = fade_shares()
     t_e = r_fade * t_stop
     w_rel = 1 - t_time / t_stop  # w/w0
     dist = t_stop / 2  # D/w0

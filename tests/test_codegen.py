@@ -245,9 +245,10 @@ def test_blocks_agree_c_numpy_python_and_30_digit_symbolic(c_results, recorded_c
             if name == "fit_solve":  # the model fit's solve rounds to its terms times its conditioning
                 row_scale = np.maximum(scale, _fit_solve_rounding(dict(zip(names, args))))
             for k in range(len(py)):
+                # C, NumPy and Python print the same formula: they agree to its own rounding, ill conditioned or not
                 if c_out is not None:
-                    assert _close(c_out[k], py[k], row_scale[k]), (name, k, args, c_out[k], py[k])
-                assert _close(npv[k], py[k], row_scale[k]), (name, k, args, npv[k], py[k])
+                    assert _close(c_out[k], py[k], scale[k]), (name, k, args, c_out[k], py[k])
+                assert _close(npv[k], py[k], scale[k]), (name, k, args, npv[k], py[k])
                 assert _close(py[k], sym[k], row_scale[k]), (name, k, args, py[k], sym[k])
                 worst[name] = max(worst.get(name, 0.0), abs(py[k] - sym[k]) / max(abs(sym[k]), 1e-300))
     assert set(by_block) == set(blocks)  # every block was exercised

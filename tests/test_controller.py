@@ -427,8 +427,8 @@ def test_a_step_read_on_a_ramp_as_a_lighter_vehicle_is_doubted(loop_exe):
     """A step of the disturbance toward the target (10 % of f_max) arrives while the engine ramps up: the fit
     reads it as a vehicle more than 20 % lighter than the nominal, but what the model then leaves unexplained
     shows in its residual, the doubt covers nearly all of the misreading, and the brake stops the fitted mass
-    raised by it, close to the nominal (the true one). Trusting the fitted mass, the vehicle passed its target
-    by 1 m."""
+    raised by it, close to the nominal (the true one), and keeps the full reserve. Trusting the fitted mass, the
+    vehicle passed its target by 1 m."""
     sc = next(sc for sc in scenarios.matrix(3, 2, assist="thruster", per_vehicle=100)
               if sc.name == "vehicle 3 weak engine step+ 300 m")
     ctl = _at_brake(sc)
@@ -463,6 +463,31 @@ def test_a_disturbance_the_engine_can_take_is_not_held_back_from_the_brake(loop_
         + _scalar.BRAKE_RESERVE_SWELL * 0.1 + 1e-12, (reserve, ctl.state)
     ok, line = scenarios.verdict(sc, scenarios.run(loop_exe, [sc])[0])
     assert ok, line
+
+
+@pytest.mark.parametrize("s", (1.0, -1.0))
+@pytest.mark.parametrize("r", (0.05, 0.4, 1.0, 2.5, 30.0))
+def test_the_brake_counts_a_fading_push_by_the_work_it_does(s, r):
+    """engine_push: an engine pushing E0 toward the target, ramping to neutral at its learnt rate (falling f_b
+    for a descent, rising for an ascent) under a stop of constant deceleration from ws over dist, counts as the
+    push's mean over the distance travelled, here integrated by quadrature; a force away from the target counts
+    as it is."""
+    from scipy.integrate import quad
+
+    state = dict(zip(hugtot_gen.CONTROLLER_FIELDS,
+                     hugtot_gen.controller_init(V.astuple(), (2.0, 0.1, 2.0, 0.01), 40.0, 0)[1]))
+    state["c_up_eff"], state["c_down_eff"] = 0.05, 0.2  # distinct, so that the wrong one shows
+    fields = [state[k] for k in hugtot_gen.CONTROLLER_FIELDS]
+    E0, ws = 1.5, 0.4
+    rate = state["c_down_eff"] if s > 0 else state["c_up_eff"]
+    t_e = E0 / rate
+    t_s = t_e / r
+    dist = ws * t_s / 2.0
+    work, _ = quad(lambda t: E0 * max(1.0 - t / t_e, 0.0) * ws * (1.0 - t / t_s), 0.0, t_s, points=[min(t_e, t_s)],
+                   epsabs=0.0, epsrel=1e-13)
+    counted = _scalar.engine_push(*fields, s, s * E0, ws, dist)
+    assert counted == pytest.approx(s * work / dist, rel=1e-10)
+    assert _scalar.engine_push(*fields, s, -s * E0, ws, dist) == -s * E0
 
 
 #: 1 m ascents of a vehicle whose engine ramps down in 118 s against a thruster of 0.42 f_max (matrix seed 3):

@@ -61,6 +61,17 @@ def test_wrong_brake_distance_is_rejected(monkeypatch):
         brake.brake_stop()
 
 
+def test_wrong_engine_fade_is_rejected(monkeypatch):
+    """The brake's share of a fading push: a share off in either branch fails the integral's check."""
+    from derivations import control
+    r = control.r_fade
+    good_short, good_long = control.fade_shares()
+    for bad in ((r - r**2 / 2, good_long), (good_short, 1 - 1 / (2 * r))):
+        monkeypatch.setattr(control, "fade_shares", lambda bad=bad: bad)
+        with pytest.raises(DerivationError):
+            control.engine_fade()
+
+
 def test_wrong_smc_sign_is_rejected():
     """Eq. (72) with the sign of its lambda term flipped does not give a s' = d - K sat(s/phi)."""
     law = smc.smc_law()

@@ -44,9 +44,7 @@ BRAKE_EXIT = 0.5
 #: is due: a vehicle that would stop short of the target (braked early, lighter or draggier than believed) eases
 #: off until it needs the due thrust again, one that would run on brakes harder (with the model right, the
 #: stopping thrust returns to the due one as (remaining distance)^BRAKE_GAIN instead of drifting with the
-#: remaining distance). Not harder while the engine still pushes toward the target: the stopping thrust counts
-#: that push as constant, and braking harder on it stopped a vehicle whose engine ramps down for 63 s 27 m short,
-#: in a limit cycle with the next plan
+#: remaining distance). Not harder while the engine still pushes toward the target (brake_command)
 BRAKE_GAIN = 4.0
 #: a brake that has slowed far more than the target needs gives way to a new plan only this far (m) from the
 #: target or farther: five settle bands; nearer, it ends stopped at the target and the hold takes over
@@ -89,8 +87,8 @@ FIT_DRAG_HI = 1.35
 #: -0.48 <= q <= 0.8; q = -1 would be no drag at all)
 FIT_BOUND_P = 0.4
 FIT_BOUND_Q = 0.9
-#: the largest force-gain error p the doubt counts the ridge as holding back (a vehicle 25 % heavier than
-#: believed: also the doubt with no record, and the most of it the reserve follows), the same for the drag error
+#: the largest force-gain error p the doubt counts the ridge as holding back (p = 0.25: a vehicle a third heavier
+#: than believed; also the doubt with no record, and the most of it the reserve follows), the same for the drag error
 #: q (the envelope's q spans -0.42..0.63: a round value inside it, not tuned), and the largest doubt kept
 FIT_DOUBT_SPAN = 0.25
 FIT_DOUBT_SPAN_Q = 0.5
@@ -430,6 +428,8 @@ def engine_push(c: Controller, s: float, fb: float, ws: float, dist: float) -> f
         return fb
     rate = c.c_down_eff if s > 0.0 else c.c_up_eff
     r = (E0 / rate) / (2.0 * dist / ws)
+    if not (r > 0.0):
+        return 0.0  # a push too small to last a representable time
     g_short, g_long = B.engine_fade(r)
     g = g_short if r <= 1.0 else g_long
     return s * E0 * g
@@ -451,9 +451,10 @@ def brake_command(c: Controller, z: float, fb: float, ft_stop: float) -> float:
         return ft_stop
     excess = T_stop - brake_due(c, z)
     if s * fb > NEUTRAL * c.f_max:
-        # the engine still pushes toward the target as it ramps down, and the stopping thrust counts that push
-        # as fading at the rate learnt, which an engine slower than it is not yet seen to be does not keep:
-        # braking harder on it stopped a vehicle 27 m short when the push was counted as constant
+        # the engine still pushes toward the target as it ramps down: when the stopping thrust counted that push
+        # as constant, braking harder on it stopped a vehicle whose engine ramps down for 63 s 27 m short, in a
+        # limit cycle with the next plan; counted as fading (engine_push) the clip changes seeds 1 and 3 of the
+        # matrix by at most one scenario, and it stays
         excess = min(excess, 0.0)
     T = max(T_stop + BRAKE_GAIN * excess, 0.0)
     return -s * T

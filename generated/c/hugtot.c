@@ -1354,6 +1354,9 @@ static double engine_push(const hugtot_controller *c, const double s, const doub
     }
     rate = s > 0.0 ? c->c_down_eff : c->c_up_eff;
     r = E0 / rate / (2.0 * dist / ws);
+    if (!(r > 0.0)) {
+        return 0.0;
+    }
     engine_fade(r, &g_short, &g_long);
     g = r <= 1.0 ? g_short : g_long;
     return s * E0 * g;

@@ -432,6 +432,8 @@ def engine_push(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         return fb
     rate = c_c_down_eff if s > 0.0 else c_c_up_eff
     r = E0 / rate / (2.0 * dist / ws)
+    if not r > 0.0:
+        return 0.0
     g_short, g_long = B.engine_fade(r)
     g = g_short if r <= 1.0 else g_long
     return s * E0 * g

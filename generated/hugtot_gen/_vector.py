@@ -1613,9 +1613,14 @@ def engine_push(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, 
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
     rate = numpy.where(_live, numpy.where(s > 0.0, c_c_down_eff, c_c_up_eff), rate)
     r = numpy.where(_live, E0 / rate / (2.0 * dist / ws), r)
-    _t3, _t4 = _on_lanes(B.engine_fade, False, _live, r)
-    g_short = numpy.where(_live, _t3, g_short)
-    g_long = numpy.where(_live, _t4, g_long)
+    _c3 = numpy.logical_not(r > 0.0)
+    _m4 = numpy.logical_and(_live, _c3)
+    if _m4.any():
+        _r0 = numpy.where(_m4, 0.0, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m4))
+    _t5, _t6 = _on_lanes(B.engine_fade, False, _live, r)
+    g_short = numpy.where(_live, _t5, g_short)
+    g_long = numpy.where(_live, _t6, g_long)
     g = numpy.where(_live, numpy.where(r <= 1.0, g_short, g_long), g)
     _r0 = numpy.where(_live, s * E0 * g, _r0)
     return _r0
