@@ -22,7 +22,8 @@ TAU_D_ASSIST = 1.0
 #: be seen with little lag for the hold to stay within 1 cm, and under the brake's deceleration a mass error
 #: shows as a force (a 20 % heavier vehicle at 0.5 m/s^2: 0.1 a) that the brake must see before it ends
 TAU_D_HOLD = 0.5
-#: the margin the plans keep is the largest |d_hat| of the last this many seconds (decaying)
+#: the margin the plans keep is the largest |d_hat| of the last this many seconds (decaying); the brake's reserve
+#: remembers what the engine cannot take from it (d_fast_seen, help_seen) as long
 MARGIN_MEMORY = 60.0
 #: the margin is at most this fraction of the engine's force (a larger estimate is model error, not a current)
 MARGIN_CAP = 0.3
