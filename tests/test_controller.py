@@ -490,6 +490,24 @@ def test_the_brake_counts_a_fading_push_by_the_work_it_does(s, r):
     assert _scalar.engine_push(*fields, s, -s * E0, ws, dist) == -s * E0
 
 
+@pytest.mark.parametrize("mode", (hugtot_gen.MODE_CRUISE, hugtot_gen.MODE_HOLD))
+def test_the_help_a_brake_may_lose_is_seen_from_where_the_vehicle_is(mode):
+    """A vehicle that dived from 0 m past its target of 40 m and rises back toward it, the engine pushing it up
+    at constant speed against a drag and a disturbance that push down: that disturbance is help to the brake of
+    the ascent it is on now (not against the dive it started as), and the reserve must remember it; holding at
+    the target, nothing is help to a brake and the record only decays."""
+    state = dict(zip(hugtot_gen.CONTROLLER_FIELDS,
+                     hugtot_gen.controller_init(V.astuple(), (2.0, 0.1, 2.0, 0.01), 40.0, hugtot_gen.ASSIST_THRUSTER)[1]))
+    state.update(mode=mode, steps=5, z_start=0.0, t_prev=1.0, w_prev=-0.1, fb_prev=-1.0, fb_cmd=-1.0, ft_cmd=0.0)
+    new = dict(zip(hugtot_gen.CONTROLLER_FIELDS,
+                   _scalar.learn(*[state[k] for k in hugtot_gen.CONTROLLER_FIELDS], 1.01, 45.0, -0.1, -1.0)))
+    assert new["d_hat"] > 0.0  # down, against the ascent: 1 N of engine at a speed whose drag is 0.1 N
+    if mode == hugtot_gen.MODE_CRUISE:
+        assert new["help_seen"] == pytest.approx(new["d_hat"])
+    else:
+        assert new["help_seen"] == 0.0
+
+
 #: 1 m ascents of a vehicle whose engine ramps down in 118 s against a thruster of 0.42 f_max (matrix seed 3):
 #: with the engine's fading push counted as constant they settled 1.41-1.59 times their reference
 FADING_PUSH = ("vehicle 2 light, draggy none -1 m", "vehicle 2 light, draggy step- -1 m",

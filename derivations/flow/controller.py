@@ -164,7 +164,7 @@ def controller_step(c: Controller, t: float, z: float, w: float, fb: float) -> t
         return E.MEASURED, c, math.nan, math.nan
     if not (math.isfinite(t) and (c.steps == 0 or t > c.t_prev)):
         return E.STEP_TIME, c, math.nan, math.nan
-    n = learn(c, t, w, fb)
+    n = learn(c, t, z, w, fb)
     if c.steps == 0:
         n.z_start = z
     dt = t - c.t_prev if c.steps > 0 else 0.0
@@ -184,7 +184,7 @@ def controller_step(c: Controller, t: float, z: float, w: float, fb: float) -> t
     return 0, n, fb_cmd, ft_cmd
 
 
-def learn(c: Controller, t: float, w: float, fb: float) -> Controller:
+def learn(c: Controller, t: float, z: float, w: float, fb: float) -> Controller:
     """What the last step taught: the model (fit), the lumped disturbance that model misses (block
     observer_step) and the engine's limits (an engine short of its command moved at its rate, or stood at its
     largest force)."""
@@ -206,8 +206,12 @@ def learn(c: Controller, t: float, w: float, fb: float) -> Controller:
         rate = min(c.c_up_eff, c.c_down_eff) * dt
         n.d_slow = c.d_slow + min(max(d_hat - c.d_slow, -rate), rate)
         n.d_fast_seen = max(abs(d_hat - n.d_slow), c.d_fast_seen * math.exp(-dt / MARGIN_MEMORY))
-        s = 1.0 if c.z_target > c.z_start else -1.0
-        n.help_seen = max(max(-s * d_hat, 0.0), c.help_seen * math.exp(-dt / MARGIN_MEMORY))
+        # the move's direction is the brake's, from where the vehicle is (a vehicle pushed past its target and
+        # brought back brakes the other way); holding at the target, what the hold sees on either side is no help
+        # to a brake, and the record only decays
+        s = 1.0 if c.z_target > z else -1.0
+        help_now = max(-s * d_hat, 0.0) if c.mode != Mode.HOLD else 0.0
+        n.help_seen = max(help_now, c.help_seen * math.exp(-dt / MARGIN_MEMORY))
     # an engine short of its command moved at its rate, unless it met its largest force during the step: a
     # step's move is taken as the rate only once the engine is seen still moving the same way in the next
     # step (it did not stop at a limit), and an engine that stands short of its command stands at its limit

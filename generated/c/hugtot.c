@@ -834,7 +834,7 @@ static hugtot_controller blank_controller(void);
 static hugtot_vehicle nominal(const hugtot_controller *c);
 static int valid_controller(const hugtot_controller *c);
 static void controller_step(const hugtot_controller *c, const double t, const double z, const double w, const double fb, int *out_0, hugtot_controller *out_1, double *out_2, double *out_3);
-static hugtot_controller learn(const hugtot_controller *c, const double t, const double w, const double fb);
+static hugtot_controller learn(const hugtot_controller *c, const double t, const double z, const double w, const double fb);
 static hugtot_controller fit(const hugtot_controller *c, const double dt, const double w, const double fb);
 static double doubt(const double rss, const double P11, const double P12, const double r_p, const double r_q);
 static double mass(const hugtot_controller *c);
@@ -1000,7 +1000,7 @@ static void controller_step(const hugtot_controller *c, const double t, const do
         *out_3 = NAN;
         return;
     }
-    n = learn(c, t, w, fb);
+    n = learn(c, t, z, w, fb);
     if (c->steps == 0) {
         n.z_start = z;
     }
@@ -1025,7 +1025,7 @@ static void controller_step(const hugtot_controller *c, const double t, const do
 /* What the last step taught: the model (fit), the lumped disturbance that model misses (block
  * observer_step) and the engine's limits (an engine short of its command moved at its rate, or stood at its
  * largest force). */
-static hugtot_controller learn(const hugtot_controller *c, const double t, const double w, const double fb)
+static hugtot_controller learn(const hugtot_controller *c, const double t, const double z, const double w, const double fb)
 {
     hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dt = 0.0;
@@ -1034,6 +1034,7 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
     double d_hat = 0.0;
     double rate = 0.0;
     double s = 0.0;
+    double help_now = 0.0;
     double moved = 0.0;
     double lag = 0.0;
     double k = 0.0;
@@ -1053,8 +1054,9 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
         rate = fmin(c->c_up_eff, c->c_down_eff) * dt;
         n.d_slow = c->d_slow + fmin(fmax(d_hat - c->d_slow, -rate), rate);
         n.d_fast_seen = fmax(fabs(d_hat - n.d_slow), c->d_fast_seen * exp(-dt / MARGIN_MEMORY));
-        s = c->z_target > c->z_start ? 1.0 : -1.0;
-        n.help_seen = fmax(fmax(-s * d_hat, 0.0), c->help_seen * exp(-dt / MARGIN_MEMORY));
+        s = c->z_target > z ? 1.0 : -1.0;
+        help_now = c->mode != HUGTOT_MODE_HOLD ? fmax(-s * d_hat, 0.0) : 0.0;
+        n.help_seen = fmax(help_now, c->help_seen * exp(-dt / MARGIN_MEMORY));
     }
     moved = fb - c->fb_prev;
     lag = c->fb_cmd - fb;
