@@ -203,8 +203,9 @@ def _fit_solve_rounding(x: dict) -> list[float]:
     kappa = A11 * A22 / abs(det)
     p = (A22 * x["S1y"] - A12 * x["S2y"]) / det
     q = (A11 * x["S2y"] - A12 * x["S1y"]) / det
-    size_p = kappa * (abs(A22 * x["S1y"]) + abs(A12 * x["S2y"])) / abs(det)
-    size_q = kappa * (abs(A11 * x["S2y"]) + abs(A12 * x["S1y"])) / abs(det)
+    # the numerator rounds to its terms, the determinant to kappa of itself: p's error is the sum
+    size_p = (abs(A22 * x["S1y"]) + abs(A12 * x["S2y"])) / abs(det) + kappa * abs(p)
+    size_q = (abs(A11 * x["S2y"]) + abs(A12 * x["S1y"])) / abs(det) + kappa * abs(q)
     size_c = abs(x["my"]) + abs(x["m1"]) * (abs(p) + size_p) + abs(x["m2"]) * (abs(q) + size_q)
     size_r = (x["Syy"] + 2 * abs(p * x["S1y"]) + 2 * abs(q * x["S2y"]) + p**2 * x["S11"] + 2 * abs(p * q * x["S12"])
               + q**2 * x["S22"]) + 2 * (abs(x["S1y"]) + abs(p * x["S11"]) + abs(q * x["S12"])) * size_p \
