@@ -23,7 +23,7 @@ from __future__ import annotations
 import sympy as sp
 from sympy.codegen.cfunctions import expm1
 
-from .common import a, b, check_zero, f_max as f_max_s, register, supports
+from .common import DerivationError, a, b, check_zero, f_max as f_max_s, register, supports
 
 # descent frame of the stop: u = w^2 as a function of the distance travelled x toward the target
 x_s, w0, D_s, F_s = sp.symbols("x w_0 D F", positive=True)
@@ -121,6 +121,45 @@ def regressors() -> tuple[sp.Expr, sp.Expr]:
 
 
 @supports("control.fit")
+def model_of(p: sp.Expr, q: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
+    """The model the fit's errors (p, q) stand for: the mass plus added mass a/(1 - p) and the quadratic
+    damping (1 + q) b/(1 - p) (kg, kg/m). p is the error of the force gain 1/a, so that the lumped force is
+    linear in it; q that of the drag per unit force gain."""
+    return a / (1 - p), (1 + q) * b / (1 - p)
+
+
+k_a, k_b = sp.symbols("k_a k_b", positive=True)
+
+
+@supports("control.fit_model")
+def fit_model() -> dict[str, sp.Expr]:
+    """The fitted model and back: the mass and drag of errors (p, q) (model_of), and the errors of a mass and a
+    drag k_a a, k_b b, solved from the same definition. The fit clips the model to its design envelope in
+    mass and drag (the shares k_a, k_b) and keeps the errors, so both ways are used; each is checked as the
+    other's inverse by substitution."""
+    a_fit, b_fit = model_of(alpha, beta)
+    sol = sp.solve([sp.Eq(a_fit, k_a * a), sp.Eq(b_fit, k_b * b)], [alpha, beta], dict=True)
+    if len(sol) != 1:
+        raise DerivationError(f"control.fit_model: expected one solution for (p, q), got {sol}")
+    p_of, q_of = sp.simplify(sol[0][alpha]), sp.simplify(sol[0][beta])
+    fwd = {alpha: p_of, beta: q_of}
+    check_zero(a_fit.subs(fwd) - k_a * a, r"the errors of $k_a a$, $k_b b$ give the mass $k_a a$")
+    check_zero(b_fit.subs(fwd) - k_b * b, r"the errors of $k_a a$, $k_b b$ give the drag $k_b b$")
+    back = {k_a: a_fit / a, k_b: b_fit / b}
+    check_zero(p_of.subs(back) - alpha, r"the mass and drag of $(p,q)$ give back $p$")
+    check_zero(q_of.subs(back) - beta, r"the mass and drag of $(p,q)$ give back $q$")
+    register("control.fit_model", "The fitted model and its errors",
+             solution=((sp.Symbol(r"\hat a"), a_fit), (sp.Symbol(r"\hat b"), b_fit), (alpha, p_of), (beta, q_of)),
+             symbols=(((alpha, beta), "the model's errors (block fit_solve)"),
+                      ((sp.Symbol(r"\hat a"), sp.Symbol(r"\hat b")), "the model's mass plus added mass (kg) and "
+                                                                      "quadratic damping (kg/m)"),
+                      ((k_a, k_b), "the model's mass and drag as shares of the nominal")),
+             substituted=r"each map into the other, both ways.",
+             note=r"Not in the paper. The fit bounds the model to its design envelope in $k_a$ and $k_b$ and "
+                  r"keeps $(p,q)$; the plans, the brake and the hold use $\hat a$ and $\hat b$.")
+    return {"a_fit": a_fit, "b_fit": b_fit, "p": p_of, "q": q_of}
+
+
 def fit() -> dict[str, sp.Expr]:
     """The fit's moment update and its solve.
 
@@ -145,7 +184,7 @@ def fit() -> dict[str, sp.Expr]:
     plant_d = a * (w - w_prev) / dt + b * sp.Abs(wm) * wm - f_bar  # the observer's lumped force, nominal
     # a step of the true plant a_t w' + b_t |wm| wm = fbar + current, a_t = a/(1-p), b_t = (1+q) b/(1-p): its
     # applied force is fbar = a_t w' + b_t |wm| wm - current, which fixes f_b given the rest
-    a_t, b_t = a / (1 - alpha), (1 + beta) * b / (1 - alpha)
+    a_t, b_t = model_of(alpha, beta)
     fb_true = sp.solve(sp.Eq(f_bar, a_t * (w - w_prev) / dt + b_t * sp.Abs(wm) * wm - cur), f_b)[0]
     check_zero((plant_d - f_max_s * ((1 - alpha) * cur / f_max_s + alpha * x1 + beta * x2)).subs(f_b, fb_true),
                r"a step of the plant $a/(1-p)$, $(1+q)b/(1-p)$ with a current $c$ has the lumped force "

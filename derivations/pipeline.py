@@ -36,6 +36,7 @@ def derive_all(oracles: bool = True) -> dict:
     out["control_hold"] = control.hold_thrust()
     out["control_observer"] = control.observer()
     out["control_fit"] = control.fit()
+    out["control_fit_model"] = control.fit_model()
     out["control_hold_rate"] = control.hold_rate_bounds()
     out["control_fade"] = control.engine_fade()
     out["paper"] = paper.paper_recipe()

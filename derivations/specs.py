@@ -468,13 +468,18 @@ def control_blocks() -> tuple[Block, ...]:
                   (*C.m_new.values(), C.r_a, C.r_b),
                   (("p", fit["p"]), ("q", fit["q"]), ("c_fit", fit["c_fit"]), ("rss", fit["rss"]), ("P11", fit["P11"]),
                    ("P12", fit["P12"])))
+    model = res["control_fit_model"]
+    fitted = Block("fit_model", "the model of the fit's errors: mass plus added mass (kg) and quadratic damping (kg/m)",
+                   (a, b, C.alpha, C.beta), (("a_fit", model["a_fit"]), ("b_fit", model["b_fit"])))
+    errors = Block("fit_errors", "the fit's errors (p, q) of a model k_a a, k_b b",
+                   (C.k_a, C.k_b), (("p", model["p"]), ("q", model["q"])))
     rate = res["control_hold_rate"]
     hold_rate = Block("hold_rate_bounds", "the hold's rates at which its error term, its speed term, asks for F_h",
                       (a, C.F_h, C.e_abs, C.w_abs), (("lam_e", rate["lam_e"]), ("lam_w", rate["lam_w"])))
     fade = res["control_fade"]
     engine = Block("engine_fade", "the share of the engine's fading push that does its work over the stop",
                    (C.r_fade,), (("g_short", fade["g_short"]), ("g_long", fade["g_long"])))
-    return stop, hold, observe, update, solve, hold_rate, engine
+    return stop, hold, observe, update, solve, fitted, errors, hold_rate, engine
 
 
 def paper_block() -> Block:

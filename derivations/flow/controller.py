@@ -275,10 +275,15 @@ def fit(c: Controller, dt: float, w: float, fb: float) -> Controller:
     # the bounds are the controller's design envelope, not the data's: a mass or a drag read beyond them is a
     # swell read as a model error (a swell of period 200 s moves the speed, and so the drag regressor, with it)
     # (p >= 1 is a mass beyond any bound: the heaviest allowed, and the drag the nominal's)
-    k_a = min(max(1.0 / (1.0 - p), FIT_MASS_LO), FIT_MASS_HI) if p < 1.0 else FIT_MASS_HI
-    n.fit_p = 1.0 - 1.0 / k_a
-    k_b = min(max((1.0 + q) / (1.0 - p), FIT_DRAG_LO), FIT_DRAG_HI) if p < 1.0 else 1.0
-    n.fit_q = k_b * (1.0 - n.fit_p) - 1.0
+    k_a = FIT_MASS_HI
+    k_b = 1.0
+    if p < 1.0:
+        a_fit, b_fit = B.fit_model(c.a, c.b, p, q)
+        k_a = min(max(a_fit / c.a, FIT_MASS_LO), FIT_MASS_HI)
+        k_b = min(max(b_fit / c.b, FIT_DRAG_LO), FIT_DRAG_HI)
+    p_kept, q_kept = B.fit_errors(k_a, k_b)
+    n.fit_p = p_kept
+    n.fit_q = q_kept
     return n
 
 
@@ -293,8 +298,9 @@ def doubt(rss: float, P11: float, P12: float, r_p: float, r_q: float) -> float:
 
 
 def mass(c: Controller) -> float:
-    """The model's mass plus added mass (kg): the nominal, corrected by the fit."""
-    return c.a / (1.0 - c.fit_p)
+    """The model's mass plus added mass (kg): the nominal, corrected by the fit (block fit_model)."""
+    a_fit, _ = B.fit_model(c.a, c.b, c.fit_p, c.fit_q)
+    return a_fit
 
 
 def brake_mass(c: Controller) -> float:
@@ -308,13 +314,15 @@ def brake_mass(c: Controller) -> float:
     (brake_command) eases off again. Buoyancy first, the fit has the whole cruise, and a floor only makes a
     light vehicle late."""
     if c.assist == Assist.THRUSTER:
-        return c.a / (1.0 - max(c.fit_p, min(c.fit_p + c.fit_doubt, 0.0)))
+        a_brake, _ = B.fit_model(c.a, c.b, max(c.fit_p, min(c.fit_p + c.fit_doubt, 0.0)), c.fit_q)
+        return a_brake
     return mass(c)
 
 
 def drag(c: Controller) -> float:
-    """The model's quadratic heave damping (kg/m): the nominal, corrected by the fit."""
-    return c.b * (1.0 + c.fit_q) / (1.0 - c.fit_p)
+    """The model's quadratic heave damping (kg/m): the nominal, corrected by the fit (block fit_model)."""
+    _, b_fit = B.fit_model(c.a, c.b, c.fit_p, c.fit_q)
+    return b_fit
 
 
 def brake_reserve(c: Controller) -> float:

@@ -219,6 +219,22 @@ static void fg_from_airy(const double q, const double xi, const double ai_s, con
     *out_W = _tmp2;
 }
 
+/* the fit's errors (p, q) of a model k_a a, k_b b (1 temporaries, 5 operations). */
+static void fit_errors(const double k_a, const double k_b, double *out_p, double *out_q)
+{
+    const double _tmp0 = 1.0/(k_a);
+    *out_p = _tmp0*(k_a - 1.0);
+    *out_q = _tmp0*(-k_a + k_b);
+}
+
+/* the model of the fit's errors: mass plus added mass (kg) and quadratic damping (kg/m) (1 temporaries, 6 operations). */
+static void fit_model(const double a, const double b, const double p, const double q, double *out_a_fit, double *out_b_fit)
+{
+    const double _tmp0 = 1.0/((1.0 - p));
+    *out_a_fit = _tmp0*a;
+    *out_b_fit = _tmp0*b*(q + 1.0);
+}
+
 /* the model fit (ridge solve): p, q, the current, the residual, P's first row (9 temporaries, 42 operations). */
 static void fit_solve(const double m1, const double m2, const double my, const double S11, const double S12, const double S22, const double S1y, const double S2y, const double Syy, const double r_p, const double r_q, double *out_p, double *out_q, double *out_c_fit, double *out_rss, double *out_P11, double *out_P12)
 {
@@ -1114,6 +1130,10 @@ static hugtot_controller fit(const hugtot_controller *c, const double dt, const 
     double P12 = 0.0;
     double k_a = 0.0;
     double k_b = 0.0;
+    double a_fit = 0.0;
+    double b_fit = 0.0;
+    double p_kept = 0.0;
+    double q_kept = 0.0;
     double unused_0 = 0.0;
     double unused_1 = 0.0;
     n = *c;
@@ -1138,10 +1158,16 @@ static hugtot_controller fit(const hugtot_controller *c, const double dt, const 
     n.fit_S2y = S2y;
     n.fit_Syy = fmax(Syy, 0.0);
     n.fit_doubt = fmin(doubt(rss, P11, P12, r_p, FIT_RIDGE_Q * FIT_MEMORY), FIT_DOUBT_MAX);
-    k_a = p < 1.0 ? fmin(fmax(1.0 / (1.0 - p), FIT_MASS_LO), FIT_MASS_HI) : FIT_MASS_HI;
-    n.fit_p = 1.0 - 1.0 / k_a;
-    k_b = p < 1.0 ? fmin(fmax((1.0 + q) / (1.0 - p), FIT_DRAG_LO), FIT_DRAG_HI) : 1.0;
-    n.fit_q = k_b * (1.0 - n.fit_p) - 1.0;
+    k_a = FIT_MASS_HI;
+    k_b = 1.0;
+    if (p < 1.0) {
+        fit_model(c->a, c->b, p, q, &a_fit, &b_fit);
+        k_a = fmin(fmax(a_fit / c->a, FIT_MASS_LO), FIT_MASS_HI);
+        k_b = fmin(fmax(b_fit / c->b, FIT_DRAG_LO), FIT_DRAG_HI);
+    }
+    fit_errors(k_a, k_b, &p_kept, &q_kept);
+    n.fit_p = p_kept;
+    n.fit_q = q_kept;
     return n;
 }
 
@@ -1155,10 +1181,13 @@ static double doubt(const double rss, const double P11, const double P12, const 
     return sqrt(fmax(rss, 0.0) * fmax(P11, 0.0)) + fmax(P11, 0.0) * r_p * FIT_DOUBT_SPAN + fabs(P12) * r_q * FIT_DOUBT_SPAN_Q;
 }
 
-/* The model's mass plus added mass (kg): the nominal, corrected by the fit. */
+/* The model's mass plus added mass (kg): the nominal, corrected by the fit (block fit_model). */
 static double mass(const hugtot_controller *c)
 {
-    return c->a / (1.0 - c->fit_p);
+    double a_fit = 0.0;
+    double unused_0 = 0.0;
+    fit_model(c->a, c->b, c->fit_p, c->fit_q, &a_fit, &unused_0);
+    return a_fit;
 }
 
 /* The mass the brake stops (kg): the fitted one; with the thruster assisting, at least the nominal where the
@@ -1172,16 +1201,22 @@ static double mass(const hugtot_controller *c)
  * light vehicle late. */
 static double brake_mass(const hugtot_controller *c)
 {
+    double a_brake = 0.0;
+    double unused_0 = 0.0;
     if (c->assist == HUGTOT_ASSIST_THRUSTER) {
-        return c->a / (1.0 - fmax(c->fit_p, fmin(c->fit_p + c->fit_doubt, 0.0)));
+        fit_model(c->a, c->b, fmax(c->fit_p, fmin(c->fit_p + c->fit_doubt, 0.0)), c->fit_q, &a_brake, &unused_0);
+        return a_brake;
     }
     return mass(c);
 }
 
-/* The model's quadratic heave damping (kg/m): the nominal, corrected by the fit. */
+/* The model's quadratic heave damping (kg/m): the nominal, corrected by the fit (block fit_model). */
 static double drag(const hugtot_controller *c)
 {
-    return c->b * (1.0 + c->fit_q) / (1.0 - c->fit_p);
+    double b_fit = 0.0;
+    double unused_0 = 0.0;
+    fit_model(c->a, c->b, c->fit_p, c->fit_q, &unused_0, &b_fit);
+    return b_fit;
 }
 
 /* The share of the thrust the plans and the brake keep back for what the model misses: buoyancy first,

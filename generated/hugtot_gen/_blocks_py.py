@@ -125,6 +125,22 @@ def fg_from_airy(q, xi, ai_s, aip_s, bi_s, bip_s, bgap_s):
     return _fm1, _fp, _g, _gpm1, _rgap, _W
 
 
+def fit_errors(k_a, k_b):
+    """the fit's errors (p, q) of a model k_a a, k_b b (1 temporaries, 5 operations)."""
+    _tmp0 = 1.0/(k_a)
+    _p = _tmp0*(k_a - 1.0)
+    _q = _tmp0*(-k_a + k_b)
+    return _p, _q
+
+
+def fit_model(a, b, p, q):
+    """the model of the fit's errors: mass plus added mass (kg) and quadratic damping (kg/m) (1 temporaries, 6 operations)."""
+    _tmp0 = 1.0/((1.0 - p))
+    _a_fit = _tmp0*a
+    _b_fit = _tmp0*b*(q + 1.0)
+    return _a_fit, _b_fit
+
+
 def fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, Syy, r_p, r_q):
     """the model fit (ridge solve): p, q, the current, the residual, P's first row (9 temporaries, 42 operations)."""
     _tmp0 = S22 + r_q

@@ -282,10 +282,15 @@ def fit(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, 
     n_fit_S2y = S2y
     n_fit_Syy = _fmax(Syy, 0.0)
     n_fit_doubt = _fmin(doubt(rss, P11, P12, r_p, FIT_RIDGE_Q * FIT_MEMORY), FIT_DOUBT_MAX)
-    k_a = _fmin(_fmax(1.0 / (1.0 - p), FIT_MASS_LO), FIT_MASS_HI) if p < 1.0 else FIT_MASS_HI
-    n_fit_p = 1.0 - 1.0 / k_a
-    k_b = _fmin(_fmax((1.0 + q) / (1.0 - p), FIT_DRAG_LO), FIT_DRAG_HI) if p < 1.0 else 1.0
-    n_fit_q = k_b * (1.0 - n_fit_p) - 1.0
+    k_a = FIT_MASS_HI
+    k_b = 1.0
+    if p < 1.0:
+        a_fit, b_fit = B.fit_model(c_a, c_b, p, q)
+        k_a = _fmin(_fmax(a_fit / c_a, FIT_MASS_LO), FIT_MASS_HI)
+        k_b = _fmin(_fmax(b_fit / c_b, FIT_DRAG_LO), FIT_DRAG_HI)
+    p_kept, q_kept = B.fit_errors(k_a, k_b)
+    n_fit_p = p_kept
+    n_fit_q = q_kept
     return n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen
 
 
@@ -300,8 +305,9 @@ def doubt(rss, P11, P12, r_p, r_q):
 
 
 def mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
-    """The model's mass plus added mass (kg): the nominal, corrected by the fit."""
-    return c_a / (1.0 - c_fit_p)
+    """The model's mass plus added mass (kg): the nominal, corrected by the fit (block fit_model)."""
+    a_fit, _ = B.fit_model(c_a, c_b, c_fit_p, c_fit_q)
+    return a_fit
 
 
 def brake_mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
@@ -316,13 +322,15 @@ def brake_mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     light vehicle late.
     """
     if c_assist == ASSIST_THRUSTER:
-        return c_a / (1.0 - _fmax(c_fit_p, _fmin(c_fit_p + c_fit_doubt, 0.0)))
+        a_brake, _ = B.fit_model(c_a, c_b, _fmax(c_fit_p, _fmin(c_fit_p + c_fit_doubt, 0.0)), c_fit_q)
+        return a_brake
     return mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen)
 
 
 def drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
-    """The model's quadratic heave damping (kg/m): the nominal, corrected by the fit."""
-    return c_b * (1.0 + c_fit_q) / (1.0 - c_fit_p)
+    """The model's quadratic heave damping (kg/m): the nominal, corrected by the fit (block fit_model)."""
+    _, b_fit = B.fit_model(c_a, c_b, c_fit_p, c_fit_q)
+    return b_fit
 
 
 def brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):

@@ -1130,6 +1130,10 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     P12 = numpy.zeros(numpy.shape(_m))
     k_a = numpy.zeros(numpy.shape(_m))
     k_b = numpy.zeros(numpy.shape(_m))
+    a_fit = numpy.zeros(numpy.shape(_m))
+    b_fit = numpy.zeros(numpy.shape(_m))
+    p_kept = numpy.zeros(numpy.shape(_m))
+    q_kept = numpy.zeros(numpy.shape(_m))
     _r0_a = numpy.zeros(numpy.shape(_m))
     _r0_b = numpy.zeros(numpy.shape(_m))
     _r0_f_max = numpy.zeros(numpy.shape(_m))
@@ -1296,10 +1300,21 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     n_fit_S2y = numpy.where(_live, S2y, n_fit_S2y)
     n_fit_Syy = numpy.where(_live, numpy.fmax(Syy, 0.0), n_fit_Syy)
     n_fit_doubt = numpy.where(_live, numpy.fmin(_on_lanes(doubt, True, _live, rss, P11, P12, r_p, FIT_RIDGE_Q * FIT_MEMORY), FIT_DOUBT_MAX), n_fit_doubt)
-    k_a = numpy.where(_live, numpy.where(p < 1.0, numpy.fmin(numpy.fmax(1.0 / (1.0 - p), FIT_MASS_LO), FIT_MASS_HI), FIT_MASS_HI), k_a)
-    n_fit_p = numpy.where(_live, 1.0 - 1.0 / k_a, n_fit_p)
-    k_b = numpy.where(_live, numpy.where(p < 1.0, numpy.fmin(numpy.fmax((1.0 + q) / (1.0 - p), FIT_DRAG_LO), FIT_DRAG_HI), 1.0), k_b)
-    n_fit_q = numpy.where(_live, k_b * (1.0 - n_fit_p) - 1.0, n_fit_q)
+    k_a = numpy.where(_live, FIT_MASS_HI, k_a)
+    k_b = numpy.where(_live, 1.0, k_b)
+    _c23 = p < 1.0
+    _m24 = numpy.logical_and(_live, _c23)
+    if _m24.any():
+        _t25, _t26 = _on_lanes(B.fit_model, False, _m24, c_a, c_b, p, q)
+        a_fit = numpy.where(_m24, _t25, a_fit)
+        b_fit = numpy.where(_m24, _t26, b_fit)
+        k_a = numpy.where(_m24, numpy.fmin(numpy.fmax(a_fit / c_a, FIT_MASS_LO), FIT_MASS_HI), k_a)
+        k_b = numpy.where(_m24, numpy.fmin(numpy.fmax(b_fit / c_b, FIT_DRAG_LO), FIT_DRAG_HI), k_b)
+    _t27, _t28 = _on_lanes(B.fit_errors, False, _live, k_a, k_b)
+    p_kept = numpy.where(_live, _t27, p_kept)
+    q_kept = numpy.where(_live, _t28, q_kept)
+    n_fit_p = numpy.where(_live, p_kept, n_fit_p)
+    n_fit_q = numpy.where(_live, q_kept, n_fit_q)
     _r0_a = numpy.where(_live, n_a, _r0_a)
     _r0_b = numpy.where(_live, n_b, _r0_b)
     _r0_f_max = numpy.where(_live, n_f_max, _r0_f_max)
@@ -1358,10 +1373,12 @@ def doubt(_m, rss, P11, P12, r_p, r_q):
 
 
 def mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
-    """The model's mass plus added mass (kg): the nominal, corrected by the fit."""
+    """The model's mass plus added mass (kg): the nominal, corrected by the fit (block fit_model)."""
     _live = _m
+    a_fit = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
-    return c_a / (1.0 - c_fit_p)
+    a_fit, _ = B.fit_model(c_a, c_b, c_fit_p, c_fit_q)
+    return a_fit
 
 
 def brake_mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
@@ -1376,21 +1393,26 @@ def brake_mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c
     light vehicle late.
     """
     _live = _m
+    a_brake = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
     _c1 = c_assist == ASSIST_THRUSTER
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
-        _r0 = numpy.where(_m2, c_a / (1.0 - numpy.fmax(c_fit_p, numpy.fmin(c_fit_p + c_fit_doubt, 0.0))), _r0)
+        _t3, _ = _on_lanes(B.fit_model, False, _m2, c_a, c_b, numpy.fmax(c_fit_p, numpy.fmin(c_fit_p + c_fit_doubt, 0.0)), c_fit_q)
+        a_brake = numpy.where(_m2, _t3, a_brake)
+        _r0 = numpy.where(_m2, a_brake, _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
     _r0 = numpy.where(_live, _on_lanes(mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), _r0)
     return _r0
 
 
 def drag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
-    """The model's quadratic heave damping (kg/m): the nominal, corrected by the fit."""
+    """The model's quadratic heave damping (kg/m): the nominal, corrected by the fit (block fit_model)."""
     _live = _m
+    b_fit = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
-    return c_b * (1.0 + c_fit_q) / (1.0 - c_fit_p)
+    _, b_fit = B.fit_model(c_a, c_b, c_fit_p, c_fit_q)
+    return b_fit
 
 
 def brake_reserve(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
