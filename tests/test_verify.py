@@ -1,4 +1,4 @@
-"""Issue 6: the closed form is the limit of the numerical minimum-time solutions, and nothing is faster."""
+"""The closed form is the limit of the numerical minimum-time solutions, and nothing is faster."""
 import numpy as np
 import pytest
 

@@ -141,3 +141,174 @@ def solve(vehicle: Vehicle, z_from: float, z_to: float, nodes: int = 400, brake_
 
 def convergence(vehicle: Vehicle, z_from: float, z_to: float, nodes=(50, 100, 200, 400)) -> list[Verification]:
     return [solve(vehicle, z_from, z_to, n) for n in nodes]
+
+
+# --------------------------------------------------------------------------- the foresight bound
+@dataclasses.dataclass
+class Foresight:
+    """The earliest any controller can settle, knowing the disturbance in advance (times in s)."""
+
+    settle: float  # T1: the vehicle is within the band of the target from here on
+    nodes: int  # intervals of the approach (and half as many for the stay in the band)
+    solve_seconds: float
+    status: str
+    t: np.ndarray  # node times of the approach and of the stay
+    z: np.ndarray
+    w: np.ndarray
+    f_buoyancy: np.ndarray
+    f_thrust: np.ndarray
+
+
+#: the longest stay in the band the bound considers, in units of the exact plan's t5
+STAY = 0.05
+
+
+def _limits(plant: Vehicle, nominal: Vehicle | None) -> tuple[float, float, float, float]:
+    """The forces and rates a controller can use: the plant's, and the nominal's where the commands stay
+    inside those (f_max N, thrust N, rise N/s, fall N/s of the buoyancy force in the world frame)."""
+    lim = nominal or plant
+    return (min(plant.f_max, lim.f_max), min(-plant.f_min, -lim.f_min), min(plant.c_up, lim.c_up),
+            min(plant.c_down, lim.c_down))
+
+
+def foresight(plant: Vehicle, z_from: float, z_to: float, disturbance=None, *, nominal: Vehicle | None = None,
+              band: float = 0.01, nodes: int | None = None, guess=None, ipopt_tol: float = 1e-10) -> Foresight:
+    """The earliest settle time (s) of any controller that knows the disturbance d(t) (N) in advance: the
+    minimum-time problem of the plant a w' + b |w| w = f_b + f_t + d(t) (eq. 2) from rest at z_from with a
+    neutral engine, to a time T1 after which the depth stays within ``band`` m of z_to, solved by CasADi +
+    IPOPT (RK4 multiple shooting, the controls piecewise constant).
+
+    Its controls are those of the thruster assist: the buoyancy force within +-f_max, rising at most c_up
+    and falling at most c_down (N/s); the thrust within +-|f_min|, in either direction at any time; with a
+    ``nominal`` vehicle, the limits are also the nominal's (the controller's commands stay inside them). Two
+    phases: the approach, free in length, ends anywhere within the band; the stay, free in length too, keeps
+    the depth within the band at its nodes and ends at rest. Nothing else is asked (not that the vehicle can
+    hold there afterwards), so the problem relaxes every controller's: no controller settles before T1, up to
+    the discretisation (``nodes`` intervals in the approach, by default enough for 12 per period of the
+    fastest sinusoid and 200 per plan) and the local optimum IPOPT finds from ``guess`` (arrays t, z, w, f_b,
+    f_t of a run, for example the controller's own; default: the exact plan of the limits).
+
+    ``disturbance`` is a hugtot.montecarlo.Disturbance (a current, a step and sinusoids) or None.
+    """
+    from .montecarlo import Disturbance
+    ca = _casadi()
+    if not isinstance(plant, Vehicle):
+        raise ParameterError("plant", "a hugtot.Vehicle", plant)
+    if nominal is not None and not isinstance(nominal, Vehicle):
+        raise ParameterError("nominal", "a hugtot.Vehicle or None", nominal)
+    z0 = check_number("z_from", z_from, 0, "m")
+    z5 = check_number("z_to", z_to, 0, "m")
+    if z5 == z0:
+        raise ParameterError("z_to", "different from z_from (a move to bound)", z_to)
+    dist = disturbance or Disturbance()
+    if not isinstance(dist, Disturbance):
+        raise ParameterError("disturbance", "a hugtot.montecarlo.Disturbance or None", disturbance)
+    band = check_number("band", band, 0, "m")
+    if not 0.0 < band < abs(z5 - z0):
+        raise ParameterError("band", f"within (0, {abs(z5 - z0):g}) m, the move's length", band)
+    f_max, thrust, rise, fall = _limits(plant, nominal)
+    s = 1.0 if z5 > z0 else -1.0
+    L = abs(z5 - z0)
+    # the exact plan of the limits (thrust braking only): the scale of time and the default guess
+    up, down = (rise, fall) if s > 0 else (fall, rise)
+    ref = plan(Vehicle(plant.a, plant.b, f_max, -thrust, up, down), z0, z5)
+    t_ref = ref.t5
+    periods = [p for _, p, _ in dist.sines if p > 0.0]
+    if nodes is None:
+        nodes = int(min(max(200, 12.0 * 1.3 * t_ref / min(periods)) if periods else 200, 8000))
+    if not (isinstance(nodes, int) and 20 <= nodes <= 20000):
+        raise ParameterError("nodes", "an integer from 20 to 20000", nodes)
+    N1, N2 = nodes, max(20, nodes // 2)
+    # the frame of the move, scaled: x = s (z - z0)/L, tau = t/t_ref, forces in f_max
+    kw = t_ref**2 / (plant.a * L) * f_max  # w' per unit force, in x/tau^2
+    kd = plant.b * L / plant.a  # drag, in x/tau^2 per (x/tau)^2
+    rate_up, rate_down = (rise, fall) if s > 0 else (fall, rise)  # of s f_b
+
+    def force(t):
+        d = dist.current + dist.step * ca.if_else(t >= dist.t_step, 1.0, 0.0)
+        for amp, period, phase in dist.sines:
+            d = d + amp * ca.sin(2.0 * np.pi * t / period + phase)
+        return s * d / f_max
+
+    def f(x, u, tau):  # x = (x, v, fb) in the move's frame, u = (fb', ft)
+        return ca.vertcat(x[1], kw * (x[2] + u[1] + force(tau * t_ref)) - kd * ca.fabs(x[1]) * x[1], u[0])
+
+    def rk4(x, u, tau, h):
+        k1 = f(x, u, tau)
+        k2 = f(x + h / 2 * k1, u, tau + h / 2)
+        k3 = f(x + h / 2 * k2, u, tau + h / 2)
+        k4 = f(x + h * k3, u, tau + h)
+        return x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+    opti = ca.Opti()
+    X1, U1, T1 = opti.variable(3, N1 + 1), opti.variable(2, N1), opti.variable()
+    X2, U2, T2 = opti.variable(3, N2 + 1), opti.variable(2, N2), opti.variable()
+    h1, h2 = T1 / N1, T2 / N2
+    for k in range(N1):
+        opti.subject_to(X1[:, k + 1] == rk4(X1[:, k], U1[:, k], k * h1, h1))
+    delta = band / L
+    for k in range(N2):
+        opti.subject_to(X2[:, k + 1] == rk4(X2[:, k], U2[:, k], T1 + k * h2, h2))
+        # within the band between the nodes too (half a step on): held at the nodes alone, the motion between
+        # them left the band by tens of micrometres and the true settle came 1.7 % later than the bound's
+        opti.subject_to(opti.bounded(1.0 - delta, rk4(X2[:, k], U2[:, k], T1 + k * h2, h2 / 2)[0], 1.0 + delta))
+    for X, U in ((X1, U1), (X2, U2)):
+        opti.subject_to(opti.bounded(-rate_down * t_ref / f_max, U[0, :], rate_up * t_ref / f_max))
+        opti.subject_to(opti.bounded(-thrust / f_max, U[1, :], thrust / f_max))
+        opti.subject_to(opti.bounded(-1.0, X[2, :], 1.0))
+    opti.subject_to(X1[:, 0] == ca.vertcat(0.0, 0.0, 0.0))
+    opti.subject_to(opti.bounded(1.0 - delta, X1[0, N1], 1.0 + delta))
+    opti.subject_to(X2[:, 0] == X1[:, N1])
+    opti.subject_to(opti.bounded(1.0 - delta, X2[0, :], 1.0 + delta))
+    opti.subject_to(X2[1, N2] == 0.0)
+    opti.subject_to(opti.bounded(1e-3, T1, 10.0))
+    # the stay is short (the stop inside the band, from a speed the band's 2 band can absorb) and its steps as
+    # fine as the approach's: a long stay of long RK4 steps would let the solver keep the nodes in the band
+    # while the motion between them leaves it
+    opti.subject_to(opti.bounded(1e-4, T2, STAY))
+    # the stay's length is free and carries no cost; a trace of it keeps IPOPT off a flat direction
+    opti.minimize(T1 + 1e-6 * T2)
+    _guess(opti, (X1, U1, T1, X2, U2, T2), guess, ref, z0, s, L, t_ref, f_max, band)
+    opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "tol": ipopt_tol, "max_iter": 3000, "sb": "yes",
+                                                 "bound_relax_factor": 0.0})
+    t0 = time.perf_counter()
+    try:
+        sol = opti.solve()
+        status, val = "solved", sol.value
+    except RuntimeError as exc:  # infeasible or not converged: report the last iterate, marked
+        status, val = f"not solved: {exc}", opti.debug.value
+    el = time.perf_counter() - t0
+    t1, t2 = float(val(T1)) * t_ref, float(val(T2)) * t_ref
+    x1, x2 = np.array(val(X1)), np.array(val(X2))
+    u1, u2 = np.array(val(U1)), np.array(val(U2))
+    t = np.concatenate([np.linspace(0.0, t1, N1 + 1), t1 + np.linspace(0.0, t2, N2 + 1)])
+    x = np.concatenate([x1, x2], axis=1)
+    ft = np.concatenate([u1[1], [u1[1, -1]], u2[1], [u2[1, -1]]])
+    return Foresight(t1, N1, el, status, t, z0 + s * L * x[0], s * L / t_ref * x[1], s * f_max * x[2],
+                     s * f_max * ft)
+
+
+def _guess(opti, variables, guess, ref, z0, s, L, t_ref, f_max, band) -> None:
+    """Start IPOPT from a run (arrays t, z, w, f_b, f_t) or from the exact plan: split where the run enters
+    the band for good, each phase sampled on its nodes."""
+    X1, U1, T1, X2, U2, T2 = variables
+    if guess is None:
+        t = np.linspace(0.0, ref.t5, 4001)
+        smp = ref.sample(t)
+        guess = (t, np.asarray(smp.z), np.asarray(smp.w), np.asarray(smp.f_buoyancy), np.asarray(smp.f_thrust))
+    t, z, w, fb, ft = (np.asarray(v, dtype=float) for v in guess)
+    z5 = z0 + s * L
+    out = np.nonzero(np.abs(z - z5) > band)[0]
+    k = min(out[-1] + 1, len(t) - 1) if out.size else 0
+    t1 = max(t[k], 1e-3 * t_ref)
+    t2 = min(max(t[-1] - t1, 1e-3 * t_ref), STAY * t_ref)
+    for X, U, T, lo, length in ((X1, U1, T1, 0.0, t1), (X2, U2, T2, t1, t2)):
+        n = X.shape[1] - 1
+        nodes = lo + np.linspace(0.0, length, n + 1)
+        xs = np.vstack([s * (np.interp(nodes, t, z) - z0) / L, s * np.interp(nodes, t, w) * t_ref / L,
+                        s * np.interp(nodes, t, fb) / f_max])
+        opti.set_initial(X, xs)
+        mid = nodes[:-1]
+        opti.set_initial(U, np.vstack([np.diff(xs[2]) / (np.diff(nodes) / t_ref),
+                                       s * np.interp(mid, t, ft) / f_max]))
+        opti.set_initial(T, length / t_ref)
