@@ -79,8 +79,9 @@ static double times[12000];
 /* the online controller in a closed loop (the paper's dive 0 -> 40 m under its Simulation 2 swell, a limited
  * engine, an Euler plant): each hugtot_controller_step timed alone; the best mean of five runs, and the 99.9th
  * percentile and the slowest step of that run (the slowest is mostly the machine's other work) */
-int main(void) {
+int main(int argc, char **argv) {
     hugtot_vehicle v = {50.5, 10.0, 3.43, -10.0, 0.1715, 0.1715};
+    int assist = argc > 1 ? atoi(argv[1]) : HUGTOT_ASSIST_NONE;
     hugtot_smc_gains g = {2.0, 0.1, 2.0, 0.01};
     hugtot_controller c;
     hugtot_state m = {0.0, 0.0, 0.0, 0.0, 0.0};
@@ -89,7 +90,7 @@ int main(void) {
     for (r = 0; r < 5; ++r) {
         double z = 0.0, w = 0.0, fb = 0.0, dt = 0.01;
         total = 0.0;
-        hugtot_controller_init(&c, &v, &g, 40.0, HUGTOT_ASSIST_NONE);
+        hugtot_controller_init(&c, &v, &g, 40.0, assist);
         for (k = 0; k < n; ++k) {
             double fbc, ftc, t0, el, t = k * dt, up, d = 0.2 * sin(2.0 * t / 3.141592653589793);
             m.z = z; m.w = w; m.f_buoyancy = fb;
@@ -129,9 +130,10 @@ def run_c(source: str, *args) -> list[float]:
     return [float(x) for x in out]
 
 
-def c_controller_from_c():
-    """(mean, 99.9th percentile, slowest) microseconds of one hugtot_controller_step, from C."""
-    return tuple(run_c(C_CONTROLLER_BENCH)[:3])
+def c_controller_from_c(assist: int = 0):
+    """(mean, 99.9th percentile, slowest) microseconds of one hugtot_controller_step, from C (assist: 0 buoyancy
+    first, 1 the thruster assisting, whose cruise steps plan twice: from the measured state and the schedule)."""
+    return tuple(run_c(C_CONTROLLER_BENCH, assist)[:3])
 
 
 def python_controller(backend):
@@ -304,6 +306,7 @@ def main() -> int:
               f"| Trajectory.sample, backend='c' (hugtot_sample_many) | {sample_rate['c']:.3g} |",
               f"| Trajectory.sample, backend='numpy' | {sample_rate['numpy']:.3g} |"]
     ctl_rows = [("C hugtot_controller_step, called from C", *c_controller_from_c()),
+                ("C hugtot_controller_step, the thruster assisting, called from C", *c_controller_from_c(1)),
                 ("Python Controller.step, backend='c'", *python_controller("c")),
                 ("Python Controller.step, backend='numpy'", *python_controller("numpy"))]
     lines += ["", "The online controller, one step (a plan from the measured state and the mode logic), along the",

@@ -362,10 +362,16 @@ def test_random_vehicles_arrive_and_stay(loop_exe, seed, assist):
 
 
 def _at_brake(sc: scenarios.Scenario) -> hugtot.Controller:
+    """The controller at the first step it brakes at (_fly): the fit it brakes with (the fit is frozen while
+    braking and holding)."""
+    return _fly(sc, lambda ctl, t: ctl.mode == "brake")
+
+
+def _fly(sc: scenarios.Scenario, stop) -> hugtot.Controller:
     """The controller (C backend) flown against the scenario's plant (the plant of src/hugtot/csrc/hugtot_sim.c,
     which tests/c/closed_loop.c drives: RK4, the engine's force linear over the step within its rates and
-    force, the thrust held) up to the first step it brakes at: the fit it brakes with (the fit is frozen while
-    braking and holding). The scenario's outcome itself is the C loop's (scenarios.run)."""
+    force, the thrust held) up to the first step at which stop(controller, t) is true. The scenario's outcome
+    itself is the C loop's (scenarios.run)."""
     ctl = hugtot.Controller(sc.nominal, sc.z_to, assist=sc.assist, backend="c")
     p, h = sc.plant, sc.dt
     z, w, fb, t = sc.z0, 0.0, 0.0, 0.0
@@ -376,7 +382,7 @@ def _at_brake(sc: scenarios.Scenario) -> hugtot.Controller:
     for k in range(int(scenarios.t_end(sc) / h)):
         t = k * h
         fb_c, ft_c = ctl.step(t, z, w, fb)
-        if ctl.mode == "brake":
+        if stop(ctl, t):
             return ctl
         ft = min(max(ft_c, p.f_min), -p.f_min)
         fb1 = min(max(fb + min(max(fb_c - fb, -p.c_down * h), p.c_up * h), -p.f_max), p.f_max)
@@ -388,7 +394,7 @@ def _at_brake(sc: scenarios.Scenario) -> hugtot.Controller:
         z += h / 6.0 * (w + 2.0 * (w + 0.5 * h * k1w) + 2.0 * (w + 0.5 * h * k2w) + w + h * k3w)
         w += h / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w)
         fb = fb1
-    raise AssertionError(f"{sc.name}: never braked")
+    raise AssertionError(f"{sc.name}: the flight ended before the awaited step")
 
 
 def _brake_figures(ctl: hugtot.Controller) -> tuple[float, float, float]:
@@ -425,8 +431,8 @@ def test_a_brake_stops_the_mass_the_fit_has_seen_and_holds_on_the_due_thrust(loo
 
 def test_a_step_read_on_a_ramp_as_a_lighter_vehicle_is_doubted(loop_exe):
     """A step of the disturbance toward the target (10 % of f_max) arrives while the engine ramps up: the fit
-    reads it as a vehicle more than 20 % lighter than the nominal, but what the model then leaves unexplained
-    shows in its residual, the doubt covers nearly all of the misreading, and the brake stops the fitted mass
+    reads it as a vehicle a fifth lighter than the nominal, the true one, but what the model then leaves
+    unexplained shows in its residual, the doubt covers nearly all of the misreading, and the brake stops the fitted mass
     raised by it, close to the nominal (the true one), and keeps the full reserve. Trusting the fitted mass, the
     vehicle passed its target by 1 m."""
     sc = next(sc for sc in scenarios.matrix(3, 2, assist="thruster", per_vehicle=100)
@@ -434,7 +440,7 @@ def test_a_step_read_on_a_ramp_as_a_lighter_vehicle_is_doubted(loop_exe):
     ctl = _at_brake(sc)
     m_brake, reserve, doubt = _brake_figures(ctl)
     p_fit = ctl.state["fit_p"]
-    assert ctl.model["a"] < 0.8 * sc.nominal.a  # the misreading this is about
+    assert ctl.model["a"] < 0.82 * sc.nominal.a  # the misreading this is about
     assert doubt >= 0.9 * abs(p_fit), (doubt, p_fit)
     assert m_brake >= 0.98 * sc.plant.a, (m_brake, sc.plant.a)
     assert reserve >= _scalar.BRAKE_RESERVE_SURE + _scalar.BRAKE_RESERVE_DOUBT * _scalar.FIT_DOUBT_SPAN - 1e-12
@@ -506,6 +512,43 @@ def test_the_help_a_brake_may_lose_is_seen_from_where_the_vehicle_is(mode):
         assert new["help_seen"] == pytest.approx(new["d_hat"])
     else:
         assert new["help_seen"] == 0.0
+
+
+#: a 5 m dive of a weak thruster (|f_min| = 0.22 f_max) on a plant 20 % lighter and 30 % draggier than believed
+#: (matrix seed 1): braking with a reserve of the thrust, without the push it settled 1.15 times its reference
+SCHEDULE = "vehicle 2 light, draggy none 5 m"
+
+
+@pytest.mark.parametrize("assist", ("thruster", "none"))
+def test_the_assisting_thruster_keeps_the_schedule(loop_exe, assist):
+    """With the thruster assisting, the thrust the estimate leaves free pushes toward the target while the
+    engine ramps up and holds, as far as the vehicle runs late on the schedule of the exact plan of its fitted
+    model (schedule_lag): the move holds every bar. The push grows no faster than the engine's learnt rates,
+    never takes more than the thrust left free, and the fit takes its steps (at the brake the model is within
+    5 % of the plant's mass and drag). Buoyancy first, there is no push."""
+    sc = next(sc for sc in scenarios.matrix(3, 1, assist=assist, per_vehicle=100) if sc.name == SCHEDULE)
+    pushes = []
+
+    def watch(ctl, t):
+        st = ctl.state
+        pushes.append((st["ft_push"], st["ft_cmd"], min(st["c_up_eff"], st["c_down_eff"])))
+        return ctl.mode == "brake"
+
+    ctl = _fly(sc, watch)
+    push = np.array([p_ for p_, _, _ in pushes])
+    s = 1.0 if sc.z_to > sc.z0 else -1.0
+    if assist == "none":
+        assert not push.any()
+        return
+    assert np.all(s * push >= 0.0) and s * push.max() > 0.5 * abs(sc.nominal.f_min), push.max()
+    rates = np.array([r for _, _, r in pushes])
+    # it grows at the engine's rates at most (it may drop at once: the ramp down, a larger estimate to answer)
+    assert np.all(np.diff(s * push) <= rates[1:] * sc.dt * (1.0 + 1e-9) + 1e-12)
+    assert np.all(np.abs([ft for _, ft, _ in pushes]) <= abs(sc.nominal.f_min) * (1.0 + 1e-12))
+    assert ctl.model["a"] == pytest.approx(sc.plant.a, rel=0.05) and ctl.model["b"] == pytest.approx(sc.plant.b,
+                                                                                                    rel=0.05)
+    ok, line = scenarios.verdict(sc, scenarios.run(loop_exe, [sc])[0])
+    assert ok, line
 
 
 #: 1 m ascents of a vehicle whose engine ramps down in 118 s against a thruster of 0.42 f_max (matrix seed 3):

@@ -10,8 +10,10 @@ reserve of the thrust for what the model misses, then holds the target with the 
 while the engine takes over the disturbance. The model's errors of mass and drag are fitted from the motion
 (blocks fit_update, fit_solve) and the plans, the brake and the hold use the fitted model; what it misses
 (current, swell) is estimated as a lumped disturbance (block observer_step); the engine's real rates and
-largest force are learnt from how it follows its commands. The commands never leave the nominal limits.
-docs/controller.md gives the reasoning.
+largest force are learnt from how it follows its commands. With the thruster assisting, the thruster also
+takes the disturbance against the move on the way, and pushes with the thrust it has free while the vehicle
+runs late on the schedule of the exact plan from its start (schedule_lag). The commands never leave the
+nominal limits. docs/controller.md gives the reasoning.
 """
 
 #: the disturbance estimate's time constant (s): long against the swell's noise, short against a dive; with
@@ -36,7 +38,8 @@ BRAKE_RESERVE = 0.3
 #: FIT_DOUBT_SPAN: a fifth of the thrust with no record, which covers a vehicle 25 % heavier than believed)
 BRAKE_RESERVE_SURE = 0.05
 BRAKE_RESERVE_DOUBT = 0.6
-#: ... or this share of the largest disturbance seen lately, relative to the thrust, up to BRAKE_RESERVE_MAX
+#: ... joined (root of the sum of squares) to this share of what the engine cannot take from the brake, relative
+#: to the thrust; in all at most BRAKE_RESERVE_MAX
 BRAKE_RESERVE_SWELL = 0.95
 BRAKE_RESERVE_MAX = 0.5
 #: the brake gives way to a new plan when its thrust falls below BRAKE_EXIT of where it started (hysteresis)
@@ -94,6 +97,9 @@ FIT_BOUND_Q = 0.9
 FIT_DOUBT_SPAN = 0.25
 FIT_DOUBT_SPAN_Q = 0.5
 FIT_DOUBT_MAX = 1.0
+#: the assisting thruster pushes with all the thrust it has free once the vehicle is this share of its
+#: schedule late (schedule_lag), in proportion below
+PUSH_LAG = 0.01
 #: steps saturate here (only 0, 1 and "more" matter)
 STEP_COUNT_MAX = 1000000
 
@@ -110,14 +116,15 @@ def controller_init(v: Vehicle, g: Gains, z_target: float, assist: int) -> tuple
     if code != 0:
         return code, blank_controller()
     return 0, Controller(v.a, v.b, v.f_max, v.f_min, v.c_up, v.c_down, g.lam, g.phi, g.D, g.eta, z_target, assist,
-                         Mode.CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v.f_max, v.c_up, v.c_down, 0.0,
-                         0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN, 0.0, 0.0, 0.0)
+                         Mode.CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v.f_max, v.c_up,
+                         v.c_down, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN,
+                         0.0, 0.0, 0.0)
 
 
 def blank_controller() -> Controller:
     return Controller(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, Assist.NONE, Mode.CRUISE, 0, 0.0, 0.0,
                       0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-                      0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+                      0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 def nominal(c: Controller) -> Vehicle:
@@ -136,8 +143,9 @@ def valid_controller(c: Controller) -> bool:
         return False
     if not (c.steps >= 0 and c.steps <= STEP_COUNT_MAX):
         return False
-    if not (math.isfinite(c.z_start) and math.isfinite(c.t_prev) and math.isfinite(c.w_prev)
-            and math.isfinite(c.fb_prev) and math.isfinite(c.fb_cmd) and math.isfinite(c.ft_cmd)
+    if not (math.isfinite(c.z_start) and math.isfinite(c.t_start) and math.isfinite(c.t_prev)
+            and math.isfinite(c.w_prev) and math.isfinite(c.fb_prev) and math.isfinite(c.fb_cmd)
+            and math.isfinite(c.ft_cmd) and math.isfinite(c.ft_push)
             and math.isfinite(c.d_hat) and math.isfinite(c.d_seen) and math.isfinite(c.rate_seen)
             and math.isfinite(c.d_slow) and math.isfinite(c.d_fast_seen) and c.d_fast_seen >= 0.0
             and math.isfinite(c.help_seen) and c.help_seen >= 0.0):
@@ -167,9 +175,11 @@ def controller_step(c: Controller, t: float, z: float, w: float, fb: float) -> t
     n = learn(c, t, z, w, fb)
     if c.steps == 0:
         n.z_start = z
+        n.t_start = t
     dt = t - c.t_prev if c.steps > 0 else 0.0
-    fb_cmd, ft_cmd, mode = command(n, dt, z, w, fb)
+    fb_cmd, ft_cmd, mode, push = command(n, t, dt, z, w, fb)
     n.mode = mode
+    n.ft_push = push
     # the commands stay inside the nominal limits: the engine moving at most c_up, c_down over a step as long
     # as the last one from where it is, and within +-f_max whatever it is measured at (a force measured beyond
     # f_max is brought back at once: the force limit wins over the rate); the thruster within |f_min|
@@ -244,11 +254,12 @@ def fit(c: Controller, dt: float, w: float, fb: float) -> Controller:
     """The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
     the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds gives
     the model the controller plans, brakes and holds with. Only the cruise's steps with a thrust within
-    FIT_THRUST of f_max enter: there the applied force is the plan's, while the brake's, the hold's and the
-    assisting thruster's force answers the disturbance estimate, so that a swell would be read as a
-    force-gain error. A step whose numbers are not finite leaves the fit as it was."""
+    FIT_THRUST of f_max, beside the schedule's push, enter: there the applied force is the plan's and the
+    push's (rate-limited as the engine is), while the brake's, the hold's and the assisting thruster's force
+    answers the disturbance estimate, so that a swell would be read as a force-gain error. A step whose
+    numbers are not finite leaves the fit as it was."""
     n = c
-    if not (c.mode == Mode.CRUISE and abs(c.ft_cmd) <= FIT_THRUST * c.f_max):
+    if not (c.mode == Mode.CRUISE and abs(c.ft_cmd - c.ft_push) <= FIT_THRUST * c.f_max):
         return n
     d, _ = B.observer_step(c.a, c.b, dt, TAU_D, c.w_prev, w, c.fb_prev, fb, c.ft_cmd, c.d_hat)
     W, m1, m2, my, S11, S12, S22, S1y, S2y, Syy = B.fit_update(
@@ -329,20 +340,24 @@ def brake_reserve(c: Controller) -> float:
     """The share of the thrust the plans and the brake keep back for what the model misses: buoyancy first,
     BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_SURE plus BRAKE_RESERVE_DOUBT of the mass error
     the fit may hide (fit_doubt: a vehicle heavier than its fit needs that much more force to stop in the same
-    distance), or more where what the engine cannot take from the brake is a large share of the thrust: the
-    part of the estimate faster than the engine's learnt rates follow (d_fast_seen; the engine takes the rest
-    toward the target while the thruster brakes) and the help of a disturbance against the move (help_seen),
-    which may go: a swell that turns against the brake takes that share from it (measured: a swell of 46 % of
-    the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 %
-    heavier than believed, by 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9). Counting what the engine
-    can follow but leaving out the help that may go, a 200 s swell of a weak thruster passed by 4.9 cm.
-    Buoyancy first, where d_seen also holds the model's error before the fit has seen it, the same rule only
-    made long moves late (matrix, seed 1: 353 of 400 against 356)."""
+    distance), joined to the share of what the engine cannot take from the brake: the part of the estimate
+    faster than the engine's learnt rates follow (d_fast_seen; the engine takes the rest toward the target
+    while the thruster brakes) and the help of a disturbance against the move (help_seen), which may go: a
+    swell that turns against the brake takes that share from it (measured: a swell of 46 % of the thrust passed
+    the target by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier than
+    believed, by 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9). Counting what the engine can follow
+    but leaving out the help that may go, a 200 s swell of a weak thruster passed by 4.9 cm. The two shares
+    join as the root of their squares: a mass the fit misreads and a swell against the brake come from
+    unrelated causes and rarely at their worst together (their sum made the matrix's seeds 1 and 3 late in 56
+    and 47 of 400 scenarios, against 36 and 33; the larger of the two let a 20 % heavier vehicle under a swell
+    of 31 % of the thrust pass its target by 2.7 cm: seed 3's "vehicle 3 slow sin10 1 m"). Buoyancy first,
+    where d_seen also holds the model's error before the fit has seen it, the same rule only made long moves
+    late (matrix, seed 1: 353 of 400 against 356)."""
     if c.assist != Assist.THRUSTER:
         return BRAKE_RESERVE
     for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * min(c.fit_doubt, FIT_DOUBT_SPAN)
-    return min(max(for_mass, BRAKE_RESERVE_SWELL * max(c.d_fast_seen, c.help_seen) / abs(c.f_min)),
-               BRAKE_RESERVE_MAX)
+    for_swell = BRAKE_RESERVE_SWELL * max(c.d_fast_seen, c.help_seen) / abs(c.f_min)
+    return min(math.sqrt(for_mass * for_mass + for_swell * for_swell), BRAKE_RESERVE_MAX)
 
 
 def brake_due(c: Controller, z: float) -> float:
@@ -360,13 +375,14 @@ def hold_zone(c: Controller) -> float:
     return max(HOLD_ZONE, HOLD_ZONE_FRACTION * abs(c.z_target - c.z_start))
 
 
-def command(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[float, float, int]:
-    """(buoyancy command, thrust command, mode) for this step, from the mode the last step left."""
+def command(c: Controller, t: float, dt: float, z: float, w: float, fb: float) -> tuple[float, float, int, float]:
+    """(buoyancy command, thrust command, mode, the thrust's schedule push) for this step, from the mode the
+    last step left."""
     mode = c.mode
     if mode == Mode.HOLD and abs(z - c.z_target) > hold_zone(c):
         mode = Mode.CRUISE  # pushed far off: plan again
     if mode == Mode.CRUISE:
-        fb_cmd, ft_cmd, braking = cruise(c, dt, z, w, fb)
+        fb_cmd, ft_cmd, braking, push = cruise(c, t, dt, z, w, fb)
         if braking:
             ft_brake, stopping = brake_thrust(c, z, w, fb)
             if not stopping:
@@ -374,7 +390,7 @@ def command(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[fl
             elif abs(ft_brake) >= brake_due(c, z):
                 mode = Mode.BRAKE
         if mode == Mode.CRUISE:
-            return fb_cmd, ft_cmd, mode
+            return fb_cmd, ft_cmd, mode, push
     if mode == Mode.BRAKE:
         ft_brake, stopping = brake_thrust(c, z, w, fb)
         s = 1.0 if c.z_target > z else -1.0
@@ -385,16 +401,16 @@ def command(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[fl
             # the target, which is less than any thrust the brake is due at) while still off: plan again (not
             # before the engine is neutral: raising it again would chatter; not at the target: the brake ends
             # there, stopped, and the hold takes over)
-            fb_cmd, ft_cmd, braking = cruise(c, dt, z, w, fb)
+            fb_cmd, ft_cmd, braking, push = cruise(c, t, dt, z, w, fb)
             if not braking:
-                return fb_cmd, ft_cmd, Mode.CRUISE
+                return fb_cmd, ft_cmd, Mode.CRUISE, push
         if stopping:
             ft_brake = brake_command(c, z, fb, ft_brake)
             # the engine hands the disturbance over from the thruster (-d_hat) only where that helps the brake:
             # a disturbance against the move is braking already, and an engine driven to cancel it would push
             # toward the target with the force the thruster then has to brake (measured: 3.6 cm past the target
             # on an ascent against a current of half the thrust); the engine stays neutral until the hold
-            return s * min(-s * c.d_hat, 0.0), ft_brake, mode
+            return s * min(-s * c.d_hat, 0.0), ft_brake, mode, 0.0
         mode = Mode.HOLD
     e = z - c.z_target
     _, run_on = B.brake_stop(brake_mass(c), drag(c), c.f_min, abs(w))
@@ -402,9 +418,9 @@ def command(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[fl
         # moving away from the target and bound to end farther than the excursion allowed even under all the
         # thrust (run_on: block brake_stop): stop it with all the thrust (the hold's gentler law would let it
         # run on), then hold
-        return -c.d_hat, c.f_min if w > 0.0 else -c.f_min, mode
+        return -c.d_hat, c.f_min if w > 0.0 else -c.f_min, mode, 0.0
     ft_hold = B.hold_thrust(mass(c), drag(c), hold_rate(c, z, w), z, w, c.z_target, fb, c.d_hat)
-    return -c.d_hat, ft_hold, mode
+    return -c.d_hat, ft_hold, mode, 0.0
 
 
 def hold_rate(c: Controller, z: float, w: float) -> float:
@@ -473,9 +489,10 @@ def brake_command(c: Controller, z: float, fb: float, ft_stop: float) -> float:
     return -s * T
 
 
-def cruise(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[float, float, bool]:
+def cruise(c: Controller, t: float, dt: float, z: float, w: float,
+           fb: float) -> tuple[float, float, bool, float]:
     """The first instant of the plan from the measured state: (buoyancy command, thrust, whether the plan
-    has reached its brake or cannot stop in time).
+    has reached its brake or cannot stop in time, the thrust's schedule push: schedule_lag).
 
     The plan is made in the net force, the engine's plus the disturbance estimate's: the engine's limits
     f_max and f_min shift by the estimate (a current against the move leaves f_max - d of it), the engine is
@@ -528,11 +545,46 @@ def cruise(c: Controller, dt: float, z: float, w: float, fb: float) -> tuple[flo
         # an engine already neutral (within NEUTRAL of f_max: it follows the estimate's wander there, and a
         # force of a thousandth of f_max that never quite reaches 0 must not hold the brake back) brakes now
         late = Fs <= NEUTRAL * c.f_max or s * (p.z4 - c.z_target) > brake_reserve(c) * d_brake
-        return s * (max(Fs - mv.c_down * dt, 0.0) - ds), ft, late
+        return s * (max(Fs - mv.c_down * dt, 0.0) - ds), ft, late, 0.0
     if code != 0 or p.regime == Regime.NONE:
-        return -s * ds, ft, True
+        return -s * ds, ft, True, 0.0
     F = force_at(p, Fs * k, mv.c_up * k, mv.c_down * k, dt) / k
-    return s * (F - ds), ft, dt >= p.t4
+    push = 0.0
+    if assist and dt < p.t3:
+        # toward the target at most as fast as the engine's learnt rates move its own force: the fit takes
+        # the push as it takes the engine's force, and a push that followed the swell's speed would carry it
+        # into the force regressor
+        rate = min(c.c_up_eff, c.c_down_eff) * dt
+        was = max(s * c.ft_push, 0.0)
+        free = max(-c.f_min - s * ft, 0.0)  # what the estimate leaves of the thrust toward the target
+        push = s * min(min(max(schedule_lag(c, t, s, p.t5) * free, was - rate), was + rate), free)
+        ft = ft + push
+    return s * (F - ds), ft, dt >= p.t4, push
+
+
+def schedule_lag(c: Controller, t: float, s: float, t_left: float) -> float:
+    """The share (0..1) of the free thrust the assisting thruster pushes toward the target with while the
+    engine ramps up or holds, so that the vehicle keeps the schedule of the exact plan from its start with
+    the fitted model, the learnt engine and all the thrust braking (what the thruster assist is measured
+    against): a plan that keeps a reserve of the thrust and a margin for the disturbance brakes sooner and
+    arrives later, at t + t_left (s) instead of that schedule's arrival. The share is the lag over PUSH_LAG
+    of the schedule's length; none on a move reversed (a vehicle pushed past its target comes back on the
+    brake's and the plans' terms)."""
+    if not (s * (c.z_target - c.z_start) > 0.0):
+        return 0.0
+    rise = c.c_up_eff if s > 0.0 else c.c_down_eff
+    fall = c.c_down_eff if s > 0.0 else c.c_up_eff
+    mv = Vehicle(mass(c), drag(c), c.f_max_eff, c.f_min, rise, fall)
+    k = force_scale(mv)
+    mk = scaled(mv, k)
+    if validate_vehicle(mk) != 0:
+        return 0.0
+    start = State(c.z_start, 0.0, 0.0, 0.0, 0.0)
+    code, due = plan_from(mk, start, c.z_target)
+    if code != 0 or not (due.t5 > 0.0):
+        return 0.0
+    lag = (t + t_left) - (c.t_start + due.t5)
+    return min(max(lag / (PUSH_LAG * due.t5), 0.0), 1.0)
 
 
 def force_scale(v: Vehicle) -> float:

@@ -44,6 +44,7 @@
 #define MAX_ITER 200
 #define NEUTRAL 0.01
 #define NEWTON_TOL 4e-16
+#define PUSH_LAG 0.01
 #define Q_STATE 0.75
 #define RAMP_ROUNDING 1e-15
 #define RANGE_A_HI 10000.0
@@ -859,12 +860,13 @@ static double drag(const hugtot_controller *c);
 static double brake_reserve(const hugtot_controller *c);
 static double brake_due(const hugtot_controller *c, const double z);
 static double hold_zone(const hugtot_controller *c);
-static void command(const hugtot_controller *c, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2);
+static void command(const hugtot_controller *c, const double t, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2, double *out_3);
 static double hold_rate(const hugtot_controller *c, const double z, const double w);
 static void brake_thrust(const hugtot_controller *c, const double z, const double w, const double fb, double *out_0, int *out_1);
 static double engine_push(const hugtot_controller *c, const double s, const double fb, const double ws, const double dist);
 static double brake_command(const hugtot_controller *c, const double z, const double fb, const double ft_stop);
-static void cruise(const hugtot_controller *c, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2);
+static void cruise(const hugtot_controller *c, const double t, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2, double *out_3);
+static double schedule_lag(const hugtot_controller *c, const double t, const double s, const double t_left);
 static double force_scale(const hugtot_vehicle *v);
 static hugtot_vehicle scaled(const hugtot_vehicle *v, const double k);
 static double force_at(const hugtot_trajectory *p, const double F0, const double c_up, const double c_down, const double t);
@@ -941,14 +943,14 @@ static void controller_init(const hugtot_vehicle *v, const hugtot_smc_gains *g, 
         return;
     }
     *out_0 = 0;
-    *out_1 = (hugtot_controller){v->a, v->b, v->f_max, v->f_min, v->c_up, v->c_down, g->lambda, g->phi, g->D, g->eta, z_target, assist, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v->f_max, v->c_up, v->c_down, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN, 0.0, 0.0, 0.0};
+    *out_1 = (hugtot_controller){v->a, v->b, v->f_max, v->f_min, v->c_up, v->c_down, g->lambda, g->phi, g->D, g->eta, z_target, assist, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v->f_max, v->c_up, v->c_down, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN, 0.0, 0.0, 0.0};
     return;
 }
 
 /*  */
 static hugtot_controller blank_controller(void)
 {
-    return (hugtot_controller){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, HUGTOT_ASSIST_NONE, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    return (hugtot_controller){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, HUGTOT_ASSIST_NONE, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
 }
 
 /*  */
@@ -974,7 +976,7 @@ static int valid_controller(const hugtot_controller *c)
     if (!(c->steps >= 0 && c->steps <= STEP_COUNT_MAX)) {
         return 0;
     }
-    if (!(isfinite(c->z_start) && isfinite(c->t_prev) && isfinite(c->w_prev) && isfinite(c->fb_prev) && isfinite(c->fb_cmd) && isfinite(c->ft_cmd) && isfinite(c->d_hat) && isfinite(c->d_seen) && isfinite(c->rate_seen) && isfinite(c->d_slow) && isfinite(c->d_fast_seen) && c->d_fast_seen >= 0.0 && isfinite(c->help_seen) && c->help_seen >= 0.0)) {
+    if (!(isfinite(c->z_start) && isfinite(c->t_start) && isfinite(c->t_prev) && isfinite(c->w_prev) && isfinite(c->fb_prev) && isfinite(c->fb_cmd) && isfinite(c->ft_cmd) && isfinite(c->ft_push) && isfinite(c->d_hat) && isfinite(c->d_seen) && isfinite(c->rate_seen) && isfinite(c->d_slow) && isfinite(c->d_fast_seen) && c->d_fast_seen >= 0.0 && isfinite(c->help_seen) && c->help_seen >= 0.0)) {
         return 0;
     }
     if (!(isfinite(c->fit_W) && c->fit_W >= 0.0 && isfinite(c->fit_m1) && isfinite(c->fit_m2) && isfinite(c->fit_my) && isfinite(c->fit_S11) && c->fit_S11 >= 0.0 && isfinite(c->fit_S12) && isfinite(c->fit_S22) && c->fit_S22 >= 0.0 && isfinite(c->fit_S1y) && isfinite(c->fit_S2y) && isfinite(c->fit_Syy) && c->fit_Syy >= 0.0 && isfinite(c->fit_doubt) && c->fit_doubt >= 0.0 && c->fit_doubt <= FIT_DOUBT_MAX)) {
@@ -990,11 +992,12 @@ static int valid_controller(const hugtot_controller *c)
  * (0, the new state, buoyancy command N, thrust command N), or (code, c unchanged, NaN, NaN). */
 static void controller_step(const hugtot_controller *c, const double t, const double z, const double w, const double fb, int *out_0, hugtot_controller *out_1, double *out_2, double *out_3)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dt = 0.0;
     double fb_cmd = 0.0;
     double ft_cmd = 0.0;
     int mode = 0;
+    double push = 0.0;
     if (!valid_controller(c)) {
         *out_0 = HUGTOT_E_CONTROLLER;
         *out_1 = *c;
@@ -1019,10 +1022,12 @@ static void controller_step(const hugtot_controller *c, const double t, const do
     n = learn(c, t, z, w, fb);
     if (c->steps == 0) {
         n.z_start = z;
+        n.t_start = t;
     }
     dt = c->steps > 0 ? t - c->t_prev : 0.0;
-    command(&n, dt, z, w, fb, &fb_cmd, &ft_cmd, &mode);
+    command(&n, t, dt, z, w, fb, &fb_cmd, &ft_cmd, &mode, &push);
     n.mode = mode;
+    n.ft_push = push;
     fb_cmd = fmin(fmax(fmin(fmax(fb_cmd, fb - n.c_down * dt), fb + n.c_up * dt), -n.f_max), n.f_max);
     ft_cmd = fmin(fmax(ft_cmd, n.f_min), -n.f_min);
     n.steps = c->steps < STEP_COUNT_MAX ? c->steps + 1 : STEP_COUNT_MAX;
@@ -1043,7 +1048,7 @@ static void controller_step(const hugtot_controller *c, const double t, const do
  * largest force). */
 static hugtot_controller learn(const hugtot_controller *c, const double t, const double z, const double w, const double fb)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dt = 0.0;
     int thrusting = 0;
     double tau = 0.0;
@@ -1105,12 +1110,13 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
 /* The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
  * the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds gives
  * the model the controller plans, brakes and holds with. Only the cruise's steps with a thrust within
- * FIT_THRUST of f_max enter: there the applied force is the plan's, while the brake's, the hold's and the
- * assisting thruster's force answers the disturbance estimate, so that a swell would be read as a
- * force-gain error. A step whose numbers are not finite leaves the fit as it was. */
+ * FIT_THRUST of f_max, beside the schedule's push, enter: there the applied force is the plan's and the
+ * push's (rate-limited as the engine is), while the brake's, the hold's and the assisting thruster's force
+ * answers the disturbance estimate, so that a swell would be read as a force-gain error. A step whose
+ * numbers are not finite leaves the fit as it was. */
 static hugtot_controller fit(const hugtot_controller *c, const double dt, const double w, const double fb)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double d = 0.0;
     double W = 0.0;
     double m1 = 0.0;
@@ -1137,7 +1143,7 @@ static hugtot_controller fit(const hugtot_controller *c, const double dt, const 
     double unused_0 = 0.0;
     double unused_1 = 0.0;
     n = *c;
-    if (!(c->mode == HUGTOT_MODE_CRUISE && fabs(c->ft_cmd) <= FIT_THRUST * c->f_max)) {
+    if (!(c->mode == HUGTOT_MODE_CRUISE && fabs(c->ft_cmd - c->ft_push) <= FIT_THRUST * c->f_max)) {
         return n;
     }
     observer_step(c->a, c->b, dt, TAU_D, c->w_prev, w, c->fb_prev, fb, c->ft_cmd, c->d_hat, &d, &unused_0);
@@ -1222,23 +1228,29 @@ static double drag(const hugtot_controller *c)
 /* The share of the thrust the plans and the brake keep back for what the model misses: buoyancy first,
  * BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_SURE plus BRAKE_RESERVE_DOUBT of the mass error
  * the fit may hide (fit_doubt: a vehicle heavier than its fit needs that much more force to stop in the same
- * distance), or more where what the engine cannot take from the brake is a large share of the thrust: the
- * part of the estimate faster than the engine's learnt rates follow (d_fast_seen; the engine takes the rest
- * toward the target while the thruster brakes) and the help of a disturbance against the move (help_seen),
- * which may go: a swell that turns against the brake takes that share from it (measured: a swell of 46 % of
- * the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 %
- * heavier than believed, by 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9). Counting what the engine
- * can follow but leaving out the help that may go, a 200 s swell of a weak thruster passed by 4.9 cm.
- * Buoyancy first, where d_seen also holds the model's error before the fit has seen it, the same rule only
- * made long moves late (matrix, seed 1: 353 of 400 against 356). */
+ * distance), joined to the share of what the engine cannot take from the brake: the part of the estimate
+ * faster than the engine's learnt rates follow (d_fast_seen; the engine takes the rest toward the target
+ * while the thruster brakes) and the help of a disturbance against the move (help_seen), which may go: a
+ * swell that turns against the brake takes that share from it (measured: a swell of 46 % of the thrust passed
+ * the target by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier than
+ * believed, by 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9). Counting what the engine can follow
+ * but leaving out the help that may go, a 200 s swell of a weak thruster passed by 4.9 cm. The two shares
+ * join as the root of their squares: a mass the fit misreads and a swell against the brake come from
+ * unrelated causes and rarely at their worst together (their sum made the matrix's seeds 1 and 3 late in 56
+ * and 47 of 400 scenarios, against 36 and 33; the larger of the two let a 20 % heavier vehicle under a swell
+ * of 31 % of the thrust pass its target by 2.7 cm: seed 3's "vehicle 3 slow sin10 1 m"). Buoyancy first,
+ * where d_seen also holds the model's error before the fit has seen it, the same rule only made long moves
+ * late (matrix, seed 1: 353 of 400 against 356). */
 static double brake_reserve(const hugtot_controller *c)
 {
     double for_mass = 0.0;
+    double for_swell = 0.0;
     if (c->assist != HUGTOT_ASSIST_THRUSTER) {
         return BRAKE_RESERVE;
     }
     for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * fmin(c->fit_doubt, FIT_DOUBT_SPAN);
-    return fmin(fmax(for_mass, BRAKE_RESERVE_SWELL * fmax(c->d_fast_seen, c->help_seen) / fabs(c->f_min)), BRAKE_RESERVE_MAX);
+    for_swell = BRAKE_RESERVE_SWELL * fmax(c->d_fast_seen, c->help_seen) / fabs(c->f_min);
+    return fmin(sqrt(for_mass * for_mass + for_swell * for_swell), BRAKE_RESERVE_MAX);
 }
 
 /* The thrust (N) at which the brake starts: (1 - reserve) of the thrust, less the reserve's share of a
@@ -1261,13 +1273,15 @@ static double hold_zone(const hugtot_controller *c)
     return fmax(HOLD_ZONE, HOLD_ZONE_FRACTION * fabs(c->z_target - c->z_start));
 }
 
-/* (buoyancy command, thrust command, mode) for this step, from the mode the last step left. */
-static void command(const hugtot_controller *c, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2)
+/* (buoyancy command, thrust command, mode, the thrust's schedule push) for this step, from the mode the
+ * last step left. */
+static void command(const hugtot_controller *c, const double t, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2, double *out_3)
 {
     int mode = 0;
     double fb_cmd = 0.0;
     double ft_cmd = 0.0;
     int braking = 0;
+    double push = 0.0;
     double ft_brake = 0.0;
     int stopping = 0;
     double s = 0.0;
@@ -1280,7 +1294,7 @@ static void command(const hugtot_controller *c, const double dt, const double z,
         mode = HUGTOT_MODE_CRUISE;
     }
     if (mode == HUGTOT_MODE_CRUISE) {
-        cruise(c, dt, z, w, fb, &fb_cmd, &ft_cmd, &braking);
+        cruise(c, t, dt, z, w, fb, &fb_cmd, &ft_cmd, &braking, &push);
         if (braking) {
             brake_thrust(c, z, w, fb, &ft_brake, &stopping);
             if (!stopping) {
@@ -1293,6 +1307,7 @@ static void command(const hugtot_controller *c, const double dt, const double z,
             *out_0 = fb_cmd;
             *out_1 = ft_cmd;
             *out_2 = mode;
+            *out_3 = push;
             return;
         }
     }
@@ -1300,11 +1315,12 @@ static void command(const hugtot_controller *c, const double dt, const double z,
         brake_thrust(c, z, w, fb, &ft_brake, &stopping);
         s = c->z_target > z ? 1.0 : -1.0;
         if (stopping && -s * ft_brake < BRAKE_EXIT * brake_due(c, z) && s * (fb + c->d_hat) <= NEUTRAL * c->f_max && fabs(z - c->z_target) > REPLAN_MIN) {
-            cruise(c, dt, z, w, fb, &fb_cmd, &ft_cmd, &braking);
+            cruise(c, t, dt, z, w, fb, &fb_cmd, &ft_cmd, &braking, &push);
             if (!braking) {
                 *out_0 = fb_cmd;
                 *out_1 = ft_cmd;
                 *out_2 = HUGTOT_MODE_CRUISE;
+                *out_3 = push;
                 return;
             }
         }
@@ -1313,6 +1329,7 @@ static void command(const hugtot_controller *c, const double dt, const double z,
             *out_0 = s * fmin(-s * c->d_hat, 0.0);
             *out_1 = ft_brake;
             *out_2 = mode;
+            *out_3 = 0.0;
             return;
         }
         mode = HUGTOT_MODE_HOLD;
@@ -1323,12 +1340,14 @@ static void command(const hugtot_controller *c, const double dt, const double z,
         *out_0 = -c->d_hat;
         *out_1 = w > 0.0 ? c->f_min : -c->f_min;
         *out_2 = mode;
+        *out_3 = 0.0;
         return;
     }
     ft_hold = hold_thrust(mass(c), drag(c), hold_rate(c, z, w), z, w, c->z_target, fb, c->d_hat);
     *out_0 = -c->d_hat;
     *out_1 = ft_hold;
     *out_2 = mode;
+    *out_3 = 0.0;
     return;
 }
 
@@ -1428,13 +1447,13 @@ static double brake_command(const hugtot_controller *c, const double z, const do
 }
 
 /* The first instant of the plan from the measured state: (buoyancy command, thrust, whether the plan
- * has reached its brake or cannot stop in time).
+ * has reached its brake or cannot stop in time, the thrust's schedule push: schedule_lag).
  *
  * The plan is made in the net force, the engine's plus the disturbance estimate's: the engine's limits
  * f_max and f_min shift by the estimate (a current against the move leaves f_max - d of it), the engine is
  * commanded the planned net force less the estimate. With the thruster assisting, the thruster takes the
  * estimate against the move instead, and the plan has the engine's own limits. */
-static void cruise(const hugtot_controller *c, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2)
+static void cruise(const hugtot_controller *c, const double t, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2, double *out_3)
 {
     double s = 0.0;
     int assist = 0;
@@ -1458,6 +1477,10 @@ static void cruise(const hugtot_controller *c, const double dt, const double z, 
     double d_brake = 0.0;
     int late = 0;
     double F = 0.0;
+    double push = 0.0;
+    double rate = 0.0;
+    double was = 0.0;
+    double free = 0.0;
     double unused_0 = 0.0;
     s = c->z_target > z ? 1.0 : -1.0;
     assist = c->assist == HUGTOT_ASSIST_THRUSTER;
@@ -1497,19 +1520,68 @@ static void cruise(const hugtot_controller *c, const double dt, const double z, 
         *out_0 = s * (fmax(Fs - mv.c_down * dt, 0.0) - ds);
         *out_1 = ft;
         *out_2 = late;
+        *out_3 = 0.0;
         return;
     }
     if (code != 0 || p.regime == HUGTOT_NONE) {
         *out_0 = -s * ds;
         *out_1 = ft;
         *out_2 = 1;
+        *out_3 = 0.0;
         return;
     }
     F = force_at(&p, Fs * k, mv.c_up * k, mv.c_down * k, dt) / k;
+    push = 0.0;
+    if (assist && dt < p.t3) {
+        rate = fmin(c->c_up_eff, c->c_down_eff) * dt;
+        was = fmax(s * c->ft_push, 0.0);
+        free = fmax(-c->f_min - s * ft, 0.0);
+        push = s * fmin(fmin(fmax(schedule_lag(c, t, s, p.t5) * free, was - rate), was + rate), free);
+        ft = ft + push;
+    }
     *out_0 = s * (F - ds);
     *out_1 = ft;
     *out_2 = dt >= p.t4;
+    *out_3 = push;
     return;
+}
+
+/* The share (0..1) of the free thrust the assisting thruster pushes toward the target with while the
+ * engine ramps up or holds, so that the vehicle keeps the schedule of the exact plan from its start with
+ * the fitted model, the learnt engine and all the thrust braking (what the thruster assist is measured
+ * against): a plan that keeps a reserve of the thrust and a margin for the disturbance brakes sooner and
+ * arrives later, at t + t_left (s) instead of that schedule's arrival. The share is the lag over PUSH_LAG
+ * of the schedule's length; none on a move reversed (a vehicle pushed past its target comes back on the
+ * brake's and the plans' terms). */
+static double schedule_lag(const hugtot_controller *c, const double t, const double s, const double t_left)
+{
+    double rise = 0.0;
+    double fall = 0.0;
+    hugtot_vehicle mv = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double k = 0.0;
+    hugtot_vehicle mk = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_state start = {0.0, 0.0, 0.0, 0.0, 0.0};
+    int code = 0;
+    hugtot_trajectory due = {0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double lag = 0.0;
+    if (!(s * (c->z_target - c->z_start) > 0.0)) {
+        return 0.0;
+    }
+    rise = s > 0.0 ? c->c_up_eff : c->c_down_eff;
+    fall = s > 0.0 ? c->c_down_eff : c->c_up_eff;
+    mv = (hugtot_vehicle){mass(c), drag(c), c->f_max_eff, c->f_min, rise, fall};
+    k = force_scale(&mv);
+    mk = scaled(&mv, k);
+    if (validate_vehicle(&mk) != 0) {
+        return 0.0;
+    }
+    start = (hugtot_state){c->z_start, 0.0, 0.0, 0.0, 0.0};
+    plan_from(&mk, &start, c->z_target, &code, &due);
+    if (code != 0 || !(due.t5 > 0.0)) {
+        return 0.0;
+    }
+    lag = t + t_left - (c->t_start + due.t5);
+    return fmin(fmax(lag / (PUSH_LAG * due.t5), 0.0), 1.0);
 }
 
 /* A factor k for a, b and every force and rate that brings a plan's forces back into the tested range when

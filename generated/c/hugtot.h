@@ -36,7 +36,7 @@ extern "C" {
 #define HUGTOT_VERSION_MINOR 1
 #define HUGTOT_VERSION_PATCH 0
 /* A digest of the derivations and flow program this code was printed from (hugtot_gen.BUILD_ID is the same). */
-#define HUGTOT_BUILD_ID "c7eea43cc36514ef"
+#define HUGTOT_BUILD_ID "bd118f2281662a4e"
 
 /* The tested range: inputs outside are refused with the code of the parameter. */
 #define HUGTOT_RANGE_A_LO 1.0 /* a, kg */
@@ -168,11 +168,13 @@ typedef struct {
     int mode; /* HUGTOT_MODE_CRUISE, _BRAKE or _HOLD */
     int steps; /* steps taken (saturates): 0 before the first */
     double z_start; /* m: depth at the first step */
+    double t_start; /* s: time of the first step */
     double t_prev; /* s: time of the previous step */
     double w_prev; /* m/s: velocity measured at the previous step */
     double fb_prev; /* N: buoyancy force measured at the previous step */
     double fb_cmd; /* N: buoyancy command of the previous step */
     double ft_cmd; /* N: thrust command of the previous step */
+    double ft_push; /* N: the part of it that pushed toward the target to keep the schedule */
     double d_hat; /* N: estimate of the lumped disturbance (current, swell, model error) */
     double d_seen; /* N: largest |d_hat| seen lately (decays): the margin the plans keep */
     double f_max_eff; /* N: the engine's largest force as observed (at most the nominal) */
