@@ -120,7 +120,6 @@ def regressors() -> tuple[sp.Expr, sp.Expr]:
     return -((fb_prev + f_b) / 2 + ft_prev) / f_max_s, -b * sp.Abs(wm) * wm / f_max_s
 
 
-@supports("control.fit")
 def model_of(p: sp.Expr, q: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
     """The model the fit's errors (p, q) stand for: the mass plus added mass a/(1 - p) and the quadratic
     damping (1 + q) b/(1 - p) (kg, kg/m). p is the error of the force gain 1/a, so that the lumped force is
@@ -160,6 +159,7 @@ def fit_model() -> dict[str, sp.Expr]:
     return {"a_fit": a_fit, "b_fit": b_fit, "p": p_of, "q": q_of}
 
 
+@supports("control.fit")
 def fit() -> dict[str, sp.Expr]:
     """The fit's moment update and its solve.
 

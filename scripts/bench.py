@@ -24,6 +24,7 @@ import time
 import numpy as np
 
 import hugtot
+import hugtot_gen
 from hugtot import PAPER_VEHICLE
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -130,7 +131,7 @@ def run_c(source: str, *args) -> list[float]:
     return [float(x) for x in out]
 
 
-def c_controller_from_c(assist: int = 0):
+def c_controller_from_c(assist: int = hugtot_gen.ASSIST_NONE):
     """(mean, 99.9th percentile, slowest) microseconds of one hugtot_controller_step, from C (assist: 0 buoyancy
     first, 1 the thruster assisting, whose cruise steps plan twice: from the measured state and the schedule)."""
     return tuple(run_c(C_CONTROLLER_BENCH, assist)[:3])
@@ -306,7 +307,8 @@ def main() -> int:
               f"| Trajectory.sample, backend='c' (hugtot_sample_many) | {sample_rate['c']:.3g} |",
               f"| Trajectory.sample, backend='numpy' | {sample_rate['numpy']:.3g} |"]
     ctl_rows = [("C hugtot_controller_step, called from C", *c_controller_from_c()),
-                ("C hugtot_controller_step, the thruster assisting, called from C", *c_controller_from_c(1)),
+                ("C hugtot_controller_step, the thruster assisting, called from C",
+                 *c_controller_from_c(hugtot_gen.ASSIST_THRUSTER)),
                 ("Python Controller.step, backend='c'", *python_controller("c")),
                 ("Python Controller.step, backend='numpy'", *python_controller("numpy"))]
     lines += ["", "The online controller, one step (a plan from the measured state and the mode logic), along the",

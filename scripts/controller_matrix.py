@@ -7,7 +7,8 @@ Prints one line per failing scenario and the share that holds every bar (tests/s
 the reference arrival times and the bars). The measured tables of docs/controller.md come from this script.
 With --bound (CasADi), each scenario that fails with the thruster assisting also gets the foresight bound
 (hugtot.verify.foresight: the earliest a controller knowing the disturbance in advance settles, the thruster
-free to push and brake) over its reference: below the bar, physics leaves the bar open.
+free to push and brake) over its reference: below the bar, physics leaves the bar open. A solve takes seconds,
+and minutes where a swell of a few seconds asks for thousands of nodes over a long move.
 """
 from __future__ import annotations
 

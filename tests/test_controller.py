@@ -431,16 +431,16 @@ def test_a_brake_stops_the_mass_the_fit_has_seen_and_holds_on_the_due_thrust(loo
 
 def test_a_step_read_on_a_ramp_as_a_lighter_vehicle_is_doubted(loop_exe):
     """A step of the disturbance toward the target (10 % of f_max) arrives while the engine ramps up: the fit
-    reads it as a vehicle a fifth lighter than the nominal, the true one, but what the model then leaves
-    unexplained shows in its residual, the doubt covers nearly all of the misreading, and the brake stops the fitted mass
-    raised by it, close to the nominal (the true one), and keeps the full reserve. Trusting the fitted mass, the
-    vehicle passed its target by 1 m."""
+    reads it as a vehicle about a fifth lighter than it is (the plant's mass is the nominal), but what the model
+    then leaves unexplained shows in its residual, the doubt covers nearly all of the misreading, and the brake
+    stops the fitted mass raised by it, close to the true one, and keeps the full reserve. Trusting the fitted
+    mass, the vehicle passed its target by 1 m."""
     sc = next(sc for sc in scenarios.matrix(3, 2, assist="thruster", per_vehicle=100)
               if sc.name == "vehicle 3 weak engine step+ 300 m")
     ctl = _at_brake(sc)
     m_brake, reserve, doubt = _brake_figures(ctl)
     p_fit = ctl.state["fit_p"]
-    assert ctl.model["a"] < 0.82 * sc.nominal.a  # the misreading this is about
+    assert ctl.model["a"] < 0.85 * sc.plant.a  # the misreading this is about: more than 15 % lighter
     assert doubt >= 0.9 * abs(p_fit), (doubt, p_fit)
     assert m_brake >= 0.98 * sc.plant.a, (m_brake, sc.plant.a)
     assert reserve >= _scalar.BRAKE_RESERVE_SURE + _scalar.BRAKE_RESERVE_DOUBT * _scalar.FIT_DOUBT_SPAN - 1e-12
@@ -515,40 +515,83 @@ def test_the_help_a_brake_may_lose_is_seen_from_where_the_vehicle_is(mode):
 
 
 #: a 5 m dive of a weak thruster (|f_min| = 0.22 f_max) on a plant 20 % lighter and 30 % draggier than believed
-#: (matrix seed 1): braking with a reserve of the thrust, without the push it settled 1.15 times its reference
-SCHEDULE = "vehicle 2 light, draggy none 5 m"
+#: (matrix seed 1): braking with a reserve of the thrust, without the push it settled 1.15 times its reference;
+#: and a 5 m ascent of the same vehicle, the nominal plant (the push's other sign)
+SCHEDULE = ("vehicle 2 light, draggy none 5 m", "vehicle 2 nominal none -5 m")
 
 
+def _cancel(st: dict, s: float) -> float:
+    """The thrust (N) with which the assisting thruster answers the estimate in the cruise: the part of it
+    against the move, the estimate capped at MARGIN_CAP of the engine's force, within the thrust."""
+    cap = _scalar.MARGIN_CAP * st["f_max_eff"]
+    d = min(max(st["d_hat"], -cap), cap)
+    return min(max(-d, st["f_min"]), -st["f_min"]) if s * d < 0.0 else 0.0
+
+
+@pytest.mark.parametrize("name", SCHEDULE)
 @pytest.mark.parametrize("assist", ("thruster", "none"))
-def test_the_assisting_thruster_keeps_the_schedule(loop_exe, assist):
+def test_the_assisting_thruster_keeps_the_schedule(loop_exe, assist, name):
     """With the thruster assisting, the thrust the estimate leaves free pushes toward the target while the
     engine ramps up and holds, as far as the vehicle runs late on the schedule of the exact plan of its fitted
     model (schedule_lag): the move holds every bar. The push grows no faster than the engine's learnt rates,
-    never takes more than the thrust left free, and the fit takes its steps (at the brake the model is within
-    5 % of the plant's mass and drag). Buoyancy first, there is no push."""
-    sc = next(sc for sc in scenarios.matrix(3, 1, assist=assist, per_vehicle=100) if sc.name == SCHEDULE)
-    pushes = []
+    never takes more than the thrust the estimate leaves free (the command is the estimate's part plus the
+    push, unclipped), and the fit takes its steps (at the brake the model is within 5 % of the plant's mass
+    and drag). Buoyancy first, there is no push."""
+    sc = next(sc for sc in scenarios.matrix(3, 1, assist=assist, per_vehicle=100) if sc.name == name)
+    s = 1.0 if sc.z_to > sc.z0 else -1.0
+    rows = []
 
     def watch(ctl, t):
         st = ctl.state
-        pushes.append((st["ft_push"], st["ft_cmd"], min(st["c_up_eff"], st["c_down_eff"])))
+        if ctl.mode == "cruise" and st["steps"] > 1:
+            rows.append((st["ft_push"], st["ft_cmd"], _cancel(st, s), min(st["c_up_eff"], st["c_down_eff"])))
         return ctl.mode == "brake"
 
     ctl = _fly(sc, watch)
-    push = np.array([p_ for p_, _, _ in pushes])
-    s = 1.0 if sc.z_to > sc.z0 else -1.0
+    push, ft, cancel, rates = (np.array(col) for col in zip(*rows))
     if assist == "none":
         assert not push.any()
         return
-    assert np.all(s * push >= 0.0) and s * push.max() > 0.5 * abs(sc.nominal.f_min), push.max()
-    rates = np.array([r for _, _, r in pushes])
+    assert np.all(s * push >= 0.0) and (s * push).max() > 0.5 * abs(sc.nominal.f_min), (s * push).max()
     # it grows at the engine's rates at most (it may drop at once: the ramp down, a larger estimate to answer)
     assert np.all(np.diff(s * push) <= rates[1:] * sc.dt * (1.0 + 1e-9) + 1e-12)
-    assert np.all(np.abs([ft for _, ft, _ in pushes]) <= abs(sc.nominal.f_min) * (1.0 + 1e-12))
+    pushing = push != 0.0
+    assert np.allclose(ft[pushing], cancel[pushing] + push[pushing], rtol=0.0, atol=1e-12)
+    assert np.all(s * push <= abs(sc.nominal.f_min) - s * cancel + 1e-12)
     assert ctl.model["a"] == pytest.approx(sc.plant.a, rel=0.05) and ctl.model["b"] == pytest.approx(sc.plant.b,
                                                                                                     rel=0.05)
     ok, line = scenarios.verdict(sc, scenarios.run(loop_exe, [sc])[0])
     assert ok, line
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_a_vehicle_knocked_off_its_hold_keeps_a_new_schedule(backend):
+    """The paper's dive, the thruster assisting, held at 40 m, is knocked up to 30 m (at rest) at 250 s: the
+    cruise that plans again starts a new schedule from there (sched_*), so the push is what that move asks
+    for, not the whole thrust the first schedule, long past, would give it; it arrives again, at most 2 cm
+    past the target."""
+    ctl = hugtot.Controller(V, 40.0, assist="thruster", backend=backend)
+    z = w = fb = 0.0
+    dt = 0.01
+    pushes, over = [], 0.0
+    for k in range(int(600.0 / dt)):
+        t = k * dt
+        if k == int(250.0 / dt):
+            assert ctl.mode == "hold"
+            z, w = 30.0, 0.0
+        fb_cmd, ft_cmd = ctl.step(t, z, w, fb)
+        if t >= 250.0:
+            st = ctl.state
+            if ctl.mode == "cruise" and not pushes:
+                assert st["sched_t"] >= 250.0 and st["sched_z"] == pytest.approx(30.0, abs=1e-3), st
+            pushes.append(abs(st["ft_push"]))
+            over = max(over, z - 40.0)
+        fb += min(max(fb_cmd - fb, -V.c_down * dt), V.c_up * dt)
+        for _ in range(4):
+            w += dt / 4 * (fb + ft_cmd - V.b * abs(w) * w) / V.a
+            z += dt / 4 * w
+    assert max(pushes) < 0.1 * abs(V.f_min), max(pushes)
+    assert over <= 0.02 and abs(z - 40.0) <= 0.005, (over, z)
 
 
 #: 1 m ascents of a vehicle whose engine ramps down in 118 s against a thruster of 0.42 f_max (matrix seed 3):

@@ -2,6 +2,8 @@
 advance can settle, with the thruster free to push and brake. Its trajectory is flown again by an
 independent integrator with its own controls, so the time it gives is one a real control reaches; against
 the thruster assist's reference it shows whether physics leaves the 1.02 bar open."""
+import math
+
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
@@ -9,12 +11,15 @@ from scipy.integrate import solve_ivp
 import hugtot
 import scenarios
 from hugtot import ParameterError
+from hugtot.montecarlo import Disturbance
 
 pytest.importorskip("casadi")
 from hugtot import verify  # noqa: E402
 
 #: scenarios of the matrix (seed 1, the thruster assisting) that settled late against the 1.02 bar before the
-#: assisting thruster kept the schedule: 1.023 (no disturbance, a slow ascent of 40 m) and 1.096 (a 200 s swell)
+#: assisting thruster kept the schedule: 1.023 (no disturbance, a slow ascent of 40 m) and 1.096 (a 200 s swell).
+#: Not a step of the disturbance: inside its interval the bound's RK4 is of first order (7 mm off the re-flight on
+#: the paper's vehicle, 300 m up), and its settle time is good to that much only
 LATE = ("vehicle 1 fast none -40 m", "vehicle 1 light, draggy sin200 40 m")
 
 
@@ -69,10 +74,11 @@ def test_the_bound_is_flown_by_its_own_controls_and_leaves_the_assist_its_bar(na
     rates = np.diff(r.f_buoyancy)[moving] / dt[moving]
     assert np.all(rates <= rise * (1 + 1e-7)) and np.all(rates >= -fall * (1 + 1e-7))
     t, z, w = _fly_again(sc, r)
-    # the re-flown nodes are the bound's to a tenth of a micrometre; the stay may cross the band and stop at its
-    # far edge, held there at the nodes and half-steps only, so the re-flown settle time (the last instant
-    # outside the band) is taken 10 micrometres outside it: it is the bound's to a part in a thousand
-    out = np.nonzero(np.abs(z - sc.z_to) > 0.01 + 1e-5)[0]
+    # the re-flown depths at the nodes are the bound's: its scaled dynamics are the plant's
+    assert np.abs(np.interp(r.t, t, z) - r.z).max() < 1e-6
+    # the re-flown settle time, the last instant outside the 1 cm band (the bound holds the depth a thousandth
+    # of the band inside it at its nodes and half-steps), is the bound's to a part in a thousand
+    out = np.nonzero(np.abs(z - sc.z_to) > 0.01)[0]
     t_settle = t[out[-1] + 1] if out.size else 0.0
     assert t_settle == pytest.approx(r.settle, rel=1e-3), (t_settle, r.settle)
     assert abs(w[-1]) <= 1e-6 * np.abs(w).max()  # at rest at the end of the stay
@@ -89,7 +95,7 @@ def test_the_bound_is_no_later_than_the_exact_plan():
     t = np.linspace(0.0, plan.t5, 200001)
     far = np.nonzero(np.abs(np.asarray(plan.sample(t).z) - 40.0) > 0.01)[0]
     t_band = t[far[-1] + 1]
-    r = verify.foresight(v, 0.0, 40.0)
+    r = verify.foresight(v, 0.0, 40.0, nodes=np.int64(200))  # any integer type
     assert r.status == "solved", r.status
     assert r.settle < t_band - 1.0, (r.settle, t_band)
 
@@ -97,7 +103,10 @@ def test_the_bound_is_no_later_than_the_exact_plan():
 @pytest.mark.parametrize("kwargs, name", [
     (dict(z_to=0.0), "z_to"), (dict(band=50.0), "band"), (dict(band=-1.0), "band"), (dict(nodes=5), "nodes"),
     (dict(disturbance="0.1*sin(t)"), "disturbance"), (dict(nominal="paper"), "nominal"),
-    (dict(plant=None), "plant")])
+    (dict(plant=None), "plant"), (dict(disturbance=Disturbance(0.1, sines=((0.1, 0.0, 0.0),))), "disturbance"),
+    (dict(disturbance=Disturbance(math.nan)), "disturbance"), (dict(ipopt_tol=0.0), "ipopt_tol"),
+    (dict(nodes=True), "nodes"), (dict(guess=([0.0, 1.0], [0.0])), "guess"),
+    (dict(guess=([1.0, 0.0], [0.0, 1.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0])), "guess")])
 def test_bad_input_names_the_parameter(kwargs, name):
     args = dict(plant=hugtot.PAPER_VEHICLE, z_from=0.0, z_to=40.0)
     args.update(kwargs)

@@ -116,15 +116,15 @@ def controller_init(v: Vehicle, g: Gains, z_target: float, assist: int) -> tuple
     if code != 0:
         return code, blank_controller()
     return 0, Controller(v.a, v.b, v.f_max, v.f_min, v.c_up, v.c_down, g.lam, g.phi, g.D, g.eta, z_target, assist,
-                         Mode.CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v.f_max, v.c_up,
-                         v.c_down, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN,
-                         0.0, 0.0, 0.0)
+                         Mode.CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v.f_max, v.c_up, v.c_down, 0.0,
+                         0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN, 0.0, 0.0, 0.0,
+                         0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 def blank_controller() -> Controller:
     return Controller(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, Assist.NONE, Mode.CRUISE, 0, 0.0, 0.0,
                       0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-                      0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+                      0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 def nominal(c: Controller) -> Vehicle:
@@ -143,9 +143,10 @@ def valid_controller(c: Controller) -> bool:
         return False
     if not (c.steps >= 0 and c.steps <= STEP_COUNT_MAX):
         return False
-    if not (math.isfinite(c.z_start) and math.isfinite(c.t_start) and math.isfinite(c.t_prev)
-            and math.isfinite(c.w_prev) and math.isfinite(c.fb_prev) and math.isfinite(c.fb_cmd)
-            and math.isfinite(c.ft_cmd) and math.isfinite(c.ft_push)
+    if not (math.isfinite(c.z_start) and math.isfinite(c.t_prev) and math.isfinite(c.w_prev)
+            and math.isfinite(c.fb_prev) and math.isfinite(c.fb_cmd) and math.isfinite(c.ft_cmd)
+            and math.isfinite(c.ft_push) and math.isfinite(c.sched_t) and math.isfinite(c.sched_z)
+            and math.isfinite(c.sched_w) and math.isfinite(c.sched_fb)
             and math.isfinite(c.d_hat) and math.isfinite(c.d_seen) and math.isfinite(c.rate_seen)
             and math.isfinite(c.d_slow) and math.isfinite(c.d_fast_seen) and c.d_fast_seen >= 0.0
             and math.isfinite(c.help_seen) and c.help_seen >= 0.0):
@@ -175,7 +176,14 @@ def controller_step(c: Controller, t: float, z: float, w: float, fb: float) -> t
     n = learn(c, t, z, w, fb)
     if c.steps == 0:
         n.z_start = z
-        n.t_start = t
+    if c.steps == 0 or c.mode != Mode.CRUISE:
+        # the schedule the assisting thruster keeps starts where the vehicle last was not cruising: the first
+        # step, or a brake or a hold that gives way to a new plan (a vehicle knocked off its hold, a brake that
+        # slowed far more than the target needs) starts a new one from there
+        n.sched_t = t
+        n.sched_z = z
+        n.sched_w = w
+        n.sched_fb = fb
     dt = t - c.t_prev if c.steps > 0 else 0.0
     fb_cmd, ft_cmd, mode, push = command(n, t, dt, z, w, fb)
     n.mode = mode
@@ -510,13 +518,9 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
         ft = min(max(-d, c.f_min), -c.f_min)
         d_plan = d + ft
     ds = s * d_plan  # the estimate along the move
-    # the brake keeps its reserve, and the largest disturbance seen lately against it (it may turn by then).
-    # The engine's rates are the world's (f_b rising, falling); the planner's ascent is the mirror image of a
-    # descent, whose force toward the target rises as f_b falls: its rates swap
+    # the brake keeps its reserve, and the largest disturbance seen lately against it (it may turn by then)
     f_brake = (1.0 - brake_reserve(c)) * c.f_min
-    rise = c.c_up_eff if s > 0.0 else c.c_down_eff
-    fall = c.c_down_eff if s > 0.0 else c.c_up_eff
-    mv = Vehicle(mass(c), drag(c), c.f_max_eff + ds, f_brake + min(c.d_seen, 0.5 * abs(f_brake)), rise, fall)
+    mv = move_vehicle(c, s, c.f_max_eff + ds, f_brake + min(c.d_seen, 0.5 * abs(f_brake)))
     k = force_scale(mv)
     mk = scaled(mv, k)
     if validate_vehicle(mk) != 0:  # the shifted limits would leave the tested range: the nominal ones
@@ -564,27 +568,38 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
 
 def schedule_lag(c: Controller, t: float, s: float, t_left: float) -> float:
     """The share (0..1) of the free thrust the assisting thruster pushes toward the target with while the
-    engine ramps up or holds, so that the vehicle keeps the schedule of the exact plan from its start with
-    the fitted model, the learnt engine and all the thrust braking (what the thruster assist is measured
-    against): a plan that keeps a reserve of the thrust and a margin for the disturbance brakes sooner and
-    arrives later, at t + t_left (s) instead of that schedule's arrival. The share is the lag over PUSH_LAG
-    of the schedule's length; none on a move reversed (a vehicle pushed past its target comes back on the
-    brake's and the plans' terms)."""
-    if not (s * (c.z_target - c.z_start) > 0.0):
+    engine ramps up or holds, so that the vehicle keeps the schedule of the exact plan from where the cruise
+    started (sched_*: the first step, or a brake or a hold that gave way to a new plan) with the fitted
+    model, the learnt engine and all the thrust braking (what the thruster assist is measured against): a
+    plan that keeps a reserve of the thrust and a margin for the disturbance brakes sooner and arrives later,
+    at t + t_left (s) instead of that schedule's arrival. The share is the lag over PUSH_LAG of the
+    schedule's length; none where the schedule's start is on the target's other side (a move reversed since:
+    it comes back on the brake's and the plans' terms until a new cruise starts a new schedule)."""
+    if not (s * (c.z_target - c.sched_z) > 0.0):
         return 0.0
-    rise = c.c_up_eff if s > 0.0 else c.c_down_eff
-    fall = c.c_down_eff if s > 0.0 else c.c_up_eff
-    mv = Vehicle(mass(c), drag(c), c.f_max_eff, c.f_min, rise, fall)
+    mv = move_vehicle(c, s, c.f_max_eff, c.f_min)
     k = force_scale(mv)
     mk = scaled(mv, k)
     if validate_vehicle(mk) != 0:
         return 0.0
-    start = State(c.z_start, 0.0, 0.0, 0.0, 0.0)
+    ws0 = max(s * c.sched_w, 0.0)
+    F0 = min(max(s * c.sched_fb, 0.0), c.f_max_eff)
+    start = State(c.sched_z, s * ws0, 0.0, s * F0 * k, 0.0)
     code, due = plan_from(mk, start, c.z_target)
     if code != 0 or not (due.t5 > 0.0):
         return 0.0
-    lag = (t + t_left) - (c.t_start + due.t5)
+    lag = (t + t_left) - (c.sched_t + due.t5)
     return min(max(lag / (PUSH_LAG * due.t5), 0.0), 1.0)
+
+
+def move_vehicle(c: Controller, s: float, f_max: float, f_brake: float) -> Vehicle:
+    """The fitted model with the engine's learnt rates for a move of direction s, its engine f_max (N) and
+    brake f_brake (N) (the schedule's is the fitted mass, not the brake's doubted one: measured, the doubted
+    mass made 4 more of seeds 1 and 3's 800 assisted scenarios late and changed no overshoot). The engine's rates are the world's (f_b rising, falling); the planner's ascent is the
+    mirror image of a descent, whose force toward the target rises as f_b falls: its rates swap."""
+    rise = c.c_up_eff if s > 0.0 else c.c_down_eff
+    fall = c.c_down_eff if s > 0.0 else c.c_up_eff
+    return Vehicle(mass(c), drag(c), f_max, f_brake, rise, fall)
 
 
 def force_scale(v: Vehicle) -> float:

@@ -36,7 +36,7 @@ extern "C" {
 #define HUGTOT_VERSION_MINOR 1
 #define HUGTOT_VERSION_PATCH 0
 /* A digest of the derivations and flow program this code was printed from (hugtot_gen.BUILD_ID is the same). */
-#define HUGTOT_BUILD_ID "bd118f2281662a4e"
+#define HUGTOT_BUILD_ID "590a4d9d75fdb2c8"
 
 /* The tested range: inputs outside are refused with the code of the parameter. */
 #define HUGTOT_RANGE_A_LO 1.0 /* a, kg */
@@ -168,13 +168,11 @@ typedef struct {
     int mode; /* HUGTOT_MODE_CRUISE, _BRAKE or _HOLD */
     int steps; /* steps taken (saturates): 0 before the first */
     double z_start; /* m: depth at the first step */
-    double t_start; /* s: time of the first step */
     double t_prev; /* s: time of the previous step */
     double w_prev; /* m/s: velocity measured at the previous step */
     double fb_prev; /* N: buoyancy force measured at the previous step */
     double fb_cmd; /* N: buoyancy command of the previous step */
     double ft_cmd; /* N: thrust command of the previous step */
-    double ft_push; /* N: the part of it that pushed toward the target to keep the schedule */
     double d_hat; /* N: estimate of the lumped disturbance (current, swell, model error) */
     double d_seen; /* N: largest |d_hat| seen lately (decays): the margin the plans keep */
     double f_max_eff; /* N: the engine's largest force as observed (at most the nominal) */
@@ -197,6 +195,11 @@ typedef struct {
     double d_slow; /* N: the disturbance estimate as an engine at its learnt rates can follow it */
     double d_fast_seen; /* N: largest |d_hat - d_slow| seen lately (decays): what the engine cannot take */
     double help_seen; /* N: largest disturbance against the move seen lately (decays): help that may go */
+    double sched_t; /* s: when the schedule the assisting thruster keeps starts (the cruise's start) */
+    double sched_z; /* m: depth the schedule starts from */
+    double sched_w; /* m/s: velocity the schedule starts from */
+    double sched_fb; /* N: buoyancy force the schedule starts from */
+    double ft_push; /* N: the part of the last thrust command that pushed to keep the schedule */
 } hugtot_controller;
 
 /* The exact time-optimal plan from rest at depth z0 to rest at z5 (m): 0, or a negative HUGTOT_E_* code. */

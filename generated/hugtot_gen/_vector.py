@@ -170,13 +170,11 @@ def controller_init(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_p
     _r1_mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     _r1_steps = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     _r1_z_start = numpy.zeros(numpy.shape(_m))
-    _r1_t_start = numpy.zeros(numpy.shape(_m))
     _r1_t_prev = numpy.zeros(numpy.shape(_m))
     _r1_w_prev = numpy.zeros(numpy.shape(_m))
     _r1_fb_prev = numpy.zeros(numpy.shape(_m))
     _r1_fb_cmd = numpy.zeros(numpy.shape(_m))
     _r1_ft_cmd = numpy.zeros(numpy.shape(_m))
-    _r1_ft_push = numpy.zeros(numpy.shape(_m))
     _r1_d_hat = numpy.zeros(numpy.shape(_m))
     _r1_d_seen = numpy.zeros(numpy.shape(_m))
     _r1_f_max_eff = numpy.zeros(numpy.shape(_m))
@@ -199,6 +197,11 @@ def controller_init(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_p
     _r1_d_slow = numpy.zeros(numpy.shape(_m))
     _r1_d_fast_seen = numpy.zeros(numpy.shape(_m))
     _r1_help_seen = numpy.zeros(numpy.shape(_m))
+    _r1_sched_t = numpy.zeros(numpy.shape(_m))
+    _r1_sched_z = numpy.zeros(numpy.shape(_m))
+    _r1_sched_w = numpy.zeros(numpy.shape(_m))
+    _r1_sched_fb = numpy.zeros(numpy.shape(_m))
+    _r1_ft_push = numpy.zeros(numpy.shape(_m))
     code = validate_vehicle(_live, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down)
     _c1 = numpy.logical_and(code == 0, numpy.logical_not(valid_gains(_live, g_lam, g_phi, g_D, g_eta)))
     _m2 = numpy.logical_and(_live, _c1)
@@ -215,7 +218,7 @@ def controller_init(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_p
     _c7 = code != 0
     _m8 = numpy.logical_and(_live, _c7)
     if _m8.any():
-        _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35, _t36, _t37, _t38, _t39, _t40, _t41, _t42, _t43, _t44, _t45, _t46, _t47, _t48, _t49, _t50, _t51, _t52, _t53 = code, *_on_lanes(blank_controller, True, _m8)
+        _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35, _t36, _t37, _t38, _t39, _t40, _t41, _t42, _t43, _t44, _t45, _t46, _t47, _t48, _t49, _t50, _t51, _t52, _t53, _t54, _t55, _t56 = code, *_on_lanes(blank_controller, True, _m8)
         _r0 = numpy.where(_m8, _t9, _r0)
         _r1_a = numpy.where(_m8, _t10, _r1_a)
         _r1_b = numpy.where(_m8, _t11, _r1_b)
@@ -232,35 +235,38 @@ def controller_init(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_p
         _r1_mode = numpy.where(_m8, _t22, _r1_mode)
         _r1_steps = numpy.where(_m8, _t23, _r1_steps)
         _r1_z_start = numpy.where(_m8, _t24, _r1_z_start)
-        _r1_t_start = numpy.where(_m8, _t25, _r1_t_start)
-        _r1_t_prev = numpy.where(_m8, _t26, _r1_t_prev)
-        _r1_w_prev = numpy.where(_m8, _t27, _r1_w_prev)
-        _r1_fb_prev = numpy.where(_m8, _t28, _r1_fb_prev)
-        _r1_fb_cmd = numpy.where(_m8, _t29, _r1_fb_cmd)
-        _r1_ft_cmd = numpy.where(_m8, _t30, _r1_ft_cmd)
-        _r1_ft_push = numpy.where(_m8, _t31, _r1_ft_push)
-        _r1_d_hat = numpy.where(_m8, _t32, _r1_d_hat)
-        _r1_d_seen = numpy.where(_m8, _t33, _r1_d_seen)
-        _r1_f_max_eff = numpy.where(_m8, _t34, _r1_f_max_eff)
-        _r1_c_up_eff = numpy.where(_m8, _t35, _r1_c_up_eff)
-        _r1_c_down_eff = numpy.where(_m8, _t36, _r1_c_down_eff)
-        _r1_rate_seen = numpy.where(_m8, _t37, _r1_rate_seen)
-        _r1_fit_W = numpy.where(_m8, _t38, _r1_fit_W)
-        _r1_fit_m1 = numpy.where(_m8, _t39, _r1_fit_m1)
-        _r1_fit_m2 = numpy.where(_m8, _t40, _r1_fit_m2)
-        _r1_fit_my = numpy.where(_m8, _t41, _r1_fit_my)
-        _r1_fit_S11 = numpy.where(_m8, _t42, _r1_fit_S11)
-        _r1_fit_S12 = numpy.where(_m8, _t43, _r1_fit_S12)
-        _r1_fit_S22 = numpy.where(_m8, _t44, _r1_fit_S22)
-        _r1_fit_S1y = numpy.where(_m8, _t45, _r1_fit_S1y)
-        _r1_fit_S2y = numpy.where(_m8, _t46, _r1_fit_S2y)
-        _r1_fit_Syy = numpy.where(_m8, _t47, _r1_fit_Syy)
-        _r1_fit_p = numpy.where(_m8, _t48, _r1_fit_p)
-        _r1_fit_q = numpy.where(_m8, _t49, _r1_fit_q)
-        _r1_fit_doubt = numpy.where(_m8, _t50, _r1_fit_doubt)
-        _r1_d_slow = numpy.where(_m8, _t51, _r1_d_slow)
-        _r1_d_fast_seen = numpy.where(_m8, _t52, _r1_d_fast_seen)
-        _r1_help_seen = numpy.where(_m8, _t53, _r1_help_seen)
+        _r1_t_prev = numpy.where(_m8, _t25, _r1_t_prev)
+        _r1_w_prev = numpy.where(_m8, _t26, _r1_w_prev)
+        _r1_fb_prev = numpy.where(_m8, _t27, _r1_fb_prev)
+        _r1_fb_cmd = numpy.where(_m8, _t28, _r1_fb_cmd)
+        _r1_ft_cmd = numpy.where(_m8, _t29, _r1_ft_cmd)
+        _r1_d_hat = numpy.where(_m8, _t30, _r1_d_hat)
+        _r1_d_seen = numpy.where(_m8, _t31, _r1_d_seen)
+        _r1_f_max_eff = numpy.where(_m8, _t32, _r1_f_max_eff)
+        _r1_c_up_eff = numpy.where(_m8, _t33, _r1_c_up_eff)
+        _r1_c_down_eff = numpy.where(_m8, _t34, _r1_c_down_eff)
+        _r1_rate_seen = numpy.where(_m8, _t35, _r1_rate_seen)
+        _r1_fit_W = numpy.where(_m8, _t36, _r1_fit_W)
+        _r1_fit_m1 = numpy.where(_m8, _t37, _r1_fit_m1)
+        _r1_fit_m2 = numpy.where(_m8, _t38, _r1_fit_m2)
+        _r1_fit_my = numpy.where(_m8, _t39, _r1_fit_my)
+        _r1_fit_S11 = numpy.where(_m8, _t40, _r1_fit_S11)
+        _r1_fit_S12 = numpy.where(_m8, _t41, _r1_fit_S12)
+        _r1_fit_S22 = numpy.where(_m8, _t42, _r1_fit_S22)
+        _r1_fit_S1y = numpy.where(_m8, _t43, _r1_fit_S1y)
+        _r1_fit_S2y = numpy.where(_m8, _t44, _r1_fit_S2y)
+        _r1_fit_Syy = numpy.where(_m8, _t45, _r1_fit_Syy)
+        _r1_fit_p = numpy.where(_m8, _t46, _r1_fit_p)
+        _r1_fit_q = numpy.where(_m8, _t47, _r1_fit_q)
+        _r1_fit_doubt = numpy.where(_m8, _t48, _r1_fit_doubt)
+        _r1_d_slow = numpy.where(_m8, _t49, _r1_d_slow)
+        _r1_d_fast_seen = numpy.where(_m8, _t50, _r1_d_fast_seen)
+        _r1_help_seen = numpy.where(_m8, _t51, _r1_help_seen)
+        _r1_sched_t = numpy.where(_m8, _t52, _r1_sched_t)
+        _r1_sched_z = numpy.where(_m8, _t53, _r1_sched_z)
+        _r1_sched_w = numpy.where(_m8, _t54, _r1_sched_w)
+        _r1_sched_fb = numpy.where(_m8, _t55, _r1_sched_fb)
+        _r1_ft_push = numpy.where(_m8, _t56, _r1_ft_push)
         _live = numpy.logical_and(_live, numpy.logical_not(_m8))
     _r0 = numpy.where(_live, 0, _r0)
     _r1_a = numpy.where(_live, v_a, _r1_a)
@@ -278,13 +284,11 @@ def controller_init(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_p
     _r1_mode = numpy.where(_live, MODE_CRUISE, _r1_mode)
     _r1_steps = numpy.where(_live, 0, _r1_steps)
     _r1_z_start = numpy.where(_live, 0.0, _r1_z_start)
-    _r1_t_start = numpy.where(_live, 0.0, _r1_t_start)
     _r1_t_prev = numpy.where(_live, 0.0, _r1_t_prev)
     _r1_w_prev = numpy.where(_live, 0.0, _r1_w_prev)
     _r1_fb_prev = numpy.where(_live, 0.0, _r1_fb_prev)
     _r1_fb_cmd = numpy.where(_live, 0.0, _r1_fb_cmd)
     _r1_ft_cmd = numpy.where(_live, 0.0, _r1_ft_cmd)
-    _r1_ft_push = numpy.where(_live, 0.0, _r1_ft_push)
     _r1_d_hat = numpy.where(_live, 0.0, _r1_d_hat)
     _r1_d_seen = numpy.where(_live, 0.0, _r1_d_seen)
     _r1_f_max_eff = numpy.where(_live, v_f_max, _r1_f_max_eff)
@@ -307,7 +311,12 @@ def controller_init(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, g_lam, g_p
     _r1_d_slow = numpy.where(_live, 0.0, _r1_d_slow)
     _r1_d_fast_seen = numpy.where(_live, 0.0, _r1_d_fast_seen)
     _r1_help_seen = numpy.where(_live, 0.0, _r1_help_seen)
-    return _r0, _r1_a, _r1_b, _r1_f_max, _r1_f_min, _r1_c_up, _r1_c_down, _r1_lam, _r1_phi, _r1_D, _r1_eta, _r1_z_target, _r1_assist, _r1_mode, _r1_steps, _r1_z_start, _r1_t_start, _r1_t_prev, _r1_w_prev, _r1_fb_prev, _r1_fb_cmd, _r1_ft_cmd, _r1_ft_push, _r1_d_hat, _r1_d_seen, _r1_f_max_eff, _r1_c_up_eff, _r1_c_down_eff, _r1_rate_seen, _r1_fit_W, _r1_fit_m1, _r1_fit_m2, _r1_fit_my, _r1_fit_S11, _r1_fit_S12, _r1_fit_S22, _r1_fit_S1y, _r1_fit_S2y, _r1_fit_Syy, _r1_fit_p, _r1_fit_q, _r1_fit_doubt, _r1_d_slow, _r1_d_fast_seen, _r1_help_seen
+    _r1_sched_t = numpy.where(_live, 0.0, _r1_sched_t)
+    _r1_sched_z = numpy.where(_live, 0.0, _r1_sched_z)
+    _r1_sched_w = numpy.where(_live, 0.0, _r1_sched_w)
+    _r1_sched_fb = numpy.where(_live, 0.0, _r1_sched_fb)
+    _r1_ft_push = numpy.where(_live, 0.0, _r1_ft_push)
+    return _r0, _r1_a, _r1_b, _r1_f_max, _r1_f_min, _r1_c_up, _r1_c_down, _r1_lam, _r1_phi, _r1_D, _r1_eta, _r1_z_target, _r1_assist, _r1_mode, _r1_steps, _r1_z_start, _r1_t_prev, _r1_w_prev, _r1_fb_prev, _r1_fb_cmd, _r1_ft_cmd, _r1_d_hat, _r1_d_seen, _r1_f_max_eff, _r1_c_up_eff, _r1_c_down_eff, _r1_rate_seen, _r1_fit_W, _r1_fit_m1, _r1_fit_m2, _r1_fit_my, _r1_fit_S11, _r1_fit_S12, _r1_fit_S22, _r1_fit_S1y, _r1_fit_S2y, _r1_fit_Syy, _r1_fit_p, _r1_fit_q, _r1_fit_doubt, _r1_d_slow, _r1_d_fast_seen, _r1_help_seen, _r1_sched_t, _r1_sched_z, _r1_sched_w, _r1_sched_fb, _r1_ft_push
 
 
 def blank_controller(_m):
@@ -328,13 +337,11 @@ def blank_controller(_m):
     _r0_mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     _r0_steps = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     _r0_z_start = numpy.zeros(numpy.shape(_m))
-    _r0_t_start = numpy.zeros(numpy.shape(_m))
     _r0_t_prev = numpy.zeros(numpy.shape(_m))
     _r0_w_prev = numpy.zeros(numpy.shape(_m))
     _r0_fb_prev = numpy.zeros(numpy.shape(_m))
     _r0_fb_cmd = numpy.zeros(numpy.shape(_m))
     _r0_ft_cmd = numpy.zeros(numpy.shape(_m))
-    _r0_ft_push = numpy.zeros(numpy.shape(_m))
     _r0_d_hat = numpy.zeros(numpy.shape(_m))
     _r0_d_seen = numpy.zeros(numpy.shape(_m))
     _r0_f_max_eff = numpy.zeros(numpy.shape(_m))
@@ -357,10 +364,15 @@ def blank_controller(_m):
     _r0_d_slow = numpy.zeros(numpy.shape(_m))
     _r0_d_fast_seen = numpy.zeros(numpy.shape(_m))
     _r0_help_seen = numpy.zeros(numpy.shape(_m))
-    return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, ASSIST_NONE, MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    _r0_sched_t = numpy.zeros(numpy.shape(_m))
+    _r0_sched_z = numpy.zeros(numpy.shape(_m))
+    _r0_sched_w = numpy.zeros(numpy.shape(_m))
+    _r0_sched_fb = numpy.zeros(numpy.shape(_m))
+    _r0_ft_push = numpy.zeros(numpy.shape(_m))
+    return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, ASSIST_NONE, MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
 
 
-def nominal(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
+def nominal(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push):
     """"""
     _live = _m
     _r0_a = numpy.zeros(numpy.shape(_m))
@@ -372,7 +384,7 @@ def nominal(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     return c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down
 
 
-def valid_controller(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
+def valid_controller(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push):
     """The configuration is one controller_init can have made and the state is finite and in its range
     (a struct overwritten by firmware is refused, not run).
     """
@@ -388,7 +400,7 @@ def valid_controller(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_
     g_D = numpy.zeros(numpy.shape(_m))
     g_eta = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m), dtype=bool)
-    v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down = nominal(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen)
+    v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down = nominal(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push)
     g_lam, g_phi, g_D, g_eta = c_lam, c_phi, c_D, c_eta
     _c1 = numpy.logical_or(numpy.logical_or(validate_vehicle(_live, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down) != 0, numpy.logical_not(valid_gains(_live, g_lam, g_phi, g_D, g_eta))), numpy.logical_not(in_depth_range(_live, c_z_target)))
     _m2 = numpy.logical_and(_live, _c1)
@@ -405,7 +417,7 @@ def valid_controller(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_
     if _m6.any():
         _r0 = numpy.where(_m6, False, _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m6))
-    _c7 = numpy.logical_not(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.isfinite(c_z_start), numpy.isfinite(c_t_start)), numpy.isfinite(c_t_prev)), numpy.isfinite(c_w_prev)), numpy.isfinite(c_fb_prev)), numpy.isfinite(c_fb_cmd)), numpy.isfinite(c_ft_cmd)), numpy.isfinite(c_ft_push)), numpy.isfinite(c_d_hat)), numpy.isfinite(c_d_seen)), numpy.isfinite(c_rate_seen)), numpy.isfinite(c_d_slow)), numpy.isfinite(c_d_fast_seen)), c_d_fast_seen >= 0.0), numpy.isfinite(c_help_seen)), c_help_seen >= 0.0))
+    _c7 = numpy.logical_not(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.isfinite(c_z_start), numpy.isfinite(c_t_prev)), numpy.isfinite(c_w_prev)), numpy.isfinite(c_fb_prev)), numpy.isfinite(c_fb_cmd)), numpy.isfinite(c_ft_cmd)), numpy.isfinite(c_ft_push)), numpy.isfinite(c_sched_t)), numpy.isfinite(c_sched_z)), numpy.isfinite(c_sched_w)), numpy.isfinite(c_sched_fb)), numpy.isfinite(c_d_hat)), numpy.isfinite(c_d_seen)), numpy.isfinite(c_rate_seen)), numpy.isfinite(c_d_slow)), numpy.isfinite(c_d_fast_seen)), c_d_fast_seen >= 0.0), numpy.isfinite(c_help_seen)), c_help_seen >= 0.0))
     _m8 = numpy.logical_and(_live, _c7)
     if _m8.any():
         _r0 = numpy.where(_m8, False, _r0)
@@ -424,7 +436,7 @@ def valid_controller(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_
     return _r0
 
 
-def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, t, z, w, fb):
+def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, z, w, fb):
     """One step at time t (s) from the measured depth z (m), velocity w (m/s) and engine force fb (N):
     (0, the new state, buoyancy command N, thrust command N), or (code, c unchanged, NaN, NaN).
     """
@@ -444,13 +456,11 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
     n_mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     n_steps = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     n_z_start = numpy.zeros(numpy.shape(_m))
-    n_t_start = numpy.zeros(numpy.shape(_m))
     n_t_prev = numpy.zeros(numpy.shape(_m))
     n_w_prev = numpy.zeros(numpy.shape(_m))
     n_fb_prev = numpy.zeros(numpy.shape(_m))
     n_fb_cmd = numpy.zeros(numpy.shape(_m))
     n_ft_cmd = numpy.zeros(numpy.shape(_m))
-    n_ft_push = numpy.zeros(numpy.shape(_m))
     n_d_hat = numpy.zeros(numpy.shape(_m))
     n_d_seen = numpy.zeros(numpy.shape(_m))
     n_f_max_eff = numpy.zeros(numpy.shape(_m))
@@ -473,6 +483,11 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
     n_d_slow = numpy.zeros(numpy.shape(_m))
     n_d_fast_seen = numpy.zeros(numpy.shape(_m))
     n_help_seen = numpy.zeros(numpy.shape(_m))
+    n_sched_t = numpy.zeros(numpy.shape(_m))
+    n_sched_z = numpy.zeros(numpy.shape(_m))
+    n_sched_w = numpy.zeros(numpy.shape(_m))
+    n_sched_fb = numpy.zeros(numpy.shape(_m))
+    n_ft_push = numpy.zeros(numpy.shape(_m))
     dt = numpy.zeros(numpy.shape(_m))
     fb_cmd = numpy.zeros(numpy.shape(_m))
     ft_cmd = numpy.zeros(numpy.shape(_m))
@@ -494,13 +509,11 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
     _r1_mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     _r1_steps = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     _r1_z_start = numpy.zeros(numpy.shape(_m))
-    _r1_t_start = numpy.zeros(numpy.shape(_m))
     _r1_t_prev = numpy.zeros(numpy.shape(_m))
     _r1_w_prev = numpy.zeros(numpy.shape(_m))
     _r1_fb_prev = numpy.zeros(numpy.shape(_m))
     _r1_fb_cmd = numpy.zeros(numpy.shape(_m))
     _r1_ft_cmd = numpy.zeros(numpy.shape(_m))
-    _r1_ft_push = numpy.zeros(numpy.shape(_m))
     _r1_d_hat = numpy.zeros(numpy.shape(_m))
     _r1_d_seen = numpy.zeros(numpy.shape(_m))
     _r1_f_max_eff = numpy.zeros(numpy.shape(_m))
@@ -523,9 +536,14 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
     _r1_d_slow = numpy.zeros(numpy.shape(_m))
     _r1_d_fast_seen = numpy.zeros(numpy.shape(_m))
     _r1_help_seen = numpy.zeros(numpy.shape(_m))
+    _r1_sched_t = numpy.zeros(numpy.shape(_m))
+    _r1_sched_z = numpy.zeros(numpy.shape(_m))
+    _r1_sched_w = numpy.zeros(numpy.shape(_m))
+    _r1_sched_fb = numpy.zeros(numpy.shape(_m))
+    _r1_ft_push = numpy.zeros(numpy.shape(_m))
     _r2 = numpy.zeros(numpy.shape(_m))
     _r3 = numpy.zeros(numpy.shape(_m))
-    _c1 = numpy.logical_not(valid_controller(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen))
+    _c1 = numpy.logical_not(valid_controller(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push))
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
         _r0 = numpy.where(_m2, E_CONTROLLER, _r0)
@@ -544,13 +562,11 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
         _r1_mode = numpy.where(_m2, c_mode, _r1_mode)
         _r1_steps = numpy.where(_m2, c_steps, _r1_steps)
         _r1_z_start = numpy.where(_m2, c_z_start, _r1_z_start)
-        _r1_t_start = numpy.where(_m2, c_t_start, _r1_t_start)
         _r1_t_prev = numpy.where(_m2, c_t_prev, _r1_t_prev)
         _r1_w_prev = numpy.where(_m2, c_w_prev, _r1_w_prev)
         _r1_fb_prev = numpy.where(_m2, c_fb_prev, _r1_fb_prev)
         _r1_fb_cmd = numpy.where(_m2, c_fb_cmd, _r1_fb_cmd)
         _r1_ft_cmd = numpy.where(_m2, c_ft_cmd, _r1_ft_cmd)
-        _r1_ft_push = numpy.where(_m2, c_ft_push, _r1_ft_push)
         _r1_d_hat = numpy.where(_m2, c_d_hat, _r1_d_hat)
         _r1_d_seen = numpy.where(_m2, c_d_seen, _r1_d_seen)
         _r1_f_max_eff = numpy.where(_m2, c_f_max_eff, _r1_f_max_eff)
@@ -573,6 +589,11 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
         _r1_d_slow = numpy.where(_m2, c_d_slow, _r1_d_slow)
         _r1_d_fast_seen = numpy.where(_m2, c_d_fast_seen, _r1_d_fast_seen)
         _r1_help_seen = numpy.where(_m2, c_help_seen, _r1_help_seen)
+        _r1_sched_t = numpy.where(_m2, c_sched_t, _r1_sched_t)
+        _r1_sched_z = numpy.where(_m2, c_sched_z, _r1_sched_z)
+        _r1_sched_w = numpy.where(_m2, c_sched_w, _r1_sched_w)
+        _r1_sched_fb = numpy.where(_m2, c_sched_fb, _r1_sched_fb)
+        _r1_ft_push = numpy.where(_m2, c_ft_push, _r1_ft_push)
         _r2 = numpy.where(_m2, numpy.nan, _r2)
         _r3 = numpy.where(_m2, numpy.nan, _r3)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
@@ -595,13 +616,11 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
         _r1_mode = numpy.where(_m4, c_mode, _r1_mode)
         _r1_steps = numpy.where(_m4, c_steps, _r1_steps)
         _r1_z_start = numpy.where(_m4, c_z_start, _r1_z_start)
-        _r1_t_start = numpy.where(_m4, c_t_start, _r1_t_start)
         _r1_t_prev = numpy.where(_m4, c_t_prev, _r1_t_prev)
         _r1_w_prev = numpy.where(_m4, c_w_prev, _r1_w_prev)
         _r1_fb_prev = numpy.where(_m4, c_fb_prev, _r1_fb_prev)
         _r1_fb_cmd = numpy.where(_m4, c_fb_cmd, _r1_fb_cmd)
         _r1_ft_cmd = numpy.where(_m4, c_ft_cmd, _r1_ft_cmd)
-        _r1_ft_push = numpy.where(_m4, c_ft_push, _r1_ft_push)
         _r1_d_hat = numpy.where(_m4, c_d_hat, _r1_d_hat)
         _r1_d_seen = numpy.where(_m4, c_d_seen, _r1_d_seen)
         _r1_f_max_eff = numpy.where(_m4, c_f_max_eff, _r1_f_max_eff)
@@ -624,6 +643,11 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
         _r1_d_slow = numpy.where(_m4, c_d_slow, _r1_d_slow)
         _r1_d_fast_seen = numpy.where(_m4, c_d_fast_seen, _r1_d_fast_seen)
         _r1_help_seen = numpy.where(_m4, c_help_seen, _r1_help_seen)
+        _r1_sched_t = numpy.where(_m4, c_sched_t, _r1_sched_t)
+        _r1_sched_z = numpy.where(_m4, c_sched_z, _r1_sched_z)
+        _r1_sched_w = numpy.where(_m4, c_sched_w, _r1_sched_w)
+        _r1_sched_fb = numpy.where(_m4, c_sched_fb, _r1_sched_fb)
+        _r1_ft_push = numpy.where(_m4, c_ft_push, _r1_ft_push)
         _r2 = numpy.where(_m4, numpy.nan, _r2)
         _r3 = numpy.where(_m4, numpy.nan, _r3)
         _live = numpy.logical_and(_live, numpy.logical_not(_m4))
@@ -646,13 +670,11 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
         _r1_mode = numpy.where(_m6, c_mode, _r1_mode)
         _r1_steps = numpy.where(_m6, c_steps, _r1_steps)
         _r1_z_start = numpy.where(_m6, c_z_start, _r1_z_start)
-        _r1_t_start = numpy.where(_m6, c_t_start, _r1_t_start)
         _r1_t_prev = numpy.where(_m6, c_t_prev, _r1_t_prev)
         _r1_w_prev = numpy.where(_m6, c_w_prev, _r1_w_prev)
         _r1_fb_prev = numpy.where(_m6, c_fb_prev, _r1_fb_prev)
         _r1_fb_cmd = numpy.where(_m6, c_fb_cmd, _r1_fb_cmd)
         _r1_ft_cmd = numpy.where(_m6, c_ft_cmd, _r1_ft_cmd)
-        _r1_ft_push = numpy.where(_m6, c_ft_push, _r1_ft_push)
         _r1_d_hat = numpy.where(_m6, c_d_hat, _r1_d_hat)
         _r1_d_seen = numpy.where(_m6, c_d_seen, _r1_d_seen)
         _r1_f_max_eff = numpy.where(_m6, c_f_max_eff, _r1_f_max_eff)
@@ -675,10 +697,15 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
         _r1_d_slow = numpy.where(_m6, c_d_slow, _r1_d_slow)
         _r1_d_fast_seen = numpy.where(_m6, c_d_fast_seen, _r1_d_fast_seen)
         _r1_help_seen = numpy.where(_m6, c_help_seen, _r1_help_seen)
+        _r1_sched_t = numpy.where(_m6, c_sched_t, _r1_sched_t)
+        _r1_sched_z = numpy.where(_m6, c_sched_z, _r1_sched_z)
+        _r1_sched_w = numpy.where(_m6, c_sched_w, _r1_sched_w)
+        _r1_sched_fb = numpy.where(_m6, c_sched_fb, _r1_sched_fb)
+        _r1_ft_push = numpy.where(_m6, c_ft_push, _r1_ft_push)
         _r2 = numpy.where(_m6, numpy.nan, _r2)
         _r3 = numpy.where(_m6, numpy.nan, _r3)
         _live = numpy.logical_and(_live, numpy.logical_not(_m6))
-    _t7, _t8, _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35, _t36, _t37, _t38, _t39, _t40, _t41, _t42, _t43, _t44, _t45, _t46, _t47, _t48, _t49, _t50 = _on_lanes(learn, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, t, z, w, fb)
+    _t7, _t8, _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35, _t36, _t37, _t38, _t39, _t40, _t41, _t42, _t43, _t44, _t45, _t46, _t47, _t48, _t49, _t50, _t51, _t52, _t53 = _on_lanes(learn, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, z, w, fb)
     n_a = numpy.where(_live, _t7, n_a)
     n_b = numpy.where(_live, _t8, n_b)
     n_f_max = numpy.where(_live, _t9, n_f_max)
@@ -694,46 +721,55 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
     n_mode = numpy.where(_live, _t19, n_mode)
     n_steps = numpy.where(_live, _t20, n_steps)
     n_z_start = numpy.where(_live, _t21, n_z_start)
-    n_t_start = numpy.where(_live, _t22, n_t_start)
-    n_t_prev = numpy.where(_live, _t23, n_t_prev)
-    n_w_prev = numpy.where(_live, _t24, n_w_prev)
-    n_fb_prev = numpy.where(_live, _t25, n_fb_prev)
-    n_fb_cmd = numpy.where(_live, _t26, n_fb_cmd)
-    n_ft_cmd = numpy.where(_live, _t27, n_ft_cmd)
-    n_ft_push = numpy.where(_live, _t28, n_ft_push)
-    n_d_hat = numpy.where(_live, _t29, n_d_hat)
-    n_d_seen = numpy.where(_live, _t30, n_d_seen)
-    n_f_max_eff = numpy.where(_live, _t31, n_f_max_eff)
-    n_c_up_eff = numpy.where(_live, _t32, n_c_up_eff)
-    n_c_down_eff = numpy.where(_live, _t33, n_c_down_eff)
-    n_rate_seen = numpy.where(_live, _t34, n_rate_seen)
-    n_fit_W = numpy.where(_live, _t35, n_fit_W)
-    n_fit_m1 = numpy.where(_live, _t36, n_fit_m1)
-    n_fit_m2 = numpy.where(_live, _t37, n_fit_m2)
-    n_fit_my = numpy.where(_live, _t38, n_fit_my)
-    n_fit_S11 = numpy.where(_live, _t39, n_fit_S11)
-    n_fit_S12 = numpy.where(_live, _t40, n_fit_S12)
-    n_fit_S22 = numpy.where(_live, _t41, n_fit_S22)
-    n_fit_S1y = numpy.where(_live, _t42, n_fit_S1y)
-    n_fit_S2y = numpy.where(_live, _t43, n_fit_S2y)
-    n_fit_Syy = numpy.where(_live, _t44, n_fit_Syy)
-    n_fit_p = numpy.where(_live, _t45, n_fit_p)
-    n_fit_q = numpy.where(_live, _t46, n_fit_q)
-    n_fit_doubt = numpy.where(_live, _t47, n_fit_doubt)
-    n_d_slow = numpy.where(_live, _t48, n_d_slow)
-    n_d_fast_seen = numpy.where(_live, _t49, n_d_fast_seen)
-    n_help_seen = numpy.where(_live, _t50, n_help_seen)
-    _c51 = c_steps == 0
-    _m52 = numpy.logical_and(_live, _c51)
-    if _m52.any():
-        n_z_start = numpy.where(_m52, z, n_z_start)
-        n_t_start = numpy.where(_m52, t, n_t_start)
+    n_t_prev = numpy.where(_live, _t22, n_t_prev)
+    n_w_prev = numpy.where(_live, _t23, n_w_prev)
+    n_fb_prev = numpy.where(_live, _t24, n_fb_prev)
+    n_fb_cmd = numpy.where(_live, _t25, n_fb_cmd)
+    n_ft_cmd = numpy.where(_live, _t26, n_ft_cmd)
+    n_d_hat = numpy.where(_live, _t27, n_d_hat)
+    n_d_seen = numpy.where(_live, _t28, n_d_seen)
+    n_f_max_eff = numpy.where(_live, _t29, n_f_max_eff)
+    n_c_up_eff = numpy.where(_live, _t30, n_c_up_eff)
+    n_c_down_eff = numpy.where(_live, _t31, n_c_down_eff)
+    n_rate_seen = numpy.where(_live, _t32, n_rate_seen)
+    n_fit_W = numpy.where(_live, _t33, n_fit_W)
+    n_fit_m1 = numpy.where(_live, _t34, n_fit_m1)
+    n_fit_m2 = numpy.where(_live, _t35, n_fit_m2)
+    n_fit_my = numpy.where(_live, _t36, n_fit_my)
+    n_fit_S11 = numpy.where(_live, _t37, n_fit_S11)
+    n_fit_S12 = numpy.where(_live, _t38, n_fit_S12)
+    n_fit_S22 = numpy.where(_live, _t39, n_fit_S22)
+    n_fit_S1y = numpy.where(_live, _t40, n_fit_S1y)
+    n_fit_S2y = numpy.where(_live, _t41, n_fit_S2y)
+    n_fit_Syy = numpy.where(_live, _t42, n_fit_Syy)
+    n_fit_p = numpy.where(_live, _t43, n_fit_p)
+    n_fit_q = numpy.where(_live, _t44, n_fit_q)
+    n_fit_doubt = numpy.where(_live, _t45, n_fit_doubt)
+    n_d_slow = numpy.where(_live, _t46, n_d_slow)
+    n_d_fast_seen = numpy.where(_live, _t47, n_d_fast_seen)
+    n_help_seen = numpy.where(_live, _t48, n_help_seen)
+    n_sched_t = numpy.where(_live, _t49, n_sched_t)
+    n_sched_z = numpy.where(_live, _t50, n_sched_z)
+    n_sched_w = numpy.where(_live, _t51, n_sched_w)
+    n_sched_fb = numpy.where(_live, _t52, n_sched_fb)
+    n_ft_push = numpy.where(_live, _t53, n_ft_push)
+    _c54 = c_steps == 0
+    _m55 = numpy.logical_and(_live, _c54)
+    if _m55.any():
+        n_z_start = numpy.where(_m55, z, n_z_start)
+    _c56 = numpy.logical_or(c_steps == 0, c_mode != MODE_CRUISE)
+    _m57 = numpy.logical_and(_live, _c56)
+    if _m57.any():
+        n_sched_t = numpy.where(_m57, t, n_sched_t)
+        n_sched_z = numpy.where(_m57, z, n_sched_z)
+        n_sched_w = numpy.where(_m57, w, n_sched_w)
+        n_sched_fb = numpy.where(_m57, fb, n_sched_fb)
     dt = numpy.where(_live, numpy.where(c_steps > 0, t - c_t_prev, 0.0), dt)
-    _t53, _t54, _t55, _t56 = _on_lanes(command, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_ft_push, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen, t, dt, z, w, fb)
-    fb_cmd = numpy.where(_live, _t53, fb_cmd)
-    ft_cmd = numpy.where(_live, _t54, ft_cmd)
-    mode = numpy.where(_live, _t55, mode)
-    push = numpy.where(_live, _t56, push)
+    _t58, _t59, _t60, _t61 = _on_lanes(command, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen, n_sched_t, n_sched_z, n_sched_w, n_sched_fb, n_ft_push, t, dt, z, w, fb)
+    fb_cmd = numpy.where(_live, _t58, fb_cmd)
+    ft_cmd = numpy.where(_live, _t59, ft_cmd)
+    mode = numpy.where(_live, _t60, mode)
+    push = numpy.where(_live, _t61, push)
     n_mode = numpy.where(_live, mode, n_mode)
     n_ft_push = numpy.where(_live, push, n_ft_push)
     fb_cmd = numpy.where(_live, numpy.fmin(numpy.fmax(numpy.fmin(numpy.fmax(fb_cmd, fb - n_c_down * dt), fb + n_c_up * dt), -n_f_max), n_f_max), fb_cmd)
@@ -760,13 +796,11 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
     _r1_mode = numpy.where(_live, n_mode, _r1_mode)
     _r1_steps = numpy.where(_live, n_steps, _r1_steps)
     _r1_z_start = numpy.where(_live, n_z_start, _r1_z_start)
-    _r1_t_start = numpy.where(_live, n_t_start, _r1_t_start)
     _r1_t_prev = numpy.where(_live, n_t_prev, _r1_t_prev)
     _r1_w_prev = numpy.where(_live, n_w_prev, _r1_w_prev)
     _r1_fb_prev = numpy.where(_live, n_fb_prev, _r1_fb_prev)
     _r1_fb_cmd = numpy.where(_live, n_fb_cmd, _r1_fb_cmd)
     _r1_ft_cmd = numpy.where(_live, n_ft_cmd, _r1_ft_cmd)
-    _r1_ft_push = numpy.where(_live, n_ft_push, _r1_ft_push)
     _r1_d_hat = numpy.where(_live, n_d_hat, _r1_d_hat)
     _r1_d_seen = numpy.where(_live, n_d_seen, _r1_d_seen)
     _r1_f_max_eff = numpy.where(_live, n_f_max_eff, _r1_f_max_eff)
@@ -789,12 +823,17 @@ def controller_step(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
     _r1_d_slow = numpy.where(_live, n_d_slow, _r1_d_slow)
     _r1_d_fast_seen = numpy.where(_live, n_d_fast_seen, _r1_d_fast_seen)
     _r1_help_seen = numpy.where(_live, n_help_seen, _r1_help_seen)
+    _r1_sched_t = numpy.where(_live, n_sched_t, _r1_sched_t)
+    _r1_sched_z = numpy.where(_live, n_sched_z, _r1_sched_z)
+    _r1_sched_w = numpy.where(_live, n_sched_w, _r1_sched_w)
+    _r1_sched_fb = numpy.where(_live, n_sched_fb, _r1_sched_fb)
+    _r1_ft_push = numpy.where(_live, n_ft_push, _r1_ft_push)
     _r2 = numpy.where(_live, fb_cmd, _r2)
     _r3 = numpy.where(_live, ft_cmd, _r3)
-    return _r0, _r1_a, _r1_b, _r1_f_max, _r1_f_min, _r1_c_up, _r1_c_down, _r1_lam, _r1_phi, _r1_D, _r1_eta, _r1_z_target, _r1_assist, _r1_mode, _r1_steps, _r1_z_start, _r1_t_start, _r1_t_prev, _r1_w_prev, _r1_fb_prev, _r1_fb_cmd, _r1_ft_cmd, _r1_ft_push, _r1_d_hat, _r1_d_seen, _r1_f_max_eff, _r1_c_up_eff, _r1_c_down_eff, _r1_rate_seen, _r1_fit_W, _r1_fit_m1, _r1_fit_m2, _r1_fit_my, _r1_fit_S11, _r1_fit_S12, _r1_fit_S22, _r1_fit_S1y, _r1_fit_S2y, _r1_fit_Syy, _r1_fit_p, _r1_fit_q, _r1_fit_doubt, _r1_d_slow, _r1_d_fast_seen, _r1_help_seen, _r2, _r3
+    return _r0, _r1_a, _r1_b, _r1_f_max, _r1_f_min, _r1_c_up, _r1_c_down, _r1_lam, _r1_phi, _r1_D, _r1_eta, _r1_z_target, _r1_assist, _r1_mode, _r1_steps, _r1_z_start, _r1_t_prev, _r1_w_prev, _r1_fb_prev, _r1_fb_cmd, _r1_ft_cmd, _r1_d_hat, _r1_d_seen, _r1_f_max_eff, _r1_c_up_eff, _r1_c_down_eff, _r1_rate_seen, _r1_fit_W, _r1_fit_m1, _r1_fit_m2, _r1_fit_my, _r1_fit_S11, _r1_fit_S12, _r1_fit_S22, _r1_fit_S1y, _r1_fit_S2y, _r1_fit_Syy, _r1_fit_p, _r1_fit_q, _r1_fit_doubt, _r1_d_slow, _r1_d_fast_seen, _r1_help_seen, _r1_sched_t, _r1_sched_z, _r1_sched_w, _r1_sched_fb, _r1_ft_push, _r2, _r3
 
 
-def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, t, z, w, fb):
+def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, z, w, fb):
     """What the last step taught: the model (fit), the lumped disturbance that model misses (block
     observer_step) and the engine's limits (an engine short of its command moved at its rate, or stood at its
     largest force).
@@ -815,13 +854,11 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
     n_mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     n_steps = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     n_z_start = numpy.zeros(numpy.shape(_m))
-    n_t_start = numpy.zeros(numpy.shape(_m))
     n_t_prev = numpy.zeros(numpy.shape(_m))
     n_w_prev = numpy.zeros(numpy.shape(_m))
     n_fb_prev = numpy.zeros(numpy.shape(_m))
     n_fb_cmd = numpy.zeros(numpy.shape(_m))
     n_ft_cmd = numpy.zeros(numpy.shape(_m))
-    n_ft_push = numpy.zeros(numpy.shape(_m))
     n_d_hat = numpy.zeros(numpy.shape(_m))
     n_d_seen = numpy.zeros(numpy.shape(_m))
     n_f_max_eff = numpy.zeros(numpy.shape(_m))
@@ -844,6 +881,11 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
     n_d_slow = numpy.zeros(numpy.shape(_m))
     n_d_fast_seen = numpy.zeros(numpy.shape(_m))
     n_help_seen = numpy.zeros(numpy.shape(_m))
+    n_sched_t = numpy.zeros(numpy.shape(_m))
+    n_sched_z = numpy.zeros(numpy.shape(_m))
+    n_sched_w = numpy.zeros(numpy.shape(_m))
+    n_sched_fb = numpy.zeros(numpy.shape(_m))
+    n_ft_push = numpy.zeros(numpy.shape(_m))
     dt = numpy.zeros(numpy.shape(_m))
     thrusting = numpy.zeros(numpy.shape(_m), dtype=bool)
     tau = numpy.zeros(numpy.shape(_m))
@@ -869,13 +911,11 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
     _r0_mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     _r0_steps = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     _r0_z_start = numpy.zeros(numpy.shape(_m))
-    _r0_t_start = numpy.zeros(numpy.shape(_m))
     _r0_t_prev = numpy.zeros(numpy.shape(_m))
     _r0_w_prev = numpy.zeros(numpy.shape(_m))
     _r0_fb_prev = numpy.zeros(numpy.shape(_m))
     _r0_fb_cmd = numpy.zeros(numpy.shape(_m))
     _r0_ft_cmd = numpy.zeros(numpy.shape(_m))
-    _r0_ft_push = numpy.zeros(numpy.shape(_m))
     _r0_d_hat = numpy.zeros(numpy.shape(_m))
     _r0_d_seen = numpy.zeros(numpy.shape(_m))
     _r0_f_max_eff = numpy.zeros(numpy.shape(_m))
@@ -898,7 +938,12 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
     _r0_d_slow = numpy.zeros(numpy.shape(_m))
     _r0_d_fast_seen = numpy.zeros(numpy.shape(_m))
     _r0_help_seen = numpy.zeros(numpy.shape(_m))
-    n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_ft_push, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen = c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen
+    _r0_sched_t = numpy.zeros(numpy.shape(_m))
+    _r0_sched_z = numpy.zeros(numpy.shape(_m))
+    _r0_sched_w = numpy.zeros(numpy.shape(_m))
+    _r0_sched_fb = numpy.zeros(numpy.shape(_m))
+    _r0_ft_push = numpy.zeros(numpy.shape(_m))
+    n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen, n_sched_t, n_sched_z, n_sched_w, n_sched_fb, n_ft_push = c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push
     _c1 = c_steps == 0
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
@@ -917,13 +962,11 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
         _r0_mode = numpy.where(_m2, n_mode, _r0_mode)
         _r0_steps = numpy.where(_m2, n_steps, _r0_steps)
         _r0_z_start = numpy.where(_m2, n_z_start, _r0_z_start)
-        _r0_t_start = numpy.where(_m2, n_t_start, _r0_t_start)
         _r0_t_prev = numpy.where(_m2, n_t_prev, _r0_t_prev)
         _r0_w_prev = numpy.where(_m2, n_w_prev, _r0_w_prev)
         _r0_fb_prev = numpy.where(_m2, n_fb_prev, _r0_fb_prev)
         _r0_fb_cmd = numpy.where(_m2, n_fb_cmd, _r0_fb_cmd)
         _r0_ft_cmd = numpy.where(_m2, n_ft_cmd, _r0_ft_cmd)
-        _r0_ft_push = numpy.where(_m2, n_ft_push, _r0_ft_push)
         _r0_d_hat = numpy.where(_m2, n_d_hat, _r0_d_hat)
         _r0_d_seen = numpy.where(_m2, n_d_seen, _r0_d_seen)
         _r0_f_max_eff = numpy.where(_m2, n_f_max_eff, _r0_f_max_eff)
@@ -946,11 +989,16 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
         _r0_d_slow = numpy.where(_m2, n_d_slow, _r0_d_slow)
         _r0_d_fast_seen = numpy.where(_m2, n_d_fast_seen, _r0_d_fast_seen)
         _r0_help_seen = numpy.where(_m2, n_help_seen, _r0_help_seen)
+        _r0_sched_t = numpy.where(_m2, n_sched_t, _r0_sched_t)
+        _r0_sched_z = numpy.where(_m2, n_sched_z, _r0_sched_z)
+        _r0_sched_w = numpy.where(_m2, n_sched_w, _r0_sched_w)
+        _r0_sched_fb = numpy.where(_m2, n_sched_fb, _r0_sched_fb)
+        _r0_ft_push = numpy.where(_m2, n_ft_push, _r0_ft_push)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
     dt = numpy.where(_live, t - c_t_prev, dt)
     thrusting = numpy.where(_live, numpy.logical_or(c_mode == MODE_HOLD, c_mode == MODE_BRAKE), thrusting)
     tau = numpy.where(_live, numpy.where(thrusting, TAU_D_HOLD, numpy.where(c_assist == ASSIST_THRUSTER, TAU_D_ASSIST, TAU_D)), tau)
-    _t3, _t4, _t5, _t6, _t7, _t8, _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35, _t36, _t37, _t38, _t39, _t40, _t41, _t42, _t43, _t44, _t45, _t46 = _on_lanes(fit, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, dt, w, fb)
+    _t3, _t4, _t5, _t6, _t7, _t8, _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35, _t36, _t37, _t38, _t39, _t40, _t41, _t42, _t43, _t44, _t45, _t46, _t47, _t48, _t49 = _on_lanes(fit, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, dt, w, fb)
     n_a = numpy.where(_live, _t3, n_a)
     n_b = numpy.where(_live, _t4, n_b)
     n_f_max = numpy.where(_live, _t5, n_f_max)
@@ -966,87 +1014,90 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
     n_mode = numpy.where(_live, _t15, n_mode)
     n_steps = numpy.where(_live, _t16, n_steps)
     n_z_start = numpy.where(_live, _t17, n_z_start)
-    n_t_start = numpy.where(_live, _t18, n_t_start)
-    n_t_prev = numpy.where(_live, _t19, n_t_prev)
-    n_w_prev = numpy.where(_live, _t20, n_w_prev)
-    n_fb_prev = numpy.where(_live, _t21, n_fb_prev)
-    n_fb_cmd = numpy.where(_live, _t22, n_fb_cmd)
-    n_ft_cmd = numpy.where(_live, _t23, n_ft_cmd)
-    n_ft_push = numpy.where(_live, _t24, n_ft_push)
-    n_d_hat = numpy.where(_live, _t25, n_d_hat)
-    n_d_seen = numpy.where(_live, _t26, n_d_seen)
-    n_f_max_eff = numpy.where(_live, _t27, n_f_max_eff)
-    n_c_up_eff = numpy.where(_live, _t28, n_c_up_eff)
-    n_c_down_eff = numpy.where(_live, _t29, n_c_down_eff)
-    n_rate_seen = numpy.where(_live, _t30, n_rate_seen)
-    n_fit_W = numpy.where(_live, _t31, n_fit_W)
-    n_fit_m1 = numpy.where(_live, _t32, n_fit_m1)
-    n_fit_m2 = numpy.where(_live, _t33, n_fit_m2)
-    n_fit_my = numpy.where(_live, _t34, n_fit_my)
-    n_fit_S11 = numpy.where(_live, _t35, n_fit_S11)
-    n_fit_S12 = numpy.where(_live, _t36, n_fit_S12)
-    n_fit_S22 = numpy.where(_live, _t37, n_fit_S22)
-    n_fit_S1y = numpy.where(_live, _t38, n_fit_S1y)
-    n_fit_S2y = numpy.where(_live, _t39, n_fit_S2y)
-    n_fit_Syy = numpy.where(_live, _t40, n_fit_Syy)
-    n_fit_p = numpy.where(_live, _t41, n_fit_p)
-    n_fit_q = numpy.where(_live, _t42, n_fit_q)
-    n_fit_doubt = numpy.where(_live, _t43, n_fit_doubt)
-    n_d_slow = numpy.where(_live, _t44, n_d_slow)
-    n_d_fast_seen = numpy.where(_live, _t45, n_d_fast_seen)
-    n_help_seen = numpy.where(_live, _t46, n_help_seen)
-    _, _t48 = _on_lanes(B.observer_step, False, _live, _on_lanes(mass, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_ft_push, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen), _on_lanes(drag, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_ft_push, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen), dt, tau, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, c_d_hat)
-    d_hat = numpy.where(_live, _t48, d_hat)
-    _c49 = numpy.isfinite(d_hat)
-    _m50 = numpy.logical_and(_live, _c49)
-    if _m50.any():
-        n_d_hat = numpy.where(_m50, d_hat, n_d_hat)
-        n_d_seen = numpy.where(_m50, numpy.fmax(numpy.abs(d_hat), c_d_seen * numpy.exp(-dt / MARGIN_MEMORY)), n_d_seen)
-        rate = numpy.where(_m50, numpy.fmin(c_c_up_eff, c_c_down_eff) * dt, rate)
-        n_d_slow = numpy.where(_m50, c_d_slow + numpy.fmin(numpy.fmax(d_hat - c_d_slow, -rate), rate), n_d_slow)
-        n_d_fast_seen = numpy.where(_m50, numpy.fmax(numpy.abs(d_hat - n_d_slow), c_d_fast_seen * numpy.exp(-dt / MARGIN_MEMORY)), n_d_fast_seen)
-        s = numpy.where(_m50, numpy.where(c_z_target > z, 1.0, -1.0), s)
-        help_now = numpy.where(_m50, numpy.where(c_mode != MODE_HOLD, numpy.fmax(-s * d_hat, 0.0), 0.0), help_now)
-        n_help_seen = numpy.where(_m50, numpy.fmax(help_now, c_help_seen * numpy.exp(-dt / MARGIN_MEMORY)), n_help_seen)
+    n_t_prev = numpy.where(_live, _t18, n_t_prev)
+    n_w_prev = numpy.where(_live, _t19, n_w_prev)
+    n_fb_prev = numpy.where(_live, _t20, n_fb_prev)
+    n_fb_cmd = numpy.where(_live, _t21, n_fb_cmd)
+    n_ft_cmd = numpy.where(_live, _t22, n_ft_cmd)
+    n_d_hat = numpy.where(_live, _t23, n_d_hat)
+    n_d_seen = numpy.where(_live, _t24, n_d_seen)
+    n_f_max_eff = numpy.where(_live, _t25, n_f_max_eff)
+    n_c_up_eff = numpy.where(_live, _t26, n_c_up_eff)
+    n_c_down_eff = numpy.where(_live, _t27, n_c_down_eff)
+    n_rate_seen = numpy.where(_live, _t28, n_rate_seen)
+    n_fit_W = numpy.where(_live, _t29, n_fit_W)
+    n_fit_m1 = numpy.where(_live, _t30, n_fit_m1)
+    n_fit_m2 = numpy.where(_live, _t31, n_fit_m2)
+    n_fit_my = numpy.where(_live, _t32, n_fit_my)
+    n_fit_S11 = numpy.where(_live, _t33, n_fit_S11)
+    n_fit_S12 = numpy.where(_live, _t34, n_fit_S12)
+    n_fit_S22 = numpy.where(_live, _t35, n_fit_S22)
+    n_fit_S1y = numpy.where(_live, _t36, n_fit_S1y)
+    n_fit_S2y = numpy.where(_live, _t37, n_fit_S2y)
+    n_fit_Syy = numpy.where(_live, _t38, n_fit_Syy)
+    n_fit_p = numpy.where(_live, _t39, n_fit_p)
+    n_fit_q = numpy.where(_live, _t40, n_fit_q)
+    n_fit_doubt = numpy.where(_live, _t41, n_fit_doubt)
+    n_d_slow = numpy.where(_live, _t42, n_d_slow)
+    n_d_fast_seen = numpy.where(_live, _t43, n_d_fast_seen)
+    n_help_seen = numpy.where(_live, _t44, n_help_seen)
+    n_sched_t = numpy.where(_live, _t45, n_sched_t)
+    n_sched_z = numpy.where(_live, _t46, n_sched_z)
+    n_sched_w = numpy.where(_live, _t47, n_sched_w)
+    n_sched_fb = numpy.where(_live, _t48, n_sched_fb)
+    n_ft_push = numpy.where(_live, _t49, n_ft_push)
+    _, _t51 = _on_lanes(B.observer_step, False, _live, _on_lanes(mass, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen, n_sched_t, n_sched_z, n_sched_w, n_sched_fb, n_ft_push), _on_lanes(drag, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen, n_sched_t, n_sched_z, n_sched_w, n_sched_fb, n_ft_push), dt, tau, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, c_d_hat)
+    d_hat = numpy.where(_live, _t51, d_hat)
+    _c52 = numpy.isfinite(d_hat)
+    _m53 = numpy.logical_and(_live, _c52)
+    if _m53.any():
+        n_d_hat = numpy.where(_m53, d_hat, n_d_hat)
+        n_d_seen = numpy.where(_m53, numpy.fmax(numpy.abs(d_hat), c_d_seen * numpy.exp(-dt / MARGIN_MEMORY)), n_d_seen)
+        rate = numpy.where(_m53, numpy.fmin(c_c_up_eff, c_c_down_eff) * dt, rate)
+        n_d_slow = numpy.where(_m53, c_d_slow + numpy.fmin(numpy.fmax(d_hat - c_d_slow, -rate), rate), n_d_slow)
+        n_d_fast_seen = numpy.where(_m53, numpy.fmax(numpy.abs(d_hat - n_d_slow), c_d_fast_seen * numpy.exp(-dt / MARGIN_MEMORY)), n_d_fast_seen)
+        s = numpy.where(_m53, numpy.where(c_z_target > z, 1.0, -1.0), s)
+        help_now = numpy.where(_m53, numpy.where(c_mode != MODE_HOLD, numpy.fmax(-s * d_hat, 0.0), 0.0), help_now)
+        n_help_seen = numpy.where(_m53, numpy.fmax(help_now, c_help_seen * numpy.exp(-dt / MARGIN_MEMORY)), n_help_seen)
     moved = numpy.where(_live, fb - c_fb_prev, moved)
     lag = numpy.where(_live, c_fb_cmd - fb, lag)
     n_rate_seen = numpy.where(_live, 0.0, n_rate_seen)
-    _c51 = lag > LAG_TOL * c_f_max
-    _m52 = numpy.logical_and(_live, _c51)
-    if _m52.any():
-        _c53 = moved > 1e-06 * c_c_up_eff * dt
-        _m54 = numpy.logical_and(_m52, _c53)
-        if _m54.any():
-            _c55 = c_rate_seen > 0.0
-            _m56 = numpy.logical_and(_m54, _c55)
-            if _m56.any():
-                n_c_up_eff = numpy.where(_m56, numpy.fmax(numpy.fmin(c_c_up_eff, numpy.fmax(c_rate_seen, moved / dt)), 0.001 * c_c_up), n_c_up_eff)
-            n_rate_seen = numpy.where(_m54, moved / dt, n_rate_seen)
-        _m57 = numpy.logical_and(_m52, numpy.logical_not(_c53))
+    _c54 = lag > LAG_TOL * c_f_max
+    _m55 = numpy.logical_and(_live, _c54)
+    if _m55.any():
+        _c56 = moved > 1e-06 * c_c_up_eff * dt
+        _m57 = numpy.logical_and(_m55, _c56)
         if _m57.any():
-            _c58 = numpy.logical_and(fb > 0.0, moved <= 0.0)
+            _c58 = c_rate_seen > 0.0
             _m59 = numpy.logical_and(_m57, _c58)
             if _m59.any():
-                n_f_max_eff = numpy.where(_m59, numpy.fmax(numpy.fmin(c_f_max_eff, fb), 0.001 * c_f_max), n_f_max_eff)
-    _m60 = numpy.logical_and(_live, numpy.logical_not(_c51))
-    if _m60.any():
-        _c61 = lag < -LAG_TOL * c_f_max
-        _m62 = numpy.logical_and(_m60, _c61)
-        if _m62.any():
-            _c63 = -moved > 1e-06 * c_c_down_eff * dt
-            _m64 = numpy.logical_and(_m62, _c63)
-            if _m64.any():
-                _c65 = c_rate_seen < 0.0
-                _m66 = numpy.logical_and(_m64, _c65)
-                if _m66.any():
-                    n_c_down_eff = numpy.where(_m66, numpy.fmax(numpy.fmin(c_c_down_eff, numpy.fmax(-c_rate_seen, -moved / dt)), 0.001 * c_c_down), n_c_down_eff)
-                n_rate_seen = numpy.where(_m64, moved / dt, n_rate_seen)
-            _m67 = numpy.logical_and(_m62, numpy.logical_not(_c63))
+                n_c_up_eff = numpy.where(_m59, numpy.fmax(numpy.fmin(c_c_up_eff, numpy.fmax(c_rate_seen, moved / dt)), 0.001 * c_c_up), n_c_up_eff)
+            n_rate_seen = numpy.where(_m57, moved / dt, n_rate_seen)
+        _m60 = numpy.logical_and(_m55, numpy.logical_not(_c56))
+        if _m60.any():
+            _c61 = numpy.logical_and(fb > 0.0, moved <= 0.0)
+            _m62 = numpy.logical_and(_m60, _c61)
+            if _m62.any():
+                n_f_max_eff = numpy.where(_m62, numpy.fmax(numpy.fmin(c_f_max_eff, fb), 0.001 * c_f_max), n_f_max_eff)
+    _m63 = numpy.logical_and(_live, numpy.logical_not(_c54))
+    if _m63.any():
+        _c64 = lag < -LAG_TOL * c_f_max
+        _m65 = numpy.logical_and(_m63, _c64)
+        if _m65.any():
+            _c66 = -moved > 1e-06 * c_c_down_eff * dt
+            _m67 = numpy.logical_and(_m65, _c66)
             if _m67.any():
-                _c68 = numpy.logical_and(fb < 0.0, moved >= 0.0)
+                _c68 = c_rate_seen < 0.0
                 _m69 = numpy.logical_and(_m67, _c68)
                 if _m69.any():
-                    n_f_max_eff = numpy.where(_m69, numpy.fmax(numpy.fmin(c_f_max_eff, -fb), 0.001 * c_f_max), n_f_max_eff)
+                    n_c_down_eff = numpy.where(_m69, numpy.fmax(numpy.fmin(c_c_down_eff, numpy.fmax(-c_rate_seen, -moved / dt)), 0.001 * c_c_down), n_c_down_eff)
+                n_rate_seen = numpy.where(_m67, moved / dt, n_rate_seen)
+            _m70 = numpy.logical_and(_m65, numpy.logical_not(_c66))
+            if _m70.any():
+                _c71 = numpy.logical_and(fb < 0.0, moved >= 0.0)
+                _m72 = numpy.logical_and(_m70, _c71)
+                if _m72.any():
+                    n_f_max_eff = numpy.where(_m72, numpy.fmax(numpy.fmin(c_f_max_eff, -fb), 0.001 * c_f_max), n_f_max_eff)
     k = numpy.where(_live, numpy.fmin(n_c_up_eff / c_c_up, n_c_down_eff / c_c_down), k)
     n_c_up_eff = numpy.where(_live, numpy.fmin(n_c_up_eff, numpy.fmax(k, 0.001) * c_c_up), n_c_up_eff)
     n_c_down_eff = numpy.where(_live, numpy.fmin(n_c_down_eff, numpy.fmax(k, 0.001) * c_c_down), n_c_down_eff)
@@ -1065,13 +1116,11 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
     _r0_mode = numpy.where(_live, n_mode, _r0_mode)
     _r0_steps = numpy.where(_live, n_steps, _r0_steps)
     _r0_z_start = numpy.where(_live, n_z_start, _r0_z_start)
-    _r0_t_start = numpy.where(_live, n_t_start, _r0_t_start)
     _r0_t_prev = numpy.where(_live, n_t_prev, _r0_t_prev)
     _r0_w_prev = numpy.where(_live, n_w_prev, _r0_w_prev)
     _r0_fb_prev = numpy.where(_live, n_fb_prev, _r0_fb_prev)
     _r0_fb_cmd = numpy.where(_live, n_fb_cmd, _r0_fb_cmd)
     _r0_ft_cmd = numpy.where(_live, n_ft_cmd, _r0_ft_cmd)
-    _r0_ft_push = numpy.where(_live, n_ft_push, _r0_ft_push)
     _r0_d_hat = numpy.where(_live, n_d_hat, _r0_d_hat)
     _r0_d_seen = numpy.where(_live, n_d_seen, _r0_d_seen)
     _r0_f_max_eff = numpy.where(_live, n_f_max_eff, _r0_f_max_eff)
@@ -1094,10 +1143,15 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
     _r0_d_slow = numpy.where(_live, n_d_slow, _r0_d_slow)
     _r0_d_fast_seen = numpy.where(_live, n_d_fast_seen, _r0_d_fast_seen)
     _r0_help_seen = numpy.where(_live, n_help_seen, _r0_help_seen)
-    return _r0_a, _r0_b, _r0_f_max, _r0_f_min, _r0_c_up, _r0_c_down, _r0_lam, _r0_phi, _r0_D, _r0_eta, _r0_z_target, _r0_assist, _r0_mode, _r0_steps, _r0_z_start, _r0_t_start, _r0_t_prev, _r0_w_prev, _r0_fb_prev, _r0_fb_cmd, _r0_ft_cmd, _r0_ft_push, _r0_d_hat, _r0_d_seen, _r0_f_max_eff, _r0_c_up_eff, _r0_c_down_eff, _r0_rate_seen, _r0_fit_W, _r0_fit_m1, _r0_fit_m2, _r0_fit_my, _r0_fit_S11, _r0_fit_S12, _r0_fit_S22, _r0_fit_S1y, _r0_fit_S2y, _r0_fit_Syy, _r0_fit_p, _r0_fit_q, _r0_fit_doubt, _r0_d_slow, _r0_d_fast_seen, _r0_help_seen
+    _r0_sched_t = numpy.where(_live, n_sched_t, _r0_sched_t)
+    _r0_sched_z = numpy.where(_live, n_sched_z, _r0_sched_z)
+    _r0_sched_w = numpy.where(_live, n_sched_w, _r0_sched_w)
+    _r0_sched_fb = numpy.where(_live, n_sched_fb, _r0_sched_fb)
+    _r0_ft_push = numpy.where(_live, n_ft_push, _r0_ft_push)
+    return _r0_a, _r0_b, _r0_f_max, _r0_f_min, _r0_c_up, _r0_c_down, _r0_lam, _r0_phi, _r0_D, _r0_eta, _r0_z_target, _r0_assist, _r0_mode, _r0_steps, _r0_z_start, _r0_t_prev, _r0_w_prev, _r0_fb_prev, _r0_fb_cmd, _r0_ft_cmd, _r0_d_hat, _r0_d_seen, _r0_f_max_eff, _r0_c_up_eff, _r0_c_down_eff, _r0_rate_seen, _r0_fit_W, _r0_fit_m1, _r0_fit_m2, _r0_fit_my, _r0_fit_S11, _r0_fit_S12, _r0_fit_S22, _r0_fit_S1y, _r0_fit_S2y, _r0_fit_Syy, _r0_fit_p, _r0_fit_q, _r0_fit_doubt, _r0_d_slow, _r0_d_fast_seen, _r0_help_seen, _r0_sched_t, _r0_sched_z, _r0_sched_w, _r0_sched_fb, _r0_ft_push
 
 
-def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, dt, w, fb):
+def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, dt, w, fb):
     """The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
     the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds gives
     the model the controller plans, brakes and holds with. Only the cruise's steps with a thrust within
@@ -1122,13 +1176,11 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     n_mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     n_steps = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     n_z_start = numpy.zeros(numpy.shape(_m))
-    n_t_start = numpy.zeros(numpy.shape(_m))
     n_t_prev = numpy.zeros(numpy.shape(_m))
     n_w_prev = numpy.zeros(numpy.shape(_m))
     n_fb_prev = numpy.zeros(numpy.shape(_m))
     n_fb_cmd = numpy.zeros(numpy.shape(_m))
     n_ft_cmd = numpy.zeros(numpy.shape(_m))
-    n_ft_push = numpy.zeros(numpy.shape(_m))
     n_d_hat = numpy.zeros(numpy.shape(_m))
     n_d_seen = numpy.zeros(numpy.shape(_m))
     n_f_max_eff = numpy.zeros(numpy.shape(_m))
@@ -1151,6 +1203,11 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     n_d_slow = numpy.zeros(numpy.shape(_m))
     n_d_fast_seen = numpy.zeros(numpy.shape(_m))
     n_help_seen = numpy.zeros(numpy.shape(_m))
+    n_sched_t = numpy.zeros(numpy.shape(_m))
+    n_sched_z = numpy.zeros(numpy.shape(_m))
+    n_sched_w = numpy.zeros(numpy.shape(_m))
+    n_sched_fb = numpy.zeros(numpy.shape(_m))
+    n_ft_push = numpy.zeros(numpy.shape(_m))
     d = numpy.zeros(numpy.shape(_m))
     W = numpy.zeros(numpy.shape(_m))
     m1 = numpy.zeros(numpy.shape(_m))
@@ -1189,13 +1246,11 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     _r0_mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     _r0_steps = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     _r0_z_start = numpy.zeros(numpy.shape(_m))
-    _r0_t_start = numpy.zeros(numpy.shape(_m))
     _r0_t_prev = numpy.zeros(numpy.shape(_m))
     _r0_w_prev = numpy.zeros(numpy.shape(_m))
     _r0_fb_prev = numpy.zeros(numpy.shape(_m))
     _r0_fb_cmd = numpy.zeros(numpy.shape(_m))
     _r0_ft_cmd = numpy.zeros(numpy.shape(_m))
-    _r0_ft_push = numpy.zeros(numpy.shape(_m))
     _r0_d_hat = numpy.zeros(numpy.shape(_m))
     _r0_d_seen = numpy.zeros(numpy.shape(_m))
     _r0_f_max_eff = numpy.zeros(numpy.shape(_m))
@@ -1218,7 +1273,12 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     _r0_d_slow = numpy.zeros(numpy.shape(_m))
     _r0_d_fast_seen = numpy.zeros(numpy.shape(_m))
     _r0_help_seen = numpy.zeros(numpy.shape(_m))
-    n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_ft_push, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen = c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen
+    _r0_sched_t = numpy.zeros(numpy.shape(_m))
+    _r0_sched_z = numpy.zeros(numpy.shape(_m))
+    _r0_sched_w = numpy.zeros(numpy.shape(_m))
+    _r0_sched_fb = numpy.zeros(numpy.shape(_m))
+    _r0_ft_push = numpy.zeros(numpy.shape(_m))
+    n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen, n_sched_t, n_sched_z, n_sched_w, n_sched_fb, n_ft_push = c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push
     _c1 = numpy.logical_not(numpy.logical_and(c_mode == MODE_CRUISE, numpy.abs(c_ft_cmd - c_ft_push) <= FIT_THRUST * c_f_max))
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
@@ -1237,13 +1297,11 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
         _r0_mode = numpy.where(_m2, n_mode, _r0_mode)
         _r0_steps = numpy.where(_m2, n_steps, _r0_steps)
         _r0_z_start = numpy.where(_m2, n_z_start, _r0_z_start)
-        _r0_t_start = numpy.where(_m2, n_t_start, _r0_t_start)
         _r0_t_prev = numpy.where(_m2, n_t_prev, _r0_t_prev)
         _r0_w_prev = numpy.where(_m2, n_w_prev, _r0_w_prev)
         _r0_fb_prev = numpy.where(_m2, n_fb_prev, _r0_fb_prev)
         _r0_fb_cmd = numpy.where(_m2, n_fb_cmd, _r0_fb_cmd)
         _r0_ft_cmd = numpy.where(_m2, n_ft_cmd, _r0_ft_cmd)
-        _r0_ft_push = numpy.where(_m2, n_ft_push, _r0_ft_push)
         _r0_d_hat = numpy.where(_m2, n_d_hat, _r0_d_hat)
         _r0_d_seen = numpy.where(_m2, n_d_seen, _r0_d_seen)
         _r0_f_max_eff = numpy.where(_m2, n_f_max_eff, _r0_f_max_eff)
@@ -1266,6 +1324,11 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
         _r0_d_slow = numpy.where(_m2, n_d_slow, _r0_d_slow)
         _r0_d_fast_seen = numpy.where(_m2, n_d_fast_seen, _r0_d_fast_seen)
         _r0_help_seen = numpy.where(_m2, n_help_seen, _r0_help_seen)
+        _r0_sched_t = numpy.where(_m2, n_sched_t, _r0_sched_t)
+        _r0_sched_z = numpy.where(_m2, n_sched_z, _r0_sched_z)
+        _r0_sched_w = numpy.where(_m2, n_sched_w, _r0_sched_w)
+        _r0_sched_fb = numpy.where(_m2, n_sched_fb, _r0_sched_fb)
+        _r0_ft_push = numpy.where(_m2, n_ft_push, _r0_ft_push)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
     _t3, _ = _on_lanes(B.observer_step, False, _live, c_a, c_b, dt, TAU_D, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, c_d_hat)
     d = numpy.where(_live, _t3, d)
@@ -1305,13 +1368,11 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
         _r0_mode = numpy.where(_m22, n_mode, _r0_mode)
         _r0_steps = numpy.where(_m22, n_steps, _r0_steps)
         _r0_z_start = numpy.where(_m22, n_z_start, _r0_z_start)
-        _r0_t_start = numpy.where(_m22, n_t_start, _r0_t_start)
         _r0_t_prev = numpy.where(_m22, n_t_prev, _r0_t_prev)
         _r0_w_prev = numpy.where(_m22, n_w_prev, _r0_w_prev)
         _r0_fb_prev = numpy.where(_m22, n_fb_prev, _r0_fb_prev)
         _r0_fb_cmd = numpy.where(_m22, n_fb_cmd, _r0_fb_cmd)
         _r0_ft_cmd = numpy.where(_m22, n_ft_cmd, _r0_ft_cmd)
-        _r0_ft_push = numpy.where(_m22, n_ft_push, _r0_ft_push)
         _r0_d_hat = numpy.where(_m22, n_d_hat, _r0_d_hat)
         _r0_d_seen = numpy.where(_m22, n_d_seen, _r0_d_seen)
         _r0_f_max_eff = numpy.where(_m22, n_f_max_eff, _r0_f_max_eff)
@@ -1334,6 +1395,11 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
         _r0_d_slow = numpy.where(_m22, n_d_slow, _r0_d_slow)
         _r0_d_fast_seen = numpy.where(_m22, n_d_fast_seen, _r0_d_fast_seen)
         _r0_help_seen = numpy.where(_m22, n_help_seen, _r0_help_seen)
+        _r0_sched_t = numpy.where(_m22, n_sched_t, _r0_sched_t)
+        _r0_sched_z = numpy.where(_m22, n_sched_z, _r0_sched_z)
+        _r0_sched_w = numpy.where(_m22, n_sched_w, _r0_sched_w)
+        _r0_sched_fb = numpy.where(_m22, n_sched_fb, _r0_sched_fb)
+        _r0_ft_push = numpy.where(_m22, n_ft_push, _r0_ft_push)
         _live = numpy.logical_and(_live, numpy.logical_not(_m22))
     n_fit_W = numpy.where(_live, W, n_fit_W)
     n_fit_m1 = numpy.where(_live, m1, n_fit_m1)
@@ -1376,13 +1442,11 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     _r0_mode = numpy.where(_live, n_mode, _r0_mode)
     _r0_steps = numpy.where(_live, n_steps, _r0_steps)
     _r0_z_start = numpy.where(_live, n_z_start, _r0_z_start)
-    _r0_t_start = numpy.where(_live, n_t_start, _r0_t_start)
     _r0_t_prev = numpy.where(_live, n_t_prev, _r0_t_prev)
     _r0_w_prev = numpy.where(_live, n_w_prev, _r0_w_prev)
     _r0_fb_prev = numpy.where(_live, n_fb_prev, _r0_fb_prev)
     _r0_fb_cmd = numpy.where(_live, n_fb_cmd, _r0_fb_cmd)
     _r0_ft_cmd = numpy.where(_live, n_ft_cmd, _r0_ft_cmd)
-    _r0_ft_push = numpy.where(_live, n_ft_push, _r0_ft_push)
     _r0_d_hat = numpy.where(_live, n_d_hat, _r0_d_hat)
     _r0_d_seen = numpy.where(_live, n_d_seen, _r0_d_seen)
     _r0_f_max_eff = numpy.where(_live, n_f_max_eff, _r0_f_max_eff)
@@ -1405,7 +1469,12 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     _r0_d_slow = numpy.where(_live, n_d_slow, _r0_d_slow)
     _r0_d_fast_seen = numpy.where(_live, n_d_fast_seen, _r0_d_fast_seen)
     _r0_help_seen = numpy.where(_live, n_help_seen, _r0_help_seen)
-    return _r0_a, _r0_b, _r0_f_max, _r0_f_min, _r0_c_up, _r0_c_down, _r0_lam, _r0_phi, _r0_D, _r0_eta, _r0_z_target, _r0_assist, _r0_mode, _r0_steps, _r0_z_start, _r0_t_start, _r0_t_prev, _r0_w_prev, _r0_fb_prev, _r0_fb_cmd, _r0_ft_cmd, _r0_ft_push, _r0_d_hat, _r0_d_seen, _r0_f_max_eff, _r0_c_up_eff, _r0_c_down_eff, _r0_rate_seen, _r0_fit_W, _r0_fit_m1, _r0_fit_m2, _r0_fit_my, _r0_fit_S11, _r0_fit_S12, _r0_fit_S22, _r0_fit_S1y, _r0_fit_S2y, _r0_fit_Syy, _r0_fit_p, _r0_fit_q, _r0_fit_doubt, _r0_d_slow, _r0_d_fast_seen, _r0_help_seen
+    _r0_sched_t = numpy.where(_live, n_sched_t, _r0_sched_t)
+    _r0_sched_z = numpy.where(_live, n_sched_z, _r0_sched_z)
+    _r0_sched_w = numpy.where(_live, n_sched_w, _r0_sched_w)
+    _r0_sched_fb = numpy.where(_live, n_sched_fb, _r0_sched_fb)
+    _r0_ft_push = numpy.where(_live, n_ft_push, _r0_ft_push)
+    return _r0_a, _r0_b, _r0_f_max, _r0_f_min, _r0_c_up, _r0_c_down, _r0_lam, _r0_phi, _r0_D, _r0_eta, _r0_z_target, _r0_assist, _r0_mode, _r0_steps, _r0_z_start, _r0_t_prev, _r0_w_prev, _r0_fb_prev, _r0_fb_cmd, _r0_ft_cmd, _r0_d_hat, _r0_d_seen, _r0_f_max_eff, _r0_c_up_eff, _r0_c_down_eff, _r0_rate_seen, _r0_fit_W, _r0_fit_m1, _r0_fit_m2, _r0_fit_my, _r0_fit_S11, _r0_fit_S12, _r0_fit_S22, _r0_fit_S1y, _r0_fit_S2y, _r0_fit_Syy, _r0_fit_p, _r0_fit_q, _r0_fit_doubt, _r0_d_slow, _r0_d_fast_seen, _r0_help_seen, _r0_sched_t, _r0_sched_z, _r0_sched_w, _r0_sched_fb, _r0_ft_push
 
 
 def doubt(_m, rss, P11, P12, r_p, r_q):
@@ -1420,7 +1489,7 @@ def doubt(_m, rss, P11, P12, r_p, r_q):
     return numpy.sqrt(numpy.fmax(rss, 0.0) * numpy.fmax(P11, 0.0)) + numpy.fmax(P11, 0.0) * r_p * FIT_DOUBT_SPAN + numpy.abs(P12) * r_q * FIT_DOUBT_SPAN_Q
 
 
-def mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
+def mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push):
     """The model's mass plus added mass (kg): the nominal, corrected by the fit (block fit_model)."""
     _live = _m
     a_fit = numpy.zeros(numpy.shape(_m))
@@ -1429,7 +1498,7 @@ def mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_
     return a_fit
 
 
-def brake_mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
+def brake_mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push):
     """The mass the brake stops (kg): the fitted one; with the thruster assisting, at least the nominal where the
     fit's doubt (fit_doubt) reaches from the fitted mass up to it. The assisting thruster answers the disturbance
     estimate, so its steps are left out of the fit (fit), which then rests on fewer, and a disturbance read as
@@ -1450,11 +1519,11 @@ def brake_mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c
         a_brake = numpy.where(_m2, _t3, a_brake)
         _r0 = numpy.where(_m2, a_brake, _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
-    _r0 = numpy.where(_live, _on_lanes(mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), _r0)
+    _r0 = numpy.where(_live, _on_lanes(mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), _r0)
     return _r0
 
 
-def drag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
+def drag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push):
     """The model's quadratic heave damping (kg/m): the nominal, corrected by the fit (block fit_model)."""
     _live = _m
     b_fit = numpy.zeros(numpy.shape(_m))
@@ -1463,7 +1532,7 @@ def drag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_
     return b_fit
 
 
-def brake_reserve(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
+def brake_reserve(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push):
     """The share of the thrust the plans and the brake keep back for what the model misses: buoyancy first,
     BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_SURE plus BRAKE_RESERVE_DOUBT of the mass error
     the fit may hide (fit_doubt: a vehicle heavier than its fit needs that much more force to stop in the same
@@ -1496,7 +1565,7 @@ def brake_reserve(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi
     return _r0
 
 
-def brake_due(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z):
+def brake_due(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z):
     """The thrust (N) at which the brake starts: (1 - reserve) of the thrust, less the reserve's share of a
     disturbance against the move. Such a disturbance brakes too, so the stopping force is the thrust plus its
     help, and a mass the model misses asks for a share of that whole force: the reserve is kept on the whole
@@ -1508,18 +1577,18 @@ def brake_due(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_
     r = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
     s = numpy.where(c_z_target > z, 1.0, -1.0)
-    r = brake_reserve(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen)
+    r = brake_reserve(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push)
     return numpy.fmax((1.0 - r) * numpy.abs(c_f_min) - r * numpy.fmax(-s * c_d_hat, 0.0), 0.0)
 
 
-def hold_zone(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen):
+def hold_zone(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push):
     """"""
     _live = _m
     _r0 = numpy.zeros(numpy.shape(_m))
     return numpy.fmax(HOLD_ZONE, HOLD_ZONE_FRACTION * numpy.abs(c_z_target - c_z_start))
 
 
-def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, t, dt, z, w, fb):
+def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb):
     """(buoyancy command, thrust command, mode, the thrust's schedule push) for this step, from the mode the
     last step left.
     """
@@ -1540,14 +1609,14 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     _r2 = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     _r3 = numpy.zeros(numpy.shape(_m))
     mode = c_mode
-    _c1 = numpy.logical_and(mode == MODE_HOLD, numpy.abs(z - c_z_target) > hold_zone(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen))
+    _c1 = numpy.logical_and(mode == MODE_HOLD, numpy.abs(z - c_z_target) > hold_zone(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push))
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
         mode = numpy.where(_m2, MODE_CRUISE, mode)
     _c3 = mode == MODE_CRUISE
     _m4 = numpy.logical_and(_live, _c3)
     if _m4.any():
-        _t5, _t6, _t7, _t8 = _on_lanes(cruise, True, _m4, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, t, dt, z, w, fb)
+        _t5, _t6, _t7, _t8 = _on_lanes(cruise, True, _m4, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb)
         fb_cmd = numpy.where(_m4, _t5, fb_cmd)
         ft_cmd = numpy.where(_m4, _t6, ft_cmd)
         braking = numpy.where(_m4, _t7, braking)
@@ -1555,7 +1624,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         _c9 = braking
         _m10 = numpy.logical_and(_m4, _c9)
         if _m10.any():
-            _t11, _t12 = _on_lanes(brake_thrust, True, _m10, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z, w, fb)
+            _t11, _t12 = _on_lanes(brake_thrust, True, _m10, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)
             ft_brake = numpy.where(_m10, _t11, ft_brake)
             stopping = numpy.where(_m10, _t12, stopping)
             _c13 = numpy.logical_not(stopping)
@@ -1564,7 +1633,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
                 mode = numpy.where(_m14, MODE_HOLD, mode)
             _m15 = numpy.logical_and(_m10, numpy.logical_not(_c13))
             if _m15.any():
-                _c16 = numpy.abs(ft_brake) >= _on_lanes(brake_due, True, _m15, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z)
+                _c16 = numpy.abs(ft_brake) >= _on_lanes(brake_due, True, _m15, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z)
                 _m17 = numpy.logical_and(_m15, _c16)
                 if _m17.any():
                     mode = numpy.where(_m17, MODE_BRAKE, mode)
@@ -1580,14 +1649,14 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     _c20 = mode == MODE_BRAKE
     _m21 = numpy.logical_and(_live, _c20)
     if _m21.any():
-        _t22, _t23 = _on_lanes(brake_thrust, True, _m21, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z, w, fb)
+        _t22, _t23 = _on_lanes(brake_thrust, True, _m21, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)
         ft_brake = numpy.where(_m21, _t22, ft_brake)
         stopping = numpy.where(_m21, _t23, stopping)
         s = numpy.where(_m21, numpy.where(c_z_target > z, 1.0, -1.0), s)
-        _c24 = numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, -s * ft_brake < BRAKE_EXIT * _on_lanes(brake_due, True, _m21, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
+        _c24 = numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, -s * ft_brake < BRAKE_EXIT * _on_lanes(brake_due, True, _m21, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
         _m25 = numpy.logical_and(_m21, _c24)
         if _m25.any():
-            _t26, _t27, _t28, _t29 = _on_lanes(cruise, True, _m25, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, t, dt, z, w, fb)
+            _t26, _t27, _t28, _t29 = _on_lanes(cruise, True, _m25, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb)
             fb_cmd = numpy.where(_m25, _t26, fb_cmd)
             ft_cmd = numpy.where(_m25, _t27, ft_cmd)
             braking = numpy.where(_m25, _t28, braking)
@@ -1605,7 +1674,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         _c32 = stopping
         _m33 = numpy.logical_and(_m21, _c32)
         if _m33.any():
-            ft_brake = numpy.where(_m33, _on_lanes(brake_command, True, _m33, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z, fb, ft_brake), ft_brake)
+            ft_brake = numpy.where(_m33, _on_lanes(brake_command, True, _m33, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, fb, ft_brake), ft_brake)
             _r0 = numpy.where(_m33, s * numpy.fmin(-s * c_d_hat, 0.0), _r0)
             _r1 = numpy.where(_m33, ft_brake, _r1)
             _r2 = numpy.where(_m33, mode, _r2)
@@ -1614,7 +1683,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         _m21 = numpy.logical_and(_m21, _live)
         mode = numpy.where(_m21, MODE_HOLD, mode)
     e = numpy.where(_live, z - c_z_target, e)
-    _, _t35 = _on_lanes(B.brake_stop, False, _live, _on_lanes(brake_mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), c_f_min, numpy.abs(w))
+    _, _t35 = _on_lanes(B.brake_stop, False, _live, _on_lanes(brake_mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), c_f_min, numpy.abs(w))
     run_on = numpy.where(_live, _t35, run_on)
     _c36 = numpy.logical_and(numpy.logical_and(w != 0.0, e * w >= 0.0), numpy.abs(e) + run_on > EXCURSION)
     _m37 = numpy.logical_and(_live, _c36)
@@ -1624,7 +1693,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         _r2 = numpy.where(_m37, mode, _r2)
         _r3 = numpy.where(_m37, 0.0, _r3)
         _live = numpy.logical_and(_live, numpy.logical_not(_m37))
-    ft_hold = numpy.where(_live, _on_lanes(B.hold_thrust, False, _live, _on_lanes(mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), _on_lanes(hold_rate, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z, w), z, w, c_z_target, fb, c_d_hat), ft_hold)
+    ft_hold = numpy.where(_live, _on_lanes(B.hold_thrust, False, _live, _on_lanes(mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), _on_lanes(hold_rate, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w), z, w, c_z_target, fb, c_d_hat), ft_hold)
     _r0 = numpy.where(_live, -c_d_hat, _r0)
     _r1 = numpy.where(_live, ft_hold, _r1)
     _r2 = numpy.where(_live, mode, _r2)
@@ -1632,7 +1701,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     return _r0, _r1, _r2, _r3
 
 
-def hold_rate(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z, w):
+def hold_rate(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w):
     """The hold's rate: the gains' lambda, or less where the thrust that lambda asks for (a lambda^2 |e| for
     the error, 2 a lambda |w| for the speed: block hold_rate_bounds) would exceed what the thruster has beyond
     its reserve: a weak thruster holds with a slower, unsaturated loop instead of a bang-bang limit cycle.
@@ -1642,12 +1711,12 @@ def hold_rate(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_
     lam_e = numpy.zeros(numpy.shape(_m))
     lam_w = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
-    f_hold = (1.0 - brake_reserve(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen)) * numpy.abs(c_f_min)
-    lam_e, lam_w = B.hold_rate_bounds(mass(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), f_hold, numpy.fmax(numpy.abs(z - c_z_target), 1e-06), numpy.fmax(numpy.abs(w), 1e-09))
+    f_hold = (1.0 - brake_reserve(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push)) * numpy.abs(c_f_min)
+    lam_e, lam_w = B.hold_rate_bounds(mass(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), f_hold, numpy.fmax(numpy.abs(z - c_z_target), 1e-06), numpy.fmax(numpy.abs(w), 1e-09))
     return numpy.fmin(numpy.fmin(c_lam, lam_e), lam_w)
 
 
-def brake_thrust(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z, w, fb):
+def brake_thrust(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb):
     """The thrust that stops the vehicle at the target under a constant total force (block stop_force), the
     engine's force (its push fading as it ramps down: engine_push) and the disturbance estimate counted; (0,
     False) when it is not moving toward the target.
@@ -1674,13 +1743,13 @@ def brake_thrust(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
         _r0 = numpy.where(_m4, -s * numpy.abs(c_f_min), _r0)
         _r1 = numpy.where(_m4, True, _r1)
         _live = numpy.logical_and(_live, numpy.logical_not(_m4))
-    F = numpy.where(_live, _on_lanes(B.stop_force, False, _live, _on_lanes(brake_mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), ws, dist), F)
-    _r0 = numpy.where(_live, -s * F - _on_lanes(engine_push, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, s, fb, ws, dist) - c_d_hat, _r0)
+    F = numpy.where(_live, _on_lanes(B.stop_force, False, _live, _on_lanes(brake_mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), ws, dist), F)
+    _r0 = numpy.where(_live, -s * F - _on_lanes(engine_push, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb, ws, dist) - c_d_hat, _r0)
     _r1 = numpy.where(_live, True, _r1)
     return _r0, _r1
 
 
-def engine_push(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, s, fb, ws, dist):
+def engine_push(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb, ws, dist):
     """The engine's force (N) the brake counts: a push toward the target ramps to neutral under the brake (at
     the rate learnt, in t_e), and what it does over the stop is its work over the distance, the constant E0 g of
     block engine_fade (r = t_e over the stop's time 2 dist/ws at constant deceleration); a force away from the
@@ -1715,7 +1784,7 @@ def engine_push(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, 
     return _r0
 
 
-def brake_command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z, fb, ft_stop):
+def brake_command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, fb, ft_stop):
     """The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus BRAKE_GAIN
     times its excess over the due one (brake_due; only its shortfall while the engine, at fb N, still pushes
     toward the target), never pushing toward the target while the stop asks for a brake. A constant stopping
@@ -1739,7 +1808,7 @@ def brake_command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi
     if _m2.any():
         _r0 = numpy.where(_m2, ft_stop, _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
-    excess = numpy.where(_live, T_stop - _on_lanes(brake_due, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, z), excess)
+    excess = numpy.where(_live, T_stop - _on_lanes(brake_due, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z), excess)
     _c3 = s * fb > NEUTRAL * c_f_max
     _m4 = numpy.logical_and(_live, _c3)
     if _m4.any():
@@ -1749,7 +1818,7 @@ def brake_command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi
     return _r0
 
 
-def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, t, dt, z, w, fb):
+def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb):
     """The first instant of the plan from the measured state: (buoyancy command, thrust, whether the plan
     has reached its brake or cannot stop in time, the thrust's schedule push: schedule_lag).
     
@@ -1767,8 +1836,6 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     d_plan = numpy.zeros(numpy.shape(_m))
     ds = numpy.zeros(numpy.shape(_m))
     f_brake = numpy.zeros(numpy.shape(_m))
-    rise = numpy.zeros(numpy.shape(_m))
-    fall = numpy.zeros(numpy.shape(_m))
     mv_a = numpy.zeros(numpy.shape(_m))
     mv_b = numpy.zeros(numpy.shape(_m))
     mv_f_max = numpy.zeros(numpy.shape(_m))
@@ -1829,10 +1896,8 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
         ft = numpy.where(_m2, numpy.fmin(numpy.fmax(-d, c_f_min), -c_f_min), ft)
         d_plan = numpy.where(_m2, d + ft, d_plan)
     ds = s * d_plan
-    f_brake = (1.0 - brake_reserve(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen)) * c_f_min
-    rise = numpy.where(s > 0.0, c_c_up_eff, c_c_down_eff)
-    fall = numpy.where(s > 0.0, c_c_down_eff, c_c_up_eff)
-    mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = mass(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), drag(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), c_f_max_eff + ds, f_brake + numpy.fmin(c_d_seen, 0.5 * numpy.abs(f_brake)), rise, fall
+    f_brake = (1.0 - brake_reserve(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push)) * c_f_min
+    mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = move_vehicle(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, c_f_max_eff + ds, f_brake + numpy.fmin(c_d_seen, 0.5 * numpy.abs(f_brake)))
     k = force_scale(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down)
     mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, k)
     _c3 = validate_vehicle(_live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0
@@ -1856,7 +1921,7 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     ws = numpy.fmax(s * w, 0.0)
     Fs = numpy.fmin(numpy.fmax(s * fb + ds, 0.0), mv_f_max)
     away = numpy.logical_and(s * fb < 0.0, s * (fb + c_d_hat) < 0.0)
-    _c17 = numpy.logical_and(s * w < 0.0, numpy.logical_or(away, s * w < -AWAY_SPEED * numpy.sqrt(c_f_max / drag(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen))))
+    _c17 = numpy.logical_and(s * w < 0.0, numpy.logical_or(away, s * w < -AWAY_SPEED * numpy.sqrt(c_f_max / drag(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push))))
     _m18 = numpy.logical_and(_live, _c17)
     if _m18.any():
         ft = numpy.where(_m18, -s * c_f_min, ft)
@@ -1871,9 +1936,9 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     _c22 = code == E_OVERSHOOT
     _m23 = numpy.logical_and(_live, _c22)
     if _m23.any():
-        _, _t25 = _on_lanes(B.brake_stop, False, _m23, _on_lanes(brake_mass, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), _on_lanes(drag, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), c_f_min, ws)
+        _, _t25 = _on_lanes(B.brake_stop, False, _m23, _on_lanes(brake_mass, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), _on_lanes(drag, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), c_f_min, ws)
         d_brake = numpy.where(_m23, _t25, d_brake)
-        late = numpy.where(_m23, numpy.logical_or(Fs <= NEUTRAL * c_f_max, s * (p_z4 - c_z_target) > _on_lanes(brake_reserve, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen) * d_brake), late)
+        late = numpy.where(_m23, numpy.logical_or(Fs <= NEUTRAL * c_f_max, s * (p_z4 - c_z_target) > _on_lanes(brake_reserve, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push) * d_brake), late)
         _r0 = numpy.where(_m23, s * (numpy.fmax(Fs - mv_c_down * dt, 0.0) - ds), _r0)
         _r1 = numpy.where(_m23, ft, _r1)
         _r2 = numpy.where(_m23, late, _r2)
@@ -1895,7 +1960,7 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
         rate = numpy.where(_m29, numpy.fmin(c_c_up_eff, c_c_down_eff) * dt, rate)
         was = numpy.where(_m29, numpy.fmax(s * c_ft_push, 0.0), was)
         free = numpy.where(_m29, numpy.fmax(-c_f_min - s * ft, 0.0), free)
-        push = numpy.where(_m29, s * numpy.fmin(numpy.fmin(numpy.fmax(_on_lanes(schedule_lag, True, _m29, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, t, s, p_t5) * free, was - rate), was + rate), free), push)
+        push = numpy.where(_m29, s * numpy.fmin(numpy.fmin(numpy.fmax(_on_lanes(schedule_lag, True, _m29, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, s, p_t5) * free, was - rate), was + rate), free), push)
         ft = numpy.where(_m29, ft + push, ft)
     _r0 = numpy.where(_live, s * (F - ds), _r0)
     _r1 = numpy.where(_live, ft, _r1)
@@ -1904,18 +1969,17 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     return _r0, _r1, _r2, _r3
 
 
-def schedule_lag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, t, s, t_left):
+def schedule_lag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, s, t_left):
     """The share (0..1) of the free thrust the assisting thruster pushes toward the target with while the
-    engine ramps up or holds, so that the vehicle keeps the schedule of the exact plan from its start with
-    the fitted model, the learnt engine and all the thrust braking (what the thruster assist is measured
-    against): a plan that keeps a reserve of the thrust and a margin for the disturbance brakes sooner and
-    arrives later, at t + t_left (s) instead of that schedule's arrival. The share is the lag over PUSH_LAG
-    of the schedule's length; none on a move reversed (a vehicle pushed past its target comes back on the
-    brake's and the plans' terms).
+    engine ramps up or holds, so that the vehicle keeps the schedule of the exact plan from where the cruise
+    started (sched_*: the first step, or a brake or a hold that gave way to a new plan) with the fitted
+    model, the learnt engine and all the thrust braking (what the thruster assist is measured against): a
+    plan that keeps a reserve of the thrust and a margin for the disturbance brakes sooner and arrives later,
+    at t + t_left (s) instead of that schedule's arrival. The share is the lag over PUSH_LAG of the
+    schedule's length; none where the schedule's start is on the target's other side (a move reversed since:
+    it comes back on the brake's and the plans' terms until a new cruise starts a new schedule).
     """
     _live = _m
-    rise = numpy.zeros(numpy.shape(_m))
-    fall = numpy.zeros(numpy.shape(_m))
     mv_a = numpy.zeros(numpy.shape(_m))
     mv_b = numpy.zeros(numpy.shape(_m))
     mv_f_max = numpy.zeros(numpy.shape(_m))
@@ -1929,6 +1993,8 @@ def schedule_lag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
     mk_f_min = numpy.zeros(numpy.shape(_m))
     mk_c_up = numpy.zeros(numpy.shape(_m))
     mk_c_down = numpy.zeros(numpy.shape(_m))
+    ws0 = numpy.zeros(numpy.shape(_m))
+    F0 = numpy.zeros(numpy.shape(_m))
     start_z = numpy.zeros(numpy.shape(_m))
     start_w = numpy.zeros(numpy.shape(_m))
     start_w_dot = numpy.zeros(numpy.shape(_m))
@@ -1952,14 +2018,12 @@ def schedule_lag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
     due_peak_force = numpy.zeros(numpy.shape(_m))
     lag = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
-    _c1 = numpy.logical_not(s * (c_z_target - c_z_start) > 0.0)
+    _c1 = numpy.logical_not(s * (c_z_target - c_sched_z) > 0.0)
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
         _r0 = numpy.where(_m2, 0.0, _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
-    rise = numpy.where(_live, numpy.where(s > 0.0, c_c_up_eff, c_c_down_eff), rise)
-    fall = numpy.where(_live, numpy.where(s > 0.0, c_c_down_eff, c_c_up_eff), fall)
-    _t3, _t4, _t5, _t6, _t7, _t8 = _on_lanes(mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_ft_push, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen), c_f_max_eff, c_f_min, rise, fall
+    _t3, _t4, _t5, _t6, _t7, _t8 = _on_lanes(move_vehicle, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, c_f_max_eff, c_f_min)
     mv_a = numpy.where(_live, _t3, mv_a)
     mv_b = numpy.where(_live, _t4, mv_b)
     mv_f_max = numpy.where(_live, _t5, mv_f_max)
@@ -1979,7 +2043,9 @@ def schedule_lag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
     if _m16.any():
         _r0 = numpy.where(_m16, 0.0, _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m16))
-    _t17, _t18, _t19, _t20, _t21 = c_z_start, 0.0, 0.0, 0.0, 0.0
+    ws0 = numpy.where(_live, numpy.fmax(s * c_sched_w, 0.0), ws0)
+    F0 = numpy.where(_live, numpy.fmin(numpy.fmax(s * c_sched_fb, 0.0), c_f_max_eff), F0)
+    _t17, _t18, _t19, _t20, _t21 = c_sched_z, s * ws0, 0.0, s * F0 * k, 0.0
     start_z = numpy.where(_live, _t17, start_z)
     start_w = numpy.where(_live, _t18, start_w)
     start_w_dot = numpy.where(_live, _t19, start_w_dot)
@@ -2007,9 +2073,29 @@ def schedule_lag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
     if _m39.any():
         _r0 = numpy.where(_m39, 0.0, _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m39))
-    lag = numpy.where(_live, t + t_left - (c_t_start + due_t5), lag)
+    lag = numpy.where(_live, t + t_left - (c_sched_t + due_t5), lag)
     _r0 = numpy.where(_live, numpy.fmin(numpy.fmax(lag / (PUSH_LAG * due_t5), 0.0), 1.0), _r0)
     return _r0
+
+
+def move_vehicle(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, f_max, f_brake):
+    """The fitted model with the engine's learnt rates for a move of direction s, its engine f_max (N) and
+    brake f_brake (N) (the schedule's is the fitted mass, not the brake's doubted one: measured, the doubted
+    mass made 4 more of seeds 1 and 3's 800 assisted scenarios late and changed no overshoot). The engine's rates are the world's (f_b rising, falling); the planner's ascent is the
+    mirror image of a descent, whose force toward the target rises as f_b falls: its rates swap.
+    """
+    _live = _m
+    rise = numpy.zeros(numpy.shape(_m))
+    fall = numpy.zeros(numpy.shape(_m))
+    _r0_a = numpy.zeros(numpy.shape(_m))
+    _r0_b = numpy.zeros(numpy.shape(_m))
+    _r0_f_max = numpy.zeros(numpy.shape(_m))
+    _r0_f_min = numpy.zeros(numpy.shape(_m))
+    _r0_c_up = numpy.zeros(numpy.shape(_m))
+    _r0_c_down = numpy.zeros(numpy.shape(_m))
+    rise = numpy.where(s > 0.0, c_c_up_eff, c_c_down_eff)
+    fall = numpy.where(s > 0.0, c_c_down_eff, c_c_up_eff)
+    return mass(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), drag(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), f_max, f_brake, rise, fall
 
 
 def force_scale(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down):

@@ -10,6 +10,8 @@ CasADi is the optional extra ``hugtot[verify]``.
 from __future__ import annotations
 
 import dataclasses
+import math
+import numbers
 import time
 
 import numpy as np
@@ -152,7 +154,9 @@ class Foresight:
     nodes: int  # intervals of the approach (and half as many for the stay in the band)
     solve_seconds: float
     status: str
-    t: np.ndarray  # node times of the approach and of the stay
+    # node times of the approach, then of the stay (T1 twice: the approach's last node is the stay's first);
+    # the state at each node, and the thrust held from that node to the next (the last one repeated)
+    t: np.ndarray
     z: np.ndarray
     w: np.ndarray
     f_buoyancy: np.ndarray
@@ -173,25 +177,27 @@ def _limits(plant: Vehicle, nominal: Vehicle | None) -> tuple[float, float, floa
 
 def foresight(plant: Vehicle, z_from: float, z_to: float, disturbance=None, *, nominal: Vehicle | None = None,
               band: float = 0.01, nodes: int | None = None, guess=None, ipopt_tol: float = 1e-10) -> Foresight:
-    """The earliest settle time (s) of any controller that knows the disturbance d(t) (N) in advance: the
-    minimum-time problem of the plant a w' + b |w| w = f_b + f_t + d(t) (eq. 2) from rest at z_from with a
-    neutral engine, to a time T1 after which the depth stays within ``band`` m of z_to, solved by CasADi +
-    IPOPT (RK4 multiple shooting, the controls piecewise constant).
+    """How early a controller that knows the disturbance d(t) (N) in advance can settle (s): the minimum-time
+    problem of the plant a w' + b |w| w = f_b + f_t + d(t) (eq. 2) from rest at z_from with a neutral engine
+    to a time T1 after which the depth stays within ``band`` m of z_to, solved by CasADi + IPOPT (RK4
+    multiple shooting, the controls piecewise constant).
 
     Its controls are those of the thruster assist: the buoyancy force within +-f_max, rising at most c_up
     and falling at most c_down (N/s); the thrust within +-|f_min|, in either direction at any time; with a
     ``nominal`` vehicle, the limits are also the nominal's (the controller's commands stay inside them). Two
-    phases: the approach, free in length, ends anywhere within the band; the stay, free in length too, keeps
-    the depth within the band at its nodes and ends at rest. Nothing else is asked (not that the vehicle can
-    hold there afterwards), so the problem relaxes every controller's: no controller settles before T1, up to
-    the discretisation (``nodes`` intervals in the approach, by default enough for 12 per period of the
-    fastest sinusoid and 200 per plan) and the local optimum IPOPT finds from ``guess`` (arrays t, z, w, f_b,
-    f_t of a run, for example the controller's own; default: the exact plan of the limits).
+    phases: the approach, free in length, ends anywhere within the band; the stay, at most STAY of the exact
+    plan's t5, keeps the depth within the band (held a thousandth of it inside, at the nodes and the
+    half-steps) and ends at rest. Whether the vehicle can hold there afterwards is not asked (with a thruster
+    stronger than |d|, as in the tested envelope, it can).
 
-    ``disturbance`` is a hugtot.montecarlo.Disturbance (a current, a step and sinusoids) or None.
+    What T1 is: the settle time of the controls returned, a time physics allows (tests/test_foresight.py flies
+    them again with another integrator); IPOPT's local optimum from ``guess`` (arrays t, z, w, f_b, f_t of a
+    run, for example the controller's own; default: the exact plan of the limits) on ``nodes`` intervals (by
+    default 12 per period of the fastest sinusoid and at least 200), so not a proof that nothing is faster. A
+    step of the disturbance falls inside an interval, where RK4 is of first order. ``disturbance`` is a
+    hugtot.montecarlo.Disturbance (a current, a step and sinusoids) or None.
     """
     from .montecarlo import Disturbance
-    ca = _casadi()
     if not isinstance(plant, Vehicle):
         raise ParameterError("plant", "a hugtot.Vehicle", plant)
     if nominal is not None and not isinstance(nominal, Vehicle):
@@ -203,26 +209,38 @@ def foresight(plant: Vehicle, z_from: float, z_to: float, disturbance=None, *, n
     dist = disturbance or Disturbance()
     if not isinstance(dist, Disturbance):
         raise ParameterError("disturbance", "a hugtot.montecarlo.Disturbance or None", disturbance)
+    numbers_ok = all(math.isfinite(x) for x in (dist.current, dist.step, dist.t_step))
+    if not (numbers_ok and all(len(sine) == 3 and all(math.isfinite(x) for x in sine) and sine[1] > 0.0
+                               for sine in dist.sines)):
+        raise ParameterError("disturbance", "finite numbers, each sinusoid (amplitude N, period s > 0, phase rad)",
+                             disturbance)
     band = check_number("band", band, 0, "m")
     if not 0.0 < band < abs(z5 - z0):
         raise ParameterError("band", f"within (0, {abs(z5 - z0):g}) m, the move's length", band)
+    if nodes is not None and not (isinstance(nodes, numbers.Integral) and not isinstance(nodes, bool)
+                                  and 20 <= nodes <= 20000):
+        raise ParameterError("nodes", "an integer from 20 to 20000, or None", nodes)
+    if not (isinstance(ipopt_tol, numbers.Real) and math.isfinite(ipopt_tol) and ipopt_tol > 0.0):
+        raise ParameterError("ipopt_tol", "a finite number > 0", ipopt_tol)
+    if guess is not None:
+        guess = _checked_guess(guess)
+    ca = _casadi()
     f_max, thrust, rise, fall = _limits(plant, nominal)
     s = 1.0 if z5 > z0 else -1.0
     L = abs(z5 - z0)
+    # the rates of s f_b, the force toward the target: an ascent's rise is the world's fall (the planner's
+    # ascent is the mirror image of a descent)
+    rate_up, rate_down = (rise, fall) if s > 0 else (fall, rise)
     # the exact plan of the limits (thrust braking only): the scale of time and the default guess
-    up, down = (rise, fall) if s > 0 else (fall, rise)
-    ref = plan(Vehicle(plant.a, plant.b, f_max, -thrust, up, down), z0, z5)
+    ref = plan(Vehicle(plant.a, plant.b, f_max, -thrust, rate_up, rate_down), z0, z5)
     t_ref = ref.t5
-    periods = [p for _, p, _ in dist.sines if p > 0.0]
+    periods = [p for _, p, _ in dist.sines]
     if nodes is None:
         nodes = int(min(max(200, 12.0 * 1.3 * t_ref / min(periods)) if periods else 200, 8000))
-    if not (isinstance(nodes, int) and 20 <= nodes <= 20000):
-        raise ParameterError("nodes", "an integer from 20 to 20000", nodes)
-    N1, N2 = nodes, max(20, nodes // 2)
+    N1, N2 = int(nodes), max(20, int(nodes) // 2)
     # the frame of the move, scaled: x = s (z - z0)/L, tau = t/t_ref, forces in f_max
     kw = t_ref**2 / (plant.a * L) * f_max  # w' per unit force, in x/tau^2
     kd = plant.b * L / plant.a  # drag, in x/tau^2 per (x/tau)^2
-    rate_up, rate_down = (rise, fall) if s > 0 else (fall, rise)  # of s f_b
 
     def force(t):
         d = dist.current + dist.step * ca.if_else(t >= dist.t_step, 1.0, 0.0)
@@ -246,7 +264,7 @@ def foresight(plant: Vehicle, z_from: float, z_to: float, disturbance=None, *, n
     h1, h2 = T1 / N1, T2 / N2
     for k in range(N1):
         opti.subject_to(X1[:, k + 1] == rk4(X1[:, k], U1[:, k], k * h1, h1))
-    delta = band / L
+    delta = band * (1.0 - 1e-3) / L  # a thousandth inside: the motion between the constrained points stays in
     for k in range(N2):
         opti.subject_to(X2[:, k + 1] == rk4(X2[:, k], U2[:, k], T1 + k * h2, h2))
         # within the band between the nodes too (half a step on): held at the nodes alone, the motion between
@@ -288,6 +306,21 @@ def foresight(plant: Vehicle, z_from: float, z_to: float, disturbance=None, *, n
                      s * f_max * ft)
 
 
+def _checked_guess(guess) -> tuple[np.ndarray, ...]:
+    """A run to start IPOPT from: five arrays (t s, z m, w m/s, f_b N, f_t N) of one length of at least two,
+    finite, t increasing."""
+    try:
+        arrays = tuple(np.asarray(v, dtype=float) for v in guess)
+    except (TypeError, ValueError):
+        arrays = ()
+    ok = (len(arrays) == 5 and all(a.ndim == 1 for a in arrays) and len({a.size for a in arrays}) == 1
+          and arrays[0].size >= 2 and all(np.all(np.isfinite(a)) for a in arrays) and np.all(np.diff(arrays[0]) > 0))
+    if not ok:
+        raise ParameterError("guess", "five arrays (t s, z m, w m/s, f_b N, f_t N) of one length >= 2, finite, "
+                                      "t increasing, or None", type(guess).__name__)
+    return arrays
+
+
 def _guess(opti, variables, guess, ref, z0, s, L, t_ref, f_max, band) -> None:
     """Start IPOPT from a run (arrays t, z, w, f_b, f_t) or from the exact plan: split where the run enters
     the band for good, each phase sampled on its nodes."""
@@ -296,7 +329,7 @@ def _guess(opti, variables, guess, ref, z0, s, L, t_ref, f_max, band) -> None:
         t = np.linspace(0.0, ref.t5, 4001)
         smp = ref.sample(t)
         guess = (t, np.asarray(smp.z), np.asarray(smp.w), np.asarray(smp.f_buoyancy), np.asarray(smp.f_thrust))
-    t, z, w, fb, ft = (np.asarray(v, dtype=float) for v in guess)
+    t, z, w, fb, ft = guess
     z5 = z0 + s * L
     out = np.nonzero(np.abs(z - z5) > band)[0]
     k = min(out[-1] + 1, len(t) - 1) if out.size else 0
