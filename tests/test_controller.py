@@ -573,7 +573,7 @@ def test_a_vehicle_knocked_off_its_hold_keeps_a_new_schedule(backend):
     ctl = hugtot.Controller(V, 40.0, assist="thruster", backend=backend)
     z = w = fb = 0.0
     dt = 0.01
-    pushes, over = [], 0.0
+    pushes, over, restart = [], 0.0, None
     for k in range(int(600.0 / dt)):
         t = k * dt
         if k == int(250.0 / dt):
@@ -582,14 +582,15 @@ def test_a_vehicle_knocked_off_its_hold_keeps_a_new_schedule(backend):
         fb_cmd, ft_cmd = ctl.step(t, z, w, fb)
         if t >= 250.0:
             st = ctl.state
-            if ctl.mode == "cruise" and not pushes:
-                assert st["sched_t"] >= 250.0 and st["sched_z"] == pytest.approx(30.0, abs=1e-3), st
+            if ctl.mode == "cruise" and restart is None:
+                restart = (st["sched_t"], st["sched_z"])  # the first cruise step after the knock
             pushes.append(abs(st["ft_push"]))
             over = max(over, z - 40.0)
         fb += min(max(fb_cmd - fb, -V.c_down * dt), V.c_up * dt)
         for _ in range(4):
             w += dt / 4 * (fb + ft_cmd - V.b * abs(w) * w) / V.a
             z += dt / 4 * w
+    assert restart is not None and restart[0] >= 250.0 and restart[1] == pytest.approx(30.0, abs=1e-3), restart
     assert max(pushes) < 0.1 * abs(V.f_min), max(pushes)
     assert over <= 0.02 and abs(z - 40.0) <= 0.005, (over, z)
 

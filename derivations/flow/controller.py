@@ -594,9 +594,10 @@ def schedule_lag(c: Controller, t: float, s: float, t_left: float) -> float:
 
 def move_vehicle(c: Controller, s: float, f_max: float, f_brake: float) -> Vehicle:
     """The fitted model with the engine's learnt rates for a move of direction s, its engine f_max (N) and
-    brake f_brake (N) (the schedule's is the fitted mass, not the brake's doubted one: measured, the doubted
-    mass made 4 more of seeds 1 and 3's 800 assisted scenarios late and changed no overshoot). The engine's rates are the world's (f_b rising, falling); the planner's ascent is the
-    mirror image of a descent, whose force toward the target rises as f_b falls: its rates swap."""
+    brake f_brake (N). The engine's rates are the world's (f_b rising, falling); the planner's ascent is the
+    mirror image of a descent, whose force toward the target rises as f_b falls: its rates swap. The schedule
+    (schedule_lag) takes the fitted mass too, not the brake's doubted one: measured, the doubted mass made 4
+    more of seeds 1 and 3's 800 assisted scenarios late and changed no overshoot."""
     rise = c.c_up_eff if s > 0.0 else c.c_down_eff
     fall = c.c_down_eff if s > 0.0 else c.c_up_eff
     return Vehicle(mass(c), drag(c), f_max, f_brake, rise, fall)

@@ -1588,9 +1588,10 @@ static double schedule_lag(const hugtot_controller *c, const double t, const dou
 }
 
 /* The fitted model with the engine's learnt rates for a move of direction s, its engine f_max (N) and
- * brake f_brake (N) (the schedule's is the fitted mass, not the brake's doubted one: measured, the doubted
- * mass made 4 more of seeds 1 and 3's 800 assisted scenarios late and changed no overshoot). The engine's rates are the world's (f_b rising, falling); the planner's ascent is the
- * mirror image of a descent, whose force toward the target rises as f_b falls: its rates swap. */
+ * brake f_brake (N). The engine's rates are the world's (f_b rising, falling); the planner's ascent is the
+ * mirror image of a descent, whose force toward the target rises as f_b falls: its rates swap. The schedule
+ * (schedule_lag) takes the fitted mass too, not the brake's doubted one: measured, the doubted mass made 4
+ * more of seeds 1 and 3's 800 assisted scenarios late and changed no overshoot. */
 static hugtot_vehicle move_vehicle(const hugtot_controller *c, const double s, const double f_max, const double f_brake)
 {
     double rise = 0.0;

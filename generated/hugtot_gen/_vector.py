@@ -2080,9 +2080,10 @@ def schedule_lag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
 
 def move_vehicle(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, f_max, f_brake):
     """The fitted model with the engine's learnt rates for a move of direction s, its engine f_max (N) and
-    brake f_brake (N) (the schedule's is the fitted mass, not the brake's doubted one: measured, the doubted
-    mass made 4 more of seeds 1 and 3's 800 assisted scenarios late and changed no overshoot). The engine's rates are the world's (f_b rising, falling); the planner's ascent is the
-    mirror image of a descent, whose force toward the target rises as f_b falls: its rates swap.
+    brake f_brake (N). The engine's rates are the world's (f_b rising, falling); the planner's ascent is the
+    mirror image of a descent, whose force toward the target rises as f_b falls: its rates swap. The schedule
+    (schedule_lag) takes the fitted mass too, not the brake's doubted one: measured, the doubted mass made 4
+    more of seeds 1 and 3's 800 assisted scenarios late and changed no overshoot.
     """
     _live = _m
     rise = numpy.zeros(numpy.shape(_m))
