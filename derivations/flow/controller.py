@@ -29,10 +29,13 @@ TAU_D_HOLD = 0.5
 MARGIN_MEMORY = 60.0
 #: the margin is at most this fraction of the engine's force (a larger estimate is model error, not a current)
 MARGIN_CAP = 0.3
-#: the plans brake with (1 - BRAKE_RESERVE) of the thrust, and the brake starts when the thrust that stops at
-#: the target reaches that much: the rest is the reserve for what the model misses (a 20 % heavier vehicle
-#: needs 20 % more force to stop in the same distance)
+#: the plans brake with (1 - BRAKE_RESERVE) of the thrust at most, and the brake starts when the thrust that
+#: stops at the target reaches that much: the rest is the reserve for what the model misses (a 20 % heavier
+#: vehicle needs 20 % more force to stop in the same distance); buoyancy first, all of it until the fit has
+#: seen the mass, then down to BRAKE_RESERVE_FLOOR (brake_reserve)
 BRAKE_RESERVE = 0.3
+#: ... and buoyancy first, once the fit has seen the mass, at least this (brake_reserve)
+BRAKE_RESERVE_FLOOR = 0.2
 #: with the thruster assisting, whose bar is the exact plan braking with all the thrust, less: BRAKE_RESERVE_SURE
 #: with a model the fit is sure of, and BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt, up to
 #: FIT_DOUBT_SPAN: a fifth of the thrust with no record, which covers a vehicle 25 % heavier than believed)
@@ -56,6 +59,8 @@ REPLAN_MIN = 0.05
 #: the hold gives way to a new plan beyond max(HOLD_ZONE, HOLD_ZONE_FRACTION of the move) from the target
 HOLD_ZONE = 1.0
 HOLD_ZONE_FRACTION = 0.05
+#: buoyancy first, the thruster keeps the schedule only this share of the hold zone inside it (in_end_zone)
+ZONE_INSIDE = 0.001
 #: an excursion away from the target beyond this (m) is stopped with all the thrust (half the settle band's
 #: 1 cm would chatter with the hold; the overshoot bar is 2 cm)
 EXCURSION = 0.01
@@ -68,10 +73,17 @@ NEUTRAL = 0.01
 #: an engine that lags its command by more than this fraction of f_max has met a limit
 LAG_TOL = 1e-9
 #: the model fit's memory (s): a model error is constant, a current may step; long against a ramp, so that the
-#: ramp's acceleration and speed are both in the record when the ramp down is planned
-FIT_MEMORY = 60.0
+#: ramp's acceleration and speed are both in the record when the ramp down is planned. Buoyancy first, long
+#: against a cruise too: a record that forgot the ramp over a 300 s cruise planned the ramp down of a vehicle
+#: 20 % heavier than believed with the nominal mass, and its weak thruster braked from 50 m out, 35 m outside
+#: the cruise zone (matrix seeds 1-5: 1831 of 2000 hold every bar against 1818 with 60 s, 400 s passed a 1 m
+#: target by 2.6 cm); with the thruster assisting, 60 s (150 s: 1864 against 1876)
+FIT_MEMORY = 150.0
+FIT_MEMORY_ASSIST = 60.0
+#: the fit's prior is worth this long a record (s), whatever the memory
+FIT_PRIOR = 60.0
 #: the fit's ridge: the variance a regressor (in units of f_max) must show over a memory's worth of record
-#: (FIT_MEMORY times this is the prior's scatter, the same at the first step as later: a few seconds of record
+#: (FIT_PRIOR times this is the prior's scatter, the same at the first step as later: a few seconds of record
 #: under a swell move nothing far) before its parameter moves far from the nominal; a ramp of the paper's dive
 #: shows about 0.1 in both, a steady cruise none (where the parameters drift back to the nominal as the record
 #: forgets the ramp: measured better on the scenario matrix, 347 + 268 of 800, than holding the last
@@ -260,21 +272,23 @@ def learn(c: Controller, t: float, z: float, w: float, fb: float) -> Controller:
 
 def fit(c: Controller, dt: float, w: float, fb: float) -> Controller:
     """The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
-    the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds gives
-    the model the controller plans, brakes and holds with. Only the cruise's steps with a thrust within
-    FIT_THRUST of f_max, beside the schedule's push, enter: there the applied force is the plan's and the
-    push's (rate-limited as the engine is), while the brake's, the hold's and the assisting thruster's force
-    answers the disturbance estimate, so that a swell would be read as a force-gain error. A step whose
-    numbers are not finite leaves the fit as it was."""
+    the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds
+    (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans, brakes and holds
+    with. Only the cruise's steps with a thrust within FIT_THRUST of f_max, beside the schedule's push, enter:
+    there the applied force is the plan's and the push's (rate-limited as the engine is), while the brake's,
+    the hold's and the assisting thruster's force answers the disturbance estimate, so that a swell would be
+    read as a force-gain error. A step whose numbers are not finite leaves the fit as it was."""
     n = c
     if not (c.mode == Mode.CRUISE and abs(c.ft_cmd - c.ft_push) <= FIT_THRUST * c.f_max):
         return n
     d, _ = B.observer_step(c.a, c.b, dt, TAU_D, c.w_prev, w, c.fb_prev, fb, c.ft_cmd, c.d_hat)
+    memory = FIT_MEMORY_ASSIST if c.assist == Assist.THRUSTER else FIT_MEMORY
     W, m1, m2, my, S11, S12, S22, S1y, S2y, Syy = B.fit_update(
-        c.b, c.f_max, dt, FIT_MEMORY, c.w_prev, w, c.fb_prev, fb, c.ft_cmd, d, c.fit_W, c.fit_m1, c.fit_m2,
+        c.b, c.f_max, dt, memory, c.w_prev, w, c.fb_prev, fb, c.ft_cmd, d, c.fit_W, c.fit_m1, c.fit_m2,
         c.fit_my, c.fit_S11, c.fit_S12, c.fit_S22, c.fit_S1y, c.fit_S2y, c.fit_Syy)
-    r_p = FIT_RIDGE_P * FIT_MEMORY
-    p, q, _, rss, P11, P12 = B.fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, Syy, r_p, FIT_RIDGE_Q * FIT_MEMORY)
+    r_p = FIT_RIDGE_P * FIT_PRIOR
+    r_q = FIT_RIDGE_Q * FIT_PRIOR
+    p, q, _, rss, P11, P12 = B.fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, Syy, r_p, r_q)
     if not (math.isfinite(W) and math.isfinite(m1) and math.isfinite(m2) and math.isfinite(my)
             and math.isfinite(S11) and math.isfinite(S12) and math.isfinite(S22) and math.isfinite(S1y)
             and math.isfinite(S2y) and math.isfinite(Syy) and math.isfinite(p) and math.isfinite(q)
@@ -290,7 +304,7 @@ def fit(c: Controller, dt: float, w: float, fb: float) -> Controller:
     n.fit_S1y = S1y
     n.fit_S2y = S2y
     n.fit_Syy = max(Syy, 0.0)
-    n.fit_doubt = min(doubt(rss, P11, P12, r_p, FIT_RIDGE_Q * FIT_MEMORY), FIT_DOUBT_MAX)
+    n.fit_doubt = min(doubt(rss, P11, P12, r_p, r_q), FIT_DOUBT_MAX)
     # the bounds are the controller's design envelope, not the data's: a mass or a drag read beyond them is a
     # swell read as a model error (a swell of period 200 s moves the speed, and so the drag regressor, with it)
     # (p >= 1 is a mass beyond any bound: the heaviest allowed, and the drag the nominal's)
@@ -330,9 +344,11 @@ def brake_mass(c: Controller) -> float:
     vehicle 25 % lighter, passed the target by 1 m trusting the fitted mass; a swell, by 2.4-2.6 cm. A fit that
     has seen the mass and explains the record brakes on it: a vehicle 20 % lighter than the nominal, braked as
     the nominal, arrived 1.156 times its reference. A heavier reading brakes early, which the brake
-    (brake_command) eases off again. Buoyancy first, the fit has the whole cruise, and a floor only makes a
-    light vehicle late."""
-    if c.assist == Assist.THRUSTER:
+    (brake_command) eases off again. Buoyancy first the same once the fit has seen the mass (its doubt below
+    FIT_DOUBT_SPAN), where the reserve follows the doubt (brake_reserve): a 180 s swell turning during the ramp
+    down of the paper's dive, read as a vehicle 24 % lighter with a doubt of 0.2, passed the target by 1.83 cm
+    braking on the fitted mass with 17 % in reserve. Before that, the fitted mass and the flat reserve."""
+    if c.assist == Assist.THRUSTER or c.fit_doubt < FIT_DOUBT_SPAN:
         a_brake, _ = B.fit_model(c.a, c.b, max(c.fit_p, min(c.fit_p + c.fit_doubt, 0.0)), c.fit_q)
         return a_brake
     return mass(c)
@@ -345,10 +361,9 @@ def drag(c: Controller) -> float:
 
 
 def brake_reserve(c: Controller) -> float:
-    """The share of the thrust the plans and the brake keep back for what the model misses: buoyancy first,
-    BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_SURE plus BRAKE_RESERVE_DOUBT of the mass error
-    the fit may hide (fit_doubt: a vehicle heavier than its fit needs that much more force to stop in the same
-    distance), joined to the share of what the engine cannot take from the brake: the part of the estimate
+    """The share of the thrust the plans and the brake keep back for what the model misses: BRAKE_RESERVE_SURE
+    plus BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier than its fit
+    needs that much more force to stop in the same distance), joined to the share of what the engine cannot take from the brake: the part of the estimate
     faster than the engine's learnt rates follow (d_fast_seen; the engine takes the rest toward the target
     while the thruster brakes) and the help of a disturbance against the move (help_seen), which may go: a
     swell that turns against the brake takes that share from it (measured: a swell of 46 % of the thrust passed
@@ -359,12 +374,18 @@ def brake_reserve(c: Controller) -> float:
     unrelated causes and rarely at their worst together (their sum made the matrix's seeds 1 and 3 late in 56
     and 47 of 400 scenarios, against 36 and 33; the larger of the two let a 20 % heavier vehicle under a swell
     of 31 % of the thrust pass its target by 2.7 cm: seed 3's "vehicle 3 slow sin10 1 m"). Buoyancy first,
-    where d_seen also holds the model's error before the fit has seen it, the same rule only made long moves
-    late (matrix, seed 1: 353 of 400 against 356)."""
-    if c.assist != Assist.THRUSTER:
-        return BRAKE_RESERVE
+    the same rule within BRAKE_RESERVE_FLOOR..BRAKE_RESERVE once the fit has seen the mass (its doubt below
+    FIT_DOUBT_SPAN), and BRAKE_RESERVE until then: the estimate's time constant there (TAU_D) sees a third of a
+    10 s swell, and with no record of the mass the rule let that 1 m dive pass its target by 3.6 cm. Without
+    the floor a fit wrong by 9 % with a doubt of 0.04 (a slow swell read on the ramp) kept 7 % and passed the
+    paper dive's target by 1.43 cm; 15 % left 1.02 cm, 20 % 0.44 cm (0.2 cm with BRAKE_RESERVE alone; matrix
+    seeds 1-5: 1851 of 2000 hold every bar, against 1831)."""
     for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * min(c.fit_doubt, FIT_DOUBT_SPAN)
     for_swell = BRAKE_RESERVE_SWELL * max(c.d_fast_seen, c.help_seen) / abs(c.f_min)
+    if c.assist != Assist.THRUSTER:
+        if c.fit_doubt >= FIT_DOUBT_SPAN:
+            return BRAKE_RESERVE
+        return min(max(math.sqrt(for_mass * for_mass + for_swell * for_swell), BRAKE_RESERVE_FLOOR), BRAKE_RESERVE)
     return min(math.sqrt(for_mass * for_mass + for_swell * for_swell), BRAKE_RESERVE_MAX)
 
 
@@ -381,6 +402,15 @@ def brake_due(c: Controller, z: float) -> float:
 
 def hold_zone(c: Controller) -> float:
     return max(HOLD_ZONE, HOLD_ZONE_FRACTION * abs(c.z_target - c.z_start))
+
+
+def in_end_zone(c: Controller, z: float) -> bool:
+    """Whether the vehicle is at the end of its move: within the hold zone (hold_zone, a thousandth of it kept
+    inside), where buoyancy first lets the thruster keep the schedule too. The end of a short move is all of
+    it (a 1 m move starts at the zone's edge), and there the engine's rate is all a plan has: a swell rising
+    against a 1 m ascent at a third of a slow engine's rate made the move 1.15 times later than the plan with
+    f_max - D, which lowers the force and not the rate."""
+    return abs(c.z_target - z) <= (1.0 - ZONE_INSIDE) * hold_zone(c)
 
 
 def command(c: Controller, t: float, dt: float, z: float, w: float, fb: float) -> tuple[float, float, int, float]:
@@ -554,7 +584,7 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
         return -s * ds, ft, True, 0.0
     F = force_at(p, Fs * k, mv.c_up * k, mv.c_down * k, dt) / k
     push = 0.0
-    if assist and dt < p.t3:
+    if (assist or in_end_zone(c, z)) and dt < p.t3:
         # toward the target at most as fast as the engine's learnt rates move its own force: the fit takes
         # the push as it takes the engine's force, and a push that followed the swell's speed would carry it
         # into the force regressor

@@ -16,6 +16,7 @@
 #define BRAKE_GAIN 4.0
 #define BRAKE_RESERVE 0.3
 #define BRAKE_RESERVE_DOUBT 0.6
+#define BRAKE_RESERVE_FLOOR 0.2
 #define BRAKE_RESERVE_MAX 0.5
 #define BRAKE_RESERVE_SURE 0.05
 #define BRAKE_RESERVE_SWELL 0.95
@@ -32,7 +33,9 @@
 #define FIT_DRAG_LO 0.65
 #define FIT_MASS_HI 1.25
 #define FIT_MASS_LO 0.75
-#define FIT_MEMORY 60.0
+#define FIT_MEMORY 150.0
+#define FIT_MEMORY_ASSIST 60.0
+#define FIT_PRIOR 60.0
 #define FIT_RIDGE_P 0.001
 #define FIT_RIDGE_Q 0.001
 #define FIT_THRUST 0.02
@@ -74,6 +77,7 @@
 #define X_SHORT 3.0
 #define X_STATE 1.0
 #define X_SWITCH 11.0
+#define ZONE_INSIDE 0.001
 
 static const double ANCHOR_AI[23] = { 0.3550280538878172, 0.23169360648083348, 0.13529241631288141, 0.07174949700810541, 0.03492413042327438, 0.01572592338047049, 0.006591139357460719, 0.002584098786989635, 0.0009515638512048018, 0.00033025032351430896, 0.00010834442813607442, 3.368531190859981e-05, 9.947694360252889e-06, 2.7958823432049136e-06, 7.492128863997167e-07, 1.9172560675134309e-07, 4.6922076160992316e-08, 1.0997009755195506e-08, 2.47116843087249e-09, 5.330263704617492e-10, 1.1047532552898686e-10, 2.2022745192834015e-11, 4.2262758649603595e-12 };
 static const double ANCHOR_AIP[23] = { -0.2588194037928068, -0.2249105326646839, -0.1591474412967932, -0.09738201284230132, -0.05309038443365363, -0.026250881035903232, -0.011912976705951319, -0.005004413967952583, -0.001958640950204179, -0.0007178665675575089, -0.0002474138908684625, -8.046339130556515e-05, -2.4765200397034955e-05, -7.231931466601793e-06, -2.008150894738792e-06, -5.312713959720545e-07, -1.3414392979067865e-07, -3.237725440447602e-08, -7.480641389658946e-09, -1.6566394593740667e-09, -3.5206336767389237e-10, -7.187696781451567e-11, -1.4111441246628517e-11 };
@@ -860,6 +864,7 @@ static double drag(const hugtot_controller *c);
 static double brake_reserve(const hugtot_controller *c);
 static double brake_due(const hugtot_controller *c, const double z);
 static double hold_zone(const hugtot_controller *c);
+static int in_end_zone(const hugtot_controller *c, const double z);
 static void command(const hugtot_controller *c, const double t, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2, double *out_3);
 static double hold_rate(const hugtot_controller *c, const double z, const double w);
 static void brake_thrust(const hugtot_controller *c, const double z, const double w, const double fb, double *out_0, int *out_1);
@@ -1114,16 +1119,17 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
 }
 
 /* The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
- * the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds gives
- * the model the controller plans, brakes and holds with. Only the cruise's steps with a thrust within
- * FIT_THRUST of f_max, beside the schedule's push, enter: there the applied force is the plan's and the
- * push's (rate-limited as the engine is), while the brake's, the hold's and the assisting thruster's force
- * answers the disturbance estimate, so that a swell would be read as a force-gain error. A step whose
- * numbers are not finite leaves the fit as it was. */
+ * the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds
+ * (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans, brakes and holds
+ * with. Only the cruise's steps with a thrust within FIT_THRUST of f_max, beside the schedule's push, enter:
+ * there the applied force is the plan's and the push's (rate-limited as the engine is), while the brake's,
+ * the hold's and the assisting thruster's force answers the disturbance estimate, so that a swell would be
+ * read as a force-gain error. A step whose numbers are not finite leaves the fit as it was. */
 static hugtot_controller fit(const hugtot_controller *c, const double dt, const double w, const double fb)
 {
     hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double d = 0.0;
+    double memory = 0.0;
     double W = 0.0;
     double m1 = 0.0;
     double m2 = 0.0;
@@ -1135,6 +1141,7 @@ static hugtot_controller fit(const hugtot_controller *c, const double dt, const 
     double S2y = 0.0;
     double Syy = 0.0;
     double r_p = 0.0;
+    double r_q = 0.0;
     double p = 0.0;
     double q = 0.0;
     double rss = 0.0;
@@ -1153,9 +1160,11 @@ static hugtot_controller fit(const hugtot_controller *c, const double dt, const 
         return n;
     }
     observer_step(c->a, c->b, dt, TAU_D, c->w_prev, w, c->fb_prev, fb, c->ft_cmd, c->d_hat, &d, &unused_0);
-    fit_update(c->b, c->f_max, dt, FIT_MEMORY, c->w_prev, w, c->fb_prev, fb, c->ft_cmd, d, c->fit_W, c->fit_m1, c->fit_m2, c->fit_my, c->fit_S11, c->fit_S12, c->fit_S22, c->fit_S1y, c->fit_S2y, c->fit_Syy, &W, &m1, &m2, &my, &S11, &S12, &S22, &S1y, &S2y, &Syy);
-    r_p = FIT_RIDGE_P * FIT_MEMORY;
-    fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, Syy, r_p, FIT_RIDGE_Q * FIT_MEMORY, &p, &q, &unused_1, &rss, &P11, &P12);
+    memory = c->assist == HUGTOT_ASSIST_THRUSTER ? FIT_MEMORY_ASSIST : FIT_MEMORY;
+    fit_update(c->b, c->f_max, dt, memory, c->w_prev, w, c->fb_prev, fb, c->ft_cmd, d, c->fit_W, c->fit_m1, c->fit_m2, c->fit_my, c->fit_S11, c->fit_S12, c->fit_S22, c->fit_S1y, c->fit_S2y, c->fit_Syy, &W, &m1, &m2, &my, &S11, &S12, &S22, &S1y, &S2y, &Syy);
+    r_p = FIT_RIDGE_P * FIT_PRIOR;
+    r_q = FIT_RIDGE_Q * FIT_PRIOR;
+    fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, Syy, r_p, r_q, &p, &q, &unused_1, &rss, &P11, &P12);
     if (!(isfinite(W) && isfinite(m1) && isfinite(m2) && isfinite(my) && isfinite(S11) && isfinite(S12) && isfinite(S22) && isfinite(S1y) && isfinite(S2y) && isfinite(Syy) && isfinite(p) && isfinite(q) && isfinite(rss) && isfinite(P11) && isfinite(P12))) {
         return n;
     }
@@ -1169,7 +1178,7 @@ static hugtot_controller fit(const hugtot_controller *c, const double dt, const 
     n.fit_S1y = S1y;
     n.fit_S2y = S2y;
     n.fit_Syy = fmax(Syy, 0.0);
-    n.fit_doubt = fmin(doubt(rss, P11, P12, r_p, FIT_RIDGE_Q * FIT_MEMORY), FIT_DOUBT_MAX);
+    n.fit_doubt = fmin(doubt(rss, P11, P12, r_p, r_q), FIT_DOUBT_MAX);
     k_a = FIT_MASS_HI;
     k_b = 1.0;
     if (p < 1.0) {
@@ -1209,13 +1218,15 @@ static double mass(const hugtot_controller *c)
  * vehicle 25 % lighter, passed the target by 1 m trusting the fitted mass; a swell, by 2.4-2.6 cm. A fit that
  * has seen the mass and explains the record brakes on it: a vehicle 20 % lighter than the nominal, braked as
  * the nominal, arrived 1.156 times its reference. A heavier reading brakes early, which the brake
- * (brake_command) eases off again. Buoyancy first, the fit has the whole cruise, and a floor only makes a
- * light vehicle late. */
+ * (brake_command) eases off again. Buoyancy first the same once the fit has seen the mass (its doubt below
+ * FIT_DOUBT_SPAN), where the reserve follows the doubt (brake_reserve): a 180 s swell turning during the ramp
+ * down of the paper's dive, read as a vehicle 24 % lighter with a doubt of 0.2, passed the target by 1.83 cm
+ * braking on the fitted mass with 17 % in reserve. Before that, the fitted mass and the flat reserve. */
 static double brake_mass(const hugtot_controller *c)
 {
     double a_brake = 0.0;
     double unused_0 = 0.0;
-    if (c->assist == HUGTOT_ASSIST_THRUSTER) {
+    if (c->assist == HUGTOT_ASSIST_THRUSTER || c->fit_doubt < FIT_DOUBT_SPAN) {
         fit_model(c->a, c->b, fmax(c->fit_p, fmin(c->fit_p + c->fit_doubt, 0.0)), c->fit_q, &a_brake, &unused_0);
         return a_brake;
     }
@@ -1231,10 +1242,9 @@ static double drag(const hugtot_controller *c)
     return b_fit;
 }
 
-/* The share of the thrust the plans and the brake keep back for what the model misses: buoyancy first,
- * BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_SURE plus BRAKE_RESERVE_DOUBT of the mass error
- * the fit may hide (fit_doubt: a vehicle heavier than its fit needs that much more force to stop in the same
- * distance), joined to the share of what the engine cannot take from the brake: the part of the estimate
+/* The share of the thrust the plans and the brake keep back for what the model misses: BRAKE_RESERVE_SURE
+ * plus BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier than its fit
+ * needs that much more force to stop in the same distance), joined to the share of what the engine cannot take from the brake: the part of the estimate
  * faster than the engine's learnt rates follow (d_fast_seen; the engine takes the rest toward the target
  * while the thruster brakes) and the help of a disturbance against the move (help_seen), which may go: a
  * swell that turns against the brake takes that share from it (measured: a swell of 46 % of the thrust passed
@@ -1245,17 +1255,24 @@ static double drag(const hugtot_controller *c)
  * unrelated causes and rarely at their worst together (their sum made the matrix's seeds 1 and 3 late in 56
  * and 47 of 400 scenarios, against 36 and 33; the larger of the two let a 20 % heavier vehicle under a swell
  * of 31 % of the thrust pass its target by 2.7 cm: seed 3's "vehicle 3 slow sin10 1 m"). Buoyancy first,
- * where d_seen also holds the model's error before the fit has seen it, the same rule only made long moves
- * late (matrix, seed 1: 353 of 400 against 356). */
+ * the same rule within BRAKE_RESERVE_FLOOR..BRAKE_RESERVE once the fit has seen the mass (its doubt below
+ * FIT_DOUBT_SPAN), and BRAKE_RESERVE until then: the estimate's time constant there (TAU_D) sees a third of a
+ * 10 s swell, and with no record of the mass the rule let that 1 m dive pass its target by 3.6 cm. Without
+ * the floor a fit wrong by 9 % with a doubt of 0.04 (a slow swell read on the ramp) kept 7 % and passed the
+ * paper dive's target by 1.43 cm; 15 % left 1.02 cm, 20 % 0.44 cm (0.2 cm with BRAKE_RESERVE alone; matrix
+ * seeds 1-5: 1851 of 2000 hold every bar, against 1831). */
 static double brake_reserve(const hugtot_controller *c)
 {
     double for_mass = 0.0;
     double for_swell = 0.0;
-    if (c->assist != HUGTOT_ASSIST_THRUSTER) {
-        return BRAKE_RESERVE;
-    }
     for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * fmin(c->fit_doubt, FIT_DOUBT_SPAN);
     for_swell = BRAKE_RESERVE_SWELL * fmax(c->d_fast_seen, c->help_seen) / fabs(c->f_min);
+    if (c->assist != HUGTOT_ASSIST_THRUSTER) {
+        if (c->fit_doubt >= FIT_DOUBT_SPAN) {
+            return BRAKE_RESERVE;
+        }
+        return fmin(fmax(sqrt(for_mass * for_mass + for_swell * for_swell), BRAKE_RESERVE_FLOOR), BRAKE_RESERVE);
+    }
     return fmin(sqrt(for_mass * for_mass + for_swell * for_swell), BRAKE_RESERVE_MAX);
 }
 
@@ -1277,6 +1294,16 @@ static double brake_due(const hugtot_controller *c, const double z)
 static double hold_zone(const hugtot_controller *c)
 {
     return fmax(HOLD_ZONE, HOLD_ZONE_FRACTION * fabs(c->z_target - c->z_start));
+}
+
+/* Whether the vehicle is at the end of its move: within the hold zone (hold_zone, a thousandth of it kept
+ * inside), where buoyancy first lets the thruster keep the schedule too. The end of a short move is all of
+ * it (a 1 m move starts at the zone's edge), and there the engine's rate is all a plan has: a swell rising
+ * against a 1 m ascent at a third of a slow engine's rate made the move 1.15 times later than the plan with
+ * f_max - D, which lowers the force and not the rate. */
+static int in_end_zone(const hugtot_controller *c, const double z)
+{
+    return fabs(c->z_target - z) <= (1.0 - ZONE_INSIDE) * hold_zone(c);
 }
 
 /* (buoyancy command, thrust command, mode, the thrust's schedule push) for this step, from the mode the
@@ -1534,7 +1561,7 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
     }
     F = force_at(&p, Fs * k, mv.c_up * k, mv.c_down * k, dt) / k;
     push = 0.0;
-    if (assist && dt < p.t3) {
+    if ((assist || in_end_zone(c, z)) && dt < p.t3) {
         rate = fmin(c->c_up_eff, c->c_down_eff) * dt;
         was = fmax(s * c->ft_push, 0.0);
         free = fmax(-c->f_min - s * ft, 0.0);

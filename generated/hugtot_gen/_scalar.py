@@ -18,6 +18,7 @@ BRAKE_EXIT = 0.5
 BRAKE_GAIN = 4.0
 BRAKE_RESERVE = 0.3
 BRAKE_RESERVE_DOUBT = 0.6
+BRAKE_RESERVE_FLOOR = 0.2
 BRAKE_RESERVE_MAX = 0.5
 BRAKE_RESERVE_SURE = 0.05
 BRAKE_RESERVE_SWELL = 0.95
@@ -34,7 +35,9 @@ FIT_DRAG_HI = 1.35
 FIT_DRAG_LO = 0.65
 FIT_MASS_HI = 1.25
 FIT_MASS_LO = 0.75
-FIT_MEMORY = 60.0
+FIT_MEMORY = 150.0
+FIT_MEMORY_ASSIST = 60.0
+FIT_PRIOR = 60.0
 FIT_RIDGE_P = 0.001
 FIT_RIDGE_Q = 0.001
 FIT_THRUST = 0.02
@@ -76,6 +79,7 @@ TAU_D_HOLD = 0.5
 X_SHORT = 3.0
 X_STATE = 1.0
 X_SWITCH = 11.0
+ZONE_INSIDE = 0.001
 ANCHOR_AI = (0.3550280538878172, 0.23169360648083348, 0.13529241631288141, 0.07174949700810541, 0.03492413042327438, 0.01572592338047049, 0.006591139357460719, 0.002584098786989635, 0.0009515638512048018, 0.00033025032351430896, 0.00010834442813607442, 3.368531190859981e-05, 9.947694360252889e-06, 2.7958823432049136e-06, 7.492128863997167e-07, 1.9172560675134309e-07, 4.6922076160992316e-08, 1.0997009755195506e-08, 2.47116843087249e-09, 5.330263704617492e-10, 1.1047532552898686e-10, 2.2022745192834015e-11, 4.2262758649603595e-12,)
 
 ANCHOR_AIP = (-0.2588194037928068, -0.2249105326646839, -0.1591474412967932, -0.09738201284230132, -0.05309038443365363, -0.026250881035903232, -0.011912976705951319, -0.005004413967952583, -0.001958640950204179, -0.0007178665675575089, -0.0002474138908684625, -8.046339130556515e-05, -2.4765200397034955e-05, -7.231931466601793e-06, -2.008150894738792e-06, -5.312713959720545e-07, -1.3414392979067865e-07, -3.237725440447602e-08, -7.480641389658946e-09, -1.6566394593740667e-09, -3.5206336767389237e-10, -7.187696781451567e-11, -1.4111441246628517e-11,)
@@ -263,20 +267,22 @@ def learn(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta
 
 def fit(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, dt, w, fb):
     """The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
-    the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds gives
-    the model the controller plans, brakes and holds with. Only the cruise's steps with a thrust within
-    FIT_THRUST of f_max, beside the schedule's push, enter: there the applied force is the plan's and the
-    push's (rate-limited as the engine is), while the brake's, the hold's and the assisting thruster's force
-    answers the disturbance estimate, so that a swell would be read as a force-gain error. A step whose
-    numbers are not finite leaves the fit as it was.
+    the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds
+    (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans, brakes and holds
+    with. Only the cruise's steps with a thrust within FIT_THRUST of f_max, beside the schedule's push, enter:
+    there the applied force is the plan's and the push's (rate-limited as the engine is), while the brake's,
+    the hold's and the assisting thruster's force answers the disturbance estimate, so that a swell would be
+    read as a force-gain error. A step whose numbers are not finite leaves the fit as it was.
     """
     n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen, n_sched_t, n_sched_z, n_sched_w, n_sched_fb, n_ft_push = c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push
     if not (c_mode == MODE_CRUISE and abs(c_ft_cmd - c_ft_push) <= FIT_THRUST * c_f_max):
         return n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen, n_sched_t, n_sched_z, n_sched_w, n_sched_fb, n_ft_push
     d, _ = B.observer_step(c_a, c_b, dt, TAU_D, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, c_d_hat)
-    W, m1, m2, my, S11, S12, S22, S1y, S2y, Syy = B.fit_update(c_b, c_f_max, dt, FIT_MEMORY, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, d, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy)
-    r_p = FIT_RIDGE_P * FIT_MEMORY
-    p, q, _, rss, P11, P12 = B.fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, Syy, r_p, FIT_RIDGE_Q * FIT_MEMORY)
+    memory = FIT_MEMORY_ASSIST if c_assist == ASSIST_THRUSTER else FIT_MEMORY
+    W, m1, m2, my, S11, S12, S22, S1y, S2y, Syy = B.fit_update(c_b, c_f_max, dt, memory, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, d, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy)
+    r_p = FIT_RIDGE_P * FIT_PRIOR
+    r_q = FIT_RIDGE_Q * FIT_PRIOR
+    p, q, _, rss, P11, P12 = B.fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, Syy, r_p, r_q)
     if not (math.isfinite(W) and math.isfinite(m1) and math.isfinite(m2) and math.isfinite(my) and math.isfinite(S11) and math.isfinite(S12) and math.isfinite(S22) and math.isfinite(S1y) and math.isfinite(S2y) and math.isfinite(Syy) and math.isfinite(p) and math.isfinite(q) and math.isfinite(rss) and math.isfinite(P11) and math.isfinite(P12)):
         return n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen, n_sched_t, n_sched_z, n_sched_w, n_sched_fb, n_ft_push
     n_fit_W = W
@@ -289,7 +295,7 @@ def fit(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, 
     n_fit_S1y = S1y
     n_fit_S2y = S2y
     n_fit_Syy = _fmax(Syy, 0.0)
-    n_fit_doubt = _fmin(doubt(rss, P11, P12, r_p, FIT_RIDGE_Q * FIT_MEMORY), FIT_DOUBT_MAX)
+    n_fit_doubt = _fmin(doubt(rss, P11, P12, r_p, r_q), FIT_DOUBT_MAX)
     k_a = FIT_MASS_HI
     k_b = 1.0
     if p < 1.0:
@@ -326,10 +332,12 @@ def brake_mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     vehicle 25 % lighter, passed the target by 1 m trusting the fitted mass; a swell, by 2.4-2.6 cm. A fit that
     has seen the mass and explains the record brakes on it: a vehicle 20 % lighter than the nominal, braked as
     the nominal, arrived 1.156 times its reference. A heavier reading brakes early, which the brake
-    (brake_command) eases off again. Buoyancy first, the fit has the whole cruise, and a floor only makes a
-    light vehicle late.
+    (brake_command) eases off again. Buoyancy first the same once the fit has seen the mass (its doubt below
+    FIT_DOUBT_SPAN), where the reserve follows the doubt (brake_reserve): a 180 s swell turning during the ramp
+    down of the paper's dive, read as a vehicle 24 % lighter with a doubt of 0.2, passed the target by 1.83 cm
+    braking on the fitted mass with 17 % in reserve. Before that, the fitted mass and the flat reserve.
     """
-    if c_assist == ASSIST_THRUSTER:
+    if c_assist == ASSIST_THRUSTER or c_fit_doubt < FIT_DOUBT_SPAN:
         a_brake, _ = B.fit_model(c_a, c_b, _fmax(c_fit_p, _fmin(c_fit_p + c_fit_doubt, 0.0)), c_fit_q)
         return a_brake
     return mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push)
@@ -342,10 +350,9 @@ def drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta,
 
 
 def brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push):
-    """The share of the thrust the plans and the brake keep back for what the model misses: buoyancy first,
-    BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_SURE plus BRAKE_RESERVE_DOUBT of the mass error
-    the fit may hide (fit_doubt: a vehicle heavier than its fit needs that much more force to stop in the same
-    distance), joined to the share of what the engine cannot take from the brake: the part of the estimate
+    """The share of the thrust the plans and the brake keep back for what the model misses: BRAKE_RESERVE_SURE
+    plus BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier than its fit
+    needs that much more force to stop in the same distance), joined to the share of what the engine cannot take from the brake: the part of the estimate
     faster than the engine's learnt rates follow (d_fast_seen; the engine takes the rest toward the target
     while the thruster brakes) and the help of a disturbance against the move (help_seen), which may go: a
     swell that turns against the brake takes that share from it (measured: a swell of 46 % of the thrust passed
@@ -356,13 +363,19 @@ def brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_
     unrelated causes and rarely at their worst together (their sum made the matrix's seeds 1 and 3 late in 56
     and 47 of 400 scenarios, against 36 and 33; the larger of the two let a 20 % heavier vehicle under a swell
     of 31 % of the thrust pass its target by 2.7 cm: seed 3's "vehicle 3 slow sin10 1 m"). Buoyancy first,
-    where d_seen also holds the model's error before the fit has seen it, the same rule only made long moves
-    late (matrix, seed 1: 353 of 400 against 356).
+    the same rule within BRAKE_RESERVE_FLOOR..BRAKE_RESERVE once the fit has seen the mass (its doubt below
+    FIT_DOUBT_SPAN), and BRAKE_RESERVE until then: the estimate's time constant there (TAU_D) sees a third of a
+    10 s swell, and with no record of the mass the rule let that 1 m dive pass its target by 3.6 cm. Without
+    the floor a fit wrong by 9 % with a doubt of 0.04 (a slow swell read on the ramp) kept 7 % and passed the
+    paper dive's target by 1.43 cm; 15 % left 1.02 cm, 20 % 0.44 cm (0.2 cm with BRAKE_RESERVE alone; matrix
+    seeds 1-5: 1851 of 2000 hold every bar, against 1831).
     """
-    if c_assist != ASSIST_THRUSTER:
-        return BRAKE_RESERVE
     for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * _fmin(c_fit_doubt, FIT_DOUBT_SPAN)
     for_swell = BRAKE_RESERVE_SWELL * _fmax(c_d_fast_seen, c_help_seen) / abs(c_f_min)
+    if c_assist != ASSIST_THRUSTER:
+        if c_fit_doubt >= FIT_DOUBT_SPAN:
+            return BRAKE_RESERVE
+        return _fmin(_fmax(math.sqrt(for_mass * for_mass + for_swell * for_swell), BRAKE_RESERVE_FLOOR), BRAKE_RESERVE)
     return _fmin(math.sqrt(for_mass * for_mass + for_swell * for_swell), BRAKE_RESERVE_MAX)
 
 
@@ -381,6 +394,16 @@ def brake_due(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
 def hold_zone(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push):
     """"""
     return _fmax(HOLD_ZONE, HOLD_ZONE_FRACTION * abs(c_z_target - c_z_start))
+
+
+def in_end_zone(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z):
+    """Whether the vehicle is at the end of its move: within the hold zone (hold_zone, a thousandth of it kept
+    inside), where buoyancy first lets the thruster keep the schedule too. The end of a short move is all of
+    it (a 1 m move starts at the zone's edge), and there the engine's rate is all a plan has: a swell rising
+    against a 1 m ascent at a third of a slow engine's rate made the move 1.15 times later than the plan with
+    f_max - D, which lowers the force and not the rate.
+    """
+    return abs(c_z_target - z) <= (1.0 - ZONE_INSIDE) * hold_zone(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push)
 
 
 def command(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb):
@@ -529,7 +552,7 @@ def cruise(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_et
         return -s * ds, ft, True, 0.0
     F = force_at(p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, Fs * k, mv_c_up * k, mv_c_down * k, dt) / k
     push = 0.0
-    if assist and dt < p_t3:
+    if (assist or in_end_zone(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z)) and dt < p_t3:
         rate = _fmin(c_c_up_eff, c_c_down_eff) * dt
         was = _fmax(s * c_ft_push, 0.0)
         free = _fmax(-c_f_min - s * ft, 0.0)

@@ -20,6 +20,7 @@ BRAKE_EXIT = 0.5
 BRAKE_GAIN = 4.0
 BRAKE_RESERVE = 0.3
 BRAKE_RESERVE_DOUBT = 0.6
+BRAKE_RESERVE_FLOOR = 0.2
 BRAKE_RESERVE_MAX = 0.5
 BRAKE_RESERVE_SURE = 0.05
 BRAKE_RESERVE_SWELL = 0.95
@@ -36,7 +37,9 @@ FIT_DRAG_HI = 1.35
 FIT_DRAG_LO = 0.65
 FIT_MASS_HI = 1.25
 FIT_MASS_LO = 0.75
-FIT_MEMORY = 60.0
+FIT_MEMORY = 150.0
+FIT_MEMORY_ASSIST = 60.0
+FIT_PRIOR = 60.0
 FIT_RIDGE_P = 0.001
 FIT_RIDGE_Q = 0.001
 FIT_THRUST = 0.02
@@ -78,6 +81,7 @@ TAU_D_HOLD = 0.5
 X_SHORT = 3.0
 X_STATE = 1.0
 X_SWITCH = 11.0
+ZONE_INSIDE = 0.001
 ANCHOR_AI = numpy.array([0.3550280538878172, 0.23169360648083348, 0.13529241631288141, 0.07174949700810541, 0.03492413042327438, 0.01572592338047049, 0.006591139357460719, 0.002584098786989635, 0.0009515638512048018, 0.00033025032351430896, 0.00010834442813607442, 3.368531190859981e-05, 9.947694360252889e-06, 2.7958823432049136e-06, 7.492128863997167e-07, 1.9172560675134309e-07, 4.6922076160992316e-08, 1.0997009755195506e-08, 2.47116843087249e-09, 5.330263704617492e-10, 1.1047532552898686e-10, 2.2022745192834015e-11, 4.2262758649603595e-12])
 ANCHOR_AIP = numpy.array([-0.2588194037928068, -0.2249105326646839, -0.1591474412967932, -0.09738201284230132, -0.05309038443365363, -0.026250881035903232, -0.011912976705951319, -0.005004413967952583, -0.001958640950204179, -0.0007178665675575089, -0.0002474138908684625, -8.046339130556515e-05, -2.4765200397034955e-05, -7.231931466601793e-06, -2.008150894738792e-06, -5.312713959720545e-07, -1.3414392979067865e-07, -3.237725440447602e-08, -7.480641389658946e-09, -1.6566394593740667e-09, -3.5206336767389237e-10, -7.187696781451567e-11, -1.4111441246628517e-11])
 ANCHOR_X = numpy.array([0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 7.0, 7.5, 8.0, 8.5, 9.0, 9.5, 10.0, 10.5, 11.0])
@@ -1153,12 +1157,12 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
 
 def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, dt, w, fb):
     """The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
-    the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds gives
-    the model the controller plans, brakes and holds with. Only the cruise's steps with a thrust within
-    FIT_THRUST of f_max, beside the schedule's push, enter: there the applied force is the plan's and the
-    push's (rate-limited as the engine is), while the brake's, the hold's and the assisting thruster's force
-    answers the disturbance estimate, so that a swell would be read as a force-gain error. A step whose
-    numbers are not finite leaves the fit as it was.
+    the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds
+    (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans, brakes and holds
+    with. Only the cruise's steps with a thrust within FIT_THRUST of f_max, beside the schedule's push, enter:
+    there the applied force is the plan's and the push's (rate-limited as the engine is), while the brake's,
+    the hold's and the assisting thruster's force answers the disturbance estimate, so that a swell would be
+    read as a force-gain error. A step whose numbers are not finite leaves the fit as it was.
     """
     _live = _m
     n_a = numpy.zeros(numpy.shape(_m))
@@ -1209,6 +1213,7 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     n_sched_fb = numpy.zeros(numpy.shape(_m))
     n_ft_push = numpy.zeros(numpy.shape(_m))
     d = numpy.zeros(numpy.shape(_m))
+    memory = numpy.zeros(numpy.shape(_m))
     W = numpy.zeros(numpy.shape(_m))
     m1 = numpy.zeros(numpy.shape(_m))
     m2 = numpy.zeros(numpy.shape(_m))
@@ -1220,6 +1225,7 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     S2y = numpy.zeros(numpy.shape(_m))
     Syy = numpy.zeros(numpy.shape(_m))
     r_p = numpy.zeros(numpy.shape(_m))
+    r_q = numpy.zeros(numpy.shape(_m))
     p = numpy.zeros(numpy.shape(_m))
     q = numpy.zeros(numpy.shape(_m))
     rss = numpy.zeros(numpy.shape(_m))
@@ -1332,7 +1338,8 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
     _t3, _ = _on_lanes(B.observer_step, False, _live, c_a, c_b, dt, TAU_D, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, c_d_hat)
     d = numpy.where(_live, _t3, d)
-    _t5, _t6, _t7, _t8, _t9, _t10, _t11, _t12, _t13, _t14 = _on_lanes(B.fit_update, False, _live, c_b, c_f_max, dt, FIT_MEMORY, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, d, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy)
+    memory = numpy.where(_live, numpy.where(c_assist == ASSIST_THRUSTER, FIT_MEMORY_ASSIST, FIT_MEMORY), memory)
+    _t5, _t6, _t7, _t8, _t9, _t10, _t11, _t12, _t13, _t14 = _on_lanes(B.fit_update, False, _live, c_b, c_f_max, dt, memory, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, d, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy)
     W = numpy.where(_live, _t5, W)
     m1 = numpy.where(_live, _t6, m1)
     m2 = numpy.where(_live, _t7, m2)
@@ -1343,8 +1350,9 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     S1y = numpy.where(_live, _t12, S1y)
     S2y = numpy.where(_live, _t13, S2y)
     Syy = numpy.where(_live, _t14, Syy)
-    r_p = numpy.where(_live, FIT_RIDGE_P * FIT_MEMORY, r_p)
-    _t15, _t16, _, _t18, _t19, _t20 = _on_lanes(B.fit_solve, False, _live, m1, m2, my, S11, S12, S22, S1y, S2y, Syy, r_p, FIT_RIDGE_Q * FIT_MEMORY)
+    r_p = numpy.where(_live, FIT_RIDGE_P * FIT_PRIOR, r_p)
+    r_q = numpy.where(_live, FIT_RIDGE_Q * FIT_PRIOR, r_q)
+    _t15, _t16, _, _t18, _t19, _t20 = _on_lanes(B.fit_solve, False, _live, m1, m2, my, S11, S12, S22, S1y, S2y, Syy, r_p, r_q)
     p = numpy.where(_live, _t15, p)
     q = numpy.where(_live, _t16, q)
     rss = numpy.where(_live, _t18, rss)
@@ -1411,7 +1419,7 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     n_fit_S1y = numpy.where(_live, S1y, n_fit_S1y)
     n_fit_S2y = numpy.where(_live, S2y, n_fit_S2y)
     n_fit_Syy = numpy.where(_live, numpy.fmax(Syy, 0.0), n_fit_Syy)
-    n_fit_doubt = numpy.where(_live, numpy.fmin(_on_lanes(doubt, True, _live, rss, P11, P12, r_p, FIT_RIDGE_Q * FIT_MEMORY), FIT_DOUBT_MAX), n_fit_doubt)
+    n_fit_doubt = numpy.where(_live, numpy.fmin(_on_lanes(doubt, True, _live, rss, P11, P12, r_p, r_q), FIT_DOUBT_MAX), n_fit_doubt)
     k_a = numpy.where(_live, FIT_MASS_HI, k_a)
     k_b = numpy.where(_live, 1.0, k_b)
     _c23 = p < 1.0
@@ -1506,13 +1514,15 @@ def brake_mass(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c
     vehicle 25 % lighter, passed the target by 1 m trusting the fitted mass; a swell, by 2.4-2.6 cm. A fit that
     has seen the mass and explains the record brakes on it: a vehicle 20 % lighter than the nominal, braked as
     the nominal, arrived 1.156 times its reference. A heavier reading brakes early, which the brake
-    (brake_command) eases off again. Buoyancy first, the fit has the whole cruise, and a floor only makes a
-    light vehicle late.
+    (brake_command) eases off again. Buoyancy first the same once the fit has seen the mass (its doubt below
+    FIT_DOUBT_SPAN), where the reserve follows the doubt (brake_reserve): a 180 s swell turning during the ramp
+    down of the paper's dive, read as a vehicle 24 % lighter with a doubt of 0.2, passed the target by 1.83 cm
+    braking on the fitted mass with 17 % in reserve. Before that, the fitted mass and the flat reserve.
     """
     _live = _m
     a_brake = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
-    _c1 = c_assist == ASSIST_THRUSTER
+    _c1 = numpy.logical_or(c_assist == ASSIST_THRUSTER, c_fit_doubt < FIT_DOUBT_SPAN)
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
         _t3, _ = _on_lanes(B.fit_model, False, _m2, c_a, c_b, numpy.fmax(c_fit_p, numpy.fmin(c_fit_p + c_fit_doubt, 0.0)), c_fit_q)
@@ -1533,10 +1543,9 @@ def drag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_
 
 
 def brake_reserve(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push):
-    """The share of the thrust the plans and the brake keep back for what the model misses: buoyancy first,
-    BRAKE_RESERVE; with the thruster assisting, BRAKE_RESERVE_SURE plus BRAKE_RESERVE_DOUBT of the mass error
-    the fit may hide (fit_doubt: a vehicle heavier than its fit needs that much more force to stop in the same
-    distance), joined to the share of what the engine cannot take from the brake: the part of the estimate
+    """The share of the thrust the plans and the brake keep back for what the model misses: BRAKE_RESERVE_SURE
+    plus BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier than its fit
+    needs that much more force to stop in the same distance), joined to the share of what the engine cannot take from the brake: the part of the estimate
     faster than the engine's learnt rates follow (d_fast_seen; the engine takes the rest toward the target
     while the thruster brakes) and the help of a disturbance against the move (help_seen), which may go: a
     swell that turns against the brake takes that share from it (measured: a swell of 46 % of the thrust passed
@@ -1547,20 +1556,30 @@ def brake_reserve(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi
     unrelated causes and rarely at their worst together (their sum made the matrix's seeds 1 and 3 late in 56
     and 47 of 400 scenarios, against 36 and 33; the larger of the two let a 20 % heavier vehicle under a swell
     of 31 % of the thrust pass its target by 2.7 cm: seed 3's "vehicle 3 slow sin10 1 m"). Buoyancy first,
-    where d_seen also holds the model's error before the fit has seen it, the same rule only made long moves
-    late (matrix, seed 1: 353 of 400 against 356).
+    the same rule within BRAKE_RESERVE_FLOOR..BRAKE_RESERVE once the fit has seen the mass (its doubt below
+    FIT_DOUBT_SPAN), and BRAKE_RESERVE until then: the estimate's time constant there (TAU_D) sees a third of a
+    10 s swell, and with no record of the mass the rule let that 1 m dive pass its target by 3.6 cm. Without
+    the floor a fit wrong by 9 % with a doubt of 0.04 (a slow swell read on the ramp) kept 7 % and passed the
+    paper dive's target by 1.43 cm; 15 % left 1.02 cm, 20 % 0.44 cm (0.2 cm with BRAKE_RESERVE alone; matrix
+    seeds 1-5: 1851 of 2000 hold every bar, against 1831).
     """
     _live = _m
     for_mass = numpy.zeros(numpy.shape(_m))
     for_swell = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
+    for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * numpy.fmin(c_fit_doubt, FIT_DOUBT_SPAN)
+    for_swell = BRAKE_RESERVE_SWELL * numpy.fmax(c_d_fast_seen, c_help_seen) / numpy.abs(c_f_min)
     _c1 = c_assist != ASSIST_THRUSTER
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
-        _r0 = numpy.where(_m2, BRAKE_RESERVE, _r0)
+        _c3 = c_fit_doubt >= FIT_DOUBT_SPAN
+        _m4 = numpy.logical_and(_m2, _c3)
+        if _m4.any():
+            _r0 = numpy.where(_m4, BRAKE_RESERVE, _r0)
+            _live = numpy.logical_and(_live, numpy.logical_not(_m4))
+        _m2 = numpy.logical_and(_m2, _live)
+        _r0 = numpy.where(_m2, numpy.fmin(numpy.fmax(numpy.sqrt(for_mass * for_mass + for_swell * for_swell), BRAKE_RESERVE_FLOOR), BRAKE_RESERVE), _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
-    for_mass = numpy.where(_live, BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * numpy.fmin(c_fit_doubt, FIT_DOUBT_SPAN), for_mass)
-    for_swell = numpy.where(_live, BRAKE_RESERVE_SWELL * numpy.fmax(c_d_fast_seen, c_help_seen) / numpy.abs(c_f_min), for_swell)
     _r0 = numpy.where(_live, numpy.fmin(numpy.sqrt(for_mass * for_mass + for_swell * for_swell), BRAKE_RESERVE_MAX), _r0)
     return _r0
 
@@ -1586,6 +1605,18 @@ def hold_zone(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_
     _live = _m
     _r0 = numpy.zeros(numpy.shape(_m))
     return numpy.fmax(HOLD_ZONE, HOLD_ZONE_FRACTION * numpy.abs(c_z_target - c_z_start))
+
+
+def in_end_zone(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z):
+    """Whether the vehicle is at the end of its move: within the hold zone (hold_zone, a thousandth of it kept
+    inside), where buoyancy first lets the thruster keep the schedule too. The end of a short move is all of
+    it (a 1 m move starts at the zone's edge), and there the engine's rate is all a plan has: a swell rising
+    against a 1 m ascent at a third of a slow engine's rate made the move 1.15 times later than the plan with
+    f_max - D, which lowers the force and not the rate.
+    """
+    _live = _m
+    _r0 = numpy.zeros(numpy.shape(_m), dtype=bool)
+    return numpy.abs(c_z_target - z) <= (1.0 - ZONE_INSIDE) * hold_zone(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push)
 
 
 def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb):
@@ -1954,7 +1985,7 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
         _live = numpy.logical_and(_live, numpy.logical_not(_m27))
     F = numpy.where(_live, _on_lanes(force_at, True, _live, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, Fs * k, mv_c_up * k, mv_c_down * k, dt) / k, F)
     push = numpy.where(_live, 0.0, push)
-    _c28 = numpy.logical_and(assist, dt < p_t3)
+    _c28 = numpy.logical_and(numpy.logical_or(assist, _on_lanes(in_end_zone, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z)), dt < p_t3)
     _m29 = numpy.logical_and(_live, _c28)
     if _m29.any():
         rate = numpy.where(_m29, numpy.fmin(c_c_up_eff, c_c_down_eff) * dt, rate)
