@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 import hugtot
 import hugtot_gen
 import scenarios
-from hugtot import backends
+from hugtot import backends, montecarlo
 from hugtot.controller import ControllerError
 from hugtot_gen import _scalar
 
@@ -364,13 +364,13 @@ def test_random_vehicles_arrive_and_stay(loop_exe, seed, assist):
 def _at_brake(sc: scenarios.Scenario) -> hugtot.Controller:
     """The controller at the first step it brakes at (_fly): the fit it brakes with (the fit is frozen while
     braking and holding)."""
-    return _fly(sc, lambda ctl, t: ctl.mode == "brake")
+    return _fly(sc, lambda ctl, t, z: ctl.mode == "brake")
 
 
 def _fly(sc: scenarios.Scenario, stop) -> hugtot.Controller:
     """The controller (C backend) flown against the scenario's plant (the plant of src/hugtot/csrc/hugtot_sim.c,
     which tests/c/closed_loop.c drives: RK4, the engine's force linear over the step within its rates and
-    force, the thrust held) up to the first step at which stop(controller, t) is true. The scenario's outcome
+    force, the thrust held) up to the first step at which stop(controller, t, measured depth) is true. The scenario's outcome
     itself is the C loop's (scenarios.run)."""
     ctl = hugtot.Controller(sc.nominal, sc.z_to, assist=sc.assist, backend="c")
     p, h = sc.plant, sc.dt
@@ -382,7 +382,7 @@ def _fly(sc: scenarios.Scenario, stop) -> hugtot.Controller:
     for k in range(int(scenarios.t_end(sc) / h)):
         t = k * h
         fb_c, ft_c = ctl.step(t, z, w, fb)
-        if stop(ctl, t):
+        if stop(ctl, t, z):
             return ctl
         ft = min(max(ft_c, p.f_min), -p.f_min)
         fb1 = min(max(fb + min(max(fb_c - fb, -p.c_down * h), p.c_up * h), -p.f_max), p.f_max)
@@ -536,21 +536,24 @@ def test_the_assisting_thruster_keeps_the_schedule(loop_exe, assist, name):
     model (schedule_lag): the move holds every bar. The push grows no faster than the engine's learnt rates,
     never takes more than the thrust the estimate leaves free (the command is the estimate's part plus the
     push, unclipped), and the fit takes its steps (at the brake the model is within 5 % of the plant's mass
-    and drag). Buoyancy first, there is no push."""
+    and drag). Buoyancy first, no push farther than the hold zone from the target, where the cruise thrust
+    bar counts."""
     sc = next(sc for sc in scenarios.matrix(3, 1, assist=assist, per_vehicle=100) if sc.name == name)
     s = 1.0 if sc.z_to > sc.z0 else -1.0
+    zone = max(1.0, 0.05 * sc.move)
     rows = []
 
-    def watch(ctl, t):
+    def watch(ctl, t, z):
         st = ctl.state
         if ctl.mode == "cruise" and st["steps"] > 1:
-            rows.append((st["ft_push"], st["ft_cmd"], _cancel(st, s), min(st["c_up_eff"], st["c_down_eff"])))
+            rows.append((st["ft_push"], st["ft_cmd"], _cancel(st, s), min(st["c_up_eff"], st["c_down_eff"]),
+                         abs(sc.z_to - z)))
         return ctl.mode == "brake"
 
     ctl = _fly(sc, watch)
-    push, ft, cancel, rates = (np.array(col) for col in zip(*rows))
+    push, ft, cancel, rates, dist = (np.array(col) for col in zip(*rows))
     if assist == "none":
-        assert not push.any()
+        assert not push[dist > zone].any()
         return
     assert np.all(s * push >= 0.0) and (s * push).max() > 0.5 * abs(sc.nominal.f_min), (s * push).max()
     # it grows at the engine's rates at most (it may drop at once: the ramp down, a larger estimate to answer)
@@ -610,6 +613,61 @@ def test_a_slow_engines_fading_push_is_counted_by_the_brake(loop_exe):
     bad = [line for ok, line in (scenarios.verdict(sc, o) for sc, o in zip(cases, scenarios.run(loop_exe, cases)))
            if not ok]
     assert not bad, "\n".join(bad)
+
+
+#: 1 m ascents of a fast vehicle whose engine's force toward the target grows for 96 s (matrix seed 1) under a 200 s
+#: swell of 10 % of f_max rising against them at a third of the engine's rate, which the reference's f_max - D
+#: does not lower: without the thruster keeping the schedule at the end of the move they settled 1.15 times late
+END_ZONE = ("vehicle 3 slow sin200 -1 m", "vehicle 3 weak engine sin200 -1 m")
+
+
+def test_buoyancy_first_the_thruster_keeps_the_schedule_at_the_end_of_the_move(loop_exe):
+    """Within the hold zone (max(1 m, 5 % of the move) from the target, where the cruise thrust bar counts
+    nothing) the thruster keeps the schedule buoyancy first too, and a 1 m move is all end: these ascents hold
+    every bar, and the push is what did it (the flight pushes toward the target before its brake)."""
+    cases = [sc for sc in scenarios.matrix(3, 1, assist="none", per_vehicle=100) if sc.name in END_ZONE]
+    assert len(cases) == len(END_ZONE)
+    bad = [line for ok, line in (scenarios.verdict(sc, o) for sc, o in zip(cases, scenarios.run(loop_exe, cases)))
+           if not ok]
+    assert not bad, "\n".join(bad)
+    for sc in cases:
+        s = 1.0 if sc.z_to > sc.z0 else -1.0
+        pushed = []
+        _fly(sc, lambda ctl, t, z: pushed.append(s * ctl.state["ft_push"]) or ctl.mode == "brake")
+        assert max(pushed) > 0.01 * abs(sc.nominal.f_min), max(pushed)
+
+
+def test_a_long_cruise_remembers_the_mass_its_ramp_showed():
+    """Buoyancy first the fit remembers 150 s (FIT_MEMORY): a 300 m dive of a plant 20 % heavier and 30 %
+    slicker than believed, under a 10 s swell of a third of its thrust, brakes on the mass its ramp showed,
+    within 5 % at the brake's first step (over 60 s the 250 s cruise forgot it: the fitted mass fell back to
+    0.85 of the plant's, the ramp down came late, and the weak thruster braked from 50 m out)."""
+    sc = next(sc for sc in scenarios.matrix(3, 3, assist="none", per_vehicle=100)
+              if sc.name == "vehicle 3 heavy, slick sin10 300 m")
+    ctl = _at_brake(sc)
+    assert ctl.model["a"] == pytest.approx(sc.plant.a, rel=0.05), (ctl.model, sc.plant)
+
+
+#: runs of the suite's campaign of the paper's dive (seed 2026) on which a buoyancy-first reserve that followed
+#: the fit's doubt alone passed the target by 1.83 and 1.43 cm: a 180 s swell turning during the ramp down read as
+#: a vehicle 24 % lighter with a doubt of 0.2 (17 % kept), a fit 9 % light with a doubt of 0.04 (7 % kept)
+DOUBTED_RUNS = (534, 4)
+
+
+@pytest.mark.parametrize("run", DOUBTED_RUNS)
+def test_buoyancy_first_the_reserve_follows_the_doubt_above_a_floor(run):
+    """Buoyancy first, once the fit has seen the mass, the brake keeps the doubt's reserve but at least
+    BRAKE_RESERVE_FLOOR and stops the fitted mass raised by the doubt: these runs pass the target by at most
+    half the 2 cm bar, and settle within the bar."""
+    nominal = hugtot.plan(V, 0.0, 40.0)
+    errors, dist = montecarlo.draw(np.random.default_rng([2026, run]), V, montecarlo.dispersions(V), nominal.t5)
+    plant = montecarlo.true_plant(V, errors)
+    ref, _ = montecarlo.reference(V, plant, 0.0, 40.0, "none", dist.bound, dist.current)
+    res = hugtot.simulate(V, nominal, hugtot.PAPER_GAINS, disturbance=dist, actuators="limited", plant=plant,
+                          assist="none", t_end=1.5 * ref + 30.0)
+    m = res.metrics
+    assert m["overshoot"] <= 0.5 * scenarios.OVERSHOOT_MAX, m["overshoot"]
+    assert m["settle_time"] is not None and m["settle_time"] <= scenarios.BAR["none"] * ref, (m["settle_time"], ref)
 
 
 @pytest.mark.xfail(strict=False, reason="not every random vehicle holds every bar yet: docs/controller.md gives the "
