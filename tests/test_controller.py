@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 import hugtot
 import hugtot_gen
 import scenarios
-from hugtot import backends, montecarlo
+from hugtot import backends, closed_loop, montecarlo
 from hugtot.controller import ControllerError
 from hugtot_gen import _scalar
 
@@ -361,6 +361,14 @@ def test_random_vehicles_arrive_and_stay(loop_exe, seed, assist):
     assert not bad, "\n".join(bad)
 
 
+def _named(seed: int, assist: str, *names: str) -> list:
+    """The scenarios of the matrix (3 random vehicles beside the paper's, seed, 100 per vehicle) with these names,
+    in the matrix's order; each name must be there."""
+    cases = [sc for sc in scenarios.matrix(3, seed, assist=assist, per_vehicle=100) if sc.name in names]
+    assert len(cases) == len(names), (names, [sc.name for sc in cases])
+    return cases
+
+
 def _at_brake(sc: scenarios.Scenario) -> hugtot.Controller:
     """The controller at the first step it brakes at (_fly): the fit it brakes with (the fit is frozen while
     braking and holding)."""
@@ -370,8 +378,8 @@ def _at_brake(sc: scenarios.Scenario) -> hugtot.Controller:
 def _fly(sc: scenarios.Scenario, stop) -> hugtot.Controller:
     """The controller (C backend) flown against the scenario's plant (the plant of src/hugtot/csrc/hugtot_sim.c,
     which tests/c/closed_loop.c drives: RK4, the engine's force linear over the step within its rates and
-    force, the thrust held) up to the first step at which stop(controller, t, measured depth) is true. The scenario's outcome
-    itself is the C loop's (scenarios.run)."""
+    force, the thrust held) up to the first step at which stop(controller, t, measured depth) is true. The
+    scenario's outcome itself is the C loop's (scenarios.run)."""
     ctl = hugtot.Controller(sc.nominal, sc.z_to, assist=sc.assist, backend="c")
     p, h = sc.plant, sc.dt
     z, w, fb, t = sc.z0, 0.0, 0.0, 0.0
@@ -413,8 +421,7 @@ def test_a_brake_stops_the_mass_the_fit_has_seen_and_holds_on_the_due_thrust(loo
     braking with that. (Stopping at least the nominal mass with a fifth of the thrust in reserve, whatever the
     fit had seen, this scenario arrived 1.156 times its reference; a stopping thrust recomputed every step
     without the easing fell with the distance left, from 0.072 N to 0.03 N.)"""
-    sc = next(sc for sc in scenarios.matrix(3, 1, assist="thruster", per_vehicle=100)
-              if sc.name == "vehicle 1 fast none -40 m")
+    sc, = _named(1, "thruster", "vehicle 1 fast none -40 m")
     p = sc.plant
     ctl = _at_brake(sc)
     m_brake, reserve, doubt = _brake_figures(ctl)
@@ -435,8 +442,7 @@ def test_a_step_read_on_a_ramp_as_a_lighter_vehicle_is_doubted(loop_exe):
     then leaves unexplained shows in its residual, the doubt covers nearly all of the misreading, and the brake
     stops the fitted mass raised by it, close to the true one, and keeps the full reserve. Trusting the fitted
     mass, the vehicle passed its target by 1 m."""
-    sc = next(sc for sc in scenarios.matrix(3, 2, assist="thruster", per_vehicle=100)
-              if sc.name == "vehicle 3 weak engine step+ 300 m")
+    sc, = _named(2, "thruster", "vehicle 3 weak engine step+ 300 m")
     ctl = _at_brake(sc)
     m_brake, reserve, doubt = _brake_figures(ctl)
     p_fit = ctl.state["fit_p"]
@@ -460,7 +466,7 @@ def test_a_disturbance_the_engine_can_take_is_not_held_back_from_the_brake(loop_
     while the thruster brakes), and any help from a disturbance against the move, which may go. A current toward
     the target is taken by the engine: the reserve is the fit's alone, well below the largest disturbance seen,
     and the move holds every bar."""
-    sc = next(sc for sc in scenarios.matrix(3, 1, assist="thruster", per_vehicle=100) if sc.name == name)
+    sc, = _named(1, "thruster", name)
     ctl = _at_brake(sc)
     _, reserve, doubt = _brake_figures(ctl)
     thrust = abs(sc.nominal.f_min)
@@ -538,9 +544,9 @@ def test_the_assisting_thruster_keeps_the_schedule(loop_exe, assist, name):
     push, unclipped), and the fit takes its steps (at the brake the model is within 5 % of the plant's mass
     and drag). Buoyancy first, no push farther than the hold zone from the target, where the cruise thrust
     bar counts."""
-    sc = next(sc for sc in scenarios.matrix(3, 1, assist=assist, per_vehicle=100) if sc.name == name)
+    sc, = _named(1, assist, name)
     s = 1.0 if sc.z_to > sc.z0 else -1.0
-    zone = max(1.0, 0.05 * sc.move)
+    zone = closed_loop.cruise_zone(sc.z0, sc.z_to)
     rows = []
 
     def watch(ctl, t, z):
@@ -608,11 +614,19 @@ def test_a_slow_engines_fading_push_is_counted_by_the_brake(loop_exe):
     """Buoyancy first, the brake counts the engine's push toward the target as the work it does while it ramps
     to neutral (engine_push, block engine_fade), not as a constant force: these short ascents, whose brake
     starts with the engine still pushing, hold every bar."""
-    cases = [sc for sc in scenarios.matrix(3, 3, assist="none", per_vehicle=100) if sc.name in FADING_PUSH]
-    assert len(cases) == len(FADING_PUSH)
+    cases = _named(3, "none", *FADING_PUSH)
     bad = [line for ok, line in (scenarios.verdict(sc, o) for sc, o in zip(cases, scenarios.run(loop_exe, cases)))
            if not ok]
     assert not bad, "\n".join(bad)
+
+
+def test_the_hold_zone_is_the_cruise_zone_the_bar_leaves_out():
+    """Buoyancy first the thruster pushes only inside the controller's hold zone, which must be the zone the cruise
+    thrust bar leaves out (closed_loop.cruise_zone, and the C closed loop's), or the push would count."""
+    zone = (closed_loop.CRUISE_ZONE, closed_loop.CRUISE_ZONE_FRACTION)
+    assert (_scalar.HOLD_ZONE, _scalar.HOLD_ZONE_FRACTION) == zone
+    sim = (pathlib.Path(__file__).resolve().parents[1] / "src" / "hugtot" / "csrc" / "hugtot_sim.c").read_text()
+    assert f"zone = fmax({closed_loop.CRUISE_ZONE!r}, {closed_loop.CRUISE_ZONE_FRACTION!r} * fabs(z_to - z0));" in sim
 
 
 #: 1 m ascents of a fast vehicle whose engine's force toward the target grows for 96 s (matrix seed 1) under a 200 s
@@ -623,44 +637,54 @@ END_ZONE = ("vehicle 3 slow sin200 -1 m", "vehicle 3 weak engine sin200 -1 m")
 
 def test_buoyancy_first_the_thruster_keeps_the_schedule_at_the_end_of_the_move(loop_exe):
     """Within the hold zone (max(1 m, 5 % of the move) from the target, where the cruise thrust bar counts
-    nothing) the thruster keeps the schedule buoyancy first too, and a 1 m move is all end: these ascents hold
-    every bar, and the push is what did it (the flight pushes toward the target before its brake)."""
-    cases = [sc for sc in scenarios.matrix(3, 1, assist="none", per_vehicle=100) if sc.name in END_ZONE]
-    assert len(cases) == len(END_ZONE)
+    nothing) the thruster keeps the schedule buoyancy first too, and a 1 m move is all end: these ascents,
+    which start at the zone's edge, hold every bar; their flights push toward the target before the brake,
+    and only inside the zone by its margin (ZONE_INSIDE)."""
+    cases = _named(1, "none", *END_ZONE)
     bad = [line for ok, line in (scenarios.verdict(sc, o) for sc, o in zip(cases, scenarios.run(loop_exe, cases)))
            if not ok]
     assert not bad, "\n".join(bad)
     for sc in cases:
         s = 1.0 if sc.z_to > sc.z0 else -1.0
-        pushed = []
-        _fly(sc, lambda ctl, t, z: pushed.append(s * ctl.state["ft_push"]) or ctl.mode == "brake")
-        assert max(pushed) > 0.01 * abs(sc.nominal.f_min), max(pushed)
+        zone = closed_loop.cruise_zone(sc.z0, sc.z_to)
+        rows = []
+
+        def watch(ctl, t, z):
+            rows.append((s * ctl.state["ft_push"], abs(sc.z_to - z)))
+            return ctl.mode == "brake"
+
+        _fly(sc, watch)
+        push, dist = (np.array(col) for col in zip(*rows))
+        assert push.max() > 0.01 * abs(sc.nominal.f_min), push.max()
+        assert np.all(dist[push != 0.0] <= (1.0 - _scalar.ZONE_INSIDE) * zone)
+        assert np.all(push >= 0.0)
 
 
 def test_a_long_cruise_remembers_the_mass_its_ramp_showed():
     """Buoyancy first the fit remembers 150 s (FIT_MEMORY): a 300 m dive of a plant 20 % heavier and 30 %
-    slicker than believed, under a 10 s swell of a third of its thrust, brakes on the mass its ramp showed,
-    within 5 % at the brake's first step (over 60 s the 250 s cruise forgot it: the fitted mass fell back to
+    slicker than believed, under a 10 s swell of a third of its thrust, still has the mass its ramp showed
+    fitted, within 5 %, at the brake's first step (over 60 s the 250 s cruise forgot it: the fitted mass fell back to
     0.85 of the plant's, the ramp down came late, and the weak thruster braked from 50 m out)."""
-    sc = next(sc for sc in scenarios.matrix(3, 3, assist="none", per_vehicle=100)
-              if sc.name == "vehicle 3 heavy, slick sin10 300 m")
+    sc, = _named(3, "none", "vehicle 3 heavy, slick sin10 300 m")
     ctl = _at_brake(sc)
     assert ctl.model["a"] == pytest.approx(sc.plant.a, rel=0.05), (ctl.model, sc.plant)
 
 
 #: runs of the suite's campaign of the paper's dive (seed 2026) on which a buoyancy-first reserve that followed
 #: the fit's doubt alone passed the target by 1.83 and 1.43 cm: a 180 s swell turning during the ramp down read as
-#: a vehicle 24 % lighter with a doubt of 0.2 (17 % kept), a fit 9 % light with a doubt of 0.04 (7 % kept)
-DOUBTED_RUNS = (534, 4)
+#: a vehicle 24 % lighter with a doubt of 0.2 (17 % kept), a fit 9 % light with a doubt of 0.04 (7 % kept); with
+#: the plant's mass and drag errors the draw must give them (a different draw is a different test)
+DOUBTED_RUNS = {534: (-0.035, -0.220), 4: (0.178, -0.274)}
 
 
-@pytest.mark.parametrize("run", DOUBTED_RUNS)
+@pytest.mark.parametrize("run", sorted(DOUBTED_RUNS))
 def test_buoyancy_first_the_reserve_follows_the_doubt_above_a_floor(run):
     """Buoyancy first, once the fit has seen the mass, the brake keeps the doubt's reserve but at least
     BRAKE_RESERVE_FLOOR and stops the fitted mass raised by the doubt: these runs pass the target by at most
     half the 2 cm bar, and settle within the bar."""
     nominal = hugtot.plan(V, 0.0, 40.0)
     errors, dist = montecarlo.draw(np.random.default_rng([2026, run]), V, montecarlo.dispersions(V), nominal.t5)
+    assert (errors["a"], errors["b"]) == pytest.approx(DOUBTED_RUNS[run], abs=1e-3)
     plant = montecarlo.true_plant(V, errors)
     ref, _ = montecarlo.reference(V, plant, 0.0, 40.0, "none", dist.bound, dist.current)
     res = hugtot.simulate(V, nominal, hugtot.PAPER_GAINS, disturbance=dist, actuators="limited", plant=plant,

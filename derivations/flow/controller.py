@@ -12,8 +12,9 @@ while the engine takes over the disturbance. The model's errors of mass and drag
 (current, swell) is estimated as a lumped disturbance (block observer_step); the engine's real rates and
 largest force are learnt from how it follows its commands. With the thruster assisting, the thruster also
 takes the disturbance against the move on the way, and pushes with the thrust it has free while the vehicle
-runs late on the schedule of the exact plan from its start (schedule_lag). The commands never leave the
-nominal limits. docs/controller.md gives the reasoning.
+runs late on the schedule of the exact plan from its start (schedule_lag); buoyancy first it pushes so only
+within the hold zone, at the end of the move (in_end_zone). The commands never leave the nominal limits.
+docs/controller.md gives the reasoning.
 """
 
 #: the disturbance estimate's time constant (s): long against the swell's noise, short against a dive; with
@@ -59,7 +60,9 @@ REPLAN_MIN = 0.05
 #: the hold gives way to a new plan beyond max(HOLD_ZONE, HOLD_ZONE_FRACTION of the move) from the target
 HOLD_ZONE = 1.0
 HOLD_ZONE_FRACTION = 0.05
-#: buoyancy first, the thruster keeps the schedule only this share of the hold zone inside it (in_end_zone)
+#: buoyancy first, the thruster keeps the schedule only where the vehicle is inside the hold zone by at least
+#: this share of it (in_end_zone): a margin inside the zone's edge for a depth measured otherwise than the
+#: simulators integrate it (they compare the same number with the same zone, and need none)
 ZONE_INSIDE = 0.001
 #: an excursion away from the target beyond this (m) is stopped with all the thrust (half the settle band's
 #: 1 cm would chatter with the hold; the overshoot bar is 2 cm)
@@ -82,7 +85,7 @@ FIT_MEMORY = 150.0
 FIT_MEMORY_ASSIST = 60.0
 #: the fit's prior is worth this long a record (s), whatever the memory
 FIT_PRIOR = 60.0
-#: the fit's ridge: the variance a regressor (in units of f_max) must show over a memory's worth of record
+#: the fit's ridge: the variance a regressor (in units of f_max) must show over FIT_PRIOR seconds of record
 #: (FIT_PRIOR times this is the prior's scatter, the same at the first step as later: a few seconds of record
 #: under a swell move nothing far) before its parameter moves far from the nominal; a ramp of the paper's dive
 #: shows about 0.1 in both, a steady cruise none (where the parameters drift back to the nominal as the record
@@ -109,8 +112,8 @@ FIT_BOUND_Q = 0.9
 FIT_DOUBT_SPAN = 0.25
 FIT_DOUBT_SPAN_Q = 0.5
 FIT_DOUBT_MAX = 1.0
-#: the assisting thruster pushes with all the thrust it has free once the vehicle is this share of its
-#: schedule late (schedule_lag), in proportion below
+#: the thruster pushes with all the thrust it has free once the vehicle is this share of its schedule late
+#: (schedule_lag), in proportion below
 PUSH_LAG = 0.01
 #: steps saturate here (only 0, 1 and "more" matter)
 STEP_COUNT_MAX = 1000000
@@ -344,10 +347,12 @@ def brake_mass(c: Controller) -> float:
     vehicle 25 % lighter, passed the target by 1 m trusting the fitted mass; a swell, by 2.4-2.6 cm. A fit that
     has seen the mass and explains the record brakes on it: a vehicle 20 % lighter than the nominal, braked as
     the nominal, arrived 1.156 times its reference. A heavier reading brakes early, which the brake
-    (brake_command) eases off again. Buoyancy first the same once the fit has seen the mass (its doubt below
-    FIT_DOUBT_SPAN), where the reserve follows the doubt (brake_reserve): a 180 s swell turning during the ramp
-    down of the paper's dive, read as a vehicle 24 % lighter with a doubt of 0.2, passed the target by 1.83 cm
-    braking on the fitted mass with 17 % in reserve. Before that, the fitted mass and the flat reserve."""
+    (brake_command) eases off again. Buoyancy first the same while the doubt is below its cap FIT_DOUBT_SPAN,
+    where the reserve follows the rule (brake_reserve): a 180 s swell turning during the ramp down of the
+    paper's dive, read as a vehicle 24 % lighter with a doubt of 0.2, passed the target by 1.83 cm braking on
+    the fitted mass with 17 % in reserve. Where the residual holds the doubt at its cap, the fitted mass with
+    BRAKE_RESERVE, which covers a mass 30 % heavier (the doubted mass there too made 4 and 2 more of the matrix
+    seeds 1 and 3 late, the vehicle lighter than the nominal braked as the nominal)."""
     if c.assist == Assist.THRUSTER or c.fit_doubt < FIT_DOUBT_SPAN:
         a_brake, _ = B.fit_model(c.a, c.b, max(c.fit_p, min(c.fit_p + c.fit_doubt, 0.0)), c.fit_q)
         return a_brake
@@ -361,32 +366,36 @@ def drag(c: Controller) -> float:
 
 
 def brake_reserve(c: Controller) -> float:
-    """The share of the thrust the plans and the brake keep back for what the model misses: BRAKE_RESERVE_SURE
-    plus BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier than its fit
-    needs that much more force to stop in the same distance), joined to the share of what the engine cannot take from the brake: the part of the estimate
-    faster than the engine's learnt rates follow (d_fast_seen; the engine takes the rest toward the target
-    while the thruster brakes) and the help of a disturbance against the move (help_seen), which may go: a
-    swell that turns against the brake takes that share from it (measured: a swell of 46 % of the thrust passed
-    the target by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier than
-    believed, by 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9). Counting what the engine can follow
-    but leaving out the help that may go, a 200 s swell of a weak thruster passed by 4.9 cm. The two shares
-    join as the root of their squares: a mass the fit misreads and a swell against the brake come from
-    unrelated causes and rarely at their worst together (their sum made the matrix's seeds 1 and 3 late in 56
-    and 47 of 400 scenarios, against 36 and 33; the larger of the two let a 20 % heavier vehicle under a swell
-    of 31 % of the thrust pass its target by 2.7 cm: seed 3's "vehicle 3 slow sin10 1 m"). Buoyancy first,
-    the same rule within BRAKE_RESERVE_FLOOR..BRAKE_RESERVE once the fit has seen the mass (its doubt below
-    FIT_DOUBT_SPAN), and BRAKE_RESERVE until then: the estimate's time constant there (TAU_D) sees a third of a
-    10 s swell, and with no record of the mass the rule let that 1 m dive pass its target by 3.6 cm. Without
-    the floor a fit wrong by 9 % with a doubt of 0.04 (a slow swell read on the ramp) kept 7 % and passed the
-    paper dive's target by 1.43 cm; 15 % left 1.02 cm, 20 % 0.44 cm (0.2 cm with BRAKE_RESERVE alone; matrix
-    seeds 1-5: 1851 of 2000 hold every bar, against 1831)."""
+    """The share of the thrust the plans and the brake keep back for what the model misses: BRAKE_RESERVE_SURE plus
+    BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier than its fit needs that
+    much more force to stop in the same distance), joined to the share of what the engine cannot take from the
+    brake: the part of the estimate faster than the engine's learnt rates follow (d_fast_seen; the engine takes the
+    rest toward the target while the thruster brakes) and the help of a disturbance against the move (help_seen),
+    which may go: a swell that turns against the brake takes that share from it (measured: a swell of 46 % of the
+    thrust passed the target by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier
+    than believed, by 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9). Counting what the engine can follow
+    but leaving out the help that may go, a 200 s swell of a weak thruster passed by 4.9 cm. The two shares join as
+    the root of their squares: a mass the fit misreads and a swell against the brake come from unrelated causes and
+    rarely at their worst together (their sum made the matrix's seeds 1 and 3 late in 56 and 47 of 400 scenarios,
+    against 36 and 33; the larger of the two let a 20 % heavier vehicle under a swell of 31 % of the thrust pass
+    its target by 2.7 cm: seed 3's "vehicle 3 slow sin10 1 m"). Buoyancy first, the same root of squares within
+    BRAKE_RESERVE_FLOOR..BRAKE_RESERVE while the fit's doubt is below its cap FIT_DOUBT_SPAN (it falls below with
+    the first steps of record; its residual can hold it there), and BRAKE_RESERVE at the cap. The mass's share is
+    at most BRAKE_RESERVE_FLOOR, so above the floor it is the swell's share that raises the reserve; the estimate's
+    time constant there (TAU_D) sees a third of a 10 s swell, and at the cap the rule let that 1 m dive pass its
+    target by 3.6 cm without the floor, by 2.1 cm with it. Without the floor a fit wrong by 9 % with a doubt of
+    0.04 (a slow swell read on the ramp) kept 7 % and passed the paper dive's target by 1.43 cm; 15 % left 1.02 cm,
+    20 % 0.44 cm (0.2 cm with BRAKE_RESERVE alone; matrix seeds 1-5: 1851 of 2000 hold every bar, against 1831; a
+    reserve rising with the doubt from 20 % to 30 %, on the doubted mass: 361 and 356 of seeds 1 and 3, against 368
+    and 358)."""
     for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * min(c.fit_doubt, FIT_DOUBT_SPAN)
     for_swell = BRAKE_RESERVE_SWELL * max(c.d_fast_seen, c.help_seen) / abs(c.f_min)
+    r = math.sqrt(for_mass * for_mass + for_swell * for_swell)
     if c.assist != Assist.THRUSTER:
         if c.fit_doubt >= FIT_DOUBT_SPAN:
             return BRAKE_RESERVE
-        return min(max(math.sqrt(for_mass * for_mass + for_swell * for_swell), BRAKE_RESERVE_FLOOR), BRAKE_RESERVE)
-    return min(math.sqrt(for_mass * for_mass + for_swell * for_swell), BRAKE_RESERVE_MAX)
+        return min(max(r, BRAKE_RESERVE_FLOOR), BRAKE_RESERVE)
+    return min(r, BRAKE_RESERVE_MAX)
 
 
 def brake_due(c: Controller, z: float) -> float:
@@ -597,14 +606,15 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
 
 
 def schedule_lag(c: Controller, t: float, s: float, t_left: float) -> float:
-    """The share (0..1) of the free thrust the assisting thruster pushes toward the target with while the
-    engine ramps up or holds, so that the vehicle keeps the schedule of the exact plan from where the cruise
-    started (sched_*: the first step, or a brake or a hold that gave way to a new plan) with the fitted
-    model, the learnt engine and all the thrust braking (what the thruster assist is measured against): a
-    plan that keeps a reserve of the thrust and a margin for the disturbance brakes sooner and arrives later,
-    at t + t_left (s) instead of that schedule's arrival. The share is the lag over PUSH_LAG of the
-    schedule's length; none where the schedule's start is on the target's other side (a move reversed since:
-    it comes back on the brake's and the plans' terms until a new cruise starts a new schedule)."""
+    """The share (0..1) of the free thrust the thruster pushes toward the target with (with the thruster assisting,
+    or buoyancy first within the hold zone: in_end_zone) while the engine ramps up or holds, so that the vehicle
+    keeps the schedule of the exact plan from where the cruise started (sched_*: the first step, or a brake or a
+    hold that gave way to a new plan) with the fitted model, the learnt engine and all the thrust braking (what the
+    thruster assist is measured against): a plan that keeps a reserve of the thrust and a margin for the
+    disturbance brakes sooner and arrives later, at t + t_left (s) instead of that schedule's arrival. The share is
+    the lag over PUSH_LAG of the schedule's length; none where the schedule's start is on the target's other side
+    (a move reversed since: it comes back on the brake's and the plans' terms until a new cruise starts a new
+    schedule)."""
     if not (s * (c.z_target - c.sched_z) > 0.0):
         return 0.0
     mv = move_vehicle(c, s, c.f_max_eff, c.f_min)

@@ -1218,10 +1218,12 @@ static double mass(const hugtot_controller *c)
  * vehicle 25 % lighter, passed the target by 1 m trusting the fitted mass; a swell, by 2.4-2.6 cm. A fit that
  * has seen the mass and explains the record brakes on it: a vehicle 20 % lighter than the nominal, braked as
  * the nominal, arrived 1.156 times its reference. A heavier reading brakes early, which the brake
- * (brake_command) eases off again. Buoyancy first the same once the fit has seen the mass (its doubt below
- * FIT_DOUBT_SPAN), where the reserve follows the doubt (brake_reserve): a 180 s swell turning during the ramp
- * down of the paper's dive, read as a vehicle 24 % lighter with a doubt of 0.2, passed the target by 1.83 cm
- * braking on the fitted mass with 17 % in reserve. Before that, the fitted mass and the flat reserve. */
+ * (brake_command) eases off again. Buoyancy first the same while the doubt is below its cap FIT_DOUBT_SPAN,
+ * where the reserve follows the rule (brake_reserve): a 180 s swell turning during the ramp down of the
+ * paper's dive, read as a vehicle 24 % lighter with a doubt of 0.2, passed the target by 1.83 cm braking on
+ * the fitted mass with 17 % in reserve. Where the residual holds the doubt at its cap, the fitted mass with
+ * BRAKE_RESERVE, which covers a mass 30 % heavier (the doubted mass there too made 4 and 2 more of the matrix
+ * seeds 1 and 3 late, the vehicle lighter than the nominal braked as the nominal). */
 static double brake_mass(const hugtot_controller *c)
 {
     double a_brake = 0.0;
@@ -1242,38 +1244,43 @@ static double drag(const hugtot_controller *c)
     return b_fit;
 }
 
-/* The share of the thrust the plans and the brake keep back for what the model misses: BRAKE_RESERVE_SURE
- * plus BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier than its fit
- * needs that much more force to stop in the same distance), joined to the share of what the engine cannot take from the brake: the part of the estimate
- * faster than the engine's learnt rates follow (d_fast_seen; the engine takes the rest toward the target
- * while the thruster brakes) and the help of a disturbance against the move (help_seen), which may go: a
- * swell that turns against the brake takes that share from it (measured: a swell of 46 % of the thrust passed
- * the target by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier than
- * believed, by 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9). Counting what the engine can follow
- * but leaving out the help that may go, a 200 s swell of a weak thruster passed by 4.9 cm. The two shares
- * join as the root of their squares: a mass the fit misreads and a swell against the brake come from
- * unrelated causes and rarely at their worst together (their sum made the matrix's seeds 1 and 3 late in 56
- * and 47 of 400 scenarios, against 36 and 33; the larger of the two let a 20 % heavier vehicle under a swell
- * of 31 % of the thrust pass its target by 2.7 cm: seed 3's "vehicle 3 slow sin10 1 m"). Buoyancy first,
- * the same rule within BRAKE_RESERVE_FLOOR..BRAKE_RESERVE once the fit has seen the mass (its doubt below
- * FIT_DOUBT_SPAN), and BRAKE_RESERVE until then: the estimate's time constant there (TAU_D) sees a third of a
- * 10 s swell, and with no record of the mass the rule let that 1 m dive pass its target by 3.6 cm. Without
- * the floor a fit wrong by 9 % with a doubt of 0.04 (a slow swell read on the ramp) kept 7 % and passed the
- * paper dive's target by 1.43 cm; 15 % left 1.02 cm, 20 % 0.44 cm (0.2 cm with BRAKE_RESERVE alone; matrix
- * seeds 1-5: 1851 of 2000 hold every bar, against 1831). */
+/* The share of the thrust the plans and the brake keep back for what the model misses: BRAKE_RESERVE_SURE plus
+ * BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier than its fit needs that
+ * much more force to stop in the same distance), joined to the share of what the engine cannot take from the
+ * brake: the part of the estimate faster than the engine's learnt rates follow (d_fast_seen; the engine takes the
+ * rest toward the target while the thruster brakes) and the help of a disturbance against the move (help_seen),
+ * which may go: a swell that turns against the brake takes that share from it (measured: a swell of 46 % of the
+ * thrust passed the target by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier
+ * than believed, by 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9). Counting what the engine can follow
+ * but leaving out the help that may go, a 200 s swell of a weak thruster passed by 4.9 cm. The two shares join as
+ * the root of their squares: a mass the fit misreads and a swell against the brake come from unrelated causes and
+ * rarely at their worst together (their sum made the matrix's seeds 1 and 3 late in 56 and 47 of 400 scenarios,
+ * against 36 and 33; the larger of the two let a 20 % heavier vehicle under a swell of 31 % of the thrust pass
+ * its target by 2.7 cm: seed 3's "vehicle 3 slow sin10 1 m"). Buoyancy first, the same root of squares within
+ * BRAKE_RESERVE_FLOOR..BRAKE_RESERVE while the fit's doubt is below its cap FIT_DOUBT_SPAN (it falls below with
+ * the first steps of record; its residual can hold it there), and BRAKE_RESERVE at the cap. The mass's share is
+ * at most BRAKE_RESERVE_FLOOR, so above the floor it is the swell's share that raises the reserve; the estimate's
+ * time constant there (TAU_D) sees a third of a 10 s swell, and at the cap the rule let that 1 m dive pass its
+ * target by 3.6 cm without the floor, by 2.1 cm with it. Without the floor a fit wrong by 9 % with a doubt of
+ * 0.04 (a slow swell read on the ramp) kept 7 % and passed the paper dive's target by 1.43 cm; 15 % left 1.02 cm,
+ * 20 % 0.44 cm (0.2 cm with BRAKE_RESERVE alone; matrix seeds 1-5: 1851 of 2000 hold every bar, against 1831; a
+ * reserve rising with the doubt from 20 % to 30 %, on the doubted mass: 361 and 356 of seeds 1 and 3, against 368
+ * and 358). */
 static double brake_reserve(const hugtot_controller *c)
 {
     double for_mass = 0.0;
     double for_swell = 0.0;
+    double r = 0.0;
     for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * fmin(c->fit_doubt, FIT_DOUBT_SPAN);
     for_swell = BRAKE_RESERVE_SWELL * fmax(c->d_fast_seen, c->help_seen) / fabs(c->f_min);
+    r = sqrt(for_mass * for_mass + for_swell * for_swell);
     if (c->assist != HUGTOT_ASSIST_THRUSTER) {
         if (c->fit_doubt >= FIT_DOUBT_SPAN) {
             return BRAKE_RESERVE;
         }
-        return fmin(fmax(sqrt(for_mass * for_mass + for_swell * for_swell), BRAKE_RESERVE_FLOOR), BRAKE_RESERVE);
+        return fmin(fmax(r, BRAKE_RESERVE_FLOOR), BRAKE_RESERVE);
     }
-    return fmin(sqrt(for_mass * for_mass + for_swell * for_swell), BRAKE_RESERVE_MAX);
+    return fmin(r, BRAKE_RESERVE_MAX);
 }
 
 /* The thrust (N) at which the brake starts: (1 - reserve) of the thrust, less the reserve's share of a
@@ -1575,14 +1582,15 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
     return;
 }
 
-/* The share (0..1) of the free thrust the assisting thruster pushes toward the target with while the
- * engine ramps up or holds, so that the vehicle keeps the schedule of the exact plan from where the cruise
- * started (sched_*: the first step, or a brake or a hold that gave way to a new plan) with the fitted
- * model, the learnt engine and all the thrust braking (what the thruster assist is measured against): a
- * plan that keeps a reserve of the thrust and a margin for the disturbance brakes sooner and arrives later,
- * at t + t_left (s) instead of that schedule's arrival. The share is the lag over PUSH_LAG of the
- * schedule's length; none where the schedule's start is on the target's other side (a move reversed since:
- * it comes back on the brake's and the plans' terms until a new cruise starts a new schedule). */
+/* The share (0..1) of the free thrust the thruster pushes toward the target with (with the thruster assisting,
+ * or buoyancy first within the hold zone: in_end_zone) while the engine ramps up or holds, so that the vehicle
+ * keeps the schedule of the exact plan from where the cruise started (sched_*: the first step, or a brake or a
+ * hold that gave way to a new plan) with the fitted model, the learnt engine and all the thrust braking (what the
+ * thruster assist is measured against): a plan that keeps a reserve of the thrust and a margin for the
+ * disturbance brakes sooner and arrives later, at t + t_left (s) instead of that schedule's arrival. The share is
+ * the lag over PUSH_LAG of the schedule's length; none where the schedule's start is on the target's other side
+ * (a move reversed since: it comes back on the brake's and the plans' terms until a new cruise starts a new
+ * schedule). */
 static double schedule_lag(const hugtot_controller *c, const double t, const double s, const double t_left)
 {
     hugtot_vehicle mv = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};

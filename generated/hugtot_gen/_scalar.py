@@ -332,10 +332,12 @@ def brake_mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     vehicle 25 % lighter, passed the target by 1 m trusting the fitted mass; a swell, by 2.4-2.6 cm. A fit that
     has seen the mass and explains the record brakes on it: a vehicle 20 % lighter than the nominal, braked as
     the nominal, arrived 1.156 times its reference. A heavier reading brakes early, which the brake
-    (brake_command) eases off again. Buoyancy first the same once the fit has seen the mass (its doubt below
-    FIT_DOUBT_SPAN), where the reserve follows the doubt (brake_reserve): a 180 s swell turning during the ramp
-    down of the paper's dive, read as a vehicle 24 % lighter with a doubt of 0.2, passed the target by 1.83 cm
-    braking on the fitted mass with 17 % in reserve. Before that, the fitted mass and the flat reserve.
+    (brake_command) eases off again. Buoyancy first the same while the doubt is below its cap FIT_DOUBT_SPAN,
+    where the reserve follows the rule (brake_reserve): a 180 s swell turning during the ramp down of the
+    paper's dive, read as a vehicle 24 % lighter with a doubt of 0.2, passed the target by 1.83 cm braking on
+    the fitted mass with 17 % in reserve. Where the residual holds the doubt at its cap, the fitted mass with
+    BRAKE_RESERVE, which covers a mass 30 % heavier (the doubted mass there too made 4 and 2 more of the matrix
+    seeds 1 and 3 late, the vehicle lighter than the nominal braked as the nominal).
     """
     if c_assist == ASSIST_THRUSTER or c_fit_doubt < FIT_DOUBT_SPAN:
         a_brake, _ = B.fit_model(c_a, c_b, _fmax(c_fit_p, _fmin(c_fit_p + c_fit_doubt, 0.0)), c_fit_q)
@@ -350,33 +352,37 @@ def drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta,
 
 
 def brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push):
-    """The share of the thrust the plans and the brake keep back for what the model misses: BRAKE_RESERVE_SURE
-    plus BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier than its fit
-    needs that much more force to stop in the same distance), joined to the share of what the engine cannot take from the brake: the part of the estimate
-    faster than the engine's learnt rates follow (d_fast_seen; the engine takes the rest toward the target
-    while the thruster brakes) and the help of a disturbance against the move (help_seen), which may go: a
-    swell that turns against the brake takes that share from it (measured: a swell of 46 % of the thrust passed
-    the target by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier than
-    believed, by 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9). Counting what the engine can follow
-    but leaving out the help that may go, a 200 s swell of a weak thruster passed by 4.9 cm. The two shares
-    join as the root of their squares: a mass the fit misreads and a swell against the brake come from
-    unrelated causes and rarely at their worst together (their sum made the matrix's seeds 1 and 3 late in 56
-    and 47 of 400 scenarios, against 36 and 33; the larger of the two let a 20 % heavier vehicle under a swell
-    of 31 % of the thrust pass its target by 2.7 cm: seed 3's "vehicle 3 slow sin10 1 m"). Buoyancy first,
-    the same rule within BRAKE_RESERVE_FLOOR..BRAKE_RESERVE once the fit has seen the mass (its doubt below
-    FIT_DOUBT_SPAN), and BRAKE_RESERVE until then: the estimate's time constant there (TAU_D) sees a third of a
-    10 s swell, and with no record of the mass the rule let that 1 m dive pass its target by 3.6 cm. Without
-    the floor a fit wrong by 9 % with a doubt of 0.04 (a slow swell read on the ramp) kept 7 % and passed the
-    paper dive's target by 1.43 cm; 15 % left 1.02 cm, 20 % 0.44 cm (0.2 cm with BRAKE_RESERVE alone; matrix
-    seeds 1-5: 1851 of 2000 hold every bar, against 1831).
+    """The share of the thrust the plans and the brake keep back for what the model misses: BRAKE_RESERVE_SURE plus
+    BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier than its fit needs that
+    much more force to stop in the same distance), joined to the share of what the engine cannot take from the
+    brake: the part of the estimate faster than the engine's learnt rates follow (d_fast_seen; the engine takes the
+    rest toward the target while the thruster brakes) and the help of a disturbance against the move (help_seen),
+    which may go: a swell that turns against the brake takes that share from it (measured: a swell of 46 % of the
+    thrust passed the target by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier
+    than believed, by 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9). Counting what the engine can follow
+    but leaving out the help that may go, a 200 s swell of a weak thruster passed by 4.9 cm. The two shares join as
+    the root of their squares: a mass the fit misreads and a swell against the brake come from unrelated causes and
+    rarely at their worst together (their sum made the matrix's seeds 1 and 3 late in 56 and 47 of 400 scenarios,
+    against 36 and 33; the larger of the two let a 20 % heavier vehicle under a swell of 31 % of the thrust pass
+    its target by 2.7 cm: seed 3's "vehicle 3 slow sin10 1 m"). Buoyancy first, the same root of squares within
+    BRAKE_RESERVE_FLOOR..BRAKE_RESERVE while the fit's doubt is below its cap FIT_DOUBT_SPAN (it falls below with
+    the first steps of record; its residual can hold it there), and BRAKE_RESERVE at the cap. The mass's share is
+    at most BRAKE_RESERVE_FLOOR, so above the floor it is the swell's share that raises the reserve; the estimate's
+    time constant there (TAU_D) sees a third of a 10 s swell, and at the cap the rule let that 1 m dive pass its
+    target by 3.6 cm without the floor, by 2.1 cm with it. Without the floor a fit wrong by 9 % with a doubt of
+    0.04 (a slow swell read on the ramp) kept 7 % and passed the paper dive's target by 1.43 cm; 15 % left 1.02 cm,
+    20 % 0.44 cm (0.2 cm with BRAKE_RESERVE alone; matrix seeds 1-5: 1851 of 2000 hold every bar, against 1831; a
+    reserve rising with the doubt from 20 % to 30 %, on the doubted mass: 361 and 356 of seeds 1 and 3, against 368
+    and 358).
     """
     for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * _fmin(c_fit_doubt, FIT_DOUBT_SPAN)
     for_swell = BRAKE_RESERVE_SWELL * _fmax(c_d_fast_seen, c_help_seen) / abs(c_f_min)
+    r = math.sqrt(for_mass * for_mass + for_swell * for_swell)
     if c_assist != ASSIST_THRUSTER:
         if c_fit_doubt >= FIT_DOUBT_SPAN:
             return BRAKE_RESERVE
-        return _fmin(_fmax(math.sqrt(for_mass * for_mass + for_swell * for_swell), BRAKE_RESERVE_FLOOR), BRAKE_RESERVE)
-    return _fmin(math.sqrt(for_mass * for_mass + for_swell * for_swell), BRAKE_RESERVE_MAX)
+        return _fmin(_fmax(r, BRAKE_RESERVE_FLOOR), BRAKE_RESERVE)
+    return _fmin(r, BRAKE_RESERVE_MAX)
 
 
 def brake_due(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z):
@@ -562,14 +568,15 @@ def cruise(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_et
 
 
 def schedule_lag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, s, t_left):
-    """The share (0..1) of the free thrust the assisting thruster pushes toward the target with while the
-    engine ramps up or holds, so that the vehicle keeps the schedule of the exact plan from where the cruise
-    started (sched_*: the first step, or a brake or a hold that gave way to a new plan) with the fitted
-    model, the learnt engine and all the thrust braking (what the thruster assist is measured against): a
-    plan that keeps a reserve of the thrust and a margin for the disturbance brakes sooner and arrives later,
-    at t + t_left (s) instead of that schedule's arrival. The share is the lag over PUSH_LAG of the
-    schedule's length; none where the schedule's start is on the target's other side (a move reversed since:
-    it comes back on the brake's and the plans' terms until a new cruise starts a new schedule).
+    """The share (0..1) of the free thrust the thruster pushes toward the target with (with the thruster assisting,
+    or buoyancy first within the hold zone: in_end_zone) while the engine ramps up or holds, so that the vehicle
+    keeps the schedule of the exact plan from where the cruise started (sched_*: the first step, or a brake or a
+    hold that gave way to a new plan) with the fitted model, the learnt engine and all the thrust braking (what the
+    thruster assist is measured against): a plan that keeps a reserve of the thrust and a margin for the
+    disturbance brakes sooner and arrives later, at t + t_left (s) instead of that schedule's arrival. The share is
+    the lag over PUSH_LAG of the schedule's length; none where the schedule's start is on the target's other side
+    (a move reversed since: it comes back on the brake's and the plans' terms until a new cruise starts a new
+    schedule).
     """
     if not s * (c_z_target - c_sched_z) > 0.0:
         return 0.0

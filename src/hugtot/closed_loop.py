@@ -27,6 +27,15 @@ from .errors import HugtotError, ParameterError
 from .trajectory import Trajectory
 from .vehicle import Vehicle, check_number
 
+#: the cruise, where buoyancy first spends no thrust, is farther than max(CRUISE_ZONE, CRUISE_ZONE_FRACTION of
+#: the move) from the target (m; the controller's hold zone is the same, and pushes only inside it)
+CRUISE_ZONE, CRUISE_ZONE_FRACTION = 1.0, 0.05
+
+
+def cruise_zone(z_from: float, z_to: float) -> float:
+    """How far from the target (m) the cruise ends: max(1 m, 5 % of the move)."""
+    return max(CRUISE_ZONE, CRUISE_ZONE_FRACTION * abs(z_to - z_from))
+
 #: Longest run, in integration steps (about 20 s of computing and 0.75 GB of time series): a step or an end
 #: time that would need more is refused rather than left to run for hours.
 MAX_STEPS = 1_000_000
@@ -435,7 +444,7 @@ def metrics(r: SimResult, traj: Trajectory) -> dict:
     impulse = float(np.sum(ft[:-1] * np.diff(r.t)) if held else np.sum(0.5 * (ft[1:] + ft[:-1]) * np.diff(r.t)))
     # the thrust of each step (held over it with limited actuators) while farther than the cruise zone
     s = 1.0 if traj.z5 >= traj.z0 else -1.0
-    far = np.abs(r.z[:-1] - traj.z5) > max(1.0, 0.05 * abs(traj.z5 - traj.z0))
+    far = np.abs(r.z[:-1] - traj.z5) > cruise_zone(traj.z0, traj.z5)
     cruise = float(np.sum(ft[:-1][far] * np.diff(r.t)[far]))
     pick = lambda arr, mask, fn: float(fn(arr[mask])) if mask.any() else None  # noqa: E731
     return {

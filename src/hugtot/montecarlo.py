@@ -35,7 +35,7 @@ import time
 import numpy as np
 
 from . import backends
-from .closed_loop import DEFAULT_DT, MAX_STEPS, PAPER_GAINS, Gains, _Progress
+from .closed_loop import DEFAULT_DT, MAX_STEPS, PAPER_GAINS, Gains, _Progress, cruise_zone
 from .controller import ASSISTS, check_setup
 from .errors import HugtotError, ParameterError
 from .planner import plan
@@ -293,7 +293,7 @@ def cruise_floor(plant: Vehicle, z_from: float, z_to: float) -> float:
     s = 1.0 if z_to > z_from else -1.0
     rise, fall = (plant.c_up, plant.c_down) if s > 0 else (plant.c_down, plant.c_up)
     tr = plan(Vehicle(plant.a, plant.b, plant.f_max, plant.f_min, rise, fall), z_from, z_to, backend=_backend())
-    zone = max(1.0, 0.05 * abs(z_to - z_from))
+    zone = cruise_zone(z_from, z_to)
     if abs(z_to - tr.z4) <= zone:
         return 0.0
     t = np.linspace(tr.t4, tr.t5, 2001)
