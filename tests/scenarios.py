@@ -149,6 +149,14 @@ def matrix(n_vehicles: int, seed: int, moves=(1.0, 5.0, 40.0, 300.0, 1000.0), as
     return out
 
 
+def named(seed: int, assist: str, *names: str) -> list[Scenario]:
+    """The scenarios of the matrix the tests name (three random vehicles beside the paper's, a seed, 100 per
+    vehicle) with these names, in the matrix's order; each name must be there."""
+    cases = [sc for sc in matrix(3, seed, assist=assist, per_vehicle=100) if sc.name in names]
+    assert len(cases) == len(names), (names, [sc.name for sc in cases])
+    return cases
+
+
 def reference(sc: Scenario) -> tuple[float, str]:
     """The arrival time a bar is measured against, and what moved it from the issue's reference
     (hugtot.montecarlo.reference: the campaigns' and these tests' one definition)."""

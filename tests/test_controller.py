@@ -361,14 +361,6 @@ def test_random_vehicles_arrive_and_stay(loop_exe, seed, assist):
     assert not bad, "\n".join(bad)
 
 
-def _named(seed: int, assist: str, *names: str) -> list:
-    """The scenarios of the matrix (3 random vehicles beside the paper's, seed, 100 per vehicle) with these names,
-    in the matrix's order; each name must be there."""
-    cases = [sc for sc in scenarios.matrix(3, seed, assist=assist, per_vehicle=100) if sc.name in names]
-    assert len(cases) == len(names), (names, [sc.name for sc in cases])
-    return cases
-
-
 def _at_brake(sc: scenarios.Scenario) -> hugtot.Controller:
     """The controller at the first step it brakes at (_fly): the fit it brakes with (the fit is frozen while
     braking and holding)."""
@@ -421,7 +413,7 @@ def test_a_brake_stops_the_mass_the_fit_has_seen_and_holds_on_the_due_thrust(loo
     braking with that. (Stopping at least the nominal mass with a fifth of the thrust in reserve, whatever the
     fit had seen, this scenario arrived 1.156 times its reference; a stopping thrust recomputed every step
     without the easing fell with the distance left, from 0.072 N to 0.03 N.)"""
-    sc, = _named(1, "thruster", "vehicle 1 fast none -40 m")
+    sc, = scenarios.named(1, "thruster", "vehicle 1 fast none -40 m")
     p = sc.plant
     ctl = _at_brake(sc)
     m_brake, reserve, doubt = _brake_figures(ctl)
@@ -442,7 +434,7 @@ def test_a_step_read_on_a_ramp_as_a_lighter_vehicle_is_doubted(loop_exe):
     then leaves unexplained shows in its residual, the doubt covers nearly all of the misreading, and the brake
     stops the fitted mass raised by it, close to the true one, and keeps the full reserve. Trusting the fitted
     mass, the vehicle passed its target by 1 m."""
-    sc, = _named(2, "thruster", "vehicle 3 weak engine step+ 300 m")
+    sc, = scenarios.named(2, "thruster", "vehicle 3 weak engine step+ 300 m")
     ctl = _at_brake(sc)
     m_brake, reserve, doubt = _brake_figures(ctl)
     p_fit = ctl.state["fit_p"]
@@ -466,7 +458,7 @@ def test_a_disturbance_the_engine_can_take_is_not_held_back_from_the_brake(loop_
     while the thruster brakes), and any help from a disturbance against the move, which may go. A current toward
     the target is taken by the engine: the reserve is the fit's alone, well below the largest disturbance seen,
     and the move holds every bar."""
-    sc, = _named(1, "thruster", name)
+    sc, = scenarios.named(1, "thruster", name)
     ctl = _at_brake(sc)
     _, reserve, doubt = _brake_figures(ctl)
     thrust = abs(sc.nominal.f_min)
@@ -544,7 +536,7 @@ def test_the_assisting_thruster_keeps_the_schedule(loop_exe, assist, name):
     push, unclipped), and the fit takes its steps (at the brake the model is within 5 % of the plant's mass
     and drag). Buoyancy first, no push farther than the hold zone from the target, where the cruise thrust
     bar counts."""
-    sc, = _named(1, assist, name)
+    sc, = scenarios.named(1, assist, name)
     s = 1.0 if sc.z_to > sc.z0 else -1.0
     zone = closed_loop.cruise_zone(sc.z0, sc.z_to)
     rows = []
@@ -614,7 +606,7 @@ def test_a_slow_engines_fading_push_is_counted_by_the_brake(loop_exe):
     """Buoyancy first, the brake counts the engine's push toward the target as the work it does while it ramps
     to neutral (engine_push, block engine_fade), not as a constant force: these short ascents, whose brake
     starts with the engine still pushing, hold every bar."""
-    cases = _named(3, "none", *FADING_PUSH)
+    cases = scenarios.named(3, "none", *FADING_PUSH)
     bad = [line for ok, line in (scenarios.verdict(sc, o) for sc, o in zip(cases, scenarios.run(loop_exe, cases)))
            if not ok]
     assert not bad, "\n".join(bad)
@@ -640,7 +632,7 @@ def test_buoyancy_first_the_thruster_keeps_the_schedule_at_the_end_of_the_move(l
     nothing) the thruster keeps the schedule buoyancy first too, and a 1 m move is all end: these ascents,
     which start at the zone's edge, hold every bar; their flights push toward the target before the brake,
     and only inside the zone by its margin (ZONE_INSIDE)."""
-    cases = _named(1, "none", *END_ZONE)
+    cases = scenarios.named(1, "none", *END_ZONE)
     bad = [line for ok, line in (scenarios.verdict(sc, o) for sc, o in zip(cases, scenarios.run(loop_exe, cases)))
            if not ok]
     assert not bad, "\n".join(bad)
@@ -665,7 +657,7 @@ def test_a_long_cruise_remembers_the_mass_its_ramp_showed():
     slicker than believed, under a 10 s swell of a third of its thrust, still has the mass its ramp showed
     fitted, within 5 %, at the brake's first step (over 60 s the 250 s cruise forgot it: the fitted mass fell back to
     0.85 of the plant's, the ramp down came late, and the weak thruster braked from 50 m out)."""
-    sc, = _named(3, "none", "vehicle 3 heavy, slick sin10 300 m")
+    sc, = scenarios.named(3, "none", "vehicle 3 heavy, slick sin10 300 m")
     ctl = _at_brake(sc)
     assert ctl.model["a"] == pytest.approx(sc.plant.a, rel=0.05), (ctl.model, sc.plant)
 

@@ -23,10 +23,6 @@ from hugtot import verify  # noqa: E402
 LATE = ("vehicle 1 fast none -40 m", "vehicle 1 light, draggy sin200 40 m")
 
 
-def _scenario(name: str) -> scenarios.Scenario:
-    return next(sc for sc in scenarios.matrix(3, 1, assist="thruster", per_vehicle=100) if sc.name == name)
-
-
 def _fly_again(sc: scenarios.Scenario, r: verify.Foresight) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The bound's controls (the buoyancy force's rate and the thrust, constant over each interval) flown on
     the plant a w' + b |w| w = f_b + f_t + d(t) by scipy's RK45 at a tight tolerance, interval by interval:
@@ -60,7 +56,7 @@ def test_the_bound_is_flown_by_its_own_controls_and_leaves_the_assist_its_bar(na
     bring the vehicle within the band by the bound's settle time and to rest there; and that time is well
     inside the thruster assist's bar (1.02 times the exact plan of the true plant braking with all the
     thrust): with the thruster free to push on the way, the misses were the controller's, not physics'."""
-    sc = _scenario(name)
+    sc, = scenarios.named(1, "thruster", name)
     r = verify.foresight(sc.plant, sc.z0, sc.z_to, sc.dist.general, nominal=sc.nominal)
     assert r.status == "solved", r.status
     f_max = min(sc.plant.f_max, sc.nominal.f_max)

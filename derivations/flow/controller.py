@@ -32,10 +32,10 @@ MARGIN_MEMORY = 60.0
 MARGIN_CAP = 0.3
 #: the plans brake with (1 - BRAKE_RESERVE) of the thrust at most, and the brake starts when the thrust that
 #: stops at the target reaches that much: the rest is the reserve for what the model misses (a 20 % heavier
-#: vehicle needs 20 % more force to stop in the same distance); buoyancy first, all of it until the fit has
-#: seen the mass, then down to BRAKE_RESERVE_FLOOR (brake_reserve)
+#: vehicle needs 20 % more force to stop in the same distance); buoyancy first, all of it while the fit's doubt
+#: is at its cap, and down to BRAKE_RESERVE_FLOOR below it (brake_reserve)
 BRAKE_RESERVE = 0.3
-#: ... and buoyancy first, once the fit has seen the mass, at least this (brake_reserve)
+#: ... and buoyancy first, with the fit's doubt below its cap, at least this (brake_reserve)
 BRAKE_RESERVE_FLOOR = 0.2
 #: with the thruster assisting, whose bar is the exact plan braking with all the thrust, less: BRAKE_RESERVE_SURE
 #: with a model the fit is sure of, and BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt, up to
@@ -192,7 +192,7 @@ def controller_step(c: Controller, t: float, z: float, w: float, fb: float) -> t
     if c.steps == 0:
         n.z_start = z
     if c.steps == 0 or c.mode != Mode.CRUISE:
-        # the schedule the assisting thruster keeps starts where the vehicle last was not cruising: the first
+        # the schedule the thruster keeps (schedule_lag) starts where the vehicle last was not cruising: the first
         # step, or a brake or a hold that gives way to a new plan (a vehicle knocked off its hold, a brake that
         # slowed far more than the target needs) starts a new one from there
         n.sched_t = t

@@ -36,7 +36,7 @@ extern "C" {
 #define HUGTOT_VERSION_MINOR 1
 #define HUGTOT_VERSION_PATCH 0
 /* A digest of the derivations and flow program this code was printed from (hugtot_gen.BUILD_ID is the same). */
-#define HUGTOT_BUILD_ID "33459b6a9e2be4f5"
+#define HUGTOT_BUILD_ID "aa553c3f9a515142"
 
 /* The tested range: inputs outside are refused with the code of the parameter. */
 #define HUGTOT_RANGE_A_LO 1.0 /* a, kg */
@@ -195,7 +195,7 @@ typedef struct {
     double d_slow; /* N: the disturbance estimate as an engine at its learnt rates can follow it */
     double d_fast_seen; /* N: largest |d_hat - d_slow| seen lately (decays): what the engine cannot take */
     double help_seen; /* N: largest disturbance against the move seen lately (decays): help that may go */
-    double sched_t; /* s: when the schedule the assisting thruster keeps starts (the cruise's start) */
+    double sched_t; /* s: when the schedule the thruster keeps starts (the cruise's start) */
     double sched_z; /* m: depth the schedule starts from */
     double sched_w; /* m/s: velocity the schedule starts from */
     double sched_fb; /* N: buoyancy force the schedule starts from */

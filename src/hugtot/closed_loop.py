@@ -36,6 +36,7 @@ def cruise_zone(z_from: float, z_to: float) -> float:
     """How far from the target (m) the cruise ends: max(1 m, 5 % of the move)."""
     return max(CRUISE_ZONE, CRUISE_ZONE_FRACTION * abs(z_to - z_from))
 
+
 #: Longest run, in integration steps (about 20 s of computing and 0.75 GB of time series): a step or an end
 #: time that would need more is refused rather than left to run for hours.
 MAX_STEPS = 1_000_000

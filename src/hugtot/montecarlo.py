@@ -216,8 +216,7 @@ def reference(nominal: Vehicle, plant: Vehicle, z_from: float, z_to: float, assi
       current too small to move the vehicle far gives t5 + |current| / c_up: the ramp delayed.
     """
     notes = []
-    f_max, c_up, c_down = min(plant.f_max, nominal.f_max), min(plant.c_up, nominal.c_up), min(plant.c_down,
-                                                                                            nominal.c_down)
+    f_max, _, c_up, c_down = command_limits(plant, nominal)
     if (f_max, c_up, c_down) != (plant.f_max, plant.c_up, plant.c_down):
         notes.append("nominal command limits")
     D = bound if assist == "none" else 0.0
@@ -234,6 +233,14 @@ def reference(nominal: Vehicle, plant: Vehicle, z_from: float, z_to: float, assi
     else:
         t5 = _t5(plant.a, plant.b, f_max - D, plant.f_min + D, rise, fall, z_from, z_to)
     return t5, ", ".join(notes)
+
+
+def command_limits(plant: Vehicle, nominal: Vehicle | None = None) -> tuple[float, float, float, float]:
+    """The forces and rates a controller can use on the plant: the plant's, and the nominal's where its commands
+    stay inside those (f_max N, the thrust |f_min| N, the buoyancy force's rise c_up and fall c_down N/s)."""
+    lim = nominal or plant
+    return (min(plant.f_max, lim.f_max), min(-plant.f_min, -lim.f_min), min(plant.c_up, lim.c_up),
+            min(plant.c_down, lim.c_down))
 
 
 def drift_back(a: float, b: float, current: float, rate: float, steps: int = 400) -> tuple[float, float, float]:
@@ -578,5 +585,5 @@ def rerun_kwargs(record: dict) -> dict:
             "t_end": record["t_end"], "dt": record["dt"], "assist": record["assist"]}
 
 
-__all__ = ["CampaignError", "CampaignResult", "Disturbance", "Dispersions", "campaign", "cruise_floor", "dispersions",
-           "draw", "holds", "reference", "summarize", "true_plant"]
+__all__ = ["CampaignError", "CampaignResult", "Disturbance", "Dispersions", "campaign", "command_limits",
+           "cruise_floor", "dispersions", "draw", "holds", "reference", "summarize", "true_plant"]

@@ -167,14 +167,6 @@ class Foresight:
 STAY = 0.05
 
 
-def _limits(plant: Vehicle, nominal: Vehicle | None) -> tuple[float, float, float, float]:
-    """The forces and rates a controller can use: the plant's, and the nominal's where the commands stay
-    inside those (f_max N, thrust N, rise N/s, fall N/s of the buoyancy force in the world frame)."""
-    lim = nominal or plant
-    return (min(plant.f_max, lim.f_max), min(-plant.f_min, -lim.f_min), min(plant.c_up, lim.c_up),
-            min(plant.c_down, lim.c_down))
-
-
 def foresight(plant: Vehicle, z_from: float, z_to: float, disturbance=None, *, nominal: Vehicle | None = None,
               band: float = 0.01, nodes: int | None = None, guess=None, ipopt_tol: float = 1e-10) -> Foresight:
     """How early a controller that knows the disturbance d(t) (N) in advance can settle (s): the minimum-time
@@ -197,7 +189,7 @@ def foresight(plant: Vehicle, z_from: float, z_to: float, disturbance=None, *, n
     step of the disturbance falls inside an interval, where RK4 is of first order. ``disturbance`` is a
     hugtot.montecarlo.Disturbance (a current, a step and sinusoids) or None.
     """
-    from .montecarlo import Disturbance
+    from .montecarlo import Disturbance, command_limits
     if not isinstance(plant, Vehicle):
         raise ParameterError("plant", "a hugtot.Vehicle", plant)
     if nominal is not None and not isinstance(nominal, Vehicle):
@@ -225,7 +217,7 @@ def foresight(plant: Vehicle, z_from: float, z_to: float, disturbance=None, *, n
     if guess is not None:
         guess = _checked_guess(guess)
     ca = _casadi()
-    f_max, thrust, rise, fall = _limits(plant, nominal)
+    f_max, thrust, rise, fall = command_limits(plant, nominal)
     s = 1.0 if z5 > z0 else -1.0
     L = abs(z5 - z0)
     # the rates of s f_b, the force toward the target: an ascent's rise is the world's fall (the planner's
