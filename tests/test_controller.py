@@ -652,6 +652,35 @@ def test_buoyancy_first_the_thruster_keeps_the_schedule_at_the_end_of_the_move(l
         assert np.all(push >= 0.0)
 
 
+#: a glider whose thruster (0.45 of its f_max) brakes a 40 m move from 25 m out, where the cruise zone is 2 m: the
+#: exact plan itself spends 70 N s of thrust outside the zone (the matrix's seed-1 vehicle 1, its plant nominal)
+LONG_BRAKE = scenarios.random_vehicle(random.Random(1))
+
+
+@pytest.mark.parametrize("move", [40.0, -40.0])
+def test_the_engine_brakes_beside_a_weak_thruster(loop_exe, move):
+    """Under the brake the engine ramps against the move as far as it can ramp back from before the stop ends
+    (engine_brake), and the thruster eases by as much; the brake is due later by the part of the thrust's reserve
+    the engine covers (brake_due_shared). With the engine neutral under the brake, as in the paper's plan, this dive
+    settled 1.06 times its reference; now the move holds every bar, spends less than a hundredth of the plan's
+    thrust outside the cruise zone, brakes with the engine at more than a quarter of f_max against the move, and
+    ends with the engine back at neutral."""
+    v = LONG_BRAKE
+    z0 = 50.0 if move > 0 else 400.0
+    sc = scenarios.Scenario(f"long brake {move:g} m", v, v, z0, z0 + move, scenarios.Disturbance(), "none",
+                            scenarios.step_for(v, abs(move)))
+    floor, _ = scenarios.cruise_floor(sc)
+    assert floor > 50.0, floor  # the premise: the plan itself brakes far outside the zone
+    (o,) = scenarios.run(loop_exe, [sc], trace=True)
+    ok, line = scenarios.verdict(sc, o)
+    assert ok, line
+    assert o.cruise_impulse < 0.01 * floor, (o.cruise_impulse, floor)
+    s = 1.0 if move > 0 else -1.0
+    fb, ft = o.trace[:, 3], o.trace[:, 4]
+    assert (-s * fb[ft != 0.0]).max() > 0.25 * v.f_max
+    assert abs(fb[-1]) <= _scalar.NEUTRAL * v.f_max, fb[-1]
+
+
 def test_a_long_cruise_remembers_the_mass_its_ramp_showed():
     """Buoyancy first the fit remembers 150 s (FIT_MEMORY): a 300 m dive of a plant 20 % heavier and 30 %
     slicker than believed, under a 10 s swell of a third of its thrust, still has the mass its ramp showed

@@ -6,7 +6,8 @@ the disturbance it has seen, and commands the first instant of that plan: the ra
 down. A model error or a current makes the vehicle drift off each plan a little, and the next plan starts from
 where it drifted to. Near the end it brakes with the thruster along the constant force that stops at the
 target (recomputed every step: block stop_force), held on the thrust at which the brake was due and keeping a
-reserve of the thrust for what the model misses, then holds the target with the thruster (block hold_thrust)
+reserve of the thrust for what the model misses, the engine braking beside it as far as it can ramp back from
+in time, then holds the target with the thruster (block hold_thrust)
 while the engine takes over the disturbance. The model's errors of mass and drag are fitted from the motion
 (blocks fit_update, fit_solve) and the plans, the brake and the hold use the fitted model; what it misses
 (current, swell) is estimated as a lumped disturbance (block observer_step); the engine's real rates and
@@ -389,13 +390,20 @@ def brake_reserve(c: Controller) -> float:
     reserve rising with the doubt from 20 % to 30 %, on the doubted mass: 361 and 356 of seeds 1 and 3, against 368
     and 358)."""
     for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * min(c.fit_doubt, FIT_DOUBT_SPAN)
-    for_swell = BRAKE_RESERVE_SWELL * max(c.d_fast_seen, c.help_seen) / abs(c.f_min)
+    for_swell = reserve_for_swell(c)
     r = math.sqrt(for_mass * for_mass + for_swell * for_swell)
     if c.assist != Assist.THRUSTER:
         if c.fit_doubt >= FIT_DOUBT_SPAN:
             return BRAKE_RESERVE
         return min(max(r, BRAKE_RESERVE_FLOOR), BRAKE_RESERVE)
     return min(r, BRAKE_RESERVE_MAX)
+
+
+def reserve_for_swell(c: Controller) -> float:
+    """The share of the thrust brake_reserve keeps for what the engine cannot take from the brake: the part of the
+    estimate faster than its learnt rates follow (d_fast_seen) and the help of a disturbance against the move that
+    may go (help_seen)."""
+    return BRAKE_RESERVE_SWELL * max(c.d_fast_seen, c.help_seen) / abs(c.f_min)
 
 
 def brake_due(c: Controller, z: float) -> float:
@@ -407,6 +415,31 @@ def brake_due(c: Controller, z: float) -> float:
     s = 1.0 if c.z_target > z else -1.0
     r = brake_reserve(c)
     return max((1.0 - r) * abs(c.f_min) - r * max(-s * c.d_hat, 0.0), 0.0)
+
+
+def brake_due_shared(c: Controller, z: float, w: float) -> float:
+    """brake_due raised by the brake the engine can add beside the thruster (engine_brake): the peak of a ramp
+    against the move at its learnt rate and back within the time to the target at the present speed, at most its
+    force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a swell faster
+    than the engine follows is the thruster's), up to all the thrust. Not within the hold zone, where the move
+    ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 % of its thrust passed its
+    target by 2.65 cm on the thrust alone; nor needed there, where the cruise thrust bar counts nothing. Measured
+    on the matrix (seeds 1-5, buoyancy first): 1,925 of 2,000 hold every bar, against 1,876 with the engine braking
+    (to the zone's edge) but the brake due as before and 1,851 before, with the engine neutral; covering the swell's share
+    too passed a 1,000 m target by 4.7 cm. With the thruster assisting: 1,886 against 1,882 and 1,876."""
+    due = brake_due(c, z)
+    if in_end_zone(c, z):
+        return due
+    s = 1.0 if c.z_target > z else -1.0
+    ws = s * w
+    dist = s * (c.z_target - z)
+    if not (ws > 0.0 and dist > 0.0):
+        return due
+    out = c.c_down_eff if s > 0.0 else c.c_up_eff
+    back = c.c_up_eff if s > 0.0 else c.c_down_eff
+    reach = min(out * back / (out + back) * dist / ws, c.f_max_eff)
+    share = max(brake_reserve(c) - reserve_for_swell(c), 0.0)
+    return min(due + min(reach, share * abs(c.f_min)), abs(c.f_min))
 
 
 def hold_zone(c: Controller) -> float:
@@ -434,14 +467,14 @@ def command(c: Controller, t: float, dt: float, z: float, w: float, fb: float) -
             ft_brake, stopping = brake_thrust(c, z, w, fb)
             if not stopping:
                 mode = Mode.HOLD
-            elif abs(ft_brake) >= brake_due(c, z):
+            elif abs(ft_brake) >= brake_due_shared(c, z, w):
                 mode = Mode.BRAKE
         if mode == Mode.CRUISE:
             return fb_cmd, ft_cmd, mode, push
     if mode == Mode.BRAKE:
         ft_brake, stopping = brake_thrust(c, z, w, fb)
         s = 1.0 if c.z_target > z else -1.0
-        if (stopping and -s * ft_brake < BRAKE_EXIT * brake_due(c, z)
+        if (stopping and -s * ft_brake < BRAKE_EXIT * max(brake_due_shared(c, z, w) - engine_help(c, s, fb), 0.0)
                 and s * (fb + c.d_hat) <= NEUTRAL * c.f_max and abs(z - c.z_target) > REPLAN_MIN):
             # the engine is neutral and the vehicle has slowed far more than the target needs (drag, an early
             # brake, a current against the move that brakes more than the stop needs: a stopping thrust toward
@@ -452,12 +485,15 @@ def command(c: Controller, t: float, dt: float, z: float, w: float, fb: float) -
             if not braking:
                 return fb_cmd, ft_cmd, Mode.CRUISE, push
         if stopping:
-            ft_brake = brake_command(c, z, fb, ft_brake)
+            ft_brake = brake_command(c, z, w, fb, ft_brake)
             # the engine hands the disturbance over from the thruster (-d_hat) only where that helps the brake:
             # a disturbance against the move is braking already, and an engine driven to cancel it would push
             # toward the target with the force the thruster then has to brake (measured: 3.6 cm past the target
-            # on an ascent against a current of half the thrust); the engine stays neutral until the hold
-            return s * min(-s * c.d_hat, 0.0), ft_brake, mode, 0.0
+            # on an ascent against a current of half the thrust); beyond that it brakes beside the thruster, as
+            # far as it can ramp back from before the hold (engine_brake)
+            fb_brake = s * min(-s * c.d_hat, 0.0)
+            fb_brake = fb_brake - s * engine_brake(c, z, w, fb_brake)
+            return fb_brake, ft_brake, mode, 0.0
         mode = Mode.HOLD
     e = z - c.z_target
     _, run_on = B.brake_stop(brake_mass(c), drag(c), c.f_min, abs(w))
@@ -491,6 +527,12 @@ def brake_thrust(c: Controller, z: float, w: float, fb: float) -> tuple[float, b
     if not (dist > 0.0):
         return -s * abs(c.f_min), True  # at or past the target and still moving on: all the thrust
     F = B.stop_force(brake_mass(c), drag(c), ws, dist)
+    if s * c.d_hat > 0.0:
+        # a disturbance toward the target: under the brake the engine ramps to cancel it (-d_hat, command), so
+        # what pushes on is the net force fb + d_hat, fading as the engine ramps (counted as a constant d_hat
+        # beside an engine fading to neutral, a 5 m ascent with a current helping braked 4.7 m out for 30 s and
+        # stopped 2.9 m short)
+        return -s * F - engine_push(c, s, fb + c.d_hat, ws, dist), True
     return -s * F - engine_push(c, s, fb, ws, dist) - c.d_hat, True
 
 
@@ -511,10 +553,39 @@ def engine_push(c: Controller, s: float, fb: float, ws: float, dist: float) -> f
     return s * E0 * g
 
 
-def brake_command(c: Controller, z: float, fb: float, ft_stop: float) -> float:
+def engine_help(c: Controller, s: float, fb: float) -> float:
+    """What the engine at fb N brakes with (N): its force against the move (direction s) beyond cancelling a
+    disturbance toward the target."""
+    return max(-s * fb - max(s * c.d_hat, 0.0), 0.0)
+
+
+def engine_brake(c: Controller, z: float, w: float, fb_base: float) -> float:
+    """How far (N) the engine brakes against the move under the brake, beyond fb_base (neutral, or cancelling a
+    disturbance toward the target): at most what it can ramp back from, at its learnt rate, in the time the
+    vehicle would reach the target at its present speed (it decelerates, so the engine is back before the hold),
+    and at most the stop's thrust for the thruster alone, eased as the brake eases (BRAKE_GAIN) where that is less
+    than the due one: the thruster's share falls by as much (brake_command). The paper's plan brakes with the
+    engine neutral (its segment 5); an engine left neutral there while a weak thruster braked a 40 m dive from
+    25 m out spent 70 N s of thrust outside the cruise zone, and the engine braking beside it 0.2 N s."""
+    s = 1.0 if c.z_target > z else -1.0
+    ws = s * w
+    dist = s * (c.z_target - z)
+    if not (ws > 0.0 and dist > 0.0):
+        return 0.0
+    back = c.c_up_eff if s > 0.0 else c.c_down_eff
+    ft_alone, stopping = brake_thrust(c, z, w, fb_base)
+    if not stopping:
+        return 0.0
+    T_alone = -s * ft_alone
+    eased = T_alone + BRAKE_GAIN * min(T_alone - brake_due_shared(c, z, w), 0.0)
+    return max(min(min(back * dist / ws, c.f_max_eff), eased), 0.0)
+
+
+def brake_command(c: Controller, z: float, w: float, fb: float, ft_stop: float) -> float:
     """The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus BRAKE_GAIN
-    times its excess over the due one (brake_due; only its shortfall while the engine, at fb N, still pushes
-    toward the target), never pushing toward the target while the stop asks for a brake. A constant stopping
+    times its excess over the due one (brake_due_shared, less what the engine at fb N brakes with: engine_help;
+    only its shortfall while the engine still pushes toward the target), never pushing toward the target while the
+    stop asks for a brake. A constant stopping
     force recomputed every step drifts with the remaining distance when the vehicle decelerates otherwise than
     the model says (measured: a vehicle 20 % lighter than the brake's mass, braked from 0.072 N down to 0.03 N
     over 1,400 s, arrived 1.24 times later than its exact plan); held on the due thrust, the brake comes back to
@@ -523,9 +594,14 @@ def brake_command(c: Controller, z: float, fb: float, ft_stop: float) -> float:
     stopped a vehicle 60 cm short, to creep the rest in the hold."""
     s = 1.0 if c.z_target > z else -1.0
     T_stop = -s * ft_stop
+    help = engine_help(c, s, fb)
     if T_stop <= 0.0:
-        return ft_stop
-    excess = T_stop - brake_due(c, z)
+        # the stop asks for no brake: a disturbance against the move brakes more than it needs, and the thruster
+        # gives the stopping thrust toward the target; not while the engine brakes (it ramps back instead)
+        return 0.0 if help > 0.0 else ft_stop
+    # held on the due thrust less what the engine brakes with: the vehicle stays on the stop the brake was due on,
+    # and the thruster eases by the engine's share
+    excess = T_stop - max(brake_due_shared(c, z, w) - help, 0.0)
     if s * fb > NEUTRAL * c.f_max:
         # the engine still pushes toward the target as it ramps down: when the stopping thrust counted that push
         # as constant, braking harder on it stopped a vehicle whose engine ramps down for 63 s 27 m short, in a

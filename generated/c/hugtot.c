@@ -862,14 +862,18 @@ static double mass(const hugtot_controller *c);
 static double brake_mass(const hugtot_controller *c);
 static double drag(const hugtot_controller *c);
 static double brake_reserve(const hugtot_controller *c);
+static double reserve_for_swell(const hugtot_controller *c);
 static double brake_due(const hugtot_controller *c, const double z);
+static double brake_due_shared(const hugtot_controller *c, const double z, const double w);
 static double hold_zone(const hugtot_controller *c);
 static int in_end_zone(const hugtot_controller *c, const double z);
 static void command(const hugtot_controller *c, const double t, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2, double *out_3);
 static double hold_rate(const hugtot_controller *c, const double z, const double w);
 static void brake_thrust(const hugtot_controller *c, const double z, const double w, const double fb, double *out_0, int *out_1);
 static double engine_push(const hugtot_controller *c, const double s, const double fb, const double ws, const double dist);
-static double brake_command(const hugtot_controller *c, const double z, const double fb, const double ft_stop);
+static double engine_help(const hugtot_controller *c, const double s, const double fb);
+static double engine_brake(const hugtot_controller *c, const double z, const double w, const double fb_base);
+static double brake_command(const hugtot_controller *c, const double z, const double w, const double fb, const double ft_stop);
 static void cruise(const hugtot_controller *c, const double t, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2, double *out_3);
 static double schedule_lag(const hugtot_controller *c, const double t, const double s, const double t_left);
 static hugtot_vehicle move_vehicle(const hugtot_controller *c, const double s, const double f_max, const double f_brake);
@@ -1272,7 +1276,7 @@ static double brake_reserve(const hugtot_controller *c)
     double for_swell = 0.0;
     double r = 0.0;
     for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * fmin(c->fit_doubt, FIT_DOUBT_SPAN);
-    for_swell = BRAKE_RESERVE_SWELL * fmax(c->d_fast_seen, c->help_seen) / fabs(c->f_min);
+    for_swell = reserve_for_swell(c);
     r = sqrt(for_mass * for_mass + for_swell * for_swell);
     if (c->assist != HUGTOT_ASSIST_THRUSTER) {
         if (c->fit_doubt >= FIT_DOUBT_SPAN) {
@@ -1281,6 +1285,14 @@ static double brake_reserve(const hugtot_controller *c)
         return fmin(fmax(r, BRAKE_RESERVE_FLOOR), BRAKE_RESERVE);
     }
     return fmin(r, BRAKE_RESERVE_MAX);
+}
+
+/* The share of the thrust brake_reserve keeps for what the engine cannot take from the brake: the part of the
+ * estimate faster than its learnt rates follow (d_fast_seen) and the help of a disturbance against the move that
+ * may go (help_seen). */
+static double reserve_for_swell(const hugtot_controller *c)
+{
+    return BRAKE_RESERVE_SWELL * fmax(c->d_fast_seen, c->help_seen) / fabs(c->f_min);
 }
 
 /* The thrust (N) at which the brake starts: (1 - reserve) of the thrust, less the reserve's share of a
@@ -1295,6 +1307,42 @@ static double brake_due(const hugtot_controller *c, const double z)
     s = c->z_target > z ? 1.0 : -1.0;
     r = brake_reserve(c);
     return fmax((1.0 - r) * fabs(c->f_min) - r * fmax(-s * c->d_hat, 0.0), 0.0);
+}
+
+/* brake_due raised by the brake the engine can add beside the thruster (engine_brake): the peak of a ramp
+ * against the move at its learnt rate and back within the time to the target at the present speed, at most its
+ * force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a swell faster
+ * than the engine follows is the thruster's), up to all the thrust. Not within the hold zone, where the move
+ * ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 % of its thrust passed its
+ * target by 2.65 cm on the thrust alone; nor needed there, where the cruise thrust bar counts nothing. Measured
+ * on the matrix (seeds 1-5, buoyancy first): 1,925 of 2,000 hold every bar, against 1,876 with the engine braking
+ * (to the zone's edge) but the brake due as before and 1,851 before, with the engine neutral; covering the swell's share
+ * too passed a 1,000 m target by 4.7 cm. With the thruster assisting: 1,886 against 1,882 and 1,876. */
+static double brake_due_shared(const hugtot_controller *c, const double z, const double w)
+{
+    double due = 0.0;
+    double s = 0.0;
+    double ws = 0.0;
+    double dist = 0.0;
+    double out = 0.0;
+    double back = 0.0;
+    double reach = 0.0;
+    double share = 0.0;
+    due = brake_due(c, z);
+    if (in_end_zone(c, z)) {
+        return due;
+    }
+    s = c->z_target > z ? 1.0 : -1.0;
+    ws = s * w;
+    dist = s * (c->z_target - z);
+    if (!(ws > 0.0 && dist > 0.0)) {
+        return due;
+    }
+    out = s > 0.0 ? c->c_down_eff : c->c_up_eff;
+    back = s > 0.0 ? c->c_up_eff : c->c_down_eff;
+    reach = fmin(out * back / (out + back) * dist / ws, c->f_max_eff);
+    share = fmax(brake_reserve(c) - reserve_for_swell(c), 0.0);
+    return fmin(due + fmin(reach, share * fabs(c->f_min)), fabs(c->f_min));
 }
 
 /*  */
@@ -1325,6 +1373,7 @@ static void command(const hugtot_controller *c, const double t, const double dt,
     double ft_brake = 0.0;
     int stopping = 0;
     double s = 0.0;
+    double fb_brake = 0.0;
     double e = 0.0;
     double run_on = 0.0;
     double ft_hold = 0.0;
@@ -1339,7 +1388,7 @@ static void command(const hugtot_controller *c, const double t, const double dt,
             brake_thrust(c, z, w, fb, &ft_brake, &stopping);
             if (!stopping) {
                 mode = HUGTOT_MODE_HOLD;
-            } else if (fabs(ft_brake) >= brake_due(c, z)) {
+            } else if (fabs(ft_brake) >= brake_due_shared(c, z, w)) {
                 mode = HUGTOT_MODE_BRAKE;
             }
         }
@@ -1354,7 +1403,7 @@ static void command(const hugtot_controller *c, const double t, const double dt,
     if (mode == HUGTOT_MODE_BRAKE) {
         brake_thrust(c, z, w, fb, &ft_brake, &stopping);
         s = c->z_target > z ? 1.0 : -1.0;
-        if (stopping && -s * ft_brake < BRAKE_EXIT * brake_due(c, z) && s * (fb + c->d_hat) <= NEUTRAL * c->f_max && fabs(z - c->z_target) > REPLAN_MIN) {
+        if (stopping && -s * ft_brake < BRAKE_EXIT * fmax(brake_due_shared(c, z, w) - engine_help(c, s, fb), 0.0) && s * (fb + c->d_hat) <= NEUTRAL * c->f_max && fabs(z - c->z_target) > REPLAN_MIN) {
             cruise(c, t, dt, z, w, fb, &fb_cmd, &ft_cmd, &braking, &push);
             if (!braking) {
                 *out_0 = fb_cmd;
@@ -1365,8 +1414,10 @@ static void command(const hugtot_controller *c, const double t, const double dt,
             }
         }
         if (stopping) {
-            ft_brake = brake_command(c, z, fb, ft_brake);
-            *out_0 = s * fmin(-s * c->d_hat, 0.0);
+            ft_brake = brake_command(c, z, w, fb, ft_brake);
+            fb_brake = s * fmin(-s * c->d_hat, 0.0);
+            fb_brake = fb_brake - s * engine_brake(c, z, w, fb_brake);
+            *out_0 = fb_brake;
             *out_1 = ft_brake;
             *out_2 = mode;
             *out_3 = 0.0;
@@ -1427,6 +1478,11 @@ static void brake_thrust(const hugtot_controller *c, const double z, const doubl
         return;
     }
     F = stop_force(brake_mass(c), drag(c), ws, dist);
+    if (s * c->d_hat > 0.0) {
+        *out_0 = -s * F - engine_push(c, s, fb + c->d_hat, ws, dist);
+        *out_1 = 1;
+        return;
+    }
     *out_0 = -s * F - engine_push(c, s, fb, ws, dist) - c->d_hat;
     *out_1 = 1;
     return;
@@ -1458,27 +1514,70 @@ static double engine_push(const hugtot_controller *c, const double s, const doub
     return s * E0 * g;
 }
 
+/* What the engine at fb N brakes with (N): its force against the move (direction s) beyond cancelling a
+ * disturbance toward the target. */
+static double engine_help(const hugtot_controller *c, const double s, const double fb)
+{
+    return fmax(-s * fb - fmax(s * c->d_hat, 0.0), 0.0);
+}
+
+/* How far (N) the engine brakes against the move under the brake, beyond fb_base (neutral, or cancelling a
+ * disturbance toward the target): at most what it can ramp back from, at its learnt rate, in the time the
+ * vehicle would reach the target at its present speed (it decelerates, so the engine is back before the hold),
+ * and at most the stop's thrust for the thruster alone, eased as the brake eases (BRAKE_GAIN) where that is less
+ * than the due one: the thruster's share falls by as much (brake_command). The paper's plan brakes with the
+ * engine neutral (its segment 5); an engine left neutral there while a weak thruster braked a 40 m dive from
+ * 25 m out spent 70 N s of thrust outside the cruise zone, and the engine braking beside it 0.2 N s. */
+static double engine_brake(const hugtot_controller *c, const double z, const double w, const double fb_base)
+{
+    double s = 0.0;
+    double ws = 0.0;
+    double dist = 0.0;
+    double back = 0.0;
+    double ft_alone = 0.0;
+    int stopping = 0;
+    double T_alone = 0.0;
+    double eased = 0.0;
+    s = c->z_target > z ? 1.0 : -1.0;
+    ws = s * w;
+    dist = s * (c->z_target - z);
+    if (!(ws > 0.0 && dist > 0.0)) {
+        return 0.0;
+    }
+    back = s > 0.0 ? c->c_up_eff : c->c_down_eff;
+    brake_thrust(c, z, w, fb_base, &ft_alone, &stopping);
+    if (!stopping) {
+        return 0.0;
+    }
+    T_alone = -s * ft_alone;
+    eased = T_alone + BRAKE_GAIN * fmin(T_alone - brake_due_shared(c, z, w), 0.0);
+    return fmax(fmin(fmin(back * dist / ws, c->f_max_eff), eased), 0.0);
+}
+
 /* The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus BRAKE_GAIN
- * times its excess over the due one (brake_due; only its shortfall while the engine, at fb N, still pushes
- * toward the target), never pushing toward the target while the stop asks for a brake. A constant stopping
+ * times its excess over the due one (brake_due_shared, less what the engine at fb N brakes with: engine_help;
+ * only its shortfall while the engine still pushes toward the target), never pushing toward the target while the
+ * stop asks for a brake. A constant stopping
  * force recomputed every step drifts with the remaining distance when the vehicle decelerates otherwise than
  * the model says (measured: a vehicle 20 % lighter than the brake's mass, braked from 0.072 N down to 0.03 N
  * over 1,400 s, arrived 1.24 times later than its exact plan); held on the due thrust, the brake comes back to
  * the curve the plan brakes along. Where a disturbance against the move brakes more than the stop needs (a
  * stopping thrust toward the target), the thruster gives just that: left off, a current of 40 % of the thrust
  * stopped a vehicle 60 cm short, to creep the rest in the hold. */
-static double brake_command(const hugtot_controller *c, const double z, const double fb, const double ft_stop)
+static double brake_command(const hugtot_controller *c, const double z, const double w, const double fb, const double ft_stop)
 {
     double s = 0.0;
     double T_stop = 0.0;
+    double help = 0.0;
     double excess = 0.0;
     double T = 0.0;
     s = c->z_target > z ? 1.0 : -1.0;
     T_stop = -s * ft_stop;
+    help = engine_help(c, s, fb);
     if (T_stop <= 0.0) {
-        return ft_stop;
+        return help > 0.0 ? 0.0 : ft_stop;
     }
-    excess = T_stop - brake_due(c, z);
+    excess = T_stop - fmax(brake_due_shared(c, z, w) - help, 0.0);
     if (s * fb > NEUTRAL * c->f_max) {
         excess = fmin(excess, 0.0);
     }

@@ -376,13 +376,21 @@ def brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_
     and 358).
     """
     for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * _fmin(c_fit_doubt, FIT_DOUBT_SPAN)
-    for_swell = BRAKE_RESERVE_SWELL * _fmax(c_d_fast_seen, c_help_seen) / abs(c_f_min)
+    for_swell = reserve_for_swell(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push)
     r = math.sqrt(for_mass * for_mass + for_swell * for_swell)
     if c_assist != ASSIST_THRUSTER:
         if c_fit_doubt >= FIT_DOUBT_SPAN:
             return BRAKE_RESERVE
         return _fmin(_fmax(r, BRAKE_RESERVE_FLOOR), BRAKE_RESERVE)
     return _fmin(r, BRAKE_RESERVE_MAX)
+
+
+def reserve_for_swell(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push):
+    """The share of the thrust brake_reserve keeps for what the engine cannot take from the brake: the part of the
+    estimate faster than its learnt rates follow (d_fast_seen) and the help of a disturbance against the move that
+    may go (help_seen).
+    """
+    return BRAKE_RESERVE_SWELL * _fmax(c_d_fast_seen, c_help_seen) / abs(c_f_min)
 
 
 def brake_due(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z):
@@ -395,6 +403,32 @@ def brake_due(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
     s = 1.0 if c_z_target > z else -1.0
     r = brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push)
     return _fmax((1.0 - r) * abs(c_f_min) - r * _fmax(-s * c_d_hat, 0.0), 0.0)
+
+
+def brake_due_shared(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w):
+    """brake_due raised by the brake the engine can add beside the thruster (engine_brake): the peak of a ramp
+    against the move at its learnt rate and back within the time to the target at the present speed, at most its
+    force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a swell faster
+    than the engine follows is the thruster's), up to all the thrust. Not within the hold zone, where the move
+    ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 % of its thrust passed its
+    target by 2.65 cm on the thrust alone; nor needed there, where the cruise thrust bar counts nothing. Measured
+    on the matrix (seeds 1-5, buoyancy first): 1,925 of 2,000 hold every bar, against 1,876 with the engine braking
+    (to the zone's edge) but the brake due as before and 1,851 before, with the engine neutral; covering the swell's share
+    too passed a 1,000 m target by 4.7 cm. With the thruster assisting: 1,886 against 1,882 and 1,876.
+    """
+    due = brake_due(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z)
+    if in_end_zone(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z):
+        return due
+    s = 1.0 if c_z_target > z else -1.0
+    ws = s * w
+    dist = s * (c_z_target - z)
+    if not (ws > 0.0 and dist > 0.0):
+        return due
+    out = c_c_down_eff if s > 0.0 else c_c_up_eff
+    back = c_c_up_eff if s > 0.0 else c_c_down_eff
+    reach = _fmin(out * back / (out + back) * dist / ws, c_f_max_eff)
+    share = _fmax(brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push) - reserve_for_swell(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), 0.0)
+    return _fmin(due + _fmin(reach, share * abs(c_f_min)), abs(c_f_min))
 
 
 def hold_zone(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push):
@@ -425,20 +459,22 @@ def command(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
             ft_brake, stopping = brake_thrust(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)
             if not stopping:
                 mode = MODE_HOLD
-            elif abs(ft_brake) >= brake_due(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z):
+            elif abs(ft_brake) >= brake_due_shared(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w):
                 mode = MODE_BRAKE
         if mode == MODE_CRUISE:
             return fb_cmd, ft_cmd, mode, push
     if mode == MODE_BRAKE:
         ft_brake, stopping = brake_thrust(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)
         s = 1.0 if c_z_target > z else -1.0
-        if stopping and -s * ft_brake < BRAKE_EXIT * brake_due(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z) and s * (fb + c_d_hat) <= NEUTRAL * c_f_max and abs(z - c_z_target) > REPLAN_MIN:
+        if stopping and -s * ft_brake < BRAKE_EXIT * _fmax(brake_due_shared(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w) - engine_help(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb), 0.0) and s * (fb + c_d_hat) <= NEUTRAL * c_f_max and abs(z - c_z_target) > REPLAN_MIN:
             fb_cmd, ft_cmd, braking, push = cruise(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb)
             if not braking:
                 return fb_cmd, ft_cmd, MODE_CRUISE, push
         if stopping:
-            ft_brake = brake_command(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, fb, ft_brake)
-            return s * _fmin(-s * c_d_hat, 0.0), ft_brake, mode, 0.0
+            ft_brake = brake_command(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, ft_brake)
+            fb_brake = s * _fmin(-s * c_d_hat, 0.0)
+            fb_brake = fb_brake - s * engine_brake(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb_brake)
+            return fb_brake, ft_brake, mode, 0.0
         mode = MODE_HOLD
     e = z - c_z_target
     _, run_on = B.brake_stop(brake_mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), c_f_min, abs(w))
@@ -471,6 +507,8 @@ def brake_thrust(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D
     if not dist > 0.0:
         return -s * abs(c_f_min), True
     F = B.stop_force(brake_mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), ws, dist)
+    if s * c_d_hat > 0.0:
+        return -s * F - engine_push(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb + c_d_hat, ws, dist), True
     return -s * F - engine_push(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb, ws, dist) - c_d_hat, True
 
 
@@ -492,10 +530,41 @@ def engine_push(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     return s * E0 * g
 
 
-def brake_command(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, fb, ft_stop):
+def engine_help(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb):
+    """What the engine at fb N brakes with (N): its force against the move (direction s) beyond cancelling a
+    disturbance toward the target.
+    """
+    return _fmax(-s * fb - _fmax(s * c_d_hat, 0.0), 0.0)
+
+
+def engine_brake(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb_base):
+    """How far (N) the engine brakes against the move under the brake, beyond fb_base (neutral, or cancelling a
+    disturbance toward the target): at most what it can ramp back from, at its learnt rate, in the time the
+    vehicle would reach the target at its present speed (it decelerates, so the engine is back before the hold),
+    and at most the stop's thrust for the thruster alone, eased as the brake eases (BRAKE_GAIN) where that is less
+    than the due one: the thruster's share falls by as much (brake_command). The paper's plan brakes with the
+    engine neutral (its segment 5); an engine left neutral there while a weak thruster braked a 40 m dive from
+    25 m out spent 70 N s of thrust outside the cruise zone, and the engine braking beside it 0.2 N s.
+    """
+    s = 1.0 if c_z_target > z else -1.0
+    ws = s * w
+    dist = s * (c_z_target - z)
+    if not (ws > 0.0 and dist > 0.0):
+        return 0.0
+    back = c_c_up_eff if s > 0.0 else c_c_down_eff
+    ft_alone, stopping = brake_thrust(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb_base)
+    if not stopping:
+        return 0.0
+    T_alone = -s * ft_alone
+    eased = T_alone + BRAKE_GAIN * _fmin(T_alone - brake_due_shared(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w), 0.0)
+    return _fmax(_fmin(_fmin(back * dist / ws, c_f_max_eff), eased), 0.0)
+
+
+def brake_command(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, ft_stop):
     """The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus BRAKE_GAIN
-    times its excess over the due one (brake_due; only its shortfall while the engine, at fb N, still pushes
-    toward the target), never pushing toward the target while the stop asks for a brake. A constant stopping
+    times its excess over the due one (brake_due_shared, less what the engine at fb N brakes with: engine_help;
+    only its shortfall while the engine still pushes toward the target), never pushing toward the target while the
+    stop asks for a brake. A constant stopping
     force recomputed every step drifts with the remaining distance when the vehicle decelerates otherwise than
     the model says (measured: a vehicle 20 % lighter than the brake's mass, braked from 0.072 N down to 0.03 N
     over 1,400 s, arrived 1.24 times later than its exact plan); held on the due thrust, the brake comes back to
@@ -505,9 +574,10 @@ def brake_command(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_
     """
     s = 1.0 if c_z_target > z else -1.0
     T_stop = -s * ft_stop
+    help = engine_help(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb)
     if T_stop <= 0.0:
-        return ft_stop
-    excess = T_stop - brake_due(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z)
+        return 0.0 if help > 0.0 else ft_stop
+    excess = T_stop - _fmax(brake_due_shared(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w) - help, 0.0)
     if s * fb > NEUTRAL * c_f_max:
         excess = _fmin(excess, 0.0)
     T = _fmax(T_stop + BRAKE_GAIN * excess, 0.0)

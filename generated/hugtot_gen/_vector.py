@@ -1574,7 +1574,7 @@ def brake_reserve(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi
     r = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
     for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * numpy.fmin(c_fit_doubt, FIT_DOUBT_SPAN)
-    for_swell = BRAKE_RESERVE_SWELL * numpy.fmax(c_d_fast_seen, c_help_seen) / numpy.abs(c_f_min)
+    for_swell = reserve_for_swell(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push)
     r = numpy.sqrt(for_mass * for_mass + for_swell * for_swell)
     _c1 = c_assist != ASSIST_THRUSTER
     _m2 = numpy.logical_and(_live, _c1)
@@ -1591,6 +1591,16 @@ def brake_reserve(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi
     return _r0
 
 
+def reserve_for_swell(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push):
+    """The share of the thrust brake_reserve keeps for what the engine cannot take from the brake: the part of the
+    estimate faster than its learnt rates follow (d_fast_seen) and the help of a disturbance against the move that
+    may go (help_seen).
+    """
+    _live = _m
+    _r0 = numpy.zeros(numpy.shape(_m))
+    return BRAKE_RESERVE_SWELL * numpy.fmax(c_d_fast_seen, c_help_seen) / numpy.abs(c_f_min)
+
+
 def brake_due(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z):
     """The thrust (N) at which the brake starts: (1 - reserve) of the thrust, less the reserve's share of a
     disturbance against the move. Such a disturbance brakes too, so the stopping force is the thrust plus its
@@ -1605,6 +1615,49 @@ def brake_due(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_
     s = numpy.where(c_z_target > z, 1.0, -1.0)
     r = brake_reserve(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push)
     return numpy.fmax((1.0 - r) * numpy.abs(c_f_min) - r * numpy.fmax(-s * c_d_hat, 0.0), 0.0)
+
+
+def brake_due_shared(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w):
+    """brake_due raised by the brake the engine can add beside the thruster (engine_brake): the peak of a ramp
+    against the move at its learnt rate and back within the time to the target at the present speed, at most its
+    force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a swell faster
+    than the engine follows is the thruster's), up to all the thrust. Not within the hold zone, where the move
+    ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 % of its thrust passed its
+    target by 2.65 cm on the thrust alone; nor needed there, where the cruise thrust bar counts nothing. Measured
+    on the matrix (seeds 1-5, buoyancy first): 1,925 of 2,000 hold every bar, against 1,876 with the engine braking
+    (to the zone's edge) but the brake due as before and 1,851 before, with the engine neutral; covering the swell's share
+    too passed a 1,000 m target by 4.7 cm. With the thruster assisting: 1,886 against 1,882 and 1,876.
+    """
+    _live = _m
+    due = numpy.zeros(numpy.shape(_m))
+    s = numpy.zeros(numpy.shape(_m))
+    ws = numpy.zeros(numpy.shape(_m))
+    dist = numpy.zeros(numpy.shape(_m))
+    out = numpy.zeros(numpy.shape(_m))
+    back = numpy.zeros(numpy.shape(_m))
+    reach = numpy.zeros(numpy.shape(_m))
+    share = numpy.zeros(numpy.shape(_m))
+    _r0 = numpy.zeros(numpy.shape(_m))
+    due = brake_due(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z)
+    _c1 = in_end_zone(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z)
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        _r0 = numpy.where(_m2, due, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m2))
+    s = numpy.where(_live, numpy.where(c_z_target > z, 1.0, -1.0), s)
+    ws = numpy.where(_live, s * w, ws)
+    dist = numpy.where(_live, s * (c_z_target - z), dist)
+    _c3 = numpy.logical_not(numpy.logical_and(ws > 0.0, dist > 0.0))
+    _m4 = numpy.logical_and(_live, _c3)
+    if _m4.any():
+        _r0 = numpy.where(_m4, due, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m4))
+    out = numpy.where(_live, numpy.where(s > 0.0, c_c_down_eff, c_c_up_eff), out)
+    back = numpy.where(_live, numpy.where(s > 0.0, c_c_up_eff, c_c_down_eff), back)
+    reach = numpy.where(_live, numpy.fmin(out * back / (out + back) * dist / ws, c_f_max_eff), reach)
+    share = numpy.where(_live, numpy.fmax(_on_lanes(brake_reserve, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push) - _on_lanes(reserve_for_swell, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), 0.0), share)
+    _r0 = numpy.where(_live, numpy.fmin(due + numpy.fmin(reach, share * numpy.abs(c_f_min)), numpy.abs(c_f_min)), _r0)
+    return _r0
 
 
 def hold_zone(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push):
@@ -1639,6 +1692,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     ft_brake = numpy.zeros(numpy.shape(_m))
     stopping = numpy.zeros(numpy.shape(_m), dtype=bool)
     s = numpy.zeros(numpy.shape(_m))
+    fb_brake = numpy.zeros(numpy.shape(_m))
     e = numpy.zeros(numpy.shape(_m))
     run_on = numpy.zeros(numpy.shape(_m))
     ft_hold = numpy.zeros(numpy.shape(_m))
@@ -1671,7 +1725,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
                 mode = numpy.where(_m14, MODE_HOLD, mode)
             _m15 = numpy.logical_and(_m10, numpy.logical_not(_c13))
             if _m15.any():
-                _c16 = numpy.abs(ft_brake) >= _on_lanes(brake_due, True, _m15, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z)
+                _c16 = numpy.abs(ft_brake) >= _on_lanes(brake_due_shared, True, _m15, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w)
                 _m17 = numpy.logical_and(_m15, _c16)
                 if _m17.any():
                     mode = numpy.where(_m17, MODE_BRAKE, mode)
@@ -1691,7 +1745,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         ft_brake = numpy.where(_m21, _t22, ft_brake)
         stopping = numpy.where(_m21, _t23, stopping)
         s = numpy.where(_m21, numpy.where(c_z_target > z, 1.0, -1.0), s)
-        _c24 = numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, -s * ft_brake < BRAKE_EXIT * _on_lanes(brake_due, True, _m21, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
+        _c24 = numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, -s * ft_brake < BRAKE_EXIT * numpy.fmax(_on_lanes(brake_due_shared, True, _m21, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w) - _on_lanes(engine_help, True, _m21, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb), 0.0)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
         _m25 = numpy.logical_and(_m21, _c24)
         if _m25.any():
             _t26, _t27, _t28, _t29 = _on_lanes(cruise, True, _m25, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb)
@@ -1712,8 +1766,10 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         _c32 = stopping
         _m33 = numpy.logical_and(_m21, _c32)
         if _m33.any():
-            ft_brake = numpy.where(_m33, _on_lanes(brake_command, True, _m33, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, fb, ft_brake), ft_brake)
-            _r0 = numpy.where(_m33, s * numpy.fmin(-s * c_d_hat, 0.0), _r0)
+            ft_brake = numpy.where(_m33, _on_lanes(brake_command, True, _m33, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, ft_brake), ft_brake)
+            fb_brake = numpy.where(_m33, s * numpy.fmin(-s * c_d_hat, 0.0), fb_brake)
+            fb_brake = numpy.where(_m33, fb_brake - s * _on_lanes(engine_brake, True, _m33, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb_brake), fb_brake)
+            _r0 = numpy.where(_m33, fb_brake, _r0)
             _r1 = numpy.where(_m33, ft_brake, _r1)
             _r2 = numpy.where(_m33, mode, _r2)
             _r3 = numpy.where(_m33, 0.0, _r3)
@@ -1782,6 +1838,12 @@ def brake_thrust(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
         _r1 = numpy.where(_m4, True, _r1)
         _live = numpy.logical_and(_live, numpy.logical_not(_m4))
     F = numpy.where(_live, _on_lanes(B.stop_force, False, _live, _on_lanes(brake_mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), ws, dist), F)
+    _c5 = s * c_d_hat > 0.0
+    _m6 = numpy.logical_and(_live, _c5)
+    if _m6.any():
+        _r0 = numpy.where(_m6, -s * F - _on_lanes(engine_push, True, _m6, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb + c_d_hat, ws, dist), _r0)
+        _r1 = numpy.where(_m6, True, _r1)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m6))
     _r0 = numpy.where(_live, -s * F - _on_lanes(engine_push, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb, ws, dist) - c_d_hat, _r0)
     _r1 = numpy.where(_live, True, _r1)
     return _r0, _r1
@@ -1822,10 +1884,62 @@ def engine_push(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, 
     return _r0
 
 
-def brake_command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, fb, ft_stop):
+def engine_help(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb):
+    """What the engine at fb N brakes with (N): its force against the move (direction s) beyond cancelling a
+    disturbance toward the target.
+    """
+    _live = _m
+    _r0 = numpy.zeros(numpy.shape(_m))
+    return numpy.fmax(-s * fb - numpy.fmax(s * c_d_hat, 0.0), 0.0)
+
+
+def engine_brake(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb_base):
+    """How far (N) the engine brakes against the move under the brake, beyond fb_base (neutral, or cancelling a
+    disturbance toward the target): at most what it can ramp back from, at its learnt rate, in the time the
+    vehicle would reach the target at its present speed (it decelerates, so the engine is back before the hold),
+    and at most the stop's thrust for the thruster alone, eased as the brake eases (BRAKE_GAIN) where that is less
+    than the due one: the thruster's share falls by as much (brake_command). The paper's plan brakes with the
+    engine neutral (its segment 5); an engine left neutral there while a weak thruster braked a 40 m dive from
+    25 m out spent 70 N s of thrust outside the cruise zone, and the engine braking beside it 0.2 N s.
+    """
+    _live = _m
+    s = numpy.zeros(numpy.shape(_m))
+    ws = numpy.zeros(numpy.shape(_m))
+    dist = numpy.zeros(numpy.shape(_m))
+    back = numpy.zeros(numpy.shape(_m))
+    ft_alone = numpy.zeros(numpy.shape(_m))
+    stopping = numpy.zeros(numpy.shape(_m), dtype=bool)
+    T_alone = numpy.zeros(numpy.shape(_m))
+    eased = numpy.zeros(numpy.shape(_m))
+    _r0 = numpy.zeros(numpy.shape(_m))
+    s = numpy.where(c_z_target > z, 1.0, -1.0)
+    ws = s * w
+    dist = s * (c_z_target - z)
+    _c1 = numpy.logical_not(numpy.logical_and(ws > 0.0, dist > 0.0))
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        _r0 = numpy.where(_m2, 0.0, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m2))
+    back = numpy.where(_live, numpy.where(s > 0.0, c_c_up_eff, c_c_down_eff), back)
+    _t3, _t4 = _on_lanes(brake_thrust, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb_base)
+    ft_alone = numpy.where(_live, _t3, ft_alone)
+    stopping = numpy.where(_live, _t4, stopping)
+    _c5 = numpy.logical_not(stopping)
+    _m6 = numpy.logical_and(_live, _c5)
+    if _m6.any():
+        _r0 = numpy.where(_m6, 0.0, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m6))
+    T_alone = numpy.where(_live, -s * ft_alone, T_alone)
+    eased = numpy.where(_live, T_alone + BRAKE_GAIN * numpy.fmin(T_alone - _on_lanes(brake_due_shared, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w), 0.0), eased)
+    _r0 = numpy.where(_live, numpy.fmax(numpy.fmin(numpy.fmin(back * dist / ws, c_f_max_eff), eased), 0.0), _r0)
+    return _r0
+
+
+def brake_command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, ft_stop):
     """The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus BRAKE_GAIN
-    times its excess over the due one (brake_due; only its shortfall while the engine, at fb N, still pushes
-    toward the target), never pushing toward the target while the stop asks for a brake. A constant stopping
+    times its excess over the due one (brake_due_shared, less what the engine at fb N brakes with: engine_help;
+    only its shortfall while the engine still pushes toward the target), never pushing toward the target while the
+    stop asks for a brake. A constant stopping
     force recomputed every step drifts with the remaining distance when the vehicle decelerates otherwise than
     the model says (measured: a vehicle 20 % lighter than the brake's mass, braked from 0.072 N down to 0.03 N
     over 1,400 s, arrived 1.24 times later than its exact plan); held on the due thrust, the brake comes back to
@@ -1836,17 +1950,19 @@ def brake_command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi
     _live = _m
     s = numpy.zeros(numpy.shape(_m))
     T_stop = numpy.zeros(numpy.shape(_m))
+    help = numpy.zeros(numpy.shape(_m))
     excess = numpy.zeros(numpy.shape(_m))
     T = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
     s = numpy.where(c_z_target > z, 1.0, -1.0)
     T_stop = -s * ft_stop
+    help = engine_help(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb)
     _c1 = T_stop <= 0.0
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
-        _r0 = numpy.where(_m2, ft_stop, _r0)
+        _r0 = numpy.where(_m2, numpy.where(help > 0.0, 0.0, ft_stop), _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
-    excess = numpy.where(_live, T_stop - _on_lanes(brake_due, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z), excess)
+    excess = numpy.where(_live, T_stop - numpy.fmax(_on_lanes(brake_due_shared, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w) - help, 0.0), excess)
     _c3 = s * fb > NEUTRAL * c_f_max
     _m4 = numpy.logical_and(_live, _c3)
     if _m4.any():
