@@ -664,7 +664,7 @@ def test_the_engine_brakes_beside_a_weak_thruster(loop_exe, move):
     the engine covers (brake_due_shared). With the engine neutral under the brake, as in the paper's plan, this dive
     settled 1.06 times its reference; now the move holds every bar, spends less than a hundredth of the plan's
     thrust outside the cruise zone, brakes with the engine at more than a quarter of f_max against the move, and
-    ends with the engine back at neutral."""
+    ends with the engine ramping back to neutral under the hold."""
     v = LONG_BRAKE
     z0 = 50.0 if move > 0 else 400.0
     sc = scenarios.Scenario(f"long brake {move:g} m", v, v, z0, z0 + move, scenarios.Disturbance(), "none",
@@ -676,9 +676,39 @@ def test_the_engine_brakes_beside_a_weak_thruster(loop_exe, move):
     assert ok, line
     assert o.cruise_impulse < 0.01 * floor, (o.cruise_impulse, floor)
     s = 1.0 if move > 0 else -1.0
-    fb, ft = o.trace[:, 3], o.trace[:, 4]
-    assert (-s * fb[ft != 0.0]).max() > 0.25 * v.f_max
-    assert abs(fb[-1]) <= _scalar.NEUTRAL * v.f_max, fb[-1]
+    z, fb, ft = o.trace[:, 1], o.trace[:, 3], o.trace[:, 4]
+    braking_far = (ft != 0.0) & (np.abs(z - sc.z_to) > closed_loop.cruise_zone(sc.z0, sc.z_to))
+    assert (-s * fb[braking_far]).max() > 0.4 * v.f_max
+    # the last approach is slow and the engine brakes into the settle band, at most what the thruster can hold
+    # against; once at the target (a tenth of a millimetre off) the hold drives it to the estimate, which it
+    # follows back to neutral (within ten times its own ramp's time)
+    t = o.trace[:, 0]
+    assert np.all(np.abs(fb[np.abs(z - sc.z_to) <= montecarlo.SETTLE_BAND]) <= -v.f_min)
+    there = np.argmax(np.abs(z - sc.z_to) <= 1e-4)
+    back = t >= t[there] + 10.0 * abs(fb[there]) / min(v.c_up, v.c_down) + 1.0
+    assert back.any() and np.all(np.abs(fb[back]) <= _scalar.NEUTRAL * v.f_max)
+
+
+#: a 5 m ascent of a vehicle whose engine ramps back at 0.26 N/s, with a current of 10 % of f_max helping (the
+#: matrix's seed 1): the brake starts with the engine still pushing toward the target
+HELPED_ASCENT = "vehicle 2 slow current- -5 m"
+
+
+def test_a_disturbance_toward_the_target_fades_with_the_engine_under_the_brake():
+    """Under the brake the engine ramps to cancel a disturbance toward the target (engine_base), so the brake
+    counts the net push fb + d_hat as fading with the engine (brake_thrust). Counted as a constant d_hat beside an
+    engine fading to neutral, this ascent braked from 4.8 m out for 32 s, stopped 2.9 m short and planned again;
+    now, once the brake has started, it runs to the hold."""
+    sc, = scenarios.named(1, "none", HELPED_ASCENT)
+    modes = []
+
+    def watch(ctl, t, z):
+        if not modes or modes[-1] != ctl.mode:
+            modes.append(ctl.mode)
+        return ctl.mode == "hold"
+
+    _fly(sc, watch)
+    assert modes == ["cruise", "brake", "hold"], modes
 
 
 def test_a_long_cruise_remembers_the_mass_its_ramp_showed():

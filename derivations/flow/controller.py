@@ -47,7 +47,8 @@ BRAKE_RESERVE_DOUBT = 0.6
 #: to the thrust; in all at most BRAKE_RESERVE_MAX
 BRAKE_RESERVE_SWELL = 0.95
 BRAKE_RESERVE_MAX = 0.5
-#: the brake gives way to a new plan when its thrust falls below BRAKE_EXIT of where it started (hysteresis)
+#: the brake gives way to a new plan when its thrust falls below BRAKE_EXIT of the thruster's due share
+#: (thruster_due), with the engine neutral (hysteresis)
 BRAKE_EXIT = 0.5
 #: the brake commands the stopping thrust plus BRAKE_GAIN times its excess over the thrust at which the brake
 #: is due: a vehicle that would stop short of the target (braked early, lighter or draggier than believed) eases
@@ -417,16 +418,17 @@ def brake_due(c: Controller, z: float) -> float:
     return max((1.0 - r) * abs(c.f_min) - r * max(-s * c.d_hat, 0.0), 0.0)
 
 
-def brake_due_shared(c: Controller, z: float, w: float) -> float:
+def brake_due_shared(c: Controller, z: float, w: float, fb: float) -> float:
     """brake_due raised by the brake the engine can add beside the thruster (engine_brake): the peak of a ramp
     against the move at its learnt rate and back within the time to the target at the present speed, at most its
     force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a swell faster
     than the engine follows is the thruster's), up to all the thrust. Not within the hold zone, where the move
     ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 % of its thrust passed its
     target by 2.65 cm on the thrust alone; nor needed there, where the cruise thrust bar counts nothing. Measured
-    on the matrix (seeds 1-5, buoyancy first): 1,925 of 2,000 hold every bar, against 1,876 with the engine braking
-    (to the zone's edge) but the brake due as before and 1,851 before, with the engine neutral; covering the swell's share
-    too passed a 1,000 m target by 4.7 cm. With the thruster assisting: 1,886 against 1,882 and 1,876."""
+    on the matrix (seeds 1-5, buoyancy first): 1,921 of 2,000 hold every bar, against 1,876 with the engine
+    braking (to the zone's edge) but the brake due as before and 1,851 before, with the engine neutral; covering
+    the swell's share too passed a 1,000 m target by 4.7 cm. With the thruster assisting: 1,887 against 1,882
+    and 1,876."""
     due = brake_due(c, z)
     if in_end_zone(c, z):
         return due
@@ -435,11 +437,37 @@ def brake_due_shared(c: Controller, z: float, w: float) -> float:
     dist = s * (c.z_target - z)
     if not (ws > 0.0 and dist > 0.0):
         return due
-    out = c.c_down_eff if s > 0.0 else c.c_up_eff
-    back = c.c_up_eff if s > 0.0 else c.c_down_eff
-    reach = min(out * back / (out + back) * dist / ws, c.f_max_eff)
+    fall, rise = engine_rates(c, s)
+    base = engine_base(c, s)
+    t_turn = max(s * (fb - base), 0.0) / fall  # an engine still pushing toward the target turns first
+    reach = min(fall * rise / (fall + rise) * max(dist / ws - t_turn, 0.0), max(c.f_max_eff - abs(base), 0.0))
     share = max(brake_reserve(c) - reserve_for_swell(c), 0.0)
     return min(due + min(reach, share * abs(c.f_min)), abs(c.f_min))
+
+
+def thruster_due(c: Controller, z: float, w: float, fb: float) -> float:
+    """The thrust (N) the thruster's share of the brake is held on (and the brake starts at): the due thrust
+    (brake_due_shared) less what the engine at fb N already brakes with (engine_help)."""
+    s = 1.0 if c.z_target > z else -1.0
+    return max(brake_due_shared(c, z, w, fb) - engine_help(c, s, fb), 0.0)
+
+
+def engine_rates(c: Controller, s: float) -> tuple[float, float]:
+    """The engine's learnt rates (N/s) along a move of direction s: its force along the move falling (ramping
+    down, and on past neutral against the move) and rising. The rates are the world's (f_b rising, falling);
+    the planner's ascent is the mirror image of a descent, whose force toward the target rises as f_b falls:
+    for an ascent they swap."""
+    if s > 0.0:
+        return c.c_down_eff, c.c_up_eff
+    return c.c_up_eff, c.c_down_eff
+
+
+def engine_base(c: Controller, s: float) -> float:
+    """The engine's force under the brake before it brakes (N): neutral, or cancelling a disturbance toward the
+    target (-d_hat). A disturbance against the move is braking already, and an engine driven to cancel it would
+    push toward the target with the force the thruster then has to brake (measured: 3.6 cm past the target on an
+    ascent against a current of half the thrust)."""
+    return s * min(-s * c.d_hat, 0.0)
 
 
 def hold_zone(c: Controller) -> float:
@@ -451,7 +479,8 @@ def in_end_zone(c: Controller, z: float) -> bool:
     inside), where buoyancy first lets the thruster keep the schedule too. The end of a short move is all of
     it (a 1 m move starts at the zone's edge), and there the engine's rate is all a plan has: a swell rising
     against a 1 m ascent at a third of a slow engine's rate made the move 1.15 times later than the plan with
-    f_max - D, which lowers the force and not the rate."""
+    f_max - D, which lowers the force and not the rate. There the engine's brake no longer counts as the
+    thrust's reserve (brake_due_shared)."""
     return abs(c.z_target - z) <= (1.0 - ZONE_INSIDE) * hold_zone(c)
 
 
@@ -467,15 +496,16 @@ def command(c: Controller, t: float, dt: float, z: float, w: float, fb: float) -
             ft_brake, stopping = brake_thrust(c, z, w, fb)
             if not stopping:
                 mode = Mode.HOLD
-            elif abs(ft_brake) >= brake_due_shared(c, z, w):
+            elif abs(ft_brake) >= thruster_due(c, z, w, fb):
                 mode = Mode.BRAKE
         if mode == Mode.CRUISE:
             return fb_cmd, ft_cmd, mode, push
     if mode == Mode.BRAKE:
         ft_brake, stopping = brake_thrust(c, z, w, fb)
         s = 1.0 if c.z_target > z else -1.0
-        if (stopping and -s * ft_brake < BRAKE_EXIT * max(brake_due_shared(c, z, w) - engine_help(c, s, fb), 0.0)
-                and s * (fb + c.d_hat) <= NEUTRAL * c.f_max and abs(z - c.z_target) > REPLAN_MIN):
+        if (stopping and -s * ft_brake < BRAKE_EXIT * thruster_due(c, z, w, fb)
+                and s * (fb + c.d_hat) <= NEUTRAL * c.f_max and engine_help(c, s, fb) <= NEUTRAL * c.f_max
+                and abs(z - c.z_target) > REPLAN_MIN):
             # the engine is neutral and the vehicle has slowed far more than the target needs (drag, an early
             # brake, a current against the move that brakes more than the stop needs: a stopping thrust toward
             # the target, which is less than any thrust the brake is due at) while still off: plan again (not
@@ -486,14 +516,10 @@ def command(c: Controller, t: float, dt: float, z: float, w: float, fb: float) -
                 return fb_cmd, ft_cmd, Mode.CRUISE, push
         if stopping:
             ft_brake = brake_command(c, z, w, fb, ft_brake)
-            # the engine hands the disturbance over from the thruster (-d_hat) only where that helps the brake:
-            # a disturbance against the move is braking already, and an engine driven to cancel it would push
-            # toward the target with the force the thruster then has to brake (measured: 3.6 cm past the target
-            # on an ascent against a current of half the thrust); beyond that it brakes beside the thruster, as
-            # far as it can ramp back from before the hold (engine_brake)
-            fb_brake = s * min(-s * c.d_hat, 0.0)
-            fb_brake = fb_brake - s * engine_brake(c, z, w, fb_brake)
-            return fb_brake, ft_brake, mode, 0.0
+            # the engine takes the disturbance over from the thruster where that helps the brake (engine_base)
+            # and brakes beside it, as far as it can ramp back from before the hold (engine_brake)
+            base = engine_base(c, s)
+            return base - s * engine_brake(c, z, w, fb, base), ft_brake, mode, 0.0
         mode = Mode.HOLD
     e = z - c.z_target
     _, run_on = B.brake_stop(brake_mass(c), drag(c), c.f_min, abs(w))
@@ -530,7 +556,7 @@ def brake_thrust(c: Controller, z: float, w: float, fb: float) -> tuple[float, b
     if s * c.d_hat > 0.0:
         # a disturbance toward the target: under the brake the engine ramps to cancel it (-d_hat, command), so
         # what pushes on is the net force fb + d_hat, fading as the engine ramps (counted as a constant d_hat
-        # beside an engine fading to neutral, a 5 m ascent with a current helping braked 4.7 m out for 30 s and
+        # beside an engine fading to neutral, a 5 m ascent with a current helping braked 4.8 m out for 32 s and
         # stopped 2.9 m short)
         return -s * F - engine_push(c, s, fb + c.d_hat, ws, dist), True
     return -s * F - engine_push(c, s, fb, ws, dist) - c.d_hat, True
@@ -539,12 +565,13 @@ def brake_thrust(c: Controller, z: float, w: float, fb: float) -> tuple[float, b
 def engine_push(c: Controller, s: float, fb: float, ws: float, dist: float) -> float:
     """The engine's force (N) the brake counts: a push toward the target ramps to neutral under the brake (at
     the rate learnt, in t_e), and what it does over the stop is its work over the distance, the constant E0 g of
-    block engine_fade (r = t_e over the stop's time 2 dist/ws at constant deceleration); a force away from the
-    target is counted as it is (the engine holds it against the estimate)."""
+    block engine_fade (r = t_e over the stop's time 2 dist/ws at constant deceleration); a force against the move
+    is counted as it is (the engine braking, engine_brake, or holding against the estimate: as it ramps, the next
+    step counts it again)."""
     E0 = max(s * fb, 0.0)
     if not (E0 > 0.0):
         return fb
-    rate = c.c_down_eff if s > 0.0 else c.c_up_eff
+    rate, _ = engine_rates(c, s)
     r = (E0 / rate) / (2.0 * dist / ws)
     if not (r > 0.0):
         return 0.0  # a push too small to last a representable time
@@ -559,39 +586,43 @@ def engine_help(c: Controller, s: float, fb: float) -> float:
     return max(-s * fb - max(s * c.d_hat, 0.0), 0.0)
 
 
-def engine_brake(c: Controller, z: float, w: float, fb_base: float) -> float:
+def engine_brake(c: Controller, z: float, w: float, fb: float, fb_base: float) -> float:
     """How far (N) the engine brakes against the move under the brake, beyond fb_base (neutral, or cancelling a
     disturbance toward the target): at most what it can ramp back from, at its learnt rate, in the time the
-    vehicle would reach the target at its present speed (it decelerates, so the engine is back before the hold),
-    and at most the stop's thrust for the thruster alone, eased as the brake eases (BRAKE_GAIN) where that is less
-    than the due one: the thruster's share falls by as much (brake_command). The paper's plan brakes with the
-    engine neutral (its segment 5); an engine left neutral there while a weak thruster braked a 40 m dive from
-    25 m out spent 70 N s of thrust outside the cruise zone, and the engine braking beside it 0.2 N s."""
+    vehicle would reach the target at its present speed, at most what its force range leaves beyond fb_base, at
+    most the thrust (the vehicle's last approach is slow, and the hold's thruster holds against what the engine
+    still brakes with as it ramps back), and at most the stop's thrust for the thruster alone, eased as the brake
+    eases (BRAKE_GAIN) where that is less than the due one: the thruster's share falls by as much
+    (brake_command). The paper's plan brakes with the
+    engine neutral (its segment 5), and so spends 70 N s of thrust outside the cruise zone where a weak thruster
+    brakes a 40 m dive from 25 m out; the controller with the engine neutral under the brake spent 66 N s there,
+    with the engine braking beside the thruster 0.2 N s (test_the_engine_brakes_beside_a_weak_thruster)."""
     s = 1.0 if c.z_target > z else -1.0
     ws = s * w
     dist = s * (c.z_target - z)
     if not (ws > 0.0 and dist > 0.0):
         return 0.0
-    back = c.c_up_eff if s > 0.0 else c.c_down_eff
+    _, back = engine_rates(c, s)
     ft_alone, stopping = brake_thrust(c, z, w, fb_base)
     if not stopping:
         return 0.0
     T_alone = -s * ft_alone
-    eased = T_alone + BRAKE_GAIN * min(T_alone - brake_due_shared(c, z, w), 0.0)
-    return max(min(min(back * dist / ws, c.f_max_eff), eased), 0.0)
+    eased = T_alone + BRAKE_GAIN * min(T_alone - brake_due_shared(c, z, w, fb), 0.0)
+    return max(min(min(min(back * dist / ws, c.f_max_eff - abs(fb_base)), abs(c.f_min)), eased), 0.0)
 
 
 def brake_command(c: Controller, z: float, w: float, fb: float, ft_stop: float) -> float:
     """The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus BRAKE_GAIN
-    times its excess over the due one (brake_due_shared, less what the engine at fb N brakes with: engine_help;
-    only its shortfall while the engine still pushes toward the target), never pushing toward the target while the
-    stop asks for a brake. A constant stopping
+    times its excess over the thruster's due share (thruster_due: the due thrust less what the engine at fb N
+    brakes with; only its shortfall while the engine still pushes toward the target), never pushing toward the
+    target while the stop asks for a brake. A constant stopping
     force recomputed every step drifts with the remaining distance when the vehicle decelerates otherwise than
     the model says (measured: a vehicle 20 % lighter than the brake's mass, braked from 0.072 N down to 0.03 N
     over 1,400 s, arrived 1.24 times later than its exact plan); held on the due thrust, the brake comes back to
     the curve the plan brakes along. Where a disturbance against the move brakes more than the stop needs (a
-    stopping thrust toward the target), the thruster gives just that: left off, a current of 40 % of the thrust
-    stopped a vehicle 60 cm short, to creep the rest in the hold."""
+    stopping thrust toward the target), the thruster gives just that, unless the engine brakes (it ramps back
+    instead): left off, a current of 40 % of the thrust stopped a vehicle 60 cm short, to creep the rest in the
+    hold."""
     s = 1.0 if c.z_target > z else -1.0
     T_stop = -s * ft_stop
     help = engine_help(c, s, fb)
@@ -601,7 +632,7 @@ def brake_command(c: Controller, z: float, w: float, fb: float, ft_stop: float) 
         return 0.0 if help > 0.0 else ft_stop
     # held on the due thrust less what the engine brakes with: the vehicle stays on the stop the brake was due on,
     # and the thruster eases by the engine's share
-    excess = T_stop - max(brake_due_shared(c, z, w) - help, 0.0)
+    excess = T_stop - thruster_due(c, z, w, fb)
     if s * fb > NEUTRAL * c.f_max:
         # the engine still pushes toward the target as it ramps down: when the stopping thrust counted that push
         # as constant, braking harder on it stopped a vehicle whose engine ramps down for 63 s 27 m short, in a
@@ -710,12 +741,10 @@ def schedule_lag(c: Controller, t: float, s: float, t_left: float) -> float:
 
 def move_vehicle(c: Controller, s: float, f_max: float, f_brake: float) -> Vehicle:
     """The fitted model with the engine's learnt rates for a move of direction s, its engine f_max (N) and
-    brake f_brake (N). The engine's rates are the world's (f_b rising, falling); the planner's ascent is the
-    mirror image of a descent, whose force toward the target rises as f_b falls: its rates swap. The schedule
+    brake f_brake (N), the rates along the move (engine_rates). The schedule
     (schedule_lag) takes the fitted mass too, not the brake's doubted one: measured, the doubted mass made 4
     more of seeds 1 and 3's 800 assisted scenarios late and changed no overshoot."""
-    rise = c.c_up_eff if s > 0.0 else c.c_down_eff
-    fall = c.c_down_eff if s > 0.0 else c.c_up_eff
+    fall, rise = engine_rates(c, s)
     return Vehicle(mass(c), drag(c), f_max, f_brake, rise, fall)
 
 

@@ -864,7 +864,10 @@ static double drag(const hugtot_controller *c);
 static double brake_reserve(const hugtot_controller *c);
 static double reserve_for_swell(const hugtot_controller *c);
 static double brake_due(const hugtot_controller *c, const double z);
-static double brake_due_shared(const hugtot_controller *c, const double z, const double w);
+static double brake_due_shared(const hugtot_controller *c, const double z, const double w, const double fb);
+static double thruster_due(const hugtot_controller *c, const double z, const double w, const double fb);
+static void engine_rates(const hugtot_controller *c, const double s, double *out_0, double *out_1);
+static double engine_base(const hugtot_controller *c, const double s);
 static double hold_zone(const hugtot_controller *c);
 static int in_end_zone(const hugtot_controller *c, const double z);
 static void command(const hugtot_controller *c, const double t, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2, double *out_3);
@@ -872,7 +875,7 @@ static double hold_rate(const hugtot_controller *c, const double z, const double
 static void brake_thrust(const hugtot_controller *c, const double z, const double w, const double fb, double *out_0, int *out_1);
 static double engine_push(const hugtot_controller *c, const double s, const double fb, const double ws, const double dist);
 static double engine_help(const hugtot_controller *c, const double s, const double fb);
-static double engine_brake(const hugtot_controller *c, const double z, const double w, const double fb_base);
+static double engine_brake(const hugtot_controller *c, const double z, const double w, const double fb, const double fb_base);
 static double brake_command(const hugtot_controller *c, const double z, const double w, const double fb, const double ft_stop);
 static void cruise(const hugtot_controller *c, const double t, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2, double *out_3);
 static double schedule_lag(const hugtot_controller *c, const double t, const double s, const double t_left);
@@ -1315,17 +1318,20 @@ static double brake_due(const hugtot_controller *c, const double z)
  * than the engine follows is the thruster's), up to all the thrust. Not within the hold zone, where the move
  * ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 % of its thrust passed its
  * target by 2.65 cm on the thrust alone; nor needed there, where the cruise thrust bar counts nothing. Measured
- * on the matrix (seeds 1-5, buoyancy first): 1,925 of 2,000 hold every bar, against 1,876 with the engine braking
- * (to the zone's edge) but the brake due as before and 1,851 before, with the engine neutral; covering the swell's share
- * too passed a 1,000 m target by 4.7 cm. With the thruster assisting: 1,886 against 1,882 and 1,876. */
-static double brake_due_shared(const hugtot_controller *c, const double z, const double w)
+ * on the matrix (seeds 1-5, buoyancy first): 1,921 of 2,000 hold every bar, against 1,876 with the engine
+ * braking (to the zone's edge) but the brake due as before and 1,851 before, with the engine neutral; covering
+ * the swell's share too passed a 1,000 m target by 4.7 cm. With the thruster assisting: 1,887 against 1,882
+ * and 1,876. */
+static double brake_due_shared(const hugtot_controller *c, const double z, const double w, const double fb)
 {
     double due = 0.0;
     double s = 0.0;
     double ws = 0.0;
     double dist = 0.0;
-    double out = 0.0;
-    double back = 0.0;
+    double fall = 0.0;
+    double rise = 0.0;
+    double base = 0.0;
+    double t_turn = 0.0;
     double reach = 0.0;
     double share = 0.0;
     due = brake_due(c, z);
@@ -1338,11 +1344,46 @@ static double brake_due_shared(const hugtot_controller *c, const double z, const
     if (!(ws > 0.0 && dist > 0.0)) {
         return due;
     }
-    out = s > 0.0 ? c->c_down_eff : c->c_up_eff;
-    back = s > 0.0 ? c->c_up_eff : c->c_down_eff;
-    reach = fmin(out * back / (out + back) * dist / ws, c->f_max_eff);
+    engine_rates(c, s, &fall, &rise);
+    base = engine_base(c, s);
+    t_turn = fmax(s * (fb - base), 0.0) / fall;
+    reach = fmin(fall * rise / (fall + rise) * fmax(dist / ws - t_turn, 0.0), fmax(c->f_max_eff - fabs(base), 0.0));
     share = fmax(brake_reserve(c) - reserve_for_swell(c), 0.0);
     return fmin(due + fmin(reach, share * fabs(c->f_min)), fabs(c->f_min));
+}
+
+/* The thrust (N) the thruster's share of the brake is held on (and the brake starts at): the due thrust
+ * (brake_due_shared) less what the engine at fb N already brakes with (engine_help). */
+static double thruster_due(const hugtot_controller *c, const double z, const double w, const double fb)
+{
+    double s = 0.0;
+    s = c->z_target > z ? 1.0 : -1.0;
+    return fmax(brake_due_shared(c, z, w, fb) - engine_help(c, s, fb), 0.0);
+}
+
+/* The engine's learnt rates (N/s) along a move of direction s: its force along the move falling (ramping
+ * down, and on past neutral against the move) and rising. The rates are the world's (f_b rising, falling);
+ * the planner's ascent is the mirror image of a descent, whose force toward the target rises as f_b falls:
+ * for an ascent they swap. */
+static void engine_rates(const hugtot_controller *c, const double s, double *out_0, double *out_1)
+{
+    if (s > 0.0) {
+        *out_0 = c->c_down_eff;
+        *out_1 = c->c_up_eff;
+        return;
+    }
+    *out_0 = c->c_up_eff;
+    *out_1 = c->c_down_eff;
+    return;
+}
+
+/* The engine's force under the brake before it brakes (N): neutral, or cancelling a disturbance toward the
+ * target (-d_hat). A disturbance against the move is braking already, and an engine driven to cancel it would
+ * push toward the target with the force the thruster then has to brake (measured: 3.6 cm past the target on an
+ * ascent against a current of half the thrust). */
+static double engine_base(const hugtot_controller *c, const double s)
+{
+    return s * fmin(-s * c->d_hat, 0.0);
 }
 
 /*  */
@@ -1355,7 +1396,8 @@ static double hold_zone(const hugtot_controller *c)
  * inside), where buoyancy first lets the thruster keep the schedule too. The end of a short move is all of
  * it (a 1 m move starts at the zone's edge), and there the engine's rate is all a plan has: a swell rising
  * against a 1 m ascent at a third of a slow engine's rate made the move 1.15 times later than the plan with
- * f_max - D, which lowers the force and not the rate. */
+ * f_max - D, which lowers the force and not the rate. There the engine's brake no longer counts as the
+ * thrust's reserve (brake_due_shared). */
 static int in_end_zone(const hugtot_controller *c, const double z)
 {
     return fabs(c->z_target - z) <= (1.0 - ZONE_INSIDE) * hold_zone(c);
@@ -1373,7 +1415,7 @@ static void command(const hugtot_controller *c, const double t, const double dt,
     double ft_brake = 0.0;
     int stopping = 0;
     double s = 0.0;
-    double fb_brake = 0.0;
+    double base = 0.0;
     double e = 0.0;
     double run_on = 0.0;
     double ft_hold = 0.0;
@@ -1388,7 +1430,7 @@ static void command(const hugtot_controller *c, const double t, const double dt,
             brake_thrust(c, z, w, fb, &ft_brake, &stopping);
             if (!stopping) {
                 mode = HUGTOT_MODE_HOLD;
-            } else if (fabs(ft_brake) >= brake_due_shared(c, z, w)) {
+            } else if (fabs(ft_brake) >= thruster_due(c, z, w, fb)) {
                 mode = HUGTOT_MODE_BRAKE;
             }
         }
@@ -1403,7 +1445,7 @@ static void command(const hugtot_controller *c, const double t, const double dt,
     if (mode == HUGTOT_MODE_BRAKE) {
         brake_thrust(c, z, w, fb, &ft_brake, &stopping);
         s = c->z_target > z ? 1.0 : -1.0;
-        if (stopping && -s * ft_brake < BRAKE_EXIT * fmax(brake_due_shared(c, z, w) - engine_help(c, s, fb), 0.0) && s * (fb + c->d_hat) <= NEUTRAL * c->f_max && fabs(z - c->z_target) > REPLAN_MIN) {
+        if (stopping && -s * ft_brake < BRAKE_EXIT * thruster_due(c, z, w, fb) && s * (fb + c->d_hat) <= NEUTRAL * c->f_max && engine_help(c, s, fb) <= NEUTRAL * c->f_max && fabs(z - c->z_target) > REPLAN_MIN) {
             cruise(c, t, dt, z, w, fb, &fb_cmd, &ft_cmd, &braking, &push);
             if (!braking) {
                 *out_0 = fb_cmd;
@@ -1415,9 +1457,8 @@ static void command(const hugtot_controller *c, const double t, const double dt,
         }
         if (stopping) {
             ft_brake = brake_command(c, z, w, fb, ft_brake);
-            fb_brake = s * fmin(-s * c->d_hat, 0.0);
-            fb_brake = fb_brake - s * engine_brake(c, z, w, fb_brake);
-            *out_0 = fb_brake;
+            base = engine_base(c, s);
+            *out_0 = base - s * engine_brake(c, z, w, fb, base);
             *out_1 = ft_brake;
             *out_2 = mode;
             *out_3 = 0.0;
@@ -1490,8 +1531,9 @@ static void brake_thrust(const hugtot_controller *c, const double z, const doubl
 
 /* The engine's force (N) the brake counts: a push toward the target ramps to neutral under the brake (at
  * the rate learnt, in t_e), and what it does over the stop is its work over the distance, the constant E0 g of
- * block engine_fade (r = t_e over the stop's time 2 dist/ws at constant deceleration); a force away from the
- * target is counted as it is (the engine holds it against the estimate). */
+ * block engine_fade (r = t_e over the stop's time 2 dist/ws at constant deceleration); a force against the move
+ * is counted as it is (the engine braking, engine_brake, or holding against the estimate: as it ramps, the next
+ * step counts it again). */
 static double engine_push(const hugtot_controller *c, const double s, const double fb, const double ws, const double dist)
 {
     double E0 = 0.0;
@@ -1500,11 +1542,12 @@ static double engine_push(const hugtot_controller *c, const double s, const doub
     double g_short = 0.0;
     double g_long = 0.0;
     double g = 0.0;
+    double unused_0 = 0.0;
     E0 = fmax(s * fb, 0.0);
     if (!(E0 > 0.0)) {
         return fb;
     }
-    rate = s > 0.0 ? c->c_down_eff : c->c_up_eff;
+    engine_rates(c, s, &rate, &unused_0);
     r = E0 / rate / (2.0 * dist / ws);
     if (!(r > 0.0)) {
         return 0.0;
@@ -1523,12 +1566,15 @@ static double engine_help(const hugtot_controller *c, const double s, const doub
 
 /* How far (N) the engine brakes against the move under the brake, beyond fb_base (neutral, or cancelling a
  * disturbance toward the target): at most what it can ramp back from, at its learnt rate, in the time the
- * vehicle would reach the target at its present speed (it decelerates, so the engine is back before the hold),
- * and at most the stop's thrust for the thruster alone, eased as the brake eases (BRAKE_GAIN) where that is less
- * than the due one: the thruster's share falls by as much (brake_command). The paper's plan brakes with the
- * engine neutral (its segment 5); an engine left neutral there while a weak thruster braked a 40 m dive from
- * 25 m out spent 70 N s of thrust outside the cruise zone, and the engine braking beside it 0.2 N s. */
-static double engine_brake(const hugtot_controller *c, const double z, const double w, const double fb_base)
+ * vehicle would reach the target at its present speed, at most what its force range leaves beyond fb_base, at
+ * most the thrust (the vehicle's last approach is slow, and the hold's thruster holds against what the engine
+ * still brakes with as it ramps back), and at most the stop's thrust for the thruster alone, eased as the brake
+ * eases (BRAKE_GAIN) where that is less than the due one: the thruster's share falls by as much
+ * (brake_command). The paper's plan brakes with the
+ * engine neutral (its segment 5), and so spends 70 N s of thrust outside the cruise zone where a weak thruster
+ * brakes a 40 m dive from 25 m out; the controller with the engine neutral under the brake spent 66 N s there,
+ * with the engine braking beside the thruster 0.2 N s (test_the_engine_brakes_beside_a_weak_thruster). */
+static double engine_brake(const hugtot_controller *c, const double z, const double w, const double fb, const double fb_base)
 {
     double s = 0.0;
     double ws = 0.0;
@@ -1538,32 +1584,34 @@ static double engine_brake(const hugtot_controller *c, const double z, const dou
     int stopping = 0;
     double T_alone = 0.0;
     double eased = 0.0;
+    double unused_0 = 0.0;
     s = c->z_target > z ? 1.0 : -1.0;
     ws = s * w;
     dist = s * (c->z_target - z);
     if (!(ws > 0.0 && dist > 0.0)) {
         return 0.0;
     }
-    back = s > 0.0 ? c->c_up_eff : c->c_down_eff;
+    engine_rates(c, s, &unused_0, &back);
     brake_thrust(c, z, w, fb_base, &ft_alone, &stopping);
     if (!stopping) {
         return 0.0;
     }
     T_alone = -s * ft_alone;
-    eased = T_alone + BRAKE_GAIN * fmin(T_alone - brake_due_shared(c, z, w), 0.0);
-    return fmax(fmin(fmin(back * dist / ws, c->f_max_eff), eased), 0.0);
+    eased = T_alone + BRAKE_GAIN * fmin(T_alone - brake_due_shared(c, z, w, fb), 0.0);
+    return fmax(fmin(fmin(fmin(back * dist / ws, c->f_max_eff - fabs(fb_base)), fabs(c->f_min)), eased), 0.0);
 }
 
 /* The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus BRAKE_GAIN
- * times its excess over the due one (brake_due_shared, less what the engine at fb N brakes with: engine_help;
- * only its shortfall while the engine still pushes toward the target), never pushing toward the target while the
- * stop asks for a brake. A constant stopping
+ * times its excess over the thruster's due share (thruster_due: the due thrust less what the engine at fb N
+ * brakes with; only its shortfall while the engine still pushes toward the target), never pushing toward the
+ * target while the stop asks for a brake. A constant stopping
  * force recomputed every step drifts with the remaining distance when the vehicle decelerates otherwise than
  * the model says (measured: a vehicle 20 % lighter than the brake's mass, braked from 0.072 N down to 0.03 N
  * over 1,400 s, arrived 1.24 times later than its exact plan); held on the due thrust, the brake comes back to
  * the curve the plan brakes along. Where a disturbance against the move brakes more than the stop needs (a
- * stopping thrust toward the target), the thruster gives just that: left off, a current of 40 % of the thrust
- * stopped a vehicle 60 cm short, to creep the rest in the hold. */
+ * stopping thrust toward the target), the thruster gives just that, unless the engine brakes (it ramps back
+ * instead): left off, a current of 40 % of the thrust stopped a vehicle 60 cm short, to creep the rest in the
+ * hold. */
 static double brake_command(const hugtot_controller *c, const double z, const double w, const double fb, const double ft_stop)
 {
     double s = 0.0;
@@ -1577,7 +1625,7 @@ static double brake_command(const hugtot_controller *c, const double z, const do
     if (T_stop <= 0.0) {
         return help > 0.0 ? 0.0 : ft_stop;
     }
-    excess = T_stop - fmax(brake_due_shared(c, z, w) - help, 0.0);
+    excess = T_stop - thruster_due(c, z, w, fb);
     if (s * fb > NEUTRAL * c->f_max) {
         excess = fmin(excess, 0.0);
     }
@@ -1722,16 +1770,14 @@ static double schedule_lag(const hugtot_controller *c, const double t, const dou
 }
 
 /* The fitted model with the engine's learnt rates for a move of direction s, its engine f_max (N) and
- * brake f_brake (N). The engine's rates are the world's (f_b rising, falling); the planner's ascent is the
- * mirror image of a descent, whose force toward the target rises as f_b falls: its rates swap. The schedule
+ * brake f_brake (N), the rates along the move (engine_rates). The schedule
  * (schedule_lag) takes the fitted mass too, not the brake's doubted one: measured, the doubted mass made 4
  * more of seeds 1 and 3's 800 assisted scenarios late and changed no overshoot. */
 static hugtot_vehicle move_vehicle(const hugtot_controller *c, const double s, const double f_max, const double f_brake)
 {
-    double rise = 0.0;
     double fall = 0.0;
-    rise = s > 0.0 ? c->c_up_eff : c->c_down_eff;
-    fall = s > 0.0 ? c->c_down_eff : c->c_up_eff;
+    double rise = 0.0;
+    engine_rates(c, s, &fall, &rise);
     return (hugtot_vehicle){mass(c), drag(c), f_max, f_brake, rise, fall};
 }
 

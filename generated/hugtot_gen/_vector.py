@@ -1617,24 +1617,27 @@ def brake_due(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_
     return numpy.fmax((1.0 - r) * numpy.abs(c_f_min) - r * numpy.fmax(-s * c_d_hat, 0.0), 0.0)
 
 
-def brake_due_shared(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w):
+def brake_due_shared(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb):
     """brake_due raised by the brake the engine can add beside the thruster (engine_brake): the peak of a ramp
     against the move at its learnt rate and back within the time to the target at the present speed, at most its
     force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a swell faster
     than the engine follows is the thruster's), up to all the thrust. Not within the hold zone, where the move
     ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 % of its thrust passed its
     target by 2.65 cm on the thrust alone; nor needed there, where the cruise thrust bar counts nothing. Measured
-    on the matrix (seeds 1-5, buoyancy first): 1,925 of 2,000 hold every bar, against 1,876 with the engine braking
-    (to the zone's edge) but the brake due as before and 1,851 before, with the engine neutral; covering the swell's share
-    too passed a 1,000 m target by 4.7 cm. With the thruster assisting: 1,886 against 1,882 and 1,876.
+    on the matrix (seeds 1-5, buoyancy first): 1,921 of 2,000 hold every bar, against 1,876 with the engine
+    braking (to the zone's edge) but the brake due as before and 1,851 before, with the engine neutral; covering
+    the swell's share too passed a 1,000 m target by 4.7 cm. With the thruster assisting: 1,887 against 1,882
+    and 1,876.
     """
     _live = _m
     due = numpy.zeros(numpy.shape(_m))
     s = numpy.zeros(numpy.shape(_m))
     ws = numpy.zeros(numpy.shape(_m))
     dist = numpy.zeros(numpy.shape(_m))
-    out = numpy.zeros(numpy.shape(_m))
-    back = numpy.zeros(numpy.shape(_m))
+    fall = numpy.zeros(numpy.shape(_m))
+    rise = numpy.zeros(numpy.shape(_m))
+    base = numpy.zeros(numpy.shape(_m))
+    t_turn = numpy.zeros(numpy.shape(_m))
     reach = numpy.zeros(numpy.shape(_m))
     share = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
@@ -1652,12 +1655,57 @@ def brake_due_shared(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_
     if _m4.any():
         _r0 = numpy.where(_m4, due, _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m4))
-    out = numpy.where(_live, numpy.where(s > 0.0, c_c_down_eff, c_c_up_eff), out)
-    back = numpy.where(_live, numpy.where(s > 0.0, c_c_up_eff, c_c_down_eff), back)
-    reach = numpy.where(_live, numpy.fmin(out * back / (out + back) * dist / ws, c_f_max_eff), reach)
+    _t5, _t6 = _on_lanes(engine_rates, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s)
+    fall = numpy.where(_live, _t5, fall)
+    rise = numpy.where(_live, _t6, rise)
+    base = numpy.where(_live, _on_lanes(engine_base, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s), base)
+    t_turn = numpy.where(_live, numpy.fmax(s * (fb - base), 0.0) / fall, t_turn)
+    reach = numpy.where(_live, numpy.fmin(fall * rise / (fall + rise) * numpy.fmax(dist / ws - t_turn, 0.0), numpy.fmax(c_f_max_eff - numpy.abs(base), 0.0)), reach)
     share = numpy.where(_live, numpy.fmax(_on_lanes(brake_reserve, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push) - _on_lanes(reserve_for_swell, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), 0.0), share)
     _r0 = numpy.where(_live, numpy.fmin(due + numpy.fmin(reach, share * numpy.abs(c_f_min)), numpy.abs(c_f_min)), _r0)
     return _r0
+
+
+def thruster_due(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb):
+    """The thrust (N) the thruster's share of the brake is held on (and the brake starts at): the due thrust
+    (brake_due_shared) less what the engine at fb N already brakes with (engine_help).
+    """
+    _live = _m
+    s = numpy.zeros(numpy.shape(_m))
+    _r0 = numpy.zeros(numpy.shape(_m))
+    s = numpy.where(c_z_target > z, 1.0, -1.0)
+    return numpy.fmax(brake_due_shared(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb) - engine_help(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb), 0.0)
+
+
+def engine_rates(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s):
+    """The engine's learnt rates (N/s) along a move of direction s: its force along the move falling (ramping
+    down, and on past neutral against the move) and rising. The rates are the world's (f_b rising, falling);
+    the planner's ascent is the mirror image of a descent, whose force toward the target rises as f_b falls:
+    for an ascent they swap.
+    """
+    _live = _m
+    _r0 = numpy.zeros(numpy.shape(_m))
+    _r1 = numpy.zeros(numpy.shape(_m))
+    _c1 = s > 0.0
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        _r0 = numpy.where(_m2, c_c_down_eff, _r0)
+        _r1 = numpy.where(_m2, c_c_up_eff, _r1)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m2))
+    _r0 = numpy.where(_live, c_c_up_eff, _r0)
+    _r1 = numpy.where(_live, c_c_down_eff, _r1)
+    return _r0, _r1
+
+
+def engine_base(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s):
+    """The engine's force under the brake before it brakes (N): neutral, or cancelling a disturbance toward the
+    target (-d_hat). A disturbance against the move is braking already, and an engine driven to cancel it would
+    push toward the target with the force the thruster then has to brake (measured: 3.6 cm past the target on an
+    ascent against a current of half the thrust).
+    """
+    _live = _m
+    _r0 = numpy.zeros(numpy.shape(_m))
+    return s * numpy.fmin(-s * c_d_hat, 0.0)
 
 
 def hold_zone(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push):
@@ -1672,7 +1720,8 @@ def in_end_zone(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, 
     inside), where buoyancy first lets the thruster keep the schedule too. The end of a short move is all of
     it (a 1 m move starts at the zone's edge), and there the engine's rate is all a plan has: a swell rising
     against a 1 m ascent at a third of a slow engine's rate made the move 1.15 times later than the plan with
-    f_max - D, which lowers the force and not the rate.
+    f_max - D, which lowers the force and not the rate. There the engine's brake no longer counts as the
+    thrust's reserve (brake_due_shared).
     """
     _live = _m
     _r0 = numpy.zeros(numpy.shape(_m), dtype=bool)
@@ -1692,7 +1741,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     ft_brake = numpy.zeros(numpy.shape(_m))
     stopping = numpy.zeros(numpy.shape(_m), dtype=bool)
     s = numpy.zeros(numpy.shape(_m))
-    fb_brake = numpy.zeros(numpy.shape(_m))
+    base = numpy.zeros(numpy.shape(_m))
     e = numpy.zeros(numpy.shape(_m))
     run_on = numpy.zeros(numpy.shape(_m))
     ft_hold = numpy.zeros(numpy.shape(_m))
@@ -1725,7 +1774,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
                 mode = numpy.where(_m14, MODE_HOLD, mode)
             _m15 = numpy.logical_and(_m10, numpy.logical_not(_c13))
             if _m15.any():
-                _c16 = numpy.abs(ft_brake) >= _on_lanes(brake_due_shared, True, _m15, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w)
+                _c16 = numpy.abs(ft_brake) >= _on_lanes(thruster_due, True, _m15, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)
                 _m17 = numpy.logical_and(_m15, _c16)
                 if _m17.any():
                     mode = numpy.where(_m17, MODE_BRAKE, mode)
@@ -1745,7 +1794,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         ft_brake = numpy.where(_m21, _t22, ft_brake)
         stopping = numpy.where(_m21, _t23, stopping)
         s = numpy.where(_m21, numpy.where(c_z_target > z, 1.0, -1.0), s)
-        _c24 = numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, -s * ft_brake < BRAKE_EXIT * numpy.fmax(_on_lanes(brake_due_shared, True, _m21, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w) - _on_lanes(engine_help, True, _m21, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb), 0.0)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
+        _c24 = numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, -s * ft_brake < BRAKE_EXIT * _on_lanes(thruster_due, True, _m21, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), _on_lanes(engine_help, True, _m21, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
         _m25 = numpy.logical_and(_m21, _c24)
         if _m25.any():
             _t26, _t27, _t28, _t29 = _on_lanes(cruise, True, _m25, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb)
@@ -1767,9 +1816,8 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         _m33 = numpy.logical_and(_m21, _c32)
         if _m33.any():
             ft_brake = numpy.where(_m33, _on_lanes(brake_command, True, _m33, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, ft_brake), ft_brake)
-            fb_brake = numpy.where(_m33, s * numpy.fmin(-s * c_d_hat, 0.0), fb_brake)
-            fb_brake = numpy.where(_m33, fb_brake - s * _on_lanes(engine_brake, True, _m33, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb_brake), fb_brake)
-            _r0 = numpy.where(_m33, fb_brake, _r0)
+            base = numpy.where(_m33, _on_lanes(engine_base, True, _m33, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s), base)
+            _r0 = numpy.where(_m33, base - s * _on_lanes(engine_brake, True, _m33, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, base), _r0)
             _r1 = numpy.where(_m33, ft_brake, _r1)
             _r2 = numpy.where(_m33, mode, _r2)
             _r3 = numpy.where(_m33, 0.0, _r3)
@@ -1852,8 +1900,9 @@ def brake_thrust(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
 def engine_push(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb, ws, dist):
     """The engine's force (N) the brake counts: a push toward the target ramps to neutral under the brake (at
     the rate learnt, in t_e), and what it does over the stop is its work over the distance, the constant E0 g of
-    block engine_fade (r = t_e over the stop's time 2 dist/ws at constant deceleration); a force away from the
-    target is counted as it is (the engine holds it against the estimate).
+    block engine_fade (r = t_e over the stop's time 2 dist/ws at constant deceleration); a force against the move
+    is counted as it is (the engine braking, engine_brake, or holding against the estimate: as it ramps, the next
+    step counts it again).
     """
     _live = _m
     E0 = numpy.zeros(numpy.shape(_m))
@@ -1869,16 +1918,17 @@ def engine_push(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, 
     if _m2.any():
         _r0 = numpy.where(_m2, fb, _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
-    rate = numpy.where(_live, numpy.where(s > 0.0, c_c_down_eff, c_c_up_eff), rate)
+    _t3, _ = _on_lanes(engine_rates, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s)
+    rate = numpy.where(_live, _t3, rate)
     r = numpy.where(_live, E0 / rate / (2.0 * dist / ws), r)
-    _c3 = numpy.logical_not(r > 0.0)
-    _m4 = numpy.logical_and(_live, _c3)
-    if _m4.any():
-        _r0 = numpy.where(_m4, 0.0, _r0)
-        _live = numpy.logical_and(_live, numpy.logical_not(_m4))
-    _t5, _t6 = _on_lanes(B.engine_fade, False, _live, r)
-    g_short = numpy.where(_live, _t5, g_short)
-    g_long = numpy.where(_live, _t6, g_long)
+    _c5 = numpy.logical_not(r > 0.0)
+    _m6 = numpy.logical_and(_live, _c5)
+    if _m6.any():
+        _r0 = numpy.where(_m6, 0.0, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m6))
+    _t7, _t8 = _on_lanes(B.engine_fade, False, _live, r)
+    g_short = numpy.where(_live, _t7, g_short)
+    g_long = numpy.where(_live, _t8, g_long)
     g = numpy.where(_live, numpy.where(r <= 1.0, g_short, g_long), g)
     _r0 = numpy.where(_live, s * E0 * g, _r0)
     return _r0
@@ -1893,14 +1943,17 @@ def engine_help(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, 
     return numpy.fmax(-s * fb - numpy.fmax(s * c_d_hat, 0.0), 0.0)
 
 
-def engine_brake(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb_base):
+def engine_brake(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, fb_base):
     """How far (N) the engine brakes against the move under the brake, beyond fb_base (neutral, or cancelling a
     disturbance toward the target): at most what it can ramp back from, at its learnt rate, in the time the
-    vehicle would reach the target at its present speed (it decelerates, so the engine is back before the hold),
-    and at most the stop's thrust for the thruster alone, eased as the brake eases (BRAKE_GAIN) where that is less
-    than the due one: the thruster's share falls by as much (brake_command). The paper's plan brakes with the
-    engine neutral (its segment 5); an engine left neutral there while a weak thruster braked a 40 m dive from
-    25 m out spent 70 N s of thrust outside the cruise zone, and the engine braking beside it 0.2 N s.
+    vehicle would reach the target at its present speed, at most what its force range leaves beyond fb_base, at
+    most the thrust (the vehicle's last approach is slow, and the hold's thruster holds against what the engine
+    still brakes with as it ramps back), and at most the stop's thrust for the thruster alone, eased as the brake
+    eases (BRAKE_GAIN) where that is less than the due one: the thruster's share falls by as much
+    (brake_command). The paper's plan brakes with the
+    engine neutral (its segment 5), and so spends 70 N s of thrust outside the cruise zone where a weak thruster
+    brakes a 40 m dive from 25 m out; the controller with the engine neutral under the brake spent 66 N s there,
+    with the engine braking beside the thruster 0.2 N s (test_the_engine_brakes_beside_a_weak_thruster).
     """
     _live = _m
     s = numpy.zeros(numpy.shape(_m))
@@ -1920,32 +1973,34 @@ def engine_brake(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
     if _m2.any():
         _r0 = numpy.where(_m2, 0.0, _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
-    back = numpy.where(_live, numpy.where(s > 0.0, c_c_up_eff, c_c_down_eff), back)
-    _t3, _t4 = _on_lanes(brake_thrust, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb_base)
-    ft_alone = numpy.where(_live, _t3, ft_alone)
-    stopping = numpy.where(_live, _t4, stopping)
-    _c5 = numpy.logical_not(stopping)
-    _m6 = numpy.logical_and(_live, _c5)
-    if _m6.any():
-        _r0 = numpy.where(_m6, 0.0, _r0)
-        _live = numpy.logical_and(_live, numpy.logical_not(_m6))
+    _, _t4 = _on_lanes(engine_rates, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s)
+    back = numpy.where(_live, _t4, back)
+    _t5, _t6 = _on_lanes(brake_thrust, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb_base)
+    ft_alone = numpy.where(_live, _t5, ft_alone)
+    stopping = numpy.where(_live, _t6, stopping)
+    _c7 = numpy.logical_not(stopping)
+    _m8 = numpy.logical_and(_live, _c7)
+    if _m8.any():
+        _r0 = numpy.where(_m8, 0.0, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m8))
     T_alone = numpy.where(_live, -s * ft_alone, T_alone)
-    eased = numpy.where(_live, T_alone + BRAKE_GAIN * numpy.fmin(T_alone - _on_lanes(brake_due_shared, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w), 0.0), eased)
-    _r0 = numpy.where(_live, numpy.fmax(numpy.fmin(numpy.fmin(back * dist / ws, c_f_max_eff), eased), 0.0), _r0)
+    eased = numpy.where(_live, T_alone + BRAKE_GAIN * numpy.fmin(T_alone - _on_lanes(brake_due_shared, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb), 0.0), eased)
+    _r0 = numpy.where(_live, numpy.fmax(numpy.fmin(numpy.fmin(numpy.fmin(back * dist / ws, c_f_max_eff - numpy.abs(fb_base)), numpy.abs(c_f_min)), eased), 0.0), _r0)
     return _r0
 
 
 def brake_command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, ft_stop):
     """The brake's thrust (N) from the thrust that stops at the target (brake_thrust): that thrust plus BRAKE_GAIN
-    times its excess over the due one (brake_due_shared, less what the engine at fb N brakes with: engine_help;
-    only its shortfall while the engine still pushes toward the target), never pushing toward the target while the
-    stop asks for a brake. A constant stopping
+    times its excess over the thruster's due share (thruster_due: the due thrust less what the engine at fb N
+    brakes with; only its shortfall while the engine still pushes toward the target), never pushing toward the
+    target while the stop asks for a brake. A constant stopping
     force recomputed every step drifts with the remaining distance when the vehicle decelerates otherwise than
     the model says (measured: a vehicle 20 % lighter than the brake's mass, braked from 0.072 N down to 0.03 N
     over 1,400 s, arrived 1.24 times later than its exact plan); held on the due thrust, the brake comes back to
     the curve the plan brakes along. Where a disturbance against the move brakes more than the stop needs (a
-    stopping thrust toward the target), the thruster gives just that: left off, a current of 40 % of the thrust
-    stopped a vehicle 60 cm short, to creep the rest in the hold.
+    stopping thrust toward the target), the thruster gives just that, unless the engine brakes (it ramps back
+    instead): left off, a current of 40 % of the thrust stopped a vehicle 60 cm short, to creep the rest in the
+    hold.
     """
     _live = _m
     s = numpy.zeros(numpy.shape(_m))
@@ -1962,7 +2017,7 @@ def brake_command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi
     if _m2.any():
         _r0 = numpy.where(_m2, numpy.where(help > 0.0, 0.0, ft_stop), _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
-    excess = numpy.where(_live, T_stop - numpy.fmax(_on_lanes(brake_due_shared, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w) - help, 0.0), excess)
+    excess = numpy.where(_live, T_stop - _on_lanes(thruster_due, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb), excess)
     _c3 = s * fb > NEUTRAL * c_f_max
     _m4 = numpy.logical_and(_live, _c3)
     if _m4.any():
@@ -2235,22 +2290,20 @@ def schedule_lag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
 
 def move_vehicle(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, f_max, f_brake):
     """The fitted model with the engine's learnt rates for a move of direction s, its engine f_max (N) and
-    brake f_brake (N). The engine's rates are the world's (f_b rising, falling); the planner's ascent is the
-    mirror image of a descent, whose force toward the target rises as f_b falls: its rates swap. The schedule
+    brake f_brake (N), the rates along the move (engine_rates). The schedule
     (schedule_lag) takes the fitted mass too, not the brake's doubted one: measured, the doubted mass made 4
     more of seeds 1 and 3's 800 assisted scenarios late and changed no overshoot.
     """
     _live = _m
-    rise = numpy.zeros(numpy.shape(_m))
     fall = numpy.zeros(numpy.shape(_m))
+    rise = numpy.zeros(numpy.shape(_m))
     _r0_a = numpy.zeros(numpy.shape(_m))
     _r0_b = numpy.zeros(numpy.shape(_m))
     _r0_f_max = numpy.zeros(numpy.shape(_m))
     _r0_f_min = numpy.zeros(numpy.shape(_m))
     _r0_c_up = numpy.zeros(numpy.shape(_m))
     _r0_c_down = numpy.zeros(numpy.shape(_m))
-    rise = numpy.where(s > 0.0, c_c_up_eff, c_c_down_eff)
-    fall = numpy.where(s > 0.0, c_c_down_eff, c_c_up_eff)
+    fall, rise = engine_rates(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s)
     return mass(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), drag(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), f_max, f_brake, rise, fall
 
 
