@@ -305,6 +305,29 @@ def engine_fade() -> dict[str, sp.Expr]:
     return {"g_short": g_short, "g_long": g_long}
 
 
+c_out, c_back, t_reach = sp.symbols("c_out c_back t_r", positive=True)
+
+
+@supports("control.reach")
+def engine_reach() -> dict[str, sp.Expr]:
+    """The most the engine can brake with and still be back at its base in time: ramping against the move at
+    c_out for tau, then back at c_back for t_r - tau, its force peaks at c_out tau where the two meet,
+    c_out tau = c_back (t_r - tau): P = c_out c_back t_r / (c_out + c_back) (the brake counts it as part of the
+    thrust's reserve, the controller's brake_due_shared)."""
+    tau = sp.Symbol("tau", positive=True)
+    tau_meet = sp.solve(sp.Eq(c_out * tau, c_back * (t_reach - tau)), tau)[0]
+    peak = sp.simplify(c_out * tau_meet)
+    check_zero(peak / c_out + peak / c_back - t_reach, r"$P/c_{out}+P/c_{back}=t_r$: out and back in $t_r$")
+    register("control.reach", "The engine's reach under the brake",
+             solution=((sp.Symbol("P"), peak),),
+             symbols=((c_out, "the engine's rate against the move (N/s)"), (c_back, "its rate back (N/s)"),
+                      (t_reach, "the time it has, out and back (s)"),
+                      (sp.Symbol("P"), "the largest force against the move it can reach and come back from (N)")),
+             substituted=r"$P$ into the ramp out's time $P/c_{out}$ and the ramp back's $P/c_{back}$.",
+             note=r"Not in the paper, whose brake keeps the engine neutral (segment 5).")
+    return {"peak": peak}
+
+
 F_h, e_abs, w_abs = sp.symbols("F_h e_abs w_abs", positive=True)
 
 

@@ -39,6 +39,7 @@ def derive_all(oracles: bool = True) -> dict:
     out["control_fit_model"] = control.fit_model()
     out["control_hold_rate"] = control.hold_rate_bounds()
     out["control_fade"] = control.engine_fade()
+    out["control_reach"] = control.engine_reach()
     out["paper"] = paper.paper_recipe()
     out["paper_segments"] = paper.paper_segments()
     if oracles:

@@ -479,7 +479,9 @@ def control_blocks() -> tuple[Block, ...]:
     fade = res["control_fade"]
     engine = Block("engine_fade", "the share of the engine's fading push that does its work over the stop",
                    (C.r_fade,), (("g_short", fade["g_short"]), ("g_long", fade["g_long"])))
-    return stop, hold, observe, update, solve, fitted, errors, hold_rate, engine
+    reach = Block("engine_reach", "the largest force against the move the engine can reach and be back from in t_r",
+                  (C.c_out, C.c_back, C.t_reach), (("peak", res["control_reach"]["peak"]),))
+    return stop, hold, observe, update, solve, fitted, errors, hold_rate, engine, reach
 
 
 def paper_block() -> Block:

@@ -420,8 +420,8 @@ def brake_due(c: Controller, z: float) -> float:
 
 def brake_due_shared(c: Controller, z: float, w: float, fb: float) -> float:
     """brake_due raised by the brake the engine can add beside the thruster (engine_brake): the peak of a ramp
-    against the move at its learnt rate and back within the time to the target at the present speed, at most its
-    force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a swell faster
+    against the move at its learnt rate and back within the time to the target at the present speed (block
+    engine_reach), at most its force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a swell faster
     than the engine follows is the thruster's), up to all the thrust. Not within the hold zone, where the move
     ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 % of its thrust passed its
     target by 2.65 cm on the thrust alone; nor needed there, where the cruise thrust bar counts nothing. Measured
@@ -440,7 +440,7 @@ def brake_due_shared(c: Controller, z: float, w: float, fb: float) -> float:
     fall, rise = engine_rates(c, s)
     base = engine_base(c, s)
     t_turn = max(s * (fb - base), 0.0) / fall  # an engine still pushing toward the target turns first
-    reach = min(fall * rise / (fall + rise) * max(dist / ws - t_turn, 0.0), max(c.f_max_eff - abs(base), 0.0))
+    reach = min(B.engine_reach(fall, rise, max(dist / ws - t_turn, 0.0)), max(c.f_max_eff - abs(base), 0.0))
     share = max(brake_reserve(c) - reserve_for_swell(c), 0.0)
     return min(due + min(reach, share * abs(c.f_min)), abs(c.f_min))
 

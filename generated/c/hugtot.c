@@ -201,6 +201,12 @@ static void engine_fade(const double r, double *out_g_short, double *out_g_long)
     *out_g_long = 1.0 - (0.3333333333333333)/r;
 }
 
+/* the largest force against the move the engine can reach and be back from in t_r (0 temporaries, 4 operations). */
+static double engine_reach(const double c_out, const double c_back, const double t_r)
+{
+    return c_back*c_out*t_r/(c_back + c_out);
+}
+
 /* xi(x1) - xi(x0) of the asymptotic forms from h = x1 - x0 (no cancellation) (0 temporaries, 15 operations). */
 static double exponent_gap(const double x_0, const double x_1, const double h)
 {
@@ -1313,8 +1319,8 @@ static double brake_due(const hugtot_controller *c, const double z)
 }
 
 /* brake_due raised by the brake the engine can add beside the thruster (engine_brake): the peak of a ramp
- * against the move at its learnt rate and back within the time to the target at the present speed, at most its
- * force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a swell faster
+ * against the move at its learnt rate and back within the time to the target at the present speed (block
+ * engine_reach), at most its force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a swell faster
  * than the engine follows is the thruster's), up to all the thrust. Not within the hold zone, where the move
  * ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 % of its thrust passed its
  * target by 2.65 cm on the thrust alone; nor needed there, where the cruise thrust bar counts nothing. Measured
@@ -1347,7 +1353,7 @@ static double brake_due_shared(const hugtot_controller *c, const double z, const
     engine_rates(c, s, &fall, &rise);
     base = engine_base(c, s);
     t_turn = fmax(s * (fb - base), 0.0) / fall;
-    reach = fmin(fall * rise / (fall + rise) * fmax(dist / ws - t_turn, 0.0), fmax(c->f_max_eff - fabs(base), 0.0));
+    reach = fmin(engine_reach(fall, rise, fmax(dist / ws - t_turn, 0.0)), fmax(c->f_max_eff - fabs(base), 0.0));
     share = fmax(brake_reserve(c) - reserve_for_swell(c), 0.0);
     return fmin(due + fmin(reach, share * fabs(c->f_min)), fabs(c->f_min));
 }

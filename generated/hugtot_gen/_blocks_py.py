@@ -103,6 +103,11 @@ def engine_fade(r):
     return _g_short, _g_long
 
 
+def engine_reach(c_out, c_back, t_r):
+    """the largest force against the move the engine can reach and be back from in t_r (0 temporaries, 4 operations)."""
+    return c_back*c_out*t_r/(c_back + c_out)
+
+
 def exponent_gap(x_0, x_1, h):
     """xi(x1) - xi(x0) of the asymptotic forms from h = x1 - x0 (no cancellation) (0 temporaries, 15 operations)."""
     return (0.6666666666666666)*h*((x_0*x_0) + x_0*x_1 + (x_1*x_1))/((x_0*math.sqrt(x_0)) + (x_1*math.sqrt(x_1)))

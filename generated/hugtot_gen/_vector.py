@@ -1619,8 +1619,8 @@ def brake_due(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_
 
 def brake_due_shared(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb):
     """brake_due raised by the brake the engine can add beside the thruster (engine_brake): the peak of a ramp
-    against the move at its learnt rate and back within the time to the target at the present speed, at most its
-    force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a swell faster
+    against the move at its learnt rate and back within the time to the target at the present speed (block
+    engine_reach), at most its force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a swell faster
     than the engine follows is the thruster's), up to all the thrust. Not within the hold zone, where the move
     ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 % of its thrust passed its
     target by 2.65 cm on the thrust alone; nor needed there, where the cruise thrust bar counts nothing. Measured
@@ -1660,7 +1660,7 @@ def brake_due_shared(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_
     rise = numpy.where(_live, _t6, rise)
     base = numpy.where(_live, _on_lanes(engine_base, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s), base)
     t_turn = numpy.where(_live, numpy.fmax(s * (fb - base), 0.0) / fall, t_turn)
-    reach = numpy.where(_live, numpy.fmin(fall * rise / (fall + rise) * numpy.fmax(dist / ws - t_turn, 0.0), numpy.fmax(c_f_max_eff - numpy.abs(base), 0.0)), reach)
+    reach = numpy.where(_live, numpy.fmin(_on_lanes(B.engine_reach, False, _live, fall, rise, numpy.fmax(dist / ws - t_turn, 0.0)), numpy.fmax(c_f_max_eff - numpy.abs(base), 0.0)), reach)
     share = numpy.where(_live, numpy.fmax(_on_lanes(brake_reserve, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push) - _on_lanes(reserve_for_swell, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), 0.0), share)
     _r0 = numpy.where(_live, numpy.fmin(due + numpy.fmin(reach, share * numpy.abs(c_f_min)), numpy.abs(c_f_min)), _r0)
     return _r0
