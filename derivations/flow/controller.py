@@ -368,7 +368,7 @@ def drag(c: Controller) -> float:
 
 
 def brake_reserve(c: Controller) -> float:
-    """The share of the thrust the plans and the brake keep back for what the model misses: BRAKE_RESERVE_SURE plus
+    """The share of the thrust the brake keeps back for what the model misses (the plans: plan_reserve): BRAKE_RESERVE_SURE plus
     BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier than its fit needs that
     much more force to stop in the same distance), joined to the share of what the engine cannot take from the
     brake: the part of the estimate faster than the engine's learnt rates follow (d_fast_seen; the engine takes the
@@ -390,8 +390,24 @@ def brake_reserve(c: Controller) -> float:
     20 % 0.44 cm (0.2 cm with BRAKE_RESERVE alone; matrix seeds 1-5: 1851 of 2000 hold every bar, against 1831; a
     reserve rising with the doubt from 20 % to 30 %, on the doubted mass: 361 and 356 of seeds 1 and 3, against 368
     and 358)."""
+    return reserve_rule(c, reserve_for_swell(c))
+
+
+def plan_reserve(c: Controller) -> float:
+    """The share of the thrust the plans brake with (cruise) keep back: brake_reserve without the help of a
+    disturbance against the move (help_seen). The plan's brake does not count that help (with the thruster
+    assisting, the thruster takes the estimate against the move and the plan sees none; buoyancy first, the plan's
+    brake has a net force of the thrust alone), so its going takes nothing from the plan; the brake itself counts
+    it (brake_thrust) and keeps the reserve for it. Kept for it in the plan too, a 40 m ascent against a current,
+    the plant 30 % draggier than believed (the estimate takes the drag), kept half the thrust back, ramped the
+    engine down 13 m out and coasted; seeds 1 and 3 with the thruster assisting: 755 of 800 hold every bar
+    against 749, buoyancy first the same scenarios fail."""
+    return reserve_rule(c, swell_share(c, c.d_fast_seen))
+
+
+def reserve_rule(c: Controller, for_swell: float) -> float:
+    """brake_reserve's rule, from the swell's share for_swell (of the thrust) and the fit's doubt."""
     for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * min(c.fit_doubt, FIT_DOUBT_SPAN)
-    for_swell = reserve_for_swell(c)
     r = math.sqrt(for_mass * for_mass + for_swell * for_swell)
     if c.assist != Assist.THRUSTER:
         if c.fit_doubt >= FIT_DOUBT_SPAN:
@@ -404,7 +420,12 @@ def reserve_for_swell(c: Controller) -> float:
     """The share of the thrust brake_reserve keeps for what the engine cannot take from the brake: the part of the
     estimate faster than its learnt rates follow (d_fast_seen) and the help of a disturbance against the move that
     may go (help_seen)."""
-    return BRAKE_RESERVE_SWELL * max(c.d_fast_seen, c.help_seen) / abs(c.f_min)
+    return swell_share(c, max(c.d_fast_seen, c.help_seen))
+
+
+def swell_share(c: Controller, force: float) -> float:
+    """The reserve's share (of the thrust) for a force (N) the engine cannot take from the brake."""
+    return BRAKE_RESERVE_SWELL * force / abs(c.f_min)
 
 
 def brake_due(c: Controller, z: float) -> float:
@@ -424,13 +445,15 @@ def brake_due_shared(c: Controller, z: float, w: float, fb: float) -> float:
     engine_reach), at most its force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a swell faster
     than the engine follows is the thruster's), up to all the thrust. Not within the hold zone, where the move
     ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 % of its thrust passed its
-    target by 2.65 cm on the thrust alone; nor needed there, where the cruise thrust bar counts nothing. Measured
-    on the matrix (seeds 1-5, buoyancy first): 1,921 of 2,000 hold every bar, against 1,876 with the engine
-    braking (to the zone's edge) but the brake due as before and 1,851 before, with the engine neutral; covering
-    the swell's share too passed a 1,000 m target by 4.7 cm. With the thruster assisting: 1,887 against 1,882
-    and 1,876."""
+    target by 2.65 cm on the thrust alone; nor needed there buoyancy first, where the cruise thrust bar counts
+    nothing. Measured on the matrix (seeds 1-5, buoyancy first): 1,921 of 2,000 hold every bar, against 1,876
+    with the engine braking (to the zone's edge) but the brake due as before and 1,851 before, with the engine
+    neutral; covering the swell's share too passed a 1,000 m target by 4.7 cm. With the thruster assisting the
+    share counts within the zone too: its bar is the plan braking with all the thrust, and a short move is all
+    zone (a 1 m ascent of a thruster of 0.22 f_max, no disturbance, 1.058 times its reference on the thrust's
+    reserve, 1.033 with the engine covering it); seeds 1-5: 1,900 of 2,000 against 1,887, none past 1 cm."""
     due = brake_due(c, z)
-    if in_end_zone(c, z):
+    if in_end_zone(c, z) and c.assist != Assist.THRUSTER:
         return due
     s = 1.0 if c.z_target > z else -1.0
     ws = s * w
@@ -494,9 +517,14 @@ def command(c: Controller, t: float, dt: float, z: float, w: float, fb: float) -
         fb_cmd, ft_cmd, braking, push = cruise(c, t, dt, z, w, fb)
         if braking:
             ft_brake, stopping = brake_thrust(c, z, w, fb)
+            s = 1.0 if c.z_target > z else -1.0
             if not stopping:
                 mode = Mode.HOLD
-            elif abs(ft_brake) >= thruster_due(c, z, w, fb):
+            # the brake starts when the stop asks for its due thrust against the move, as it ends when the stop
+            # asks for less (below); a stop asking for thrust toward the target (a disturbance against the move
+            # braking more than it needs) stays with the plan: counted by its size, a 40 m ascent against a
+            # current started the brake, left it and started it again at every step for 0.6 s
+            elif -s * ft_brake >= thruster_due(c, z, w, fb):
                 mode = Mode.BRAKE
         if mode == Mode.CRUISE:
             return fb_cmd, ft_cmd, mode, push
@@ -665,7 +693,7 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
         d_plan = d + ft
     ds = s * d_plan  # the estimate along the move
     # the brake keeps its reserve, and the largest disturbance seen lately against it (it may turn by then)
-    f_brake = (1.0 - brake_reserve(c)) * c.f_min
+    f_brake = (1.0 - plan_reserve(c)) * c.f_min
     mv = move_vehicle(c, s, c.f_max_eff + ds, f_brake + min(c.d_seen, 0.5 * abs(f_brake)))
     k = force_scale(mv)
     mk = scaled(mv, k)

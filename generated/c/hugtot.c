@@ -868,7 +868,10 @@ static double mass(const hugtot_controller *c);
 static double brake_mass(const hugtot_controller *c);
 static double drag(const hugtot_controller *c);
 static double brake_reserve(const hugtot_controller *c);
+static double plan_reserve(const hugtot_controller *c);
+static double reserve_rule(const hugtot_controller *c, const double for_swell);
 static double reserve_for_swell(const hugtot_controller *c);
+static double swell_share(const hugtot_controller *c, const double force);
 static double brake_due(const hugtot_controller *c, const double z);
 static double brake_due_shared(const hugtot_controller *c, const double z, const double w, const double fb);
 static double thruster_due(const hugtot_controller *c, const double z, const double w, const double fb);
@@ -1257,7 +1260,7 @@ static double drag(const hugtot_controller *c)
     return b_fit;
 }
 
-/* The share of the thrust the plans and the brake keep back for what the model misses: BRAKE_RESERVE_SURE plus
+/* The share of the thrust the brake keeps back for what the model misses (the plans: plan_reserve): BRAKE_RESERVE_SURE plus
  * BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier than its fit needs that
  * much more force to stop in the same distance), joined to the share of what the engine cannot take from the
  * brake: the part of the estimate faster than the engine's learnt rates follow (d_fast_seen; the engine takes the
@@ -1281,11 +1284,28 @@ static double drag(const hugtot_controller *c)
  * and 358). */
 static double brake_reserve(const hugtot_controller *c)
 {
+    return reserve_rule(c, reserve_for_swell(c));
+}
+
+/* The share of the thrust the plans brake with (cruise) keep back: brake_reserve without the help of a
+ * disturbance against the move (help_seen). The plan's brake does not count that help (with the thruster
+ * assisting, the thruster takes the estimate against the move and the plan sees none; buoyancy first, the plan's
+ * brake has a net force of the thrust alone), so its going takes nothing from the plan; the brake itself counts
+ * it (brake_thrust) and keeps the reserve for it. Kept for it in the plan too, a 40 m ascent against a current,
+ * the plant 30 % draggier than believed (the estimate takes the drag), kept half the thrust back, ramped the
+ * engine down 13 m out and coasted; seeds 1 and 3 with the thruster assisting: 755 of 800 hold every bar
+ * against 749, buoyancy first the same scenarios fail. */
+static double plan_reserve(const hugtot_controller *c)
+{
+    return reserve_rule(c, swell_share(c, c->d_fast_seen));
+}
+
+/* brake_reserve's rule, from the swell's share for_swell (of the thrust) and the fit's doubt. */
+static double reserve_rule(const hugtot_controller *c, const double for_swell)
+{
     double for_mass = 0.0;
-    double for_swell = 0.0;
     double r = 0.0;
     for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * fmin(c->fit_doubt, FIT_DOUBT_SPAN);
-    for_swell = reserve_for_swell(c);
     r = sqrt(for_mass * for_mass + for_swell * for_swell);
     if (c->assist != HUGTOT_ASSIST_THRUSTER) {
         if (c->fit_doubt >= FIT_DOUBT_SPAN) {
@@ -1301,7 +1321,13 @@ static double brake_reserve(const hugtot_controller *c)
  * may go (help_seen). */
 static double reserve_for_swell(const hugtot_controller *c)
 {
-    return BRAKE_RESERVE_SWELL * fmax(c->d_fast_seen, c->help_seen) / fabs(c->f_min);
+    return swell_share(c, fmax(c->d_fast_seen, c->help_seen));
+}
+
+/* The reserve's share (of the thrust) for a force (N) the engine cannot take from the brake. */
+static double swell_share(const hugtot_controller *c, const double force)
+{
+    return BRAKE_RESERVE_SWELL * force / fabs(c->f_min);
 }
 
 /* The thrust (N) at which the brake starts: (1 - reserve) of the thrust, less the reserve's share of a
@@ -1323,11 +1349,13 @@ static double brake_due(const hugtot_controller *c, const double z)
  * engine_reach), at most its force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a swell faster
  * than the engine follows is the thruster's), up to all the thrust. Not within the hold zone, where the move
  * ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 % of its thrust passed its
- * target by 2.65 cm on the thrust alone; nor needed there, where the cruise thrust bar counts nothing. Measured
- * on the matrix (seeds 1-5, buoyancy first): 1,921 of 2,000 hold every bar, against 1,876 with the engine
- * braking (to the zone's edge) but the brake due as before and 1,851 before, with the engine neutral; covering
- * the swell's share too passed a 1,000 m target by 4.7 cm. With the thruster assisting: 1,887 against 1,882
- * and 1,876. */
+ * target by 2.65 cm on the thrust alone; nor needed there buoyancy first, where the cruise thrust bar counts
+ * nothing. Measured on the matrix (seeds 1-5, buoyancy first): 1,921 of 2,000 hold every bar, against 1,876
+ * with the engine braking (to the zone's edge) but the brake due as before and 1,851 before, with the engine
+ * neutral; covering the swell's share too passed a 1,000 m target by 4.7 cm. With the thruster assisting the
+ * share counts within the zone too: its bar is the plan braking with all the thrust, and a short move is all
+ * zone (a 1 m ascent of a thruster of 0.22 f_max, no disturbance, 1.058 times its reference on the thrust's
+ * reserve, 1.033 with the engine covering it); seeds 1-5: 1,900 of 2,000 against 1,887, none past 1 cm. */
 static double brake_due_shared(const hugtot_controller *c, const double z, const double w, const double fb)
 {
     double due = 0.0;
@@ -1341,7 +1369,7 @@ static double brake_due_shared(const hugtot_controller *c, const double z, const
     double reach = 0.0;
     double share = 0.0;
     due = brake_due(c, z);
-    if (in_end_zone(c, z)) {
+    if (in_end_zone(c, z) && c->assist != HUGTOT_ASSIST_THRUSTER) {
         return due;
     }
     s = c->z_target > z ? 1.0 : -1.0;
@@ -1434,9 +1462,10 @@ static void command(const hugtot_controller *c, const double t, const double dt,
         cruise(c, t, dt, z, w, fb, &fb_cmd, &ft_cmd, &braking, &push);
         if (braking) {
             brake_thrust(c, z, w, fb, &ft_brake, &stopping);
+            s = c->z_target > z ? 1.0 : -1.0;
             if (!stopping) {
                 mode = HUGTOT_MODE_HOLD;
-            } else if (fabs(ft_brake) >= thruster_due(c, z, w, fb)) {
+            } else if (-s * ft_brake >= thruster_due(c, z, w, fb)) {
                 mode = HUGTOT_MODE_BRAKE;
             }
         }
@@ -1684,7 +1713,7 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
         d_plan = d + ft;
     }
     ds = s * d_plan;
-    f_brake = (1.0 - brake_reserve(c)) * c->f_min;
+    f_brake = (1.0 - plan_reserve(c)) * c->f_min;
     mv = move_vehicle(c, s, c->f_max_eff + ds, f_brake + fmin(c->d_seen, 0.5 * fabs(f_brake)));
     k = force_scale(&mv);
     mk = scaled(&mv, k);
