@@ -711,6 +711,35 @@ def test_a_disturbance_toward_the_target_fades_with_the_engine_under_the_brake()
     assert modes == ["cruise", "brake", "hold"], modes
 
 
+#: a 40 m ascent against a current of 10 % of f_max, the plant 20 % lighter and 30 % draggier than believed
+#: (the matrix's seed 3, the thruster assisting): the estimate against the move, current and drag, reaches 35 N of
+#: a 36 N thruster, which takes it on the way, and brakes with it
+DRAGGY_ASCENT = "vehicle 3 light, draggy current+ -40 m"
+
+
+def test_a_help_against_the_move_is_not_held_back_from_the_plan_nor_chattered_with(loop_exe):
+    """The plans brake on the reserve less the share for a disturbance against the move that may go (plan_reserve):
+    the plan does not count that help, so it takes nothing from the plan when it goes; and the brake starts when
+    the stop asks for the due thrust against the move, as it ends when the stop asks for less. With the help's
+    share kept in the plan this ascent kept half the thrust back, ramped the engine down 13 m out and coasted,
+    1.17 times its reference; counting a stop's thrust toward the target by its size, the brake started, gave way
+    to the plan and started again at every step. Now the move goes cruise, brake, hold, within 1.05 of its
+    reference."""
+    sc, = scenarios.named(3, "thruster", DRAGGY_ASCENT)
+    modes = []
+
+    def watch(ctl, t, z):
+        if not modes or modes[-1] != ctl.mode:
+            modes.append(ctl.mode)
+        return ctl.mode == "hold"
+
+    _fly(sc, watch)
+    assert modes == ["cruise", "brake", "hold"], modes
+    (o,) = scenarios.run(loop_exe, [sc])
+    t_ref, _ = scenarios.reference(sc)
+    assert o.settle is not None and o.settle <= 1.05 * t_ref, (o.settle, t_ref)
+
+
 def test_a_long_cruise_remembers_the_mass_its_ramp_showed():
     """Buoyancy first the fit remembers 150 s (FIT_MEMORY): a 300 m dive of a plant 20 % heavier and 30 %
     slicker than believed, under a 10 s swell of a third of its thrust, still has the mass its ramp showed
