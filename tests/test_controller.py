@@ -367,6 +367,19 @@ def _at_brake(sc: scenarios.Scenario) -> hugtot.Controller:
     return _fly(sc, lambda ctl, t, z: ctl.mode == "brake")
 
 
+def _modes_to_hold(sc: scenarios.Scenario) -> list[str]:
+    """The modes the controller goes through (in order, each once per stay) up to its first step in the hold."""
+    modes = []
+
+    def watch(ctl, t, z):
+        if not modes or modes[-1] != ctl.mode:
+            modes.append(ctl.mode)
+        return ctl.mode == "hold"
+
+    _fly(sc, watch)
+    return modes
+
+
 def _fly(sc: scenarios.Scenario, stop) -> hugtot.Controller:
     """The controller (C backend) flown against the scenario's plant (the plant of src/hugtot/csrc/hugtot_sim.c,
     which tests/c/closed_loop.c drives: RK4, the engine's force linear over the step within its rates and
@@ -700,15 +713,7 @@ def test_a_disturbance_toward_the_target_fades_with_the_engine_under_the_brake()
     engine fading to neutral, this ascent braked from 4.8 m out for 32 s, stopped 2.9 m short and planned again;
     now, once the brake has started, it runs to the hold."""
     sc, = scenarios.named(1, "none", HELPED_ASCENT)
-    modes = []
-
-    def watch(ctl, t, z):
-        if not modes or modes[-1] != ctl.mode:
-            modes.append(ctl.mode)
-        return ctl.mode == "hold"
-
-    _fly(sc, watch)
-    assert modes == ["cruise", "brake", "hold"], modes
+    assert _modes_to_hold(sc) == ["cruise", "brake", "hold"]
 
 
 #: a 40 m ascent against a current of 10 % of f_max, the plant 20 % lighter and 30 % draggier than believed
@@ -726,18 +731,31 @@ def test_a_help_against_the_move_is_not_held_back_from_the_plan_nor_chattered_wi
     to the plan and started again at every step. Now the move goes cruise, brake, hold, within 1.05 of its
     reference."""
     sc, = scenarios.named(3, "thruster", DRAGGY_ASCENT)
-    modes = []
-
-    def watch(ctl, t, z):
-        if not modes or modes[-1] != ctl.mode:
-            modes.append(ctl.mode)
-        return ctl.mode == "hold"
-
-    _fly(sc, watch)
-    assert modes == ["cruise", "brake", "hold"], modes
+    assert _modes_to_hold(sc) == ["cruise", "brake", "hold"]
     (o,) = scenarios.run(loop_exe, [sc])
     t_ref, _ = scenarios.reference(sc)
-    assert o.settle is not None and o.settle <= 1.05 * t_ref, (o.settle, t_ref)
+    assert o.settle is not None and o.settle <= 1.03 * t_ref, (o.settle / t_ref if o.settle else None)
+
+
+#: a 1 m ascent of a thruster of 0.22 f_max without disturbance, the plant 20 % lighter and 30 % draggier than
+#: believed (the matrix's seed 1, the thruster assisting): a short move is all hold zone, and its brake is long
+SHORT_WEAK_ASCENT = "vehicle 2 light, draggy none -1 m"
+
+
+def test_with_the_thruster_assisting_the_engine_covers_the_reserve_within_the_hold_zone_too(loop_exe):
+    """With the thruster assisting (its bar the plan braking with all the thrust) the engine's brake counts as the
+    mass's part of the thrust's reserve within the hold zone too (brake_due_shared): this move, all zone, settled
+    1.058 times its reference braking on the thrust's reserve alone; now within 1.04, the engine braking
+    against the move beside the thruster."""
+    sc, = scenarios.named(1, "thruster", SHORT_WEAK_ASCENT)
+    s = 1.0 if sc.z_to > sc.z0 else -1.0
+    (o,) = scenarios.run(loop_exe, [sc], trace=True)
+    t_ref, _ = scenarios.reference(sc)
+    assert o.settle is not None and o.settle <= 1.04 * t_ref, (o.settle / t_ref if o.settle else None)
+    assert o.overshoot <= montecarlo.OVERSHOOT_MAX
+    fb, ft = o.trace[:, 3], o.trace[:, 4]
+    braking = -s * ft > 0.0
+    assert (-s * fb[braking]).max() > 0.5 * abs(sc.nominal.f_min)
 
 
 def test_a_long_cruise_remembers_the_mass_its_ramp_showed():

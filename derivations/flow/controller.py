@@ -31,10 +31,11 @@ TAU_D_HOLD = 0.5
 MARGIN_MEMORY = 60.0
 #: the margin is at most this fraction of the engine's force (a larger estimate is model error, not a current)
 MARGIN_CAP = 0.3
-#: the plans brake with (1 - BRAKE_RESERVE) of the thrust at most, and the brake starts when the thrust that
-#: stops at the target reaches that much: the rest is the reserve for what the model misses (a 20 % heavier
-#: vehicle needs 20 % more force to stop in the same distance); buoyancy first, all of it while the fit's doubt
-#: is at its cap, and down to BRAKE_RESERVE_FLOOR below it (brake_reserve)
+#: the brake starts when the thrust that stops at the target reaches (1 - BRAKE_RESERVE) of the thrust at most,
+#: and the plans brake with as much: the rest is the reserve for what the model misses (a 20 % heavier vehicle
+#: needs 20 % more force to stop in the same distance); buoyancy first, all of it while the fit's doubt is at
+#: its cap, and down to BRAKE_RESERVE_FLOOR below it (brake_reserve; the plans' plan_reserve leaves out the help
+#: of a disturbance against the move)
 BRAKE_RESERVE = 0.3
 #: ... and buoyancy first, with the fit's doubt below its cap, at least this (brake_reserve)
 BRAKE_RESERVE_FLOOR = 0.2
@@ -368,40 +369,41 @@ def drag(c: Controller) -> float:
 
 
 def brake_reserve(c: Controller) -> float:
-    """The share of the thrust the brake keeps back for what the model misses (the plans: plan_reserve): BRAKE_RESERVE_SURE plus
-    BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier than its fit needs that
-    much more force to stop in the same distance), joined to the share of what the engine cannot take from the
-    brake: the part of the estimate faster than the engine's learnt rates follow (d_fast_seen; the engine takes the
-    rest toward the target while the thruster brakes) and the help of a disturbance against the move (help_seen),
-    which may go: a swell that turns against the brake takes that share from it (measured: a swell of 46 % of the
-    thrust passed the target by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier
-    than believed, by 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9). Counting what the engine can follow
-    but leaving out the help that may go, a 200 s swell of a weak thruster passed by 4.9 cm. The two shares join as
-    the root of their squares: a mass the fit misreads and a swell against the brake come from unrelated causes and
-    rarely at their worst together (their sum made the matrix's seeds 1 and 3 late in 56 and 47 of 400 scenarios,
-    against 36 and 33; the larger of the two let a 20 % heavier vehicle under a swell of 31 % of the thrust pass
-    its target by 2.7 cm: seed 3's "vehicle 3 slow sin10 1 m"). Buoyancy first, the same root of squares within
-    BRAKE_RESERVE_FLOOR..BRAKE_RESERVE while the fit's doubt is below its cap FIT_DOUBT_SPAN (it falls below with
-    the first steps of record; its residual can hold it there), and BRAKE_RESERVE at the cap. The mass's share is
-    at most BRAKE_RESERVE_FLOOR, so above the floor it is the swell's share that raises the reserve; the estimate's
-    time constant there (TAU_D) sees a third of a 10 s swell, and at the cap the rule let that 1 m dive pass its
-    target by 3.6 cm without the floor, by 2.1 cm with it. Without the floor a fit wrong by 9 % with a doubt of
-    0.04 (a slow swell read on the ramp) kept 7 % and passed the paper dive's target by 1.43 cm; 15 % left 1.02 cm,
-    20 % 0.44 cm (0.2 cm with BRAKE_RESERVE alone; matrix seeds 1-5: 1851 of 2000 hold every bar, against 1831; a
-    reserve rising with the doubt from 20 % to 30 %, on the doubted mass: 361 and 356 of seeds 1 and 3, against 368
-    and 358)."""
+    """The share of the thrust the brake keeps back for what the model misses (the plans': plan_reserve):
+    BRAKE_RESERVE_SURE plus BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier
+    than its fit needs that much more force to stop in the same distance), joined to the share of what the engine
+    cannot take from the brake: the part of the estimate faster than the engine's learnt rates follow (d_fast_seen;
+    the engine takes the rest toward the target while the thruster brakes) and the help of a disturbance against
+    the move (help_seen), which may go: a swell that turns against the brake takes that share from it (measured: a
+    swell of 46 % of the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a
+    plant 20 % heavier than believed, by 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9). Counting what the
+    engine can follow but leaving out the help that may go, a 200 s swell of a weak thruster passed by 4.9 cm. The
+    two shares join as the root of their squares: a mass the fit misreads and a swell against the brake come from
+    unrelated causes and rarely at their worst together (their sum made the matrix's seeds 1 and 3 late in 56 and
+    47 of 400 scenarios, against 36 and 33; the larger of the two let a 20 % heavier vehicle under a swell of 31 %
+    of the thrust pass its target by 2.7 cm: seed 3's "vehicle 3 slow sin10 1 m"). Buoyancy first, the same root of
+    squares within BRAKE_RESERVE_FLOOR..BRAKE_RESERVE while the fit's doubt is below its cap FIT_DOUBT_SPAN (it
+    falls below with the first steps of record; its residual can hold it there), and BRAKE_RESERVE at the cap. The
+    mass's share is at most BRAKE_RESERVE_FLOOR, so above the floor it is the swell's share that raises the
+    reserve; the estimate's time constant there (TAU_D) sees a third of a 10 s swell, and at the cap the rule let
+    that 1 m dive pass its target by 3.6 cm without the floor, by 2.1 cm with it. Without the floor a fit wrong by
+    9 % with a doubt of 0.04 (a slow swell read on the ramp) kept 7 % and passed the paper dive's target by 1.43
+    cm; 15 % left 1.02 cm, 20 % 0.44 cm (0.2 cm with BRAKE_RESERVE alone; matrix seeds 1-5: 1851 of 2000 hold every
+    bar, against 1831; a reserve rising with the doubt from 20 % to 30 %, on the doubted mass: 361 and 356 of seeds
+    1 and 3, against 368 and 358)."""
     return reserve_rule(c, reserve_for_swell(c))
 
 
 def plan_reserve(c: Controller) -> float:
-    """The share of the thrust the plans brake with (cruise) keep back: brake_reserve without the help of a
-    disturbance against the move (help_seen). The plan's brake does not count that help (with the thruster
-    assisting, the thruster takes the estimate against the move and the plan sees none; buoyancy first, the plan's
-    brake has a net force of the thrust alone), so its going takes nothing from the plan; the brake itself counts
-    it (brake_thrust) and keeps the reserve for it. Kept for it in the plan too, a 40 m ascent against a current,
-    the plant 30 % draggier than believed (the estimate takes the drag), kept half the thrust back, ramped the
-    engine down 13 m out and coasted; seeds 1 and 3 with the thruster assisting: 755 of 800 hold every bar
-    against 749, buoyancy first the same scenarios fail."""
+    """The share of the thrust the plans (cruise) keep back from their brake: brake_reserve without the share for
+    the help of a disturbance against the move (help_seen). The plan's brake does not count that help (with the
+    thruster assisting, the thruster takes the estimate against the move and the plan sees none; buoyancy first,
+    the plan's brake is the thrust alone), so the help's going takes nothing from the plan's brake; the brake
+    itself counts the help (brake_thrust) and keeps the share for it. (The plan's margin for a disturbance that
+    may turn against its brake, d_seen, stays.) With the share kept in the plan too, a 40 m ascent against a
+    current, the plant 30 % draggier than believed (the estimate takes the drag), kept half the thrust back,
+    ramped the engine down 13 m out and coasted; with the thruster assisting, seeds 1 and 3 hold every bar in 755
+    of 800 scenarios against 749; buoyancy first the same scenarios fail as before."""
     return reserve_rule(c, swell_share(c, c.d_fast_seen))
 
 
@@ -440,16 +442,16 @@ def brake_due(c: Controller, z: float) -> float:
 
 
 def brake_due_shared(c: Controller, z: float, w: float, fb: float) -> float:
-    """brake_due raised by the brake the engine can add beside the thruster (engine_brake): the peak of a ramp
-    against the move at its learnt rate and back within the time to the target at the present speed (block
-    engine_reach), at most its force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a swell faster
-    than the engine follows is the thruster's), up to all the thrust. Not within the hold zone, where the move
-    ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 % of its thrust passed its
-    target by 2.65 cm on the thrust alone; nor needed there buoyancy first, where the cruise thrust bar counts
-    nothing. Measured on the matrix (seeds 1-5, buoyancy first): 1,921 of 2,000 hold every bar, against 1,876
-    with the engine braking (to the zone's edge) but the brake due as before and 1,851 before, with the engine
-    neutral; covering the swell's share too passed a 1,000 m target by 4.7 cm. With the thruster assisting the
-    share counts within the zone too: its bar is the plan braking with all the thrust, and a short move is all
+    """brake_due raised by the brake the engine can add beside the thruster (engine_brake): the peak of a ramp against
+    the move at its learnt rate and back within the time to the target at the present speed (block engine_reach),
+    at most its force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a
+    swell faster than the engine follows is the thruster's), up to all the thrust. Buoyancy first not within the
+    hold zone, where the move ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 %
+    of its thrust passed its target by 2.65 cm on the thrust alone; nor needed there, where the cruise thrust bar
+    counts nothing. Measured on the matrix (seeds 1-5, buoyancy first): 1,921 of 2,000 hold every bar, against
+    1,876 with the engine braking (to the zone's edge) but the brake due as before and 1,851 before, with the
+    engine neutral; covering the swell's share too passed a 1,000 m target by 4.7 cm. With the thruster assisting
+    the share counts within the zone too: its bar is the plan braking with all the thrust, and a short move is all
     zone (a 1 m ascent of a thruster of 0.22 f_max, no disturbance, 1.058 times its reference on the thrust's
     reserve, 1.033 with the engine covering it); seeds 1-5: 1,900 of 2,000 against 1,887, none past 1 cm."""
     due = brake_due(c, z)
@@ -502,14 +504,18 @@ def in_end_zone(c: Controller, z: float) -> bool:
     inside), where buoyancy first lets the thruster keep the schedule too. The end of a short move is all of
     it (a 1 m move starts at the zone's edge), and there the engine's rate is all a plan has: a swell rising
     against a 1 m ascent at a third of a slow engine's rate made the move 1.15 times later than the plan with
-    f_max - D, which lowers the force and not the rate. There the engine's brake no longer counts as the
-    thrust's reserve (brake_due_shared)."""
+    f_max - D, which lowers the force and not the rate. There, buoyancy first, the engine's brake no longer
+    counts as the thrust's reserve (brake_due_shared)."""
     return abs(c.z_target - z) <= (1.0 - ZONE_INSIDE) * hold_zone(c)
 
 
 def command(c: Controller, t: float, dt: float, z: float, w: float, fb: float) -> tuple[float, float, int, float]:
     """(buoyancy command, thrust command, mode, the thrust's schedule push) for this step, from the mode the
-    last step left."""
+    last step left. The brake starts when the stop asks for its due thrust against the move, as it ends when the
+    stop asks for less, or at the target: a stop asking for thrust toward the target (a disturbance against the
+    move braking more than it needs) stays with the plan; counted by its size, a 40 m ascent against a current
+    started the brake, left it and started it again at every step for 0.6 s."""
+    s = 1.0 if c.z_target > z else -1.0
     mode = c.mode
     if mode == Mode.HOLD and abs(z - c.z_target) > hold_zone(c):
         mode = Mode.CRUISE  # pushed far off: plan again
@@ -517,20 +523,14 @@ def command(c: Controller, t: float, dt: float, z: float, w: float, fb: float) -
         fb_cmd, ft_cmd, braking, push = cruise(c, t, dt, z, w, fb)
         if braking:
             ft_brake, stopping = brake_thrust(c, z, w, fb)
-            s = 1.0 if c.z_target > z else -1.0
             if not stopping:
                 mode = Mode.HOLD
-            # the brake starts when the stop asks for its due thrust against the move, as it ends when the stop
-            # asks for less (below); a stop asking for thrust toward the target (a disturbance against the move
-            # braking more than it needs) stays with the plan: counted by its size, a 40 m ascent against a
-            # current started the brake, left it and started it again at every step for 0.6 s
-            elif -s * ft_brake >= thruster_due(c, z, w, fb):
+            elif -s * ft_brake >= thruster_due(c, z, w, fb) or abs(z - c.z_target) <= REPLAN_MIN:
                 mode = Mode.BRAKE
         if mode == Mode.CRUISE:
             return fb_cmd, ft_cmd, mode, push
     if mode == Mode.BRAKE:
         ft_brake, stopping = brake_thrust(c, z, w, fb)
-        s = 1.0 if c.z_target > z else -1.0
         if (stopping and -s * ft_brake < BRAKE_EXIT * thruster_due(c, z, w, fb)
                 and s * (fb + c.d_hat) <= NEUTRAL * c.f_max and engine_help(c, s, fb) <= NEUTRAL * c.f_max
                 and abs(z - c.z_target) > REPLAN_MIN):
@@ -692,7 +692,8 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
         ft = min(max(-d, c.f_min), -c.f_min)
         d_plan = d + ft
     ds = s * d_plan  # the estimate along the move
-    # the brake keeps its reserve, and the largest disturbance seen lately against it (it may turn by then)
+    # the plan's brake keeps its reserve (plan_reserve), and the largest disturbance seen lately against it (it may
+    # turn by then)
     f_brake = (1.0 - plan_reserve(c)) * c.f_min
     mv = move_vehicle(c, s, c.f_max_eff + ds, f_brake + min(c.d_seen, 0.5 * abs(f_brake)))
     k = force_scale(mv)
@@ -718,7 +719,8 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
     code, p = plan_from(mk, now, c.z_target)
     if code == E.OVERSHOOT:
         # too close to stop on the buoyancy alone: ramp down now; the thruster brakes at once unless the
-        # overshoot is within what the brake's reserve absorbs at the end
+        # overshoot is within what the brake's reserve absorbs at the end (the brake's, brake_reserve: the
+        # thruster brakes it)
         _, d_brake = B.brake_stop(brake_mass(c), drag(c), c.f_min, ws)
         # an engine already neutral (within NEUTRAL of f_max: it follows the estimate's wander there, and a
         # force of a thousandth of f_max that never quite reaches 0 must not hold the brake back) brakes now

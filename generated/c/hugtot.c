@@ -1260,41 +1260,42 @@ static double drag(const hugtot_controller *c)
     return b_fit;
 }
 
-/* The share of the thrust the brake keeps back for what the model misses (the plans: plan_reserve): BRAKE_RESERVE_SURE plus
- * BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier than its fit needs that
- * much more force to stop in the same distance), joined to the share of what the engine cannot take from the
- * brake: the part of the estimate faster than the engine's learnt rates follow (d_fast_seen; the engine takes the
- * rest toward the target while the thruster brakes) and the help of a disturbance against the move (help_seen),
- * which may go: a swell that turns against the brake takes that share from it (measured: a swell of 46 % of the
- * thrust passed the target by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier
- * than believed, by 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9). Counting what the engine can follow
- * but leaving out the help that may go, a 200 s swell of a weak thruster passed by 4.9 cm. The two shares join as
- * the root of their squares: a mass the fit misreads and a swell against the brake come from unrelated causes and
- * rarely at their worst together (their sum made the matrix's seeds 1 and 3 late in 56 and 47 of 400 scenarios,
- * against 36 and 33; the larger of the two let a 20 % heavier vehicle under a swell of 31 % of the thrust pass
- * its target by 2.7 cm: seed 3's "vehicle 3 slow sin10 1 m"). Buoyancy first, the same root of squares within
- * BRAKE_RESERVE_FLOOR..BRAKE_RESERVE while the fit's doubt is below its cap FIT_DOUBT_SPAN (it falls below with
- * the first steps of record; its residual can hold it there), and BRAKE_RESERVE at the cap. The mass's share is
- * at most BRAKE_RESERVE_FLOOR, so above the floor it is the swell's share that raises the reserve; the estimate's
- * time constant there (TAU_D) sees a third of a 10 s swell, and at the cap the rule let that 1 m dive pass its
- * target by 3.6 cm without the floor, by 2.1 cm with it. Without the floor a fit wrong by 9 % with a doubt of
- * 0.04 (a slow swell read on the ramp) kept 7 % and passed the paper dive's target by 1.43 cm; 15 % left 1.02 cm,
- * 20 % 0.44 cm (0.2 cm with BRAKE_RESERVE alone; matrix seeds 1-5: 1851 of 2000 hold every bar, against 1831; a
- * reserve rising with the doubt from 20 % to 30 %, on the doubted mass: 361 and 356 of seeds 1 and 3, against 368
- * and 358). */
+/* The share of the thrust the brake keeps back for what the model misses (the plans': plan_reserve):
+ * BRAKE_RESERVE_SURE plus BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier
+ * than its fit needs that much more force to stop in the same distance), joined to the share of what the engine
+ * cannot take from the brake: the part of the estimate faster than the engine's learnt rates follow (d_fast_seen;
+ * the engine takes the rest toward the target while the thruster brakes) and the help of a disturbance against
+ * the move (help_seen), which may go: a swell that turns against the brake takes that share from it (measured: a
+ * swell of 46 % of the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a
+ * plant 20 % heavier than believed, by 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9). Counting what the
+ * engine can follow but leaving out the help that may go, a 200 s swell of a weak thruster passed by 4.9 cm. The
+ * two shares join as the root of their squares: a mass the fit misreads and a swell against the brake come from
+ * unrelated causes and rarely at their worst together (their sum made the matrix's seeds 1 and 3 late in 56 and
+ * 47 of 400 scenarios, against 36 and 33; the larger of the two let a 20 % heavier vehicle under a swell of 31 %
+ * of the thrust pass its target by 2.7 cm: seed 3's "vehicle 3 slow sin10 1 m"). Buoyancy first, the same root of
+ * squares within BRAKE_RESERVE_FLOOR..BRAKE_RESERVE while the fit's doubt is below its cap FIT_DOUBT_SPAN (it
+ * falls below with the first steps of record; its residual can hold it there), and BRAKE_RESERVE at the cap. The
+ * mass's share is at most BRAKE_RESERVE_FLOOR, so above the floor it is the swell's share that raises the
+ * reserve; the estimate's time constant there (TAU_D) sees a third of a 10 s swell, and at the cap the rule let
+ * that 1 m dive pass its target by 3.6 cm without the floor, by 2.1 cm with it. Without the floor a fit wrong by
+ * 9 % with a doubt of 0.04 (a slow swell read on the ramp) kept 7 % and passed the paper dive's target by 1.43
+ * cm; 15 % left 1.02 cm, 20 % 0.44 cm (0.2 cm with BRAKE_RESERVE alone; matrix seeds 1-5: 1851 of 2000 hold every
+ * bar, against 1831; a reserve rising with the doubt from 20 % to 30 %, on the doubted mass: 361 and 356 of seeds
+ * 1 and 3, against 368 and 358). */
 static double brake_reserve(const hugtot_controller *c)
 {
     return reserve_rule(c, reserve_for_swell(c));
 }
 
-/* The share of the thrust the plans brake with (cruise) keep back: brake_reserve without the help of a
- * disturbance against the move (help_seen). The plan's brake does not count that help (with the thruster
- * assisting, the thruster takes the estimate against the move and the plan sees none; buoyancy first, the plan's
- * brake has a net force of the thrust alone), so its going takes nothing from the plan; the brake itself counts
- * it (brake_thrust) and keeps the reserve for it. Kept for it in the plan too, a 40 m ascent against a current,
- * the plant 30 % draggier than believed (the estimate takes the drag), kept half the thrust back, ramped the
- * engine down 13 m out and coasted; seeds 1 and 3 with the thruster assisting: 755 of 800 hold every bar
- * against 749, buoyancy first the same scenarios fail. */
+/* The share of the thrust the plans (cruise) keep back from their brake: brake_reserve without the share for
+ * the help of a disturbance against the move (help_seen). The plan's brake does not count that help (with the
+ * thruster assisting, the thruster takes the estimate against the move and the plan sees none; buoyancy first,
+ * the plan's brake is the thrust alone), so the help's going takes nothing from the plan's brake; the brake
+ * itself counts the help (brake_thrust) and keeps the share for it. (The plan's margin for a disturbance that
+ * may turn against its brake, d_seen, stays.) With the share kept in the plan too, a 40 m ascent against a
+ * current, the plant 30 % draggier than believed (the estimate takes the drag), kept half the thrust back,
+ * ramped the engine down 13 m out and coasted; with the thruster assisting, seeds 1 and 3 hold every bar in 755
+ * of 800 scenarios against 749; buoyancy first the same scenarios fail as before. */
 static double plan_reserve(const hugtot_controller *c)
 {
     return reserve_rule(c, swell_share(c, c->d_fast_seen));
@@ -1344,16 +1345,16 @@ static double brake_due(const hugtot_controller *c, const double z)
     return fmax((1.0 - r) * fabs(c->f_min) - r * fmax(-s * c->d_hat, 0.0), 0.0);
 }
 
-/* brake_due raised by the brake the engine can add beside the thruster (engine_brake): the peak of a ramp
- * against the move at its learnt rate and back within the time to the target at the present speed (block
- * engine_reach), at most its force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a swell faster
- * than the engine follows is the thruster's), up to all the thrust. Not within the hold zone, where the move
- * ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 % of its thrust passed its
- * target by 2.65 cm on the thrust alone; nor needed there buoyancy first, where the cruise thrust bar counts
- * nothing. Measured on the matrix (seeds 1-5, buoyancy first): 1,921 of 2,000 hold every bar, against 1,876
- * with the engine braking (to the zone's edge) but the brake due as before and 1,851 before, with the engine
- * neutral; covering the swell's share too passed a 1,000 m target by 4.7 cm. With the thruster assisting the
- * share counts within the zone too: its bar is the plan braking with all the thrust, and a short move is all
+/* brake_due raised by the brake the engine can add beside the thruster (engine_brake): the peak of a ramp against
+ * the move at its learnt rate and back within the time to the target at the present speed (block engine_reach),
+ * at most its force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a
+ * swell faster than the engine follows is the thruster's), up to all the thrust. Buoyancy first not within the
+ * hold zone, where the move ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 %
+ * of its thrust passed its target by 2.65 cm on the thrust alone; nor needed there, where the cruise thrust bar
+ * counts nothing. Measured on the matrix (seeds 1-5, buoyancy first): 1,921 of 2,000 hold every bar, against
+ * 1,876 with the engine braking (to the zone's edge) but the brake due as before and 1,851 before, with the
+ * engine neutral; covering the swell's share too passed a 1,000 m target by 4.7 cm. With the thruster assisting
+ * the share counts within the zone too: its bar is the plan braking with all the thrust, and a short move is all
  * zone (a 1 m ascent of a thruster of 0.22 f_max, no disturbance, 1.058 times its reference on the thrust's
  * reserve, 1.033 with the engine covering it); seeds 1-5: 1,900 of 2,000 against 1,887, none past 1 cm. */
 static double brake_due_shared(const hugtot_controller *c, const double z, const double w, const double fb)
@@ -1430,17 +1431,21 @@ static double hold_zone(const hugtot_controller *c)
  * inside), where buoyancy first lets the thruster keep the schedule too. The end of a short move is all of
  * it (a 1 m move starts at the zone's edge), and there the engine's rate is all a plan has: a swell rising
  * against a 1 m ascent at a third of a slow engine's rate made the move 1.15 times later than the plan with
- * f_max - D, which lowers the force and not the rate. There the engine's brake no longer counts as the
- * thrust's reserve (brake_due_shared). */
+ * f_max - D, which lowers the force and not the rate. There, buoyancy first, the engine's brake no longer
+ * counts as the thrust's reserve (brake_due_shared). */
 static int in_end_zone(const hugtot_controller *c, const double z)
 {
     return fabs(c->z_target - z) <= (1.0 - ZONE_INSIDE) * hold_zone(c);
 }
 
 /* (buoyancy command, thrust command, mode, the thrust's schedule push) for this step, from the mode the
- * last step left. */
+ * last step left. The brake starts when the stop asks for its due thrust against the move, as it ends when the
+ * stop asks for less, or at the target: a stop asking for thrust toward the target (a disturbance against the
+ * move braking more than it needs) stays with the plan; counted by its size, a 40 m ascent against a current
+ * started the brake, left it and started it again at every step for 0.6 s. */
 static void command(const hugtot_controller *c, const double t, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2, double *out_3)
 {
+    double s = 0.0;
     int mode = 0;
     double fb_cmd = 0.0;
     double ft_cmd = 0.0;
@@ -1448,12 +1453,12 @@ static void command(const hugtot_controller *c, const double t, const double dt,
     double push = 0.0;
     double ft_brake = 0.0;
     int stopping = 0;
-    double s = 0.0;
     double base = 0.0;
     double e = 0.0;
     double run_on = 0.0;
     double ft_hold = 0.0;
     double unused_0 = 0.0;
+    s = c->z_target > z ? 1.0 : -1.0;
     mode = c->mode;
     if (mode == HUGTOT_MODE_HOLD && fabs(z - c->z_target) > hold_zone(c)) {
         mode = HUGTOT_MODE_CRUISE;
@@ -1462,10 +1467,9 @@ static void command(const hugtot_controller *c, const double t, const double dt,
         cruise(c, t, dt, z, w, fb, &fb_cmd, &ft_cmd, &braking, &push);
         if (braking) {
             brake_thrust(c, z, w, fb, &ft_brake, &stopping);
-            s = c->z_target > z ? 1.0 : -1.0;
             if (!stopping) {
                 mode = HUGTOT_MODE_HOLD;
-            } else if (-s * ft_brake >= thruster_due(c, z, w, fb)) {
+            } else if (-s * ft_brake >= thruster_due(c, z, w, fb) || fabs(z - c->z_target) <= REPLAN_MIN) {
                 mode = HUGTOT_MODE_BRAKE;
             }
         }
@@ -1479,7 +1483,6 @@ static void command(const hugtot_controller *c, const double t, const double dt,
     }
     if (mode == HUGTOT_MODE_BRAKE) {
         brake_thrust(c, z, w, fb, &ft_brake, &stopping);
-        s = c->z_target > z ? 1.0 : -1.0;
         if (stopping && -s * ft_brake < BRAKE_EXIT * thruster_due(c, z, w, fb) && s * (fb + c->d_hat) <= NEUTRAL * c->f_max && engine_help(c, s, fb) <= NEUTRAL * c->f_max && fabs(z - c->z_target) > REPLAN_MIN) {
             cruise(c, t, dt, z, w, fb, &fb_cmd, &ft_cmd, &braking, &push);
             if (!braking) {

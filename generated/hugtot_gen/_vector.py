@@ -1545,28 +1545,28 @@ def drag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_
 
 
 def brake_reserve(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push):
-    """The share of the thrust the brake keeps back for what the model misses (the plans: plan_reserve): BRAKE_RESERVE_SURE plus
-    BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier than its fit needs that
-    much more force to stop in the same distance), joined to the share of what the engine cannot take from the
-    brake: the part of the estimate faster than the engine's learnt rates follow (d_fast_seen; the engine takes the
-    rest toward the target while the thruster brakes) and the help of a disturbance against the move (help_seen),
-    which may go: a swell that turns against the brake takes that share from it (measured: a swell of 46 % of the
-    thrust passed the target by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a plant 20 % heavier
-    than believed, by 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9). Counting what the engine can follow
-    but leaving out the help that may go, a 200 s swell of a weak thruster passed by 4.9 cm. The two shares join as
-    the root of their squares: a mass the fit misreads and a swell against the brake come from unrelated causes and
-    rarely at their worst together (their sum made the matrix's seeds 1 and 3 late in 56 and 47 of 400 scenarios,
-    against 36 and 33; the larger of the two let a 20 % heavier vehicle under a swell of 31 % of the thrust pass
-    its target by 2.7 cm: seed 3's "vehicle 3 slow sin10 1 m"). Buoyancy first, the same root of squares within
-    BRAKE_RESERVE_FLOOR..BRAKE_RESERVE while the fit's doubt is below its cap FIT_DOUBT_SPAN (it falls below with
-    the first steps of record; its residual can hold it there), and BRAKE_RESERVE at the cap. The mass's share is
-    at most BRAKE_RESERVE_FLOOR, so above the floor it is the swell's share that raises the reserve; the estimate's
-    time constant there (TAU_D) sees a third of a 10 s swell, and at the cap the rule let that 1 m dive pass its
-    target by 3.6 cm without the floor, by 2.1 cm with it. Without the floor a fit wrong by 9 % with a doubt of
-    0.04 (a slow swell read on the ramp) kept 7 % and passed the paper dive's target by 1.43 cm; 15 % left 1.02 cm,
-    20 % 0.44 cm (0.2 cm with BRAKE_RESERVE alone; matrix seeds 1-5: 1851 of 2000 hold every bar, against 1831; a
-    reserve rising with the doubt from 20 % to 30 %, on the doubted mass: 361 and 356 of seeds 1 and 3, against 368
-    and 358).
+    """The share of the thrust the brake keeps back for what the model misses (the plans': plan_reserve):
+    BRAKE_RESERVE_SURE plus BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier
+    than its fit needs that much more force to stop in the same distance), joined to the share of what the engine
+    cannot take from the brake: the part of the estimate faster than the engine's learnt rates follow (d_fast_seen;
+    the engine takes the rest toward the target while the thruster brakes) and the help of a disturbance against
+    the move (help_seen), which may go: a swell that turns against the brake takes that share from it (measured: a
+    swell of 46 % of the thrust passed the target by 2.2 cm with a fifth of the thrust in reserve; one of 31 % on a
+    plant 20 % heavier than believed, by 2.4 cm with 0.8 of the swell's share, 2.1 cm with 0.9). Counting what the
+    engine can follow but leaving out the help that may go, a 200 s swell of a weak thruster passed by 4.9 cm. The
+    two shares join as the root of their squares: a mass the fit misreads and a swell against the brake come from
+    unrelated causes and rarely at their worst together (their sum made the matrix's seeds 1 and 3 late in 56 and
+    47 of 400 scenarios, against 36 and 33; the larger of the two let a 20 % heavier vehicle under a swell of 31 %
+    of the thrust pass its target by 2.7 cm: seed 3's "vehicle 3 slow sin10 1 m"). Buoyancy first, the same root of
+    squares within BRAKE_RESERVE_FLOOR..BRAKE_RESERVE while the fit's doubt is below its cap FIT_DOUBT_SPAN (it
+    falls below with the first steps of record; its residual can hold it there), and BRAKE_RESERVE at the cap. The
+    mass's share is at most BRAKE_RESERVE_FLOOR, so above the floor it is the swell's share that raises the
+    reserve; the estimate's time constant there (TAU_D) sees a third of a 10 s swell, and at the cap the rule let
+    that 1 m dive pass its target by 3.6 cm without the floor, by 2.1 cm with it. Without the floor a fit wrong by
+    9 % with a doubt of 0.04 (a slow swell read on the ramp) kept 7 % and passed the paper dive's target by 1.43
+    cm; 15 % left 1.02 cm, 20 % 0.44 cm (0.2 cm with BRAKE_RESERVE alone; matrix seeds 1-5: 1851 of 2000 hold every
+    bar, against 1831; a reserve rising with the doubt from 20 % to 30 %, on the doubted mass: 361 and 356 of seeds
+    1 and 3, against 368 and 358).
     """
     _live = _m
     _r0 = numpy.zeros(numpy.shape(_m))
@@ -1574,14 +1574,15 @@ def brake_reserve(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi
 
 
 def plan_reserve(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push):
-    """The share of the thrust the plans brake with (cruise) keep back: brake_reserve without the help of a
-    disturbance against the move (help_seen). The plan's brake does not count that help (with the thruster
-    assisting, the thruster takes the estimate against the move and the plan sees none; buoyancy first, the plan's
-    brake has a net force of the thrust alone), so its going takes nothing from the plan; the brake itself counts
-    it (brake_thrust) and keeps the reserve for it. Kept for it in the plan too, a 40 m ascent against a current,
-    the plant 30 % draggier than believed (the estimate takes the drag), kept half the thrust back, ramped the
-    engine down 13 m out and coasted; seeds 1 and 3 with the thruster assisting: 755 of 800 hold every bar
-    against 749, buoyancy first the same scenarios fail.
+    """The share of the thrust the plans (cruise) keep back from their brake: brake_reserve without the share for
+    the help of a disturbance against the move (help_seen). The plan's brake does not count that help (with the
+    thruster assisting, the thruster takes the estimate against the move and the plan sees none; buoyancy first,
+    the plan's brake is the thrust alone), so the help's going takes nothing from the plan's brake; the brake
+    itself counts the help (brake_thrust) and keeps the share for it. (The plan's margin for a disturbance that
+    may turn against its brake, d_seen, stays.) With the share kept in the plan too, a 40 m ascent against a
+    current, the plant 30 % draggier than believed (the estimate takes the drag), kept half the thrust back,
+    ramped the engine down 13 m out and coasted; with the thruster assisting, seeds 1 and 3 hold every bar in 755
+    of 800 scenarios against 749; buoyancy first the same scenarios fail as before.
     """
     _live = _m
     _r0 = numpy.zeros(numpy.shape(_m))
@@ -1645,16 +1646,16 @@ def brake_due(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_
 
 
 def brake_due_shared(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb):
-    """brake_due raised by the brake the engine can add beside the thruster (engine_brake): the peak of a ramp
-    against the move at its learnt rate and back within the time to the target at the present speed (block
-    engine_reach), at most its force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a swell faster
-    than the engine follows is the thruster's), up to all the thrust. Not within the hold zone, where the move
-    ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 % of its thrust passed its
-    target by 2.65 cm on the thrust alone; nor needed there buoyancy first, where the cruise thrust bar counts
-    nothing. Measured on the matrix (seeds 1-5, buoyancy first): 1,921 of 2,000 hold every bar, against 1,876
-    with the engine braking (to the zone's edge) but the brake due as before and 1,851 before, with the engine
-    neutral; covering the swell's share too passed a 1,000 m target by 4.7 cm. With the thruster assisting the
-    share counts within the zone too: its bar is the plan braking with all the thrust, and a short move is all
+    """brake_due raised by the brake the engine can add beside the thruster (engine_brake): the peak of a ramp against
+    the move at its learnt rate and back within the time to the target at the present speed (block engine_reach),
+    at most its force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a
+    swell faster than the engine follows is the thruster's), up to all the thrust. Buoyancy first not within the
+    hold zone, where the move ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 %
+    of its thrust passed its target by 2.65 cm on the thrust alone; nor needed there, where the cruise thrust bar
+    counts nothing. Measured on the matrix (seeds 1-5, buoyancy first): 1,921 of 2,000 hold every bar, against
+    1,876 with the engine braking (to the zone's edge) but the brake due as before and 1,851 before, with the
+    engine neutral; covering the swell's share too passed a 1,000 m target by 4.7 cm. With the thruster assisting
+    the share counts within the zone too: its bar is the plan braking with all the thrust, and a short move is all
     zone (a 1 m ascent of a thruster of 0.22 f_max, no disturbance, 1.058 times its reference on the thrust's
     reserve, 1.033 with the engine covering it); seeds 1-5: 1,900 of 2,000 against 1,887, none past 1 cm.
     """
@@ -1749,8 +1750,8 @@ def in_end_zone(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, 
     inside), where buoyancy first lets the thruster keep the schedule too. The end of a short move is all of
     it (a 1 m move starts at the zone's edge), and there the engine's rate is all a plan has: a swell rising
     against a 1 m ascent at a third of a slow engine's rate made the move 1.15 times later than the plan with
-    f_max - D, which lowers the force and not the rate. There the engine's brake no longer counts as the
-    thrust's reserve (brake_due_shared).
+    f_max - D, which lowers the force and not the rate. There, buoyancy first, the engine's brake no longer
+    counts as the thrust's reserve (brake_due_shared).
     """
     _live = _m
     _r0 = numpy.zeros(numpy.shape(_m), dtype=bool)
@@ -1759,9 +1760,13 @@ def in_end_zone(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, 
 
 def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb):
     """(buoyancy command, thrust command, mode, the thrust's schedule push) for this step, from the mode the
-    last step left.
+    last step left. The brake starts when the stop asks for its due thrust against the move, as it ends when the
+    stop asks for less, or at the target: a stop asking for thrust toward the target (a disturbance against the
+    move braking more than it needs) stays with the plan; counted by its size, a 40 m ascent against a current
+    started the brake, left it and started it again at every step for 0.6 s.
     """
     _live = _m
+    s = numpy.zeros(numpy.shape(_m))
     mode = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     fb_cmd = numpy.zeros(numpy.shape(_m))
     ft_cmd = numpy.zeros(numpy.shape(_m))
@@ -1769,7 +1774,6 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     push = numpy.zeros(numpy.shape(_m))
     ft_brake = numpy.zeros(numpy.shape(_m))
     stopping = numpy.zeros(numpy.shape(_m), dtype=bool)
-    s = numpy.zeros(numpy.shape(_m))
     base = numpy.zeros(numpy.shape(_m))
     e = numpy.zeros(numpy.shape(_m))
     run_on = numpy.zeros(numpy.shape(_m))
@@ -1778,6 +1782,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     _r1 = numpy.zeros(numpy.shape(_m))
     _r2 = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     _r3 = numpy.zeros(numpy.shape(_m))
+    s = numpy.where(c_z_target > z, 1.0, -1.0)
     mode = c_mode
     _c1 = numpy.logical_and(mode == MODE_HOLD, numpy.abs(z - c_z_target) > hold_zone(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push))
     _m2 = numpy.logical_and(_live, _c1)
@@ -1797,14 +1802,13 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
             _t11, _t12 = _on_lanes(brake_thrust, True, _m10, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)
             ft_brake = numpy.where(_m10, _t11, ft_brake)
             stopping = numpy.where(_m10, _t12, stopping)
-            s = numpy.where(_m10, numpy.where(c_z_target > z, 1.0, -1.0), s)
             _c13 = numpy.logical_not(stopping)
             _m14 = numpy.logical_and(_m10, _c13)
             if _m14.any():
                 mode = numpy.where(_m14, MODE_HOLD, mode)
             _m15 = numpy.logical_and(_m10, numpy.logical_not(_c13))
             if _m15.any():
-                _c16 = -s * ft_brake >= _on_lanes(thruster_due, True, _m15, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)
+                _c16 = numpy.logical_or(-s * ft_brake >= _on_lanes(thruster_due, True, _m15, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb), numpy.abs(z - c_z_target) <= REPLAN_MIN)
                 _m17 = numpy.logical_and(_m15, _c16)
                 if _m17.any():
                     mode = numpy.where(_m17, MODE_BRAKE, mode)
@@ -1823,7 +1827,6 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         _t22, _t23 = _on_lanes(brake_thrust, True, _m21, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)
         ft_brake = numpy.where(_m21, _t22, ft_brake)
         stopping = numpy.where(_m21, _t23, stopping)
-        s = numpy.where(_m21, numpy.where(c_z_target > z, 1.0, -1.0), s)
         _c24 = numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, -s * ft_brake < BRAKE_EXIT * _on_lanes(thruster_due, True, _m21, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), _on_lanes(engine_help, True, _m21, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
         _m25 = numpy.logical_and(_m21, _c24)
         if _m25.any():
