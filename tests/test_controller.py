@@ -728,7 +728,7 @@ def test_a_help_against_the_move_is_not_held_back_from_the_plan_nor_chattered_wi
     the stop asks for the due thrust against the move, as it ends when the stop asks for less. With the help's
     share kept in the plan this ascent kept half the thrust back, ramped the engine down 13 m out and coasted,
     1.17 times its reference; counting a stop's thrust toward the target by its size, the brake started, gave way
-    to the plan and started again at every step. Now the move goes cruise, brake, hold, within 1.05 of its
+    to the plan and started again at every step. Now the move goes cruise, brake, hold, within 1.03 of its
     reference."""
     sc, = scenarios.named(3, "thruster", DRAGGY_ASCENT)
     assert _modes_to_hold(sc) == ["cruise", "brake", "hold"]
