@@ -768,6 +768,23 @@ def test_a_long_cruise_remembers_the_mass_its_ramp_showed():
     assert ctl.model["a"] == pytest.approx(sc.plant.a, rel=0.05), (ctl.model, sc.plant)
 
 
+#: a 5 m ascent and dive of a plant 20 % heavier and 30 % slicker than believed, no disturbance (the matrix's seed
+#: 2, buoyancy first): the ramp up reads it 11 % heavier and 8 % draggier
+HEAVY_SLICK = ("vehicle 1 heavy, slick none -5 m", "vehicle 1 heavy, slick none 5 m")
+
+
+def test_buoyancy_first_the_plans_take_the_heavier_slicker_vehicle_the_doubt_allows(loop_exe):
+    """Buoyancy first the plans take the model as heavy and as slick as the fit's doubt allows (doubted): planned on
+    the fitted model these moves found their plans short at the ramp's peak, the engine still pushing, and the
+    thruster braked from 1.9 m out of a 1 m zone (369 and 60 N s of cruise thrust); now the brake lands inside the
+    zone and every bar holds, the settle within the bar's 1.05 of the reference."""
+    cases = scenarios.named(2, "none", *HEAVY_SLICK)
+    for sc, o in zip(cases, scenarios.run(loop_exe, cases)):
+        ok, line = scenarios.verdict(sc, o)
+        assert o.cruise_impulse <= montecarlo.CRUISE_IMPULSE_MAX, line
+        assert ok, line
+
+
 #: runs of the suite's campaign of the paper's dive (seed 2026) on which a buoyancy-first reserve that followed
 #: the fit's doubt alone passed the target by 1.83 and 1.43 cm: a 180 s swell turning during the ramp down read as
 #: a vehicle 24 % lighter with a doubt of 0.2 (17 % kept), a fit 9 % light with a doubt of 0.04 (7 % kept); with

@@ -695,7 +695,10 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
     # the plan's brake keeps its reserve (plan_reserve), and the largest disturbance seen lately against it (it may
     # turn by then)
     f_brake = (1.0 - plan_reserve(c)) * c.f_min
-    mv = move_vehicle(c, s, c.f_max_eff + ds, f_brake + min(c.d_seen, 0.5 * abs(f_brake)))
+    fitted = move_vehicle(c, s, c.f_max_eff + ds, f_brake + min(c.d_seen, 0.5 * abs(f_brake)))
+    mv = fitted
+    if not assist:
+        mv = doubted(c, fitted)
     k = force_scale(mv)
     mk = scaled(mv, k)
     if validate_vehicle(mk) != 0:  # the shifted limits would leave the tested range: the nominal ones
@@ -776,6 +779,29 @@ def move_vehicle(c: Controller, s: float, f_max: float, f_brake: float) -> Vehic
     more of seeds 1 and 3's 800 assisted scenarios late and changed no overshoot."""
     fall, rise = engine_rates(c, s)
     return Vehicle(mass(c), drag(c), f_max, f_brake, rise, fall)
+
+
+def doubted(c: Controller, v: Vehicle) -> Vehicle:
+    """v (the fitted model's move_vehicle) as buoyancy first plans with it: as heavy as the fit's doubt allows (the
+    force-gain error p plus the doubt fit_doubt, at most FIT_DOUBT_SPAN of it; block fit_model), at most FIT_MASS_HI
+    of the nominal, and as much slicker (the drag less by the same share, at least FIT_DRAG_LO of the nominal). A
+    vehicle heavier or slicker than the fit reads coasts farther on the same ramp down, and the engine, ramping
+    back at its rate, cannot take the difference away: the brake that stops it starts outside the hold zone, where
+    buoyancy first the thruster must not push (a vehicle 20 % heavier and 30 % slicker than believed, read 11 %
+    heavier and 8 % draggier over its ramp up, found its plan short at the ramp's peak 5 m from an ascent's
+    target, and braked from 1.9 m out with a 1 m zone: 369 N s of cruise thrust). Planned on the heavier and
+    slicker model, the plan ramps down sooner and the brake lands inside the zone; a plant lighter than the doubt
+    reads only arrives later, which the bar (the exact plan less the disturbance's bound) leaves room for. The
+    doubt falls as the record explains the motion, and the plan with it. Measured on the matrix (seeds 1-5): 1,947
+    of 2,000 scenarios hold every bar, against 1,923 on the fitted model (1,937 with the heavier mass alone; twice
+    the share off the drag, 13 fewer of seeds 1-3); the moves early but thrusting in the cruise, 48 before, are
+    28. With the thruster assisting, whose bar is the exact plan itself, the heavier mass made 3
+    more of seeds 1 and 3 fail, and the plans keep the fitted model."""
+    d = min(c.fit_doubt, FIT_DOUBT_SPAN)
+    a_heavy, _ = B.fit_model(c.a, c.b, c.fit_p + d, c.fit_q)
+    a_plan = max(min(a_heavy, FIT_MASS_HI * c.a), v.a)
+    b_plan = max(v.b * (1.0 - d), FIT_DRAG_LO * c.b)
+    return Vehicle(a_plan, b_plan, v.f_max, v.f_min, v.c_up, v.c_down)
 
 
 def force_scale(v: Vehicle) -> float:

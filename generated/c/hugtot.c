@@ -889,6 +889,7 @@ static double brake_command(const hugtot_controller *c, const double z, const do
 static void cruise(const hugtot_controller *c, const double t, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2, double *out_3);
 static double schedule_lag(const hugtot_controller *c, const double t, const double s, const double t_left);
 static hugtot_vehicle move_vehicle(const hugtot_controller *c, const double s, const double f_max, const double f_brake);
+static hugtot_vehicle doubted(const hugtot_controller *c, const hugtot_vehicle *v);
 static double force_scale(const hugtot_vehicle *v);
 static hugtot_vehicle scaled(const hugtot_vehicle *v, const double k);
 static double force_at(const hugtot_trajectory *p, const double F0, const double c_up, const double c_down, const double t);
@@ -1688,6 +1689,7 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
     double d_plan = 0.0;
     double ds = 0.0;
     double f_brake = 0.0;
+    hugtot_vehicle fitted = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     hugtot_vehicle mv = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double k = 0.0;
     hugtot_vehicle mk = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
@@ -1717,7 +1719,11 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
     }
     ds = s * d_plan;
     f_brake = (1.0 - plan_reserve(c)) * c->f_min;
-    mv = move_vehicle(c, s, c->f_max_eff + ds, f_brake + fmin(c->d_seen, 0.5 * fabs(f_brake)));
+    fitted = move_vehicle(c, s, c->f_max_eff + ds, f_brake + fmin(c->d_seen, 0.5 * fabs(f_brake)));
+    mv = fitted;
+    if (!assist) {
+        mv = doubted(c, &fitted);
+    }
     k = force_scale(&mv);
     mk = scaled(&mv, k);
     if (validate_vehicle(&mk) != 0) {
@@ -1817,6 +1823,35 @@ static hugtot_vehicle move_vehicle(const hugtot_controller *c, const double s, c
     double rise = 0.0;
     engine_rates(c, s, &fall, &rise);
     return (hugtot_vehicle){mass(c), drag(c), f_max, f_brake, rise, fall};
+}
+
+/* v (the fitted model's move_vehicle) as buoyancy first plans with it: as heavy as the fit's doubt allows (the
+ * force-gain error p plus the doubt fit_doubt, at most FIT_DOUBT_SPAN of it; block fit_model), at most FIT_MASS_HI
+ * of the nominal, and as much slicker (the drag less by the same share, at least FIT_DRAG_LO of the nominal). A
+ * vehicle heavier or slicker than the fit reads coasts farther on the same ramp down, and the engine, ramping
+ * back at its rate, cannot take the difference away: the brake that stops it starts outside the hold zone, where
+ * buoyancy first the thruster must not push (a vehicle 20 % heavier and 30 % slicker than believed, read 11 %
+ * heavier and 8 % draggier over its ramp up, found its plan short at the ramp's peak 5 m from an ascent's
+ * target, and braked from 1.9 m out with a 1 m zone: 369 N s of cruise thrust). Planned on the heavier and
+ * slicker model, the plan ramps down sooner and the brake lands inside the zone; a plant lighter than the doubt
+ * reads only arrives later, which the bar (the exact plan less the disturbance's bound) leaves room for. The
+ * doubt falls as the record explains the motion, and the plan with it. Measured on the matrix (seeds 1-5): 1,947
+ * of 2,000 scenarios hold every bar, against 1,923 on the fitted model (1,937 with the heavier mass alone; twice
+ * the share off the drag, 13 fewer of seeds 1-3); the moves early but thrusting in the cruise, 48 before, are
+ * 28. With the thruster assisting, whose bar is the exact plan itself, the heavier mass made 3
+ * more of seeds 1 and 3 fail, and the plans keep the fitted model. */
+static hugtot_vehicle doubted(const hugtot_controller *c, const hugtot_vehicle *v)
+{
+    double d = 0.0;
+    double a_heavy = 0.0;
+    double a_plan = 0.0;
+    double b_plan = 0.0;
+    double unused_0 = 0.0;
+    d = fmin(c->fit_doubt, FIT_DOUBT_SPAN);
+    fit_model(c->a, c->b, c->fit_p + d, c->fit_q, &a_heavy, &unused_0);
+    a_plan = fmax(fmin(a_heavy, FIT_MASS_HI * c->a), v->a);
+    b_plan = fmax(v->b * (1.0 - d), FIT_DRAG_LO * c->b);
+    return (hugtot_vehicle){a_plan, b_plan, v->f_max, v->f_min, v->c_up, v->c_down};
 }
 
 /* A factor k for a, b and every force and rate that brings a plan's forces back into the tested range when
