@@ -155,7 +155,8 @@ def fit_model() -> dict[str, sp.Expr]:
                       ((k_a, k_b), "the model's mass and drag as shares of the nominal")),
              substituted=r"each map into the other, both ways.",
              note=r"Not in the paper. The fit bounds the model to its design envelope in $k_a$ and $k_b$ and "
-                  r"keeps $(p,q)$; the plans, the brake and the hold use $\hat a$ and $\hat b$.")
+                  r"keeps $(p,q)$; the plans, the brake and the hold use $\hat a$ and $\hat b$ (buoyancy first the "
+                  r"plans raise $p$ by the fit's doubt and lower $\hat b$ by it).")
     return {"a_fit": a_fit, "b_fit": b_fit, "p": p_of, "q": q_of}
 
 
@@ -256,8 +257,8 @@ def fit() -> dict[str, sp.Expr]:
              substituted=r"the true plant into the observer's lumped force; West's update into the forgotten sums; "
                          r"the solution into the gradient of the ridge objective and into its data term; $P$ into "
                          r"$(S+\mathrm{diag}(r))P=I$.",
-             note=r"Not in the paper. The fitted $a/(1-p)$, $(1+q)b/(1-p)$ are the model the controller plans, "
-                  r"brakes and holds with; the disturbance estimate is then what that model misses. The regressors "
+             note=r"Not in the paper. The fitted $a/(1-p)$, $(1+q)b/(1-p)$ are the model the controller plans "
+                  r"(buoyancy first raised by the fit's doubt), brakes and holds with; the disturbance estimate is then what that model misses. The regressors "
                   r"are the applied force and the drag, not the acceleration, which the swell drives.")
     return {"x1": x1, "x2": x2, "W": W, **{"m" + k: means[k] for k in xs}, **scatter, "p": al, "q": be, "c_fit": cf,
             "rss": rss, "P11": P11, "P12": P12}

@@ -769,18 +769,24 @@ def test_a_long_cruise_remembers_the_mass_its_ramp_showed():
 
 
 #: a 5 m ascent and dive of a plant 20 % heavier and 30 % slicker than believed, no disturbance (the matrix's seed
-#: 2, buoyancy first): the ramp up reads it 11 % heavier and 8 % draggier
+#: 2, buoyancy first)
 HEAVY_SLICK = ("vehicle 1 heavy, slick none -5 m", "vehicle 1 heavy, slick none 5 m")
 
 
 def test_buoyancy_first_the_plans_take_the_heavier_slicker_vehicle_the_doubt_allows(loop_exe):
     """Buoyancy first the plans take the model as heavy and as slick as the fit's doubt allows (doubted): planned on
     the fitted model these moves found their plans short at the ramp's peak, the engine still pushing, and the
-    thruster braked from 1.9 m out of a 1 m zone (369 and 60 N s of cruise thrust); now the brake lands inside the
-    zone and every bar holds, the settle within the bar's 1.05 of the reference."""
+    thruster braked from 1.9 m out, the zone being 1 m (369 and 60 N s of cruise thrust). Now the thruster first
+    brakes inside the hold zone and every bar holds; the cruise thrust is held to the bar itself, not to the
+    verdict's allowance for a plan that brakes outside the zone."""
     cases = scenarios.named(2, "none", *HEAVY_SLICK)
-    for sc, o in zip(cases, scenarios.run(loop_exe, cases)):
+    for sc, o in zip(cases, scenarios.run(loop_exe, cases, trace=True)):
         ok, line = scenarios.verdict(sc, o)
+        s = 1.0 if sc.z_to > sc.z0 else -1.0
+        z, ft = o.trace[:, 1], o.trace[:, 4]
+        first_brake = np.argmax(-s * ft > 0.0)
+        assert -s * ft[first_brake] > 0.0, line
+        assert abs(sc.z_to - z[first_brake]) <= closed_loop.cruise_zone(sc.z0, sc.z_to), (z[first_brake], line)
         assert o.cruise_impulse <= montecarlo.CRUISE_IMPULSE_MAX, line
         assert ok, line
 

@@ -9,7 +9,8 @@ target (recomputed every step: block stop_force), held on the thrust at which th
 reserve of the thrust for what the model misses, the engine braking beside it as far as it can ramp back from
 in time, then holds the target with the thruster (block hold_thrust)
 while the engine takes over the disturbance. The model's errors of mass and drag are fitted from the motion
-(blocks fit_update, fit_solve) and the plans, the brake and the hold use the fitted model; what it misses
+(blocks fit_update, fit_solve) and the plans (buoyancy first made heavier and slicker by the fit's doubt:
+doubted), the brake and the hold use the fitted model; what it misses
 (current, swell) is estimated as a lumped disturbance (block observer_step); the engine's real rates and
 largest force are learnt from how it follows its commands. With the thruster assisting, the thruster also
 takes the disturbance against the move on the way, and pushes with the thrust it has free while the vehicle
@@ -279,9 +280,9 @@ def learn(c: Controller, t: float, z: float, w: float, fb: float) -> Controller:
 def fit(c: Controller, dt: float, w: float, fb: float) -> Controller:
     """The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
     the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds
-    (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans, brakes and holds
-    with. Only the cruise's steps with a thrust within FIT_THRUST of f_max, beside the schedule's push, enter:
-    there the applied force is the plan's and the push's (rate-limited as the engine is), while the brake's,
+    (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans (buoyancy first as
+    doubted raises it), brakes and holds with. Only the cruise's steps with a thrust within FIT_THRUST of
+    f_max, beside the schedule's push, enter: there the applied force is the plan's and the push's (rate-limited as the engine is), while the brake's,
     the hold's and the assisting thruster's force answers the disturbance estimate, so that a swell would be
     read as a force-gain error. A step whose numbers are not finite leaves the fit as it was."""
     n = c
@@ -698,7 +699,13 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
     fitted = move_vehicle(c, s, c.f_max_eff + ds, f_brake + min(c.d_seen, 0.5 * abs(f_brake)))
     mv = fitted
     if not assist:
-        mv = doubted(c, fitted)
+        # buoyancy first on the heavier, slicker model the doubt allows (with the thruster assisting, whose bar
+        # is the exact plan itself, the fitted one: the heavier made more of the matrix late); the fitted one
+        # where the doubted would leave the tested range (a mass near its top, a drag near its bottom)
+        heavy = doubted(c, fitted)
+        heavy_k = scaled(heavy, force_scale(heavy))
+        if validate_vehicle(heavy_k) == 0:
+            mv = heavy
     k = force_scale(mv)
     mk = scaled(mv, k)
     if validate_vehicle(mk) != 0:  # the shifted limits would leave the tested range: the nominal ones
@@ -782,21 +789,23 @@ def move_vehicle(c: Controller, s: float, f_max: float, f_brake: float) -> Vehic
 
 
 def doubted(c: Controller, v: Vehicle) -> Vehicle:
-    """v (the fitted model's move_vehicle) as buoyancy first plans with it: as heavy as the fit's doubt allows (the
-    force-gain error p plus the doubt fit_doubt, at most FIT_DOUBT_SPAN of it; block fit_model), at most FIT_MASS_HI
-    of the nominal, and as much slicker (the drag less by the same share, at least FIT_DRAG_LO of the nominal). A
-    vehicle heavier or slicker than the fit reads coasts farther on the same ramp down, and the engine, ramping
-    back at its rate, cannot take the difference away: the brake that stops it starts outside the hold zone, where
-    buoyancy first the thruster must not push (a vehicle 20 % heavier and 30 % slicker than believed, read 11 %
-    heavier and 8 % draggier over its ramp up, found its plan short at the ramp's peak 5 m from an ascent's
-    target, and braked from 1.9 m out with a 1 m zone: 369 N s of cruise thrust). Planned on the heavier and
-    slicker model, the plan ramps down sooner and the brake lands inside the zone; a plant lighter than the doubt
-    reads only arrives later, which the bar (the exact plan less the disturbance's bound) leaves room for. The
-    doubt falls as the record explains the motion, and the plan with it. Measured on the matrix (seeds 1-5): 1,947
-    of 2,000 scenarios hold every bar, against 1,923 on the fitted model (1,937 with the heavier mass alone; twice
-    the share off the drag, 13 fewer of seeds 1-3); the moves early but thrusting in the cruise, 48 before, are
-    28. With the thruster assisting, whose bar is the exact plan itself, the heavier mass made 3
-    more of seeds 1 and 3 fail, and the plans keep the fitted model."""
+    """v, the fitted model's move_vehicle (its mass and drag are mass(c) and drag(c)), as buoyancy first plans
+    with it: as heavy as the fitted force-gain error p plus the doubt d (fit_doubt, at most FIT_DOUBT_SPAN) gives,
+    a/(1 - p - d) (block fit_model), at most FIT_MASS_HI of the nominal, and with the drag less by the share d,
+    at least FIT_DRAG_LO of the nominal. A vehicle heavier or slicker than the fit reads coasts farther on the same
+    ramp down, and the engine, ramping back at its rate, cannot take the difference away: the brake that stops it
+    starts outside the hold zone, where buoyancy first the thruster must not push (a 5 m ascent of a plant 20 %
+    heavier and 30 % slicker than believed, read 11 % heavier and 8 % draggier over its ramp up, found its plan
+    short at the ramp's peak and braked from 1.9 m out, the zone being 1 m: 369 N s of cruise thrust). Planned on
+    the heavier and slicker model, the plan ramps down sooner and the brake lands inside the zone; a plant lighter
+    than the doubt reads only arrives later, which the bar (the exact plan less the disturbance's bound) leaves
+    room for. The doubt falls as the record explains the motion, and the plan with it. The brake, the hold, the
+    OVERSHOOT branch's brake distance and the schedule the thruster keeps within the zone (schedule_lag) keep the
+    fitted model: the brake eases off what a heavier plan leaves it (the schedule on the doubted model too: 2 fewer
+    of seeds 1-3 held). Measured on the matrix (seeds 1-5): 1,947 of
+    2,000 scenarios hold every bar, against 1,923 on the fitted model (1,937 with the heavier mass alone; with the
+    drag less by 2 d, 13 fewer of seeds 1-3 held); the moves early but thrusting in the cruise, 48 before, are
+    28."""
     d = min(c.fit_doubt, FIT_DOUBT_SPAN)
     a_heavy, _ = B.fit_model(c.a, c.b, c.fit_p + d, c.fit_q)
     a_plan = max(min(a_heavy, FIT_MASS_HI * c.a), v.a)

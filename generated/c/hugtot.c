@@ -1137,9 +1137,9 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
 
 /* The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
  * the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds
- * (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans, brakes and holds
- * with. Only the cruise's steps with a thrust within FIT_THRUST of f_max, beside the schedule's push, enter:
- * there the applied force is the plan's and the push's (rate-limited as the engine is), while the brake's,
+ * (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans (buoyancy first as
+ * doubted raises it), brakes and holds with. Only the cruise's steps with a thrust within FIT_THRUST of
+ * f_max, beside the schedule's push, enter: there the applied force is the plan's and the push's (rate-limited as the engine is), while the brake's,
  * the hold's and the assisting thruster's force answers the disturbance estimate, so that a swell would be
  * read as a force-gain error. A step whose numbers are not finite leaves the fit as it was. */
 static hugtot_controller fit(const hugtot_controller *c, const double dt, const double w, const double fb)
@@ -1691,6 +1691,8 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
     double f_brake = 0.0;
     hugtot_vehicle fitted = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     hugtot_vehicle mv = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_vehicle heavy = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_vehicle heavy_k = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double k = 0.0;
     hugtot_vehicle mk = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double ws = 0.0;
@@ -1722,7 +1724,11 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
     fitted = move_vehicle(c, s, c->f_max_eff + ds, f_brake + fmin(c->d_seen, 0.5 * fabs(f_brake)));
     mv = fitted;
     if (!assist) {
-        mv = doubted(c, &fitted);
+        heavy = doubted(c, &fitted);
+        heavy_k = scaled(&heavy, force_scale(&heavy));
+        if (validate_vehicle(&heavy_k) == 0) {
+            mv = heavy;
+        }
     }
     k = force_scale(&mv);
     mk = scaled(&mv, k);
@@ -1825,21 +1831,23 @@ static hugtot_vehicle move_vehicle(const hugtot_controller *c, const double s, c
     return (hugtot_vehicle){mass(c), drag(c), f_max, f_brake, rise, fall};
 }
 
-/* v (the fitted model's move_vehicle) as buoyancy first plans with it: as heavy as the fit's doubt allows (the
- * force-gain error p plus the doubt fit_doubt, at most FIT_DOUBT_SPAN of it; block fit_model), at most FIT_MASS_HI
- * of the nominal, and as much slicker (the drag less by the same share, at least FIT_DRAG_LO of the nominal). A
- * vehicle heavier or slicker than the fit reads coasts farther on the same ramp down, and the engine, ramping
- * back at its rate, cannot take the difference away: the brake that stops it starts outside the hold zone, where
- * buoyancy first the thruster must not push (a vehicle 20 % heavier and 30 % slicker than believed, read 11 %
- * heavier and 8 % draggier over its ramp up, found its plan short at the ramp's peak 5 m from an ascent's
- * target, and braked from 1.9 m out with a 1 m zone: 369 N s of cruise thrust). Planned on the heavier and
- * slicker model, the plan ramps down sooner and the brake lands inside the zone; a plant lighter than the doubt
- * reads only arrives later, which the bar (the exact plan less the disturbance's bound) leaves room for. The
- * doubt falls as the record explains the motion, and the plan with it. Measured on the matrix (seeds 1-5): 1,947
- * of 2,000 scenarios hold every bar, against 1,923 on the fitted model (1,937 with the heavier mass alone; twice
- * the share off the drag, 13 fewer of seeds 1-3); the moves early but thrusting in the cruise, 48 before, are
- * 28. With the thruster assisting, whose bar is the exact plan itself, the heavier mass made 3
- * more of seeds 1 and 3 fail, and the plans keep the fitted model. */
+/* v, the fitted model's move_vehicle (its mass and drag are mass(c) and drag(c)), as buoyancy first plans
+ * with it: as heavy as the fitted force-gain error p plus the doubt d (fit_doubt, at most FIT_DOUBT_SPAN) gives,
+ * a/(1 - p - d) (block fit_model), at most FIT_MASS_HI of the nominal, and with the drag less by the share d,
+ * at least FIT_DRAG_LO of the nominal. A vehicle heavier or slicker than the fit reads coasts farther on the same
+ * ramp down, and the engine, ramping back at its rate, cannot take the difference away: the brake that stops it
+ * starts outside the hold zone, where buoyancy first the thruster must not push (a 5 m ascent of a plant 20 %
+ * heavier and 30 % slicker than believed, read 11 % heavier and 8 % draggier over its ramp up, found its plan
+ * short at the ramp's peak and braked from 1.9 m out, the zone being 1 m: 369 N s of cruise thrust). Planned on
+ * the heavier and slicker model, the plan ramps down sooner and the brake lands inside the zone; a plant lighter
+ * than the doubt reads only arrives later, which the bar (the exact plan less the disturbance's bound) leaves
+ * room for. The doubt falls as the record explains the motion, and the plan with it. The brake, the hold, the
+ * OVERSHOOT branch's brake distance and the schedule the thruster keeps within the zone (schedule_lag) keep the
+ * fitted model: the brake eases off what a heavier plan leaves it (the schedule on the doubted model too: 2 fewer
+ * of seeds 1-3 held). Measured on the matrix (seeds 1-5): 1,947 of
+ * 2,000 scenarios hold every bar, against 1,923 on the fitted model (1,937 with the heavier mass alone; with the
+ * drag less by 2 d, 13 fewer of seeds 1-3 held); the moves early but thrusting in the cruise, 48 before, are
+ * 28. */
 static hugtot_vehicle doubted(const hugtot_controller *c, const hugtot_vehicle *v)
 {
     double d = 0.0;

@@ -268,9 +268,9 @@ def learn(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta
 def fit(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, dt, w, fb):
     """The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
     the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds
-    (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans, brakes and holds
-    with. Only the cruise's steps with a thrust within FIT_THRUST of f_max, beside the schedule's push, enter:
-    there the applied force is the plan's and the push's (rate-limited as the engine is), while the brake's,
+    (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans (buoyancy first as
+    doubted raises it), brakes and holds with. Only the cruise's steps with a thrust within FIT_THRUST of
+    f_max, beside the schedule's push, enter: there the applied force is the plan's and the push's (rate-limited as the engine is), while the brake's,
     the hold's and the assisting thruster's force answers the disturbance estimate, so that a swell would be
     read as a force-gain error. A step whose numbers are not finite leaves the fit as it was.
     """
@@ -670,7 +670,10 @@ def cruise(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_et
     fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down = move_vehicle(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, c_f_max_eff + ds, f_brake + _fmin(c_d_seen, 0.5 * abs(f_brake)))
     mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down
     if not assist:
-        mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = doubted(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down)
+        heavy_a, heavy_b, heavy_f_max, heavy_f_min, heavy_c_up, heavy_c_down = doubted(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down)
+        heavy_k_a, heavy_k_b, heavy_k_f_max, heavy_k_f_min, heavy_k_c_up, heavy_k_c_down = scaled(heavy_a, heavy_b, heavy_f_max, heavy_f_min, heavy_c_up, heavy_c_down, force_scale(heavy_a, heavy_b, heavy_f_max, heavy_f_min, heavy_c_up, heavy_c_down))
+        if validate_vehicle(heavy_k_a, heavy_k_b, heavy_k_f_max, heavy_k_f_min, heavy_k_c_up, heavy_k_c_down) == 0:
+            mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = heavy_a, heavy_b, heavy_f_max, heavy_f_min, heavy_c_up, heavy_c_down
     k = force_scale(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down)
     mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, k)
     if validate_vehicle(mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0:
@@ -742,21 +745,23 @@ def move_vehicle(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D
 
 
 def doubted(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down):
-    """v (the fitted model's move_vehicle) as buoyancy first plans with it: as heavy as the fit's doubt allows (the
-    force-gain error p plus the doubt fit_doubt, at most FIT_DOUBT_SPAN of it; block fit_model), at most FIT_MASS_HI
-    of the nominal, and as much slicker (the drag less by the same share, at least FIT_DRAG_LO of the nominal). A
-    vehicle heavier or slicker than the fit reads coasts farther on the same ramp down, and the engine, ramping
-    back at its rate, cannot take the difference away: the brake that stops it starts outside the hold zone, where
-    buoyancy first the thruster must not push (a vehicle 20 % heavier and 30 % slicker than believed, read 11 %
-    heavier and 8 % draggier over its ramp up, found its plan short at the ramp's peak 5 m from an ascent's
-    target, and braked from 1.9 m out with a 1 m zone: 369 N s of cruise thrust). Planned on the heavier and
-    slicker model, the plan ramps down sooner and the brake lands inside the zone; a plant lighter than the doubt
-    reads only arrives later, which the bar (the exact plan less the disturbance's bound) leaves room for. The
-    doubt falls as the record explains the motion, and the plan with it. Measured on the matrix (seeds 1-5): 1,947
-    of 2,000 scenarios hold every bar, against 1,923 on the fitted model (1,937 with the heavier mass alone; twice
-    the share off the drag, 13 fewer of seeds 1-3); the moves early but thrusting in the cruise, 48 before, are
-    28. With the thruster assisting, whose bar is the exact plan itself, the heavier mass made 3
-    more of seeds 1 and 3 fail, and the plans keep the fitted model.
+    """v, the fitted model's move_vehicle (its mass and drag are mass(c) and drag(c)), as buoyancy first plans
+    with it: as heavy as the fitted force-gain error p plus the doubt d (fit_doubt, at most FIT_DOUBT_SPAN) gives,
+    a/(1 - p - d) (block fit_model), at most FIT_MASS_HI of the nominal, and with the drag less by the share d,
+    at least FIT_DRAG_LO of the nominal. A vehicle heavier or slicker than the fit reads coasts farther on the same
+    ramp down, and the engine, ramping back at its rate, cannot take the difference away: the brake that stops it
+    starts outside the hold zone, where buoyancy first the thruster must not push (a 5 m ascent of a plant 20 %
+    heavier and 30 % slicker than believed, read 11 % heavier and 8 % draggier over its ramp up, found its plan
+    short at the ramp's peak and braked from 1.9 m out, the zone being 1 m: 369 N s of cruise thrust). Planned on
+    the heavier and slicker model, the plan ramps down sooner and the brake lands inside the zone; a plant lighter
+    than the doubt reads only arrives later, which the bar (the exact plan less the disturbance's bound) leaves
+    room for. The doubt falls as the record explains the motion, and the plan with it. The brake, the hold, the
+    OVERSHOOT branch's brake distance and the schedule the thruster keeps within the zone (schedule_lag) keep the
+    fitted model: the brake eases off what a heavier plan leaves it (the schedule on the doubted model too: 2 fewer
+    of seeds 1-3 held). Measured on the matrix (seeds 1-5): 1,947 of
+    2,000 scenarios hold every bar, against 1,923 on the fitted model (1,937 with the heavier mass alone; with the
+    drag less by 2 d, 13 fewer of seeds 1-3 held); the moves early but thrusting in the cruise, 48 before, are
+    28.
     """
     d = _fmin(c_fit_doubt, FIT_DOUBT_SPAN)
     a_heavy, _ = B.fit_model(c_a, c_b, c_fit_p + d, c_fit_q)

@@ -1158,9 +1158,9 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
 def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, dt, w, fb):
     """The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
     the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds
-    (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans, brakes and holds
-    with. Only the cruise's steps with a thrust within FIT_THRUST of f_max, beside the schedule's push, enter:
-    there the applied force is the plan's and the push's (rate-limited as the engine is), while the brake's,
+    (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans (buoyancy first as
+    doubted raises it), brakes and holds with. Only the cruise's steps with a thrust within FIT_THRUST of
+    f_max, beside the schedule's push, enter: there the applied force is the plan's and the push's (rate-limited as the engine is), while the brake's,
     the hold's and the assisting thruster's force answers the disturbance estimate, so that a swell would be
     read as a force-gain error. A step whose numbers are not finite leaves the fit as it was.
     """
@@ -2090,6 +2090,18 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     mv_f_min = numpy.zeros(numpy.shape(_m))
     mv_c_up = numpy.zeros(numpy.shape(_m))
     mv_c_down = numpy.zeros(numpy.shape(_m))
+    heavy_a = numpy.zeros(numpy.shape(_m))
+    heavy_b = numpy.zeros(numpy.shape(_m))
+    heavy_f_max = numpy.zeros(numpy.shape(_m))
+    heavy_f_min = numpy.zeros(numpy.shape(_m))
+    heavy_c_up = numpy.zeros(numpy.shape(_m))
+    heavy_c_down = numpy.zeros(numpy.shape(_m))
+    heavy_k_a = numpy.zeros(numpy.shape(_m))
+    heavy_k_b = numpy.zeros(numpy.shape(_m))
+    heavy_k_f_max = numpy.zeros(numpy.shape(_m))
+    heavy_k_f_min = numpy.zeros(numpy.shape(_m))
+    heavy_k_c_up = numpy.zeros(numpy.shape(_m))
+    heavy_k_c_down = numpy.zeros(numpy.shape(_m))
     k = numpy.zeros(numpy.shape(_m))
     mk_a = numpy.zeros(numpy.shape(_m))
     mk_b = numpy.zeros(numpy.shape(_m))
@@ -2151,76 +2163,93 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     _m4 = numpy.logical_and(_live, _c3)
     if _m4.any():
         _t5, _t6, _t7, _t8, _t9, _t10 = _on_lanes(doubted, True, _m4, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down)
-        mv_a = numpy.where(_m4, _t5, mv_a)
-        mv_b = numpy.where(_m4, _t6, mv_b)
-        mv_f_max = numpy.where(_m4, _t7, mv_f_max)
-        mv_f_min = numpy.where(_m4, _t8, mv_f_min)
-        mv_c_up = numpy.where(_m4, _t9, mv_c_up)
-        mv_c_down = numpy.where(_m4, _t10, mv_c_down)
+        heavy_a = numpy.where(_m4, _t5, heavy_a)
+        heavy_b = numpy.where(_m4, _t6, heavy_b)
+        heavy_f_max = numpy.where(_m4, _t7, heavy_f_max)
+        heavy_f_min = numpy.where(_m4, _t8, heavy_f_min)
+        heavy_c_up = numpy.where(_m4, _t9, heavy_c_up)
+        heavy_c_down = numpy.where(_m4, _t10, heavy_c_down)
+        _t11, _t12, _t13, _t14, _t15, _t16 = _on_lanes(scaled, True, _m4, heavy_a, heavy_b, heavy_f_max, heavy_f_min, heavy_c_up, heavy_c_down, _on_lanes(force_scale, True, _m4, heavy_a, heavy_b, heavy_f_max, heavy_f_min, heavy_c_up, heavy_c_down))
+        heavy_k_a = numpy.where(_m4, _t11, heavy_k_a)
+        heavy_k_b = numpy.where(_m4, _t12, heavy_k_b)
+        heavy_k_f_max = numpy.where(_m4, _t13, heavy_k_f_max)
+        heavy_k_f_min = numpy.where(_m4, _t14, heavy_k_f_min)
+        heavy_k_c_up = numpy.where(_m4, _t15, heavy_k_c_up)
+        heavy_k_c_down = numpy.where(_m4, _t16, heavy_k_c_down)
+        _c17 = _on_lanes(validate_vehicle, True, _m4, heavy_k_a, heavy_k_b, heavy_k_f_max, heavy_k_f_min, heavy_k_c_up, heavy_k_c_down) == 0
+        _m18 = numpy.logical_and(_m4, _c17)
+        if _m18.any():
+            _t19, _t20, _t21, _t22, _t23, _t24 = heavy_a, heavy_b, heavy_f_max, heavy_f_min, heavy_c_up, heavy_c_down
+            mv_a = numpy.where(_m18, _t19, mv_a)
+            mv_b = numpy.where(_m18, _t20, mv_b)
+            mv_f_max = numpy.where(_m18, _t21, mv_f_max)
+            mv_f_min = numpy.where(_m18, _t22, mv_f_min)
+            mv_c_up = numpy.where(_m18, _t23, mv_c_up)
+            mv_c_down = numpy.where(_m18, _t24, mv_c_down)
     k = force_scale(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down)
     mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, k)
-    _c11 = validate_vehicle(_live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0
-    _m12 = numpy.logical_and(_live, _c11)
-    if _m12.any():
-        _t13, _t14, _t15, _t16, _t17, _t18 = c_a, c_b, c_f_max, c_f_min, numpy.where(s > 0.0, c_c_up, c_c_down), numpy.where(s > 0.0, c_c_down, c_c_up)
-        mv_a = numpy.where(_m12, _t13, mv_a)
-        mv_b = numpy.where(_m12, _t14, mv_b)
-        mv_f_max = numpy.where(_m12, _t15, mv_f_max)
-        mv_f_min = numpy.where(_m12, _t16, mv_f_min)
-        mv_c_up = numpy.where(_m12, _t17, mv_c_up)
-        mv_c_down = numpy.where(_m12, _t18, mv_c_down)
-        k = numpy.where(_m12, 1.0, k)
-        _t19, _t20, _t21, _t22, _t23, _t24 = mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down
-        mk_a = numpy.where(_m12, _t19, mk_a)
-        mk_b = numpy.where(_m12, _t20, mk_b)
-        mk_f_max = numpy.where(_m12, _t21, mk_f_max)
-        mk_f_min = numpy.where(_m12, _t22, mk_f_min)
-        mk_c_up = numpy.where(_m12, _t23, mk_c_up)
-        mk_c_down = numpy.where(_m12, _t24, mk_c_down)
+    _c25 = validate_vehicle(_live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0
+    _m26 = numpy.logical_and(_live, _c25)
+    if _m26.any():
+        _t27, _t28, _t29, _t30, _t31, _t32 = c_a, c_b, c_f_max, c_f_min, numpy.where(s > 0.0, c_c_up, c_c_down), numpy.where(s > 0.0, c_c_down, c_c_up)
+        mv_a = numpy.where(_m26, _t27, mv_a)
+        mv_b = numpy.where(_m26, _t28, mv_b)
+        mv_f_max = numpy.where(_m26, _t29, mv_f_max)
+        mv_f_min = numpy.where(_m26, _t30, mv_f_min)
+        mv_c_up = numpy.where(_m26, _t31, mv_c_up)
+        mv_c_down = numpy.where(_m26, _t32, mv_c_down)
+        k = numpy.where(_m26, 1.0, k)
+        _t33, _t34, _t35, _t36, _t37, _t38 = mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down
+        mk_a = numpy.where(_m26, _t33, mk_a)
+        mk_b = numpy.where(_m26, _t34, mk_b)
+        mk_f_max = numpy.where(_m26, _t35, mk_f_max)
+        mk_f_min = numpy.where(_m26, _t36, mk_f_min)
+        mk_c_up = numpy.where(_m26, _t37, mk_c_up)
+        mk_c_down = numpy.where(_m26, _t38, mk_c_down)
     ws = numpy.fmax(s * w, 0.0)
     Fs = numpy.fmin(numpy.fmax(s * fb + ds, 0.0), mv_f_max)
     away = numpy.logical_and(s * fb < 0.0, s * (fb + c_d_hat) < 0.0)
-    _c25 = numpy.logical_and(s * w < 0.0, numpy.logical_or(away, s * w < -AWAY_SPEED * numpy.sqrt(c_f_max / drag(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push))))
-    _m26 = numpy.logical_and(_live, _c25)
-    if _m26.any():
-        ft = numpy.where(_m26, -s * c_f_min, ft)
-    _m27 = numpy.logical_and(_live, numpy.logical_not(_c25))
-    if _m27.any():
-        _c28 = away
-        _m29 = numpy.logical_and(_m27, _c28)
-        if _m29.any():
-            ft = numpy.where(_m29, s * numpy.fmin(-s * (fb + c_d_hat), -c_f_min), ft)
+    _c39 = numpy.logical_and(s * w < 0.0, numpy.logical_or(away, s * w < -AWAY_SPEED * numpy.sqrt(c_f_max / drag(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push))))
+    _m40 = numpy.logical_and(_live, _c39)
+    if _m40.any():
+        ft = numpy.where(_m40, -s * c_f_min, ft)
+    _m41 = numpy.logical_and(_live, numpy.logical_not(_c39))
+    if _m41.any():
+        _c42 = away
+        _m43 = numpy.logical_and(_m41, _c42)
+        if _m43.any():
+            ft = numpy.where(_m43, s * numpy.fmin(-s * (fb + c_d_hat), -c_f_min), ft)
     now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust = z, s * ws, 0.0, s * Fs * k, 0.0
     code, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = plan_from(_live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down, now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust, c_z_target)
-    _c30 = code == E_OVERSHOOT
-    _m31 = numpy.logical_and(_live, _c30)
-    if _m31.any():
-        _, _t33 = _on_lanes(B.brake_stop, False, _m31, _on_lanes(brake_mass, True, _m31, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), _on_lanes(drag, True, _m31, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), c_f_min, ws)
-        d_brake = numpy.where(_m31, _t33, d_brake)
-        late = numpy.where(_m31, numpy.logical_or(Fs <= NEUTRAL * c_f_max, s * (p_z4 - c_z_target) > _on_lanes(brake_reserve, True, _m31, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push) * d_brake), late)
-        _r0 = numpy.where(_m31, s * (numpy.fmax(Fs - mv_c_down * dt, 0.0) - ds), _r0)
-        _r1 = numpy.where(_m31, ft, _r1)
-        _r2 = numpy.where(_m31, late, _r2)
-        _r3 = numpy.where(_m31, 0.0, _r3)
-        _live = numpy.logical_and(_live, numpy.logical_not(_m31))
-    _c34 = numpy.logical_or(code != 0, p_regime == NONE)
-    _m35 = numpy.logical_and(_live, _c34)
-    if _m35.any():
-        _r0 = numpy.where(_m35, -s * ds, _r0)
-        _r1 = numpy.where(_m35, ft, _r1)
-        _r2 = numpy.where(_m35, True, _r2)
-        _r3 = numpy.where(_m35, 0.0, _r3)
-        _live = numpy.logical_and(_live, numpy.logical_not(_m35))
+    _c44 = code == E_OVERSHOOT
+    _m45 = numpy.logical_and(_live, _c44)
+    if _m45.any():
+        _, _t47 = _on_lanes(B.brake_stop, False, _m45, _on_lanes(brake_mass, True, _m45, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), _on_lanes(drag, True, _m45, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), c_f_min, ws)
+        d_brake = numpy.where(_m45, _t47, d_brake)
+        late = numpy.where(_m45, numpy.logical_or(Fs <= NEUTRAL * c_f_max, s * (p_z4 - c_z_target) > _on_lanes(brake_reserve, True, _m45, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push) * d_brake), late)
+        _r0 = numpy.where(_m45, s * (numpy.fmax(Fs - mv_c_down * dt, 0.0) - ds), _r0)
+        _r1 = numpy.where(_m45, ft, _r1)
+        _r2 = numpy.where(_m45, late, _r2)
+        _r3 = numpy.where(_m45, 0.0, _r3)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m45))
+    _c48 = numpy.logical_or(code != 0, p_regime == NONE)
+    _m49 = numpy.logical_and(_live, _c48)
+    if _m49.any():
+        _r0 = numpy.where(_m49, -s * ds, _r0)
+        _r1 = numpy.where(_m49, ft, _r1)
+        _r2 = numpy.where(_m49, True, _r2)
+        _r3 = numpy.where(_m49, 0.0, _r3)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m49))
     F = numpy.where(_live, _on_lanes(force_at, True, _live, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, Fs * k, mv_c_up * k, mv_c_down * k, dt) / k, F)
     push = numpy.where(_live, 0.0, push)
-    _c36 = numpy.logical_and(numpy.logical_or(assist, _on_lanes(in_end_zone, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z)), dt < p_t3)
-    _m37 = numpy.logical_and(_live, _c36)
-    if _m37.any():
-        rate = numpy.where(_m37, numpy.fmin(c_c_up_eff, c_c_down_eff) * dt, rate)
-        was = numpy.where(_m37, numpy.fmax(s * c_ft_push, 0.0), was)
-        free = numpy.where(_m37, numpy.fmax(-c_f_min - s * ft, 0.0), free)
-        push = numpy.where(_m37, s * numpy.fmin(numpy.fmin(numpy.fmax(_on_lanes(schedule_lag, True, _m37, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, s, p_t5) * free, was - rate), was + rate), free), push)
-        ft = numpy.where(_m37, ft + push, ft)
+    _c50 = numpy.logical_and(numpy.logical_or(assist, _on_lanes(in_end_zone, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z)), dt < p_t3)
+    _m51 = numpy.logical_and(_live, _c50)
+    if _m51.any():
+        rate = numpy.where(_m51, numpy.fmin(c_c_up_eff, c_c_down_eff) * dt, rate)
+        was = numpy.where(_m51, numpy.fmax(s * c_ft_push, 0.0), was)
+        free = numpy.where(_m51, numpy.fmax(-c_f_min - s * ft, 0.0), free)
+        push = numpy.where(_m51, s * numpy.fmin(numpy.fmin(numpy.fmax(_on_lanes(schedule_lag, True, _m51, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, s, p_t5) * free, was - rate), was + rate), free), push)
+        ft = numpy.where(_m51, ft + push, ft)
     _r0 = numpy.where(_live, s * (F - ds), _r0)
     _r1 = numpy.where(_live, ft, _r1)
     _r2 = numpy.where(_live, dt >= p_t4, _r2)
@@ -2358,21 +2387,23 @@ def move_vehicle(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
 
 
 def doubted(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down):
-    """v (the fitted model's move_vehicle) as buoyancy first plans with it: as heavy as the fit's doubt allows (the
-    force-gain error p plus the doubt fit_doubt, at most FIT_DOUBT_SPAN of it; block fit_model), at most FIT_MASS_HI
-    of the nominal, and as much slicker (the drag less by the same share, at least FIT_DRAG_LO of the nominal). A
-    vehicle heavier or slicker than the fit reads coasts farther on the same ramp down, and the engine, ramping
-    back at its rate, cannot take the difference away: the brake that stops it starts outside the hold zone, where
-    buoyancy first the thruster must not push (a vehicle 20 % heavier and 30 % slicker than believed, read 11 %
-    heavier and 8 % draggier over its ramp up, found its plan short at the ramp's peak 5 m from an ascent's
-    target, and braked from 1.9 m out with a 1 m zone: 369 N s of cruise thrust). Planned on the heavier and
-    slicker model, the plan ramps down sooner and the brake lands inside the zone; a plant lighter than the doubt
-    reads only arrives later, which the bar (the exact plan less the disturbance's bound) leaves room for. The
-    doubt falls as the record explains the motion, and the plan with it. Measured on the matrix (seeds 1-5): 1,947
-    of 2,000 scenarios hold every bar, against 1,923 on the fitted model (1,937 with the heavier mass alone; twice
-    the share off the drag, 13 fewer of seeds 1-3); the moves early but thrusting in the cruise, 48 before, are
-    28. With the thruster assisting, whose bar is the exact plan itself, the heavier mass made 3
-    more of seeds 1 and 3 fail, and the plans keep the fitted model.
+    """v, the fitted model's move_vehicle (its mass and drag are mass(c) and drag(c)), as buoyancy first plans
+    with it: as heavy as the fitted force-gain error p plus the doubt d (fit_doubt, at most FIT_DOUBT_SPAN) gives,
+    a/(1 - p - d) (block fit_model), at most FIT_MASS_HI of the nominal, and with the drag less by the share d,
+    at least FIT_DRAG_LO of the nominal. A vehicle heavier or slicker than the fit reads coasts farther on the same
+    ramp down, and the engine, ramping back at its rate, cannot take the difference away: the brake that stops it
+    starts outside the hold zone, where buoyancy first the thruster must not push (a 5 m ascent of a plant 20 %
+    heavier and 30 % slicker than believed, read 11 % heavier and 8 % draggier over its ramp up, found its plan
+    short at the ramp's peak and braked from 1.9 m out, the zone being 1 m: 369 N s of cruise thrust). Planned on
+    the heavier and slicker model, the plan ramps down sooner and the brake lands inside the zone; a plant lighter
+    than the doubt reads only arrives later, which the bar (the exact plan less the disturbance's bound) leaves
+    room for. The doubt falls as the record explains the motion, and the plan with it. The brake, the hold, the
+    OVERSHOOT branch's brake distance and the schedule the thruster keeps within the zone (schedule_lag) keep the
+    fitted model: the brake eases off what a heavier plan leaves it (the schedule on the doubted model too: 2 fewer
+    of seeds 1-3 held). Measured on the matrix (seeds 1-5): 1,947 of
+    2,000 scenarios hold every bar, against 1,923 on the fitted model (1,937 with the heavier mass alone; with the
+    drag less by 2 d, 13 fewer of seeds 1-3 held); the moves early but thrusting in the cruise, 48 before, are
+    28.
     """
     _live = _m
     d = numpy.zeros(numpy.shape(_m))

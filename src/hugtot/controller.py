@@ -111,7 +111,8 @@ class Controller:
     @property
     def model(self) -> dict:
         """The model the controller plans, brakes and holds with: the nominal a (kg) and b (kg/m) as corrected
-        by its online fit of the lumped force (docs/controller.md, "Fit the model")."""
+        by its online fit of the lumped force (docs/controller.md, "Fit the model"); buoyancy first the plans
+        take it heavier and slicker by the fit's doubt."""
         fields = [self.state[k] for k in hugtot_gen.CONTROLLER_FIELDS]
         return {"a": float(_scalar.mass(*fields)), "b": float(_scalar.drag(*fields))}
 
