@@ -791,6 +791,27 @@ def test_buoyancy_first_the_plans_take_the_heavier_slicker_vehicle_the_doubt_all
         assert ok, line
 
 
+#: a vehicle near the tested range's top mass (10,000 kg): the doubted model (a quarter heavier) leaves the range
+HEAVIEST = hugtot.Vehicle(a=9500.0, b=4680.0, f_max=333.5, f_min=-87.66, c_up=5.45, c_down=8.19)
+
+
+def test_buoyancy_first_a_doubted_model_beyond_the_range_falls_back_to_the_fitted_one(loop_exe):
+    """Where the doubted model would leave the tested range, the plans take the fitted one: falling back to the
+    nominal vehicle instead (no reserve, no margin, no fit), this vehicle's 5 and 40 m moves on a plant 20 %
+    heavier and 30 % slicker braked with the thruster outside the hold zone (354-2,941 N s of cruise thrust).
+    Every move of the three plant corners holds every bar."""
+    cases = []
+    for ka, kb in ((0.8, 1.3), (1.0, 1.0), (1.2, 0.7)):
+        plant = hugtot.Vehicle(a=min(ka * HEAVIEST.a, 10000.0), b=kb * HEAVIEST.b, f_max=HEAVIEST.f_max,
+                               f_min=HEAVIEST.f_min, c_up=HEAVIEST.c_up, c_down=HEAVIEST.c_down)
+        for move in (5.0, -40.0, 40.0, -1.0):
+            cases.append(scenarios.Scenario(f"a {ka:g}, b {kb:g}, {move:+g} m", HEAVIEST, plant, 100.0, 100.0 + move,
+                                            scenarios.Disturbance()))
+    for sc, o in zip(cases, scenarios.run(loop_exe, cases)):
+        ok, line = scenarios.verdict(sc, o)
+        assert ok, line
+
+
 #: runs of the suite's campaign of the paper's dive (seed 2026) on which a buoyancy-first reserve that followed
 #: the fit's doubt alone passed the target by 1.83 and 1.43 cm: a 180 s swell turning during the ramp down read as
 #: a vehicle 24 % lighter with a doubt of 0.2 (17 % kept), a fit 9 % light with a doubt of 0.04 (7 % kept); with
