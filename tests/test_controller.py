@@ -802,7 +802,7 @@ def test_buoyancy_first_a_doubted_model_beyond_the_range_falls_back_to_the_fitte
     Every move of the three plant corners holds every bar."""
     cases = []
     for ka, kb in ((0.8, 1.3), (1.0, 1.0), (1.2, 0.7)):
-        plant = hugtot.Vehicle(a=min(ka * HEAVIEST.a, 10000.0), b=kb * HEAVIEST.b, f_max=HEAVIEST.f_max,
+        plant = hugtot.Vehicle(a=min(ka * HEAVIEST.a, hugtot_gen.RANGES["A"][1]), b=kb * HEAVIEST.b, f_max=HEAVIEST.f_max,
                                f_min=HEAVIEST.f_min, c_up=HEAVIEST.c_up, c_down=HEAVIEST.c_down)
         for move in (5.0, -40.0, 40.0, -1.0):
             cases.append(scenarios.Scenario(f"a {ka:g}, b {kb:g}, {move:+g} m", HEAVIEST, plant, 100.0, 100.0 + move,

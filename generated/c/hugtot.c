@@ -1139,9 +1139,9 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
  * the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds
  * (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans (buoyancy first as
  * doubted raises it), brakes and holds with. Only the cruise's steps with a thrust within FIT_THRUST of
- * f_max, beside the schedule's push, enter: there the applied force is the plan's and the push's (rate-limited as the engine is), while the brake's,
- * the hold's and the assisting thruster's force answers the disturbance estimate, so that a swell would be
- * read as a force-gain error. A step whose numbers are not finite leaves the fit as it was. */
+ * f_max, beside the schedule's push, enter: there the applied force is the plan's and the push's
+ * (rate-limited as the engine is), while the brake's, the hold's and the assisting thruster's force answers
+ * the disturbance estimate, so that a swell would be read as a force-gain error. A step whose numbers are not finite leaves the fit as it was. */
 static hugtot_controller fit(const hugtot_controller *c, const double dt, const double w, const double fb)
 {
     hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
@@ -1844,10 +1844,9 @@ static hugtot_vehicle move_vehicle(const hugtot_controller *c, const double s, c
  * room for. The doubt falls as the record explains the motion, and the plan with it. The brake, the hold, the
  * OVERSHOOT branch's brake distance and the schedule the thruster keeps within the zone (schedule_lag) keep the
  * fitted model: the brake eases off what a heavier plan leaves it (the schedule on the doubted model too: 2 fewer
- * of seeds 1-3 held). Measured on the matrix (seeds 1-5): 1,947 of
- * 2,000 scenarios hold every bar, against 1,923 on the fitted model (1,937 with the heavier mass alone; with the
- * drag less by 2 d, 13 fewer of seeds 1-3 held); the moves early but thrusting in the cruise, 48 before, are
- * 28. */
+ * of seeds 1-3 held). Measured on the matrix (seeds 1-5): 1,947 of 2,000 scenarios hold every bar, against
+ * 1,923 on the fitted model (1,937 with the heavier mass alone; with the drag less by 2 d, 13 fewer of seeds 1-3
+ * held, by d/2, 5 fewer); the moves early but thrusting in the cruise, 48 before, are 28. */
 static hugtot_vehicle doubted(const hugtot_controller *c, const hugtot_vehicle *v)
 {
     double d = 0.0;

@@ -270,9 +270,9 @@ def fit(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, 
     the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds
     (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans (buoyancy first as
     doubted raises it), brakes and holds with. Only the cruise's steps with a thrust within FIT_THRUST of
-    f_max, beside the schedule's push, enter: there the applied force is the plan's and the push's (rate-limited as the engine is), while the brake's,
-    the hold's and the assisting thruster's force answers the disturbance estimate, so that a swell would be
-    read as a force-gain error. A step whose numbers are not finite leaves the fit as it was.
+    f_max, beside the schedule's push, enter: there the applied force is the plan's and the push's
+    (rate-limited as the engine is), while the brake's, the hold's and the assisting thruster's force answers
+    the disturbance estimate, so that a swell would be read as a force-gain error. A step whose numbers are not finite leaves the fit as it was.
     """
     n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen, n_sched_t, n_sched_z, n_sched_w, n_sched_fb, n_ft_push = c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push
     if not (c_mode == MODE_CRUISE and abs(c_ft_cmd - c_ft_push) <= FIT_THRUST * c_f_max):
@@ -758,10 +758,9 @@ def doubted(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     room for. The doubt falls as the record explains the motion, and the plan with it. The brake, the hold, the
     OVERSHOOT branch's brake distance and the schedule the thruster keeps within the zone (schedule_lag) keep the
     fitted model: the brake eases off what a heavier plan leaves it (the schedule on the doubted model too: 2 fewer
-    of seeds 1-3 held). Measured on the matrix (seeds 1-5): 1,947 of
-    2,000 scenarios hold every bar, against 1,923 on the fitted model (1,937 with the heavier mass alone; with the
-    drag less by 2 d, 13 fewer of seeds 1-3 held); the moves early but thrusting in the cruise, 48 before, are
-    28.
+    of seeds 1-3 held). Measured on the matrix (seeds 1-5): 1,947 of 2,000 scenarios hold every bar, against
+    1,923 on the fitted model (1,937 with the heavier mass alone; with the drag less by 2 d, 13 fewer of seeds 1-3
+    held, by d/2, 5 fewer); the moves early but thrusting in the cruise, 48 before, are 28.
     """
     d = _fmin(c_fit_doubt, FIT_DOUBT_SPAN)
     a_heavy, _ = B.fit_model(c_a, c_b, c_fit_p + d, c_fit_q)

@@ -1160,9 +1160,9 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds
     (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans (buoyancy first as
     doubted raises it), brakes and holds with. Only the cruise's steps with a thrust within FIT_THRUST of
-    f_max, beside the schedule's push, enter: there the applied force is the plan's and the push's (rate-limited as the engine is), while the brake's,
-    the hold's and the assisting thruster's force answers the disturbance estimate, so that a swell would be
-    read as a force-gain error. A step whose numbers are not finite leaves the fit as it was.
+    f_max, beside the schedule's push, enter: there the applied force is the plan's and the push's
+    (rate-limited as the engine is), while the brake's, the hold's and the assisting thruster's force answers
+    the disturbance estimate, so that a swell would be read as a force-gain error. A step whose numbers are not finite leaves the fit as it was.
     """
     _live = _m
     n_a = numpy.zeros(numpy.shape(_m))
@@ -2400,10 +2400,9 @@ def doubted(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     room for. The doubt falls as the record explains the motion, and the plan with it. The brake, the hold, the
     OVERSHOOT branch's brake distance and the schedule the thruster keeps within the zone (schedule_lag) keep the
     fitted model: the brake eases off what a heavier plan leaves it (the schedule on the doubted model too: 2 fewer
-    of seeds 1-3 held). Measured on the matrix (seeds 1-5): 1,947 of
-    2,000 scenarios hold every bar, against 1,923 on the fitted model (1,937 with the heavier mass alone; with the
-    drag less by 2 d, 13 fewer of seeds 1-3 held); the moves early but thrusting in the cruise, 48 before, are
-    28.
+    of seeds 1-3 held). Measured on the matrix (seeds 1-5): 1,947 of 2,000 scenarios hold every bar, against
+    1,923 on the fitted model (1,937 with the heavier mass alone; with the drag less by 2 d, 13 fewer of seeds 1-3
+    held, by d/2, 5 fewer); the moves early but thrusting in the cruise, 48 before, are 28.
     """
     _live = _m
     d = numpy.zeros(numpy.shape(_m))
