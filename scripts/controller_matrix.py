@@ -5,15 +5,20 @@
 
 Prints one line per failing scenario and the share that holds every bar (tests/scenarios.py: the envelope,
 the reference arrival times and the bars). The measured tables of docs/controller.md come from this script.
-With --bound (CasADi), each scenario that fails with the thruster assisting also gets the foresight bound
-(hugtot.verify.foresight: the earliest a controller knowing the disturbance in advance settles, the thruster
-free to push and brake) over its reference: below the bar, physics leaves the bar open. A solve takes seconds,
-and minutes where a swell of a few seconds asks for thousands of nodes over a long move.
+With --bound (CasADi), each failing scenario also gets the foresight bound (hugtot.verify.foresight: the
+earliest a controller knowing the disturbance in advance settles within the overshoot bar; with the thruster
+assisting, the thruster free to push and brake; buoyancy first, its thrust farther than the cruise zone within
+the verdict's impulse) over its reference: below the bar, the bar is open to physics; above it, physics closes
+the bar (as far as IPOPT's local optimum goes), and the run is judged again against the bound. Buoyancy first, a scenario with a step also gets the causal bound
+(hugtot.verify.causal_bound) with its twin without the step: the least ratio one controller, blind to the step
+until it comes, can keep in both. A solve takes seconds, and minutes where a swell of a few seconds asks for
+thousands of nodes over a long move.
 """
 from __future__ import annotations
 
 import argparse
 import collections
+import dataclasses
 import pathlib
 import sys
 import tempfile
@@ -21,6 +26,7 @@ import tempfile
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
 
 import scenarios  # noqa: E402
+from hugtot import ParameterError, montecarlo  # noqa: E402
 
 
 def main() -> int:
@@ -30,7 +36,7 @@ def main() -> int:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--assist", choices=("none", "thruster"), default="none")
     ap.add_argument("--moves", default="1,5,40,300,1000", help="move lengths, m, comma separated")
-    ap.add_argument("--bound", action="store_true", help="the foresight bound of each failing assisted scenario "
+    ap.add_argument("--bound", action="store_true", help="the foresight bound of each failing scenario "
                                                           "(needs CasADi: pip install 'hugtot[verify]')")
     args = ap.parse_args()
     moves = tuple(float(x) for x in args.moves.split(","))
@@ -40,25 +46,58 @@ def main() -> int:
         outcomes = scenarios.run(scenarios.exe(pathlib.Path(tmp)), cases)
     held = collections.Counter()
     total = collections.Counter()
+    closed, held_closed = 0, 0
     for sc, o in zip(cases, outcomes):
         ok, line = scenarios.verdict(sc, o)
         vehicle = sc.name.split(" ")[1]
         total[vehicle] += 1
         held[vehicle] += ok
         if not ok:
-            print("FAIL", line + (bound(sc) if args.bound and sc.assist == "thruster" else ""))
+            if args.bound:
+                note, t_bound = bound(sc)
+                line += note
+                ref, _ = scenarios.reference(sc)
+                if t_bound > montecarlo.BARS[sc.assist] * ref:
+                    # physics closes the bar: the run judged against the bound instead of the reference
+                    closed += 1
+                    floor, _ = scenarios.cruise_floor(sc) if sc.assist == "none" else (0.0, "")
+                    ratio = o.settle / t_bound if o.settle is not None else None
+                    against = montecarlo.holds(sc.assist, o.code, ratio, o.final, o.overshoot, not o.violation,
+                                               o.cruise_impulse, floor)
+                    held_closed += against
+                    line += f"; physics closes the bar: {'holds' if against else 'misses'} it against the bound"
+            print("FAIL", line, flush=True)
     for vehicle in sorted(total, key=int):
         print(f"vehicle {vehicle}: {held[vehicle]}/{total[vehicle]} hold every bar")
+    if args.bound:
+        print(f"physics closes the bar of {closed} failing scenarios; {held_closed} of them hold it against the bound")
     print(f"all: {sum(held.values())}/{sum(total.values())} (assist {args.assist})")
     return 0
 
 
-def bound(sc) -> str:
-    """The foresight bound over the scenario's reference, as a note to its line."""
+def bound(sc) -> tuple[str, float]:
+    """The foresight bound (and buoyancy first, for a step, the causal bound) over the reference, as a note to
+    the scenario's line, and the foresight bound's settle time (s)."""
     from hugtot import verify
-    r = verify.foresight(sc.plant, sc.z0, sc.z_to, sc.dist.general, nominal=sc.nominal)
     ref, _ = scenarios.reference(sc)
-    return f"; foresight bound {r.settle / ref:.3f} x reference ({r.status}, {r.nodes} nodes)"
+    kw = dict(nominal=sc.nominal, overshoot=montecarlo.OVERSHOOT_MAX)
+    if sc.assist == "none":
+        floor, _ = scenarios.cruise_floor(sc)
+        kw.update(cruise_zone=montecarlo.cruise_zone(sc.z0, sc.z_to),
+                  cruise_impulse=montecarlo.CRUISE_IMPULSE_MAX + 1.5 * floor)
+    r = verify.foresight(sc.plant, sc.z0, sc.z_to, sc.dist.general, **kw)
+    note = f"; foresight bound {r.settle / ref:.3f} x reference ({r.status}, {r.nodes} nodes)"
+    if sc.assist == "none" and sc.dist.step != 0.0:
+        twin = dataclasses.replace(sc, dist=dataclasses.replace(sc.dist, step=0.0, t_step=0.0))
+        ref_twin, _ = scenarios.reference(twin)
+        impulse = kw.pop("cruise_impulse")
+        try:
+            cb = verify.causal_bound(sc.plant, sc.z0, sc.z_to, (twin.dist.general, sc.dist.general), (ref_twin, ref),
+                                     sc.dist.t_step, cruise_impulses=(impulse, impulse), **kw)
+            note += f"; causal bound with its twin without the step {cb.ratio:.3f} ({cb.status})"
+        except ParameterError as exc:  # a step after the vehicle can reach the zone: no shared cruise to bound
+            note += f"; no causal bound ({exc})"
+    return note, r.settle
 
 
 if __name__ == "__main__":

@@ -151,16 +151,20 @@ class Foresight:
     """The earliest any controller can settle, knowing the disturbance in advance (times in s)."""
 
     settle: float  # T1: the vehicle is within the band of the target from here on
-    nodes: int  # intervals of the approach (and half as many for the stay in the band)
+    nodes: int  # intervals of the approach, the cruise's among them (and half as many for the stay in the band)
     solve_seconds: float
     status: str
-    # node times of the approach, then of the stay (T1 twice: the approach's last node is the stay's first);
-    # the state at each node, and the thrust held from that node to the next (the last one repeated)
+    # node times of the cruise (with a cruise zone), the approach, then the stay (a phase's last node time twice:
+    # it is the next phase's first); the state at each node, and the thrust held from that node to the next (the
+    # last one repeated)
     t: np.ndarray
     z: np.ndarray
     w: np.ndarray
     f_buoyancy: np.ndarray
     f_thrust: np.ndarray
+    # with a cruise zone: when the vehicle first comes within it (s), and the thrust's impulse until then (N s)
+    t_zone: float = 0.0
+    cruise_impulse: float = 0.0
 
 
 #: the longest stay in the band the bound considers, in units of the exact plan's t5
@@ -168,7 +172,9 @@ STAY = 0.05
 
 
 def foresight(plant: Vehicle, z_from: float, z_to: float, disturbance=None, *, nominal: Vehicle | None = None,
-              band: float = 0.01, nodes: int | None = None, guess=None, ipopt_tol: float = 1e-10) -> Foresight:
+              band: float = 0.01, nodes: int | None = None, guess=None, ipopt_tol: float = 1e-10,
+              cruise_zone: float | None = None, cruise_impulse: float = 0.0,
+              overshoot: float | None = None) -> Foresight:
     """How early a controller that knows the disturbance d(t) (N) in advance can settle (s): the minimum-time
     problem of the plant a w' + b |w| w = f_b + f_t + d(t) (eq. 2) from rest at z_from with a neutral engine
     to a time T1 after which the depth stays within ``band`` m of z_to, solved by CasADi + IPOPT (RK4
@@ -182,120 +188,389 @@ def foresight(plant: Vehicle, z_from: float, z_to: float, disturbance=None, *, n
     half-steps) and ends at rest. Whether the vehicle can hold there afterwards is not asked (with a thruster
     stronger than |d|, as in the tested envelope, it can).
 
+    Buoyancy first (``cruise_zone``, m, shorter than the move): the approach begins with the cruise, which
+    ends where the vehicle first comes within cruise_zone of the target and spends at most ``cruise_impulse``
+    (N s) of thrust, either way; after it the thrust is free again, also should the vehicle leave the zone. A
+    relaxation of the buoyancy-first bar (whose thrust counts wherever the vehicle is farther than the zone),
+    so a bound later than that bar's time is a bar physics leaves closed, as far as a local optimum goes.
+
     What T1 is: the settle time of the controls returned, a time physics allows (tests/test_foresight.py flies
     them again with another integrator); IPOPT's local optimum from ``guess`` (arrays t, z, w, f_b, f_t of a
     run, for example the controller's own; default: the exact plan of the limits) on ``nodes`` intervals (by
-    default 12 per period of the fastest sinusoid and at least 200), so not a proof that nothing is faster. A
-    step of the disturbance falls inside an interval, where RK4 is of first order. ``disturbance`` is a
-    hugtot.montecarlo.Disturbance (a current, a step and sinusoids) or None.
+    default 12 per period of the fastest sinusoid and at least 200; with a cruise, shared by it and the rest of
+    the approach as the guess spends its time), so not a proof that nothing is faster. A step of the
+    disturbance before the vehicle can reach the zone (the band, without one) falls on a node; a later one
+    inside an interval, where RK4 is of first order. ``overshoot`` (m, or None): the most the depth may pass
+    the target (held a hundredth inside it at the nodes). ``disturbance`` is a hugtot.montecarlo.Disturbance
+    (a current, a step and sinusoids) or None.
     """
-    from .montecarlo import Disturbance, command_limits
-    if not isinstance(plant, Vehicle):
-        raise ParameterError("plant", "a hugtot.Vehicle", plant)
-    if nominal is not None and not isinstance(nominal, Vehicle):
-        raise ParameterError("nominal", "a hugtot.Vehicle or None", nominal)
-    z0 = check_number("z_from", z_from, 0, "m")
-    z5 = check_number("z_to", z_to, 0, "m")
-    if z5 == z0:
-        raise ParameterError("z_to", "different from z_from (a move to bound)", z_to)
+    dist = _checked_disturbance("disturbance", disturbance)
+    ocp = _Ocp(plant, z_from, z_to, nominal, band, nodes, ipopt_tol, cruise_zone, overshoot, (dist,))
+    impulse = ocp.impulse_limit("cruise_impulse", cruise_impulse)
+    # a step before the vehicle can reach the zone (the band) falls on a node, the end of a first phase of fixed
+    # length: inside an interval, RK4 is of first order there (0.17 mm off the re-flight of a 5 m ascent)
+    on_node = dist.step != 0.0 and 0.0 < dist.t_step < ocp.reach_time(dist.bound)
+    (r,), _, _ = _tree(ocp, (dist,), (impulse,), (ocp.guess_or_plan(guess),), dist.t_step if on_node else None)
+    return r
+
+
+@dataclasses.dataclass
+class CausalBound:
+    """The earliest two disturbances alike until t_split can both be settled by one controller (times in s)."""
+
+    ratio: float  # the larger of the two branches' settle time over its reference: the objective
+    t_split: float
+    status: str
+    solve_seconds: float
+    branches: tuple  # (Foresight, Foresight): each branch's controls and motion from the start, the prefix shared
+
+
+def causal_bound(plant: Vehicle, z_from: float, z_to: float, disturbances, references, t_split: float, *,
+                 nominal: Vehicle | None = None, band: float = 0.01, nodes: int | None = None, guesses=None,
+                 ipopt_tol: float = 1e-10, cruise_zone: float | None = None,
+                 cruise_impulses=(0.0, 0.0), overshoot: float | None = None) -> CausalBound:
+    """How early one controller can settle in both of two scenarios that a controller cannot tell apart until
+    t_split (s): the disturbances (two hugtot.montecarlo.Disturbance) are the same before it (a step that one of
+    them takes at or after t_split, say). The problem of foresight, solved for both at once with the controls
+    shared until t_split and free after it: the least ratio m such that branch i settles within m references[i]
+    (s; each branch with its own cruise_impulses[i], N s, within ``cruise_zone``). Every causal controller
+    acts the same in both until t_split, so none settles both within less than m of its reference: where m is
+    above a bar, no controller that sees the disturbance only as it comes holds that bar in both scenarios
+    (as far as IPOPT's local optimum goes; the bound itself still knows each branch's future from t_split on).
+
+    The shared part must end before the vehicle can reach the cruise zone (its thrust counts as cruise in both
+    branches); checked with the vehicle pushed by all its forces and the disturbance's bound toward the target,
+    the drag left out until the speed of their balance. ``guesses``: two runs (as foresight's guess) or None
+    (both the exact plan). The other arguments are foresight's.
+    """
+    if not (isinstance(disturbances, (tuple, list)) and len(disturbances) == 2):
+        raise ParameterError("disturbances", "two hugtot.montecarlo.Disturbance", disturbances)
+    dists = tuple(_checked_disturbance("disturbances", d) for d in disturbances)
+    refs = tuple(check_number("references", x, 1, "s") for x in _pair("references", references))
+    ocp = _Ocp(plant, z_from, z_to, nominal, band, nodes, ipopt_tol, cruise_zone, overshoot, dists)
+    t_split = check_number("t_split", t_split, 1, "s")
+    if not _alike_before(dists[0], dists[1], t_split):
+        raise ParameterError("disturbances", f"the same before t_split = {t_split:g} s", disturbances)
+    reach = ocp.reach_time(max(d.bound for d in dists))
+    if not t_split < reach:
+        raise ParameterError("t_split", f"within (0, {reach:g}) s, before the vehicle can reach the "
+                             f"{'cruise zone' if ocp.edge is not None else 'band'}", t_split)
+    impulses = tuple(ocp.impulse_limit("cruise_impulses", j) for j in _pair("cruise_impulses", cruise_impulses))
+    if guesses is not None and not (isinstance(guesses, (tuple, list)) and len(guesses) == 2):
+        raise ParameterError("guesses", "two runs, or None", type(guesses).__name__)
+    runs = tuple(ocp.guess_or_plan(g) for g in (guesses if guesses is not None else (None, None)))
+    results, m, status = _tree(ocp, dists, impulses, runs, t_split, refs)
+    return CausalBound(m, t_split, status, results[0].solve_seconds, results)
+
+
+def _tree(ocp, dists, impulses, runs, t_split, refs=None):
+    """The bound's problem for one or two branches, sharing their controls until t_split (s, or None: from the
+    start), each from its run; the objective the branch's settle time, or the larger settle time over its
+    reference of two (refs). Returns (a Foresight per branch, the larger ratio or None, the solver's status)."""
+    opti, t_ref = ocp.opti, ocp.t_ref
+    splits = [ocp.splits(run) for run in runs]
+    shared, start, tau, used, lo = [], ocp.rest(), 0.0, None, 0.0
+    if t_split is not None:
+        tau, lo = t_split / t_ref, t_split
+        n_prefix = max(20, round(ocp.N * t_split / splits[0][-2]))
+        prefix = ocp.phase(dists[0], n_prefix, 0.0, tau)
+        opti.subject_to(prefix[0][:, 0] == ocp.rest())
+        used = ocp.cruise_limits(prefix, n_prefix, 0.0 if min(impulses) == 0.0 else None, None)
+        ocp.initial([prefix], runs[0], [0.0, t_split])
+        shared, start = [prefix], prefix[0][:, -1]
+    branches, trace = [], 0.0
+    for dist, impulse, ends, run in zip(dists, impulses, splits, runs):
+        ends = [max(e, lo + 1e-3 * t_ref * (i + 1)) for i, e in enumerate(ends)]
+        phases, settle = ocp.branch(dist, start, tau, ends, impulse, used)
+        ocp.initial(phases, run, [lo] + ends)
+        branches.append((shared + phases, settle))
+        trace = trace + phases[-1][2]
+    m = None
+    if refs is None:
+        opti.minimize(branches[0][1] + 1e-6 * trace)
+    else:
+        m = opti.variable()
+        for (_, settle), ref in zip(branches, refs):
+            opti.subject_to(settle <= m * ref / t_ref)
+        opti.minimize(m + 1e-6 * trace)
+        opti.set_initial(m, 1.0)
+    status, val, el = ocp.solve()
+    results = tuple(ocp.result(val, phases, settle, el, status) for phases, settle in branches)
+    return results, (float(val(m)) if m is not None else None), status
+
+
+def _pair(name: str, values) -> tuple:
+    if not (isinstance(values, (tuple, list)) and len(values) == 2):
+        raise ParameterError(name, "two numbers, one per scenario", values)
+    return tuple(values)
+
+
+def _alike_before(a, b, t_split: float) -> bool:
+    """Whether two disturbances are the same at every instant before t_split (s)."""
+    def before(d):
+        return (d.step, d.t_step) if d.step != 0.0 and d.t_step < t_split else None
+    return a.current == b.current and tuple(a.sines) == tuple(b.sines) and before(a) == before(b)
+
+
+def _checked_disturbance(name: str, disturbance):
+    from .montecarlo import Disturbance
     dist = disturbance or Disturbance()
     if not isinstance(dist, Disturbance):
-        raise ParameterError("disturbance", "a hugtot.montecarlo.Disturbance or None", disturbance)
+        raise ParameterError(name, "a hugtot.montecarlo.Disturbance or None", disturbance)
     numbers_ok = all(math.isfinite(x) for x in (dist.current, dist.step, dist.t_step))
     if not (numbers_ok and all(len(sine) == 3 and all(math.isfinite(x) for x in sine) and sine[1] > 0.0
                                for sine in dist.sines)):
-        raise ParameterError("disturbance", "finite numbers, each sinusoid (amplitude N, period s > 0, phase rad)",
+        raise ParameterError(name, "finite numbers, each sinusoid (amplitude N, period s > 0, phase rad)",
                              disturbance)
-    band = check_number("band", band, 0, "m")
-    if not 0.0 < band < abs(z5 - z0):
-        raise ParameterError("band", f"within (0, {abs(z5 - z0):g}) m, the move's length", band)
-    if nodes is not None and not (isinstance(nodes, numbers.Integral) and not isinstance(nodes, bool)
-                                  and 20 <= nodes <= 20000):
-        raise ParameterError("nodes", "an integer from 20 to 20000, or None", nodes)
-    if not (isinstance(ipopt_tol, numbers.Real) and math.isfinite(ipopt_tol) and ipopt_tol > 0.0):
-        raise ParameterError("ipopt_tol", "a finite number > 0", ipopt_tol)
-    if guess is not None:
-        guess = _checked_guess(guess)
-    ca = _casadi()
-    f_max, thrust, rise, fall = command_limits(plant, nominal)
-    s = 1.0 if z5 > z0 else -1.0
-    L = abs(z5 - z0)
-    # the rates of s f_b, the force toward the target: an ascent's rise is the world's fall (the planner's
-    # ascent is the mirror image of a descent)
-    rate_up, rate_down = (rise, fall) if s > 0 else (fall, rise)
-    # the exact plan of the limits (thrust braking only): the scale of time and the default guess
-    ref = plan(Vehicle(plant.a, plant.b, f_max, -thrust, rate_up, rate_down), z0, z5)
-    t_ref = ref.t5
-    periods = [p for _, p, _ in dist.sines]
-    if nodes is None:
-        nodes = int(min(max(200, 12.0 * 1.3 * t_ref / min(periods)) if periods else 200, 8000))
-    N1, N2 = int(nodes), max(20, int(nodes) // 2)
-    # the frame of the move, scaled: x = s (z - z0)/L, tau = t/t_ref, forces in f_max
-    kw = t_ref**2 / (plant.a * L) * f_max  # w' per unit force, in x/tau^2
-    kd = plant.b * L / plant.a  # drag, in x/tau^2 per (x/tau)^2
+    return dist
 
-    def force(t):
-        d = dist.current + dist.step * ca.if_else(t >= dist.t_step, 1.0, 0.0)
-        for amp, period, phase in dist.sines:
-            d = d + amp * ca.sin(2.0 * np.pi * t / period + phase)
-        return s * d / f_max
 
-    def f(x, u, tau):  # x = (x, v, fb) in the move's frame, u = (fb', ft)
-        return ca.vertcat(x[1], kw * (x[2] + u[1] + force(tau * t_ref)) - kd * ca.fabs(x[1]) * x[1], u[0])
+class _Ocp:
+    """The bounds' optimal control problem, in the move's scaled frame: x = s (z - z0)/L, tau = t/t_ref (the
+    exact plan's t5 with the controller's limits), forces in f_max; the state (x, x', the buoyancy force) and
+    the controls (the force's rate, the thrust) piecewise constant over RK4 intervals (multiple shooting)."""
 
-    def rk4(x, u, tau, h):
+    def __init__(self, plant, z_from, z_to, nominal, band, nodes, ipopt_tol, cruise_zone, overshoot, dists):
+        from .montecarlo import command_limits
+        if not isinstance(plant, Vehicle):
+            raise ParameterError("plant", "a hugtot.Vehicle", plant)
+        if nominal is not None and not isinstance(nominal, Vehicle):
+            raise ParameterError("nominal", "a hugtot.Vehicle or None", nominal)
+        self.z0 = check_number("z_from", z_from, 0, "m")
+        self.z5 = check_number("z_to", z_to, 0, "m")
+        if self.z5 == self.z0:
+            raise ParameterError("z_to", "different from z_from (a move to bound)", z_to)
+        self.band = check_number("band", band, 0, "m")
+        self.L = L = abs(self.z5 - self.z0)
+        if not 0.0 < self.band < L:
+            raise ParameterError("band", f"within (0, {L:g}) m, the move's length", band)
+        if nodes is not None and not (isinstance(nodes, numbers.Integral) and not isinstance(nodes, bool)
+                                      and 20 <= nodes <= 20000):
+            raise ParameterError("nodes", "an integer from 20 to 20000, or None", nodes)
+        if not (isinstance(ipopt_tol, numbers.Real) and math.isfinite(ipopt_tol) and ipopt_tol > 0.0):
+            raise ParameterError("ipopt_tol", "a finite number > 0", ipopt_tol)
+        self.zone = None
+        if cruise_zone is not None:
+            self.zone = check_number("cruise_zone", cruise_zone, 1, "m")
+            if not self.zone > self.band:
+                raise ParameterError("cruise_zone", f"> {self.band:g} m (the band), or None", cruise_zone)
+        self.past = None  # the most the depth may pass the target, scaled
+        if overshoot is not None:
+            # held a hundredth inside at the nodes: the motion between them passed the bar by 0.09 mm on a 5 m
+            # ascent's return
+            self.past = check_number("overshoot", overshoot, 1, "m") * (1.0 - 1e-2) / L
+            if not overshoot >= self.band:
+                raise ParameterError("overshoot", f">= {self.band:g} m (the band), or None", overshoot)
+        # a move no longer than the zone starts at its edge: none of it is cruise
+        self.edge = 1.0 - self.zone / L if self.zone is not None and self.zone < L else None
+        self.ipopt_tol = ipopt_tol
+        self.ca = _casadi()
+        self.plant = plant
+        self.f_max, self.thrust, rise, fall = command_limits(plant, nominal)
+        self.s = s = 1.0 if self.z5 > self.z0 else -1.0
+        # the rates of s f_b, the force toward the target: an ascent's rise is the world's fall (the planner's
+        # ascent is the mirror image of a descent)
+        self.rate_up, self.rate_down = (rise, fall) if s > 0 else (fall, rise)
+        # the exact plan of the limits (thrust braking only): the scale of time and the default guess
+        self.ref = plan(Vehicle(plant.a, plant.b, self.f_max, -self.thrust, self.rate_up, self.rate_down),
+                        self.z0, self.z5)
+        self.t_ref = t_ref = self.ref.t5
+        periods = [p for d in dists for _, p, _ in d.sines]
+        if nodes is None:
+            nodes = int(min(max(200, 12.0 * 1.3 * t_ref / min(periods)) if periods else 200, 8000))
+        self.N = int(nodes)
+        self.kw = t_ref**2 / (plant.a * L) * self.f_max  # x'' per unit force
+        self.kd = plant.b * L / plant.a  # drag, in x'' per x'^2
+        self.delta = self.band * (1.0 - 1e-3) / L  # a thousandth inside: the motion between the points stays in
+        self.opti = self.ca.Opti()
+
+    def impulse_limit(self, name: str, impulse) -> float:
+        """A cruise's thrust impulse (N s, >= 0) in the scaled units."""
+        j = check_number(name, impulse, 0, "N s")
+        if j < 0.0:
+            raise ParameterError(name, ">= 0 N s", impulse)
+        return j / (self.f_max * self.t_ref)
+
+    def guess_or_plan(self, guess):
+        if guess is not None:
+            return _checked_guess(guess)
+        t = np.linspace(0.0, self.ref.t5, 4001)
+        smp = self.ref.sample(t)
+        return t, np.asarray(smp.z), np.asarray(smp.w), np.asarray(smp.f_buoyancy), np.asarray(smp.f_thrust)
+
+    def splits(self, guess) -> list[float]:
+        """Where a run ends each phase (s): the cruise (with a zone) where it first comes within the zone, the
+        approach where it enters the band for good, and the stay."""
+        t, z = guess[0], guess[1]
+        t_ref = self.t_ref
+        out = np.nonzero(np.abs(z - self.z5) > self.band)[0]
+        k = min(out[-1] + 1, len(t) - 1) if out.size else 0
+        t1 = max(t[k], 2e-3 * t_ref)
+        ends = [t1, t1 + min(max(t[-1] - t1, 1e-3 * t_ref), STAY * t_ref)]
+        if self.edge is not None:
+            inside = np.nonzero(np.abs(z - self.z5) <= self.zone)[0]
+            t_zone = t[inside[0]] if inside.size else t1
+            ends.insert(0, min(max(t_zone, 1e-3 * t_ref), t1 - 1e-3 * t_ref))
+        return ends
+
+    def reach_time(self, d_bound: float) -> float:
+        """A time (s) before which the vehicle cannot reach the cruise zone (the band without one): pushed
+        toward the target from rest by f_max, the thrust and d_bound at once, its speed stays below both
+        F t / a and the speed sqrt(F / b) where the drag balances them."""
+        p = self.plant
+        force = self.f_max + self.thrust + d_bound
+        gap = self.L * (self.edge if self.edge is not None else 1.0 - self.band / self.L)
+        t_top = p.a * math.sqrt(force / p.b) / force  # when F t / a reaches the balance speed
+        x_top = 0.5 * force / p.a * t_top**2
+        if gap <= x_top:
+            return math.sqrt(2.0 * gap * p.a / force)
+        return t_top + (gap - x_top) / math.sqrt(force / p.b)
+
+    def rest(self):
+        return self.ca.vertcat(0.0, 0.0, 0.0)
+
+    def _rk4(self, dist, x, u, tau, h):
+        ca, s, f_max, t_ref = self.ca, self.s, self.f_max, self.t_ref
+        # the step as at the interval's middle: one on a node (the end of a fixed first phase) is then taken by
+        # the interval after it alone, not by the last stage of the one before
+        stepped = dist.step * ca.if_else((tau + h / 2) * t_ref >= dist.t_step, 1.0, 0.0)
+
+        def f(x, u, tau):  # x = (x, x', fb) in the move's frame, u = (fb', ft)
+            t = tau * t_ref
+            d = dist.current + stepped
+            for amp, period, phase in dist.sines:
+                d = d + amp * ca.sin(2.0 * np.pi * t / period + phase)
+            return ca.vertcat(x[1], self.kw * (x[2] + u[1] + s * d / f_max) - self.kd * ca.fabs(x[1]) * x[1], u[0])
+
         k1 = f(x, u, tau)
         k2 = f(x + h / 2 * k1, u, tau + h / 2)
         k3 = f(x + h / 2 * k2, u, tau + h / 2)
         k4 = f(x + h * k3, u, tau + h)
         return x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
 
-    opti = ca.Opti()
-    X1, U1, T1 = opti.variable(3, N1 + 1), opti.variable(2, N1), opti.variable()
-    X2, U2, T2 = opti.variable(3, N2 + 1), opti.variable(2, N2), opti.variable()
-    h1, h2 = T1 / N1, T2 / N2
-    for k in range(N1):
-        opti.subject_to(X1[:, k + 1] == rk4(X1[:, k], U1[:, k], k * h1, h1))
-    delta = band * (1.0 - 1e-3) / L  # a thousandth inside: the motion between the constrained points stays in
-    for k in range(N2):
-        opti.subject_to(X2[:, k + 1] == rk4(X2[:, k], U2[:, k], T1 + k * h2, h2))
-        # within the band between the nodes too (half a step on): held at the nodes alone, the motion between
-        # them left the band by tens of micrometres and the true settle came 1.7 % later than the bound's
-        opti.subject_to(opti.bounded(1.0 - delta, rk4(X2[:, k], U2[:, k], T1 + k * h2, h2 / 2)[0], 1.0 + delta))
-    for X, U in ((X1, U1), (X2, U2)):
-        opti.subject_to(opti.bounded(-rate_down * t_ref / f_max, U[0, :], rate_up * t_ref / f_max))
-        opti.subject_to(opti.bounded(-thrust / f_max, U[1, :], thrust / f_max))
+    def phase(self, dist, n: int, start, length=None):
+        """n intervals from scaled time start, of a free length (or the given one): (X, U, T), its dynamics and
+        the controller's limits imposed."""
+        opti = self.opti
+        X, U = opti.variable(3, n + 1), opti.variable(2, n)
+        T = opti.variable() if length is None else length
+        h = T / n
+        for k in range(n):
+            opti.subject_to(X[:, k + 1] == self._rk4(dist, X[:, k], U[:, k], start + k * h, h))
+        opti.subject_to(opti.bounded(-self.rate_down * self.t_ref / self.f_max, U[0, :],
+                                     self.rate_up * self.t_ref / self.f_max))
+        opti.subject_to(opti.bounded(-self.thrust / self.f_max, U[1, :], self.thrust / self.f_max))
         opti.subject_to(opti.bounded(-1.0, X[2, :], 1.0))
-    opti.subject_to(X1[:, 0] == ca.vertcat(0.0, 0.0, 0.0))
-    opti.subject_to(opti.bounded(1.0 - delta, X1[0, N1], 1.0 + delta))
-    opti.subject_to(X2[:, 0] == X1[:, N1])
-    opti.subject_to(opti.bounded(1.0 - delta, X2[0, :], 1.0 + delta))
-    opti.subject_to(X2[1, N2] == 0.0)
-    opti.subject_to(opti.bounded(1e-3, T1, 10.0))
-    # the stay is short (the stop inside the band, from a speed the band's 2 band can absorb) and its steps as
-    # fine as the approach's: a long stay of long RK4 steps would let the solver keep the nodes in the band
-    # while the motion between them leaves it
-    opti.subject_to(opti.bounded(1e-4, T2, STAY))
-    # the stay's length is free and carries no cost; a trace of it keeps IPOPT off a flat direction
-    opti.minimize(T1 + 1e-6 * T2)
-    _guess(opti, (X1, U1, T1, X2, U2, T2), guess, ref, z0, s, L, t_ref, f_max, band)
-    opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "tol": ipopt_tol, "max_iter": 3000, "sb": "yes",
-                                                 "bound_relax_factor": 0.0})
-    t0 = time.perf_counter()
-    try:
-        sol = opti.solve()
-        status, val = "solved", sol.value
-    except RuntimeError as exc:  # infeasible or not converged: report the last iterate, marked
-        status, val = f"not solved: {exc}", opti.debug.value
-    el = time.perf_counter() - t0
-    t1, t2 = float(val(T1)) * t_ref, float(val(T2)) * t_ref
-    x1, x2 = np.array(val(X1)), np.array(val(X2))
-    u1, u2 = np.array(val(U1)), np.array(val(U2))
-    t = np.concatenate([np.linspace(0.0, t1, N1 + 1), t1 + np.linspace(0.0, t2, N2 + 1)])
-    x = np.concatenate([x1, x2], axis=1)
-    ft = np.concatenate([u1[1], [u1[1, -1]], u2[1], [u2[1, -1]]])
-    return Foresight(t1, N1, el, status, t, z0 + s * L * x[0], s * L / t_ref * x[1], s * f_max * x[2],
-                     s * f_max * ft)
+        if self.past is not None:
+            opti.subject_to(X[0, :] <= 1.0 + self.past)
+        return X, U, T
+
+    def cruise_limits(self, phase, n: int, limit, used_before):
+        """The cruise's terms on a phase: farther than the zone; its thrust's impulse (with what used_before
+        spent, scaled) within limit (None: only counted; 0: no thrust). Returns the impulse so far (None
+        without a zone)."""
+        if self.edge is None:
+            return None
+        opti, (X, U, T) = self.opti, phase
+        opti.subject_to(X[0, :] <= self.edge)
+        before = used_before if used_before is not None else 0.0
+        if limit == 0.0:  # a set without interior (push = pull = 0) would stall IPOPT: the thrust itself
+            opti.subject_to(U[1, :] == 0.0)
+            return before
+        push, pull = opti.variable(n), opti.variable(n)  # |f_t| = push + pull where the limit binds
+        opti.subject_to(U[1, :].T == push - pull)
+        opti.subject_to(opti.bounded(0.0, push, self.thrust / self.f_max))
+        opti.subject_to(opti.bounded(0.0, pull, self.thrust / self.f_max))
+        used = self.ca.sum1(push + pull) * T / n + before
+        if limit is not None:
+            opti.subject_to(used <= limit)
+        return used
+
+    def branch(self, dist, start_state, start, ends, limit, used_before):
+        """From start_state at scaled time start: the cruise (with a zone) to the zone's edge, the approach to the
+        band and the stay in it. Returns (phases, the settle time, scaled: the end of the approach)."""
+        opti = self.opti
+        counts = [self.N]
+        if self.edge is not None:  # the approach's intervals shared as the guess spends its time
+            t0 = start * self.t_ref
+            n_cruise = min(max(20, round(self.N * (ends[0] - t0) / (ends[1] - t0))), max(self.N - 20, 20))
+            counts = [n_cruise, max(20, self.N - n_cruise)]
+        counts.append(max(20, self.N // 2))
+        phases, t = [], start
+        for n in counts:
+            X, U, T = self.phase(dist, n, t)
+            opti.subject_to(opti.bounded(1e-4 if len(phases) == len(counts) - 1 else 1e-3, T,
+                                         STAY if len(phases) == len(counts) - 1 else 10.0))
+            phases.append((X, U, T))
+            t = t + T
+        opti.subject_to(phases[0][0][:, 0] == start_state)
+        for (X, _, _), (X_next, _, _) in zip(phases[:-1], phases[1:]):
+            opti.subject_to(X_next[:, 0] == X[:, -1])
+        if self.edge is not None:  # the cruise ends at the zone's edge
+            self.cruise_limits(phases[0], counts[0], limit, used_before)
+            opti.subject_to(phases[0][0][0, counts[0]] == self.edge)
+        XA = phases[-2][0]
+        opti.subject_to(opti.bounded(1.0 - self.delta, XA[0, -1], 1.0 + self.delta))
+        X2, U2, T2 = phases[-1]
+        N2 = counts[-1]
+        settle = t - T2
+        h2 = T2 / N2
+        for k in range(N2):
+            # within the band between the nodes too (half a step on): held at the nodes alone, the motion between
+            # them left the band by tens of micrometres and the true settle came 1.7 % later than the bound's
+            mid = self._rk4(dist, X2[:, k], U2[:, k], settle + k * h2, h2 / 2)[0]
+            opti.subject_to(opti.bounded(1.0 - self.delta, mid, 1.0 + self.delta))
+        opti.subject_to(opti.bounded(1.0 - self.delta, X2[0, :], 1.0 + self.delta))
+        opti.subject_to(X2[1, N2] == 0.0)
+        # the stay is short (the stop inside the band, from a speed the band's 2 band can absorb) and its steps as
+        # fine as the approach's: a long stay of long RK4 steps would let the solver keep the nodes in the band
+        # while the motion between them leaves it (its length carries no cost; a trace of it keeps IPOPT off a
+        # flat direction)
+        return phases, settle
+
+    def initial(self, phases, guess, bounds) -> None:
+        """Start IPOPT from a run (arrays t, z, w, f_b, f_t), each phase sampled on its nodes between its bounds
+        (s)."""
+        t, z, w, fb, ft = guess
+        s, L, t_ref, f_max = self.s, self.L, self.t_ref, self.f_max
+        for (X, U, T), lo, hi in zip(phases, bounds[:-1], bounds[1:]):
+            n = X.shape[1] - 1
+            nodes = lo + np.linspace(0.0, hi - lo, n + 1)
+            xs = np.vstack([s * (np.interp(nodes, t, z) - self.z0) / L, s * np.interp(nodes, t, w) * t_ref / L,
+                            s * np.interp(nodes, t, fb) / f_max])
+            self.opti.set_initial(X, xs)
+            self.opti.set_initial(U, np.vstack([np.diff(xs[2]) / (np.diff(nodes) / t_ref),
+                                                s * np.interp(nodes[:-1], t, ft) / f_max]))
+            if not isinstance(T, float):
+                self.opti.set_initial(T, (hi - lo) / t_ref)
+
+    def solve(self):
+        self.opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "tol": self.ipopt_tol, "max_iter": 3000,
+                                                          "sb": "yes", "bound_relax_factor": 0.0})
+        t0 = time.perf_counter()
+        try:
+            sol = self.opti.solve()
+            status, val = "solved", sol.value
+        except RuntimeError as exc:  # infeasible or not converged: report the last iterate, marked
+            status, val = f"not solved: {exc}", self.opti.debug.value
+        return status, val, time.perf_counter() - t0
+
+    def result(self, val, phases, settle, el, status) -> Foresight:
+        t_ref, f_max, s, L = self.t_ref, self.f_max, self.s, self.L
+        lengths = [float(val(T)) * t_ref if not isinstance(T, float) else T * t_ref for _, _, T in phases]
+        counts = [X.shape[1] - 1 for X, _, _ in phases]
+        t = np.concatenate([sum(lengths[:i]) + np.linspace(0.0, length, n + 1)
+                            for i, (length, n) in enumerate(zip(lengths, counts))])
+        x = np.concatenate([np.array(val(X)).reshape(3, -1) for X, _, _ in phases], axis=1)
+        ft = np.concatenate([np.append(u, u[-1]) for u in (np.array(val(U)).reshape(2, -1)[1] for _, U, _ in phases)])
+        t_zone, impulse = 0.0, 0.0
+        if self.edge is not None:  # the phases before the approach and the stay are the cruise
+            cruise = len(phases) - 2
+            t_zone = sum(lengths[:cruise])
+            impulse = sum(float(np.sum(np.abs(np.array(val(U)).reshape(2, -1)[1]))) * f_max * length / n
+                          for (_, U, _), length, n in zip(phases[:cruise], lengths, counts))
+        return Foresight(float(val(settle)) * t_ref, sum(counts[:-1]), el, status, t, self.z0 + s * L * x[0],
+                         s * L / t_ref * x[1], s * f_max * x[2], s * f_max * ft, t_zone, impulse)
 
 
 def _checked_guess(guess) -> tuple[np.ndarray, ...]:
@@ -311,29 +586,3 @@ def _checked_guess(guess) -> tuple[np.ndarray, ...]:
         raise ParameterError("guess", "five arrays (t s, z m, w m/s, f_b N, f_t N) of one length >= 2, finite, "
                                       "t increasing, or None", type(guess).__name__)
     return arrays
-
-
-def _guess(opti, variables, guess, ref, z0, s, L, t_ref, f_max, band) -> None:
-    """Start IPOPT from a run (arrays t, z, w, f_b, f_t) or from the exact plan: split where the run enters
-    the band for good, each phase sampled on its nodes."""
-    X1, U1, T1, X2, U2, T2 = variables
-    if guess is None:
-        t = np.linspace(0.0, ref.t5, 4001)
-        smp = ref.sample(t)
-        guess = (t, np.asarray(smp.z), np.asarray(smp.w), np.asarray(smp.f_buoyancy), np.asarray(smp.f_thrust))
-    t, z, w, fb, ft = guess
-    z5 = z0 + s * L
-    out = np.nonzero(np.abs(z - z5) > band)[0]
-    k = min(out[-1] + 1, len(t) - 1) if out.size else 0
-    t1 = max(t[k], 1e-3 * t_ref)
-    t2 = min(max(t[-1] - t1, 1e-3 * t_ref), STAY * t_ref)
-    for X, U, T, lo, length in ((X1, U1, T1, 0.0, t1), (X2, U2, T2, t1, t2)):
-        n = X.shape[1] - 1
-        nodes = lo + np.linspace(0.0, length, n + 1)
-        xs = np.vstack([s * (np.interp(nodes, t, z) - z0) / L, s * np.interp(nodes, t, w) * t_ref / L,
-                        s * np.interp(nodes, t, fb) / f_max])
-        opti.set_initial(X, xs)
-        mid = nodes[:-1]
-        opti.set_initial(U, np.vstack([np.diff(xs[2]) / (np.diff(nodes) / t_ref),
-                                       s * np.interp(mid, t, ft) / f_max]))
-        opti.set_initial(T, length / t_ref)
