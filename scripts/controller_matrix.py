@@ -57,7 +57,7 @@ def main() -> int:
                 note, t_bound = bound(sc)
                 line += note
                 ref, _ = scenarios.reference(sc)
-                if t_bound > montecarlo.BARS[sc.assist] * ref:
+                if t_bound is not None and t_bound > montecarlo.BARS[sc.assist] * ref:
                     # physics closes the bar: the run judged against the bound instead of the reference
                     closed += 1
                     floor, _ = scenarios.cruise_floor(sc) if sc.assist == "none" else (0.0, "")
@@ -77,16 +77,15 @@ def main() -> int:
 
 def bound(sc) -> tuple[str, float]:
     """The foresight bound (and buoyancy first, for a step, the causal bound) over the reference, as a note to
-    the scenario's line, and the foresight bound's settle time (s)."""
+    the scenario's line, and when the bound's depth comes within the band for good (s; None unless solved)."""
     from hugtot import verify
     ref, _ = scenarios.reference(sc)
     kw = dict(nominal=sc.nominal, overshoot=montecarlo.OVERSHOOT_MAX)
     if sc.assist == "none":
         floor, _ = scenarios.cruise_floor(sc)
-        kw.update(cruise_zone=montecarlo.cruise_zone(sc.z0, sc.z_to),
-                  cruise_impulse=montecarlo.CRUISE_IMPULSE_MAX + 1.5 * floor)
+        kw.update(cruise_zone=montecarlo.cruise_zone(sc.z0, sc.z_to), cruise_impulse=montecarlo.cruise_allowance(floor))
     r = verify.foresight(sc.plant, sc.z0, sc.z_to, sc.dist.general, **kw)
-    note = f"; foresight bound {r.settle / ref:.3f} x reference ({r.status}, {r.nodes} nodes)"
+    note = f"; foresight bound {r.entered / ref:.3f} x reference ({r.status}, {r.nodes} nodes)"
     if sc.assist == "none" and sc.dist.step != 0.0:
         twin = dataclasses.replace(sc, dist=dataclasses.replace(sc.dist, step=0.0, t_step=0.0))
         ref_twin, _ = scenarios.reference(twin)
@@ -97,7 +96,7 @@ def bound(sc) -> tuple[str, float]:
             note += f"; causal bound with its twin without the step {cb.ratio:.3f} ({cb.status})"
         except ParameterError as exc:  # a step after the vehicle can reach the zone: no shared cruise to bound
             note += f"; no causal bound ({exc})"
-    return note, r.settle
+    return note, (r.entered if r.status == "solved" else None)
 
 
 if __name__ == "__main__":

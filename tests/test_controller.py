@@ -702,6 +702,33 @@ def test_the_engine_brakes_beside_a_weak_thruster(loop_exe, move):
     assert back.any() and np.all(np.abs(fb[back]) <= _scalar.NEUTRAL * v.f_max)
 
 
+#: the matrix's seed 1, vehicle 1 (a thruster of 0.078 N, an engine of 0.17 N ramping to the thrust in 6 s): 5 m
+#: dives whose brake starts 2.2 m out of a 1 m zone, against a current and with one; beside each, the least the
+#: engine brakes with outside the zone beyond cancelling the current toward the target, as a share of the thrust
+#: (with the current helping, the stop asks for more than the thrust)
+HAND_OVER = (("vehicle 1 strong engine current- 5 m", 0.5), ("vehicle 1 heavy, slick current+ 5 m", 1.0))
+
+
+@pytest.mark.parametrize("name, share", HAND_OVER)
+def test_buoyancy_first_the_engine_takes_the_brake_outside_the_zone(loop_exe, name, share):
+    """Buoyancy first, outside the hold zone the brake counts the engine as it ramps to its share (brake_ahead)
+    and lets it brake beyond the thrust as far as it can ramp back by the zone's edge (engine_brake): the brake
+    that starts outside the zone on these dives is the engine's until the zone, every bar holds, and the cruise's
+    thrust is within 0.05 N s with no allowance for the plan's own (0.198 and 0.223 N s before: the thrust
+    handing the brake to the engine over its ramp, then topping up an engine capped at the thrust)."""
+    sc, = scenarios.named(1, "none", name)
+    floor, _ = scenarios.cruise_floor(sc)
+    assert floor > montecarlo.CRUISE_IMPULSE_MAX, floor  # the premise: the plan itself brakes outside the zone
+    (o,) = scenarios.run(loop_exe, [sc], trace=True)
+    ok, line = scenarios.verdict(sc, o)
+    assert ok, line
+    assert o.cruise_impulse <= montecarlo.CRUISE_IMPULSE_MAX, line
+    z, fb = o.trace[:, 1], o.trace[:, 3]
+    far = np.abs(z - sc.z_to) > closed_loop.cruise_zone(sc.z0, sc.z_to)
+    beyond = (-fb[far]).max() - max(sc.dist.d0, 0.0)  # a dive: the engine brakes upward
+    assert beyond > share * abs(sc.nominal.f_min), (beyond, abs(sc.nominal.f_min))
+
+
 #: a 5 m ascent of a vehicle whose engine ramps back at 0.26 N/s, with a current of 10 % of f_max helping (the
 #: matrix's seed 1): the brake starts with the engine still pushing toward the target
 HELPED_ASCENT = "vehicle 2 slow current- -5 m"

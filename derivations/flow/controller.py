@@ -544,7 +544,10 @@ def command(c: Controller, t: float, dt: float, z: float, w: float, fb: float) -
             if not braking:
                 return fb_cmd, ft_cmd, Mode.CRUISE, push
         if stopping:
-            ft_brake = brake_command(c, z, w, fb, ft_brake)
+            ft_stop = ft_brake
+            if engine_leads(c, z):
+                ft_stop = brake_ahead(c, z, w, fb, ft_brake)
+            ft_brake = brake_command(c, z, w, fb, ft_stop)
             # the engine takes the disturbance over from the thruster where that helps the brake (engine_base)
             # and brakes beside it, as far as it can ramp back from before the hold (engine_brake)
             base = engine_base(c, s)
@@ -591,6 +594,38 @@ def brake_thrust(c: Controller, z: float, w: float, fb: float) -> tuple[float, b
     return -s * F - engine_push(c, s, fb, ws, dist) - c.d_hat, True
 
 
+def engine_leads(c: Controller, z: float) -> bool:
+    """Buoyancy first outside the hold zone, where the cruise thrust bar counts the thruster's every newton
+    second: the brake is the engine's as far as it goes (brake_ahead, engine_brake)."""
+    return c.assist != Assist.THRUSTER and not in_end_zone(c, z)
+
+
+def brake_ahead(c: Controller, z: float, w: float, fb: float, ft_stop: float) -> float:
+    """Buoyancy first, outside the hold zone: the stop's thrust (ft_stop, brake_thrust's) with the engine counted
+    as it ramps, at its learnt rate, from its present force to the brake it is commanded to (engine_brake), the
+    ramp's part over the stop counted as block engine_fade counts a fading push. Counted at its present force,
+    the engine's brake was the thruster's until the engine had ramped to it, and that hand-over was thrust
+    spent in the cruise (0.2 N s over a 6 s ramp on a weak thruster). A disturbance toward the target is
+    counted with the engine, which ramps to cancel it (as brake_thrust counts it). The thrust's reserve takes the
+    ramp's shortfall should the stop need it. Measured on the matrix (seeds 1-5, buoyancy first): every bar held in
+    1,953 of 2,000 (1,947 before, none lost), and 1,684 held with the cruise's thrust within 0.05 N s, no allowance
+    for the plan's own brake there (1,604; seed 1: 363 of 400 against 324)."""
+    s = 1.0 if c.z_target > z else -1.0
+    ws = s * w
+    dist = s * (c.z_target - z)
+    if not (ws > 0.0 and dist > 0.0):
+        return ft_stop
+    toward = c.d_hat if s * c.d_hat > 0.0 else 0.0  # the part of the estimate the engine ramps to cancel
+    level = -engine_brake(c, z, w, fb, engine_base(c, s))  # the engine's brake along the move, beyond that
+    now = s * (fb + toward)
+    if not (now > level):
+        return ft_stop
+    # the ramp from now down to level fades over the stop as a push of now - level fades to neutral
+    counted = level + s * engine_push(c, s, s * (now - level), ws, dist)
+    F = B.stop_force(brake_mass(c), drag(c), ws, dist)
+    return -s * F - s * counted - (c.d_hat - toward)
+
+
 def engine_push(c: Controller, s: float, fb: float, ws: float, dist: float) -> float:
     """The engine's force (N) the brake counts: a push toward the target ramps to neutral under the brake (at
     the rate learnt, in t_e), and what it does over the stop is its work over the distance, the constant E0 g of
@@ -620,7 +655,11 @@ def engine_brake(c: Controller, z: float, w: float, fb: float, fb_base: float) -
     disturbance toward the target): at most what it can ramp back from, at its learnt rate, in the time the
     vehicle would reach the target at its present speed, at most what its force range leaves beyond fb_base, at
     most the thrust (the vehicle's last approach is slow, and the hold's thruster holds against what the engine
-    still brakes with as it ramps back), and at most the stop's thrust for the thruster alone, eased as the brake
+    still brakes with as it ramps back; buoyancy first outside the hold zone, beyond the thrust by what the engine
+    can ramp back from by the zone's edge: capped at the thrust, an engine that could brake more left the thruster
+    a top-up of 4-5 mN for 50 s outside the zone, 0.24 N s, and seeds 1-5 of the matrix held the cruise's thrust
+    within 0.05 N s in 1,684 of 2,000 scenarios against 1,723 now, the verdict unchanged), and at most the stop's thrust for
+    the thruster alone, eased as the brake
     eases (BRAKE_GAIN) where that is less than the due one: the thruster's share falls by as much
     (brake_command). The paper's plan brakes with the
     engine neutral (its segment 5), and so spends 70 N s of thrust outside the cruise zone where a weak thruster
@@ -637,7 +676,12 @@ def engine_brake(c: Controller, z: float, w: float, fb: float, fb_base: float) -
         return 0.0
     T_alone = -s * ft_alone
     eased = T_alone + BRAKE_GAIN * min(T_alone - brake_due_shared(c, z, w, fb), 0.0)
-    return max(min(min(min(back * dist / ws, c.f_max_eff - abs(fb_base)), abs(c.f_min)), eased), 0.0)
+    most = abs(c.f_min)
+    if engine_leads(c, z):
+        # buoyancy first outside the hold zone, more than the thrust as far as the engine can ramp back by the
+        # zone's edge: a brake the engine caps at the thrust leaves the thruster the rest, in the cruise
+        most = most + back * max(dist - hold_zone(c), 0.0) / ws
+    return max(min(min(min(back * dist / ws, c.f_max_eff - abs(fb_base)), most), eased), 0.0)
 
 
 def brake_command(c: Controller, z: float, w: float, fb: float, ft_stop: float) -> float:

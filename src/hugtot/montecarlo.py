@@ -323,7 +323,14 @@ def holds(assist: str, code: int, settle_ratio, final_error: float, overshoot: f
     cruise_floor, with a 1.5 margin for a brake that starts earlier than the plan's)."""
     return bool(code == 0 and settle_ratio is not None and settle_ratio <= BARS[assist]
                 and final_error <= FINAL_BAND and overshoot <= OVERSHOOT_MAX and within_limits
-                and (assist == "thruster" or cruise_impulse <= CRUISE_IMPULSE_MAX + 1.5 * floor))
+                and (assist == "thruster" or cruise_impulse <= cruise_allowance(floor)))
+
+
+def cruise_allowance(floor: float) -> float:
+    """The thrust impulse (N s) buoyancy first may spend in the cruise: CRUISE_IMPULSE_MAX beyond 1.5 times
+    what the exact plan itself brakes there (floor: cruise_floor; the margin for a brake that starts earlier
+    than the plan's)."""
+    return CRUISE_IMPULSE_MAX + 1.5 * floor
 
 
 # ----------------------------------------------------------------------------------------------- runs

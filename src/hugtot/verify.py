@@ -165,6 +165,9 @@ class Foresight:
     # with a cruise zone: when the vehicle first comes within it (s), and the thrust's impulse until then (N s)
     t_zone: float = 0.0
     cruise_impulse: float = 0.0
+    # when the depth at the nodes comes within the band for good (s): no later than settle, which ends the
+    # approach; the approach may enter the band for good before its end (IPOPT's local optimum)
+    entered: float = 0.0
 
 
 #: the longest stay in the band the bound considers, in units of the exact plan's t5
@@ -173,7 +176,7 @@ STAY = 0.05
 
 def foresight(plant: Vehicle, z_from: float, z_to: float, disturbance=None, *, nominal: Vehicle | None = None,
               band: float = 0.01, nodes: int | None = None, guess=None, ipopt_tol: float = 1e-10,
-              cruise_zone: float | None = None, cruise_impulse: float = 0.0,
+              cruise_zone: float | None = None, cruise_impulse: float | None = None,
               overshoot: float | None = None) -> Foresight:
     """How early a controller that knows the disturbance d(t) (N) in advance can settle (s): the minimum-time
     problem of the plant a w' + b |w| w = f_b + f_t + d(t) (eq. 2) from rest at z_from with a neutral engine
@@ -188,11 +191,13 @@ def foresight(plant: Vehicle, z_from: float, z_to: float, disturbance=None, *, n
     half-steps) and ends at rest. Whether the vehicle can hold there afterwards is not asked (with a thruster
     stronger than |d|, as in the tested envelope, it can).
 
-    Buoyancy first (``cruise_zone``, m, shorter than the move): the approach begins with the cruise, which
-    ends where the vehicle first comes within cruise_zone of the target and spends at most ``cruise_impulse``
-    (N s) of thrust, either way; after it the thrust is free again, also should the vehicle leave the zone. A
-    relaxation of the buoyancy-first bar (whose thrust counts wherever the vehicle is farther than the zone),
-    so a bound later than that bar's time is a bar physics leaves closed, as far as a local optimum goes.
+    Buoyancy first (``cruise_zone``, m): the approach begins with the cruise, which ends where the vehicle
+    first comes within cruise_zone of the target and spends at most ``cruise_impulse`` (N s; None: none) of
+    thrust, either way; after it the thrust is free again, also should the vehicle leave the zone (a zone as
+    long as the move leaves no cruise: the move starts at its edge). That relaxes the buoyancy-first bar (whose
+    thrust counts wherever the vehicle is farther than the zone); what is not relaxed is the stay's end at rest
+    and the band and the overshoot held a thousandth and a hundredth inside, so a bound later than that bar's
+    time says that no control was found to hold it, as far as this local optimum goes.
 
     What T1 is: the settle time of the controls returned, a time physics allows (tests/test_foresight.py flies
     them again with another integrator); IPOPT's local optimum from ``guess`` (arrays t, z, w, f_b, f_t of a
@@ -210,7 +215,8 @@ def foresight(plant: Vehicle, z_from: float, z_to: float, disturbance=None, *, n
     # a step before the vehicle can reach the zone (the band) falls on a node, the end of a first phase of fixed
     # length: inside an interval, RK4 is of first order there (0.17 mm off the re-flight of a 5 m ascent)
     on_node = dist.step != 0.0 and 0.0 < dist.t_step < ocp.reach_time(dist.bound)
-    (r,), _, _ = _tree(ocp, (dist,), (impulse,), (ocp.guess_or_plan(guess),), dist.t_step if on_node else None)
+    (r,), _, _ = _solve_branches(ocp, (dist,), (impulse,), (ocp.guess_or_plan(guess),),
+                                 dist.t_step if on_node else None)
     return r
 
 
@@ -228,15 +234,15 @@ class CausalBound:
 def causal_bound(plant: Vehicle, z_from: float, z_to: float, disturbances, references, t_split: float, *,
                  nominal: Vehicle | None = None, band: float = 0.01, nodes: int | None = None, guesses=None,
                  ipopt_tol: float = 1e-10, cruise_zone: float | None = None,
-                 cruise_impulses=(0.0, 0.0), overshoot: float | None = None) -> CausalBound:
+                 cruise_impulses=None, overshoot: float | None = None) -> CausalBound:
     """How early one controller can settle in both of two scenarios that a controller cannot tell apart until
     t_split (s): the disturbances (two hugtot.montecarlo.Disturbance) are the same before it (a step that one of
     them takes at or after t_split, say). The problem of foresight, solved for both at once with the controls
     shared until t_split and free after it: the least ratio m such that branch i settles within m references[i]
-    (s; each branch with its own cruise_impulses[i], N s, within ``cruise_zone``). Every causal controller
-    acts the same in both until t_split, so none settles both within less than m of its reference: where m is
-    above a bar, no controller that sees the disturbance only as it comes holds that bar in both scenarios
-    (as far as IPOPT's local optimum goes; the bound itself still knows each branch's future from t_split on).
+    (s; each branch with its own cruise_impulses[i], N s, within ``cruise_zone``; None: none). Every causal
+    controller acts the same in both until t_split: where m is above a bar, no control was found that holds it
+    in both scenarios blind to which it is in until t_split (as far as IPOPT's local optimum goes, with
+    foresight's terms; the bound itself still knows each branch's future from t_split on).
 
     The shared part must end before the vehicle can reach the cruise zone (its thrust counts as cruise in both
     branches); checked with the vehicle pushed by all its forces and the disturbance's bound toward the target,
@@ -255,15 +261,16 @@ def causal_bound(plant: Vehicle, z_from: float, z_to: float, disturbances, refer
     if not t_split < reach:
         raise ParameterError("t_split", f"within (0, {reach:g}) s, before the vehicle can reach the "
                              f"{'cruise zone' if ocp.edge is not None else 'band'}", t_split)
-    impulses = tuple(ocp.impulse_limit("cruise_impulses", j) for j in _pair("cruise_impulses", cruise_impulses))
+    impulses = tuple(ocp.impulse_limit("cruise_impulses", j)
+                     for j in (_pair("cruise_impulses", cruise_impulses) if cruise_impulses is not None else (None, None)))
     if guesses is not None and not (isinstance(guesses, (tuple, list)) and len(guesses) == 2):
         raise ParameterError("guesses", "two runs, or None", type(guesses).__name__)
     runs = tuple(ocp.guess_or_plan(g) for g in (guesses if guesses is not None else (None, None)))
-    results, m, status = _tree(ocp, dists, impulses, runs, t_split, refs)
+    results, m, status = _solve_branches(ocp, dists, impulses, runs, t_split, refs)
     return CausalBound(m, t_split, status, results[0].solve_seconds, results)
 
 
-def _tree(ocp, dists, impulses, runs, t_split, refs=None):
+def _solve_branches(ocp, dists, impulses, runs, t_split, refs=None):
     """The bound's problem for one or two branches, sharing their controls until t_split (s, or None: from the
     start), each from its run; the objective the branch's settle time, or the larger settle time over its
     reference of two (refs). Returns (a Foresight per branch, the larger ratio or None, the solver's status)."""
@@ -272,6 +279,7 @@ def _tree(ocp, dists, impulses, runs, t_split, refs=None):
     shared, start, tau, used, lo = [], ocp.rest(), 0.0, None, 0.0
     if t_split is not None:
         tau, lo = t_split / t_ref, t_split
+        # the shared part's intervals as long as the approach's of the first run (at least 20)
         n_prefix = max(20, round(ocp.N * t_split / splits[0][-2]))
         prefix = ocp.phase(dists[0], n_prefix, 0.0, tau)
         opti.subject_to(prefix[0][:, 0] == ocp.rest())
@@ -280,6 +288,8 @@ def _tree(ocp, dists, impulses, runs, t_split, refs=None):
         shared, start = [prefix], prefix[0][:, -1]
     branches, trace = [], 0.0
     for dist, impulse, ends, run in zip(dists, impulses, splits, runs):
+        # each phase of the branch ends after the shared part, by a thousandth of t_ref at least (a run that
+        # entered the zone or the band before the split would give phases of no length)
         ends = [max(e, lo + 1e-3 * t_ref * (i + 1)) for i, e in enumerate(ends)]
         phases, settle = ocp.branch(dist, start, tau, ends, impulse, used)
         ocp.initial(phases, run, [lo] + ends)
@@ -385,7 +395,11 @@ class _Ocp:
         self.opti = self.ca.Opti()
 
     def impulse_limit(self, name: str, impulse) -> float:
-        """A cruise's thrust impulse (N s, >= 0) in the scaled units."""
+        """A cruise's thrust impulse (N s, >= 0; None: none) in the scaled units; only with a cruise zone."""
+        if impulse is None:
+            return 0.0
+        if self.zone is None:
+            raise ParameterError(name, "None without a cruise_zone (the impulse bounds the cruise's thrust)", impulse)
         j = check_number(name, impulse, 0, "N s")
         if j < 0.0:
             raise ParameterError(name, ">= 0 N s", impulse)
@@ -405,7 +419,7 @@ class _Ocp:
         t_ref = self.t_ref
         out = np.nonzero(np.abs(z - self.z5) > self.band)[0]
         k = min(out[-1] + 1, len(t) - 1) if out.size else 0
-        t1 = max(t[k], 2e-3 * t_ref)
+        t1 = max(t[k], 2e-3 * t_ref)  # room for a cruise of 1e-3 t_ref before it
         ends = [t1, t1 + min(max(t[-1] - t1, 1e-3 * t_ref), STAY * t_ref)]
         if self.edge is not None:
             inside = np.nonzero(np.abs(z - self.z5) <= self.zone)[0]
@@ -569,8 +583,11 @@ class _Ocp:
             t_zone = sum(lengths[:cruise])
             impulse = sum(float(np.sum(np.abs(np.array(val(U)).reshape(2, -1)[1]))) * f_max * length / n
                           for (_, U, _), length, n in zip(phases[:cruise], lengths, counts))
-        return Foresight(float(val(settle)) * t_ref, sum(counts[:-1]), el, status, t, self.z0 + s * L * x[0],
-                         s * L / t_ref * x[1], s * f_max * x[2], s * f_max * ft, t_zone, impulse)
+        z = self.z0 + s * L * x[0]
+        out = np.nonzero(np.abs(z - self.z5) > self.band)[0]
+        entered = float(t[min(out[-1] + 1, len(t) - 1)]) if out.size else 0.0
+        return Foresight(float(val(settle)) * t_ref, sum(counts[:-1]), el, status, t, z, s * L / t_ref * x[1],
+                         s * f_max * x[2], s * f_max * ft, t_zone, impulse, entered)
 
 
 def _checked_guess(guess) -> tuple[np.ndarray, ...]:
