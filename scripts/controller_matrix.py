@@ -6,12 +6,13 @@
 Prints one line per failing scenario and the share that holds every bar (tests/scenarios.py: the envelope,
 the reference arrival times and the bars). The measured tables of docs/controller.md come from this script.
 With --bound (CasADi), each failing scenario also gets the foresight bound (hugtot.verify.foresight: the
-earliest a controller knowing the disturbance in advance settles within the overshoot bar; with the thruster
-assisting, the thruster free to push and brake; buoyancy first, its thrust farther than the cruise zone within
-the verdict's impulse) over its reference: below the bar, the bar is open to physics; above it, physics closes
-the bar (as far as IPOPT's local optimum goes), and the run is judged again against the bound. Buoyancy first, a scenario with a step also gets the causal bound
-(hugtot.verify.causal_bound) with its twin without the step: the least ratio one controller, blind to the step
-until it comes, can keep in both. A solve takes seconds, and minutes where a swell of a few seconds asks for
+earliest a controller knowing the disturbance in advance was found to settle within the overshoot bar; with
+the thruster assisting, the thruster free to push and brake; buoyancy first, its thrust before it first comes
+within the cruise zone within the verdict's impulse) over its reference: below the bar, the bar is open to
+physics; above it, no control was found to hold the bar (as far as IPOPT's local optimum goes), and the run is
+judged again against the bound. Buoyancy first, a scenario with a step also gets the causal bound
+(hugtot.verify.causal_bound) with its twin without the step: the least ratio found for one controller, blind to
+the step until it comes, in both. A solve takes seconds, and minutes where a swell of a few seconds asks for
 thousands of nodes over a long move.
 """
 from __future__ import annotations

@@ -1660,10 +1660,9 @@ static double engine_help(const hugtot_controller *c, const double s, const doub
  * still brakes with as it ramps back; buoyancy first outside the hold zone, beyond the thrust by what the engine
  * can ramp back from by the zone's edge: capped at the thrust, an engine that could brake more left the thruster
  * a top-up of 4-5 mN for 50 s outside the zone, 0.24 N s, and seeds 1-5 of the matrix held the cruise's thrust
- * within 0.05 N s in 1,684 of 2,000 scenarios against 1,723 now, the verdict unchanged), and at most the stop's thrust for
- * the thruster alone, eased as the brake
- * eases (BRAKE_GAIN) where that is less than the due one: the thruster's share falls by as much
- * (brake_command). The paper's plan brakes with the
+ * within 0.05 N s in 1,684 of 2,000 scenarios against 1,723 now, the verdict unchanged), and at most the stop's
+ * thrust for the thruster alone, eased as the brake eases (BRAKE_GAIN) where that is less than the due one: the
+ * thruster's share falls by as much (brake_command). The paper's plan brakes with the
  * engine neutral (its segment 5), and so spends 70 N s of thrust outside the cruise zone where a weak thruster
  * brakes a 40 m dive from 25 m out; the controller with the engine neutral under the brake spent 66 N s there,
  * with the engine braking beside the thruster 0.2 N s (test_the_engine_brakes_beside_a_weak_thruster). */
