@@ -38,7 +38,7 @@ SECTIONS = (
     ("The online controller", "The laws of the controller that replans from the measured state every step, for "
      "rate-limited actuators, model errors and currents (the paper's future work, its Sec. 7).",
      ("control.hold", "control.hold_rate", "control.observer", "control.fit", "control.fit_model", "control.stop", "control.fade",
-      "control.reach")),
+      "control.reach", "control.slow")),
     ("The paper's recipe", "The paper's own method, computed as it prints it (with the corrections listed), so "
      "that its approximations can be measured.", ("paper.recipe", "paper.segments")),
 )
@@ -61,7 +61,8 @@ EMITTED = {
     "control.stop": ("stop_force",), "control.hold": ("hold_thrust",), "control.observer": ("observer_step",),
     "control.fit": ("fit_update", "fit_solve"), "control.fit_model": ("fit_model", "fit_errors"),
     "control.hold_rate": ("hold_rate_bounds",),
-    "control.fade": ("engine_fade",), "control.reach": ("engine_reach",), "paper.recipe": ("paper_recipe",),
+    "control.fade": ("engine_fade",), "control.reach": ("engine_reach",),
+    "control.slow": ("brake_speed",), "paper.recipe": ("paper_recipe",),
     "paper.segments": tuple(f"paper_seg{i}" for i in range(1, 6)),
 }
 

@@ -10,6 +10,8 @@ Three results, each checked by substitution into the heave model a w' + b |w| w 
 * ``hold_rate``: the largest rate of the hold whose error and speed terms each stay within a thrust F.
 * ``observer``: the lumped force a step of the measured motion implies, the plant solved for d over
   one step (trapezoidal in the forces); its first-order low-pass is the disturbance estimate.
+* ``slow``: the speed squared a distance on under a constant brake (the stop's solution before its end is
+  fixed), with which the controller foresees the engine's brake ahead of the hold zone.
 * ``fade``: the constant force that does the work of the engine's push as it ramps to neutral under the
   brake (its mean over the distance of a stop at constant deceleration).
 * ``fit``: what the lumped force says about the model: with the true plant a/(1 - p), (1 + q) b/(1 - p)
@@ -33,14 +35,21 @@ dt, tau = sp.symbols("Delta_t tau", positive=True)
 w_prev, fb_prev, ft_prev, d_prev = sp.symbols("w_prev fb_prev ft_prev dhat_prev", real=True)
 
 
+def speed_squared() -> sp.Expr:
+    """u = w^2 under a w' = -F - b w^2 (w > 0) as a function of the distance x travelled: (a/2) du/dx = -F - b u,
+    so u = (w0^2 + F/b) exp(-2 b x / a) - F/b; checked into the ODE and at x = 0."""
+    u = (w0**2 + F_s / b) * sp.exp(-2 * b * x_s / a) - F_s / b
+    check_zero(a / 2 * u.diff(x_s) + F_s + b * u, r"$u=w^2$ solves $\frac{a}{2}u'=-F-bu$")
+    check_zero(u.subs(x_s, 0) - w0**2, r"$u(0)=w_0^2$")
+    return u
+
+
 @supports("control.stop")
 def stop_force() -> sp.Expr:
     """F = b w0^2 / expm1(2 b D / a): under a w' = -F - b w^2 (w > 0) the speed squared u = w^2 obeys
     (a/2) du/dx = -F - b u, so u = (w0^2 + F/b) exp(-2 b x / a) - F/b; u(D) = 0 gives F."""
     F = b * w0**2 / expm1(2 * b * D_s / a)  # expm1: no cancellation for D << a/b
-    u = (w0**2 + F_s / b) * sp.exp(-2 * b * x_s / a) - F_s / b
-    check_zero(a / 2 * u.diff(x_s) + F_s + b * u, r"$u=w^2$ solves $\frac{a}{2}u'=-F-bu$")
-    check_zero(u.subs(x_s, 0) - w0**2, r"$u(0)=w_0^2$")
+    u = speed_squared()
     check_zero(u.subs(F_s, F).subs(x_s, D_s), r"at the force $F$ the vehicle stops at $x=D$",
                how=lambda e: sp.simplify(e.replace(expm1, lambda y: sp.exp(y) - 1)))
     ut = sp.Function("u")(x_s)
@@ -304,6 +313,28 @@ def engine_fade() -> dict[str, sp.Expr]:
              note=r"Not in the paper. The brake counts the engine's push as $E_0g$ instead of $E_0$: the stop's "
                   r"energy balance with the push's work over the distance.")
     return {"g_short": g_short, "g_long": g_long}
+
+
+@supports("control.slow")
+def brake_speed() -> sp.Expr:
+    """u(x) = (w0^2 + F/b) exp(-2 b x / a) - F/b: the speed squared a distance x on under a constant braking force
+    F (the stop's solution, control.stop, before its end is fixed). The controller foresees the engine's brake ahead
+    of the hold zone with it, a step at a time with the force held over each step (slow_margin)."""
+    u = speed_squared()
+    ut = sp.Function("u")(x_s)
+    register("control.slow", "The speed under a constant brake",
+             ode=(sp.Eq(a / 2 * ut.diff(x_s), -F_s - b * ut),), bare=(x_s,),
+             conditions=((ut.subs(x_s, 0), w0**2),),
+             solution=((ut, u),),
+             symbols=((x_s, "the distance travelled toward the target (m)"), (w0, "the speed toward it at its start (m/s)"),
+                      (F_s, "the constant decelerating force (N), the drag's besides"),
+                      (ut, "the speed squared, $w^2$")),
+             substituted=r"$u=w^2$, $\frac{\mathrm{d}u}{\mathrm{d}x}=2\dot w$ into $a\dot w=-F-bw^2$; the solution "
+                         r"into the ODE and its start.",
+             note=r"Not in the paper. Buoyancy first, ahead of the hold zone, the controller foresees where the "
+                  r"engine's brake, ramped on past neutral, brings the vehicle: a step of the distance at a time, the "
+                  r"engine's force held over each at its value in the step's middle.")
+    return u
 
 
 c_out, c_back, t_reach = sp.symbols("c_out c_back t_r", positive=True)

@@ -103,7 +103,7 @@ CONTROLLER = Layout("Controller", "hugtot_controller",
     Field("eta", "double", "m/s^2", "the gains' reaching margin (kept with them)"),
     Field("z_target", "double", "m", "the target depth"),
     Field("assist", "int", "", "HUGTOT_ASSIST_NONE or HUGTOT_ASSIST_THRUSTER"),
-    Field("mode", "int", "", "HUGTOT_MODE_CRUISE, _BRAKE or _HOLD"),
+    Field("mode", "int", "", "HUGTOT_MODE_CRUISE, _BRAKE, _HOLD or _SLOW"),
     Field("steps", "int", "", "steps taken (saturates): 0 before the first"),
     Field("z_start", "double", "m", "depth at the first step"),
     Field("t_prev", "double", "s", "time of the previous step"),
@@ -184,6 +184,7 @@ MODE = Enum("Mode", "MODE_", "hugtot_mode", "What the online controller is doing
     ("CRUISE", 0, "following the plan from the measured state, replanned every step"),
     ("BRAKE", 1, "braking with the thruster to stop at the target"),
     ("HOLD", 2, "holding the target with the thruster, the buoyancy engine cancelling the disturbance"),
+    ("SLOW", 3, "buoyancy first outside the hold zone: the engine braking past neutral, the thruster off"),
 ))
 
 ENUMS = (REGIME, ASSIST, MODE)

@@ -4,7 +4,9 @@ Every step it plans the exact time-optimal policy from where the vehicle is (its
 engine's present force) with the fitted model and the limits it has seen the engine reach, less a margin for
 the disturbance it has seen, and commands the first instant of that plan: the ramp up, the hold or the ramp
 down. A model error or a current makes the vehicle drift off each plan a little, and the next plan starts from
-where it drifted to. Near the end it brakes with the thruster along the constant force that stops at the
+where it drifted to. Buoyancy first, where the plan's brake would start outside the hold zone, the engine ramps on
+past neutral and brakes ahead of it (mode SLOW: slow_margin foresees the stop), so that the thruster's brake starts
+within the zone. Near the end it brakes with the thruster along the constant force that stops at the
 target (recomputed every step: block stop_force), held on the thrust at which the brake was due and keeping a
 reserve of the thrust for what the model misses, the engine braking beside it as far as it can ramp back from
 in time, then holds the target with the thruster (block hold_thrust)
@@ -58,6 +60,11 @@ BRAKE_EXIT = 0.5
 #: stopping thrust returns to the due one as (remaining distance)^BRAKE_GAIN instead of drifting with the
 #: remaining distance). Not harder while the engine still pushes toward the target (brake_command)
 BRAKE_GAIN = 4.0
+#: buoyancy first outside the hold zone, the engine's brake ahead of the thruster's (mode SLOW, slow_margin) is due
+#: at this share of its range: the rest is its reserve for a stop the model misjudges (a round value, not tuned)
+SLOW_DUE = 0.9
+#: ... and the speed it leaves at the zone's edge is foreseen in this many steps of the distance (engine_stop)
+SLOW_STEPS = 16
 #: a brake that has slowed far more than the target needs gives way to a new plan only this far (m) from the
 #: target or farther: five settle bands; nearer, it ends stopped at the target and the hold takes over
 REPLAN_MIN = 0.05
@@ -157,8 +164,8 @@ def valid_controller(c: Controller) -> bool:
     g = Gains(c.lam, c.phi, c.D, c.eta)
     if validate_vehicle(v) != 0 or not valid_gains(g) or not in_depth_range(c.z_target):
         return False
-    if not ((c.assist == Assist.NONE or c.assist == Assist.THRUSTER) and (c.mode == Mode.CRUISE or c.mode == Mode.BRAKE
-                                                                          or c.mode == Mode.HOLD)):
+    if not ((c.assist == Assist.NONE or c.assist == Assist.THRUSTER)
+            and (c.mode == Mode.CRUISE or c.mode == Mode.SLOW or c.mode == Mode.BRAKE or c.mode == Mode.HOLD)):
         return False
     if not (c.steps >= 0 and c.steps <= STEP_COUNT_MAX):
         return False
@@ -512,7 +519,9 @@ def in_end_zone(c: Controller, z: float) -> bool:
 
 def command(c: Controller, t: float, dt: float, z: float, w: float, fb: float) -> tuple[float, float, int, float]:
     """(buoyancy command, thrust command, mode, the thrust's schedule push) for this step, from the mode the
-    last step left. The brake starts when the stop asks for its due thrust against the move, as it ends when the
+    last step left. Buoyancy first outside the hold zone, the engine's brake ahead of the zone (SLOW) starts once
+    its foresight (slow_margin) finds it just enough, and gives way to the thruster's brake at the zone's edge, or
+    where the engine cannot do it even with the thrust's reserve in the zone and the thrust is due. The brake starts when the stop asks for its due thrust against the move, as it ends when the
     stop asks for less, or at the target: a stop asking for thrust toward the target (a disturbance against the
     move braking more than it needs) stays with the plan; counted by its size, a 40 m ascent against a current
     started the brake, left it and started it again at every step for 0.6 s."""
@@ -522,7 +531,9 @@ def command(c: Controller, t: float, dt: float, z: float, w: float, fb: float) -
         mode = Mode.CRUISE  # pushed far off: plan again
     if mode == Mode.CRUISE:
         fb_cmd, ft_cmd, braking, push = cruise(c, t, dt, z, w, fb)
-        if braking:
+        if engine_leads(c, z) and s * w > 0.0 and slow_margin(c, z, w, fb, SLOW_DUE * engine_range(c, s)) < 0.0:
+            mode = Mode.SLOW  # the engine's brake, ramped from now, is just enough
+        if mode == Mode.CRUISE and braking:
             ft_brake, stopping = brake_thrust(c, z, w, fb)
             if not stopping:
                 mode = Mode.HOLD
@@ -530,6 +541,34 @@ def command(c: Controller, t: float, dt: float, z: float, w: float, fb: float) -
                 mode = Mode.BRAKE
         if mode == Mode.CRUISE:
             return fb_cmd, ft_cmd, mode, push
+    if mode == Mode.SLOW:
+        most = engine_range(c, s)
+        ft_brake, stopping = brake_thrust(c, z, w, fb)
+        if (not engine_leads(c, z) or abs(c.z_target - z) <= hold_zone(c)
+                or (stopping and -s * ft_brake >= thruster_due(c, z, w, fb)
+                    and slow_margin(c, z, w, fb, most) + abs(c.f_min) - brake_due(c, z) < 0.0)):
+            # at the zone's edge, or more than the engine can even with the thrust's reserve in the zone, and the
+            # thrust due as the cruise's brake is due (command): the thruster's brake
+            mode = Mode.BRAKE
+        elif not (s * w > 0.0):
+            fb_cmd, ft_cmd, _, push = cruise(c, t, dt, z, w, fb)  # stopped short: plan again
+            return fb_cmd, ft_cmd, Mode.CRUISE, push
+        else:
+            now = min(max(-s * (fb - engine_base(c, s)), 0.0), most)
+            due = SLOW_DUE * most
+            if slow_margin(c, z, w, fb, due) < 0.0:
+                brake = most  # behind: the reserve too
+            elif slow_margin(c, z, w, fb, now) < 0.0:
+                brake = due
+            elif slow_margin(c, z, w, fb, 0.0) >= 0.0:
+                if now <= NEUTRAL * c.f_max:
+                    # slowed so far that the zone's brake alone stops it, the engine back at its base: plan again
+                    fb_cmd, ft_cmd, _, push = cruise(c, t, dt, z, w, fb)
+                    return fb_cmd, ft_cmd, Mode.CRUISE, push
+                brake = 0.0
+            else:
+                brake = now
+            return engine_base(c, s) - s * min(brake, engine_back(c, z, w)), 0.0, mode, 0.0
     if mode == Mode.BRAKE:
         ft_brake, stopping = brake_thrust(c, z, w, fb)
         if (stopping and -s * ft_brake < BRAKE_EXIT * thruster_due(c, z, w, fb)
@@ -624,6 +663,85 @@ def brake_ahead(c: Controller, z: float, w: float, fb: float, ft_stop: float) ->
     counted = level + s * engine_push(c, s, s * (now - level), ws, dist)
     F = B.stop_force(brake_mass(c), drag(c), ws, dist)
     return -s * F - s * counted - (c.d_hat - toward)
+
+
+def engine_range(c: Controller, s: float) -> float:
+    """What the engine's force range leaves it to brake with against the move beyond its base (engine_base), N."""
+    return max(c.f_max_eff - abs(engine_base(c, s)), 0.0)
+
+
+def slow_margin(c: Controller, z: float, w: float, fb: float, brake: float) -> float:
+    """Buoyancy first outside the hold zone: by how much (N) the zone's brake would stop the vehicle within the
+    zone, were the engine to ramp now at its learnt rate from its present brake (against the move beyond its base,
+    engine_help) to ``brake`` and hold it there until the vehicle reaches the zone's edge (engine_stop: the speed
+    there); the zone's brake is the due thrust (brake_due) and the engine's brake as far as the zone's brake keeps
+    it (at most the thrust, and what it can ramp back from by the stop: engine_brake), with a disturbance against
+    the move braking too, against the constant force that stops from the edge's speed within the zone (block
+    stop_force). Negative: the vehicle would reach the zone too fast for it."""
+    s = 1.0 if c.z_target > z else -1.0
+    ws = s * w
+    dist = s * (c.z_target - z)
+    zone = hold_zone(c)
+    if not (ws > 0.0 and dist > zone):
+        return 0.0
+    help = max(-s * c.d_hat, 0.0)
+    now = -s * (fb - engine_base(c, s))  # its brake beyond its base now (less than none: it still pushes)
+    edge, reached = engine_stop(c, s, ws, dist - zone, now, brake, help)
+    if not (edge > 0.0):
+        return brake + help + brake_due(c, z)  # stopped before the zone
+    _, back = engine_rates(c, s)
+    kept = min(min(reached, abs(c.f_min)), back * zone / edge)
+    return brake_due(c, z) + kept + help - B.stop_force(brake_mass(c), drag(c), edge, zone)
+
+
+def engine_back(c: Controller, z: float, w: float) -> float:
+    """The most the engine brakes with outside the hold zone (N, beyond its base): what it can ramp back from to
+    the thrust by the zone's edge at the present speed, at its learnt rate (engine_brake's bound there too: within
+    the zone the thruster holds against what the engine still brakes with as it ramps back)."""
+    s = 1.0 if c.z_target > z else -1.0
+    _, back = engine_rates(c, s)
+    return abs(c.f_min) + back * max(abs(c.z_target - z) - hold_zone(c), 0.0) / max(s * w, 1e-9)
+
+
+def engine_stop(c: Controller, s: float, ws: float, reach: float, now: float, brake: float,
+                help: float) -> tuple[float, float]:
+    """(The speed, m/s, at which the vehicle covers reach, m, toward the target from the speed ws, m/s, and the
+    engine's brake there, N), the engine ramping at its learnt rate from the brake now (N, against the move beyond
+    its base; less than none: it pushes) to brake and holding it, a disturbance against the move braking with help
+    (N), the fitted mass and drag; (0, 0) if it stops before. The heave dynamics a w' = -E(t) - help - b w^2 (eq. 2)
+    over SLOW_STEPS equal steps of the distance, each solved exactly with the force held (block brake_speed:
+    stable whatever the step's length against the drag's a/(2b), where RK4 in the distance was not over a 1,000 m
+    move), the force taken at the step's middle in time and the step's time from its mean speed (a predictor and
+    a corrector)."""
+    fall, back = engine_rates(c, s)
+    rate = fall if brake >= now else back
+    span = abs(brake - now)
+    sgn = 1.0 if brake >= now else -1.0
+    a = brake_mass(c)
+    b = drag(c)
+    h = reach / SLOW_STEPS
+    w0 = ws
+    t = 0.0
+    for i in range(SLOW_STEPS):
+        # the brake held within what the engine can ramp back from to the thrust by the zone's edge at the present
+        # speed, as the controller holds it (engine_back)
+        cap = abs(c.f_min) + back * (reach - i * h) / w0
+        tau = h / w0  # the step's time at its first speed, then at its mean speed
+        w1 = slow_step(a, b, h, w0, min(now + sgn * min(rate * (t + 0.5 * tau), span), max(cap, now)) + help)
+        tau = 2.0 * h / (w0 + w1)
+        w1 = slow_step(a, b, h, w0, min(now + sgn * min(rate * (t + 0.5 * tau), span), max(cap, now)) + help)
+        if not (w1 > 0.0):
+            return 0.0, 0.0
+        t = t + 2.0 * h / (w0 + w1)
+        w0 = w1
+    return w0, now + sgn * min(rate * t, span)
+
+
+def slow_step(a: float, b: float, h: float, w0: float, force: float) -> float:
+    """engine_stop's step: the speed (m/s) h m on from w0 under the constant braking force (N) and the drag (block
+    brake_speed), 0 if it stops before."""
+    u = B.brake_speed(a, b, w0, force, h)
+    return math.sqrt(u) if u > 0.0 else 0.0
 
 
 def engine_push(c: Controller, s: float, fb: float, ws: float, dist: float) -> float:

@@ -74,7 +74,9 @@ int main(int argc, char **argv)
         }
         if (k % 10 == 0)
             printf("%.6g,%.6g,%.6g,%.6g,%.6g,%s\n", t, z, w, fb, ft_cmd,
-                   ctl.mode == HUGTOT_MODE_CRUISE ? "cruise" : (ctl.mode == HUGTOT_MODE_BRAKE ? "brake" : "hold"));
+                   ctl.mode == HUGTOT_MODE_CRUISE ? "cruise"
+                   : ctl.mode == HUGTOT_MODE_SLOW ? "slow"
+                   : ctl.mode == HUGTOT_MODE_BRAKE ? "brake" : "hold");
         if (fabs(z - z_to) > 0.01)
             settled_at = -1.0;
         else if (settled_at < 0.0)

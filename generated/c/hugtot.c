@@ -69,6 +69,8 @@
 #define REPLAN_MIN 0.05
 #define RESIDUAL_NOISE 8e-16
 #define SEGMENT_TOL 1e-12
+#define SLOW_DUE 0.9
+#define SLOW_STEPS 16
 #define STATE_TERMS 26
 #define STEP_COUNT_MAX 1000000
 #define TAU_D 5.0
@@ -164,6 +166,13 @@ static void bi_from_series(const double fm1, const double fp, const double g, co
 static double bi_gap(const double x, const double bi, const double bip)
 {
     return bi*sqrt(x) - bip;
+}
+
+/* the speed squared a distance x on under the constant decelerating force F (1 temporaries, 9 operations). */
+static double brake_speed(const double a, const double b, const double w_0, const double F, const double x)
+{
+    const double _tmp0 = F/b;
+    return -_tmp0 + (_tmp0 + (w_0*w_0))*exp(-2.0*b*x/a);
 }
 
 /* segment 5 state r = t5 - t seconds before arrival (eqs. 35-37) (5 temporaries, 21 operations). */
@@ -884,6 +893,11 @@ static double hold_rate(const hugtot_controller *c, const double z, const double
 static void brake_thrust(const hugtot_controller *c, const double z, const double w, const double fb, double *out_0, int *out_1);
 static int engine_leads(const hugtot_controller *c, const double z);
 static double brake_ahead(const hugtot_controller *c, const double z, const double w, const double fb, const double ft_stop);
+static double engine_range(const hugtot_controller *c, const double s);
+static double slow_margin(const hugtot_controller *c, const double z, const double w, const double fb, const double brake);
+static double engine_back(const hugtot_controller *c, const double z, const double w);
+static void engine_stop(const hugtot_controller *c, const double s, const double ws, const double reach, const double now, const double brake, const double help, double *out_0, double *out_1);
+static double slow_step(const double a, const double b, const double h, const double w0, const double force);
 static double engine_push(const hugtot_controller *c, const double s, const double fb, const double ws, const double dist);
 static double engine_help(const hugtot_controller *c, const double s, const double fb);
 static double engine_brake(const hugtot_controller *c, const double z, const double w, const double fb, const double fb_base);
@@ -995,7 +1009,7 @@ static int valid_controller(const hugtot_controller *c)
     if (validate_vehicle(&v) != 0 || !valid_gains(&g) || !in_depth_range(c->z_target)) {
         return 0;
     }
-    if (!((c->assist == HUGTOT_ASSIST_NONE || c->assist == HUGTOT_ASSIST_THRUSTER) && (c->mode == HUGTOT_MODE_CRUISE || c->mode == HUGTOT_MODE_BRAKE || c->mode == HUGTOT_MODE_HOLD))) {
+    if (!((c->assist == HUGTOT_ASSIST_NONE || c->assist == HUGTOT_ASSIST_THRUSTER) && (c->mode == HUGTOT_MODE_CRUISE || c->mode == HUGTOT_MODE_SLOW || c->mode == HUGTOT_MODE_BRAKE || c->mode == HUGTOT_MODE_HOLD))) {
         return 0;
     }
     if (!(c->steps >= 0 && c->steps <= STEP_COUNT_MAX)) {
@@ -1442,7 +1456,9 @@ static int in_end_zone(const hugtot_controller *c, const double z)
 }
 
 /* (buoyancy command, thrust command, mode, the thrust's schedule push) for this step, from the mode the
- * last step left. The brake starts when the stop asks for its due thrust against the move, as it ends when the
+ * last step left. Buoyancy first outside the hold zone, the engine's brake ahead of the zone (SLOW) starts once
+ * its foresight (slow_margin) finds it just enough, and gives way to the thruster's brake at the zone's edge, or
+ * where the engine cannot do it even with the thrust's reserve in the zone and the thrust is due. The brake starts when the stop asks for its due thrust against the move, as it ends when the
  * stop asks for less, or at the target: a stop asking for thrust toward the target (a disturbance against the
  * move braking more than it needs) stays with the plan; counted by its size, a 40 m ascent against a current
  * started the brake, left it and started it again at every step for 0.6 s. */
@@ -1456,12 +1472,18 @@ static void command(const hugtot_controller *c, const double t, const double dt,
     double push = 0.0;
     double ft_brake = 0.0;
     int stopping = 0;
+    double most = 0.0;
+    double now = 0.0;
+    double due = 0.0;
+    double brake = 0.0;
     double ft_stop = 0.0;
     double base = 0.0;
     double e = 0.0;
     double run_on = 0.0;
     double ft_hold = 0.0;
-    double unused_0 = 0.0;
+    int unused_0 = 0;
+    int unused_1 = 0;
+    double unused_2 = 0.0;
     s = c->z_target > z ? 1.0 : -1.0;
     mode = c->mode;
     if (mode == HUGTOT_MODE_HOLD && fabs(z - c->z_target) > hold_zone(c)) {
@@ -1469,7 +1491,10 @@ static void command(const hugtot_controller *c, const double t, const double dt,
     }
     if (mode == HUGTOT_MODE_CRUISE) {
         cruise(c, t, dt, z, w, fb, &fb_cmd, &ft_cmd, &braking, &push);
-        if (braking) {
+        if (engine_leads(c, z) && s * w > 0.0 && slow_margin(c, z, w, fb, SLOW_DUE * engine_range(c, s)) < 0.0) {
+            mode = HUGTOT_MODE_SLOW;
+        }
+        if (mode == HUGTOT_MODE_CRUISE && braking) {
             brake_thrust(c, z, w, fb, &ft_brake, &stopping);
             if (!stopping) {
                 mode = HUGTOT_MODE_HOLD;
@@ -1482,6 +1507,45 @@ static void command(const hugtot_controller *c, const double t, const double dt,
             *out_1 = ft_cmd;
             *out_2 = mode;
             *out_3 = push;
+            return;
+        }
+    }
+    if (mode == HUGTOT_MODE_SLOW) {
+        most = engine_range(c, s);
+        brake_thrust(c, z, w, fb, &ft_brake, &stopping);
+        if (!engine_leads(c, z) || fabs(c->z_target - z) <= hold_zone(c) || (stopping && -s * ft_brake >= thruster_due(c, z, w, fb) && slow_margin(c, z, w, fb, most) + fabs(c->f_min) - brake_due(c, z) < 0.0)) {
+            mode = HUGTOT_MODE_BRAKE;
+        } else if (!(s * w > 0.0)) {
+            cruise(c, t, dt, z, w, fb, &fb_cmd, &ft_cmd, &unused_0, &push);
+            *out_0 = fb_cmd;
+            *out_1 = ft_cmd;
+            *out_2 = HUGTOT_MODE_CRUISE;
+            *out_3 = push;
+            return;
+        } else {
+            now = fmin(fmax(-s * (fb - engine_base(c, s)), 0.0), most);
+            due = SLOW_DUE * most;
+            if (slow_margin(c, z, w, fb, due) < 0.0) {
+                brake = most;
+            } else if (slow_margin(c, z, w, fb, now) < 0.0) {
+                brake = due;
+            } else if (slow_margin(c, z, w, fb, 0.0) >= 0.0) {
+                if (now <= NEUTRAL * c->f_max) {
+                    cruise(c, t, dt, z, w, fb, &fb_cmd, &ft_cmd, &unused_1, &push);
+                    *out_0 = fb_cmd;
+                    *out_1 = ft_cmd;
+                    *out_2 = HUGTOT_MODE_CRUISE;
+                    *out_3 = push;
+                    return;
+                }
+                brake = 0.0;
+            } else {
+                brake = now;
+            }
+            *out_0 = engine_base(c, s) - s * fmin(brake, engine_back(c, z, w));
+            *out_1 = 0.0;
+            *out_2 = mode;
+            *out_3 = 0.0;
             return;
         }
     }
@@ -1513,7 +1577,7 @@ static void command(const hugtot_controller *c, const double t, const double dt,
         mode = HUGTOT_MODE_HOLD;
     }
     e = z - c->z_target;
-    brake_stop(brake_mass(c), drag(c), c->f_min, fabs(w), &unused_0, &run_on);
+    brake_stop(brake_mass(c), drag(c), c->f_min, fabs(w), &unused_2, &run_on);
     if (w != 0.0 && e * w >= 0.0 && fabs(e) + run_on > EXCURSION) {
         *out_0 = -c->d_hat;
         *out_1 = w > 0.0 ? c->f_min : -c->f_min;
@@ -1616,6 +1680,124 @@ static double brake_ahead(const hugtot_controller *c, const double z, const doub
     counted = level + s * engine_push(c, s, s * (now - level), ws, dist);
     F = stop_force(brake_mass(c), drag(c), ws, dist);
     return -s * F - s * counted - (c->d_hat - toward);
+}
+
+/* What the engine's force range leaves it to brake with against the move beyond its base (engine_base), N. */
+static double engine_range(const hugtot_controller *c, const double s)
+{
+    return fmax(c->f_max_eff - fabs(engine_base(c, s)), 0.0);
+}
+
+/* Buoyancy first outside the hold zone: by how much (N) the zone's brake would stop the vehicle within the
+ * zone, were the engine to ramp now at its learnt rate from its present brake (against the move beyond its base,
+ * engine_help) to ``brake`` and hold it there until the vehicle reaches the zone's edge (engine_stop: the speed
+ * there); the zone's brake is the due thrust (brake_due) and the engine's brake as far as the zone's brake keeps
+ * it (at most the thrust, and what it can ramp back from by the stop: engine_brake), with a disturbance against
+ * the move braking too, against the constant force that stops from the edge's speed within the zone (block
+ * stop_force). Negative: the vehicle would reach the zone too fast for it. */
+static double slow_margin(const hugtot_controller *c, const double z, const double w, const double fb, const double brake)
+{
+    double s = 0.0;
+    double ws = 0.0;
+    double dist = 0.0;
+    double zone = 0.0;
+    double help = 0.0;
+    double now = 0.0;
+    double edge = 0.0;
+    double reached = 0.0;
+    double back = 0.0;
+    double kept = 0.0;
+    double unused_0 = 0.0;
+    s = c->z_target > z ? 1.0 : -1.0;
+    ws = s * w;
+    dist = s * (c->z_target - z);
+    zone = hold_zone(c);
+    if (!(ws > 0.0 && dist > zone)) {
+        return 0.0;
+    }
+    help = fmax(-s * c->d_hat, 0.0);
+    now = -s * (fb - engine_base(c, s));
+    engine_stop(c, s, ws, dist - zone, now, brake, help, &edge, &reached);
+    if (!(edge > 0.0)) {
+        return brake + help + brake_due(c, z);
+    }
+    engine_rates(c, s, &unused_0, &back);
+    kept = fmin(fmin(reached, fabs(c->f_min)), back * zone / edge);
+    return brake_due(c, z) + kept + help - stop_force(brake_mass(c), drag(c), edge, zone);
+}
+
+/* The most the engine brakes with outside the hold zone (N, beyond its base): what it can ramp back from to
+ * the thrust by the zone's edge at the present speed, at its learnt rate (engine_brake's bound there too: within
+ * the zone the thruster holds against what the engine still brakes with as it ramps back). */
+static double engine_back(const hugtot_controller *c, const double z, const double w)
+{
+    double s = 0.0;
+    double back = 0.0;
+    double unused_0 = 0.0;
+    s = c->z_target > z ? 1.0 : -1.0;
+    engine_rates(c, s, &unused_0, &back);
+    return fabs(c->f_min) + back * fmax(fabs(c->z_target - z) - hold_zone(c), 0.0) / fmax(s * w, 1e-09);
+}
+
+/* (The speed, m/s, at which the vehicle covers reach, m, toward the target from the speed ws, m/s, and the
+ * engine's brake there, N), the engine ramping at its learnt rate from the brake now (N, against the move beyond
+ * its base; less than none: it pushes) to brake and holding it, a disturbance against the move braking with help
+ * (N), the fitted mass and drag; (0, 0) if it stops before. The heave dynamics a w' = -E(t) - help - b w^2 (eq. 2)
+ * over SLOW_STEPS equal steps of the distance, each solved exactly with the force held (block brake_speed:
+ * stable whatever the step's length against the drag's a/(2b), where RK4 in the distance was not over a 1,000 m
+ * move), the force taken at the step's middle in time and the step's time from its mean speed (a predictor and
+ * a corrector). */
+static void engine_stop(const hugtot_controller *c, const double s, const double ws, const double reach, const double now, const double brake, const double help, double *out_0, double *out_1)
+{
+    double fall = 0.0;
+    double back = 0.0;
+    double rate = 0.0;
+    double span = 0.0;
+    double sgn = 0.0;
+    double a = 0.0;
+    double b = 0.0;
+    double h = 0.0;
+    double w0 = 0.0;
+    double t = 0.0;
+    double cap = 0.0;
+    double tau = 0.0;
+    double w1 = 0.0;
+    int i;
+    engine_rates(c, s, &fall, &back);
+    rate = brake >= now ? fall : back;
+    span = fabs(brake - now);
+    sgn = brake >= now ? 1.0 : -1.0;
+    a = brake_mass(c);
+    b = drag(c);
+    h = reach / SLOW_STEPS;
+    w0 = ws;
+    t = 0.0;
+    for (i = 0; i < 16; ++i) {
+        cap = fabs(c->f_min) + back * (reach - i * h) / w0;
+        tau = h / w0;
+        w1 = slow_step(a, b, h, w0, fmin(now + sgn * fmin(rate * (t + 0.5 * tau), span), fmax(cap, now)) + help);
+        tau = 2.0 * h / (w0 + w1);
+        w1 = slow_step(a, b, h, w0, fmin(now + sgn * fmin(rate * (t + 0.5 * tau), span), fmax(cap, now)) + help);
+        if (!(w1 > 0.0)) {
+            *out_0 = 0.0;
+            *out_1 = 0.0;
+            return;
+        }
+        t = t + 2.0 * h / (w0 + w1);
+        w0 = w1;
+    }
+    *out_0 = w0;
+    *out_1 = now + sgn * fmin(rate * t, span);
+    return;
+}
+
+/* engine_stop's step: the speed (m/s) h m on from w0 under the constant braking force (N) and the drag (block
+ * brake_speed), 0 if it stops before. */
+static double slow_step(const double a, const double b, const double h, const double w0, const double force)
+{
+    double u = 0.0;
+    u = brake_speed(a, b, w0, force, h);
+    return u > 0.0 ? sqrt(u) : 0.0;
 }
 
 /* The engine's force (N) the brake counts: a push toward the target ramps to neutral under the brake (at

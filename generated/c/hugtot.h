@@ -36,7 +36,7 @@ extern "C" {
 #define HUGTOT_VERSION_MINOR 1
 #define HUGTOT_VERSION_PATCH 0
 /* A digest of the derivations and flow program this code was printed from (hugtot_gen.BUILD_ID is the same). */
-#define HUGTOT_BUILD_ID "dc3aeec1b918e93e"
+#define HUGTOT_BUILD_ID "65badcd27887e90e"
 
 /* The tested range: inputs outside are refused with the code of the parameter. */
 #define HUGTOT_RANGE_A_LO 1.0 /* a, kg */
@@ -74,7 +74,8 @@ enum hugtot_assist {
 enum hugtot_mode {
     HUGTOT_MODE_CRUISE = 0, /* following the plan from the measured state, replanned every step */
     HUGTOT_MODE_BRAKE = 1, /* braking with the thruster to stop at the target */
-    HUGTOT_MODE_HOLD = 2 /* holding the target with the thruster, the buoyancy engine cancelling the disturbance */
+    HUGTOT_MODE_HOLD = 2, /* holding the target with the thruster, the buoyancy engine cancelling the disturbance */
+    HUGTOT_MODE_SLOW = 3 /* buoyancy first outside the hold zone: the engine braking past neutral, the thruster off */
 };
 
 /* Error codes: 0 is success. */
@@ -165,7 +166,7 @@ typedef struct {
     double eta; /* m/s^2: the gains' reaching margin (kept with them) */
     double z_target; /* m: the target depth */
     int assist; /* HUGTOT_ASSIST_NONE or HUGTOT_ASSIST_THRUSTER */
-    int mode; /* HUGTOT_MODE_CRUISE, _BRAKE or _HOLD */
+    int mode; /* HUGTOT_MODE_CRUISE, _BRAKE, _HOLD or _SLOW */
     int steps; /* steps taken (saturates): 0 before the first */
     double z_start; /* m: depth at the first step */
     double t_prev; /* s: time of the previous step */

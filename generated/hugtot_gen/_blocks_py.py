@@ -69,6 +69,12 @@ def bi_gap(x, bi, bip):
     return bi*math.sqrt(x) - bip
 
 
+def brake_speed(a, b, w_0, F, x):
+    """the speed squared a distance x on under the constant decelerating force F (1 temporaries, 9 operations)."""
+    _tmp0 = F/b
+    return -_tmp0 + (_tmp0 + (w_0*w_0))*math.exp(-2.0*b*x/a)
+
+
 def brake_state(a, b, f_min, r):
     """segment 5 state r = t5 - t seconds before arrival (eqs. 35-37) (5 temporaries, 21 operations)."""
     _tmp0 = 1.0/(a)

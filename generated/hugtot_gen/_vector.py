@@ -73,6 +73,8 @@ RANGE_SPEED_LO = 0.0
 REPLAN_MIN = 0.05
 RESIDUAL_NOISE = 8e-16
 SEGMENT_TOL = 1e-12
+SLOW_DUE = 0.9
+SLOW_STEPS = 16
 STATE_TERMS = 26
 STEP_COUNT_MAX = 1000000
 TAU_D = 5.0
@@ -98,6 +100,7 @@ ASSIST_THRUSTER = 1  # the thruster also rejects the disturbance on the way
 MODE_CRUISE = 0  # following the plan from the measured state, replanned every step
 MODE_BRAKE = 1  # braking with the thruster to stop at the target
 MODE_HOLD = 2  # holding the target with the thruster, the buoyancy engine cancelling the disturbance
+MODE_SLOW = 3  # buoyancy first outside the hold zone: the engine braking past neutral, the thruster off
 # error codes, as in hugtot.h
 E_A = -1
 E_B = -2
@@ -411,7 +414,7 @@ def valid_controller(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_
     if _m2.any():
         _r0 = numpy.where(_m2, False, _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
-    _c3 = numpy.logical_not(numpy.logical_and(numpy.logical_or(c_assist == ASSIST_NONE, c_assist == ASSIST_THRUSTER), numpy.logical_or(numpy.logical_or(c_mode == MODE_CRUISE, c_mode == MODE_BRAKE), c_mode == MODE_HOLD)))
+    _c3 = numpy.logical_not(numpy.logical_and(numpy.logical_or(c_assist == ASSIST_NONE, c_assist == ASSIST_THRUSTER), numpy.logical_or(numpy.logical_or(numpy.logical_or(c_mode == MODE_CRUISE, c_mode == MODE_SLOW), c_mode == MODE_BRAKE), c_mode == MODE_HOLD)))
     _m4 = numpy.logical_and(_live, _c3)
     if _m4.any():
         _r0 = numpy.where(_m4, False, _r0)
@@ -1760,7 +1763,9 @@ def in_end_zone(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, 
 
 def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb):
     """(buoyancy command, thrust command, mode, the thrust's schedule push) for this step, from the mode the
-    last step left. The brake starts when the stop asks for its due thrust against the move, as it ends when the
+    last step left. Buoyancy first outside the hold zone, the engine's brake ahead of the zone (SLOW) starts once
+    its foresight (slow_margin) finds it just enough, and gives way to the thruster's brake at the zone's edge, or
+    where the engine cannot do it even with the thrust's reserve in the zone and the thrust is due. The brake starts when the stop asks for its due thrust against the move, as it ends when the
     stop asks for less, or at the target: a stop asking for thrust toward the target (a disturbance against the
     move braking more than it needs) stays with the plan; counted by its size, a 40 m ascent against a current
     started the brake, left it and started it again at every step for 0.6 s.
@@ -1774,6 +1779,10 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     push = numpy.zeros(numpy.shape(_m))
     ft_brake = numpy.zeros(numpy.shape(_m))
     stopping = numpy.zeros(numpy.shape(_m), dtype=bool)
+    most = numpy.zeros(numpy.shape(_m))
+    now = numpy.zeros(numpy.shape(_m))
+    due = numpy.zeros(numpy.shape(_m))
+    brake = numpy.zeros(numpy.shape(_m))
     ft_stop = numpy.zeros(numpy.shape(_m))
     base = numpy.zeros(numpy.shape(_m))
     e = numpy.zeros(numpy.shape(_m))
@@ -1797,83 +1806,158 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         ft_cmd = numpy.where(_m4, _t6, ft_cmd)
         braking = numpy.where(_m4, _t7, braking)
         push = numpy.where(_m4, _t8, push)
-        _c9 = braking
+        _c9 = numpy.logical_and(numpy.logical_and(_on_lanes(engine_leads, True, _m4, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z), s * w > 0.0), _on_lanes(slow_margin, True, _m4, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, SLOW_DUE * _on_lanes(engine_range, True, _m4, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s)) < 0.0)
         _m10 = numpy.logical_and(_m4, _c9)
         if _m10.any():
-            _t11, _t12 = _on_lanes(brake_thrust, True, _m10, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)
-            ft_brake = numpy.where(_m10, _t11, ft_brake)
-            stopping = numpy.where(_m10, _t12, stopping)
-            _c13 = numpy.logical_not(stopping)
-            _m14 = numpy.logical_and(_m10, _c13)
-            if _m14.any():
-                mode = numpy.where(_m14, MODE_HOLD, mode)
-            _m15 = numpy.logical_and(_m10, numpy.logical_not(_c13))
-            if _m15.any():
-                _c16 = numpy.logical_or(-s * ft_brake >= _on_lanes(thruster_due, True, _m15, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb), numpy.abs(z - c_z_target) <= REPLAN_MIN)
-                _m17 = numpy.logical_and(_m15, _c16)
-                if _m17.any():
-                    mode = numpy.where(_m17, MODE_BRAKE, mode)
-        _c18 = mode == MODE_CRUISE
-        _m19 = numpy.logical_and(_m4, _c18)
-        if _m19.any():
-            _r0 = numpy.where(_m19, fb_cmd, _r0)
-            _r1 = numpy.where(_m19, ft_cmd, _r1)
-            _r2 = numpy.where(_m19, mode, _r2)
-            _r3 = numpy.where(_m19, push, _r3)
-            _live = numpy.logical_and(_live, numpy.logical_not(_m19))
+            mode = numpy.where(_m10, MODE_SLOW, mode)
+        _c11 = numpy.logical_and(mode == MODE_CRUISE, braking)
+        _m12 = numpy.logical_and(_m4, _c11)
+        if _m12.any():
+            _t13, _t14 = _on_lanes(brake_thrust, True, _m12, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)
+            ft_brake = numpy.where(_m12, _t13, ft_brake)
+            stopping = numpy.where(_m12, _t14, stopping)
+            _c15 = numpy.logical_not(stopping)
+            _m16 = numpy.logical_and(_m12, _c15)
+            if _m16.any():
+                mode = numpy.where(_m16, MODE_HOLD, mode)
+            _m17 = numpy.logical_and(_m12, numpy.logical_not(_c15))
+            if _m17.any():
+                _c18 = numpy.logical_or(-s * ft_brake >= _on_lanes(thruster_due, True, _m17, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb), numpy.abs(z - c_z_target) <= REPLAN_MIN)
+                _m19 = numpy.logical_and(_m17, _c18)
+                if _m19.any():
+                    mode = numpy.where(_m19, MODE_BRAKE, mode)
+        _c20 = mode == MODE_CRUISE
+        _m21 = numpy.logical_and(_m4, _c20)
+        if _m21.any():
+            _r0 = numpy.where(_m21, fb_cmd, _r0)
+            _r1 = numpy.where(_m21, ft_cmd, _r1)
+            _r2 = numpy.where(_m21, mode, _r2)
+            _r3 = numpy.where(_m21, push, _r3)
+            _live = numpy.logical_and(_live, numpy.logical_not(_m21))
         _m4 = numpy.logical_and(_m4, _live)
-    _c20 = mode == MODE_BRAKE
-    _m21 = numpy.logical_and(_live, _c20)
-    if _m21.any():
-        _t22, _t23 = _on_lanes(brake_thrust, True, _m21, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)
-        ft_brake = numpy.where(_m21, _t22, ft_brake)
-        stopping = numpy.where(_m21, _t23, stopping)
-        _c24 = numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, -s * ft_brake < BRAKE_EXIT * _on_lanes(thruster_due, True, _m21, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), _on_lanes(engine_help, True, _m21, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
-        _m25 = numpy.logical_and(_m21, _c24)
-        if _m25.any():
-            _t26, _t27, _t28, _t29 = _on_lanes(cruise, True, _m25, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb)
-            fb_cmd = numpy.where(_m25, _t26, fb_cmd)
-            ft_cmd = numpy.where(_m25, _t27, ft_cmd)
-            braking = numpy.where(_m25, _t28, braking)
-            push = numpy.where(_m25, _t29, push)
-            _c30 = numpy.logical_not(braking)
-            _m31 = numpy.logical_and(_m25, _c30)
-            if _m31.any():
-                _r0 = numpy.where(_m31, fb_cmd, _r0)
-                _r1 = numpy.where(_m31, ft_cmd, _r1)
-                _r2 = numpy.where(_m31, MODE_CRUISE, _r2)
-                _r3 = numpy.where(_m31, push, _r3)
-                _live = numpy.logical_and(_live, numpy.logical_not(_m31))
-            _m25 = numpy.logical_and(_m25, _live)
-        _m21 = numpy.logical_and(_m21, _live)
-        _c32 = stopping
-        _m33 = numpy.logical_and(_m21, _c32)
-        if _m33.any():
-            ft_stop = numpy.where(_m33, ft_brake, ft_stop)
-            _c34 = _on_lanes(engine_leads, True, _m33, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z)
-            _m35 = numpy.logical_and(_m33, _c34)
+    _c22 = mode == MODE_SLOW
+    _m23 = numpy.logical_and(_live, _c22)
+    if _m23.any():
+        most = numpy.where(_m23, _on_lanes(engine_range, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s), most)
+        _t24, _t25 = _on_lanes(brake_thrust, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)
+        ft_brake = numpy.where(_m23, _t24, ft_brake)
+        stopping = numpy.where(_m23, _t25, stopping)
+        _c26 = numpy.logical_or(numpy.logical_or(numpy.logical_not(_on_lanes(engine_leads, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z)), numpy.abs(c_z_target - z) <= _on_lanes(hold_zone, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push)), numpy.logical_and(numpy.logical_and(stopping, -s * ft_brake >= _on_lanes(thruster_due, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)), _on_lanes(slow_margin, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, most) + numpy.abs(c_f_min) - _on_lanes(brake_due, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z) < 0.0))
+        _m27 = numpy.logical_and(_m23, _c26)
+        if _m27.any():
+            mode = numpy.where(_m27, MODE_BRAKE, mode)
+        _m28 = numpy.logical_and(_m23, numpy.logical_not(_c26))
+        if _m28.any():
+            _c29 = numpy.logical_not(s * w > 0.0)
+            _m30 = numpy.logical_and(_m28, _c29)
+            if _m30.any():
+                _t31, _t32, _, _t34 = _on_lanes(cruise, True, _m30, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb)
+                fb_cmd = numpy.where(_m30, _t31, fb_cmd)
+                ft_cmd = numpy.where(_m30, _t32, ft_cmd)
+                push = numpy.where(_m30, _t34, push)
+                _r0 = numpy.where(_m30, fb_cmd, _r0)
+                _r1 = numpy.where(_m30, ft_cmd, _r1)
+                _r2 = numpy.where(_m30, MODE_CRUISE, _r2)
+                _r3 = numpy.where(_m30, push, _r3)
+                _live = numpy.logical_and(_live, numpy.logical_not(_m30))
+            _m35 = numpy.logical_and(_m28, numpy.logical_not(_c29))
             if _m35.any():
-                ft_stop = numpy.where(_m35, _on_lanes(brake_ahead, True, _m35, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, ft_brake), ft_stop)
-            ft_brake = numpy.where(_m33, _on_lanes(brake_command, True, _m33, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, ft_stop), ft_brake)
-            base = numpy.where(_m33, _on_lanes(engine_base, True, _m33, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s), base)
-            _r0 = numpy.where(_m33, base - s * _on_lanes(engine_brake, True, _m33, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, base), _r0)
-            _r1 = numpy.where(_m33, ft_brake, _r1)
-            _r2 = numpy.where(_m33, mode, _r2)
-            _r3 = numpy.where(_m33, 0.0, _r3)
-            _live = numpy.logical_and(_live, numpy.logical_not(_m33))
-        _m21 = numpy.logical_and(_m21, _live)
-        mode = numpy.where(_m21, MODE_HOLD, mode)
+                now = numpy.where(_m35, numpy.fmin(numpy.fmax(-s * (fb - _on_lanes(engine_base, True, _m35, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s)), 0.0), most), now)
+                due = numpy.where(_m35, SLOW_DUE * most, due)
+                _c36 = _on_lanes(slow_margin, True, _m35, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, due) < 0.0
+                _m37 = numpy.logical_and(_m35, _c36)
+                if _m37.any():
+                    brake = numpy.where(_m37, most, brake)
+                _m38 = numpy.logical_and(_m35, numpy.logical_not(_c36))
+                if _m38.any():
+                    _c39 = _on_lanes(slow_margin, True, _m38, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, now) < 0.0
+                    _m40 = numpy.logical_and(_m38, _c39)
+                    if _m40.any():
+                        brake = numpy.where(_m40, due, brake)
+                    _m41 = numpy.logical_and(_m38, numpy.logical_not(_c39))
+                    if _m41.any():
+                        _c42 = _on_lanes(slow_margin, True, _m41, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, 0.0) >= 0.0
+                        _m43 = numpy.logical_and(_m41, _c42)
+                        if _m43.any():
+                            _c44 = now <= NEUTRAL * c_f_max
+                            _m45 = numpy.logical_and(_m43, _c44)
+                            if _m45.any():
+                                _t46, _t47, _, _t49 = _on_lanes(cruise, True, _m45, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb)
+                                fb_cmd = numpy.where(_m45, _t46, fb_cmd)
+                                ft_cmd = numpy.where(_m45, _t47, ft_cmd)
+                                push = numpy.where(_m45, _t49, push)
+                                _r0 = numpy.where(_m45, fb_cmd, _r0)
+                                _r1 = numpy.where(_m45, ft_cmd, _r1)
+                                _r2 = numpy.where(_m45, MODE_CRUISE, _r2)
+                                _r3 = numpy.where(_m45, push, _r3)
+                                _live = numpy.logical_and(_live, numpy.logical_not(_m45))
+                            _m43 = numpy.logical_and(_m43, _live)
+                            brake = numpy.where(_m43, 0.0, brake)
+                        _m50 = numpy.logical_and(_m41, numpy.logical_not(_c42))
+                        if _m50.any():
+                            brake = numpy.where(_m50, now, brake)
+                        _m41 = numpy.logical_and(_m41, _live)
+                    _m38 = numpy.logical_and(_m38, _live)
+                _m35 = numpy.logical_and(_m35, _live)
+                _r0 = numpy.where(_m35, _on_lanes(engine_base, True, _m35, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s) - s * numpy.fmin(brake, _on_lanes(engine_back, True, _m35, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w)), _r0)
+                _r1 = numpy.where(_m35, 0.0, _r1)
+                _r2 = numpy.where(_m35, mode, _r2)
+                _r3 = numpy.where(_m35, 0.0, _r3)
+                _live = numpy.logical_and(_live, numpy.logical_not(_m35))
+            _m28 = numpy.logical_and(_m28, _live)
+        _m23 = numpy.logical_and(_m23, _live)
+    _c51 = mode == MODE_BRAKE
+    _m52 = numpy.logical_and(_live, _c51)
+    if _m52.any():
+        _t53, _t54 = _on_lanes(brake_thrust, True, _m52, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)
+        ft_brake = numpy.where(_m52, _t53, ft_brake)
+        stopping = numpy.where(_m52, _t54, stopping)
+        _c55 = numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, -s * ft_brake < BRAKE_EXIT * _on_lanes(thruster_due, True, _m52, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), _on_lanes(engine_help, True, _m52, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
+        _m56 = numpy.logical_and(_m52, _c55)
+        if _m56.any():
+            _t57, _t58, _t59, _t60 = _on_lanes(cruise, True, _m56, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb)
+            fb_cmd = numpy.where(_m56, _t57, fb_cmd)
+            ft_cmd = numpy.where(_m56, _t58, ft_cmd)
+            braking = numpy.where(_m56, _t59, braking)
+            push = numpy.where(_m56, _t60, push)
+            _c61 = numpy.logical_not(braking)
+            _m62 = numpy.logical_and(_m56, _c61)
+            if _m62.any():
+                _r0 = numpy.where(_m62, fb_cmd, _r0)
+                _r1 = numpy.where(_m62, ft_cmd, _r1)
+                _r2 = numpy.where(_m62, MODE_CRUISE, _r2)
+                _r3 = numpy.where(_m62, push, _r3)
+                _live = numpy.logical_and(_live, numpy.logical_not(_m62))
+            _m56 = numpy.logical_and(_m56, _live)
+        _m52 = numpy.logical_and(_m52, _live)
+        _c63 = stopping
+        _m64 = numpy.logical_and(_m52, _c63)
+        if _m64.any():
+            ft_stop = numpy.where(_m64, ft_brake, ft_stop)
+            _c65 = _on_lanes(engine_leads, True, _m64, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z)
+            _m66 = numpy.logical_and(_m64, _c65)
+            if _m66.any():
+                ft_stop = numpy.where(_m66, _on_lanes(brake_ahead, True, _m66, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, ft_brake), ft_stop)
+            ft_brake = numpy.where(_m64, _on_lanes(brake_command, True, _m64, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, ft_stop), ft_brake)
+            base = numpy.where(_m64, _on_lanes(engine_base, True, _m64, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s), base)
+            _r0 = numpy.where(_m64, base - s * _on_lanes(engine_brake, True, _m64, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, base), _r0)
+            _r1 = numpy.where(_m64, ft_brake, _r1)
+            _r2 = numpy.where(_m64, mode, _r2)
+            _r3 = numpy.where(_m64, 0.0, _r3)
+            _live = numpy.logical_and(_live, numpy.logical_not(_m64))
+        _m52 = numpy.logical_and(_m52, _live)
+        mode = numpy.where(_m52, MODE_HOLD, mode)
     e = numpy.where(_live, z - c_z_target, e)
-    _, _t37 = _on_lanes(B.brake_stop, False, _live, _on_lanes(brake_mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), c_f_min, numpy.abs(w))
-    run_on = numpy.where(_live, _t37, run_on)
-    _c38 = numpy.logical_and(numpy.logical_and(w != 0.0, e * w >= 0.0), numpy.abs(e) + run_on > EXCURSION)
-    _m39 = numpy.logical_and(_live, _c38)
-    if _m39.any():
-        _r0 = numpy.where(_m39, -c_d_hat, _r0)
-        _r1 = numpy.where(_m39, numpy.where(w > 0.0, c_f_min, -c_f_min), _r1)
-        _r2 = numpy.where(_m39, mode, _r2)
-        _r3 = numpy.where(_m39, 0.0, _r3)
-        _live = numpy.logical_and(_live, numpy.logical_not(_m39))
+    _, _t68 = _on_lanes(B.brake_stop, False, _live, _on_lanes(brake_mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), c_f_min, numpy.abs(w))
+    run_on = numpy.where(_live, _t68, run_on)
+    _c69 = numpy.logical_and(numpy.logical_and(w != 0.0, e * w >= 0.0), numpy.abs(e) + run_on > EXCURSION)
+    _m70 = numpy.logical_and(_live, _c69)
+    if _m70.any():
+        _r0 = numpy.where(_m70, -c_d_hat, _r0)
+        _r1 = numpy.where(_m70, numpy.where(w > 0.0, c_f_min, -c_f_min), _r1)
+        _r2 = numpy.where(_m70, mode, _r2)
+        _r3 = numpy.where(_m70, 0.0, _r3)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m70))
     ft_hold = numpy.where(_live, _on_lanes(B.hold_thrust, False, _live, _on_lanes(mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), _on_lanes(hold_rate, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w), z, w, c_z_target, fb, c_d_hat), ft_hold)
     _r0 = numpy.where(_live, -c_d_hat, _r0)
     _r1 = numpy.where(_live, ft_hold, _r1)
@@ -1986,6 +2070,144 @@ def brake_ahead(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, 
     F = numpy.where(_live, _on_lanes(B.stop_force, False, _live, _on_lanes(brake_mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), ws, dist), F)
     _r0 = numpy.where(_live, -s * F - s * counted - (c_d_hat - toward), _r0)
     return _r0
+
+
+def engine_range(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s):
+    """What the engine's force range leaves it to brake with against the move beyond its base (engine_base), N."""
+    _live = _m
+    _r0 = numpy.zeros(numpy.shape(_m))
+    return numpy.fmax(c_f_max_eff - numpy.abs(engine_base(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s)), 0.0)
+
+
+def slow_margin(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, brake):
+    """Buoyancy first outside the hold zone: by how much (N) the zone's brake would stop the vehicle within the
+    zone, were the engine to ramp now at its learnt rate from its present brake (against the move beyond its base,
+    engine_help) to ``brake`` and hold it there until the vehicle reaches the zone's edge (engine_stop: the speed
+    there); the zone's brake is the due thrust (brake_due) and the engine's brake as far as the zone's brake keeps
+    it (at most the thrust, and what it can ramp back from by the stop: engine_brake), with a disturbance against
+    the move braking too, against the constant force that stops from the edge's speed within the zone (block
+    stop_force). Negative: the vehicle would reach the zone too fast for it.
+    """
+    _live = _m
+    s = numpy.zeros(numpy.shape(_m))
+    ws = numpy.zeros(numpy.shape(_m))
+    dist = numpy.zeros(numpy.shape(_m))
+    zone = numpy.zeros(numpy.shape(_m))
+    help = numpy.zeros(numpy.shape(_m))
+    now = numpy.zeros(numpy.shape(_m))
+    edge = numpy.zeros(numpy.shape(_m))
+    reached = numpy.zeros(numpy.shape(_m))
+    back = numpy.zeros(numpy.shape(_m))
+    kept = numpy.zeros(numpy.shape(_m))
+    _r0 = numpy.zeros(numpy.shape(_m))
+    s = numpy.where(c_z_target > z, 1.0, -1.0)
+    ws = s * w
+    dist = s * (c_z_target - z)
+    zone = hold_zone(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push)
+    _c1 = numpy.logical_not(numpy.logical_and(ws > 0.0, dist > zone))
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        _r0 = numpy.where(_m2, 0.0, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m2))
+    help = numpy.where(_live, numpy.fmax(-s * c_d_hat, 0.0), help)
+    now = numpy.where(_live, -s * (fb - _on_lanes(engine_base, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s)), now)
+    _t3, _t4 = _on_lanes(engine_stop, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, ws, dist - zone, now, brake, help)
+    edge = numpy.where(_live, _t3, edge)
+    reached = numpy.where(_live, _t4, reached)
+    _c5 = numpy.logical_not(edge > 0.0)
+    _m6 = numpy.logical_and(_live, _c5)
+    if _m6.any():
+        _r0 = numpy.where(_m6, brake + help + _on_lanes(brake_due, True, _m6, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z), _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m6))
+    _, _t8 = _on_lanes(engine_rates, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s)
+    back = numpy.where(_live, _t8, back)
+    kept = numpy.where(_live, numpy.fmin(numpy.fmin(reached, numpy.abs(c_f_min)), back * zone / edge), kept)
+    _r0 = numpy.where(_live, _on_lanes(brake_due, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z) + kept + help - _on_lanes(B.stop_force, False, _live, _on_lanes(brake_mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), edge, zone), _r0)
+    return _r0
+
+
+def engine_back(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w):
+    """The most the engine brakes with outside the hold zone (N, beyond its base): what it can ramp back from to
+    the thrust by the zone's edge at the present speed, at its learnt rate (engine_brake's bound there too: within
+    the zone the thruster holds against what the engine still brakes with as it ramps back).
+    """
+    _live = _m
+    s = numpy.zeros(numpy.shape(_m))
+    back = numpy.zeros(numpy.shape(_m))
+    _r0 = numpy.zeros(numpy.shape(_m))
+    s = numpy.where(c_z_target > z, 1.0, -1.0)
+    _, back = engine_rates(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s)
+    return numpy.abs(c_f_min) + back * numpy.fmax(numpy.abs(c_z_target - z) - hold_zone(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), 0.0) / numpy.fmax(s * w, 1e-09)
+
+
+def engine_stop(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, ws, reach, now, brake, help):
+    """(The speed, m/s, at which the vehicle covers reach, m, toward the target from the speed ws, m/s, and the
+    engine's brake there, N), the engine ramping at its learnt rate from the brake now (N, against the move beyond
+    its base; less than none: it pushes) to brake and holding it, a disturbance against the move braking with help
+    (N), the fitted mass and drag; (0, 0) if it stops before. The heave dynamics a w' = -E(t) - help - b w^2 (eq. 2)
+    over SLOW_STEPS equal steps of the distance, each solved exactly with the force held (block brake_speed:
+    stable whatever the step's length against the drag's a/(2b), where RK4 in the distance was not over a 1,000 m
+    move), the force taken at the step's middle in time and the step's time from its mean speed (a predictor and
+    a corrector).
+    """
+    _live = _m
+    fall = numpy.zeros(numpy.shape(_m))
+    back = numpy.zeros(numpy.shape(_m))
+    rate = numpy.zeros(numpy.shape(_m))
+    span = numpy.zeros(numpy.shape(_m))
+    sgn = numpy.zeros(numpy.shape(_m))
+    a = numpy.zeros(numpy.shape(_m))
+    b = numpy.zeros(numpy.shape(_m))
+    h = numpy.zeros(numpy.shape(_m))
+    w0 = numpy.zeros(numpy.shape(_m))
+    t = numpy.zeros(numpy.shape(_m))
+    cap = numpy.zeros(numpy.shape(_m))
+    tau = numpy.zeros(numpy.shape(_m))
+    w1 = numpy.zeros(numpy.shape(_m))
+    _r0 = numpy.zeros(numpy.shape(_m))
+    _r1 = numpy.zeros(numpy.shape(_m))
+    fall, back = engine_rates(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s)
+    rate = numpy.where(brake >= now, fall, back)
+    span = numpy.abs(brake - now)
+    sgn = numpy.where(brake >= now, 1.0, -1.0)
+    a = brake_mass(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push)
+    b = drag(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push)
+    h = reach / SLOW_STEPS
+    w0 = ws
+    t = 0.0
+    _loop1 = _live
+    for i in range(16):
+        if not numpy.any(_loop1):
+            break
+        cap = numpy.where(_loop1, numpy.abs(c_f_min) + back * (reach - i * h) / w0, cap)
+        tau = numpy.where(_loop1, h / w0, tau)
+        w1 = numpy.where(_loop1, _on_lanes(slow_step, True, _loop1, a, b, h, w0, numpy.fmin(now + sgn * numpy.fmin(rate * (t + 0.5 * tau), span), numpy.fmax(cap, now)) + help), w1)
+        tau = numpy.where(_loop1, 2.0 * h / (w0 + w1), tau)
+        w1 = numpy.where(_loop1, _on_lanes(slow_step, True, _loop1, a, b, h, w0, numpy.fmin(now + sgn * numpy.fmin(rate * (t + 0.5 * tau), span), numpy.fmax(cap, now)) + help), w1)
+        _c2 = numpy.logical_not(w1 > 0.0)
+        _m3 = numpy.logical_and(_loop1, _c2)
+        if _m3.any():
+            _r0 = numpy.where(_m3, 0.0, _r0)
+            _r1 = numpy.where(_m3, 0.0, _r1)
+            _live = numpy.logical_and(_live, numpy.logical_not(_m3))
+            _loop1 = numpy.logical_and(_loop1, numpy.logical_not(_m3))
+        _loop1 = numpy.logical_and(_loop1, _live)
+        t = numpy.where(_loop1, t + 2.0 * h / (w0 + w1), t)
+        w0 = numpy.where(_loop1, w1, w0)
+    _r0 = numpy.where(_live, w0, _r0)
+    _r1 = numpy.where(_live, now + sgn * numpy.fmin(rate * t, span), _r1)
+    return _r0, _r1
+
+
+def slow_step(_m, a, b, h, w0, force):
+    """engine_stop's step: the speed (m/s) h m on from w0 under the constant braking force (N) and the drag (block
+    brake_speed), 0 if it stops before.
+    """
+    _live = _m
+    u = numpy.zeros(numpy.shape(_m))
+    _r0 = numpy.zeros(numpy.shape(_m))
+    u = B.brake_speed(a, b, w0, force, h)
+    return numpy.where(u > 0.0, numpy.sqrt(u), 0.0)
 
 
 def engine_push(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb, ws, dist):

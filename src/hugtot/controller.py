@@ -100,7 +100,7 @@ class Controller:
 
     @property
     def mode(self) -> str:
-        """'cruise', 'brake' or 'hold'."""
+        """'cruise', 'slow' (buoyancy first: the engine braking ahead of the hold zone), 'brake' or 'hold'."""
         return MODES[int(self.state["mode"])]
 
     @property
