@@ -1,6 +1,6 @@
 """The online controller's laws (not in the paper, whose Sec. 7 leaves real actuators to future work).
 
-Three results, each checked by substitution into the heave model a w' + b |w| w = f + d:
+The controller's results, each checked by substitution into the heave model a w' + b |w| w = f + d:
 
 * ``stop``: the constant decelerating force that brings a vehicle moving at w0 toward the target to rest
   exactly at it, D ahead, drag included. The brake of the online controller applies it, recomputed
@@ -319,15 +319,20 @@ def engine_fade() -> dict[str, sp.Expr]:
 def brake_speed() -> sp.Expr:
     """u(x) = (w0^2 + F/b) exp(-2 b x / a) - F/b: the speed squared a distance x on under a constant braking force
     F (the stop's solution, control.stop, before its end is fixed). The controller foresees the engine's brake ahead
-    of the hold zone with it, a step at a time with the force held over each step (slow_margin)."""
+    of the hold zone with it, a step at a time with the force held over each step (slow_margin), where F may also
+    be negative, a push the engine still gives as it ramps: the solution is checked for a real F too."""
     u = speed_squared()
+    F_any = sp.Symbol("F", real=True)
+    u_any = u.subs(F_s, F_any)
+    check_zero(a / 2 * u_any.diff(x_s) + F_any + b * u_any, r"with a real $F$ (a push: $F<0$) too")
     ut = sp.Function("u")(x_s)
     register("control.slow", "The speed under a constant brake",
              ode=(sp.Eq(a / 2 * ut.diff(x_s), -F_s - b * ut),), bare=(x_s,),
              conditions=((ut.subs(x_s, 0), w0**2),),
              solution=((ut, u),),
-             symbols=((x_s, "the distance travelled toward the target (m)"), (w0, "the speed toward it at its start (m/s)"),
-                      (F_s, "the constant decelerating force (N), the drag's besides"),
+             symbols=((x_s, "the distance travelled toward the target (m)"),
+                      (w0, "the speed toward it at its start (m/s)"),
+                      (F_s, "the constant decelerating force (N), the drag's besides; negative, a push"),
                       (ut, "the speed squared, $w^2$")),
              substituted=r"$u=w^2$, $\frac{\mathrm{d}u}{\mathrm{d}x}=2\dot w$ into $a\dot w=-F-bw^2$; the solution "
                          r"into the ODE and its start.",

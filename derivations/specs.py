@@ -481,7 +481,8 @@ def control_blocks() -> tuple[Block, ...]:
                    (C.r_fade,), (("g_short", fade["g_short"]), ("g_long", fade["g_long"])))
     reach = Block("engine_reach", "the largest force against the move the engine can reach and be back from in t_r",
                   (C.c_out, C.c_back, C.t_reach), (("peak", res["control_reach"]["peak"]),))
-    slow = Block("brake_speed", "the speed squared a distance x on under the constant decelerating force F",
+    slow = Block("brake_speed",
+                 "the speed squared a distance x on under the constant decelerating force F (< 0: a push)",
                  (a, b, C.w0, C.F_s, C.x_s), (("u", res["control_slow"]),))
     return stop, hold, observe, update, solve, fitted, errors, hold_rate, engine, reach, slow
 

@@ -672,14 +672,13 @@ LONG_BRAKE = scenarios.random_vehicle(random.Random(1))
 
 @pytest.mark.parametrize("move", [40.0, -40.0])
 def test_the_engine_brakes_beside_a_weak_thruster(loop_exe, move):
-    """Buoyancy first, ahead of the cruise zone the engine ramps on past neutral and brakes (mode SLOW,
-    slow_margin) where the paper's plan brakes with the thruster from 25 m out, and under the brake within the zone
-    it ramps against the move as far as it can ramp back from before the stop ends (engine_brake), the thruster
-    easing by as much. With the engine neutral under the brake, as in the paper's plan, this dive settled 1.06
-    times its reference; the move holds every bar, spends no more than the bar's 0.05 N s of thrust outside the
-    cruise zone (the plan itself: over 50 N s; the engine braking beside the thruster from 25 m out: 0.2 N s),
-    brakes there with the engine at more than 0.4 f_max against the move, and ends with the engine ramping back
-    to neutral under the hold."""
+    """Under the brake the engine ramps against the move as far as it can ramp back from before the stop ends
+    (engine_brake), and the thruster eases by as much; the brake is due later by the part of the thrust's reserve
+    the engine covers (brake_due_shared), and outside the zone it counts the engine as it ramps (brake_ahead).
+    With the engine neutral under the brake, as in the paper's plan, this dive settled 1.06 times its reference;
+    the move holds every bar, spends no more than the bar's 0.05 N s of thrust outside the cruise zone (the plan
+    itself: over 50 N s), brakes there with the engine at more than 0.4 f_max against the move, and ends with the
+    engine ramping back to neutral under the hold."""
     v = LONG_BRAKE
     z0 = 50.0 if move > 0 else 400.0
     sc = scenarios.Scenario(f"long brake {move:g} m", v, v, z0, z0 + move, scenarios.Disturbance(), "none",
@@ -733,8 +732,9 @@ def test_buoyancy_first_the_engine_takes_the_brake_outside_the_zone(loop_exe, na
 
 #: moves whose exact plan brakes with the thruster far outside the cruise zone, without disturbance: a 40 m dive of
 #: the matrix's seed-2 vehicle 2 (engine 23.9 N, thruster 33.7 N; the plan brakes from 12 m out of a 2 m zone,
-#: 446 N s of thrust there), and a 40 m ascent of seed 5's vehicle 3 on its fast corner (the plant 30 % less
-#: draggy than believed); the cruise thrust each spent before the engine braked ahead of the zone
+#: 446 N s of thrust there), and a 40 m ascent of seed 5's vehicle 3 on its fast corner (the plant 20 % lighter
+#: and 30 % less draggy than believed); the cruise thrust (N s) each spent before the engine braked ahead of the
+#: zone, above the bar
 AHEAD_OF_THE_ZONE = ((2, "vehicle 2 nominal none 40 m", 299.3), (5, "vehicle 3 fast none -40 m", 12.4))
 
 
@@ -751,7 +751,7 @@ def test_buoyancy_first_the_engine_brakes_past_neutral_ahead_of_the_zone(loop_ex
     (o,) = scenarios.run(loop_exe, [sc], trace=True)
     ok, line = scenarios.verdict(sc, o)
     assert ok, line
-    assert o.cruise_impulse <= montecarlo.CRUISE_IMPULSE_MAX < before, line
+    assert o.cruise_impulse <= montecarlo.CRUISE_IMPULSE_MAX, (line, before)
     s = 1.0 if sc.z_to > sc.z0 else -1.0
     z, fb = o.trace[:, 1], o.trace[:, 3]
     far = np.abs(z - sc.z_to) > closed_loop.cruise_zone(sc.z0, sc.z_to)

@@ -63,7 +63,9 @@ BRAKE_GAIN = 4.0
 #: buoyancy first outside the hold zone, the engine's brake ahead of the thruster's (mode SLOW, slow_margin) is due
 #: at this share of its range: the rest is its reserve for a stop the model misjudges (a round value, not tuned)
 SLOW_DUE = 0.9
-#: ... and the speed it leaves at the zone's edge is foreseen in this many steps of the distance (engine_stop)
+#: ... and the speed it leaves at the zone's edge is foreseen in this many steps of the distance (engine_stop),
+#: each exact with the force held: 16 came within 0.3 % of a 1 ms integration of the speed at the zone's edge
+#: on seed 2's vehicle 2 (not tuned; each costs two exponentials)
 SLOW_STEPS = 16
 #: a brake that has slowed far more than the target needs gives way to a new plan only this far (m) from the
 #: target or farther: five settle bands; nearer, it ends stopped at the target and the hold takes over
@@ -204,8 +206,8 @@ def controller_step(c: Controller, t: float, z: float, w: float, fb: float) -> t
         n.z_start = z
     if c.steps == 0 or c.mode != Mode.CRUISE:
         # the schedule the thruster keeps (schedule_lag) starts where the vehicle last was not cruising: the first
-        # step, or a brake or a hold that gives way to a new plan (a vehicle knocked off its hold, a brake that
-        # slowed far more than the target needs) starts a new one from there
+        # step, or an engine's brake ahead of the zone, a brake or a hold that gives way to a new plan (a vehicle
+        # knocked off its hold, a brake that slowed far more than the target needs) starts a new one from there
         n.sched_t = t
         n.sched_z = z
         n.sched_w = w
@@ -291,7 +293,9 @@ def fit(c: Controller, dt: float, w: float, fb: float) -> Controller:
     doubted raises it), brakes and holds with. Only the cruise's steps with a thrust within FIT_THRUST of
     f_max, beside the schedule's push, enter: there the applied force is the plan's and the push's
     (rate-limited as the engine is), while the brake's, the hold's and the assisting thruster's force answers
-    the disturbance estimate, so that a swell would be read as a force-gain error. A step whose numbers are not finite leaves the fit as it was."""
+    the disturbance estimate, so that a swell would be read as a force-gain error; so does the engine's brake
+    ahead of the zone (mode SLOW), which answers the foresight of slow_margin, and its steps stay out too. A step
+    whose numbers are not finite leaves the fit as it was."""
     n = c
     if not (c.mode == Mode.CRUISE and abs(c.ft_cmd - c.ft_push) <= FIT_THRUST * c.f_max):
         return n
@@ -519,10 +523,11 @@ def in_end_zone(c: Controller, z: float) -> bool:
 
 def command(c: Controller, t: float, dt: float, z: float, w: float, fb: float) -> tuple[float, float, int, float]:
     """(buoyancy command, thrust command, mode, the thrust's schedule push) for this step, from the mode the
-    last step left. Buoyancy first outside the hold zone, the engine's brake ahead of the zone (SLOW) starts once
-    its foresight (slow_margin) finds it just enough, and gives way to the thruster's brake at the zone's edge, or
-    where the engine cannot do it even with the thrust's reserve in the zone and the thrust is due. The brake starts when the stop asks for its due thrust against the move, as it ends when the
-    stop asks for less, or at the target: a stop asking for thrust toward the target (a disturbance against the
+    last step left. Buoyancy first outside the hold zone, the engine's brake ahead of the zone (SLOW,
+    slow_command) starts once its foresight (slow_margin) finds SLOW_DUE of the engine's range, ramped from now,
+    just short, and gives way to the thruster's brake at the zone's edge, or where the engine cannot do it even
+    with the thrust's reserve in the zone and the thrust is due. The brake starts when the stop asks for its due
+    thrust against the move, as it ends when the stop asks for less, or at the target: a stop asking for thrust toward the target (a disturbance against the
     move braking more than it needs) stays with the plan; counted by its size, a 40 m ascent against a current
     started the brake, left it and started it again at every step for 0.6 s."""
     s = 1.0 if c.z_target > z else -1.0
@@ -531,8 +536,9 @@ def command(c: Controller, t: float, dt: float, z: float, w: float, fb: float) -
         mode = Mode.CRUISE  # pushed far off: plan again
     if mode == Mode.CRUISE:
         fb_cmd, ft_cmd, braking, push = cruise(c, t, dt, z, w, fb)
-        if engine_leads(c, z) and s * w > 0.0 and slow_margin(c, z, w, fb, SLOW_DUE * engine_range(c, s)) < 0.0:
-            mode = Mode.SLOW  # the engine's brake, ramped from now, is just enough
+        if (engine_leads(c, z) and s * w > 0.0 and engine_range(c, s) > 0.0
+                and slow_margin(c, z, w, fb, SLOW_DUE * engine_range(c, s)) < 0.0):
+            mode = Mode.SLOW  # SLOW_DUE of the engine's range, ramped from now, has just fallen short
         if mode == Mode.CRUISE and braking:
             ft_brake, stopping = brake_thrust(c, z, w, fb)
             if not stopping:
@@ -542,33 +548,9 @@ def command(c: Controller, t: float, dt: float, z: float, w: float, fb: float) -
         if mode == Mode.CRUISE:
             return fb_cmd, ft_cmd, mode, push
     if mode == Mode.SLOW:
-        most = engine_range(c, s)
-        ft_brake, stopping = brake_thrust(c, z, w, fb)
-        if (not engine_leads(c, z) or abs(c.z_target - z) <= hold_zone(c)
-                or (stopping and -s * ft_brake >= thruster_due(c, z, w, fb)
-                    and slow_margin(c, z, w, fb, most) + abs(c.f_min) - brake_due(c, z) < 0.0)):
-            # at the zone's edge, or more than the engine can even with the thrust's reserve in the zone, and the
-            # thrust due as the cruise's brake is due (command): the thruster's brake
-            mode = Mode.BRAKE
-        elif not (s * w > 0.0):
-            fb_cmd, ft_cmd, _, push = cruise(c, t, dt, z, w, fb)  # stopped short: plan again
-            return fb_cmd, ft_cmd, Mode.CRUISE, push
-        else:
-            now = min(max(-s * (fb - engine_base(c, s)), 0.0), most)
-            due = SLOW_DUE * most
-            if slow_margin(c, z, w, fb, due) < 0.0:
-                brake = most  # behind: the reserve too
-            elif slow_margin(c, z, w, fb, now) < 0.0:
-                brake = due
-            elif slow_margin(c, z, w, fb, 0.0) >= 0.0:
-                if now <= NEUTRAL * c.f_max:
-                    # slowed so far that the zone's brake alone stops it, the engine back at its base: plan again
-                    fb_cmd, ft_cmd, _, push = cruise(c, t, dt, z, w, fb)
-                    return fb_cmd, ft_cmd, Mode.CRUISE, push
-                brake = 0.0
-            else:
-                brake = now
-            return engine_base(c, s) - s * min(brake, engine_back(c, z, w)), 0.0, mode, 0.0
+        fb_cmd, ft_cmd, mode, push = slow_command(c, t, dt, z, w, fb)
+        if mode != Mode.BRAKE:
+            return fb_cmd, ft_cmd, mode, push
     if mode == Mode.BRAKE:
         ft_brake, stopping = brake_thrust(c, z, w, fb)
         if (stopping and -s * ft_brake < BRAKE_EXIT * thruster_due(c, z, w, fb)
@@ -601,6 +583,44 @@ def command(c: Controller, t: float, dt: float, z: float, w: float, fb: float) -
         return -c.d_hat, c.f_min if w > 0.0 else -c.f_min, mode, 0.0
     ft_hold = B.hold_thrust(mass(c), drag(c), hold_rate(c, z, w), z, w, c.z_target, fb, c.d_hat)
     return -c.d_hat, ft_hold, mode, 0.0
+
+
+def slow_command(c: Controller, t: float, dt: float, z: float, w: float,
+                 fb: float) -> tuple[float, float, int, float]:
+    """The engine's brake ahead of the hold zone (mode SLOW), as command returns it: (buoyancy command, thrust
+    command, mode, push), the mode BRAKE (the commands then command's brake's) at the zone's edge, or where the
+    engine cannot stop the vehicle in time even with the thrust's reserve in the zone (slow_margin at its whole
+    range) and the thrust is due as the cruise's brake is due; CRUISE (a new plan) when the vehicle has stopped
+    short, or when none of the engine's brake is needed any more and the engine is back at its base. Otherwise
+    the engine ramps toward all its range while its due share (SLOW_DUE) falls short (as it does from the step
+    the mode starts: the last tenth catches up with the step's delay and what the model misses), toward the due
+    share while its present brake falls short, holds its present brake while that suffices and ramps back while
+    none is needed; within what it can ramp back from to the thrust by the zone's edge (engine_back), the
+    thruster off."""
+    s = 1.0 if c.z_target > z else -1.0
+    most = engine_range(c, s)
+    ft_brake, stopping = brake_thrust(c, z, w, fb)
+    if (not engine_leads(c, z) or abs(c.z_target - z) <= hold_zone(c)
+            or (stopping and -s * ft_brake >= thruster_due(c, z, w, fb)
+                and slow_margin(c, z, w, fb, most) + abs(c.f_min) - brake_due(c, z) < 0.0)):
+        return 0.0, 0.0, Mode.BRAKE, 0.0
+    if not (s * w > 0.0):
+        fb_cmd, ft_cmd, _, push = cruise(c, t, dt, z, w, fb)  # stopped short: plan again
+        return fb_cmd, ft_cmd, Mode.CRUISE, push
+    now = min(max(-s * (fb - engine_base(c, s)), 0.0), most)
+    due = SLOW_DUE * most
+    brake = now
+    if slow_margin(c, z, w, fb, due) < 0.0:
+        brake = most
+    elif slow_margin(c, z, w, fb, now) < 0.0:
+        brake = due
+    elif slow_margin(c, z, w, fb, 0.0) >= 0.0:
+        if now <= NEUTRAL * c.f_max:
+            # slowed so far that the zone's brake alone stops it, the engine back at its base: plan again
+            fb_cmd, ft_cmd, _, push = cruise(c, t, dt, z, w, fb)
+            return fb_cmd, ft_cmd, Mode.CRUISE, push
+        brake = 0.0
+    return engine_base(c, s) - s * min(brake, engine_back(c, z, w)), 0.0, Mode.SLOW, 0.0
 
 
 def hold_rate(c: Controller, z: float, w: float) -> float:
@@ -724,12 +744,14 @@ def engine_stop(c: Controller, s: float, ws: float, reach: float, now: float, br
     t = 0.0
     for i in range(SLOW_STEPS):
         # the brake held within what the engine can ramp back from to the thrust by the zone's edge at the present
-        # speed, as the controller holds it (engine_back)
-        cap = abs(c.f_min) + back * (reach - i * h) / w0
+        # speed, as the controller holds it (engine_back); a brake beyond that already is counted as held, where
+        # the controller ramps it back at its rate (slightly kind to the foresight, and rare: the engine braking
+        # beyond the thrust near the zone's edge)
+        cap = max(abs(c.f_min) + back * (reach - i * h) / w0, now)
         tau = h / w0  # the step's time at its first speed, then at its mean speed
-        w1 = slow_step(a, b, h, w0, min(now + sgn * min(rate * (t + 0.5 * tau), span), max(cap, now)) + help)
+        w1 = slow_step(a, b, h, w0, min(now + sgn * min(rate * (t + 0.5 * tau), span), cap) + help)
         tau = 2.0 * h / (w0 + w1)
-        w1 = slow_step(a, b, h, w0, min(now + sgn * min(rate * (t + 0.5 * tau), span), max(cap, now)) + help)
+        w1 = slow_step(a, b, h, w0, min(now + sgn * min(rate * (t + 0.5 * tau), span), cap) + help)
         if not (w1 > 0.0):
             return 0.0, 0.0
         t = t + 2.0 * h / (w0 + w1)

@@ -168,7 +168,7 @@ static double bi_gap(const double x, const double bi, const double bip)
     return bi*sqrt(x) - bip;
 }
 
-/* the speed squared a distance x on under the constant decelerating force F (1 temporaries, 9 operations). */
+/* the speed squared a distance x on under the constant decelerating force F (< 0: a push) (1 temporaries, 9 operations). */
 static double brake_speed(const double a, const double b, const double w_0, const double F, const double x)
 {
     const double _tmp0 = F/b;
@@ -889,6 +889,7 @@ static double engine_base(const hugtot_controller *c, const double s);
 static double hold_zone(const hugtot_controller *c);
 static int in_end_zone(const hugtot_controller *c, const double z);
 static void command(const hugtot_controller *c, const double t, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2, double *out_3);
+static void slow_command(const hugtot_controller *c, const double t, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2, double *out_3);
 static double hold_rate(const hugtot_controller *c, const double z, const double w);
 static void brake_thrust(const hugtot_controller *c, const double z, const double w, const double fb, double *out_0, int *out_1);
 static int engine_leads(const hugtot_controller *c, const double z);
@@ -1157,7 +1158,9 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
  * doubted raises it), brakes and holds with. Only the cruise's steps with a thrust within FIT_THRUST of
  * f_max, beside the schedule's push, enter: there the applied force is the plan's and the push's
  * (rate-limited as the engine is), while the brake's, the hold's and the assisting thruster's force answers
- * the disturbance estimate, so that a swell would be read as a force-gain error. A step whose numbers are not finite leaves the fit as it was. */
+ * the disturbance estimate, so that a swell would be read as a force-gain error; so does the engine's brake
+ * ahead of the zone (mode SLOW), which answers the foresight of slow_margin, and its steps stay out too. A step
+ * whose numbers are not finite leaves the fit as it was. */
 static hugtot_controller fit(const hugtot_controller *c, const double dt, const double w, const double fb)
 {
     hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
@@ -1456,10 +1459,11 @@ static int in_end_zone(const hugtot_controller *c, const double z)
 }
 
 /* (buoyancy command, thrust command, mode, the thrust's schedule push) for this step, from the mode the
- * last step left. Buoyancy first outside the hold zone, the engine's brake ahead of the zone (SLOW) starts once
- * its foresight (slow_margin) finds it just enough, and gives way to the thruster's brake at the zone's edge, or
- * where the engine cannot do it even with the thrust's reserve in the zone and the thrust is due. The brake starts when the stop asks for its due thrust against the move, as it ends when the
- * stop asks for less, or at the target: a stop asking for thrust toward the target (a disturbance against the
+ * last step left. Buoyancy first outside the hold zone, the engine's brake ahead of the zone (SLOW,
+ * slow_command) starts once its foresight (slow_margin) finds SLOW_DUE of the engine's range, ramped from now,
+ * just short, and gives way to the thruster's brake at the zone's edge, or where the engine cannot do it even
+ * with the thrust's reserve in the zone and the thrust is due. The brake starts when the stop asks for its due
+ * thrust against the move, as it ends when the stop asks for less, or at the target: a stop asking for thrust toward the target (a disturbance against the
  * move braking more than it needs) stays with the plan; counted by its size, a 40 m ascent against a current
  * started the brake, left it and started it again at every step for 0.6 s. */
 static void command(const hugtot_controller *c, const double t, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2, double *out_3)
@@ -1472,18 +1476,12 @@ static void command(const hugtot_controller *c, const double t, const double dt,
     double push = 0.0;
     double ft_brake = 0.0;
     int stopping = 0;
-    double most = 0.0;
-    double now = 0.0;
-    double due = 0.0;
-    double brake = 0.0;
     double ft_stop = 0.0;
     double base = 0.0;
     double e = 0.0;
     double run_on = 0.0;
     double ft_hold = 0.0;
-    int unused_0 = 0;
-    int unused_1 = 0;
-    double unused_2 = 0.0;
+    double unused_0 = 0.0;
     s = c->z_target > z ? 1.0 : -1.0;
     mode = c->mode;
     if (mode == HUGTOT_MODE_HOLD && fabs(z - c->z_target) > hold_zone(c)) {
@@ -1491,7 +1489,7 @@ static void command(const hugtot_controller *c, const double t, const double dt,
     }
     if (mode == HUGTOT_MODE_CRUISE) {
         cruise(c, t, dt, z, w, fb, &fb_cmd, &ft_cmd, &braking, &push);
-        if (engine_leads(c, z) && s * w > 0.0 && slow_margin(c, z, w, fb, SLOW_DUE * engine_range(c, s)) < 0.0) {
+        if (engine_leads(c, z) && s * w > 0.0 && engine_range(c, s) > 0.0 && slow_margin(c, z, w, fb, SLOW_DUE * engine_range(c, s)) < 0.0) {
             mode = HUGTOT_MODE_SLOW;
         }
         if (mode == HUGTOT_MODE_CRUISE && braking) {
@@ -1511,41 +1509,12 @@ static void command(const hugtot_controller *c, const double t, const double dt,
         }
     }
     if (mode == HUGTOT_MODE_SLOW) {
-        most = engine_range(c, s);
-        brake_thrust(c, z, w, fb, &ft_brake, &stopping);
-        if (!engine_leads(c, z) || fabs(c->z_target - z) <= hold_zone(c) || (stopping && -s * ft_brake >= thruster_due(c, z, w, fb) && slow_margin(c, z, w, fb, most) + fabs(c->f_min) - brake_due(c, z) < 0.0)) {
-            mode = HUGTOT_MODE_BRAKE;
-        } else if (!(s * w > 0.0)) {
-            cruise(c, t, dt, z, w, fb, &fb_cmd, &ft_cmd, &unused_0, &push);
+        slow_command(c, t, dt, z, w, fb, &fb_cmd, &ft_cmd, &mode, &push);
+        if (mode != HUGTOT_MODE_BRAKE) {
             *out_0 = fb_cmd;
             *out_1 = ft_cmd;
-            *out_2 = HUGTOT_MODE_CRUISE;
-            *out_3 = push;
-            return;
-        } else {
-            now = fmin(fmax(-s * (fb - engine_base(c, s)), 0.0), most);
-            due = SLOW_DUE * most;
-            if (slow_margin(c, z, w, fb, due) < 0.0) {
-                brake = most;
-            } else if (slow_margin(c, z, w, fb, now) < 0.0) {
-                brake = due;
-            } else if (slow_margin(c, z, w, fb, 0.0) >= 0.0) {
-                if (now <= NEUTRAL * c->f_max) {
-                    cruise(c, t, dt, z, w, fb, &fb_cmd, &ft_cmd, &unused_1, &push);
-                    *out_0 = fb_cmd;
-                    *out_1 = ft_cmd;
-                    *out_2 = HUGTOT_MODE_CRUISE;
-                    *out_3 = push;
-                    return;
-                }
-                brake = 0.0;
-            } else {
-                brake = now;
-            }
-            *out_0 = engine_base(c, s) - s * fmin(brake, engine_back(c, z, w));
-            *out_1 = 0.0;
             *out_2 = mode;
-            *out_3 = 0.0;
+            *out_3 = push;
             return;
         }
     }
@@ -1577,7 +1546,7 @@ static void command(const hugtot_controller *c, const double t, const double dt,
         mode = HUGTOT_MODE_HOLD;
     }
     e = z - c->z_target;
-    brake_stop(brake_mass(c), drag(c), c->f_min, fabs(w), &unused_2, &run_on);
+    brake_stop(brake_mass(c), drag(c), c->f_min, fabs(w), &unused_0, &run_on);
     if (w != 0.0 && e * w >= 0.0 && fabs(e) + run_on > EXCURSION) {
         *out_0 = -c->d_hat;
         *out_1 = w > 0.0 ? c->f_min : -c->f_min;
@@ -1589,6 +1558,73 @@ static void command(const hugtot_controller *c, const double t, const double dt,
     *out_0 = -c->d_hat;
     *out_1 = ft_hold;
     *out_2 = mode;
+    *out_3 = 0.0;
+    return;
+}
+
+/* The engine's brake ahead of the hold zone (mode SLOW), as command returns it: (buoyancy command, thrust
+ * command, mode, push), the mode BRAKE (the commands then command's brake's) at the zone's edge, or where the
+ * engine cannot stop the vehicle in time even with the thrust's reserve in the zone (slow_margin at its whole
+ * range) and the thrust is due as the cruise's brake is due; CRUISE (a new plan) when the vehicle has stopped
+ * short, or when none of the engine's brake is needed any more and the engine is back at its base. Otherwise
+ * the engine ramps toward all its range while its due share (SLOW_DUE) falls short (as it does from the step
+ * the mode starts: the last tenth catches up with the step's delay and what the model misses), toward the due
+ * share while its present brake falls short, holds its present brake while that suffices and ramps back while
+ * none is needed; within what it can ramp back from to the thrust by the zone's edge (engine_back), the
+ * thruster off. */
+static void slow_command(const hugtot_controller *c, const double t, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2, double *out_3)
+{
+    double s = 0.0;
+    double most = 0.0;
+    double ft_brake = 0.0;
+    int stopping = 0;
+    double fb_cmd = 0.0;
+    double ft_cmd = 0.0;
+    double push = 0.0;
+    double now = 0.0;
+    double due = 0.0;
+    double brake = 0.0;
+    int unused_0 = 0;
+    int unused_1 = 0;
+    s = c->z_target > z ? 1.0 : -1.0;
+    most = engine_range(c, s);
+    brake_thrust(c, z, w, fb, &ft_brake, &stopping);
+    if (!engine_leads(c, z) || fabs(c->z_target - z) <= hold_zone(c) || (stopping && -s * ft_brake >= thruster_due(c, z, w, fb) && slow_margin(c, z, w, fb, most) + fabs(c->f_min) - brake_due(c, z) < 0.0)) {
+        *out_0 = 0.0;
+        *out_1 = 0.0;
+        *out_2 = HUGTOT_MODE_BRAKE;
+        *out_3 = 0.0;
+        return;
+    }
+    if (!(s * w > 0.0)) {
+        cruise(c, t, dt, z, w, fb, &fb_cmd, &ft_cmd, &unused_0, &push);
+        *out_0 = fb_cmd;
+        *out_1 = ft_cmd;
+        *out_2 = HUGTOT_MODE_CRUISE;
+        *out_3 = push;
+        return;
+    }
+    now = fmin(fmax(-s * (fb - engine_base(c, s)), 0.0), most);
+    due = SLOW_DUE * most;
+    brake = now;
+    if (slow_margin(c, z, w, fb, due) < 0.0) {
+        brake = most;
+    } else if (slow_margin(c, z, w, fb, now) < 0.0) {
+        brake = due;
+    } else if (slow_margin(c, z, w, fb, 0.0) >= 0.0) {
+        if (now <= NEUTRAL * c->f_max) {
+            cruise(c, t, dt, z, w, fb, &fb_cmd, &ft_cmd, &unused_1, &push);
+            *out_0 = fb_cmd;
+            *out_1 = ft_cmd;
+            *out_2 = HUGTOT_MODE_CRUISE;
+            *out_3 = push;
+            return;
+        }
+        brake = 0.0;
+    }
+    *out_0 = engine_base(c, s) - s * fmin(brake, engine_back(c, z, w));
+    *out_1 = 0.0;
+    *out_2 = HUGTOT_MODE_SLOW;
     *out_3 = 0.0;
     return;
 }
@@ -1773,11 +1809,11 @@ static void engine_stop(const hugtot_controller *c, const double s, const double
     w0 = ws;
     t = 0.0;
     for (i = 0; i < 16; ++i) {
-        cap = fabs(c->f_min) + back * (reach - i * h) / w0;
+        cap = fmax(fabs(c->f_min) + back * (reach - i * h) / w0, now);
         tau = h / w0;
-        w1 = slow_step(a, b, h, w0, fmin(now + sgn * fmin(rate * (t + 0.5 * tau), span), fmax(cap, now)) + help);
+        w1 = slow_step(a, b, h, w0, fmin(now + sgn * fmin(rate * (t + 0.5 * tau), span), cap) + help);
         tau = 2.0 * h / (w0 + w1);
-        w1 = slow_step(a, b, h, w0, fmin(now + sgn * fmin(rate * (t + 0.5 * tau), span), fmax(cap, now)) + help);
+        w1 = slow_step(a, b, h, w0, fmin(now + sgn * fmin(rate * (t + 0.5 * tau), span), cap) + help);
         if (!(w1 > 0.0)) {
             *out_0 = 0.0;
             *out_1 = 0.0;

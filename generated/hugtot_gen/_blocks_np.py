@@ -70,7 +70,7 @@ def bi_gap(x, bi, bip):
 
 
 def brake_speed(a, b, w_0, F, x):
-    """the speed squared a distance x on under the constant decelerating force F (1 temporaries, 9 operations)."""
+    """the speed squared a distance x on under the constant decelerating force F (< 0: a push) (1 temporaries, 9 operations)."""
     _tmp0 = F/b
     return -_tmp0 + (_tmp0 + (w_0*w_0))*numpy.exp(-2.0*b*x/a)
 

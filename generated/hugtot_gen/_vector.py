@@ -1165,7 +1165,9 @@ def fit(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     doubted raises it), brakes and holds with. Only the cruise's steps with a thrust within FIT_THRUST of
     f_max, beside the schedule's push, enter: there the applied force is the plan's and the push's
     (rate-limited as the engine is), while the brake's, the hold's and the assisting thruster's force answers
-    the disturbance estimate, so that a swell would be read as a force-gain error. A step whose numbers are not finite leaves the fit as it was.
+    the disturbance estimate, so that a swell would be read as a force-gain error; so does the engine's brake
+    ahead of the zone (mode SLOW), which answers the foresight of slow_margin, and its steps stay out too. A step
+    whose numbers are not finite leaves the fit as it was.
     """
     _live = _m
     n_a = numpy.zeros(numpy.shape(_m))
@@ -1763,10 +1765,11 @@ def in_end_zone(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, 
 
 def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb):
     """(buoyancy command, thrust command, mode, the thrust's schedule push) for this step, from the mode the
-    last step left. Buoyancy first outside the hold zone, the engine's brake ahead of the zone (SLOW) starts once
-    its foresight (slow_margin) finds it just enough, and gives way to the thruster's brake at the zone's edge, or
-    where the engine cannot do it even with the thrust's reserve in the zone and the thrust is due. The brake starts when the stop asks for its due thrust against the move, as it ends when the
-    stop asks for less, or at the target: a stop asking for thrust toward the target (a disturbance against the
+    last step left. Buoyancy first outside the hold zone, the engine's brake ahead of the zone (SLOW,
+    slow_command) starts once its foresight (slow_margin) finds SLOW_DUE of the engine's range, ramped from now,
+    just short, and gives way to the thruster's brake at the zone's edge, or where the engine cannot do it even
+    with the thrust's reserve in the zone and the thrust is due. The brake starts when the stop asks for its due
+    thrust against the move, as it ends when the stop asks for less, or at the target: a stop asking for thrust toward the target (a disturbance against the
     move braking more than it needs) stays with the plan; counted by its size, a 40 m ascent against a current
     started the brake, left it and started it again at every step for 0.6 s.
     """
@@ -1779,10 +1782,6 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     push = numpy.zeros(numpy.shape(_m))
     ft_brake = numpy.zeros(numpy.shape(_m))
     stopping = numpy.zeros(numpy.shape(_m), dtype=bool)
-    most = numpy.zeros(numpy.shape(_m))
-    now = numpy.zeros(numpy.shape(_m))
-    due = numpy.zeros(numpy.shape(_m))
-    brake = numpy.zeros(numpy.shape(_m))
     ft_stop = numpy.zeros(numpy.shape(_m))
     base = numpy.zeros(numpy.shape(_m))
     e = numpy.zeros(numpy.shape(_m))
@@ -1806,7 +1805,7 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
         ft_cmd = numpy.where(_m4, _t6, ft_cmd)
         braking = numpy.where(_m4, _t7, braking)
         push = numpy.where(_m4, _t8, push)
-        _c9 = numpy.logical_and(numpy.logical_and(_on_lanes(engine_leads, True, _m4, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z), s * w > 0.0), _on_lanes(slow_margin, True, _m4, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, SLOW_DUE * _on_lanes(engine_range, True, _m4, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s)) < 0.0)
+        _c9 = numpy.logical_and(numpy.logical_and(numpy.logical_and(_on_lanes(engine_leads, True, _m4, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z), s * w > 0.0), _on_lanes(engine_range, True, _m4, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s) > 0.0), _on_lanes(slow_margin, True, _m4, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, SLOW_DUE * _on_lanes(engine_range, True, _m4, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s)) < 0.0)
         _m10 = numpy.logical_and(_m4, _c9)
         if _m10.any():
             mode = numpy.where(_m10, MODE_SLOW, mode)
@@ -1838,130 +1837,167 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     _c22 = mode == MODE_SLOW
     _m23 = numpy.logical_and(_live, _c22)
     if _m23.any():
-        most = numpy.where(_m23, _on_lanes(engine_range, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s), most)
-        _t24, _t25 = _on_lanes(brake_thrust, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)
-        ft_brake = numpy.where(_m23, _t24, ft_brake)
-        stopping = numpy.where(_m23, _t25, stopping)
-        _c26 = numpy.logical_or(numpy.logical_or(numpy.logical_not(_on_lanes(engine_leads, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z)), numpy.abs(c_z_target - z) <= _on_lanes(hold_zone, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push)), numpy.logical_and(numpy.logical_and(stopping, -s * ft_brake >= _on_lanes(thruster_due, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)), _on_lanes(slow_margin, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, most) + numpy.abs(c_f_min) - _on_lanes(brake_due, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z) < 0.0))
-        _m27 = numpy.logical_and(_m23, _c26)
-        if _m27.any():
-            mode = numpy.where(_m27, MODE_BRAKE, mode)
-        _m28 = numpy.logical_and(_m23, numpy.logical_not(_c26))
-        if _m28.any():
-            _c29 = numpy.logical_not(s * w > 0.0)
-            _m30 = numpy.logical_and(_m28, _c29)
-            if _m30.any():
-                _t31, _t32, _, _t34 = _on_lanes(cruise, True, _m30, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb)
-                fb_cmd = numpy.where(_m30, _t31, fb_cmd)
-                ft_cmd = numpy.where(_m30, _t32, ft_cmd)
-                push = numpy.where(_m30, _t34, push)
-                _r0 = numpy.where(_m30, fb_cmd, _r0)
-                _r1 = numpy.where(_m30, ft_cmd, _r1)
-                _r2 = numpy.where(_m30, MODE_CRUISE, _r2)
-                _r3 = numpy.where(_m30, push, _r3)
-                _live = numpy.logical_and(_live, numpy.logical_not(_m30))
-            _m35 = numpy.logical_and(_m28, numpy.logical_not(_c29))
-            if _m35.any():
-                now = numpy.where(_m35, numpy.fmin(numpy.fmax(-s * (fb - _on_lanes(engine_base, True, _m35, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s)), 0.0), most), now)
-                due = numpy.where(_m35, SLOW_DUE * most, due)
-                _c36 = _on_lanes(slow_margin, True, _m35, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, due) < 0.0
-                _m37 = numpy.logical_and(_m35, _c36)
-                if _m37.any():
-                    brake = numpy.where(_m37, most, brake)
-                _m38 = numpy.logical_and(_m35, numpy.logical_not(_c36))
-                if _m38.any():
-                    _c39 = _on_lanes(slow_margin, True, _m38, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, now) < 0.0
-                    _m40 = numpy.logical_and(_m38, _c39)
-                    if _m40.any():
-                        brake = numpy.where(_m40, due, brake)
-                    _m41 = numpy.logical_and(_m38, numpy.logical_not(_c39))
-                    if _m41.any():
-                        _c42 = _on_lanes(slow_margin, True, _m41, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, 0.0) >= 0.0
-                        _m43 = numpy.logical_and(_m41, _c42)
-                        if _m43.any():
-                            _c44 = now <= NEUTRAL * c_f_max
-                            _m45 = numpy.logical_and(_m43, _c44)
-                            if _m45.any():
-                                _t46, _t47, _, _t49 = _on_lanes(cruise, True, _m45, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb)
-                                fb_cmd = numpy.where(_m45, _t46, fb_cmd)
-                                ft_cmd = numpy.where(_m45, _t47, ft_cmd)
-                                push = numpy.where(_m45, _t49, push)
-                                _r0 = numpy.where(_m45, fb_cmd, _r0)
-                                _r1 = numpy.where(_m45, ft_cmd, _r1)
-                                _r2 = numpy.where(_m45, MODE_CRUISE, _r2)
-                                _r3 = numpy.where(_m45, push, _r3)
-                                _live = numpy.logical_and(_live, numpy.logical_not(_m45))
-                            _m43 = numpy.logical_and(_m43, _live)
-                            brake = numpy.where(_m43, 0.0, brake)
-                        _m50 = numpy.logical_and(_m41, numpy.logical_not(_c42))
-                        if _m50.any():
-                            brake = numpy.where(_m50, now, brake)
-                        _m41 = numpy.logical_and(_m41, _live)
-                    _m38 = numpy.logical_and(_m38, _live)
-                _m35 = numpy.logical_and(_m35, _live)
-                _r0 = numpy.where(_m35, _on_lanes(engine_base, True, _m35, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s) - s * numpy.fmin(brake, _on_lanes(engine_back, True, _m35, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w)), _r0)
-                _r1 = numpy.where(_m35, 0.0, _r1)
-                _r2 = numpy.where(_m35, mode, _r2)
-                _r3 = numpy.where(_m35, 0.0, _r3)
-                _live = numpy.logical_and(_live, numpy.logical_not(_m35))
-            _m28 = numpy.logical_and(_m28, _live)
+        _t24, _t25, _t26, _t27 = _on_lanes(slow_command, True, _m23, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb)
+        fb_cmd = numpy.where(_m23, _t24, fb_cmd)
+        ft_cmd = numpy.where(_m23, _t25, ft_cmd)
+        mode = numpy.where(_m23, _t26, mode)
+        push = numpy.where(_m23, _t27, push)
+        _c28 = mode != MODE_BRAKE
+        _m29 = numpy.logical_and(_m23, _c28)
+        if _m29.any():
+            _r0 = numpy.where(_m29, fb_cmd, _r0)
+            _r1 = numpy.where(_m29, ft_cmd, _r1)
+            _r2 = numpy.where(_m29, mode, _r2)
+            _r3 = numpy.where(_m29, push, _r3)
+            _live = numpy.logical_and(_live, numpy.logical_not(_m29))
         _m23 = numpy.logical_and(_m23, _live)
-    _c51 = mode == MODE_BRAKE
-    _m52 = numpy.logical_and(_live, _c51)
-    if _m52.any():
-        _t53, _t54 = _on_lanes(brake_thrust, True, _m52, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)
-        ft_brake = numpy.where(_m52, _t53, ft_brake)
-        stopping = numpy.where(_m52, _t54, stopping)
-        _c55 = numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, -s * ft_brake < BRAKE_EXIT * _on_lanes(thruster_due, True, _m52, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), _on_lanes(engine_help, True, _m52, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
-        _m56 = numpy.logical_and(_m52, _c55)
-        if _m56.any():
-            _t57, _t58, _t59, _t60 = _on_lanes(cruise, True, _m56, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb)
-            fb_cmd = numpy.where(_m56, _t57, fb_cmd)
-            ft_cmd = numpy.where(_m56, _t58, ft_cmd)
-            braking = numpy.where(_m56, _t59, braking)
-            push = numpy.where(_m56, _t60, push)
-            _c61 = numpy.logical_not(braking)
-            _m62 = numpy.logical_and(_m56, _c61)
-            if _m62.any():
-                _r0 = numpy.where(_m62, fb_cmd, _r0)
-                _r1 = numpy.where(_m62, ft_cmd, _r1)
-                _r2 = numpy.where(_m62, MODE_CRUISE, _r2)
-                _r3 = numpy.where(_m62, push, _r3)
-                _live = numpy.logical_and(_live, numpy.logical_not(_m62))
-            _m56 = numpy.logical_and(_m56, _live)
-        _m52 = numpy.logical_and(_m52, _live)
-        _c63 = stopping
-        _m64 = numpy.logical_and(_m52, _c63)
-        if _m64.any():
-            ft_stop = numpy.where(_m64, ft_brake, ft_stop)
-            _c65 = _on_lanes(engine_leads, True, _m64, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z)
-            _m66 = numpy.logical_and(_m64, _c65)
-            if _m66.any():
-                ft_stop = numpy.where(_m66, _on_lanes(brake_ahead, True, _m66, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, ft_brake), ft_stop)
-            ft_brake = numpy.where(_m64, _on_lanes(brake_command, True, _m64, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, ft_stop), ft_brake)
-            base = numpy.where(_m64, _on_lanes(engine_base, True, _m64, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s), base)
-            _r0 = numpy.where(_m64, base - s * _on_lanes(engine_brake, True, _m64, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, base), _r0)
-            _r1 = numpy.where(_m64, ft_brake, _r1)
-            _r2 = numpy.where(_m64, mode, _r2)
-            _r3 = numpy.where(_m64, 0.0, _r3)
-            _live = numpy.logical_and(_live, numpy.logical_not(_m64))
-        _m52 = numpy.logical_and(_m52, _live)
-        mode = numpy.where(_m52, MODE_HOLD, mode)
+    _c30 = mode == MODE_BRAKE
+    _m31 = numpy.logical_and(_live, _c30)
+    if _m31.any():
+        _t32, _t33 = _on_lanes(brake_thrust, True, _m31, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)
+        ft_brake = numpy.where(_m31, _t32, ft_brake)
+        stopping = numpy.where(_m31, _t33, stopping)
+        _c34 = numpy.logical_and(numpy.logical_and(numpy.logical_and(numpy.logical_and(stopping, -s * ft_brake < BRAKE_EXIT * _on_lanes(thruster_due, True, _m31, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)), s * (fb + c_d_hat) <= NEUTRAL * c_f_max), _on_lanes(engine_help, True, _m31, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s, fb) <= NEUTRAL * c_f_max), numpy.abs(z - c_z_target) > REPLAN_MIN)
+        _m35 = numpy.logical_and(_m31, _c34)
+        if _m35.any():
+            _t36, _t37, _t38, _t39 = _on_lanes(cruise, True, _m35, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb)
+            fb_cmd = numpy.where(_m35, _t36, fb_cmd)
+            ft_cmd = numpy.where(_m35, _t37, ft_cmd)
+            braking = numpy.where(_m35, _t38, braking)
+            push = numpy.where(_m35, _t39, push)
+            _c40 = numpy.logical_not(braking)
+            _m41 = numpy.logical_and(_m35, _c40)
+            if _m41.any():
+                _r0 = numpy.where(_m41, fb_cmd, _r0)
+                _r1 = numpy.where(_m41, ft_cmd, _r1)
+                _r2 = numpy.where(_m41, MODE_CRUISE, _r2)
+                _r3 = numpy.where(_m41, push, _r3)
+                _live = numpy.logical_and(_live, numpy.logical_not(_m41))
+            _m35 = numpy.logical_and(_m35, _live)
+        _m31 = numpy.logical_and(_m31, _live)
+        _c42 = stopping
+        _m43 = numpy.logical_and(_m31, _c42)
+        if _m43.any():
+            ft_stop = numpy.where(_m43, ft_brake, ft_stop)
+            _c44 = _on_lanes(engine_leads, True, _m43, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z)
+            _m45 = numpy.logical_and(_m43, _c44)
+            if _m45.any():
+                ft_stop = numpy.where(_m45, _on_lanes(brake_ahead, True, _m45, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, ft_brake), ft_stop)
+            ft_brake = numpy.where(_m43, _on_lanes(brake_command, True, _m43, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, ft_stop), ft_brake)
+            base = numpy.where(_m43, _on_lanes(engine_base, True, _m43, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s), base)
+            _r0 = numpy.where(_m43, base - s * _on_lanes(engine_brake, True, _m43, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, base), _r0)
+            _r1 = numpy.where(_m43, ft_brake, _r1)
+            _r2 = numpy.where(_m43, mode, _r2)
+            _r3 = numpy.where(_m43, 0.0, _r3)
+            _live = numpy.logical_and(_live, numpy.logical_not(_m43))
+        _m31 = numpy.logical_and(_m31, _live)
+        mode = numpy.where(_m31, MODE_HOLD, mode)
     e = numpy.where(_live, z - c_z_target, e)
-    _, _t68 = _on_lanes(B.brake_stop, False, _live, _on_lanes(brake_mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), c_f_min, numpy.abs(w))
-    run_on = numpy.where(_live, _t68, run_on)
-    _c69 = numpy.logical_and(numpy.logical_and(w != 0.0, e * w >= 0.0), numpy.abs(e) + run_on > EXCURSION)
-    _m70 = numpy.logical_and(_live, _c69)
-    if _m70.any():
-        _r0 = numpy.where(_m70, -c_d_hat, _r0)
-        _r1 = numpy.where(_m70, numpy.where(w > 0.0, c_f_min, -c_f_min), _r1)
-        _r2 = numpy.where(_m70, mode, _r2)
-        _r3 = numpy.where(_m70, 0.0, _r3)
-        _live = numpy.logical_and(_live, numpy.logical_not(_m70))
+    _, _t47 = _on_lanes(B.brake_stop, False, _live, _on_lanes(brake_mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), c_f_min, numpy.abs(w))
+    run_on = numpy.where(_live, _t47, run_on)
+    _c48 = numpy.logical_and(numpy.logical_and(w != 0.0, e * w >= 0.0), numpy.abs(e) + run_on > EXCURSION)
+    _m49 = numpy.logical_and(_live, _c48)
+    if _m49.any():
+        _r0 = numpy.where(_m49, -c_d_hat, _r0)
+        _r1 = numpy.where(_m49, numpy.where(w > 0.0, c_f_min, -c_f_min), _r1)
+        _r2 = numpy.where(_m49, mode, _r2)
+        _r3 = numpy.where(_m49, 0.0, _r3)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m49))
     ft_hold = numpy.where(_live, _on_lanes(B.hold_thrust, False, _live, _on_lanes(mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push), _on_lanes(hold_rate, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w), z, w, c_z_target, fb, c_d_hat), ft_hold)
     _r0 = numpy.where(_live, -c_d_hat, _r0)
     _r1 = numpy.where(_live, ft_hold, _r1)
     _r2 = numpy.where(_live, mode, _r2)
+    _r3 = numpy.where(_live, 0.0, _r3)
+    return _r0, _r1, _r2, _r3
+
+
+def slow_command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb):
+    """The engine's brake ahead of the hold zone (mode SLOW), as command returns it: (buoyancy command, thrust
+    command, mode, push), the mode BRAKE (the commands then command's brake's) at the zone's edge, or where the
+    engine cannot stop the vehicle in time even with the thrust's reserve in the zone (slow_margin at its whole
+    range) and the thrust is due as the cruise's brake is due; CRUISE (a new plan) when the vehicle has stopped
+    short, or when none of the engine's brake is needed any more and the engine is back at its base. Otherwise
+    the engine ramps toward all its range while its due share (SLOW_DUE) falls short (as it does from the step
+    the mode starts: the last tenth catches up with the step's delay and what the model misses), toward the due
+    share while its present brake falls short, holds its present brake while that suffices and ramps back while
+    none is needed; within what it can ramp back from to the thrust by the zone's edge (engine_back), the
+    thruster off.
+    """
+    _live = _m
+    s = numpy.zeros(numpy.shape(_m))
+    most = numpy.zeros(numpy.shape(_m))
+    ft_brake = numpy.zeros(numpy.shape(_m))
+    stopping = numpy.zeros(numpy.shape(_m), dtype=bool)
+    fb_cmd = numpy.zeros(numpy.shape(_m))
+    ft_cmd = numpy.zeros(numpy.shape(_m))
+    push = numpy.zeros(numpy.shape(_m))
+    now = numpy.zeros(numpy.shape(_m))
+    due = numpy.zeros(numpy.shape(_m))
+    brake = numpy.zeros(numpy.shape(_m))
+    _r0 = numpy.zeros(numpy.shape(_m))
+    _r1 = numpy.zeros(numpy.shape(_m))
+    _r2 = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r3 = numpy.zeros(numpy.shape(_m))
+    s = numpy.where(c_z_target > z, 1.0, -1.0)
+    most = engine_range(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s)
+    ft_brake, stopping = brake_thrust(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)
+    _c1 = numpy.logical_or(numpy.logical_or(numpy.logical_not(engine_leads(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z)), numpy.abs(c_z_target - z) <= hold_zone(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push)), numpy.logical_and(numpy.logical_and(stopping, -s * ft_brake >= thruster_due(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb)), slow_margin(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, most) + numpy.abs(c_f_min) - brake_due(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z) < 0.0))
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        _r0 = numpy.where(_m2, 0.0, _r0)
+        _r1 = numpy.where(_m2, 0.0, _r1)
+        _r2 = numpy.where(_m2, MODE_BRAKE, _r2)
+        _r3 = numpy.where(_m2, 0.0, _r3)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m2))
+    _c3 = numpy.logical_not(s * w > 0.0)
+    _m4 = numpy.logical_and(_live, _c3)
+    if _m4.any():
+        _t5, _t6, _, _t8 = _on_lanes(cruise, True, _m4, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb)
+        fb_cmd = numpy.where(_m4, _t5, fb_cmd)
+        ft_cmd = numpy.where(_m4, _t6, ft_cmd)
+        push = numpy.where(_m4, _t8, push)
+        _r0 = numpy.where(_m4, fb_cmd, _r0)
+        _r1 = numpy.where(_m4, ft_cmd, _r1)
+        _r2 = numpy.where(_m4, MODE_CRUISE, _r2)
+        _r3 = numpy.where(_m4, push, _r3)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m4))
+    now = numpy.where(_live, numpy.fmin(numpy.fmax(-s * (fb - _on_lanes(engine_base, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s)), 0.0), most), now)
+    due = numpy.where(_live, SLOW_DUE * most, due)
+    brake = numpy.where(_live, now, brake)
+    _c9 = _on_lanes(slow_margin, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, due) < 0.0
+    _m10 = numpy.logical_and(_live, _c9)
+    if _m10.any():
+        brake = numpy.where(_m10, most, brake)
+    _m11 = numpy.logical_and(_live, numpy.logical_not(_c9))
+    if _m11.any():
+        _c12 = _on_lanes(slow_margin, True, _m11, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, now) < 0.0
+        _m13 = numpy.logical_and(_m11, _c12)
+        if _m13.any():
+            brake = numpy.where(_m13, due, brake)
+        _m14 = numpy.logical_and(_m11, numpy.logical_not(_c12))
+        if _m14.any():
+            _c15 = _on_lanes(slow_margin, True, _m14, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w, fb, 0.0) >= 0.0
+            _m16 = numpy.logical_and(_m14, _c15)
+            if _m16.any():
+                _c17 = now <= NEUTRAL * c_f_max
+                _m18 = numpy.logical_and(_m16, _c17)
+                if _m18.any():
+                    _t19, _t20, _, _t22 = _on_lanes(cruise, True, _m18, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, t, dt, z, w, fb)
+                    fb_cmd = numpy.where(_m18, _t19, fb_cmd)
+                    ft_cmd = numpy.where(_m18, _t20, ft_cmd)
+                    push = numpy.where(_m18, _t22, push)
+                    _r0 = numpy.where(_m18, fb_cmd, _r0)
+                    _r1 = numpy.where(_m18, ft_cmd, _r1)
+                    _r2 = numpy.where(_m18, MODE_CRUISE, _r2)
+                    _r3 = numpy.where(_m18, push, _r3)
+                    _live = numpy.logical_and(_live, numpy.logical_not(_m18))
+                _m16 = numpy.logical_and(_m16, _live)
+                brake = numpy.where(_m16, 0.0, brake)
+            _m14 = numpy.logical_and(_m14, _live)
+        _m11 = numpy.logical_and(_m11, _live)
+    _r0 = numpy.where(_live, _on_lanes(engine_base, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, s) - s * numpy.fmin(brake, _on_lanes(engine_back, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, z, w)), _r0)
+    _r1 = numpy.where(_live, 0.0, _r1)
+    _r2 = numpy.where(_live, MODE_SLOW, _r2)
     _r3 = numpy.where(_live, 0.0, _r3)
     return _r0, _r1, _r2, _r3
 
@@ -2179,11 +2215,11 @@ def engine_stop(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, 
     for i in range(16):
         if not numpy.any(_loop1):
             break
-        cap = numpy.where(_loop1, numpy.abs(c_f_min) + back * (reach - i * h) / w0, cap)
+        cap = numpy.where(_loop1, numpy.fmax(numpy.abs(c_f_min) + back * (reach - i * h) / w0, now), cap)
         tau = numpy.where(_loop1, h / w0, tau)
-        w1 = numpy.where(_loop1, _on_lanes(slow_step, True, _loop1, a, b, h, w0, numpy.fmin(now + sgn * numpy.fmin(rate * (t + 0.5 * tau), span), numpy.fmax(cap, now)) + help), w1)
+        w1 = numpy.where(_loop1, _on_lanes(slow_step, True, _loop1, a, b, h, w0, numpy.fmin(now + sgn * numpy.fmin(rate * (t + 0.5 * tau), span), cap) + help), w1)
         tau = numpy.where(_loop1, 2.0 * h / (w0 + w1), tau)
-        w1 = numpy.where(_loop1, _on_lanes(slow_step, True, _loop1, a, b, h, w0, numpy.fmin(now + sgn * numpy.fmin(rate * (t + 0.5 * tau), span), numpy.fmax(cap, now)) + help), w1)
+        w1 = numpy.where(_loop1, _on_lanes(slow_step, True, _loop1, a, b, h, w0, numpy.fmin(now + sgn * numpy.fmin(rate * (t + 0.5 * tau), span), cap) + help), w1)
         _c2 = numpy.logical_not(w1 > 0.0)
         _m3 = numpy.logical_and(_loop1, _c2)
         if _m3.any():
