@@ -4,9 +4,9 @@ Every step it plans the exact time-optimal policy from where the vehicle is (its
 engine's present force) with the fitted model and the limits it has seen the engine reach, less a margin for
 the disturbance it has seen, and commands the first instant of that plan: the ramp up, the hold or the ramp
 down. A model error or a current makes the vehicle drift off each plan a little, and the next plan starts from
-where it drifted to. Buoyancy first, where the plan's brake would start outside the hold zone, the engine ramps on
-past neutral and brakes ahead of it (mode SLOW: slow_margin foresees the stop), so that the thruster's brake starts
-within the zone. Near the end it brakes with the thruster along the constant force that stops at the
+where it drifted to. Buoyancy first, outside the hold zone, the engine ramps on past neutral and brakes ahead of
+it once its foresight (mode SLOW, slow_margin) finds that needed for the thruster's brake to start within the
+zone. Near the end it brakes with the thruster along the constant force that stops at the
 target (recomputed every step: block stop_force), held on the thrust at which the brake was due and keeping a
 reserve of the thrust for what the model misses, the engine braking beside it as far as it can ramp back from
 in time, then holds the target with the thruster (block hold_thrust)
@@ -527,9 +527,10 @@ def command(c: Controller, t: float, dt: float, z: float, w: float, fb: float) -
     slow_command) starts once its foresight (slow_margin) finds SLOW_DUE of the engine's range, ramped from now,
     just short, and gives way to the thruster's brake at the zone's edge, or where the engine cannot do it even
     with the thrust's reserve in the zone and the thrust is due. The brake starts when the stop asks for its due
-    thrust against the move, as it ends when the stop asks for less, or at the target: a stop asking for thrust toward the target (a disturbance against the
-    move braking more than it needs) stays with the plan; counted by its size, a 40 m ascent against a current
-    started the brake, left it and started it again at every step for 0.6 s."""
+    thrust against the move, as it ends when the stop asks for less, or at the target: a stop asking for thrust
+    toward the target (a disturbance against the move braking more than it needs) stays with the plan; counted
+    by its size, a 40 m ascent against a current started the brake, left it and started it again at every step
+    for 0.6 s."""
     s = 1.0 if c.z_target > z else -1.0
     mode = c.mode
     if mode == Mode.HOLD and abs(z - c.z_target) > hold_zone(c):

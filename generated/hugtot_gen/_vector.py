@@ -1769,9 +1769,10 @@ def command(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     slow_command) starts once its foresight (slow_margin) finds SLOW_DUE of the engine's range, ramped from now,
     just short, and gives way to the thruster's brake at the zone's edge, or where the engine cannot do it even
     with the thrust's reserve in the zone and the thrust is due. The brake starts when the stop asks for its due
-    thrust against the move, as it ends when the stop asks for less, or at the target: a stop asking for thrust toward the target (a disturbance against the
-    move braking more than it needs) stays with the plan; counted by its size, a 40 m ascent against a current
-    started the brake, left it and started it again at every step for 0.6 s.
+    thrust against the move, as it ends when the stop asks for less, or at the target: a stop asking for thrust
+    toward the target (a disturbance against the move braking more than it needs) stays with the plan; counted
+    by its size, a 40 m ascent against a current started the brake, left it and started it again at every step
+    for 0.6 s.
     """
     _live = _m
     s = numpy.zeros(numpy.shape(_m))
