@@ -741,8 +741,9 @@ AHEAD_OF_THE_ZONE = ((2, "vehicle 2 nominal none 40 m", 299.3), (5, "vehicle 3 f
 @pytest.mark.parametrize("seed, name, before", AHEAD_OF_THE_ZONE)
 def test_buoyancy_first_the_engine_brakes_past_neutral_ahead_of_the_zone(loop_exe, seed, name, before):
     """Buoyancy first, where the paper's plan would brake with the thruster outside the cruise zone, the engine
-    ramps on past neutral and brakes (mode SLOW) once slow_margin foresees that its brake, ramped from now, is just
-    enough for the zone's brake to stop the vehicle within the zone: the run goes cruise, slow, brake, hold, holds
+    ramps on past neutral and brakes (mode SLOW) once slow_margin foresees that 0.9 of its range, ramped from now,
+    just falls short of slowing the vehicle enough for the zone's brake to stop it within the zone (the engine then
+    ramps toward all its range): the run goes cruise, slow, brake, hold, holds
     every bar, and its cruise thrust is within the bar's 0.05 N s (the verdict's allowance for the plan's own brake
     is not needed), the engine braking outside the zone with most of its force."""
     sc, = scenarios.named(seed, "none", name)
