@@ -18,7 +18,8 @@ The controller's results, each checked by substitution into the heave model a w'
   and a current, each step's lumped force is linear in (current, p, q) with the applied force and the
   drag as regressors (not the acceleration, which a swell drives: a regression on it would read the swell
   as mass); a least-squares fit with forgetting, kept as running weighted moments (West's update) and
-  solved with a ridge that holds a parameter at the nominal until the motion has shown it.
+  solved with a ridge that holds a parameter at its anchor (the nominal, or the model the motion last showed)
+  until the motion has shown it.
 """
 from __future__ import annotations
 
@@ -114,6 +115,7 @@ def observer() -> dict[str, sp.Expr]:
 # the model fit: regressors of one step and the moments that carry the fit from step to step
 T_fit, r_a, r_b = sp.symbols("T_fit r_p r_q", positive=True)
 alpha, beta, c_fit = sp.symbols("p q c_fit", real=True)
+p_0, q_0 = sp.symbols("p_0 q_0", real=True)  # the model the ridge holds the fit at where the record is silent
 W_prev = sp.Symbol("W_prev", nonnegative=True)
 MOMENTS = ("m1", "m2", "my", "S11", "S12", "S22", "S1y", "S2y", "Syy")
 m_prev = dict(zip(MOMENTS, sp.symbols([n + "_prev" for n in MOMENTS], real=True)))
@@ -177,11 +179,12 @@ def fit() -> dict[str, sp.Expr]:
     with l = exp(-dt/T_fit), the weighted means m <- m + (dt/W) delta, the centered scatter
     S_ij <- l S_ij + (dt l W_prev / W) delta_i delta_j (delta = x - m_prev): West's update, which never forms
     the raw moments whose difference would cancel.
-    Solve: (S + diag(r_p, r_q)) (p, q) = (S1y, S2y), c_fit = my - p m1 - q m2, the minimiser of the weighted
-    squared residual plus r_p p^2 + r_q q^2: the ridge holds each parameter at the nominal until the record
-    shows it (and returns it there when the record has forgotten what showed it: a long steady cruise, where
-    a drag error and a current look the same and the disturbance estimate takes both). r (s) is a scatter: a
-    regressor's variance times the seconds of record below which a parameter stays near the nominal (an
+    Solve: (S + diag(r_p, r_q)) (p, q) = (S1y + r_p p_0, S2y + r_q q_0), c_fit = my - p m1 - q m2, the
+    minimiser of the weighted squared residual plus r_p (p - p_0)^2 + r_q (q - q_0)^2: the ridge holds each
+    parameter at its anchor (p_0, q_0) until the record shows it, and returns it there when the record has
+    forgotten what showed it (a long steady cruise, where a drag error and a current look the same). The anchor
+    is the nominal (0, 0) or the last model the record showed (the controller's choice). r (s) is a scatter: a
+    regressor's variance times the seconds of record below which a parameter stays near its anchor (an
     information threshold, the same at the first step as after a memory's worth of record), and it bounds
     the condition number."""
     x1, x2 = regressors()
@@ -218,14 +221,16 @@ def fit() -> dict[str, sp.Expr]:
     # the solve: substitution into the ridge objective's gradient
     M = {k: m_new[k] for k in MOMENTS}
     det = (M["S11"] + r_a) * (M["S22"] + r_b) - M["S12"] ** 2
-    al = ((M["S22"] + r_b) * M["S1y"] - M["S12"] * M["S2y"]) / det
-    be = ((M["S11"] + r_a) * M["S2y"] - M["S12"] * M["S1y"]) / det
+    rhs1, rhs2 = M["S1y"] + r_a * p_0, M["S2y"] + r_b * q_0
+    al = ((M["S22"] + r_b) * rhs1 - M["S12"] * rhs2) / det
+    be = ((M["S11"] + r_a) * rhs2 - M["S12"] * rhs1) / det
     cf = M["my"] - al * M["m1"] - be * M["m2"]
     # J/W = (my - c - alpha m1 - beta m2)^2 + (Syy - 2 alpha S1y - 2 beta S2y + alpha^2 S11 + 2 alpha beta S12
-    #       + beta^2 S22)/W + r_alpha alpha^2 + r_beta beta^2, the weighted mean squared residual with the ridge
+    #       + beta^2 S22)/W + (r_alpha (alpha - p_0)^2 + r_beta (beta - q_0)^2)/W, the weighted mean squared residual
+    #       with the ridge
     J_data = (W_new * (M["my"] - c_fit - alpha * M["m1"] - beta * M["m2"]) ** 2 + M["Syy"] - 2 * alpha * M["S1y"]
               - 2 * beta * M["S2y"] + alpha**2 * M["S11"] + 2 * alpha * beta * M["S12"] + beta**2 * M["S22"])
-    J = J_data + r_a * alpha**2 + r_b * beta**2
+    J = J_data + r_a * (alpha - p_0)**2 + r_b * (beta - q_0)**2
     # J_data is the record's weighted squared residual: with the raw moments Q_ij = S_ij + W m_i m_j (the
     # forgotten sums of x_i x_j dt), sum (y - c - p x1 - q x2)^2 dt expands to exactly J_data
     Q = {ij: M["S" + ij] + W_new * M["m" + ij[0]] * M["m" + ij[1]] for ij in ("11", "12", "22", "1y", "2y", "yy")}
@@ -256,7 +261,8 @@ def fit() -> dict[str, sp.Expr]:
                                                              "$-b|\\bar w|\\bar w/f_\\max$"),
                       (T_fit, "the fit's memory (s)"),
                       ((W_prev, *m_prev.values()), "the fit's weight (s), means and scatters before the step"), ((r_a, r_b), "the ridge (s): the scatter below which "
-                                                                    "a parameter stays near the nominal"),
+                                                                    "a parameter stays near its anchor"),
+                      ((p_0, q_0), "the ridge's anchor: the nominal (0, 0) or the last model the record showed"),
                       ((alpha, beta), "the model's errors: the true plant is $a/(1-p)$, $(1+q)b/(1-p)$"),
                       (c_fit, "the current times $1-p$, in $f_\\max$"),
                       (sp.Symbol("R"), "the record's weighted squared residual at the solution, the force in "

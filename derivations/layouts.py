@@ -138,6 +138,8 @@ CONTROLLER = Layout("Controller", "hugtot_controller",
     Field("sched_w", "double", "m/s", "velocity the schedule starts from"),
     Field("sched_fb", "double", "N", "buoyancy force the schedule starts from"),
     Field("ft_push", "double", "N", "the part of the last thrust command that pushed to keep the schedule"),
+    Field("fit_p0", "double", "", "the force-gain error the fit's ridge returns to (0, or a slicker model learnt)"),
+    Field("fit_q0", "double", "", "the drag error the fit's ridge returns to (0, or a slicker model learnt)"),
 ))
 
 LAYOUTS = (VEHICLE, TRAJECTORY, STATE, GAINS, CONTROLLER)

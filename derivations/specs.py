@@ -465,7 +465,7 @@ def control_blocks() -> tuple[Block, ...]:
                     *C.m_prev.values()),
                    (("W", fit["W"]), *((k, fit[k]) for k in C.MOMENTS)))
     solve = Block("fit_solve", "the model fit (ridge solve): p, q, the current, the residual, P's first row",
-                  (*C.m_new.values(), C.r_a, C.r_b),
+                  (*C.m_new.values(), C.r_a, C.r_b, C.p_0, C.q_0),
                   (("p", fit["p"]), ("q", fit["q"]), ("c_fit", fit["c_fit"]), ("rss", fit["rss"]), ("P11", fit["P11"]),
                    ("P12", fit["P12"])))
     model = res["control_fit_model"]

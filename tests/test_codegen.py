@@ -201,11 +201,14 @@ def _fit_solve_rounding(x: dict) -> list[float]:
     A11, A22, A12 = x["S11"] + x["r_p"], x["S22"] + x["r_q"], x["S12"]
     det = A11 * A22 - A12**2
     kappa = A11 * A22 / abs(det)
-    p = (A22 * x["S1y"] - A12 * x["S2y"]) / det
-    q = (A11 * x["S2y"] - A12 * x["S1y"]) / det
+    # the right-hand side with the ridge's anchor, and the size its own sum rounds to
+    y1, y2 = x["S1y"] + x["r_p"] * x["p_0"], x["S2y"] + x["r_q"] * x["q_0"]
+    Y1, Y2 = abs(x["S1y"]) + abs(x["r_p"] * x["p_0"]), abs(x["S2y"]) + abs(x["r_q"] * x["q_0"])
+    p = (A22 * y1 - A12 * y2) / det
+    q = (A11 * y2 - A12 * y1) / det
     # the numerator rounds to its terms, the determinant to kappa of itself: p's error is the sum
-    size_p = (abs(A22 * x["S1y"]) + abs(A12 * x["S2y"])) / abs(det) + kappa * abs(p)
-    size_q = (abs(A11 * x["S2y"]) + abs(A12 * x["S1y"])) / abs(det) + kappa * abs(q)
+    size_p = (abs(A22) * Y1 + abs(A12) * Y2) / abs(det) + kappa * abs(p)
+    size_q = (abs(A11) * Y2 + abs(A12) * Y1) / abs(det) + kappa * abs(q)
     size_c = abs(x["my"]) + abs(x["m1"]) * (abs(p) + size_p) + abs(x["m2"]) * (abs(q) + size_q)
     size_r = (x["Syy"] + 2 * abs(p * x["S1y"]) + 2 * abs(q * x["S2y"]) + p**2 * x["S11"] + 2 * abs(p * q * x["S12"])
               + q**2 * x["S22"]) + 2 * (abs(x["S1y"]) + abs(p * x["S11"]) + abs(q * x["S12"])) * size_p \

@@ -578,6 +578,38 @@ def test_the_assisting_thruster_keeps_the_schedule(loop_exe, assist, name):
     assert ok, line
 
 
+#: the paper's vehicle on the envelope's fast corner (20 % lighter, 30 % slicker, the engine 5 % stronger and 10 %
+#: faster than believed) diving 300 m against a current of a tenth of its f_max, the thruster assisting
+SLICK_AGAINST_A_CURRENT = scenarios.Scenario(
+    "slick plant against a current", V, hugtot.Vehicle(V.a * 0.8, V.b * 0.7, V.f_max * 1.05, V.f_min, V.c_up * 1.1,
+                                                       V.c_down * 1.1), 0.0, 300.0,
+    scenarios.Disturbance(d0=-0.1 * V.f_max), assist="thruster")
+
+
+def test_with_the_thruster_assisting_the_slick_drag_the_ramp_showed_outlasts_the_cruise(loop_exe):
+    """With the thruster assisting, the cruise's speed is the fitted model's: the thruster answers the estimate
+    against the move, and in a steady cruise the estimate is the current plus the drag the model reads beyond the
+    plant's. The fit stops at the first thrust answering the current (its steps would carry the swell into the
+    force regressor), in the middle of the ramp; its ridge's anchor follows the record once the record outweighs
+    it, so the fit has the ramp's drag by then, and keeps it through the cruise. At the brake, 440 s on, the
+    model's drag is within 3 % of the plant's (the nominal's is 43 % above it), the thruster answers most of the
+    current, and the move holds every bar (settling 1.04 times its reference, its drag 9 % high, when the ridge
+    held the ramp's record back toward the nominal)."""
+    sc = SLICK_AGAINST_A_CURRENT
+    thrust = []
+
+    def at_brake(ctl, t, z):
+        if ctl.mode == "cruise" and 100.0 < t:
+            thrust.append(ctl.state["ft_cmd"])
+        return ctl.mode == "brake"
+
+    ctl = _fly(sc, at_brake)
+    assert ctl.model["b"] == pytest.approx(sc.plant.b, rel=0.03), ctl.model
+    assert min(thrust) >= 0.8 * abs(sc.dist.d0), min(thrust)
+    ok, line = scenarios.verdict(sc, scenarios.run(loop_exe, [sc])[0])
+    assert ok, line
+
+
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_a_vehicle_knocked_off_its_hold_keeps_a_new_schedule(backend):
     """The paper's dive, the thruster assisting, held at 40 m, is knocked up to 30 m (at rest) at 250 s: the

@@ -101,9 +101,10 @@ FIT_PRIOR = 60.0
 #: the fit's ridge: the variance a regressor (in units of f_max) must show over FIT_PRIOR seconds of record
 #: (FIT_PRIOR times this is the prior's scatter, the same at the first step as later: a few seconds of record
 #: under a swell move nothing far) before its parameter moves far from the nominal; a ramp of the paper's dive
-#: shows about 0.1 in both, a steady cruise none (where the parameters drift back to the nominal as the record
-#: forgets the ramp: measured better on the scenario matrix, 347 + 268 of 800, than holding the last
-#: estimate, 329 + 270, on the weak-thruster vehicles)
+#: shows about 0.1 in both, a steady cruise none (where, buoyancy first, the parameters drift back to the
+#: nominal as the record forgets the ramp: measured better on the scenario matrix, 347 + 268 of 800, than holding
+#: the last estimate, 329 + 270, on the weak-thruster vehicles; with the thruster assisting, back to a slicker
+#: model the ramp showed: fit)
 FIT_RIDGE_P = 0.001
 FIT_RIDGE_Q = 0.001
 #: the fit takes the cruise's steps whose thrust is at most this fraction of f_max: a larger thrust answers the
@@ -146,13 +147,13 @@ def controller_init(v: Vehicle, g: Gains, z_target: float, assist: int) -> tuple
     return 0, Controller(v.a, v.b, v.f_max, v.f_min, v.c_up, v.c_down, g.lam, g.phi, g.D, g.eta, z_target, assist,
                          Mode.CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v.f_max, v.c_up, v.c_down, 0.0,
                          0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN, 0.0, 0.0, 0.0,
-                         0.0, 0.0, 0.0, 0.0, 0.0)
+                         0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 def blank_controller() -> Controller:
     return Controller(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, Assist.NONE, Mode.CRUISE, 0, 0.0, 0.0,
                       0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-                      0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+                      0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 def nominal(c: Controller) -> Vehicle:
@@ -186,7 +187,8 @@ def valid_controller(c: Controller) -> bool:
             and c.fit_Syy >= 0.0 and math.isfinite(c.fit_doubt) and c.fit_doubt >= 0.0
             and c.fit_doubt <= FIT_DOUBT_MAX):
         return False
-    if not (abs(c.fit_p) <= FIT_BOUND_P and abs(c.fit_q) <= FIT_BOUND_Q):
+    if not (abs(c.fit_p) <= FIT_BOUND_P and abs(c.fit_q) <= FIT_BOUND_Q and abs(c.fit_p0) <= FIT_BOUND_P
+            and abs(c.fit_q0) <= FIT_BOUND_Q):
         return False
     return (c.f_max_eff > 0.0 and c.f_max_eff <= c.f_max and c.c_up_eff > 0.0 and c.c_up_eff <= c.c_up
             and c.c_down_eff > 0.0 and c.c_down_eff <= c.c_down)
@@ -294,19 +296,30 @@ def fit(c: Controller, dt: float, w: float, fb: float) -> Controller:
     f_max, beside the schedule's push, enter: there the applied force is the plan's and the push's
     (rate-limited as the engine is), while the brake's, the hold's and the assisting thruster's force answers
     the disturbance estimate, so that a swell would be read as a force-gain error; so does the engine's brake
-    ahead of the zone (mode SLOW), which answers the foresight of slow_margin, and its steps stay out too. A step
-    whose numbers are not finite leaves the fit as it was."""
+    ahead of the zone (mode SLOW), which answers the foresight of slow_margin, and its steps stay out too. The
+    ridge's anchor (fit_p0, fit_q0) is the nominal buoyancy first; with the thruster assisting it is the last
+    model the record showed while it outweighed the ridge in both regressors, where that model is slicker than
+    the nominal. The assisting thruster answers the estimate against the move, so a steady cruise runs at the
+    fitted model's speed, sqrt(f_max/b) with the fitted b, and a drag read or returned toward a higher nominal
+    makes the move late: the paper's vehicle 30 % slicker than believed, 300 m down against a current, stopped
+    its fit at the first thrust answering the current (FIT_THRUST) with a drag 9 % high, the ridge holding the
+    ramp's record back toward the nominal, and settled 1.04 times its reference; with the anchor following the
+    record the fit reaches the ramp's drag first (within 1.5 %), and 1.008. A draggier learnt model, often a
+    step against the move read during the ramp, is let go (holding every learnt model, in a variant that also
+    fitted the answering thruster's steps, made the paper vehicle's 300 m ascents under such a step 1.05 times
+    late). A step whose numbers are not finite leaves the fit as it was."""
     n = c
+    assist = c.assist == Assist.THRUSTER
     if not (c.mode == Mode.CRUISE and abs(c.ft_cmd - c.ft_push) <= FIT_THRUST * c.f_max):
         return n
     d, _ = B.observer_step(c.a, c.b, dt, TAU_D, c.w_prev, w, c.fb_prev, fb, c.ft_cmd, c.d_hat)
-    memory = FIT_MEMORY_ASSIST if c.assist == Assist.THRUSTER else FIT_MEMORY
+    memory = FIT_MEMORY_ASSIST if assist else FIT_MEMORY
     W, m1, m2, my, S11, S12, S22, S1y, S2y, Syy = B.fit_update(
         c.b, c.f_max, dt, memory, c.w_prev, w, c.fb_prev, fb, c.ft_cmd, d, c.fit_W, c.fit_m1, c.fit_m2,
         c.fit_my, c.fit_S11, c.fit_S12, c.fit_S22, c.fit_S1y, c.fit_S2y, c.fit_Syy)
     r_p = FIT_RIDGE_P * FIT_PRIOR
     r_q = FIT_RIDGE_Q * FIT_PRIOR
-    p, q, _, rss, P11, P12 = B.fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, Syy, r_p, r_q)
+    p, q, _, rss, P11, P12 = B.fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, Syy, r_p, r_q, c.fit_p0, c.fit_q0)
     if not (math.isfinite(W) and math.isfinite(m1) and math.isfinite(m2) and math.isfinite(my)
             and math.isfinite(S11) and math.isfinite(S12) and math.isfinite(S22) and math.isfinite(S1y)
             and math.isfinite(S2y) and math.isfinite(Syy) and math.isfinite(p) and math.isfinite(q)
@@ -335,6 +348,11 @@ def fit(c: Controller, dt: float, w: float, fb: float) -> Controller:
     p_kept, q_kept = B.fit_errors(k_a, k_b)
     n.fit_p = p_kept
     n.fit_q = q_kept
+    if assist and S11 >= r_p and S22 >= r_q:
+        # the record outweighs the ridge in both regressors: the model it shows, where slicker than the
+        # nominal, is the one the ridge returns to once the record has forgotten it; the nominal otherwise
+        n.fit_p0 = p_kept if k_b < 1.0 else 0.0
+        n.fit_q0 = q_kept if k_b < 1.0 else 0.0
     return n
 
 

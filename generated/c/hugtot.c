@@ -255,24 +255,26 @@ static void fit_model(const double a, const double b, const double p, const doub
     *out_b_fit = _tmp0*b*(q + 1.0);
 }
 
-/* the model fit (ridge solve): p, q, the current, the residual, P's first row (9 temporaries, 42 operations). */
-static void fit_solve(const double m1, const double m2, const double my, const double S11, const double S12, const double S22, const double S1y, const double S2y, const double Syy, const double r_p, const double r_q, double *out_p, double *out_q, double *out_c_fit, double *out_rss, double *out_P11, double *out_P12)
+/* the model fit (ridge solve): p, q, the current, the residual, P's first row (11 temporaries, 46 operations). */
+static void fit_solve(const double m1, const double m2, const double my, const double S11, const double S12, const double S22, const double S1y, const double S2y, const double Syy, const double r_p, const double r_q, const double p_0, const double q_0, double *out_p, double *out_q, double *out_c_fit, double *out_rss, double *out_P11, double *out_P12)
 {
-    const double _tmp0 = S22 + r_q;
-    const double _tmp1 = -S12*S2y + S1y*_tmp0;
-    const double _tmp2 = S11 + r_p;
-    const double _tmp3 = -(S12*S12) + _tmp0*_tmp2;
-    const double _tmp4 = 1.0/(_tmp3);
-    const double _tmp5 = _tmp1*_tmp4;
-    const double _tmp6 = -S12*S1y + S2y*_tmp2;
-    const double _tmp7 = _tmp4*_tmp6;
-    const double _tmp8 = 1.0/((_tmp3*_tmp3));
-    *out_p = _tmp5;
-    *out_q = _tmp7;
-    *out_c_fit = -_tmp5*m1 - _tmp7*m2 + my;
-    *out_rss = S11*(_tmp1*_tmp1)*_tmp8 + 2.0*S12*_tmp1*_tmp6*_tmp8 - 2.0*S1y*_tmp5 + S22*(_tmp6*_tmp6)*_tmp8 - 2.0*S2y*_tmp7 + Syy;
-    *out_P11 = _tmp0*_tmp4;
-    *out_P12 = -S12*_tmp4;
+    const double _tmp0 = S11 + r_p;
+    const double _tmp1 = S22 + r_q;
+    const double _tmp2 = -(S12*S12) + _tmp0*_tmp1;
+    const double _tmp3 = 1.0/(_tmp2);
+    const double _tmp4 = S2y + q_0*r_q;
+    const double _tmp5 = S1y + p_0*r_p;
+    const double _tmp6 = -S12*_tmp4 + _tmp1*_tmp5;
+    const double _tmp7 = _tmp3*_tmp6;
+    const double _tmp8 = -S12*_tmp5 + _tmp0*_tmp4;
+    const double _tmp9 = _tmp3*_tmp8;
+    const double _tmp10 = 1.0/((_tmp2*_tmp2));
+    *out_p = _tmp7;
+    *out_q = _tmp9;
+    *out_c_fit = -_tmp7*m1 - _tmp9*m2 + my;
+    *out_rss = S11*_tmp10*(_tmp6*_tmp6) + 2.0*S12*_tmp10*_tmp6*_tmp8 - 2.0*S1y*_tmp7 + S22*_tmp10*(_tmp8*_tmp8) - 2.0*S2y*_tmp9 + Syy;
+    *out_P11 = _tmp1*_tmp3;
+    *out_P12 = -S12*_tmp3;
 }
 
 /* one step's regressors into the model fit's forgotten moments (West's update) (13 temporaries, 55 operations). */
@@ -983,14 +985,14 @@ static void controller_init(const hugtot_vehicle *v, const hugtot_smc_gains *g, 
         return;
     }
     *out_0 = 0;
-    *out_1 = (hugtot_controller){v->a, v->b, v->f_max, v->f_min, v->c_up, v->c_down, g->lambda, g->phi, g->D, g->eta, z_target, assist, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v->f_max, v->c_up, v->c_down, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    *out_1 = (hugtot_controller){v->a, v->b, v->f_max, v->f_min, v->c_up, v->c_down, g->lambda, g->phi, g->D, g->eta, z_target, assist, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v->f_max, v->c_up, v->c_down, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     return;
 }
 
 /*  */
 static hugtot_controller blank_controller(void)
 {
-    return (hugtot_controller){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, HUGTOT_ASSIST_NONE, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    return (hugtot_controller){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, HUGTOT_ASSIST_NONE, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
 }
 
 /*  */
@@ -1022,7 +1024,7 @@ static int valid_controller(const hugtot_controller *c)
     if (!(isfinite(c->fit_W) && c->fit_W >= 0.0 && isfinite(c->fit_m1) && isfinite(c->fit_m2) && isfinite(c->fit_my) && isfinite(c->fit_S11) && c->fit_S11 >= 0.0 && isfinite(c->fit_S12) && isfinite(c->fit_S22) && c->fit_S22 >= 0.0 && isfinite(c->fit_S1y) && isfinite(c->fit_S2y) && isfinite(c->fit_Syy) && c->fit_Syy >= 0.0 && isfinite(c->fit_doubt) && c->fit_doubt >= 0.0 && c->fit_doubt <= FIT_DOUBT_MAX)) {
         return 0;
     }
-    if (!(fabs(c->fit_p) <= FIT_BOUND_P && fabs(c->fit_q) <= FIT_BOUND_Q)) {
+    if (!(fabs(c->fit_p) <= FIT_BOUND_P && fabs(c->fit_q) <= FIT_BOUND_Q && fabs(c->fit_p0) <= FIT_BOUND_P && fabs(c->fit_q0) <= FIT_BOUND_Q)) {
         return 0;
     }
     return c->f_max_eff > 0.0 && c->f_max_eff <= c->f_max && c->c_up_eff > 0.0 && c->c_up_eff <= c->c_up && c->c_down_eff > 0.0 && c->c_down_eff <= c->c_down;
@@ -1032,7 +1034,7 @@ static int valid_controller(const hugtot_controller *c)
  * (0, the new state, buoyancy command N, thrust command N), or (code, c unchanged, NaN, NaN). */
 static void controller_step(const hugtot_controller *c, const double t, const double z, const double w, const double fb, int *out_0, hugtot_controller *out_1, double *out_2, double *out_3)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dt = 0.0;
     double fb_cmd = 0.0;
     double ft_cmd = 0.0;
@@ -1093,7 +1095,7 @@ static void controller_step(const hugtot_controller *c, const double t, const do
  * largest force). */
 static hugtot_controller learn(const hugtot_controller *c, const double t, const double z, const double w, const double fb)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dt = 0.0;
     int thrusting = 0;
     double tau = 0.0;
@@ -1159,11 +1161,22 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
  * f_max, beside the schedule's push, enter: there the applied force is the plan's and the push's
  * (rate-limited as the engine is), while the brake's, the hold's and the assisting thruster's force answers
  * the disturbance estimate, so that a swell would be read as a force-gain error; so does the engine's brake
- * ahead of the zone (mode SLOW), which answers the foresight of slow_margin, and its steps stay out too. A step
- * whose numbers are not finite leaves the fit as it was. */
+ * ahead of the zone (mode SLOW), which answers the foresight of slow_margin, and its steps stay out too. The
+ * ridge's anchor (fit_p0, fit_q0) is the nominal buoyancy first; with the thruster assisting it is the last
+ * model the record showed while it outweighed the ridge in both regressors, where that model is slicker than
+ * the nominal. The assisting thruster answers the estimate against the move, so a steady cruise runs at the
+ * fitted model's speed, sqrt(f_max/b) with the fitted b, and a drag read or returned toward a higher nominal
+ * makes the move late: the paper's vehicle 30 % slicker than believed, 300 m down against a current, stopped
+ * its fit at the first thrust answering the current (FIT_THRUST) with a drag 9 % high, the ridge holding the
+ * ramp's record back toward the nominal, and settled 1.04 times its reference; with the anchor following the
+ * record the fit reaches the ramp's drag first (within 1.5 %), and 1.008. A draggier learnt model, often a
+ * step against the move read during the ramp, is let go (holding every learnt model, in a variant that also
+ * fitted the answering thruster's steps, made the paper vehicle's 300 m ascents under such a step 1.05 times
+ * late). A step whose numbers are not finite leaves the fit as it was. */
 static hugtot_controller fit(const hugtot_controller *c, const double dt, const double w, const double fb)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    int assist = 0;
     double d = 0.0;
     double memory = 0.0;
     double W = 0.0;
@@ -1192,15 +1205,16 @@ static hugtot_controller fit(const hugtot_controller *c, const double dt, const 
     double unused_0 = 0.0;
     double unused_1 = 0.0;
     n = *c;
+    assist = c->assist == HUGTOT_ASSIST_THRUSTER;
     if (!(c->mode == HUGTOT_MODE_CRUISE && fabs(c->ft_cmd - c->ft_push) <= FIT_THRUST * c->f_max)) {
         return n;
     }
     observer_step(c->a, c->b, dt, TAU_D, c->w_prev, w, c->fb_prev, fb, c->ft_cmd, c->d_hat, &d, &unused_0);
-    memory = c->assist == HUGTOT_ASSIST_THRUSTER ? FIT_MEMORY_ASSIST : FIT_MEMORY;
+    memory = assist ? FIT_MEMORY_ASSIST : FIT_MEMORY;
     fit_update(c->b, c->f_max, dt, memory, c->w_prev, w, c->fb_prev, fb, c->ft_cmd, d, c->fit_W, c->fit_m1, c->fit_m2, c->fit_my, c->fit_S11, c->fit_S12, c->fit_S22, c->fit_S1y, c->fit_S2y, c->fit_Syy, &W, &m1, &m2, &my, &S11, &S12, &S22, &S1y, &S2y, &Syy);
     r_p = FIT_RIDGE_P * FIT_PRIOR;
     r_q = FIT_RIDGE_Q * FIT_PRIOR;
-    fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, Syy, r_p, r_q, &p, &q, &unused_1, &rss, &P11, &P12);
+    fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, Syy, r_p, r_q, c->fit_p0, c->fit_q0, &p, &q, &unused_1, &rss, &P11, &P12);
     if (!(isfinite(W) && isfinite(m1) && isfinite(m2) && isfinite(my) && isfinite(S11) && isfinite(S12) && isfinite(S22) && isfinite(S1y) && isfinite(S2y) && isfinite(Syy) && isfinite(p) && isfinite(q) && isfinite(rss) && isfinite(P11) && isfinite(P12))) {
         return n;
     }
@@ -1225,6 +1239,10 @@ static hugtot_controller fit(const hugtot_controller *c, const double dt, const 
     fit_errors(k_a, k_b, &p_kept, &q_kept);
     n.fit_p = p_kept;
     n.fit_q = q_kept;
+    if (assist && S11 >= r_p && S22 >= r_q) {
+        n.fit_p0 = k_b < 1.0 ? p_kept : 0.0;
+        n.fit_q0 = k_b < 1.0 ? q_kept : 0.0;
+    }
     return n;
 }
 

@@ -36,7 +36,7 @@ extern "C" {
 #define HUGTOT_VERSION_MINOR 1
 #define HUGTOT_VERSION_PATCH 0
 /* A digest of the derivations and flow program this code was printed from (hugtot_gen.BUILD_ID is the same). */
-#define HUGTOT_BUILD_ID "9e9da62ede0b2924"
+#define HUGTOT_BUILD_ID "e895872e4221b78e"
 
 /* The tested range: inputs outside are refused with the code of the parameter. */
 #define HUGTOT_RANGE_A_LO 1.0 /* a, kg */
@@ -201,6 +201,8 @@ typedef struct {
     double sched_w; /* m/s: velocity the schedule starts from */
     double sched_fb; /* N: buoyancy force the schedule starts from */
     double ft_push; /* N: the part of the last thrust command that pushed to keep the schedule */
+    double fit_p0; /* the force-gain error the fit's ridge returns to (0, or a slicker model learnt) */
+    double fit_q0; /* the drag error the fit's ridge returns to (0, or a slicker model learnt) */
 } hugtot_controller;
 
 /* The exact time-optimal plan from rest at depth z0 to rest at z5 (m): 0, or a negative HUGTOT_E_* code. */

@@ -152,23 +152,25 @@ def fit_model(a, b, p, q):
     return _a_fit, _b_fit
 
 
-def fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, Syy, r_p, r_q):
-    """the model fit (ridge solve): p, q, the current, the residual, P's first row (9 temporaries, 42 operations)."""
-    _tmp0 = S22 + r_q
-    _tmp1 = -S12*S2y + S1y*_tmp0
-    _tmp2 = S11 + r_p
-    _tmp3 = -(S12*S12) + _tmp0*_tmp2
-    _tmp4 = 1.0/(_tmp3)
-    _tmp5 = _tmp1*_tmp4
-    _tmp6 = -S12*S1y + S2y*_tmp2
-    _tmp7 = _tmp4*_tmp6
-    _tmp8 = 1.0/((_tmp3*_tmp3))
-    _p = _tmp5
-    _q = _tmp7
-    _c_fit = -_tmp5*m1 - _tmp7*m2 + my
-    _rss = S11*(_tmp1*_tmp1)*_tmp8 + 2.0*S12*_tmp1*_tmp6*_tmp8 - 2.0*S1y*_tmp5 + S22*(_tmp6*_tmp6)*_tmp8 - 2.0*S2y*_tmp7 + Syy
-    _P11 = _tmp0*_tmp4
-    _P12 = -S12*_tmp4
+def fit_solve(m1, m2, my, S11, S12, S22, S1y, S2y, Syy, r_p, r_q, p_0, q_0):
+    """the model fit (ridge solve): p, q, the current, the residual, P's first row (11 temporaries, 46 operations)."""
+    _tmp0 = S11 + r_p
+    _tmp1 = S22 + r_q
+    _tmp2 = -(S12*S12) + _tmp0*_tmp1
+    _tmp3 = 1.0/(_tmp2)
+    _tmp4 = S2y + q_0*r_q
+    _tmp5 = S1y + p_0*r_p
+    _tmp6 = -S12*_tmp4 + _tmp1*_tmp5
+    _tmp7 = _tmp3*_tmp6
+    _tmp8 = -S12*_tmp5 + _tmp0*_tmp4
+    _tmp9 = _tmp3*_tmp8
+    _tmp10 = 1.0/((_tmp2*_tmp2))
+    _p = _tmp7
+    _q = _tmp9
+    _c_fit = -_tmp7*m1 - _tmp9*m2 + my
+    _rss = S11*_tmp10*(_tmp6*_tmp6) + 2.0*S12*_tmp10*_tmp6*_tmp8 - 2.0*S1y*_tmp7 + S22*_tmp10*(_tmp8*_tmp8) - 2.0*S2y*_tmp9 + Syy
+    _P11 = _tmp1*_tmp3
+    _P12 = -S12*_tmp3
     return _p, _q, _c_fit, _rss, _P11, _P12
 
 
