@@ -99,12 +99,12 @@ FIT_MEMORY_ASSIST = 60.0
 #: the fit's prior is worth this long a record (s), whatever the memory
 FIT_PRIOR = 60.0
 #: the fit's ridge: the variance a regressor (in units of f_max) must show over FIT_PRIOR seconds of record
-#: (FIT_PRIOR times this is the prior's scatter, the same at the first step as later: a few seconds of record
-#: under a swell move nothing far) before its parameter moves far from the nominal; a ramp of the paper's dive
-#: shows about 0.1 in both, a steady cruise none (where, buoyancy first, the parameters drift back to the
-#: nominal as the record forgets the ramp: measured better on the scenario matrix, 347 + 268 of 800, than holding
-#: the last estimate, 329 + 270, on the weak-thruster vehicles; with the thruster assisting, back to a slicker
-#: model the ramp showed: fit)
+#: (FIT_PRIOR times this is the prior's scatter, the same at the first step as later: a few seconds of record under
+#: a swell move nothing far) before its parameter moves far from the ridge's anchor (the nominal, or as fit says); a
+#: ramp of the paper's dive shows about 0.1 in both, a steady cruise none (where, buoyancy first, the parameters
+#: drift back to the nominal as the record forgets the ramp: measured better on the scenario matrix, 347 + 268 of
+#: 800, than holding the last estimate, 329 + 270, on the weak-thruster vehicles; with the thruster assisting, back
+#: to a slicker model the ramp showed, as fit says)
 FIT_RIDGE_P = 0.001
 FIT_RIDGE_Q = 0.001
 #: the fit takes the cruise's steps whose thrust is at most this fraction of f_max: a larger thrust answers the
@@ -289,25 +289,26 @@ def learn(c: Controller, t: float, z: float, w: float, fb: float) -> Controller:
 
 
 def fit(c: Controller, dt: float, w: float, fb: float) -> Controller:
-    """The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
-    the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds
-    (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans (buoyancy first as
-    doubted raises it), brakes and holds with. Only the cruise's steps with a thrust within FIT_THRUST of
-    f_max, beside the schedule's push, enter: there the applied force is the plan's and the push's
-    (rate-limited as the engine is), while the brake's, the hold's and the assisting thruster's force answers
-    the disturbance estimate, so that a swell would be read as a force-gain error; so does the engine's brake
-    ahead of the zone (mode SLOW), which answers the foresight of slow_margin, and its steps stay out too. The
-    ridge's anchor (fit_p0, fit_q0) is the nominal buoyancy first; with the thruster assisting it is the last
-    model the record showed while it outweighed the ridge in both regressors, where that model is slicker than
-    the nominal. The assisting thruster answers the estimate against the move, so a steady cruise runs at the
-    fitted model's speed, sqrt(f_max/b) with the fitted b, and a drag read or returned toward a higher nominal
-    makes the move late: the paper's vehicle 30 % slicker than believed, 300 m down against a current, stopped
-    its fit at the first thrust answering the current (FIT_THRUST) with a drag 9 % high, the ridge holding the
-    ramp's record back toward the nominal, and settled 1.04 times its reference; with the anchor following the
-    record the fit reaches the ramp's drag first (within 1.5 %), and 1.008. A draggier learnt model, often a
-    step against the move read during the ramp, is let go (holding every learnt model, in a variant that also
-    fitted the answering thruster's steps, made the paper vehicle's 300 m ascents under such a step 1.05 times
-    late). A step whose numbers are not finite leaves the fit as it was."""
+    """The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in the
+    current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds
+    (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans (buoyancy first as doubted
+    raises it), brakes and holds with. Only the cruise's steps with a thrust within FIT_THRUST of f_max, beside the
+    schedule's push, enter: there the applied force is the plan's and the push's (rate-limited as the engine is),
+    while the brake's, the hold's and the assisting thruster's force answers the disturbance estimate, so that a
+    swell would be read as a force-gain error; so does the engine's brake ahead of the zone (mode SLOW), which
+    answers the foresight of slow_margin, and its steps stay out too. The ridge's anchor (fit_p0, fit_q0) is the
+    nominal buoyancy first; with the thruster assisting it is the last model the record showed while each
+    regressor's scatter outweighed the ridge, where that model is slicker than the nominal: re-anchored at every
+    such step, the ridge steps aside and the fit tends to the record's own least squares, held by the ridge once the
+    record is forgotten. The assisting thruster answers the estimate against the move, so a steady cruise runs at
+    the fitted model's speed, sqrt(f_max/b) with the fitted b, and a drag read or returned toward a higher nominal
+    makes the move late: the paper's vehicle 30 % slicker than believed, 300 m down against a current, stopped its
+    fit at the first thrust answering the current (FIT_THRUST) with a drag 9 % high, the ridge holding the ramp's
+    record back toward the nominal, and settled 1.04 times its reference; with the anchor following the record the
+    fit reaches the ramp's drag first (within 1.5 %), and 1.007. A draggier learnt model, often a step against the
+    move read during the ramp, is let go (holding every learnt model, in a variant that also fitted the answering
+    thruster's steps, made the paper vehicle's 300 m ascents under such a step 1.05 times late). A step whose
+    numbers are not finite leaves the fit as it was."""
     n = c
     assist = c.assist == Assist.THRUSTER
     if not (c.mode == Mode.CRUISE and abs(c.ft_cmd - c.ft_push) <= FIT_THRUST * c.f_max):
@@ -349,8 +350,10 @@ def fit(c: Controller, dt: float, w: float, fb: float) -> Controller:
     n.fit_p = p_kept
     n.fit_q = q_kept
     if assist and S11 >= r_p and S22 >= r_q:
-        # the record outweighs the ridge in both regressors: the model it shows, where slicker than the
-        # nominal, is the one the ridge returns to once the record has forgotten it; the nominal otherwise
+        # each regressor's scatter outweighs the ridge: the ridge steps aside (its anchor follows the solution,
+        # which then tends to the record's own least squares) where that model is slicker than the nominal, and
+        # returns to that model once the record has forgotten it; to the nominal otherwise. The 2 x 2 system may
+        # still be ill conditioned (a ramp's force and drag move together): the envelope's clip bounds the model
         n.fit_p0 = p_kept if k_b < 1.0 else 0.0
         n.fit_q0 = q_kept if k_b < 1.0 else 0.0
     return n
@@ -360,8 +363,10 @@ def doubt(rss: float, P11: float, P12: float, r_p: float, r_q: float) -> float:
     """The force-gain (mass) error the fit may hide, from its residual sum rss and the force-gain row (P11,
     P12) of its ridge-regularised inverse scatter (block fit_solve): a residual that persists over the whole
     record (a step, a slow swell read on a ramp) moves p by up to sqrt(rss P11); the ridge holds p back toward
-    the nominal by P11 r_p p + P12 r_q q, at most the envelope's spans of p and q (in a quasi-steady cruise the
-    force and drag regressors move together, P12 is as large as P11, and only a blend of p and q is seen)."""
+    its anchor (fit_p0, fit_q0) by P11 r_p (p - p0) + P12 r_q (q - q0), counted at the envelope's spans of p and q
+    (in a quasi-steady cruise the force and drag regressors move together, P12 is as large as P11, and only a
+    blend of p and q is seen; an anchor learnt with the thruster assisting may lie farther from p than the
+    span, so there the span is the doubt's measure, not its bound)."""
     return (math.sqrt(max(rss, 0.0) * max(P11, 0.0)) + max(P11, 0.0) * r_p * FIT_DOUBT_SPAN
             + abs(P12) * r_q * FIT_DOUBT_SPAN_Q)
 

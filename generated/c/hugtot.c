@@ -1154,25 +1154,26 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
     return n;
 }
 
-/* The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
- * the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds
- * (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans (buoyancy first as
- * doubted raises it), brakes and holds with. Only the cruise's steps with a thrust within FIT_THRUST of
- * f_max, beside the schedule's push, enter: there the applied force is the plan's and the push's
- * (rate-limited as the engine is), while the brake's, the hold's and the assisting thruster's force answers
- * the disturbance estimate, so that a swell would be read as a force-gain error; so does the engine's brake
- * ahead of the zone (mode SLOW), which answers the foresight of slow_margin, and its steps stay out too. The
- * ridge's anchor (fit_p0, fit_q0) is the nominal buoyancy first; with the thruster assisting it is the last
- * model the record showed while it outweighed the ridge in both regressors, where that model is slicker than
- * the nominal. The assisting thruster answers the estimate against the move, so a steady cruise runs at the
- * fitted model's speed, sqrt(f_max/b) with the fitted b, and a drag read or returned toward a higher nominal
- * makes the move late: the paper's vehicle 30 % slicker than believed, 300 m down against a current, stopped
- * its fit at the first thrust answering the current (FIT_THRUST) with a drag 9 % high, the ridge holding the
- * ramp's record back toward the nominal, and settled 1.04 times its reference; with the anchor following the
- * record the fit reaches the ramp's drag first (within 1.5 %), and 1.008. A draggier learnt model, often a
- * step against the move read during the ramp, is let go (holding every learnt model, in a variant that also
- * fitted the answering thruster's steps, made the paper vehicle's 300 m ascents under such a step 1.05 times
- * late). A step whose numbers are not finite leaves the fit as it was. */
+/* The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in the
+ * current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds
+ * (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans (buoyancy first as doubted
+ * raises it), brakes and holds with. Only the cruise's steps with a thrust within FIT_THRUST of f_max, beside the
+ * schedule's push, enter: there the applied force is the plan's and the push's (rate-limited as the engine is),
+ * while the brake's, the hold's and the assisting thruster's force answers the disturbance estimate, so that a
+ * swell would be read as a force-gain error; so does the engine's brake ahead of the zone (mode SLOW), which
+ * answers the foresight of slow_margin, and its steps stay out too. The ridge's anchor (fit_p0, fit_q0) is the
+ * nominal buoyancy first; with the thruster assisting it is the last model the record showed while each
+ * regressor's scatter outweighed the ridge, where that model is slicker than the nominal: re-anchored at every
+ * such step, the ridge steps aside and the fit tends to the record's own least squares, held by the ridge once the
+ * record is forgotten. The assisting thruster answers the estimate against the move, so a steady cruise runs at
+ * the fitted model's speed, sqrt(f_max/b) with the fitted b, and a drag read or returned toward a higher nominal
+ * makes the move late: the paper's vehicle 30 % slicker than believed, 300 m down against a current, stopped its
+ * fit at the first thrust answering the current (FIT_THRUST) with a drag 9 % high, the ridge holding the ramp's
+ * record back toward the nominal, and settled 1.04 times its reference; with the anchor following the record the
+ * fit reaches the ramp's drag first (within 1.5 %), and 1.007. A draggier learnt model, often a step against the
+ * move read during the ramp, is let go (holding every learnt model, in a variant that also fitted the answering
+ * thruster's steps, made the paper vehicle's 300 m ascents under such a step 1.05 times late). A step whose
+ * numbers are not finite leaves the fit as it was. */
 static hugtot_controller fit(const hugtot_controller *c, const double dt, const double w, const double fb)
 {
     hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
@@ -1249,8 +1250,10 @@ static hugtot_controller fit(const hugtot_controller *c, const double dt, const 
 /* The force-gain (mass) error the fit may hide, from its residual sum rss and the force-gain row (P11,
  * P12) of its ridge-regularised inverse scatter (block fit_solve): a residual that persists over the whole
  * record (a step, a slow swell read on a ramp) moves p by up to sqrt(rss P11); the ridge holds p back toward
- * the nominal by P11 r_p p + P12 r_q q, at most the envelope's spans of p and q (in a quasi-steady cruise the
- * force and drag regressors move together, P12 is as large as P11, and only a blend of p and q is seen). */
+ * its anchor (fit_p0, fit_q0) by P11 r_p (p - p0) + P12 r_q (q - q0), counted at the envelope's spans of p and q
+ * (in a quasi-steady cruise the force and drag regressors move together, P12 is as large as P11, and only a
+ * blend of p and q is seen; an anchor learnt with the thruster assisting may lie farther from p than the
+ * span, so there the span is the doubt's measure, not its bound). */
 static double doubt(const double rss, const double P11, const double P12, const double r_p, const double r_q)
 {
     return sqrt(fmax(rss, 0.0) * fmax(P11, 0.0)) + fmax(P11, 0.0) * r_p * FIT_DOUBT_SPAN + fabs(P12) * r_q * FIT_DOUBT_SPAN_Q;

@@ -269,25 +269,26 @@ def learn(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta
 
 
 def fit(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, dt, w, fb):
-    """The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in
-    the current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds
-    (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans (buoyancy first as
-    doubted raises it), brakes and holds with. Only the cruise's steps with a thrust within FIT_THRUST of
-    f_max, beside the schedule's push, enter: there the applied force is the plan's and the push's
-    (rate-limited as the engine is), while the brake's, the hold's and the assisting thruster's force answers
-    the disturbance estimate, so that a swell would be read as a force-gain error; so does the engine's brake
-    ahead of the zone (mode SLOW), which answers the foresight of slow_margin, and its steps stay out too. The
-    ridge's anchor (fit_p0, fit_q0) is the nominal buoyancy first; with the thruster assisting it is the last
-    model the record showed while it outweighed the ridge in both regressors, where that model is slicker than
-    the nominal. The assisting thruster answers the estimate against the move, so a steady cruise runs at the
-    fitted model's speed, sqrt(f_max/b) with the fitted b, and a drag read or returned toward a higher nominal
-    makes the move late: the paper's vehicle 30 % slicker than believed, 300 m down against a current, stopped
-    its fit at the first thrust answering the current (FIT_THRUST) with a drag 9 % high, the ridge holding the
-    ramp's record back toward the nominal, and settled 1.04 times its reference; with the anchor following the
-    record the fit reaches the ramp's drag first (within 1.5 %), and 1.008. A draggier learnt model, often a
-    step against the move read during the ramp, is let go (holding every learnt model, in a variant that also
-    fitted the answering thruster's steps, made the paper vehicle's 300 m ascents under such a step 1.05 times
-    late). A step whose numbers are not finite leaves the fit as it was.
+    """The model fit (block fit_update, fit_solve): the step's lumped force with the nominal model is linear in the
+    current, the applied force and the drag; its least-squares fit over the last FIT_MEMORY seconds
+    (FIT_MEMORY_ASSIST with the thruster assisting) gives the model the controller plans (buoyancy first as doubted
+    raises it), brakes and holds with. Only the cruise's steps with a thrust within FIT_THRUST of f_max, beside the
+    schedule's push, enter: there the applied force is the plan's and the push's (rate-limited as the engine is),
+    while the brake's, the hold's and the assisting thruster's force answers the disturbance estimate, so that a
+    swell would be read as a force-gain error; so does the engine's brake ahead of the zone (mode SLOW), which
+    answers the foresight of slow_margin, and its steps stay out too. The ridge's anchor (fit_p0, fit_q0) is the
+    nominal buoyancy first; with the thruster assisting it is the last model the record showed while each
+    regressor's scatter outweighed the ridge, where that model is slicker than the nominal: re-anchored at every
+    such step, the ridge steps aside and the fit tends to the record's own least squares, held by the ridge once the
+    record is forgotten. The assisting thruster answers the estimate against the move, so a steady cruise runs at
+    the fitted model's speed, sqrt(f_max/b) with the fitted b, and a drag read or returned toward a higher nominal
+    makes the move late: the paper's vehicle 30 % slicker than believed, 300 m down against a current, stopped its
+    fit at the first thrust answering the current (FIT_THRUST) with a drag 9 % high, the ridge holding the ramp's
+    record back toward the nominal, and settled 1.04 times its reference; with the anchor following the record the
+    fit reaches the ramp's drag first (within 1.5 %), and 1.007. A draggier learnt model, often a step against the
+    move read during the ramp, is let go (holding every learnt model, in a variant that also fitted the answering
+    thruster's steps, made the paper vehicle's 300 m ascents under such a step 1.05 times late). A step whose
+    numbers are not finite leaves the fit as it was.
     """
     n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen, n_sched_t, n_sched_z, n_sched_w, n_sched_fb, n_ft_push, n_fit_p0, n_fit_q0 = c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0
     assist = c_assist == ASSIST_THRUSTER
@@ -331,8 +332,10 @@ def doubt(rss, P11, P12, r_p, r_q):
     """The force-gain (mass) error the fit may hide, from its residual sum rss and the force-gain row (P11,
     P12) of its ridge-regularised inverse scatter (block fit_solve): a residual that persists over the whole
     record (a step, a slow swell read on a ramp) moves p by up to sqrt(rss P11); the ridge holds p back toward
-    the nominal by P11 r_p p + P12 r_q q, at most the envelope's spans of p and q (in a quasi-steady cruise the
-    force and drag regressors move together, P12 is as large as P11, and only a blend of p and q is seen).
+    its anchor (fit_p0, fit_q0) by P11 r_p (p - p0) + P12 r_q (q - q0), counted at the envelope's spans of p and q
+    (in a quasi-steady cruise the force and drag regressors move together, P12 is as large as P11, and only a
+    blend of p and q is seen; an anchor learnt with the thruster assisting may lie farther from p than the
+    span, so there the span is the doubt's measure, not its bound).
     """
     return math.sqrt(_fmax(rss, 0.0) * _fmax(P11, 0.0)) + _fmax(P11, 0.0) * r_p * FIT_DOUBT_SPAN + abs(P12) * r_q * FIT_DOUBT_SPAN_Q
 
