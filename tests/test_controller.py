@@ -592,10 +592,9 @@ def test_with_the_thruster_assisting_the_slick_drag_the_ramp_showed_outlasts_the
     plant's. The fit stops at the first thrust answering the current (its steps would carry the swell into the
     force regressor), in the middle of the ramp; its ridge's anchor follows the solution once each regressor's
     scatter outweighs the ridge, so the fit has the ramp's drag by then, and keeps it through the cruise. At the
-    brake, about 450 s on, the
-    model's drag is within 3 % of the plant's (the nominal's is 43 % above it), the thruster answers most of the
-    current, and the move holds every bar (settling 1.04 times its reference, its drag 9 % high, when the ridge
-    held the ramp's record back toward the nominal)."""
+    brake, about 450 s on, the model's drag is within 3 % of the plant's (the nominal's is 43 % above it), the
+    thruster answers most of the current, and the move holds every bar (settling 1.04 times its reference, its
+    drag 9 % high, when the ridge held the ramp's record back toward the nominal)."""
     sc = SLICK_AGAINST_A_CURRENT
     thrust = []
 

@@ -743,8 +743,14 @@ def engine_back(c: Controller, z: float, w: float) -> float:
     the thrust by the zone's edge at the present speed, at its learnt rate (engine_brake's bound there too: within
     the zone the thruster holds against what the engine still brakes with as it ramps back)."""
     s = 1.0 if c.z_target > z else -1.0
+    return back_limit(c, s, abs(c.z_target - z) - hold_zone(c), s * w)
+
+
+def back_limit(c: Controller, s: float, reach: float, ws: float) -> float:
+    """engine_back's bound (N) reach m short of the zone's edge at the speed ws m/s toward the target: the thrust,
+    and what the engine ramps back at its learnt rate in the time the vehicle takes to get there."""
     _, back = engine_rates(c, s)
-    return abs(c.f_min) + back * max(abs(c.z_target - z) - hold_zone(c), 0.0) / max(s * w, 1e-9)
+    return abs(c.f_min) + back * max(reach, 0.0) / max(ws, 1e-9)
 
 
 def engine_stop(c: Controller, s: float, ws: float, reach: float, now: float, brake: float,
@@ -767,11 +773,11 @@ def engine_stop(c: Controller, s: float, ws: float, reach: float, now: float, br
     w0 = ws
     t = 0.0
     for i in range(SLOW_STEPS):
-        # the brake held within what the engine can ramp back from to the thrust by the zone's edge at the present
-        # speed, as the controller holds it (engine_back); a brake beyond that already is counted as held, where
-        # the controller ramps it back at its rate (slightly kind to the foresight, and rare: the engine braking
-        # beyond the thrust near the zone's edge)
-        cap = max(abs(c.f_min) + back * (reach - i * h) / w0, now)
+        # the brake held within what the engine can ramp back from to the thrust by the zone's edge at the speed
+        # foreseen there, as the controller will hold it (engine_back); a brake beyond that already is counted as
+        # held, where the controller ramps it back at its rate (slightly kind to the foresight, and rare: the
+        # engine braking beyond the thrust near the zone's edge)
+        cap = max(back_limit(c, s, reach - i * h, w0), now)
         tau = h / w0  # the step's time at its first speed, then at its mean speed
         w1 = slow_step(a, b, h, w0, min(now + sgn * min(rate * (t + 0.5 * tau), span), cap) + help)
         tau = 2.0 * h / (w0 + w1)

@@ -899,6 +899,7 @@ static double brake_ahead(const hugtot_controller *c, const double z, const doub
 static double engine_range(const hugtot_controller *c, const double s);
 static double slow_margin(const hugtot_controller *c, const double z, const double w, const double fb, const double brake);
 static double engine_back(const hugtot_controller *c, const double z, const double w);
+static double back_limit(const hugtot_controller *c, const double s, const double reach, const double ws);
 static void engine_stop(const hugtot_controller *c, const double s, const double ws, const double reach, const double now, const double brake, const double help, double *out_0, double *out_1);
 static double slow_step(const double a, const double b, const double h, const double w0, const double force);
 static double engine_push(const hugtot_controller *c, const double s, const double fb, const double ws, const double dist);
@@ -1790,11 +1791,18 @@ static double slow_margin(const hugtot_controller *c, const double z, const doub
 static double engine_back(const hugtot_controller *c, const double z, const double w)
 {
     double s = 0.0;
+    s = c->z_target > z ? 1.0 : -1.0;
+    return back_limit(c, s, fabs(c->z_target - z) - hold_zone(c), s * w);
+}
+
+/* engine_back's bound (N) reach m short of the zone's edge at the speed ws m/s toward the target: the thrust,
+ * and what the engine ramps back at its learnt rate in the time the vehicle takes to get there. */
+static double back_limit(const hugtot_controller *c, const double s, const double reach, const double ws)
+{
     double back = 0.0;
     double unused_0 = 0.0;
-    s = c->z_target > z ? 1.0 : -1.0;
     engine_rates(c, s, &unused_0, &back);
-    return fabs(c->f_min) + back * fmax(fabs(c->z_target - z) - hold_zone(c), 0.0) / fmax(s * w, 1e-09);
+    return fabs(c->f_min) + back * fmax(reach, 0.0) / fmax(ws, 1e-09);
 }
 
 /* (The speed, m/s, at which the vehicle covers reach, m, toward the target from the speed ws, m/s, and the
@@ -1831,7 +1839,7 @@ static void engine_stop(const hugtot_controller *c, const double s, const double
     w0 = ws;
     t = 0.0;
     for (i = 0; i < 16; ++i) {
-        cap = fmax(fabs(c->f_min) + back * (reach - i * h) / w0, now);
+        cap = fmax(back_limit(c, s, reach - i * h, w0), now);
         tau = h / w0;
         w1 = slow_step(a, b, h, w0, fmin(now + sgn * fmin(rate * (t + 0.5 * tau), span), cap) + help);
         tau = 2.0 * h / (w0 + w1);
