@@ -331,6 +331,12 @@ def brake_speed() -> sp.Expr:
     F_any = sp.Symbol("F", real=True)
     u_any = u.subs(F_s, F_any)
     check_zero(a / 2 * u_any.diff(x_s) + F_any + b * u_any, r"with a real $F$ (a push: $F<0$) too")
+    # printed as w0^2 e^(-k) + (F/b) expm1(-k), k = 2 b x / a: the same function, but F/b no longer cancels
+    # against itself where it dwarfs w0^2 (a short step near a stop), which rounded u to eps F/b
+    k = 2 * b * x_s / a
+    printed = w0**2 * sp.exp(-k) + F_any / b * expm1(-k)
+    check_zero(printed - u_any, r"printed with $\operatorname{expm1}$: the same $u$",
+               how=lambda e: sp.simplify(e.replace(expm1, lambda y: sp.exp(y) - 1)))
     ut = sp.Function("u")(x_s)
     register("control.slow", "The speed under a constant brake",
              ode=(sp.Eq(a / 2 * ut.diff(x_s), -F_s - b * ut),), bare=(x_s,),
@@ -345,7 +351,7 @@ def brake_speed() -> sp.Expr:
              note=r"Not in the paper. Buoyancy first, ahead of the hold zone, the controller foresees where the "
                   r"engine's brake, ramped on past neutral, brings the vehicle: a step of the distance at a time, the "
                   r"engine's force held over each at its value in the step's middle.")
-    return u
+    return printed.subs(F_any, F_s)
 
 
 c_out, c_back, t_reach = sp.symbols("c_out c_back t_r", positive=True)

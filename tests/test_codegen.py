@@ -1,5 +1,6 @@
 """Issue 3: the emitted code is byte-stable, drift is caught, the C is strict C99 and agrees
 with the NumPy module and with the symbolic expressions evaluated at 30 digits."""
+import math
 import os
 import re
 import random
@@ -259,6 +260,28 @@ def test_blocks_agree_c_numpy_python_and_30_digit_symbolic(c_results, recorded_c
 
 
 # --------------------------------------------------------------------------- public C API
+def test_brake_speed_keeps_its_digits_near_a_stop():
+    """The speed squared under a brake a short step on, where the brake's F/b dwarfs the speed squared w0^2 (the
+    controller's foresight steps toward a stop): printed as w0^2 e^(-k) + (F/b) expm1(-k), it keeps its digits
+    relative to u itself, where (w0^2 + F/b) e^(-k) - F/b rounds to eps F/b, up to 1e8 times u here."""
+    rng = random.Random(5)
+    u_of = sp.lambdify(specs.blocks()["brake_speed"].inputs, specs.blocks()["brake_speed"].outputs[0][1],
+                       modules=_mp_modules())
+    worst = 0.0
+    for _ in range(200):
+        a_, b_ = 10 ** rng.uniform(0, 4), 10 ** rng.uniform(-1, 4)
+        F = rng.choice((1, -1)) * 10 ** rng.uniform(-2, 4)  # a brake, or a push the engine still gives
+        w0_ = math.sqrt(abs(F) / b_) * 10 ** rng.uniform(-4, -2)
+        x = a_ * w0_**2 / abs(F) * rng.uniform(0.01, 0.2)  # short of where the brake stops it
+        args = (a_, b_, w0_, F, x)
+        with mpmath.workdps(30):
+            ref = float(u_of(*[mpmath.mpf(v) for v in args]))
+        assert ref > 0.0
+        for got in (_blocks_py.brake_speed(*args), float(_blocks_np.brake_speed(*[np.float64(v) for v in args]))):
+            worst = max(worst, abs(got - ref) / ref)
+    assert worst < 1e-13, worst
+
+
 @pytest.fixture(scope="module")
 def clib(tmp_path_factory):
     return cbuild.load(cbuild.compile_shared(tmp_path_factory.mktemp("lib")))

@@ -168,11 +168,11 @@ static double bi_gap(const double x, const double bi, const double bip)
     return bi*sqrt(x) - bip;
 }
 
-/* the speed squared a distance x on under the constant decelerating force F (< 0: a push) (1 temporaries, 9 operations). */
+/* the speed squared a distance x on under the constant decelerating force F (< 0: a push) (1 temporaries, 11 operations). */
 static double brake_speed(const double a, const double b, const double w_0, const double F, const double x)
 {
-    const double _tmp0 = F/b;
-    return -_tmp0 + (_tmp0 + (w_0*w_0))*exp(-2.0*b*x/a);
+    const double _tmp0 = -2.0*b*x/a;
+    return F*expm1(_tmp0)/b + (w_0*w_0)*exp(_tmp0);
 }
 
 /* segment 5 state r = t5 - t seconds before arrival (eqs. 35-37) (5 temporaries, 21 operations). */

@@ -70,9 +70,9 @@ def bi_gap(x, bi, bip):
 
 
 def brake_speed(a, b, w_0, F, x):
-    """the speed squared a distance x on under the constant decelerating force F (< 0: a push) (1 temporaries, 9 operations)."""
-    _tmp0 = F/b
-    return -_tmp0 + (_tmp0 + (w_0*w_0))*numpy.exp(-2.0*b*x/a)
+    """the speed squared a distance x on under the constant decelerating force F (< 0: a push) (1 temporaries, 11 operations)."""
+    _tmp0 = -2.0*b*x/a
+    return F*numpy.expm1(_tmp0)/b + (w_0*w_0)*numpy.exp(_tmp0)
 
 
 def brake_state(a, b, f_min, r):
