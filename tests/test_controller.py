@@ -610,6 +610,32 @@ def test_with_the_thruster_assisting_the_slick_drag_the_ramp_showed_outlasts_the
     assert ok, line
 
 
+def test_with_the_thruster_assisting_the_schedule_pushes_past_a_drag_read_high(loop_exe):
+    """With the thruster assisting, a current against the move and a drag the model reads above the plant's look
+    the same in a steady cruise: the thruster answers their sum as the estimate sees it, and the cruise runs at the
+    fitted model's speed. Matrix seed 2's vehicle 1, 20 % heavier and 30 % slicker than believed, 300 m up against
+    a current of a tenth of f_max, reads its drag more than 4 % high over the ramp; the schedule the thruster keeps
+    is the one on the drag the doubt allows below the fit's, so the cruise runs faster than the fitted model's own
+    speed sqrt(f_max/b) (at it, 4 % below the plant's own, the move settled 1.03 times its reference), and the move
+    holds every bar."""
+    sc, = scenarios.named(2, "thruster", "vehicle 1 heavy, slick current+ -300 m")
+    marks = {}
+
+    def at_brake(ctl, t, z):
+        for mark in (200.0, 800.0):  # the steady cruise, after the ramp and before the brake
+            if t >= mark and mark not in marks:
+                marks[mark] = (t, z)
+        return ctl.mode == "brake"
+
+    ctl = _fly(sc, at_brake)
+    assert ctl.model["b"] >= 1.04 * sc.plant.b, ctl.model  # the fit's drag is high: what the schedule must see past
+    (t0, z0), (t1, z1) = marks[200.0], marks[800.0]
+    speed = abs(z1 - z0) / (t1 - t0)
+    assert speed >= 1.03 * math.sqrt(sc.nominal.f_max / ctl.model["b"]), (speed, ctl.model)
+    ok, line = scenarios.verdict(sc, scenarios.run(loop_exe, [sc])[0])
+    assert ok, line
+
+
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_a_vehicle_knocked_off_its_hold_keeps_a_new_schedule(backend):
     """The paper's dive, the thruster assisting, held at 40 m, is knocked up to 30 m (at rest) at 250 s: the

@@ -910,6 +910,7 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
 static double schedule_lag(const hugtot_controller *c, const double t, const double s, const double t_left);
 static hugtot_vehicle move_vehicle(const hugtot_controller *c, const double s, const double f_max, const double f_brake);
 static hugtot_vehicle doubted(const hugtot_controller *c, const hugtot_vehicle *v);
+static double doubted_drag(const hugtot_controller *c, const hugtot_vehicle *v);
 static double force_scale(const hugtot_vehicle *v);
 static hugtot_vehicle scaled(const hugtot_vehicle *v, const double k);
 static double force_at(const hugtot_trajectory *p, const double F0, const double c_up, const double c_down, const double t);
@@ -2093,7 +2094,15 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
  * disturbance brakes sooner and arrives later, at t + t_left (s) instead of that schedule's arrival. The share is
  * the lag over PUSH_LAG of the schedule's length; none where the schedule's start is on the target's other side
  * (a move reversed since: it comes back on the brake's and the plans' terms until a new cruise starts a new
- * schedule). */
+ * schedule). With the thruster assisting, the schedule's drag is the one the doubt allows below the fit's
+ * (doubted_drag): in a steady cruise a current against the move and a drag the model reads above the plant's look
+ * the same, the thruster answers their sum as the estimate sees it, and the cruise runs at the fitted model's
+ * speed, so a schedule on the fitted drag is as slow as the cruise and never pushes. Measured: matrix seed 2's
+ * vehicle 1, 20 % heavier and 30 % slicker than believed, 300 m up against a current of a tenth of f_max, read its
+ * drag 6 % high over the ramp, cruised 4 % below the plant's own speed and settled 1.03 times its reference; on
+ * the doubted drag the thruster pushes past the fit's speed and it settles at 0.96 (its cruise thrust 50,800 N s
+ * against 11,400). Seeds 1-5 of the matrix: 1,947 of 2,000 scenarios hold every bar, against 1,920, none lost.
+ * Buoyancy first, within the zone, the schedule keeps the fitted model (doubted). */
 static double schedule_lag(const hugtot_controller *c, const double t, const double s, const double t_left)
 {
     hugtot_vehicle mv = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
@@ -2109,6 +2118,9 @@ static double schedule_lag(const hugtot_controller *c, const double t, const dou
         return 0.0;
     }
     mv = move_vehicle(c, s, c->f_max_eff, c->f_min);
+    if (c->assist == HUGTOT_ASSIST_THRUSTER) {
+        mv = (hugtot_vehicle){mv.a, doubted_drag(c, &mv), mv.f_max, mv.f_min, mv.c_up, mv.c_down};
+    }
     k = force_scale(&mv);
     mk = scaled(&mv, k);
     if (validate_vehicle(&mk) != 0) {
@@ -2158,13 +2170,18 @@ static hugtot_vehicle doubted(const hugtot_controller *c, const hugtot_vehicle *
     double d = 0.0;
     double a_heavy = 0.0;
     double a_plan = 0.0;
-    double b_plan = 0.0;
     double unused_0 = 0.0;
     d = fmin(c->fit_doubt, FIT_DOUBT_SPAN);
     fit_model(c->a, c->b, c->fit_p + d, c->fit_q, &a_heavy, &unused_0);
     a_plan = fmax(fmin(a_heavy, FIT_MASS_HI * c->a), v->a);
-    b_plan = fmax(v->b * (1.0 - d), FIT_DRAG_LO * c->b);
-    return (hugtot_vehicle){a_plan, b_plan, v->f_max, v->f_min, v->c_up, v->c_down};
+    return (hugtot_vehicle){a_plan, doubted_drag(c, v), v->f_max, v->f_min, v->c_up, v->c_down};
+}
+
+/* v's drag (kg/m) less by the share the fit's doubt gives (fit_doubt, at most FIT_DOUBT_SPAN), at least
+ * FIT_DRAG_LO of the nominal: the slickest plant the record leaves likely. */
+static double doubted_drag(const hugtot_controller *c, const hugtot_vehicle *v)
+{
+    return fmax(v->b * (1.0 - fmin(c->fit_doubt, FIT_DOUBT_SPAN)), FIT_DRAG_LO * c->b);
 }
 
 /* A factor k for a, b and every force and rate that brings a plan's forces back into the tested range when
