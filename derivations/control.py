@@ -45,14 +45,18 @@ def speed_squared() -> sp.Expr:
     return u
 
 
+def expm1_as_exp(e: sp.Expr) -> sp.Expr:
+    """e with expm1(y) written as exp(y) - 1, simplified: how a check reduces a printed expm1 form."""
+    return sp.simplify(e.replace(expm1, lambda y: sp.exp(y) - 1))
+
+
 @supports("control.stop")
 def stop_force() -> sp.Expr:
     """F = b w0^2 / expm1(2 b D / a): under a w' = -F - b w^2 (w > 0) the speed squared u = w^2 obeys
     (a/2) du/dx = -F - b u, so u = (w0^2 + F/b) exp(-2 b x / a) - F/b; u(D) = 0 gives F."""
     F = b * w0**2 / expm1(2 * b * D_s / a)  # expm1: no cancellation for D << a/b
     u = speed_squared()
-    check_zero(u.subs(F_s, F).subs(x_s, D_s), r"at the force $F$ the vehicle stops at $x=D$",
-               how=lambda e: sp.simplify(e.replace(expm1, lambda y: sp.exp(y) - 1)))
+    check_zero(u.subs(F_s, F).subs(x_s, D_s), r"at the force $F$ the vehicle stops at $x=D$", how=expm1_as_exp)
     ut = sp.Function("u")(x_s)
     register("control.stop", "The brake that stops at the target",
              ode=(sp.Eq(a / 2 * ut.diff(x_s), -F_s - b * ut),), bare=(x_s,),
@@ -323,31 +327,31 @@ def engine_fade() -> dict[str, sp.Expr]:
 
 @supports("control.slow")
 def brake_speed() -> sp.Expr:
-    """u(x) = (w0^2 + F/b) exp(-2 b x / a) - F/b: the speed squared a distance x on under a constant braking force
-    F (the stop's solution, control.stop, before its end is fixed). The controller foresees the engine's brake ahead
-    of the hold zone with it, a step at a time with the force held over each step (slow_margin), where F may also
-    be negative, a push the engine still gives as it ramps: the solution is checked for a real F too."""
+    """u(x) = w0^2 e^(-k) + (F/b) expm1(-k), k = 2 b x / a: the speed squared a distance x on under a constant
+    braking force F (the stop's solution, control.stop, before its end is fixed, u = (w0^2 + F/b) e^(-k) - F/b,
+    rewritten so that F/b does not cancel against itself where it dwarfs w0^2: a short step near a stop, where the
+    first form's rounding, eps F/b, is many times u). The controller foresees the engine's brake ahead of the hold
+    zone with it, a step at a time with the force held over each step (slow_margin), where F may also be negative,
+    a push the engine still gives as it ramps: the solution is checked for a real F too."""
     u = speed_squared()
     F_any = sp.Symbol("F", real=True)
     u_any = u.subs(F_s, F_any)
     check_zero(a / 2 * u_any.diff(x_s) + F_any + b * u_any, r"with a real $F$ (a push: $F<0$) too")
-    # printed as w0^2 e^(-k) + (F/b) expm1(-k), k = 2 b x / a: the same function, but F/b no longer cancels
-    # against itself where it dwarfs w0^2 (a short step near a stop), which rounded u to eps F/b
     k = 2 * b * x_s / a
-    printed = w0**2 * sp.exp(-k) + F_any / b * expm1(-k)
-    check_zero(printed - u_any, r"printed with $\operatorname{expm1}$: the same $u$",
-               how=lambda e: sp.simplify(e.replace(expm1, lambda y: sp.exp(y) - 1)))
+    printed = w0**2 * sp.exp(-k) + F_any / b * expm1(-k)  # no cancellation of F/b where it dwarfs w0^2
+    check_zero(printed - u_any, r"printed with $\operatorname{expm1}$: the same $u$", how=expm1_as_exp)
     ut = sp.Function("u")(x_s)
     register("control.slow", "The speed under a constant brake",
              ode=(sp.Eq(a / 2 * ut.diff(x_s), -F_s - b * ut),), bare=(x_s,),
              conditions=((ut.subs(x_s, 0), w0**2),),
-             solution=((ut, u),),
+             solution=((ut, printed.subs(F_any, F_s)),),
              symbols=((x_s, "the distance travelled toward the target (m)"),
                       (w0, "the speed toward it at its start (m/s)"),
                       (F_s, "the constant decelerating force (N), the drag's besides; negative, a push"),
                       (ut, "the speed squared, $w^2$")),
              substituted=r"$u=w^2$, $\frac{\mathrm{d}u}{\mathrm{d}x}=2\dot w$ into $a\dot w=-F-bw^2$; the solution "
-                         r"into the ODE and its start.",
+                         r"into the ODE and its start; the printed form, with $\operatorname{expm1}$ so that "
+                         r"$F/b$ does not cancel where it dwarfs $w_0^2$, against the solution.",
              note=r"Not in the paper. Buoyancy first, ahead of the hold zone, the controller foresees where the "
                   r"engine's brake, ramped on past neutral, brings the vehicle: a step of the distance at a time, the "
                   r"engine's force held over each at its value in the step's middle.")

@@ -18,7 +18,7 @@ from hugtot_gen import _blocks_np, _blocks_py, _scalar
 
 import cbuild
 from conftest import ROOT
-from derivations import emit, specs
+from derivations import control, emit, specs
 
 GEN = ROOT / "generated"
 
@@ -259,14 +259,13 @@ def test_blocks_agree_c_numpy_python_and_30_digit_symbolic(c_results, recorded_c
     assert set(by_block) == set(blocks)  # every block was exercised
 
 
-# --------------------------------------------------------------------------- public C API
 def test_brake_speed_keeps_its_digits_near_a_stop():
-    """The speed squared under a brake a short step on, where the brake's F/b dwarfs the speed squared w0^2 (the
-    controller's foresight steps toward a stop): printed as w0^2 e^(-k) + (F/b) expm1(-k), it keeps its digits
-    relative to u itself, where (w0^2 + F/b) e^(-k) - F/b rounds to eps F/b, up to 1e8 times u here."""
+    """The speed squared under a brake a short step on, where the brake's F/b is up to 1e8 times the speed squared
+    w0^2 (the controller's foresight steps toward a stop): printed as w0^2 e^(-k) + (F/b) expm1(-k), it keeps its
+    digits relative to u itself, against the stop's solution u = (w0^2 + F/b) e^(-k) - F/b at 30 digits (that
+    form in doubles rounds to eps F/b: 1.4e-8 of u here)."""
     rng = random.Random(5)
-    u_of = sp.lambdify(specs.blocks()["brake_speed"].inputs, specs.blocks()["brake_speed"].outputs[0][1],
-                       modules=_mp_modules())
+    u_of = sp.lambdify(specs.blocks()["brake_speed"].inputs, control.speed_squared(), modules=_mp_modules())
     worst = 0.0
     for _ in range(200):
         a_, b_ = 10 ** rng.uniform(0, 4), 10 ** rng.uniform(-1, 4)
@@ -282,6 +281,7 @@ def test_brake_speed_keeps_its_digits_near_a_stop():
     assert worst < 1e-13, worst
 
 
+# --------------------------------------------------------------------------- public C API
 @pytest.fixture(scope="module")
 def clib(tmp_path_factory):
     return cbuild.load(cbuild.compile_shared(tmp_path_factory.mktemp("lib")))

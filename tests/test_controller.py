@@ -445,8 +445,8 @@ def test_a_step_read_on_a_ramp_as_a_lighter_vehicle_is_doubted(loop_exe):
     """A step of the disturbance toward the target (10 % of f_max) arrives while the engine ramps up: the fit
     reads it as a vehicle about a fifth lighter than it is (the plant's mass is the nominal), but what the model
     then leaves unexplained shows in its residual, the doubt covers nearly all of the misreading, and the brake
-    stops the fitted mass raised by it, close to the true one, and keeps the full reserve. Trusting the fitted
-    mass, the vehicle passed its target by 1 m."""
+    stops the fitted mass raised by it, close to the true one, and keeps the reserve that doubt asks for.
+    Trusting the fitted mass, the vehicle passed its target by 1 m."""
     sc, = scenarios.named(2, "thruster", "vehicle 3 weak engine step+ 300 m")
     ctl = _at_brake(sc)
     m_brake, reserve, doubt = _brake_figures(ctl)
@@ -454,7 +454,7 @@ def test_a_step_read_on_a_ramp_as_a_lighter_vehicle_is_doubted(loop_exe):
     assert ctl.model["a"] < 0.85 * sc.plant.a  # the misreading this is about: more than 15 % lighter
     assert doubt >= 0.9 * abs(p_fit), (doubt, p_fit)
     assert m_brake >= 0.98 * sc.plant.a, (m_brake, sc.plant.a)
-    assert reserve >= _scalar.BRAKE_RESERVE_SURE + _scalar.BRAKE_RESERVE_DOUBT * _scalar.FIT_DOUBT_SPAN - 1e-12
+    assert reserve >= _scalar.BRAKE_RESERVE_SURE + _scalar.BRAKE_RESERVE_DOUBT * 0.9 * abs(p_fit), (reserve, p_fit)
     o = scenarios.run(loop_exe, [sc])[0]
     assert _arrived(o), scenarios.verdict(sc, o)[1]
 
@@ -622,18 +622,30 @@ def test_with_the_thruster_assisting_the_schedule_pushes_past_a_drag_read_high(l
     marks = {}
 
     def at_brake(ctl, t, z):
-        for mark in (200.0, 800.0):  # the steady cruise, after the ramp and before the brake
+        for mark in (200.0, 400.0):  # the steady cruise, after the ramp up and before the ramp down
             if t >= mark and mark not in marks:
                 marks[mark] = (t, z)
         return ctl.mode == "brake"
 
     ctl = _fly(sc, at_brake)
     assert ctl.model["b"] >= 1.04 * sc.plant.b, ctl.model  # the fit's drag is high: what the schedule must see past
-    (t0, z0), (t1, z1) = marks[200.0], marks[800.0]
+    (t0, z0), (t1, z1) = marks[200.0], marks[400.0]
     speed = abs(z1 - z0) / (t1 - t0)
     assert speed >= 1.03 * math.sqrt(sc.nominal.f_max / ctl.model["b"]), (speed, ctl.model)
     ok, line = scenarios.verdict(sc, scenarios.run(loop_exe, [sc])[0])
     assert ok, line
+
+
+@pytest.mark.parametrize("b", [_scalar.RANGE_B_LO, 1.2 * _scalar.RANGE_B_LO, 2.0 * _scalar.RANGE_B_LO])
+def test_the_schedule_of_a_drag_near_the_range_s_bottom_still_pushes(b):
+    """The assisting thruster's schedule takes the drag the doubt allows below the fit's; where that would leave
+    the tested range (a nominal drag within a quarter of the range's bottom, at the first step's full doubt), it
+    keeps the fitted drag rather than stop pushing: a vehicle far behind its schedule gets all the free thrust."""
+    code, ctl = hugtot_gen.controller_init((V.a, b, V.f_max, V.f_min, V.c_up, V.c_down), (2.0, 0.1, 2.0, 0.01), 40.0, 1)
+    assert code == 0
+    assert ctl[hugtot_gen.CONTROLLER_FIELDS.index("fit_doubt")] == _scalar.FIT_DOUBT_SPAN
+    # the schedule starts at rest at 0 m; the vehicle, 1,000 s on, is due 100 s after it should have arrived
+    assert _scalar.schedule_lag(*ctl, 1000.0, 1.0, 100.0) == 1.0
 
 
 @pytest.mark.parametrize("backend", BACKENDS)

@@ -444,7 +444,7 @@ def plan_reserve(c: Controller) -> float:
 
 def reserve_rule(c: Controller, for_swell: float) -> float:
     """brake_reserve's rule, from the swell's share for_swell (of the thrust) and the fit's doubt."""
-    for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * min(c.fit_doubt, FIT_DOUBT_SPAN)
+    for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * doubt_share(c)
     r = math.sqrt(for_mass * for_mass + for_swell * for_swell)
     if c.assist != Assist.THRUSTER:
         if c.fit_doubt >= FIT_DOUBT_SPAN:
@@ -975,21 +975,24 @@ def schedule_lag(c: Controller, t: float, s: float, t_left: float) -> float:
     the lag over PUSH_LAG of the schedule's length; none where the schedule's start is on the target's other side
     (a move reversed since: it comes back on the brake's and the plans' terms until a new cruise starts a new
     schedule). With the thruster assisting, the schedule's drag is the one the doubt allows below the fit's
-    (doubted_drag): in a steady cruise a current against the move and a drag the model reads above the plant's look
-    the same, the thruster answers their sum as the estimate sees it, and the cruise runs at the fitted model's
-    speed, so a schedule on the fitted drag is as slow as the cruise and never pushes. Measured: matrix seed 2's
-    vehicle 1, 20 % heavier and 30 % slicker than believed, 300 m up against a current of a tenth of f_max, read its
-    drag 6 % high over the ramp, cruised 4 % below the plant's own speed and settled 1.03 times its reference; on
-    the doubted drag the thruster pushes past the fit's speed and it settles at 0.96 (its cruise thrust 50,800 N s
-    against 11,400). Seeds 1-5 of the matrix: 1,947 of 2,000 scenarios hold every bar, against 1,920, none lost.
-    Buoyancy first, within the zone, the schedule keeps the fitted model (doubted)."""
+    (doubted_drag; the fitted one where that would leave the tested range): in a steady cruise a current against the
+    move and a drag the model reads above the plant's look the same, the thruster answers their sum as the estimate
+    sees it, and the cruise runs at the fitted model's speed, so a schedule on the fitted drag is as slow as the
+    cruise and never pushes. Measured: matrix seed 2's vehicle 1, 20 % heavier and 30 % slicker than believed, 300 m
+    up against a current of a tenth of f_max, read its drag 8 % high over the ramp, cruised 4 % below the plant's
+    own speed and settled 1.03 times its reference; on the doubted drag the thruster pushes its steady cruise 11 %
+    past the fitted model's speed and it settles at 0.96 (its cruise thrust 50,800 N s against 11,400). Seeds 1-5 of
+    the matrix: 1,947 of 2,000 scenarios hold every bar, against 1,920, none lost. Buoyancy first, within the zone,
+    the schedule keeps the fitted model (doubted)."""
     if not (s * (c.z_target - c.sched_z) > 0.0):
         return 0.0
     mv = move_vehicle(c, s, c.f_max_eff, c.f_min)
     if c.assist == Assist.THRUSTER:
-        # on the drag the doubt allows below the fit's: in a steady cruise a current and a drag error look the
-        # same, and a fit that read the plant draggier than it is would keep a schedule as slow as its own cruise
-        mv = Vehicle(mv.a, doubted_drag(c, mv), mv.f_max, mv.f_min, mv.c_up, mv.c_down)
+        # the fitted drag where the doubted one would leave the tested range (a nominal drag near its bottom)
+        slick = Vehicle(mv.a, doubted_drag(c, mv), mv.f_max, mv.f_min, mv.c_up, mv.c_down)
+        slick_k = scaled(slick, force_scale(slick))
+        if validate_vehicle(slick_k) == 0:
+            mv = slick
     k = force_scale(mv)
     mk = scaled(mv, k)
     if validate_vehicle(mk) != 0:
@@ -1030,16 +1033,20 @@ def doubted(c: Controller, v: Vehicle) -> Vehicle:
     of seeds 1-3 held). Measured on the matrix (seeds 1-5): 1,947 of 2,000 scenarios hold every bar, against
     1,923 on the fitted model (1,937 with the heavier mass alone; with the drag less by 2 d, 13 fewer of seeds 1-3
     held, by d/2, 5 fewer); the moves early but thrusting in the cruise, 48 before, are 28."""
-    d = min(c.fit_doubt, FIT_DOUBT_SPAN)
-    a_heavy, _ = B.fit_model(c.a, c.b, c.fit_p + d, c.fit_q)
+    a_heavy, _ = B.fit_model(c.a, c.b, c.fit_p + doubt_share(c), c.fit_q)
     a_plan = max(min(a_heavy, FIT_MASS_HI * c.a), v.a)
     return Vehicle(a_plan, doubted_drag(c, v), v.f_max, v.f_min, v.c_up, v.c_down)
 
 
+def doubt_share(c: Controller) -> float:
+    """The fit's doubt (fit_doubt) as the plans and the reserve count it: at most FIT_DOUBT_SPAN."""
+    return min(c.fit_doubt, FIT_DOUBT_SPAN)
+
+
 def doubted_drag(c: Controller, v: Vehicle) -> float:
-    """v's drag (kg/m) less by the share the fit's doubt gives (fit_doubt, at most FIT_DOUBT_SPAN), at least
-    FIT_DRAG_LO of the nominal: the slickest plant the record leaves likely."""
-    return max(v.b * (1.0 - min(c.fit_doubt, FIT_DOUBT_SPAN)), FIT_DRAG_LO * c.b)
+    """v's drag (kg/m) less by the share the fit's doubt gives (doubt_share), at least FIT_DRAG_LO of the nominal:
+    the slickest plant the record leaves likely."""
+    return max(v.b * (1.0 - doubt_share(c)), FIT_DRAG_LO * c.b)
 
 
 def force_scale(v: Vehicle) -> float:

@@ -416,7 +416,7 @@ def plan_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D
 
 def reserve_rule(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, for_swell):
     """brake_reserve's rule, from the swell's share for_swell (of the thrust) and the fit's doubt."""
-    for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * _fmin(c_fit_doubt, FIT_DOUBT_SPAN)
+    for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * doubt_share(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0)
     r = math.sqrt(for_mass * for_mass + for_swell * for_swell)
     if c_assist != ASSIST_THRUSTER:
         if c_fit_doubt >= FIT_DOUBT_SPAN:
@@ -912,20 +912,24 @@ def schedule_lag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D
     the lag over PUSH_LAG of the schedule's length; none where the schedule's start is on the target's other side
     (a move reversed since: it comes back on the brake's and the plans' terms until a new cruise starts a new
     schedule). With the thruster assisting, the schedule's drag is the one the doubt allows below the fit's
-    (doubted_drag): in a steady cruise a current against the move and a drag the model reads above the plant's look
-    the same, the thruster answers their sum as the estimate sees it, and the cruise runs at the fitted model's
-    speed, so a schedule on the fitted drag is as slow as the cruise and never pushes. Measured: matrix seed 2's
-    vehicle 1, 20 % heavier and 30 % slicker than believed, 300 m up against a current of a tenth of f_max, read its
-    drag 6 % high over the ramp, cruised 4 % below the plant's own speed and settled 1.03 times its reference; on
-    the doubted drag the thruster pushes past the fit's speed and it settles at 0.96 (its cruise thrust 50,800 N s
-    against 11,400). Seeds 1-5 of the matrix: 1,947 of 2,000 scenarios hold every bar, against 1,920, none lost.
-    Buoyancy first, within the zone, the schedule keeps the fitted model (doubted).
+    (doubted_drag; the fitted one where that would leave the tested range): in a steady cruise a current against the
+    move and a drag the model reads above the plant's look the same, the thruster answers their sum as the estimate
+    sees it, and the cruise runs at the fitted model's speed, so a schedule on the fitted drag is as slow as the
+    cruise and never pushes. Measured: matrix seed 2's vehicle 1, 20 % heavier and 30 % slicker than believed, 300 m
+    up against a current of a tenth of f_max, read its drag 8 % high over the ramp, cruised 4 % below the plant's
+    own speed and settled 1.03 times its reference; on the doubted drag the thruster pushes its steady cruise 11 %
+    past the fitted model's speed and it settles at 0.96 (its cruise thrust 50,800 N s against 11,400). Seeds 1-5 of
+    the matrix: 1,947 of 2,000 scenarios hold every bar, against 1,920, none lost. Buoyancy first, within the zone,
+    the schedule keeps the fitted model (doubted).
     """
     if not s * (c_z_target - c_sched_z) > 0.0:
         return 0.0
     mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = move_vehicle(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, s, c_f_max_eff, c_f_min)
     if c_assist == ASSIST_THRUSTER:
-        mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = mv_a, doubted_drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down), mv_f_max, mv_f_min, mv_c_up, mv_c_down
+        slick_a, slick_b, slick_f_max, slick_f_min, slick_c_up, slick_c_down = mv_a, doubted_drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down), mv_f_max, mv_f_min, mv_c_up, mv_c_down
+        slick_k_a, slick_k_b, slick_k_f_max, slick_k_f_min, slick_k_c_up, slick_k_c_down = scaled(slick_a, slick_b, slick_f_max, slick_f_min, slick_c_up, slick_c_down, force_scale(slick_a, slick_b, slick_f_max, slick_f_min, slick_c_up, slick_c_down))
+        if validate_vehicle(slick_k_a, slick_k_b, slick_k_f_max, slick_k_f_min, slick_k_c_up, slick_k_c_down) == 0:
+            mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = slick_a, slick_b, slick_f_max, slick_f_min, slick_c_up, slick_c_down
     k = force_scale(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down)
     mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, k)
     if validate_vehicle(mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0:
@@ -968,17 +972,21 @@ def doubted(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_e
     1,923 on the fitted model (1,937 with the heavier mass alone; with the drag less by 2 d, 13 fewer of seeds 1-3
     held, by d/2, 5 fewer); the moves early but thrusting in the cruise, 48 before, are 28.
     """
-    d = _fmin(c_fit_doubt, FIT_DOUBT_SPAN)
-    a_heavy, _ = B.fit_model(c_a, c_b, c_fit_p + d, c_fit_q)
+    a_heavy, _ = B.fit_model(c_a, c_b, c_fit_p + doubt_share(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0), c_fit_q)
     a_plan = _fmax(_fmin(a_heavy, FIT_MASS_HI * c_a), v_a)
     return a_plan, doubted_drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down), v_f_max, v_f_min, v_c_up, v_c_down
 
 
+def doubt_share(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0):
+    """The fit's doubt (fit_doubt) as the plans and the reserve count it: at most FIT_DOUBT_SPAN."""
+    return _fmin(c_fit_doubt, FIT_DOUBT_SPAN)
+
+
 def doubted_drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down):
-    """v's drag (kg/m) less by the share the fit's doubt gives (fit_doubt, at most FIT_DOUBT_SPAN), at least
-    FIT_DRAG_LO of the nominal: the slickest plant the record leaves likely.
+    """v's drag (kg/m) less by the share the fit's doubt gives (doubt_share), at least FIT_DRAG_LO of the nominal:
+    the slickest plant the record leaves likely.
     """
-    return _fmax(v_b * (1.0 - _fmin(c_fit_doubt, FIT_DOUBT_SPAN)), FIT_DRAG_LO * c_b)
+    return _fmax(v_b * (1.0 - doubt_share(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0)), FIT_DRAG_LO * c_b)
 
 
 def force_scale(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down):

@@ -1662,7 +1662,7 @@ def reserve_rule(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
     for_mass = numpy.zeros(numpy.shape(_m))
     r = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
-    for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * numpy.fmin(c_fit_doubt, FIT_DOUBT_SPAN)
+    for_mass = BRAKE_RESERVE_SURE + BRAKE_RESERVE_DOUBT * doubt_share(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0)
     r = numpy.sqrt(for_mass * for_mass + for_swell * for_swell)
     _c1 = c_assist != ASSIST_THRUSTER
     _m2 = numpy.logical_and(_live, _c1)
@@ -2664,14 +2664,15 @@ def schedule_lag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
     the lag over PUSH_LAG of the schedule's length; none where the schedule's start is on the target's other side
     (a move reversed since: it comes back on the brake's and the plans' terms until a new cruise starts a new
     schedule). With the thruster assisting, the schedule's drag is the one the doubt allows below the fit's
-    (doubted_drag): in a steady cruise a current against the move and a drag the model reads above the plant's look
-    the same, the thruster answers their sum as the estimate sees it, and the cruise runs at the fitted model's
-    speed, so a schedule on the fitted drag is as slow as the cruise and never pushes. Measured: matrix seed 2's
-    vehicle 1, 20 % heavier and 30 % slicker than believed, 300 m up against a current of a tenth of f_max, read its
-    drag 6 % high over the ramp, cruised 4 % below the plant's own speed and settled 1.03 times its reference; on
-    the doubted drag the thruster pushes past the fit's speed and it settles at 0.96 (its cruise thrust 50,800 N s
-    against 11,400). Seeds 1-5 of the matrix: 1,947 of 2,000 scenarios hold every bar, against 1,920, none lost.
-    Buoyancy first, within the zone, the schedule keeps the fitted model (doubted).
+    (doubted_drag; the fitted one where that would leave the tested range): in a steady cruise a current against the
+    move and a drag the model reads above the plant's look the same, the thruster answers their sum as the estimate
+    sees it, and the cruise runs at the fitted model's speed, so a schedule on the fitted drag is as slow as the
+    cruise and never pushes. Measured: matrix seed 2's vehicle 1, 20 % heavier and 30 % slicker than believed, 300 m
+    up against a current of a tenth of f_max, read its drag 8 % high over the ramp, cruised 4 % below the plant's
+    own speed and settled 1.03 times its reference; on the doubted drag the thruster pushes its steady cruise 11 %
+    past the fitted model's speed and it settles at 0.96 (its cruise thrust 50,800 N s against 11,400). Seeds 1-5 of
+    the matrix: 1,947 of 2,000 scenarios hold every bar, against 1,920, none lost. Buoyancy first, within the zone,
+    the schedule keeps the fitted model (doubted).
     """
     _live = _m
     mv_a = numpy.zeros(numpy.shape(_m))
@@ -2680,6 +2681,18 @@ def schedule_lag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
     mv_f_min = numpy.zeros(numpy.shape(_m))
     mv_c_up = numpy.zeros(numpy.shape(_m))
     mv_c_down = numpy.zeros(numpy.shape(_m))
+    slick_a = numpy.zeros(numpy.shape(_m))
+    slick_b = numpy.zeros(numpy.shape(_m))
+    slick_f_max = numpy.zeros(numpy.shape(_m))
+    slick_f_min = numpy.zeros(numpy.shape(_m))
+    slick_c_up = numpy.zeros(numpy.shape(_m))
+    slick_c_down = numpy.zeros(numpy.shape(_m))
+    slick_k_a = numpy.zeros(numpy.shape(_m))
+    slick_k_b = numpy.zeros(numpy.shape(_m))
+    slick_k_f_max = numpy.zeros(numpy.shape(_m))
+    slick_k_f_min = numpy.zeros(numpy.shape(_m))
+    slick_k_c_up = numpy.zeros(numpy.shape(_m))
+    slick_k_c_down = numpy.zeros(numpy.shape(_m))
     k = numpy.zeros(numpy.shape(_m))
     mk_a = numpy.zeros(numpy.shape(_m))
     mk_b = numpy.zeros(numpy.shape(_m))
@@ -2728,55 +2741,72 @@ def schedule_lag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
     _m10 = numpy.logical_and(_live, _c9)
     if _m10.any():
         _t11, _t12, _t13, _t14, _t15, _t16 = mv_a, _on_lanes(doubted_drag, True, _m10, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down), mv_f_max, mv_f_min, mv_c_up, mv_c_down
-        mv_a = numpy.where(_m10, _t11, mv_a)
-        mv_b = numpy.where(_m10, _t12, mv_b)
-        mv_f_max = numpy.where(_m10, _t13, mv_f_max)
-        mv_f_min = numpy.where(_m10, _t14, mv_f_min)
-        mv_c_up = numpy.where(_m10, _t15, mv_c_up)
-        mv_c_down = numpy.where(_m10, _t16, mv_c_down)
+        slick_a = numpy.where(_m10, _t11, slick_a)
+        slick_b = numpy.where(_m10, _t12, slick_b)
+        slick_f_max = numpy.where(_m10, _t13, slick_f_max)
+        slick_f_min = numpy.where(_m10, _t14, slick_f_min)
+        slick_c_up = numpy.where(_m10, _t15, slick_c_up)
+        slick_c_down = numpy.where(_m10, _t16, slick_c_down)
+        _t17, _t18, _t19, _t20, _t21, _t22 = _on_lanes(scaled, True, _m10, slick_a, slick_b, slick_f_max, slick_f_min, slick_c_up, slick_c_down, _on_lanes(force_scale, True, _m10, slick_a, slick_b, slick_f_max, slick_f_min, slick_c_up, slick_c_down))
+        slick_k_a = numpy.where(_m10, _t17, slick_k_a)
+        slick_k_b = numpy.where(_m10, _t18, slick_k_b)
+        slick_k_f_max = numpy.where(_m10, _t19, slick_k_f_max)
+        slick_k_f_min = numpy.where(_m10, _t20, slick_k_f_min)
+        slick_k_c_up = numpy.where(_m10, _t21, slick_k_c_up)
+        slick_k_c_down = numpy.where(_m10, _t22, slick_k_c_down)
+        _c23 = _on_lanes(validate_vehicle, True, _m10, slick_k_a, slick_k_b, slick_k_f_max, slick_k_f_min, slick_k_c_up, slick_k_c_down) == 0
+        _m24 = numpy.logical_and(_m10, _c23)
+        if _m24.any():
+            _t25, _t26, _t27, _t28, _t29, _t30 = slick_a, slick_b, slick_f_max, slick_f_min, slick_c_up, slick_c_down
+            mv_a = numpy.where(_m24, _t25, mv_a)
+            mv_b = numpy.where(_m24, _t26, mv_b)
+            mv_f_max = numpy.where(_m24, _t27, mv_f_max)
+            mv_f_min = numpy.where(_m24, _t28, mv_f_min)
+            mv_c_up = numpy.where(_m24, _t29, mv_c_up)
+            mv_c_down = numpy.where(_m24, _t30, mv_c_down)
     k = numpy.where(_live, _on_lanes(force_scale, True, _live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down), k)
-    _t17, _t18, _t19, _t20, _t21, _t22 = _on_lanes(scaled, True, _live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, k)
-    mk_a = numpy.where(_live, _t17, mk_a)
-    mk_b = numpy.where(_live, _t18, mk_b)
-    mk_f_max = numpy.where(_live, _t19, mk_f_max)
-    mk_f_min = numpy.where(_live, _t20, mk_f_min)
-    mk_c_up = numpy.where(_live, _t21, mk_c_up)
-    mk_c_down = numpy.where(_live, _t22, mk_c_down)
-    _c23 = _on_lanes(validate_vehicle, True, _live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0
-    _m24 = numpy.logical_and(_live, _c23)
-    if _m24.any():
-        _r0 = numpy.where(_m24, 0.0, _r0)
-        _live = numpy.logical_and(_live, numpy.logical_not(_m24))
+    _t31, _t32, _t33, _t34, _t35, _t36 = _on_lanes(scaled, True, _live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, k)
+    mk_a = numpy.where(_live, _t31, mk_a)
+    mk_b = numpy.where(_live, _t32, mk_b)
+    mk_f_max = numpy.where(_live, _t33, mk_f_max)
+    mk_f_min = numpy.where(_live, _t34, mk_f_min)
+    mk_c_up = numpy.where(_live, _t35, mk_c_up)
+    mk_c_down = numpy.where(_live, _t36, mk_c_down)
+    _c37 = _on_lanes(validate_vehicle, True, _live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0
+    _m38 = numpy.logical_and(_live, _c37)
+    if _m38.any():
+        _r0 = numpy.where(_m38, 0.0, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m38))
     ws0 = numpy.where(_live, numpy.fmax(s * c_sched_w, 0.0), ws0)
     F0 = numpy.where(_live, numpy.fmin(numpy.fmax(s * c_sched_fb, 0.0), c_f_max_eff), F0)
-    _t25, _t26, _t27, _t28, _t29 = c_sched_z, s * ws0, 0.0, s * F0 * k, 0.0
-    start_z = numpy.where(_live, _t25, start_z)
-    start_w = numpy.where(_live, _t26, start_w)
-    start_w_dot = numpy.where(_live, _t27, start_w_dot)
-    start_f_buoyancy = numpy.where(_live, _t28, start_f_buoyancy)
-    start_f_thrust = numpy.where(_live, _t29, start_f_thrust)
-    _t30, _t31, _t32, _t33, _t34, _t35, _t36, _t37, _t38, _t39, _t40, _t41, _t42, _t43, _t44, _t45 = _on_lanes(plan_from, True, _live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down, start_z, start_w, start_w_dot, start_f_buoyancy, start_f_thrust, c_z_target)
-    code = numpy.where(_live, _t30, code)
-    due_regime = numpy.where(_live, _t31, due_regime)
-    due_direction = numpy.where(_live, _t32, due_direction)
-    due_z0 = numpy.where(_live, _t33, due_z0)
-    due_z5 = numpy.where(_live, _t34, due_z5)
-    due_t1 = numpy.where(_live, _t35, due_t1)
-    due_t3 = numpy.where(_live, _t36, due_t3)
-    due_t4 = numpy.where(_live, _t37, due_t4)
-    due_t5 = numpy.where(_live, _t38, due_t5)
-    due_z1 = numpy.where(_live, _t39, due_z1)
-    due_z3 = numpy.where(_live, _t40, due_z3)
-    due_z4 = numpy.where(_live, _t41, due_z4)
-    due_w1 = numpy.where(_live, _t42, due_w1)
-    due_w3 = numpy.where(_live, _t43, due_w3)
-    due_w4 = numpy.where(_live, _t44, due_w4)
-    due_peak_force = numpy.where(_live, _t45, due_peak_force)
-    _c46 = numpy.logical_or(code != 0, numpy.logical_not(due_t5 > 0.0))
-    _m47 = numpy.logical_and(_live, _c46)
-    if _m47.any():
-        _r0 = numpy.where(_m47, 0.0, _r0)
-        _live = numpy.logical_and(_live, numpy.logical_not(_m47))
+    _t39, _t40, _t41, _t42, _t43 = c_sched_z, s * ws0, 0.0, s * F0 * k, 0.0
+    start_z = numpy.where(_live, _t39, start_z)
+    start_w = numpy.where(_live, _t40, start_w)
+    start_w_dot = numpy.where(_live, _t41, start_w_dot)
+    start_f_buoyancy = numpy.where(_live, _t42, start_f_buoyancy)
+    start_f_thrust = numpy.where(_live, _t43, start_f_thrust)
+    _t44, _t45, _t46, _t47, _t48, _t49, _t50, _t51, _t52, _t53, _t54, _t55, _t56, _t57, _t58, _t59 = _on_lanes(plan_from, True, _live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down, start_z, start_w, start_w_dot, start_f_buoyancy, start_f_thrust, c_z_target)
+    code = numpy.where(_live, _t44, code)
+    due_regime = numpy.where(_live, _t45, due_regime)
+    due_direction = numpy.where(_live, _t46, due_direction)
+    due_z0 = numpy.where(_live, _t47, due_z0)
+    due_z5 = numpy.where(_live, _t48, due_z5)
+    due_t1 = numpy.where(_live, _t49, due_t1)
+    due_t3 = numpy.where(_live, _t50, due_t3)
+    due_t4 = numpy.where(_live, _t51, due_t4)
+    due_t5 = numpy.where(_live, _t52, due_t5)
+    due_z1 = numpy.where(_live, _t53, due_z1)
+    due_z3 = numpy.where(_live, _t54, due_z3)
+    due_z4 = numpy.where(_live, _t55, due_z4)
+    due_w1 = numpy.where(_live, _t56, due_w1)
+    due_w3 = numpy.where(_live, _t57, due_w3)
+    due_w4 = numpy.where(_live, _t58, due_w4)
+    due_peak_force = numpy.where(_live, _t59, due_peak_force)
+    _c60 = numpy.logical_or(code != 0, numpy.logical_not(due_t5 > 0.0))
+    _m61 = numpy.logical_and(_live, _c60)
+    if _m61.any():
+        _r0 = numpy.where(_m61, 0.0, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m61))
     lag = numpy.where(_live, t + t_left - (c_sched_t + due_t5), lag)
     _r0 = numpy.where(_live, numpy.fmin(numpy.fmax(lag / (PUSH_LAG * due_t5), 0.0), 1.0), _r0)
     return _r0
@@ -2820,7 +2850,6 @@ def doubted(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     held, by d/2, 5 fewer); the moves early but thrusting in the cruise, 48 before, are 28.
     """
     _live = _m
-    d = numpy.zeros(numpy.shape(_m))
     a_heavy = numpy.zeros(numpy.shape(_m))
     a_plan = numpy.zeros(numpy.shape(_m))
     _r0_a = numpy.zeros(numpy.shape(_m))
@@ -2829,19 +2858,25 @@ def doubted(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     _r0_f_min = numpy.zeros(numpy.shape(_m))
     _r0_c_up = numpy.zeros(numpy.shape(_m))
     _r0_c_down = numpy.zeros(numpy.shape(_m))
-    d = numpy.fmin(c_fit_doubt, FIT_DOUBT_SPAN)
-    a_heavy, _ = B.fit_model(c_a, c_b, c_fit_p + d, c_fit_q)
+    a_heavy, _ = B.fit_model(c_a, c_b, c_fit_p + doubt_share(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0), c_fit_q)
     a_plan = numpy.fmax(numpy.fmin(a_heavy, FIT_MASS_HI * c_a), v_a)
     return a_plan, doubted_drag(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down), v_f_max, v_f_min, v_c_up, v_c_down
 
 
+def doubt_share(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0):
+    """The fit's doubt (fit_doubt) as the plans and the reserve count it: at most FIT_DOUBT_SPAN."""
+    _live = _m
+    _r0 = numpy.zeros(numpy.shape(_m))
+    return numpy.fmin(c_fit_doubt, FIT_DOUBT_SPAN)
+
+
 def doubted_drag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down):
-    """v's drag (kg/m) less by the share the fit's doubt gives (fit_doubt, at most FIT_DOUBT_SPAN), at least
-    FIT_DRAG_LO of the nominal: the slickest plant the record leaves likely.
+    """v's drag (kg/m) less by the share the fit's doubt gives (doubt_share), at least FIT_DRAG_LO of the nominal:
+    the slickest plant the record leaves likely.
     """
     _live = _m
     _r0 = numpy.zeros(numpy.shape(_m))
-    return numpy.fmax(v_b * (1.0 - numpy.fmin(c_fit_doubt, FIT_DOUBT_SPAN)), FIT_DRAG_LO * c_b)
+    return numpy.fmax(v_b * (1.0 - doubt_share(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0)), FIT_DRAG_LO * c_b)
 
 
 def force_scale(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down):
