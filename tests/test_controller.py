@@ -639,7 +639,7 @@ def test_with_the_thruster_assisting_the_schedule_pushes_past_a_drag_read_high(l
 @pytest.mark.parametrize("b", [_scalar.RANGE_B_LO, 1.2 * _scalar.RANGE_B_LO, 2.0 * _scalar.RANGE_B_LO])
 def test_the_schedule_of_a_drag_near_the_range_s_bottom_still_pushes(b):
     """The assisting thruster's schedule takes the drag the doubt allows below the fit's; where that would leave
-    the tested range (a nominal drag within a quarter of the range's bottom, at the first step's full doubt), it
+    the tested range (a nominal drag below 4/3 of the range's bottom, at the first step's full doubt), it
     keeps the fitted drag rather than stop pushing: a vehicle far behind its schedule gets all the free thrust."""
     code, ctl = hugtot_gen.controller_init((V.a, b, V.f_max, V.f_min, V.c_up, V.c_down), (2.0, 0.1, 2.0, 0.01), 40.0, 1)
     assert code == 0
