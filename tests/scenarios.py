@@ -158,7 +158,7 @@ def named(seed: int, assist: str, *names: str) -> list[Scenario]:
 
 
 def reference(sc: Scenario) -> tuple[float, str]:
-    """The arrival time a bar is measured against, and what moved it from the issue's reference
+    """The arrival time a bar is measured against, and what moved it from the exact plan of the true plant
     (hugtot.montecarlo.reference: the campaigns' and these tests' one definition)."""
     return montecarlo.reference(sc.nominal, sc.plant, sc.z0, sc.z_to, sc.assist, sc.dist.bound, sc.dist.d0)
 

@@ -60,7 +60,7 @@ def _sampled(res, k, seed):
 
 @pytest.mark.parametrize("z_from, z_to, assist", [(0.0, 40.0, "none"), (60.0, 20.0, "thruster"), (10.0, 13.0, "none")])
 def test_a_record_reruns_with_simulate_to_the_same_settle_time_and_overshoot(z_from, z_to, assist):
-    """The issue's rerun, as written: hugtot.simulate with the record's plant, disturbance, t_end and assist, on
+    """A record's rerun, as the README gives it: hugtot.simulate with the record's plant, disturbance, t_end and assist, on
     the nominal plan (the Python plant and the generated Python controller, not the campaign's C loop)."""
     res = hugtot.campaign(V, z_from, z_to, runs=10, seed=3, assist=assist)
     for r in _sampled(res, 2, seed=int(z_to)):

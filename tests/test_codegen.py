@@ -1,4 +1,4 @@
-"""Issue 3: the emitted code is byte-stable, drift is caught, the C is strict C99 and agrees
+"""The emitted code is byte-stable, drift is caught, the C is strict C99 and agrees
 with the NumPy module and with the symbolic expressions evaluated at 30 digits."""
 import math
 import os

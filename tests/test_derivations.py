@@ -1,4 +1,4 @@
-"""Issue 2: every derivation is checked by substitution, and each check can fail."""
+"""Every derivation is checked by substitution, and each check can fail."""
 import subprocess
 import sys
 

@@ -1,4 +1,4 @@
-"""Issue 4: the exact planner for every move, on both backends, checked by independent integration."""
+"""The exact planner for every move, on both backends, checked by independent integration."""
 import json
 import math
 import pathlib

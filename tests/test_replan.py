@@ -1,4 +1,4 @@
-"""Issue 7 (replanning part): the policy from any moving state (plan(vehicle, (z, w, f_b), z_to))."""
+"""Replanning: the policy from any moving state (plan(vehicle, (z, w, f_b), z_to))."""
 import math
 
 import numpy as np

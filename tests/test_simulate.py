@@ -1,4 +1,4 @@
-"""Issue 5: the SMC in closed loop reproduces the paper's Simulations 1 and 2."""
+"""The SMC in closed loop reproduces the paper's Simulations 1 and 2."""
 import json
 import math
 
