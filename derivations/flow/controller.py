@@ -916,8 +916,7 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
         # is the exact plan itself, the fitted one: the heavier made more of the matrix late); the fitted one
         # where the doubted would leave the tested range (a mass near its top, a drag near its bottom)
         heavy = doubted(c, fitted)
-        heavy_k = scaled(heavy, force_scale(heavy))
-        if validate_vehicle(heavy_k) == 0:
+        if plannable(heavy):
             mv = heavy
     k = force_scale(mv)
     mk = scaled(mv, k)
@@ -990,8 +989,7 @@ def schedule_lag(c: Controller, t: float, s: float, t_left: float) -> float:
     if c.assist == Assist.THRUSTER:
         # the fitted drag where the doubted one would leave the tested range (a nominal drag near its bottom)
         slick = Vehicle(mv.a, doubted_drag(c, mv), mv.f_max, mv.f_min, mv.c_up, mv.c_down)
-        slick_k = scaled(slick, force_scale(slick))
-        if validate_vehicle(slick_k) == 0:
+        if plannable(slick):
             mv = slick
     k = force_scale(mv)
     mk = scaled(mv, k)
@@ -1059,6 +1057,12 @@ def force_scale(v: Vehicle) -> float:
     if not (v.f_max > 0.0 and v.f_min < 0.0):
         return 1.0
     return 2.0 * max(RANGE_F_MAX_LO / v.f_max, RANGE_F_MIN_HI / v.f_min)
+
+
+def plannable(v: Vehicle) -> bool:
+    """v, brought back into the tested range's forces (force_scale), is a vehicle the planner takes."""
+    vk = scaled(v, force_scale(v))
+    return validate_vehicle(vk) == 0
 
 
 def scaled(v: Vehicle, k: float) -> Vehicle:

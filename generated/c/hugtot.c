@@ -913,6 +913,7 @@ static hugtot_vehicle doubted(const hugtot_controller *c, const hugtot_vehicle *
 static double doubt_share(const hugtot_controller *c);
 static double doubted_drag(const hugtot_controller *c, const hugtot_vehicle *v);
 static double force_scale(const hugtot_vehicle *v);
+static int plannable(const hugtot_vehicle *v);
 static hugtot_vehicle scaled(const hugtot_vehicle *v, const double k);
 static double force_at(const hugtot_trajectory *p, const double F0, const double c_up, const double c_down, const double t);
 static fg_t airy_fg(const double x);
@@ -2000,7 +2001,6 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
     hugtot_vehicle fitted = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     hugtot_vehicle mv = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     hugtot_vehicle heavy = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    hugtot_vehicle heavy_k = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double k = 0.0;
     hugtot_vehicle mk = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double ws = 0.0;
@@ -2033,8 +2033,7 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
     mv = fitted;
     if (!assist) {
         heavy = doubted(c, &fitted);
-        heavy_k = scaled(&heavy, force_scale(&heavy));
-        if (validate_vehicle(&heavy_k) == 0) {
+        if (plannable(&heavy)) {
             mv = heavy;
         }
     }
@@ -2109,7 +2108,6 @@ static double schedule_lag(const hugtot_controller *c, const double t, const dou
 {
     hugtot_vehicle mv = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     hugtot_vehicle slick = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    hugtot_vehicle slick_k = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double k = 0.0;
     hugtot_vehicle mk = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double ws0 = 0.0;
@@ -2124,8 +2122,7 @@ static double schedule_lag(const hugtot_controller *c, const double t, const dou
     mv = move_vehicle(c, s, c->f_max_eff, c->f_min);
     if (c->assist == HUGTOT_ASSIST_THRUSTER) {
         slick = (hugtot_vehicle){mv.a, doubted_drag(c, &mv), mv.f_max, mv.f_min, mv.c_up, mv.c_down};
-        slick_k = scaled(&slick, force_scale(&slick));
-        if (validate_vehicle(&slick_k) == 0) {
+        if (plannable(&slick)) {
             mv = slick;
         }
     }
@@ -2209,6 +2206,14 @@ static double force_scale(const hugtot_vehicle *v)
         return 1.0;
     }
     return 2.0 * fmax(RANGE_F_MAX_LO / v->f_max, RANGE_F_MIN_HI / v->f_min);
+}
+
+/* v, brought back into the tested range's forces (force_scale), is a vehicle the planner takes. */
+static int plannable(const hugtot_vehicle *v)
+{
+    hugtot_vehicle vk = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    vk = scaled(v, force_scale(v));
+    return validate_vehicle(&vk) == 0;
 }
 
 /* v with a, b and every force and rate times k (force_scale). */

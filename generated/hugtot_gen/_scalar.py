@@ -867,8 +867,7 @@ def cruise(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_et
     mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down
     if not assist:
         heavy_a, heavy_b, heavy_f_max, heavy_f_min, heavy_c_up, heavy_c_down = doubted(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down)
-        heavy_k_a, heavy_k_b, heavy_k_f_max, heavy_k_f_min, heavy_k_c_up, heavy_k_c_down = scaled(heavy_a, heavy_b, heavy_f_max, heavy_f_min, heavy_c_up, heavy_c_down, force_scale(heavy_a, heavy_b, heavy_f_max, heavy_f_min, heavy_c_up, heavy_c_down))
-        if validate_vehicle(heavy_k_a, heavy_k_b, heavy_k_f_max, heavy_k_f_min, heavy_k_c_up, heavy_k_c_down) == 0:
+        if plannable(heavy_a, heavy_b, heavy_f_max, heavy_f_min, heavy_c_up, heavy_c_down):
             mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = heavy_a, heavy_b, heavy_f_max, heavy_f_min, heavy_c_up, heavy_c_down
     k = force_scale(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down)
     mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, k)
@@ -927,8 +926,7 @@ def schedule_lag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D
     mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = move_vehicle(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, s, c_f_max_eff, c_f_min)
     if c_assist == ASSIST_THRUSTER:
         slick_a, slick_b, slick_f_max, slick_f_min, slick_c_up, slick_c_down = mv_a, doubted_drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down), mv_f_max, mv_f_min, mv_c_up, mv_c_down
-        slick_k_a, slick_k_b, slick_k_f_max, slick_k_f_min, slick_k_c_up, slick_k_c_down = scaled(slick_a, slick_b, slick_f_max, slick_f_min, slick_c_up, slick_c_down, force_scale(slick_a, slick_b, slick_f_max, slick_f_min, slick_c_up, slick_c_down))
-        if validate_vehicle(slick_k_a, slick_k_b, slick_k_f_max, slick_k_f_min, slick_k_c_up, slick_k_c_down) == 0:
+        if plannable(slick_a, slick_b, slick_f_max, slick_f_min, slick_c_up, slick_c_down):
             mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = slick_a, slick_b, slick_f_max, slick_f_min, slick_c_up, slick_c_down
     k = force_scale(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down)
     mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, k)
@@ -1000,6 +998,12 @@ def force_scale(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down):
     if not (v_f_max > 0.0 and v_f_min < 0.0):
         return 1.0
     return 2.0 * _fmax(RANGE_F_MAX_LO / v_f_max, RANGE_F_MIN_HI / v_f_min)
+
+
+def plannable(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down):
+    """v, brought back into the tested range's forces (force_scale), is a vehicle the planner takes."""
+    vk_a, vk_b, vk_f_max, vk_f_min, vk_c_up, vk_c_down = scaled(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, force_scale(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down))
+    return validate_vehicle(vk_a, vk_b, vk_f_max, vk_f_min, vk_c_up, vk_c_down) == 0
 
 
 def scaled(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k):
