@@ -488,7 +488,17 @@ def brake_due_shared(c: Controller, z: float, w: float, fb: float) -> float:
     engine neutral; covering the swell's share too passed a 1,000 m target by 4.7 cm. With the thruster assisting
     the share counts within the zone too: its bar is the plan braking with all the thrust, and a short move is all
     zone (a 1 m ascent of a thruster of 0.22 f_max, no disturbance, 1.058 times its reference on the thrust's
-    reserve, 1.033 with the engine covering it); seeds 1-5: 1,900 of 2,000 against 1,887, none past 1 cm."""
+    reserve, 1.033 with the engine covering it); seeds 1-5: 1,900 of 2,000 against 1,887, none past 1 cm. With
+    the thruster assisting, the reach left over the mass's part covers the swell's too where it holds all of it:
+    the thruster then eases by the engine's brake and keeps its whole reserve free for a swell that turns against
+    the brake (seed 1's vehicle 2, an engine of 4.6 times the thrust ramping against the move at 1.7 N/s, under a
+    10 s swell of 46 % of the thrust, started its brake on 57 % of the thrust, braked on the engine alone once it had
+    ramped and settled a 5 m dive
+    1.066 times its reference, now 0.995; seed 4's light, draggy 5 m dive 1.043, now 1.025). Covered only in part,
+    a slow engine's few newtons beside a strong thruster are not there when the swell turns early in a short
+    brake: covering half of the rest of the reach passed seed 3's 1 m dive of a plant 20 % heavier than believed,
+    under a swell of 31 % of its thrust, by 2.13 cm (1.98 cm before and now); all of it, by 2.27 cm. Seeds 1-5:
+    1,969 of 2,000 hold every bar against 1,947, none lost."""
     due = brake_due(c, z)
     if in_end_zone(c, z) and c.assist != Assist.THRUSTER:
         return due
@@ -501,8 +511,14 @@ def brake_due_shared(c: Controller, z: float, w: float, fb: float) -> float:
     base = engine_base(c, s)
     t_turn = max(s * (fb - base), 0.0) / fall  # an engine still pushing toward the target turns first
     reach = min(B.engine_reach(fall, rise, max(dist / ws - t_turn, 0.0)), max(c.f_max_eff - abs(base), 0.0))
-    share = max(brake_reserve(c) - reserve_for_swell(c), 0.0)
-    return min(due + min(reach, share * abs(c.f_min)), abs(c.f_min))
+    r = brake_reserve(c)
+    for_mass = max(r - reserve_for_swell(c), 0.0) * abs(c.f_min)
+    cover = min(reach, for_mass)
+    if c.assist == Assist.THRUSTER:
+        for_swell = r * abs(c.f_min) - for_mass
+        if reach - cover >= for_swell:
+            cover = cover + for_swell
+    return min(due + cover, abs(c.f_min))
 
 
 def thruster_due(c: Controller, z: float, w: float, fb: float) -> float:

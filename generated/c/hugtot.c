@@ -1401,7 +1401,17 @@ static double brake_due(const hugtot_controller *c, const double z)
  * engine neutral; covering the swell's share too passed a 1,000 m target by 4.7 cm. With the thruster assisting
  * the share counts within the zone too: its bar is the plan braking with all the thrust, and a short move is all
  * zone (a 1 m ascent of a thruster of 0.22 f_max, no disturbance, 1.058 times its reference on the thrust's
- * reserve, 1.033 with the engine covering it); seeds 1-5: 1,900 of 2,000 against 1,887, none past 1 cm. */
+ * reserve, 1.033 with the engine covering it); seeds 1-5: 1,900 of 2,000 against 1,887, none past 1 cm. With
+ * the thruster assisting, the reach left over the mass's part covers the swell's too where it holds all of it:
+ * the thruster then eases by the engine's brake and keeps its whole reserve free for a swell that turns against
+ * the brake (seed 1's vehicle 2, an engine of 4.6 times the thrust ramping against the move at 1.7 N/s, under a
+ * 10 s swell of 46 % of the thrust, started its brake on 57 % of the thrust, braked on the engine alone once it had
+ * ramped and settled a 5 m dive
+ * 1.066 times its reference, now 0.995; seed 4's light, draggy 5 m dive 1.043, now 1.025). Covered only in part,
+ * a slow engine's few newtons beside a strong thruster are not there when the swell turns early in a short
+ * brake: covering half of the rest of the reach passed seed 3's 1 m dive of a plant 20 % heavier than believed,
+ * under a swell of 31 % of its thrust, by 2.13 cm (1.98 cm before and now); all of it, by 2.27 cm. Seeds 1-5:
+ * 1,969 of 2,000 hold every bar against 1,947, none lost. */
 static double brake_due_shared(const hugtot_controller *c, const double z, const double w, const double fb)
 {
     double due = 0.0;
@@ -1413,7 +1423,10 @@ static double brake_due_shared(const hugtot_controller *c, const double z, const
     double base = 0.0;
     double t_turn = 0.0;
     double reach = 0.0;
-    double share = 0.0;
+    double r = 0.0;
+    double for_mass = 0.0;
+    double cover = 0.0;
+    double for_swell = 0.0;
     due = brake_due(c, z);
     if (in_end_zone(c, z) && c->assist != HUGTOT_ASSIST_THRUSTER) {
         return due;
@@ -1428,8 +1441,16 @@ static double brake_due_shared(const hugtot_controller *c, const double z, const
     base = engine_base(c, s);
     t_turn = fmax(s * (fb - base), 0.0) / fall;
     reach = fmin(engine_reach(fall, rise, fmax(dist / ws - t_turn, 0.0)), fmax(c->f_max_eff - fabs(base), 0.0));
-    share = fmax(brake_reserve(c) - reserve_for_swell(c), 0.0);
-    return fmin(due + fmin(reach, share * fabs(c->f_min)), fabs(c->f_min));
+    r = brake_reserve(c);
+    for_mass = fmax(r - reserve_for_swell(c), 0.0) * fabs(c->f_min);
+    cover = fmin(reach, for_mass);
+    if (c->assist == HUGTOT_ASSIST_THRUSTER) {
+        for_swell = r * fabs(c->f_min) - for_mass;
+        if (reach - cover >= for_swell) {
+            cover = cover + for_swell;
+        }
+    }
+    return fmin(due + cover, fabs(c->f_min));
 }
 
 /* The thrust (N) the thruster's share of the brake is held on (and the brake starts at): the due thrust

@@ -1724,7 +1724,17 @@ def brake_due_shared(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_
     engine neutral; covering the swell's share too passed a 1,000 m target by 4.7 cm. With the thruster assisting
     the share counts within the zone too: its bar is the plan braking with all the thrust, and a short move is all
     zone (a 1 m ascent of a thruster of 0.22 f_max, no disturbance, 1.058 times its reference on the thrust's
-    reserve, 1.033 with the engine covering it); seeds 1-5: 1,900 of 2,000 against 1,887, none past 1 cm.
+    reserve, 1.033 with the engine covering it); seeds 1-5: 1,900 of 2,000 against 1,887, none past 1 cm. With
+    the thruster assisting, the reach left over the mass's part covers the swell's too where it holds all of it:
+    the thruster then eases by the engine's brake and keeps its whole reserve free for a swell that turns against
+    the brake (seed 1's vehicle 2, an engine of 4.6 times the thrust ramping against the move at 1.7 N/s, under a
+    10 s swell of 46 % of the thrust, started its brake on 57 % of the thrust, braked on the engine alone once it had
+    ramped and settled a 5 m dive
+    1.066 times its reference, now 0.995; seed 4's light, draggy 5 m dive 1.043, now 1.025). Covered only in part,
+    a slow engine's few newtons beside a strong thruster are not there when the swell turns early in a short
+    brake: covering half of the rest of the reach passed seed 3's 1 m dive of a plant 20 % heavier than believed,
+    under a swell of 31 % of its thrust, by 2.13 cm (1.98 cm before and now); all of it, by 2.27 cm. Seeds 1-5:
+    1,969 of 2,000 hold every bar against 1,947, none lost.
     """
     _live = _m
     due = numpy.zeros(numpy.shape(_m))
@@ -1736,7 +1746,10 @@ def brake_due_shared(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_
     base = numpy.zeros(numpy.shape(_m))
     t_turn = numpy.zeros(numpy.shape(_m))
     reach = numpy.zeros(numpy.shape(_m))
-    share = numpy.zeros(numpy.shape(_m))
+    r = numpy.zeros(numpy.shape(_m))
+    for_mass = numpy.zeros(numpy.shape(_m))
+    cover = numpy.zeros(numpy.shape(_m))
+    for_swell = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
     due = brake_due(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, z)
     _c1 = numpy.logical_and(in_end_zone(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, z), c_assist != ASSIST_THRUSTER)
@@ -1758,8 +1771,18 @@ def brake_due_shared(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_
     base = numpy.where(_live, _on_lanes(engine_base, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, s), base)
     t_turn = numpy.where(_live, numpy.fmax(s * (fb - base), 0.0) / fall, t_turn)
     reach = numpy.where(_live, numpy.fmin(_on_lanes(B.engine_reach, False, _live, fall, rise, numpy.fmax(dist / ws - t_turn, 0.0)), numpy.fmax(c_f_max_eff - numpy.abs(base), 0.0)), reach)
-    share = numpy.where(_live, numpy.fmax(_on_lanes(brake_reserve, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0) - _on_lanes(reserve_for_swell, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0), 0.0), share)
-    _r0 = numpy.where(_live, numpy.fmin(due + numpy.fmin(reach, share * numpy.abs(c_f_min)), numpy.abs(c_f_min)), _r0)
+    r = numpy.where(_live, _on_lanes(brake_reserve, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0), r)
+    for_mass = numpy.where(_live, numpy.fmax(r - _on_lanes(reserve_for_swell, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0), 0.0) * numpy.abs(c_f_min), for_mass)
+    cover = numpy.where(_live, numpy.fmin(reach, for_mass), cover)
+    _c7 = c_assist == ASSIST_THRUSTER
+    _m8 = numpy.logical_and(_live, _c7)
+    if _m8.any():
+        for_swell = numpy.where(_m8, r * numpy.abs(c_f_min) - for_mass, for_swell)
+        _c9 = reach - cover >= for_swell
+        _m10 = numpy.logical_and(_m8, _c9)
+        if _m10.any():
+            cover = numpy.where(_m10, cover + for_swell, cover)
+    _r0 = numpy.where(_live, numpy.fmin(due + cover, numpy.abs(c_f_min)), _r0)
     return _r0
 
 
