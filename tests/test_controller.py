@@ -773,29 +773,35 @@ def test_the_engine_brakes_beside_a_weak_thruster(loop_exe, move):
     assert back.any() and np.all(np.abs(fb[back]) <= _scalar.NEUTRAL * v.f_max)
 
 
-def test_with_the_thruster_assisting_the_engine_s_brake_frees_the_thruster_s_reserve_for_a_swell(loop_exe):
-    """With the thruster assisting, the engine braking beside the thruster covers the swell's share of the
-    thrust's reserve where its reach holds all of it (brake_due_shared): the thruster brakes with all its thrust
-    and the engine adds to it, instead of only taking the thruster's place. Matrix seed 1's vehicle 2 (an engine
-    of 4.6 times its thrust, ramping against a dive at 1.7 N/s), nominal, 5 m down under a 10 s swell of 46 % of
-    the thrust: the reserve keeps more than a third of the thrust for the swell, and the engine's reach covers
-    it; near the target the brake (thrust and engine against the move) reaches 1.6 times the thrust with the
-    thruster at all of it (before: at most 1.39 times, the thruster at half), and the move holds every bar (it
-    settled 1.066 times its reference)."""
+def test_with_the_thruster_assisting_the_engine_s_reach_covers_the_swell_s_share_of_the_reserve(loop_exe):
+    """With the thruster assisting, the engine's brake beside the thruster covers the swell's share of the thrust's
+    reserve too where its reach, beyond the mass's share, holds that share (in part down to half of it:
+    brake_due_shared), so the brake is due later, on all the thrust. Matrix seed 1's vehicle 2 (an engine of 4.6
+    times its thrust, ramping against a dive at 1.7 N/s), nominal, 5 m down under a 10 s swell of 46 % of the
+    thrust: the reserve keeps more than 30 % of the thrust for the swell, and at the brake's first step the due
+    thrust is the brake_due raised by the whole reserve; the brake starts within 0.5 m of the target (0.66 m
+    when the swell's share was the thruster's alone, and the move settled 1.066 times its reference), the move
+    holds every bar, and the thrust command does not chatter (at most 4 steps of more than half the thrust)."""
     sc, = scenarios.named(1, "thruster", "vehicle 2 nominal sin10 5 m")
-    ctl = _at_brake(sc)
+    seen = {}
+
+    def at_brake(ctl, t, z):
+        seen["z"] = z
+        return ctl.mode == "brake"
+
+    ctl = _fly(sc, at_brake)
     fields = [ctl.state[k] for k in hugtot_gen.CONTROLLER_FIELDS]
-    assert float(_scalar.reserve_for_swell(*fields)) > 1.0 / 3.0  # the premise: a swell's share of the thrust
+    z, w, fb = seen["z"], ctl.state["w_prev"], ctl.state["fb_prev"]
+    thrust = abs(sc.nominal.f_min)
+    assert float(_scalar.reserve_for_swell(*fields)) > 0.3  # the premise: a swell's share of the thrust
+    whole = min(float(_scalar.brake_due(*fields, z)) + float(_scalar.brake_reserve(*fields)) * thrust, thrust)
+    assert float(_scalar.brake_due_shared(*fields, z, w, fb)) == pytest.approx(whole, rel=1e-12)
+    assert abs(sc.z_to - z) < 0.5, z
     (o,) = scenarios.run(loop_exe, [sc], trace=True)
     ok, line = scenarios.verdict(sc, o)
     assert ok, line
-    s = 1.0 if sc.z_to > sc.z0 else -1.0
-    z, w, fb, ft = o.trace[:, 1], o.trace[:, 2], o.trace[:, 3], o.trace[:, 4]
-    near = (np.abs(sc.z_to - z) < closed_loop.cruise_zone(sc.z0, sc.z_to)) & (s * w > 0.0)
-    brake = -s * (fb + ft)[near] / abs(sc.plant.f_min)
-    top = np.argmax(brake)
-    assert brake[top] >= 1.6, brake[top]
-    assert -s * ft[near][top] >= 0.99 * abs(sc.plant.f_min), ft[near][top]
+    jumps = np.abs(np.diff(o.trace[:, 6])) > 0.5 * thrust
+    assert jumps.sum() <= 4, np.flatnonzero(jumps)
 
 
 #: the matrix's seed 1, vehicle 1 (a thruster of 0.078 N, an engine of 0.17 N ramping to the thrust in 6 s): 5 m

@@ -1392,8 +1392,9 @@ static double brake_due(const hugtot_controller *c, const double z)
 
 /* brake_due raised by the brake the engine can add beside the thruster (engine_brake): the peak of a ramp against
  * the move at its learnt rate and back within the time to the target at the present speed (block engine_reach),
- * at most its force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell: a
- * swell faster than the engine follows is the thruster's), up to all the thrust. Buoyancy first not within the
+ * at most its force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell; the
+ * swell's part, for a swell faster than the engine follows, is the thruster's, but see below for the assist), up
+ * to all the thrust. Buoyancy first not within the
  * hold zone, where the move ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 %
  * of its thrust passed its target by 2.65 cm on the thrust alone; nor needed there, where the cruise thrust bar
  * counts nothing. Measured on the matrix (seeds 1-5, buoyancy first): 1,921 of 2,000 hold every bar, against
@@ -1401,17 +1402,22 @@ static double brake_due(const hugtot_controller *c, const double z)
  * engine neutral; covering the swell's share too passed a 1,000 m target by 4.7 cm. With the thruster assisting
  * the share counts within the zone too: its bar is the plan braking with all the thrust, and a short move is all
  * zone (a 1 m ascent of a thruster of 0.22 f_max, no disturbance, 1.058 times its reference on the thrust's
- * reserve, 1.033 with the engine covering it); seeds 1-5: 1,900 of 2,000 against 1,887, none past 1 cm. With
- * the thruster assisting, the reach left over the mass's part covers the swell's too where it holds all of it:
- * the thruster then eases by the engine's brake and keeps its whole reserve free for a swell that turns against
- * the brake (seed 1's vehicle 2, an engine of 4.6 times the thrust ramping against the move at 1.7 N/s, under a
- * 10 s swell of 46 % of the thrust, started its brake on 57 % of the thrust, braked on the engine alone once it had
- * ramped and settled a 5 m dive
- * 1.066 times its reference, now 0.995; seed 4's light, draggy 5 m dive 1.043, now 1.025). Covered only in part,
- * a slow engine's few newtons beside a strong thruster are not there when the swell turns early in a short
- * brake: covering half of the rest of the reach passed seed 3's 1 m dive of a plant 20 % heavier than believed,
- * under a swell of 31 % of its thrust, by 2.13 cm (1.98 cm before and now); all of it, by 2.27 cm. Seeds 1-5:
- * 1,969 of 2,000 hold every bar against 1,947, none lost. */
+ * reserve, 1.033 with the engine covering it); seeds 1-5: 1,900 of 2,000 against 1,887, none past 1 cm.
+ *
+ * With the thruster assisting, the reach left beyond the mass's part covers the swell's part too: all of it where
+ * the rest holds it, none where the rest holds less than half of it, and between, twice the rest less the part, so
+ * that the due thrust moves with the reach and not by the whole part at once. The brake is then due later, on up
+ * to all the thrust; as the engine ramps in, the thruster eases by its brake (thruster_due) and has its reserve
+ * again for a swell that turns against the brake. Seed 1's vehicle 2 (an engine of 4.6 times its thrust, ramping
+ * against a dive at 1.7 N/s) under a 10 s swell of 46 % of the thrust started its brake 0.66 m out on 57 % of the
+ * thrust, the engine taking the thruster's place once ramped, and settled a 5 m dive 1.066 times its reference;
+ * now 0.45 m out, 0.978. A slow engine's few newtons beside a strong thruster are not there when the swell turns
+ * early in a short brake: covering half the rest of the reach, up to the swell's part, passed seed 3's 1 m dive of
+ * a plant 20 % heavier than believed under a swell of 31 % of its thrust by 2.13 cm, all of it by 2.27 cm (1.98 cm
+ * before and now). Covering the whole part once the rest holds it, and none below, flipped the due thrust by the
+ * whole part from one step to the next as the reach moved about that bound: the thrust command jumped between all
+ * and none 20 times in a quarter of a second (seed 1's vehicle 2, fast, under a 2 s swell); so ramped, 2 or 3
+ * times in the move, as before. Seeds 1-5 assisted: 1,972 of 2,000 hold every bar, against 1,947, none lost. */
 static double brake_due_shared(const hugtot_controller *c, const double z, const double w, const double fb)
 {
     double due = 0.0;
@@ -1445,10 +1451,8 @@ static double brake_due_shared(const hugtot_controller *c, const double z, const
     for_mass = fmax(r - reserve_for_swell(c), 0.0) * fabs(c->f_min);
     cover = fmin(reach, for_mass);
     if (c->assist == HUGTOT_ASSIST_THRUSTER) {
-        for_swell = r * fabs(c->f_min) - for_mass;
-        if (reach - cover >= for_swell) {
-            cover = cover + for_swell;
-        }
+        for_swell = fmin(r, reserve_for_swell(c)) * fabs(c->f_min);
+        cover = cover + fmin(fmax(2.0 * (reach - cover) - for_swell, 0.0), for_swell);
     }
     return fmin(due + cover, fabs(c->f_min));
 }
