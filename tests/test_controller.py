@@ -781,8 +781,11 @@ def test_with_the_thruster_assisting_the_engine_s_reach_covers_the_swell_s_share
     thrust: the reserve keeps more than 30 % of the thrust for the swell, and at the brake's first step the due
     thrust is the brake_due raised by the whole reserve; the brake starts within 0.5 m of the target (0.66 m
     when the swell's share was the thruster's alone, and the move settled 1.066 times its reference), the move
-    holds every bar, and the thrust command does not chatter (at most 4 steps of more than half the thrust)."""
-    sc, = scenarios.named(1, "thruster", "vehicle 2 nominal sin10 5 m")
+    holds every bar. And the due thrust moves with the reach, not by the whole share at once: under a 2 s swell the
+    same vehicle's thrust command jumps by more than half the thrust at most 6 times in the move (20 times when the
+    whole share was covered once the reach held it and none below)."""
+    cases = {c.name: c for c in scenarios.named(1, "thruster", "vehicle 2 nominal sin10 5 m", "vehicle 2 fast sin2 5 m")}
+    sc, fast = cases["vehicle 2 nominal sin10 5 m"], cases["vehicle 2 fast sin2 5 m"]
     seen = {}
 
     def at_brake(ctl, t, z):
@@ -797,11 +800,12 @@ def test_with_the_thruster_assisting_the_engine_s_reach_covers_the_swell_s_share
     whole = min(float(_scalar.brake_due(*fields, z)) + float(_scalar.brake_reserve(*fields)) * thrust, thrust)
     assert float(_scalar.brake_due_shared(*fields, z, w, fb)) == pytest.approx(whole, rel=1e-12)
     assert abs(sc.z_to - z) < 0.5, z
-    (o,) = scenarios.run(loop_exe, [sc], trace=True)
-    ok, line = scenarios.verdict(sc, o)
-    assert ok, line
-    jumps = np.abs(np.diff(o.trace[:, 6])) > 0.5 * thrust
-    assert jumps.sum() <= 4, np.flatnonzero(jumps)
+    o, o_fast = scenarios.run(loop_exe, [sc, fast], trace=True)
+    for case, out in ((sc, o), (fast, o_fast)):
+        ok, line = scenarios.verdict(case, out)
+        assert ok, line
+    jumps = np.abs(np.diff(o_fast.trace[:, 6])) > 0.5 * abs(fast.nominal.f_min)
+    assert jumps.sum() <= 6, np.flatnonzero(jumps)
 
 
 #: the matrix's seed 1, vehicle 1 (a thruster of 0.078 N, an engine of 0.17 N ramping to the thrust in 6 s): 5 m

@@ -1713,19 +1713,19 @@ def brake_due(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_
 
 
 def brake_due_shared(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, z, w, fb):
-    """brake_due raised by the brake the engine can add beside the thruster (engine_brake): the peak of a ramp against
-    the move at its learnt rate and back within the time to the target at the present speed (block engine_reach),
-    at most its force, covers the mass's part of the thrust's reserve (brake_reserve less reserve_for_swell; the
-    swell's part, for a swell faster than the engine follows, is the thruster's, but see below for the assist), up
-    to all the thrust. Buoyancy first not within the
-    hold zone, where the move ends and a 1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 %
-    of its thrust passed its target by 2.65 cm on the thrust alone; nor needed there, where the cruise thrust bar
-    counts nothing. Measured on the matrix (seeds 1-5, buoyancy first): 1,921 of 2,000 hold every bar, against
-    1,876 with the engine braking (to the zone's edge) but the brake due as before and 1,851 before, with the
-    engine neutral; covering the swell's share too passed a 1,000 m target by 4.7 cm. With the thruster assisting
-    the share counts within the zone too: its bar is the plan braking with all the thrust, and a short move is all
-    zone (a 1 m ascent of a thruster of 0.22 f_max, no disturbance, 1.058 times its reference on the thrust's
-    reserve, 1.033 with the engine covering it); seeds 1-5: 1,900 of 2,000 against 1,887, none past 1 cm.
+    """brake_due raised by the brake the engine can add beside the thruster (engine_brake): the peak of a ramp
+    against the move at its learnt rate and back within the time to the target at the present speed (block
+    engine_reach), at most its force, covers the mass's part of the thrust's reserve (brake_reserve less
+    reserve_for_swell; the swell's part, for a swell faster than the engine follows, is the thruster's, but see
+    below for the assist), up to all the thrust. Buoyancy first not within the hold zone, where the move ends and a
+    1 m dive of a plant 20 % heavier than believed under a 10 s swell of 31 % of its thrust passed its target by
+    2.65 cm on the thrust alone; nor needed there, where the cruise thrust bar counts nothing. Measured on the
+    matrix (seeds 1-5, buoyancy first): 1,921 of 2,000 hold every bar, against 1,876 with the engine braking (to the
+    zone's edge) but the brake due as before and 1,851 before, with the engine neutral; covering the swell's share
+    too passed a 1,000 m target by 4.7 cm. With the thruster assisting the share counts within the zone too: its bar
+    is the plan braking with all the thrust, and a short move is all zone (a 1 m ascent of a thruster of 0.22 f_max,
+    no disturbance, 1.058 times its reference on the thrust's reserve, 1.033 with the engine covering it); seeds 1-5
+    at that change: 1,900 of 2,000 against 1,887, none past 1 cm.
     
     With the thruster assisting, the reach left beyond the mass's part covers the swell's part too: all of it where
     the rest holds it, none where the rest holds less than half of it, and between, twice the rest less the part, so
