@@ -780,11 +780,12 @@ def test_with_the_thruster_assisting_the_engine_s_reach_covers_the_swell_s_share
     times its thrust, ramping against a dive at 1.7 N/s), nominal, 5 m down under a 10 s swell of 46 % of the
     thrust: the reserve keeps more than 30 % of the thrust for the swell, and at the brake's first step the due
     thrust is the brake_due raised by the whole reserve; the brake starts within 0.5 m of the target (0.66 m
-    when the swell's share was the thruster's alone, and the move settled 1.066 times its reference), the move
+    when the swell's share was the thruster's alone, and the move settled 1.066 times its reference) and the move
     holds every bar. And the due thrust moves with the reach, not by the whole share at once: under a 2 s swell the
     same vehicle's thrust command jumps by more than half the thrust at most 6 times in the move (20 times when the
     whole share was covered once the reach held it and none below)."""
-    cases = {c.name: c for c in scenarios.named(1, "thruster", "vehicle 2 nominal sin10 5 m", "vehicle 2 fast sin2 5 m")}
+    names = ("vehicle 2 nominal sin10 5 m", "vehicle 2 fast sin2 5 m")
+    cases = {c.name: c for c in scenarios.named(1, "thruster", *names)}
     sc, fast = cases["vehicle 2 nominal sin10 5 m"], cases["vehicle 2 fast sin2 5 m"]
     seen = {}
 
