@@ -112,7 +112,7 @@ CONTROLLER = Layout("Controller", "hugtot_controller",
     Field("fb_cmd", "double", "N", "buoyancy command of the previous step"),
     Field("ft_cmd", "double", "N", "thrust command of the previous step"),
     Field("d_hat", "double", "N", "estimate of the lumped disturbance (current, swell, model error)"),
-    Field("d_seen", "double", "N", "largest |d_hat| seen lately (decays): the margin the plans keep"),
+    Field("d_seen", "double", "N", "largest |d_hat| seen lately (decays): the plans' margin (assisted, at most)"),
     Field("f_max_eff", "double", "N", "the engine's largest force as observed (at most the nominal)"),
     Field("c_up_eff", "double", "N/s", "the engine's rising rate as observed (at most the nominal)"),
     Field("c_down_eff", "double", "N/s", "the engine's falling rate as observed (at most the nominal)"),
@@ -140,6 +140,7 @@ CONTROLLER = Layout("Controller", "hugtot_controller",
     Field("ft_push", "double", "N", "the part of the last thrust command that pushed to keep the schedule"),
     Field("fit_p0", "double", "", "the force-gain error the fit's ridge returns to (0, or a slicker model learnt)"),
     Field("fit_q0", "double", "", "the drag error the fit's ridge returns to (0, or a slicker model learnt)"),
+    Field("t_start", "double", "s", "time of the first step (the estimate converges from zero after it)"),
 ))
 
 LAYOUTS = (VEHICLE, TRAJECTORY, STATE, GAINS, CONTROLLER)

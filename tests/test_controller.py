@@ -779,11 +779,13 @@ def test_with_the_thruster_assisting_the_engine_s_reach_covers_the_swell_s_share
     brake_due_shared), so the brake is due later, on all the thrust. Matrix seed 1's vehicle 2 (an engine of 4.6
     times its thrust, ramping against a dive at 1.7 N/s), nominal, 5 m down under a 10 s swell of 46 % of the
     thrust: the reserve keeps more than 30 % of the thrust for the swell, and at the brake's first step the due
-    thrust is the brake_due raised by the whole reserve; the brake starts within 0.5 m of the target (0.66 m
-    when the swell's share was the thruster's alone, and the move settled 1.066 times its reference) and the move
-    holds every bar. And the due thrust moves with the reach, not by the whole share at once: under a 2 s swell the
-    same vehicle's thrust command jumps by more than half the thrust at most 6 times in the move (20 times when the
-    whole share was covered once the reach held it and none below)."""
+    thrust is the brake_due raised by the whole reserve, all the thrust (57 % when the swell's share was the
+    thruster's alone: the brake started 0.66 m out and the move settled 1.066 times its reference); the move holds
+    every bar and settles before its reference (0.978, and 0.966 since the plans' margin is only for what the
+    engine cannot follow: the plan arrives faster and the brake starts 0.51 m out, 0.45 m before). And the due
+    thrust moves with the reach, not by the whole share at once: under a 2 s swell the same vehicle's thrust command
+    jumps by more than half the thrust at most 6 times in the move (20 times when the whole share was covered once
+    the reach held it and none below)."""
     names = ("vehicle 2 nominal sin10 5 m", "vehicle 2 fast sin2 5 m")
     cases = {c.name: c for c in scenarios.named(1, "thruster", *names)}
     sc, fast = cases["vehicle 2 nominal sin10 5 m"], cases["vehicle 2 fast sin2 5 m"]
@@ -800,13 +802,47 @@ def test_with_the_thruster_assisting_the_engine_s_reach_covers_the_swell_s_share
     assert float(_scalar.reserve_for_swell(*fields)) > 0.3  # the premise: a swell's share of the thrust
     whole = min(float(_scalar.brake_due(*fields, z)) + float(_scalar.brake_reserve(*fields)) * thrust, thrust)
     assert float(_scalar.brake_due_shared(*fields, z, w, fb)) == pytest.approx(whole, rel=1e-12)
-    assert abs(sc.z_to - z) < 0.5, z
+    assert whole == pytest.approx(thrust, rel=1e-12), (whole, thrust)
     o, o_fast = scenarios.run(loop_exe, [sc, fast], trace=True)
     for case, out in ((sc, o), (fast, o_fast)):
         ok, line = scenarios.verdict(case, out)
         assert ok, line
+    assert o.settle < scenarios.reference(sc)[0], scenarios.verdict(sc, o)[1]
     jumps = np.abs(np.diff(o_fast.trace[:, 6])) > 0.5 * abs(fast.nominal.f_min)
     assert jumps.sum() <= 6, np.flatnonzero(jumps)
+
+
+def test_with_the_thruster_assisting_a_current_there_from_the_start_holds_no_thrust_back(loop_exe):
+    """A current there from the first step is no change the engine cannot follow: the estimate's rise from zero
+    over its start-up is the observer converging, and the engine's part of it (d_slow) follows it at once, so the
+    record of what the engine cannot take (d_fast_seen) stays at zero. With the thruster assisting, the plans' brake
+    keeps a margin only for that part (at most the largest estimate seen), so a steady current costs the plan's
+    brake nothing, and the plan ramps the engine to neutral where the brake is due rather than seconds before it.
+    Matrix seed 3's vehicle 3 on the fast corner (20 % lighter, 30 % slicker than believed), 5 m down with a current
+    of 31 % of its thrust toward the target: d_fast_seen took 0.99 of the current at the start, and the plan braked
+    on less than half the thrust (its reserve raised by 0.29 for the current, less a margin of the whole current, as
+    for a disturbance that may turn); the engine was neutral 7 s before the brake started, the vehicle coasting at
+    0.15 m/s, and the move settled 1.074 times its reference (1.040 with the start-up alone). Here the brake starts
+    within a second of the engine's neutral and the move holds every bar."""
+    sc, = scenarios.named(3, "thruster", "vehicle 3 fast current+ 5 m")
+    thrust = abs(sc.nominal.f_min)
+    assert sc.dist.constant and sc.dist.d0 > 0.3 * thrust  # the premise: a steady current helping the dive
+    seen = {"fast": 0.0, "neutral": None}
+
+    def record(ctl, t, z):
+        st = ctl.state
+        seen["fast"] = max(seen["fast"], st["d_fast_seen"])
+        # the engine's net force along the move: its own less what it cancels of the estimate
+        if seen["neutral"] is None and t > 10.0 and st["fb_prev"] + st["d_hat"] <= _scalar.NEUTRAL * sc.nominal.f_max:
+            seen["neutral"] = t
+        seen["t"] = t
+        return ctl.mode == "brake"
+
+    _fly(sc, record)
+    assert seen["fast"] <= 1e-3 * sc.dist.d0, seen
+    assert seen["neutral"] is not None and seen["t"] - seen["neutral"] < 1.0, seen
+    ok, line = scenarios.verdict(sc, scenarios.run(loop_exe, [sc])[0])
+    assert ok, line
 
 
 #: the matrix's seed 1, vehicle 1 (a thruster of 0.078 N, an engine of 0.17 N ramping to the thrust in 6 s): 5 m

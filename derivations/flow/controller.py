@@ -29,6 +29,10 @@ TAU_D_ASSIST = 1.0
 #: be seen with little lag for the hold to stay within 1 cm, and under the brake's deceleration a mass error
 #: shows as a force (a 20 % heavier vehicle at 0.5 m/s^2: 0.1 a) that the brake must see before it ends
 TAU_D_HOLD = 0.5
+#: the estimate starts from zero and converges in its own time: over its first this many time constants (95 % of
+#: the way) its rise is the observer's, not the disturbance's, and is not taken for a change the engine cannot follow
+#: (d_fast_seen)
+OBSERVER_START = 3.0
 #: the margin the plans keep is the largest |d_hat| of the last this many seconds (decaying); the brake's reserve
 #: remembers what the engine cannot take from it (d_fast_seen, help_seen) as long
 MARGIN_MEMORY = 60.0
@@ -147,13 +151,13 @@ def controller_init(v: Vehicle, g: Gains, z_target: float, assist: int) -> tuple
     return 0, Controller(v.a, v.b, v.f_max, v.f_min, v.c_up, v.c_down, g.lam, g.phi, g.D, g.eta, z_target, assist,
                          Mode.CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v.f_max, v.c_up, v.c_down, 0.0,
                          0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN, 0.0, 0.0, 0.0,
-                         0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+                         0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 def blank_controller() -> Controller:
     return Controller(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, Assist.NONE, Mode.CRUISE, 0, 0.0, 0.0,
                       0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-                      0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+                      0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 def nominal(c: Controller) -> Vehicle:
@@ -174,8 +178,8 @@ def valid_controller(c: Controller) -> bool:
         return False
     if not (math.isfinite(c.z_start) and math.isfinite(c.t_prev) and math.isfinite(c.w_prev)
             and math.isfinite(c.fb_prev) and math.isfinite(c.fb_cmd) and math.isfinite(c.ft_cmd)
-            and math.isfinite(c.ft_push) and math.isfinite(c.sched_t) and math.isfinite(c.sched_z)
-            and math.isfinite(c.sched_w) and math.isfinite(c.sched_fb)
+            and math.isfinite(c.ft_push) and math.isfinite(c.t_start) and math.isfinite(c.sched_t)
+            and math.isfinite(c.sched_z) and math.isfinite(c.sched_w) and math.isfinite(c.sched_fb)
             and math.isfinite(c.d_hat) and math.isfinite(c.d_seen) and math.isfinite(c.rate_seen)
             and math.isfinite(c.d_slow) and math.isfinite(c.d_fast_seen) and c.d_fast_seen >= 0.0
             and math.isfinite(c.help_seen) and c.help_seen >= 0.0):
@@ -206,6 +210,7 @@ def controller_step(c: Controller, t: float, z: float, w: float, fb: float) -> t
     n = learn(c, t, z, w, fb)
     if c.steps == 0:
         n.z_start = z
+        n.t_start = t
     if c.steps == 0 or c.mode != Mode.CRUISE:
         # the schedule the thruster keeps (schedule_lag) starts where the vehicle last was not cruising: the first
         # step, or an engine's brake ahead of the zone, a brake or a hold that gives way to a new plan (a vehicle
@@ -250,9 +255,13 @@ def learn(c: Controller, t: float, z: float, w: float, fb: float) -> Controller:
         # the part of the estimate an engine at its learnt rates can follow, and the largest of the rest lately:
         # the engine takes the first under the brake where it pushes toward the target, the thruster's reserve
         # must hold the second, and the help of a disturbance against the move, which the brake counts and the
-        # engine leaves (help_seen)
+        # engine leaves (help_seen). Over the estimate's start-up its rise from zero is the observer converging, and
+        # the engine's part follows it at once: a current of 31 % of the thrust there from the first step was taken
+        # for one the engine could not follow, and the reserve kept 29 % of the thrust back for it, fading over a
+        # minute (seed 3's vehicle 3, fast corner, 5 m down: 1.074 times its reference, 1.040 without it)
         rate = min(c.c_up_eff, c.c_down_eff) * dt
-        n.d_slow = c.d_slow + min(max(d_hat - c.d_slow, -rate), rate)
+        starting = t - c.t_start < OBSERVER_START * tau
+        n.d_slow = d_hat if starting else c.d_slow + min(max(d_hat - c.d_slow, -rate), rate)
         n.d_fast_seen = max(abs(d_hat - n.d_slow), c.d_fast_seen * math.exp(-dt / MARGIN_MEMORY))
         # the move's direction is the brake's, from where the vehicle is (a vehicle pushed past its target and
         # brought back brakes the other way); holding at the target, what the hold sees on either side is no help
@@ -435,7 +444,7 @@ def plan_reserve(c: Controller) -> float:
     thruster assisting, the thruster takes the estimate against the move and the plan sees none; buoyancy first,
     the plan's brake is the thrust alone), so the help's going takes nothing from the plan's brake; the brake
     itself counts the help (brake_thrust) and keeps the share for it. (The plan's margin for a disturbance that
-    may turn against its brake, d_seen, stays.) With the share kept in the plan too, a 40 m ascent against a
+    may turn against its brake stays: cruise.) With the share kept in the plan too, a 40 m ascent against a
     current, the plant 30 % draggier than believed (the estimate takes the drag), kept half the thrust back,
     ramped the engine down 13 m out and coasted; with the thruster assisting, seeds 1 and 3 hold every bar in 755
     of 800 scenarios against 749; buoyancy first the same scenarios fail as before."""
@@ -927,10 +936,19 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
         ft = min(max(-d, c.f_min), -c.f_min)
         d_plan = d + ft
     ds = s * d_plan  # the estimate along the move
-    # the plan's brake keeps its reserve (plan_reserve), and the largest disturbance seen lately against it (it may
-    # turn by then)
+    # the plan's brake keeps its reserve (plan_reserve) and a margin for a disturbance that may turn against it by
+    # then: buoyancy first the largest seen lately; with the thruster assisting, the part of the estimate faster than
+    # the engine's learnt rates follow (at most the largest seen), since under the brake the engine takes the rest
+    # (brake_reserve's reasoning). On the largest seen, a steady current toward the target cost the plan's brake
+    # that much: seed 3's vehicle 3 on the fast corner, 5 m down with a current of 31 % of its thrust, planned its
+    # brake on half the thrust, braked on all of it, coasted at neutral 4.5 s before the brake and settled 1.040
+    # times its reference; now 1.004. Seeds 1-5 assisted, with the estimate's start-up (learn): 1,977 of 2,000
+    # against 1,972; 3 that held are late now (on the fast corner), and none passes its target by 1.4 cm (1.98 cm
+    # before). Keeping the largest seen over the estimate's start-up, when what is fast is not known yet, passed
+    # seed 3's "vehicle 3 slow sin10 1 m" by 2.30 cm
     f_brake = (1.0 - plan_reserve(c)) * c.f_min
-    fitted = move_vehicle(c, s, c.f_max_eff + ds, f_brake + min(c.d_seen, 0.5 * abs(f_brake)))
+    margin = min(c.d_fast_seen, c.d_seen) if assist else c.d_seen
+    fitted = move_vehicle(c, s, c.f_max_eff + ds, f_brake + min(margin, 0.5 * abs(f_brake)))
     mv = fitted
     if not assist:
         # buoyancy first on the heavier, slicker model the doubt allows (with the thruster assisting, whose bar

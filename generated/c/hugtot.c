@@ -47,6 +47,7 @@
 #define MAX_ITER 200
 #define NEUTRAL 0.01
 #define NEWTON_TOL 4e-16
+#define OBSERVER_START 3.0
 #define PUSH_LAG 0.01
 #define Q_STATE 0.75
 #define RAMP_ROUNDING 1e-15
@@ -989,14 +990,14 @@ static void controller_init(const hugtot_vehicle *v, const hugtot_smc_gains *g, 
         return;
     }
     *out_0 = 0;
-    *out_1 = (hugtot_controller){v->a, v->b, v->f_max, v->f_min, v->c_up, v->c_down, g->lambda, g->phi, g->D, g->eta, z_target, assist, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v->f_max, v->c_up, v->c_down, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    *out_1 = (hugtot_controller){v->a, v->b, v->f_max, v->f_min, v->c_up, v->c_down, g->lambda, g->phi, g->D, g->eta, z_target, assist, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v->f_max, v->c_up, v->c_down, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     return;
 }
 
 /*  */
 static hugtot_controller blank_controller(void)
 {
-    return (hugtot_controller){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, HUGTOT_ASSIST_NONE, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    return (hugtot_controller){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, HUGTOT_ASSIST_NONE, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
 }
 
 /*  */
@@ -1022,7 +1023,7 @@ static int valid_controller(const hugtot_controller *c)
     if (!(c->steps >= 0 && c->steps <= STEP_COUNT_MAX)) {
         return 0;
     }
-    if (!(isfinite(c->z_start) && isfinite(c->t_prev) && isfinite(c->w_prev) && isfinite(c->fb_prev) && isfinite(c->fb_cmd) && isfinite(c->ft_cmd) && isfinite(c->ft_push) && isfinite(c->sched_t) && isfinite(c->sched_z) && isfinite(c->sched_w) && isfinite(c->sched_fb) && isfinite(c->d_hat) && isfinite(c->d_seen) && isfinite(c->rate_seen) && isfinite(c->d_slow) && isfinite(c->d_fast_seen) && c->d_fast_seen >= 0.0 && isfinite(c->help_seen) && c->help_seen >= 0.0)) {
+    if (!(isfinite(c->z_start) && isfinite(c->t_prev) && isfinite(c->w_prev) && isfinite(c->fb_prev) && isfinite(c->fb_cmd) && isfinite(c->ft_cmd) && isfinite(c->ft_push) && isfinite(c->t_start) && isfinite(c->sched_t) && isfinite(c->sched_z) && isfinite(c->sched_w) && isfinite(c->sched_fb) && isfinite(c->d_hat) && isfinite(c->d_seen) && isfinite(c->rate_seen) && isfinite(c->d_slow) && isfinite(c->d_fast_seen) && c->d_fast_seen >= 0.0 && isfinite(c->help_seen) && c->help_seen >= 0.0)) {
         return 0;
     }
     if (!(isfinite(c->fit_W) && c->fit_W >= 0.0 && isfinite(c->fit_m1) && isfinite(c->fit_m2) && isfinite(c->fit_my) && isfinite(c->fit_S11) && c->fit_S11 >= 0.0 && isfinite(c->fit_S12) && isfinite(c->fit_S22) && c->fit_S22 >= 0.0 && isfinite(c->fit_S1y) && isfinite(c->fit_S2y) && isfinite(c->fit_Syy) && c->fit_Syy >= 0.0 && isfinite(c->fit_doubt) && c->fit_doubt >= 0.0 && c->fit_doubt <= FIT_DOUBT_MAX)) {
@@ -1038,7 +1039,7 @@ static int valid_controller(const hugtot_controller *c)
  * (0, the new state, buoyancy command N, thrust command N), or (code, c unchanged, NaN, NaN). */
 static void controller_step(const hugtot_controller *c, const double t, const double z, const double w, const double fb, int *out_0, hugtot_controller *out_1, double *out_2, double *out_3)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dt = 0.0;
     double fb_cmd = 0.0;
     double ft_cmd = 0.0;
@@ -1068,6 +1069,7 @@ static void controller_step(const hugtot_controller *c, const double t, const do
     n = learn(c, t, z, w, fb);
     if (c->steps == 0) {
         n.z_start = z;
+        n.t_start = t;
     }
     if (c->steps == 0 || c->mode != HUGTOT_MODE_CRUISE) {
         n.sched_t = t;
@@ -1099,12 +1101,13 @@ static void controller_step(const hugtot_controller *c, const double t, const do
  * largest force). */
 static hugtot_controller learn(const hugtot_controller *c, const double t, const double z, const double w, const double fb)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dt = 0.0;
     int thrusting = 0;
     double tau = 0.0;
     double d_hat = 0.0;
     double rate = 0.0;
+    int starting = 0;
     double s = 0.0;
     double help_now = 0.0;
     double moved = 0.0;
@@ -1124,7 +1127,8 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
         n.d_hat = d_hat;
         n.d_seen = fmax(fabs(d_hat), c->d_seen * exp(-dt / MARGIN_MEMORY));
         rate = fmin(c->c_up_eff, c->c_down_eff) * dt;
-        n.d_slow = c->d_slow + fmin(fmax(d_hat - c->d_slow, -rate), rate);
+        starting = t - c->t_start < OBSERVER_START * tau;
+        n.d_slow = starting ? d_hat : c->d_slow + fmin(fmax(d_hat - c->d_slow, -rate), rate);
         n.d_fast_seen = fmax(fabs(d_hat - n.d_slow), c->d_fast_seen * exp(-dt / MARGIN_MEMORY));
         s = c->z_target > z ? 1.0 : -1.0;
         help_now = c->mode != HUGTOT_MODE_HOLD ? fmax(-s * d_hat, 0.0) : 0.0;
@@ -1180,7 +1184,7 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
  * numbers are not finite leaves the fit as it was. */
 static hugtot_controller fit(const hugtot_controller *c, const double dt, const double w, const double fb)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     int assist = 0;
     double d = 0.0;
     double memory = 0.0;
@@ -1337,7 +1341,7 @@ static double brake_reserve(const hugtot_controller *c)
  * thruster assisting, the thruster takes the estimate against the move and the plan sees none; buoyancy first,
  * the plan's brake is the thrust alone), so the help's going takes nothing from the plan's brake; the brake
  * itself counts the help (brake_thrust) and keeps the share for it. (The plan's margin for a disturbance that
- * may turn against its brake, d_seen, stays.) With the share kept in the plan too, a 40 m ascent against a
+ * may turn against its brake stays: cruise.) With the share kept in the plan too, a 40 m ascent against a
  * current, the plant 30 % draggier than believed (the estimate takes the drag), kept half the thrust back,
  * ramped the engine down 13 m out and coasted; with the thruster assisting, seeds 1 and 3 hold every bar in 755
  * of 800 scenarios against 749; buoyancy first the same scenarios fail as before. */
@@ -2023,6 +2027,7 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
     double d_plan = 0.0;
     double ds = 0.0;
     double f_brake = 0.0;
+    double margin = 0.0;
     hugtot_vehicle fitted = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     hugtot_vehicle mv = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     hugtot_vehicle heavy = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
@@ -2054,7 +2059,8 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
     }
     ds = s * d_plan;
     f_brake = (1.0 - plan_reserve(c)) * c->f_min;
-    fitted = move_vehicle(c, s, c->f_max_eff + ds, f_brake + fmin(c->d_seen, 0.5 * fabs(f_brake)));
+    margin = assist ? fmin(c->d_fast_seen, c->d_seen) : c->d_seen;
+    fitted = move_vehicle(c, s, c->f_max_eff + ds, f_brake + fmin(margin, 0.5 * fabs(f_brake)));
     mv = fitted;
     if (!assist) {
         heavy = doubted(c, &fitted);

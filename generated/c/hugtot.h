@@ -36,7 +36,7 @@ extern "C" {
 #define HUGTOT_VERSION_MINOR 1
 #define HUGTOT_VERSION_PATCH 0
 /* A digest of the derivations and flow program this code was printed from (hugtot_gen.BUILD_ID is the same). */
-#define HUGTOT_BUILD_ID "debab086139ca7ef"
+#define HUGTOT_BUILD_ID "72d4bdb9e6c2d06a"
 
 /* The tested range: inputs outside are refused with the code of the parameter. */
 #define HUGTOT_RANGE_A_LO 1.0 /* a, kg */
@@ -175,7 +175,7 @@ typedef struct {
     double fb_cmd; /* N: buoyancy command of the previous step */
     double ft_cmd; /* N: thrust command of the previous step */
     double d_hat; /* N: estimate of the lumped disturbance (current, swell, model error) */
-    double d_seen; /* N: largest |d_hat| seen lately (decays): the margin the plans keep */
+    double d_seen; /* N: largest |d_hat| seen lately (decays): the plans' margin (assisted, at most) */
     double f_max_eff; /* N: the engine's largest force as observed (at most the nominal) */
     double c_up_eff; /* N/s: the engine's rising rate as observed (at most the nominal) */
     double c_down_eff; /* N/s: the engine's falling rate as observed (at most the nominal) */
@@ -203,6 +203,7 @@ typedef struct {
     double ft_push; /* N: the part of the last thrust command that pushed to keep the schedule */
     double fit_p0; /* the force-gain error the fit's ridge returns to (0, or a slicker model learnt) */
     double fit_q0; /* the drag error the fit's ridge returns to (0, or a slicker model learnt) */
+    double t_start; /* s: time of the first step (the estimate converges from zero after it) */
 } hugtot_controller;
 
 /* The exact time-optimal plan from rest at depth z0 to rest at z5 (m): 0, or a negative HUGTOT_E_* code. */
