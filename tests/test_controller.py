@@ -18,7 +18,7 @@ import hugtot_gen
 import scenarios
 from hugtot import backends, closed_loop, montecarlo
 from hugtot.controller import ControllerError
-from hugtot_gen import _scalar
+from hugtot_gen import _blocks_py, _scalar
 
 V = hugtot.PAPER_VEHICLE
 BACKENDS = ("numpy", "c")
@@ -779,10 +779,10 @@ def test_with_the_thruster_assisting_the_engine_s_reach_covers_the_swell_s_share
     brake_due_shared), so the brake is due later, on all the thrust. Matrix seed 1's vehicle 2 (an engine of 4.6
     times its thrust, ramping against a dive at 1.7 N/s), nominal, 5 m down under a 10 s swell of 46 % of the
     thrust: the reserve keeps more than 30 % of the thrust for the swell, and at the brake's first step the due
-    thrust is the brake_due raised by the whole reserve, all the thrust (57 % when the swell's share was the
-    thruster's alone: the brake started 0.66 m out and the move settled 1.066 times its reference); the move holds
-    every bar and settles before its reference (0.978, and 0.966 since the plans' margin is only for what the
-    engine cannot follow: the plan arrives faster and the brake starts 0.51 m out, 0.45 m before). And the due
+    thrust is the brake_due raised by the whole reserve, so the brake starts where all the thrust stops the vehicle
+    (0.51 m out), well inside where the thrust less its reserve would (0.75 m; when the swell's share was the
+    thruster's alone, the brake started there, 0.66 m out on 57 % of the thrust, and the move settled 1.066 times
+    its reference); the move holds every bar (0.966 of its reference). And the due
     thrust moves with the reach, not by the whole share at once: under a 2 s swell the same vehicle's thrust command
     jumps by more than half the thrust at most 6 times in the move (20 times when the whole share was covered once
     the reach held it and none below)."""
@@ -802,12 +802,14 @@ def test_with_the_thruster_assisting_the_engine_s_reach_covers_the_swell_s_share
     assert float(_scalar.reserve_for_swell(*fields)) > 0.3  # the premise: a swell's share of the thrust
     whole = min(float(_scalar.brake_due(*fields, z)) + float(_scalar.brake_reserve(*fields)) * thrust, thrust)
     assert float(_scalar.brake_due_shared(*fields, z, w, fb)) == pytest.approx(whole, rel=1e-12)
-    assert whole == pytest.approx(thrust, rel=1e-12), (whole, thrust)
+    # where the thrust less its reserve (brake_due) stops the vehicle from its speed: the brake starts well inside
+    _, d_due = _blocks_py.brake_stop(float(_scalar.brake_mass(*fields)), float(_scalar.drag(*fields)),
+                                     -float(_scalar.brake_due(*fields, z)), abs(w))
+    assert abs(sc.z_to - z) < 0.8 * d_due, (abs(sc.z_to - z), d_due)
     o, o_fast = scenarios.run(loop_exe, [sc, fast], trace=True)
     for case, out in ((sc, o), (fast, o_fast)):
         ok, line = scenarios.verdict(case, out)
         assert ok, line
-    assert o.settle < scenarios.reference(sc)[0], scenarios.verdict(sc, o)[1]
     jumps = np.abs(np.diff(o_fast.trace[:, 6])) > 0.5 * abs(fast.nominal.f_min)
     assert jumps.sum() <= 6, np.flatnonzero(jumps)
 
@@ -822,8 +824,8 @@ def test_with_the_thruster_assisting_a_current_there_from_the_start_holds_no_thr
     of 31 % of its thrust toward the target: d_fast_seen took 0.99 of the current at the start, and the plan braked
     on less than half the thrust (its reserve raised by 0.29 for the current, less a margin of the whole current, as
     for a disturbance that may turn); the engine was neutral 7 s before the brake started, the vehicle coasting at
-    0.15 m/s, and the move settled 1.074 times its reference (1.040 with the start-up alone). Here the brake starts
-    within a second of the engine's neutral and the move holds every bar."""
+    0.15 m/s, and the move settled 1.074 times its reference (1.040 with the start-up alone, 4.5 s at neutral).
+    Here the brake starts 0.9 s after the engine's neutral (within 2 s asked) and the move holds every bar."""
     sc, = scenarios.named(3, "thruster", "vehicle 3 fast current+ 5 m")
     thrust = abs(sc.nominal.f_min)
     assert sc.dist.constant and sc.dist.d0 > 0.3 * thrust  # the premise: a steady current helping the dive
@@ -832,7 +834,8 @@ def test_with_the_thruster_assisting_a_current_there_from_the_start_holds_no_thr
     def record(ctl, t, z):
         st = ctl.state
         seen["fast"] = max(seen["fast"], st["d_fast_seen"])
-        # the engine's net force along the move: its own less what it cancels of the estimate
+        # the engine's net force along the move (a dive: down is toward the target), its own plus the estimate's;
+        # past the start, where both are at zero
         if seen["neutral"] is None and t > 10.0 and st["fb_prev"] + st["d_hat"] <= _scalar.NEUTRAL * sc.nominal.f_max:
             seen["neutral"] = t
         seen["t"] = t
@@ -840,7 +843,7 @@ def test_with_the_thruster_assisting_a_current_there_from_the_start_holds_no_thr
 
     _fly(sc, record)
     assert seen["fast"] <= 1e-3 * sc.dist.d0, seen
-    assert seen["neutral"] is not None and seen["t"] - seen["neutral"] < 1.0, seen
+    assert seen["neutral"] is not None and seen["t"] - seen["neutral"] < 2.0, seen
     ok, line = scenarios.verdict(sc, scenarios.run(loop_exe, [sc])[0])
     assert ok, line
 

@@ -30,11 +30,13 @@ TAU_D_ASSIST = 1.0
 #: shows as a force (a 20 % heavier vehicle at 0.5 m/s^2: 0.1 a) that the brake must see before it ends
 TAU_D_HOLD = 0.5
 #: the estimate starts from zero and converges in its own time: over its first this many time constants (95 % of
-#: the way) its rise is the observer's, not the disturbance's, and is not taken for a change the engine cannot follow
-#: (d_fast_seen)
+#: the way; the present mode's: 3 s cruising with the thruster assisting, 15 s buoyancy first, 1.5 s braking or
+#: holding) its rise is the observer's, not the disturbance's, and is not taken for a change the engine cannot
+#: follow (d_fast_seen)
 OBSERVER_START = 3.0
-#: the margin the plans keep is the largest |d_hat| of the last this many seconds (decaying); the brake's reserve
-#: remembers what the engine cannot take from it (d_fast_seen, help_seen) as long
+#: the plans' margin (buoyancy first the largest |d_hat|; with the thruster assisting the part faster than the
+#: engine follows, at most that) and the brake's reserve remember what they saw (d_seen, d_fast_seen, help_seen)
+#: over this many seconds (decaying)
 MARGIN_MEMORY = 60.0
 #: the margin is at most this fraction of the engine's force (a larger estimate is model error, not a current)
 MARGIN_CAP = 0.3
@@ -507,7 +509,8 @@ def brake_due_shared(c: Controller, z: float, w: float, fb: float) -> float:
     again for a swell that turns against the brake. Seed 1's vehicle 2 (an engine of 4.6 times its thrust, ramping
     against a dive at 1.7 N/s) under a 10 s swell of 46 % of the thrust started its brake 0.66 m out on 57 % of the
     thrust, the engine taking the thruster's place once ramped, and settled a 5 m dive 1.066 times its reference;
-    now 0.45 m out, 0.978. A slow engine's few newtons beside a strong thruster are not there when the swell turns
+    then 0.45 m out, 0.978 (0.51 m and 0.966 since the plans' margin is only the part of the estimate the engine
+    cannot follow, cruise). A slow engine's few newtons beside a strong thruster are not there when the swell turns
     early in a short brake: covering half the rest of the reach, up to the swell's part, passed seed 3's 1 m dive of
     a plant 20 % heavier than believed under a swell of 31 % of its thrust by 2.13 cm, all of it by 2.27 cm (1.98 cm
     before and now). Covering the whole part once the rest holds it, and none below, flipped the due thrust by the

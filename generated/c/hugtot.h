@@ -36,7 +36,7 @@ extern "C" {
 #define HUGTOT_VERSION_MINOR 1
 #define HUGTOT_VERSION_PATCH 0
 /* A digest of the derivations and flow program this code was printed from (hugtot_gen.BUILD_ID is the same). */
-#define HUGTOT_BUILD_ID "72d4bdb9e6c2d06a"
+#define HUGTOT_BUILD_ID "db60189ff5c8a12b"
 
 /* The tested range: inputs outside are refused with the code of the parameter. */
 #define HUGTOT_RANGE_A_LO 1.0 /* a, kg */
@@ -175,7 +175,7 @@ typedef struct {
     double fb_cmd; /* N: buoyancy command of the previous step */
     double ft_cmd; /* N: thrust command of the previous step */
     double d_hat; /* N: estimate of the lumped disturbance (current, swell, model error) */
-    double d_seen; /* N: largest |d_hat| seen lately (decays): the plans' margin (assisted, at most) */
+    double d_seen; /* N: largest |d_hat| seen lately (decays): the plans' margin (assisted, its bound) */
     double f_max_eff; /* N: the engine's largest force as observed (at most the nominal) */
     double c_up_eff; /* N/s: the engine's rising rate as observed (at most the nominal) */
     double c_down_eff; /* N/s: the engine's falling rate as observed (at most the nominal) */

@@ -1759,7 +1759,8 @@ def brake_due_shared(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_
     again for a swell that turns against the brake. Seed 1's vehicle 2 (an engine of 4.6 times its thrust, ramping
     against a dive at 1.7 N/s) under a 10 s swell of 46 % of the thrust started its brake 0.66 m out on 57 % of the
     thrust, the engine taking the thruster's place once ramped, and settled a 5 m dive 1.066 times its reference;
-    now 0.45 m out, 0.978. A slow engine's few newtons beside a strong thruster are not there when the swell turns
+    then 0.45 m out, 0.978 (0.51 m and 0.966 since the plans' margin is only the part of the estimate the engine
+    cannot follow, cruise). A slow engine's few newtons beside a strong thruster are not there when the swell turns
     early in a short brake: covering half the rest of the reach, up to the swell's part, passed seed 3's 1 m dive of
     a plant 20 % heavier than believed under a swell of 31 % of its thrust by 2.13 cm, all of it by 2.27 cm (1.98 cm
     before and now). Covering the whole part once the rest holds it, and none below, flipped the due thrust by the
