@@ -782,10 +782,10 @@ def test_with_the_thruster_assisting_the_engine_s_reach_covers_the_swell_s_share
     thrust is the brake_due raised by the whole reserve, so the brake starts where all the thrust stops the vehicle
     (0.51 m out), well inside where the thrust less its reserve would (0.75 m; when the swell's share was the
     thruster's alone, the brake started there, 0.66 m out on 57 % of the thrust, and the move settled 1.066 times
-    its reference); the move holds every bar (0.966 of its reference). And the due
-    thrust moves with the reach, not by the whole share at once: under a 2 s swell the same vehicle's thrust command
-    jumps by more than half the thrust at most 6 times in the move (20 times when the whole share was covered once
-    the reach held it and none below)."""
+    its reference); the move holds every bar (0.966 of its reference). And the due thrust moves with the reach, not
+    by the whole share at once: under a 2 s swell the same vehicle's thrust command jumps by more than half the
+    thrust at most 6 times in the move (20 times when the whole share was covered once the reach held it and none
+    below)."""
     names = ("vehicle 2 nominal sin10 5 m", "vehicle 2 fast sin2 5 m")
     cases = {c.name: c for c in scenarios.named(1, "thruster", *names)}
     sc, fast = cases["vehicle 2 nominal sin10 5 m"], cases["vehicle 2 fast sin2 5 m"]

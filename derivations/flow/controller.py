@@ -502,21 +502,22 @@ def brake_due_shared(c: Controller, z: float, w: float, fb: float) -> float:
     no disturbance, 1.058 times its reference on the thrust's reserve, 1.033 with the engine covering it); seeds 1-5
     at that change: 1,900 of 2,000 against 1,887, none past 1 cm.
 
-    With the thruster assisting, the reach left beyond the mass's part covers the swell's part too: all of it where
-    the rest holds it, none where the rest holds less than half of it, and between, twice the rest less the part, so
-    that the due thrust moves with the reach and not by the whole part at once. The brake is then due later, on up
-    to all the thrust; as the engine ramps in, the thruster eases by its brake (thruster_due) and has its reserve
-    again for a swell that turns against the brake. Seed 1's vehicle 2 (an engine of 4.6 times its thrust, ramping
-    against a dive at 1.7 N/s) under a 10 s swell of 46 % of the thrust started its brake 0.66 m out on 57 % of the
-    thrust, the engine taking the thruster's place once ramped, and settled a 5 m dive 1.066 times its reference;
-    then 0.45 m out, 0.978 (0.51 m and 0.966 since the plans' margin is only the part of the estimate the engine
-    cannot follow, cruise). A slow engine's few newtons beside a strong thruster are not there when the swell turns
-    early in a short brake: covering half the rest of the reach, up to the swell's part, passed seed 3's 1 m dive of
-    a plant 20 % heavier than believed under a swell of 31 % of its thrust by 2.13 cm, all of it by 2.27 cm (1.98 cm
-    before and now). Covering the whole part once the rest holds it, and none below, flipped the due thrust by the
-    whole part from one step to the next as the reach moved about that bound: the thrust command jumped between all
-    and none 20 times in a quarter of a second (seed 1's vehicle 2, fast, under a 2 s swell); so ramped, 2 or 3
-    times in the move, as before. Seeds 1-5 assisted: 1,972 of 2,000 hold every bar, against 1,947, none lost."""
+    With the thruster assisting, the reach left beyond the mass's part covers the swell's part too: all of it where the
+    rest holds it, none where the rest holds less than half of it, and between, twice the rest less the part, so that
+    the due thrust moves with the reach and not by the whole part at once. The brake is then due later, on up to all the
+    thrust; as the engine ramps in, the thruster eases by its brake (thruster_due) and has its reserve again for a swell
+    that turns against the brake. Seed 1's vehicle 2 (an engine of 4.6 times its thrust, ramping against a dive at 1.7
+    N/s) under a 10 s swell of 46 % of the thrust started its brake 0.66 m out on 57 % of the thrust, the engine taking
+    the thruster's place once ramped, and settled a 5 m dive 1.066 times its reference; then 0.45 m out, 0.978 (0.51 m
+    and 0.966 since the plans' margin is only the part of the estimate the engine cannot follow, cruise). A slow
+    engine's few newtons beside a strong thruster are not there when the swell turns early in a short brake: covering
+    half the rest of the reach, up to the swell's part, passed seed 3's 1 m dive of a plant 20 % heavier than believed
+    under a swell of 31 % of its thrust by 2.13 cm, all of it by 2.27 cm (1.98 cm before and with the ramp, 1.37 cm
+    since the plans' margin changed). Covering the whole part once the rest holds it, and none below, flipped the due
+    thrust by the whole part from one step to the next as the reach moved about that bound: the thrust command jumped
+    between all and none 20 times in a quarter of a second (seed 1's vehicle 2, fast, under a 2 s swell); so ramped, 2
+    or 3 times in the move, as before. Seeds 1-5 assisted at that change: 1,972 of 2,000 hold every bar, against 1,947,
+    none lost."""
     due = brake_due(c, z)
     if in_end_zone(c, z) and c.assist != Assist.THRUSTER:
         return due
@@ -530,10 +531,11 @@ def brake_due_shared(c: Controller, z: float, w: float, fb: float) -> float:
     t_turn = max(s * (fb - base), 0.0) / fall  # an engine still pushing toward the target turns first
     reach = min(B.engine_reach(fall, rise, max(dist / ws - t_turn, 0.0)), max(c.f_max_eff - abs(base), 0.0))
     r = brake_reserve(c)
-    for_mass = max(r - reserve_for_swell(c), 0.0) * abs(c.f_min)
+    swell = reserve_for_swell(c)
+    for_mass = max(r - swell, 0.0) * abs(c.f_min)
     cover = min(reach, for_mass)
     if c.assist == Assist.THRUSTER:
-        for_swell = min(r, reserve_for_swell(c)) * abs(c.f_min)
+        for_swell = min(r, swell) * abs(c.f_min)
         cover = cover + min(max(2.0 * (reach - cover) - for_swell, 0.0), for_swell)
     return min(due + cover, abs(c.f_min))
 
@@ -946,9 +948,9 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
     # that much: seed 3's vehicle 3 on the fast corner, 5 m down with a current of 31 % of its thrust, planned its
     # brake on half the thrust, braked on all of it, coasted at neutral 4.5 s before the brake and settled 1.040
     # times its reference; now 1.004. Seeds 1-5 assisted, with the estimate's start-up (learn): 1,977 of 2,000
-    # against 1,972; 3 that held are late now (on the fast corner), and none passes its target by 1.4 cm (1.98 cm
-    # before). Keeping the largest seen over the estimate's start-up, when what is fast is not known yet, passed
-    # seed 3's "vehicle 3 slow sin10 1 m" by 2.30 cm
+    # against 1,972; 3 that held are late now (on the fast corner), and none passes its target by more than
+    # 1.37 cm (1.98 cm before). Keeping the largest seen over the estimate's start-up, when what is fast is not
+    # known yet, passed seed 3's "vehicle 3 slow sin10 1 m" by 2.30 cm
     f_brake = (1.0 - plan_reserve(c)) * c.f_min
     margin = min(c.d_fast_seen, c.d_seen) if assist else c.d_seen
     fitted = move_vehicle(c, s, c.f_max_eff + ds, f_brake + min(margin, 0.5 * abs(f_brake)))

@@ -1408,21 +1408,22 @@ static double brake_due(const hugtot_controller *c, const double z)
  * no disturbance, 1.058 times its reference on the thrust's reserve, 1.033 with the engine covering it); seeds 1-5
  * at that change: 1,900 of 2,000 against 1,887, none past 1 cm.
  *
- * With the thruster assisting, the reach left beyond the mass's part covers the swell's part too: all of it where
- * the rest holds it, none where the rest holds less than half of it, and between, twice the rest less the part, so
- * that the due thrust moves with the reach and not by the whole part at once. The brake is then due later, on up
- * to all the thrust; as the engine ramps in, the thruster eases by its brake (thruster_due) and has its reserve
- * again for a swell that turns against the brake. Seed 1's vehicle 2 (an engine of 4.6 times its thrust, ramping
- * against a dive at 1.7 N/s) under a 10 s swell of 46 % of the thrust started its brake 0.66 m out on 57 % of the
- * thrust, the engine taking the thruster's place once ramped, and settled a 5 m dive 1.066 times its reference;
- * then 0.45 m out, 0.978 (0.51 m and 0.966 since the plans' margin is only the part of the estimate the engine
- * cannot follow, cruise). A slow engine's few newtons beside a strong thruster are not there when the swell turns
- * early in a short brake: covering half the rest of the reach, up to the swell's part, passed seed 3's 1 m dive of
- * a plant 20 % heavier than believed under a swell of 31 % of its thrust by 2.13 cm, all of it by 2.27 cm (1.98 cm
- * before and now). Covering the whole part once the rest holds it, and none below, flipped the due thrust by the
- * whole part from one step to the next as the reach moved about that bound: the thrust command jumped between all
- * and none 20 times in a quarter of a second (seed 1's vehicle 2, fast, under a 2 s swell); so ramped, 2 or 3
- * times in the move, as before. Seeds 1-5 assisted: 1,972 of 2,000 hold every bar, against 1,947, none lost. */
+ * With the thruster assisting, the reach left beyond the mass's part covers the swell's part too: all of it where the
+ * rest holds it, none where the rest holds less than half of it, and between, twice the rest less the part, so that
+ * the due thrust moves with the reach and not by the whole part at once. The brake is then due later, on up to all the
+ * thrust; as the engine ramps in, the thruster eases by its brake (thruster_due) and has its reserve again for a swell
+ * that turns against the brake. Seed 1's vehicle 2 (an engine of 4.6 times its thrust, ramping against a dive at 1.7
+ * N/s) under a 10 s swell of 46 % of the thrust started its brake 0.66 m out on 57 % of the thrust, the engine taking
+ * the thruster's place once ramped, and settled a 5 m dive 1.066 times its reference; then 0.45 m out, 0.978 (0.51 m
+ * and 0.966 since the plans' margin is only the part of the estimate the engine cannot follow, cruise). A slow
+ * engine's few newtons beside a strong thruster are not there when the swell turns early in a short brake: covering
+ * half the rest of the reach, up to the swell's part, passed seed 3's 1 m dive of a plant 20 % heavier than believed
+ * under a swell of 31 % of its thrust by 2.13 cm, all of it by 2.27 cm (1.98 cm before and with the ramp, 1.37 cm
+ * since the plans' margin changed). Covering the whole part once the rest holds it, and none below, flipped the due
+ * thrust by the whole part from one step to the next as the reach moved about that bound: the thrust command jumped
+ * between all and none 20 times in a quarter of a second (seed 1's vehicle 2, fast, under a 2 s swell); so ramped, 2
+ * or 3 times in the move, as before. Seeds 1-5 assisted at that change: 1,972 of 2,000 hold every bar, against 1,947,
+ * none lost. */
 static double brake_due_shared(const hugtot_controller *c, const double z, const double w, const double fb)
 {
     double due = 0.0;
@@ -1435,6 +1436,7 @@ static double brake_due_shared(const hugtot_controller *c, const double z, const
     double t_turn = 0.0;
     double reach = 0.0;
     double r = 0.0;
+    double swell = 0.0;
     double for_mass = 0.0;
     double cover = 0.0;
     double for_swell = 0.0;
@@ -1453,10 +1455,11 @@ static double brake_due_shared(const hugtot_controller *c, const double z, const
     t_turn = fmax(s * (fb - base), 0.0) / fall;
     reach = fmin(engine_reach(fall, rise, fmax(dist / ws - t_turn, 0.0)), fmax(c->f_max_eff - fabs(base), 0.0));
     r = brake_reserve(c);
-    for_mass = fmax(r - reserve_for_swell(c), 0.0) * fabs(c->f_min);
+    swell = reserve_for_swell(c);
+    for_mass = fmax(r - swell, 0.0) * fabs(c->f_min);
     cover = fmin(reach, for_mass);
     if (c->assist == HUGTOT_ASSIST_THRUSTER) {
-        for_swell = fmin(r, reserve_for_swell(c)) * fabs(c->f_min);
+        for_swell = fmin(r, swell) * fabs(c->f_min);
         cover = cover + fmin(fmax(2.0 * (reach - cover) - for_swell, 0.0), for_swell);
     }
     return fmin(due + cover, fabs(c->f_min));

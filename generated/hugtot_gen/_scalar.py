@@ -468,21 +468,22 @@ def brake_due_shared(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
     no disturbance, 1.058 times its reference on the thrust's reserve, 1.033 with the engine covering it); seeds 1-5
     at that change: 1,900 of 2,000 against 1,887, none past 1 cm.
     
-    With the thruster assisting, the reach left beyond the mass's part covers the swell's part too: all of it where
-    the rest holds it, none where the rest holds less than half of it, and between, twice the rest less the part, so
-    that the due thrust moves with the reach and not by the whole part at once. The brake is then due later, on up
-    to all the thrust; as the engine ramps in, the thruster eases by its brake (thruster_due) and has its reserve
-    again for a swell that turns against the brake. Seed 1's vehicle 2 (an engine of 4.6 times its thrust, ramping
-    against a dive at 1.7 N/s) under a 10 s swell of 46 % of the thrust started its brake 0.66 m out on 57 % of the
-    thrust, the engine taking the thruster's place once ramped, and settled a 5 m dive 1.066 times its reference;
-    then 0.45 m out, 0.978 (0.51 m and 0.966 since the plans' margin is only the part of the estimate the engine
-    cannot follow, cruise). A slow engine's few newtons beside a strong thruster are not there when the swell turns
-    early in a short brake: covering half the rest of the reach, up to the swell's part, passed seed 3's 1 m dive of
-    a plant 20 % heavier than believed under a swell of 31 % of its thrust by 2.13 cm, all of it by 2.27 cm (1.98 cm
-    before and now). Covering the whole part once the rest holds it, and none below, flipped the due thrust by the
-    whole part from one step to the next as the reach moved about that bound: the thrust command jumped between all
-    and none 20 times in a quarter of a second (seed 1's vehicle 2, fast, under a 2 s swell); so ramped, 2 or 3
-    times in the move, as before. Seeds 1-5 assisted: 1,972 of 2,000 hold every bar, against 1,947, none lost.
+    With the thruster assisting, the reach left beyond the mass's part covers the swell's part too: all of it where the
+    rest holds it, none where the rest holds less than half of it, and between, twice the rest less the part, so that
+    the due thrust moves with the reach and not by the whole part at once. The brake is then due later, on up to all the
+    thrust; as the engine ramps in, the thruster eases by its brake (thruster_due) and has its reserve again for a swell
+    that turns against the brake. Seed 1's vehicle 2 (an engine of 4.6 times its thrust, ramping against a dive at 1.7
+    N/s) under a 10 s swell of 46 % of the thrust started its brake 0.66 m out on 57 % of the thrust, the engine taking
+    the thruster's place once ramped, and settled a 5 m dive 1.066 times its reference; then 0.45 m out, 0.978 (0.51 m
+    and 0.966 since the plans' margin is only the part of the estimate the engine cannot follow, cruise). A slow
+    engine's few newtons beside a strong thruster are not there when the swell turns early in a short brake: covering
+    half the rest of the reach, up to the swell's part, passed seed 3's 1 m dive of a plant 20 % heavier than believed
+    under a swell of 31 % of its thrust by 2.13 cm, all of it by 2.27 cm (1.98 cm before and with the ramp, 1.37 cm
+    since the plans' margin changed). Covering the whole part once the rest holds it, and none below, flipped the due
+    thrust by the whole part from one step to the next as the reach moved about that bound: the thrust command jumped
+    between all and none 20 times in a quarter of a second (seed 1's vehicle 2, fast, under a 2 s swell); so ramped, 2
+    or 3 times in the move, as before. Seeds 1-5 assisted at that change: 1,972 of 2,000 hold every bar, against 1,947,
+    none lost.
     """
     due = brake_due(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, z)
     if in_end_zone(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, z) and c_assist != ASSIST_THRUSTER:
@@ -497,10 +498,11 @@ def brake_due_shared(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
     t_turn = _fmax(s * (fb - base), 0.0) / fall
     reach = _fmin(B.engine_reach(fall, rise, _fmax(dist / ws - t_turn, 0.0)), _fmax(c_f_max_eff - abs(base), 0.0))
     r = brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start)
-    for_mass = _fmax(r - reserve_for_swell(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start), 0.0) * abs(c_f_min)
+    swell = reserve_for_swell(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start)
+    for_mass = _fmax(r - swell, 0.0) * abs(c_f_min)
     cover = _fmin(reach, for_mass)
     if c_assist == ASSIST_THRUSTER:
-        for_swell = _fmin(r, reserve_for_swell(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start)) * abs(c_f_min)
+        for_swell = _fmin(r, swell) * abs(c_f_min)
         cover = cover + _fmin(_fmax(2.0 * (reach - cover) - for_swell, 0.0), for_swell)
     return _fmin(due + cover, abs(c_f_min))
 

@@ -1752,21 +1752,22 @@ def brake_due_shared(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_
     no disturbance, 1.058 times its reference on the thrust's reserve, 1.033 with the engine covering it); seeds 1-5
     at that change: 1,900 of 2,000 against 1,887, none past 1 cm.
     
-    With the thruster assisting, the reach left beyond the mass's part covers the swell's part too: all of it where
-    the rest holds it, none where the rest holds less than half of it, and between, twice the rest less the part, so
-    that the due thrust moves with the reach and not by the whole part at once. The brake is then due later, on up
-    to all the thrust; as the engine ramps in, the thruster eases by its brake (thruster_due) and has its reserve
-    again for a swell that turns against the brake. Seed 1's vehicle 2 (an engine of 4.6 times its thrust, ramping
-    against a dive at 1.7 N/s) under a 10 s swell of 46 % of the thrust started its brake 0.66 m out on 57 % of the
-    thrust, the engine taking the thruster's place once ramped, and settled a 5 m dive 1.066 times its reference;
-    then 0.45 m out, 0.978 (0.51 m and 0.966 since the plans' margin is only the part of the estimate the engine
-    cannot follow, cruise). A slow engine's few newtons beside a strong thruster are not there when the swell turns
-    early in a short brake: covering half the rest of the reach, up to the swell's part, passed seed 3's 1 m dive of
-    a plant 20 % heavier than believed under a swell of 31 % of its thrust by 2.13 cm, all of it by 2.27 cm (1.98 cm
-    before and now). Covering the whole part once the rest holds it, and none below, flipped the due thrust by the
-    whole part from one step to the next as the reach moved about that bound: the thrust command jumped between all
-    and none 20 times in a quarter of a second (seed 1's vehicle 2, fast, under a 2 s swell); so ramped, 2 or 3
-    times in the move, as before. Seeds 1-5 assisted: 1,972 of 2,000 hold every bar, against 1,947, none lost.
+    With the thruster assisting, the reach left beyond the mass's part covers the swell's part too: all of it where the
+    rest holds it, none where the rest holds less than half of it, and between, twice the rest less the part, so that
+    the due thrust moves with the reach and not by the whole part at once. The brake is then due later, on up to all the
+    thrust; as the engine ramps in, the thruster eases by its brake (thruster_due) and has its reserve again for a swell
+    that turns against the brake. Seed 1's vehicle 2 (an engine of 4.6 times its thrust, ramping against a dive at 1.7
+    N/s) under a 10 s swell of 46 % of the thrust started its brake 0.66 m out on 57 % of the thrust, the engine taking
+    the thruster's place once ramped, and settled a 5 m dive 1.066 times its reference; then 0.45 m out, 0.978 (0.51 m
+    and 0.966 since the plans' margin is only the part of the estimate the engine cannot follow, cruise). A slow
+    engine's few newtons beside a strong thruster are not there when the swell turns early in a short brake: covering
+    half the rest of the reach, up to the swell's part, passed seed 3's 1 m dive of a plant 20 % heavier than believed
+    under a swell of 31 % of its thrust by 2.13 cm, all of it by 2.27 cm (1.98 cm before and with the ramp, 1.37 cm
+    since the plans' margin changed). Covering the whole part once the rest holds it, and none below, flipped the due
+    thrust by the whole part from one step to the next as the reach moved about that bound: the thrust command jumped
+    between all and none 20 times in a quarter of a second (seed 1's vehicle 2, fast, under a 2 s swell); so ramped, 2
+    or 3 times in the move, as before. Seeds 1-5 assisted at that change: 1,972 of 2,000 hold every bar, against 1,947,
+    none lost.
     """
     _live = _m
     due = numpy.zeros(numpy.shape(_m))
@@ -1779,6 +1780,7 @@ def brake_due_shared(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_
     t_turn = numpy.zeros(numpy.shape(_m))
     reach = numpy.zeros(numpy.shape(_m))
     r = numpy.zeros(numpy.shape(_m))
+    swell = numpy.zeros(numpy.shape(_m))
     for_mass = numpy.zeros(numpy.shape(_m))
     cover = numpy.zeros(numpy.shape(_m))
     for_swell = numpy.zeros(numpy.shape(_m))
@@ -1804,12 +1806,13 @@ def brake_due_shared(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_
     t_turn = numpy.where(_live, numpy.fmax(s * (fb - base), 0.0) / fall, t_turn)
     reach = numpy.where(_live, numpy.fmin(_on_lanes(B.engine_reach, False, _live, fall, rise, numpy.fmax(dist / ws - t_turn, 0.0)), numpy.fmax(c_f_max_eff - numpy.abs(base), 0.0)), reach)
     r = numpy.where(_live, _on_lanes(brake_reserve, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start), r)
-    for_mass = numpy.where(_live, numpy.fmax(r - _on_lanes(reserve_for_swell, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start), 0.0) * numpy.abs(c_f_min), for_mass)
+    swell = numpy.where(_live, _on_lanes(reserve_for_swell, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start), swell)
+    for_mass = numpy.where(_live, numpy.fmax(r - swell, 0.0) * numpy.abs(c_f_min), for_mass)
     cover = numpy.where(_live, numpy.fmin(reach, for_mass), cover)
     _c7 = c_assist == ASSIST_THRUSTER
     _m8 = numpy.logical_and(_live, _c7)
     if _m8.any():
-        for_swell = numpy.where(_m8, numpy.fmin(r, _on_lanes(reserve_for_swell, True, _m8, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start)) * numpy.abs(c_f_min), for_swell)
+        for_swell = numpy.where(_m8, numpy.fmin(r, swell) * numpy.abs(c_f_min), for_swell)
         cover = numpy.where(_m8, cover + numpy.fmin(numpy.fmax(2.0 * (reach - cover) - for_swell, 0.0), for_swell), cover)
     _r0 = numpy.where(_live, numpy.fmin(due + cover, numpy.abs(c_f_min)), _r0)
     return _r0
