@@ -679,6 +679,34 @@ def test_a_vehicle_knocked_off_its_hold_keeps_a_new_schedule(backend):
     assert over <= 0.02 and abs(z - 40.0) <= 0.005, (over, z)
 
 
+#: a light, quick vehicle of the tested range (matrix vehicles are drawn like it: 21 kg, an engine of 18 N, hold
+#: speed 2.7 m/s, time constant a / sqrt(b f_max) 3.2 s); a swell of 10 % of f_max moves it 10 mm at a period of 2 s
+#: with nothing to answer it (D / (a omega^2)), against the paper's vehicle's 0.7 mm
+QUICK = hugtot.Vehicle(a=21.0, b=2.4, f_max=18.0, f_min=-7.4, c_up=0.44, c_down=0.57)
+
+
+@pytest.mark.parametrize("assist", ("none", "thruster"))
+@pytest.mark.parametrize("period", (2.0, 3.5, 5.0))
+@pytest.mark.parametrize("ka, kb", [(1.0, 1.0), (0.8, 1.3), (1.2, 0.7)],
+                         ids=["nominal", "light, draggy", "heavy, slick"])
+def test_a_light_quick_vehicle_holds_its_target_under_a_fast_swell(assist, period, ka, kb):
+    """Holding the target, the disturbance estimate answers within a fraction of the swell's period (TAU_D_HOLD):
+    a 5 m dive of the quick vehicle, held for two minutes under a swell of 10 % of f_max of period 2-5 s, keeps
+    within half the final band (2.5 mm) over the last minute, so that the run ends within 5 mm wherever it is cut;
+    the true plant as believed, or 20 % lighter and 30 % draggier, or the other way. (An estimate of time constant
+    0.5 s lagged the swell so far that the hold swung 5.0-8.2 mm.)"""
+    plant = hugtot.Vehicle(QUICK.a * ka, QUICK.b * kb, QUICK.f_max, QUICK.f_min, QUICK.c_up, QUICK.c_down)
+    amp = 0.1 * QUICK.f_max
+    tr = hugtot.plan(QUICK, 10.0, 15.0)
+    r = hugtot.simulate(QUICK, tr, disturbance=lambda t: amp * np.sin(2.0 * np.pi * t / period), actuators="limited",
+                        plant=plant, assist=assist, t_end=tr.t5 + 120.0, backend="c")
+    last = r.t > r.t[-1] - 60.0
+    assert np.all(r.mode[last] == "hold")
+    swing = float(np.max(np.abs(r.z[last] - 15.0)))
+    assert swing <= 0.5 * montecarlo.FINAL_BAND, swing
+    assert r.metrics["settle_time"] is not None and r.metrics["overshoot"] <= montecarlo.OVERSHOOT_MAX
+
+
 #: 1 m ascents of a vehicle whose engine ramps down in 118 s against a thruster of 0.42 f_max (matrix seed 3):
 #: with the engine's fading push counted as constant they settled 1.41-1.59 times their reference
 FADING_PUSH = ("vehicle 2 light, draggy none -1 m", "vehicle 2 light, draggy step- -1 m",

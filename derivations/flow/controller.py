@@ -25,13 +25,16 @@ docs/controller.md gives the reasoning.
 #: the thruster assisting, short, since the thruster takes what the estimate sees at once
 TAU_D = 5.0
 TAU_D_ASSIST = 1.0
-#: braking and holding the target, shorter still: the thruster answers at once; a swell of period 10 s must
-#: be seen with little lag for the hold to stay within 1 cm, and under the brake's deceleration a mass error
-#: shows as a force (a 20 % heavier vehicle at 0.5 m/s^2: 0.1 a) that the brake must see before it ends
-TAU_D_HOLD = 0.5
+#: braking, shorter still: the thruster answers at once, and under the brake's deceleration a mass error shows
+#: as a force (a 20 % heavier vehicle at 0.5 m/s^2: 0.1 a) that the brake must see before it ends
+TAU_D_BRAKE = 0.1
+#: holding the target, a tenth of the hold's own time (1 / lambda, 0.5 s with the paper's gains): a swell of 10 %
+#: of f_max of period 2-5 s moves a light, quick vehicle (21 kg, an engine of 18 N) 10 mm with nothing to answer
+#: it, and the hold, answering an estimate lagging by 0.5 s, swung 5-8 mm (by 2 mm at 0.1 s, 1 mm at 0.05 s)
+TAU_D_HOLD = 0.05
 #: the estimate starts from zero and converges in its own time: over its first this many time constants (95 % of
-#: the way; the present mode's: 3 s cruising with the thruster assisting, 15 s buoyancy first, 1.5 s braking or
-#: holding) its rise is the observer's, not the disturbance's, and is not taken for a change the engine cannot
+#: the way; the present mode's: 3 s cruising with the thruster assisting, 15 s buoyancy first, 0.3 s braking,
+#: 0.15 s holding) its rise is the observer's, not the disturbance's, and is not taken for a change the engine cannot
 #: follow (d_fast_seen)
 OBSERVER_START = 3.0
 #: the plans' margin (buoyancy first the largest |d_hat|; with the thruster assisting the part faster than the
@@ -247,8 +250,11 @@ def learn(c: Controller, t: float, z: float, w: float, fb: float) -> Controller:
     if c.steps == 0:
         return n
     dt = t - c.t_prev
-    thrusting = c.mode == Mode.HOLD or c.mode == Mode.BRAKE
-    tau = TAU_D_HOLD if thrusting else (TAU_D_ASSIST if c.assist == Assist.THRUSTER else TAU_D)
+    tau = TAU_D_ASSIST if c.assist == Assist.THRUSTER else TAU_D
+    if c.mode == Mode.BRAKE:
+        tau = TAU_D_BRAKE
+    if c.mode == Mode.HOLD:
+        tau = TAU_D_HOLD
     n = fit(c, dt, w, fb)
     _, d_hat = B.observer_step(mass(n), drag(n), dt, tau, c.w_prev, w, c.fb_prev, fb, c.ft_cmd, c.d_hat)
     if math.isfinite(d_hat):

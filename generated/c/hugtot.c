@@ -76,7 +76,8 @@
 #define STEP_COUNT_MAX 1000000
 #define TAU_D 5.0
 #define TAU_D_ASSIST 1.0
-#define TAU_D_HOLD 0.5
+#define TAU_D_BRAKE 0.1
+#define TAU_D_HOLD 0.05
 #define X_SHORT 3.0
 #define X_STATE 1.0
 #define X_SWITCH 11.0
@@ -1103,7 +1104,6 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
 {
     hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dt = 0.0;
-    int thrusting = 0;
     double tau = 0.0;
     double d_hat = 0.0;
     double rate = 0.0;
@@ -1119,8 +1119,13 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
         return n;
     }
     dt = t - c->t_prev;
-    thrusting = c->mode == HUGTOT_MODE_HOLD || c->mode == HUGTOT_MODE_BRAKE;
-    tau = thrusting ? TAU_D_HOLD : c->assist == HUGTOT_ASSIST_THRUSTER ? TAU_D_ASSIST : TAU_D;
+    tau = c->assist == HUGTOT_ASSIST_THRUSTER ? TAU_D_ASSIST : TAU_D;
+    if (c->mode == HUGTOT_MODE_BRAKE) {
+        tau = TAU_D_BRAKE;
+    }
+    if (c->mode == HUGTOT_MODE_HOLD) {
+        tau = TAU_D_HOLD;
+    }
     n = fit(c, dt, w, fb);
     observer_step(mass(&n), drag(&n), dt, tau, c->w_prev, w, c->fb_prev, fb, c->ft_cmd, c->d_hat, &unused_0, &d_hat);
     if (isfinite(d_hat)) {

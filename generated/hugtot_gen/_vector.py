@@ -80,7 +80,8 @@ STATE_TERMS = 26
 STEP_COUNT_MAX = 1000000
 TAU_D = 5.0
 TAU_D_ASSIST = 1.0
-TAU_D_HOLD = 0.5
+TAU_D_BRAKE = 0.1
+TAU_D_HOLD = 0.05
 X_SHORT = 3.0
 X_STATE = 1.0
 X_SWITCH = 11.0
@@ -932,7 +933,6 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
     n_fit_q0 = numpy.zeros(numpy.shape(_m))
     n_t_start = numpy.zeros(numpy.shape(_m))
     dt = numpy.zeros(numpy.shape(_m))
-    thrusting = numpy.zeros(numpy.shape(_m), dtype=bool)
     tau = numpy.zeros(numpy.shape(_m))
     d_hat = numpy.zeros(numpy.shape(_m))
     rate = numpy.zeros(numpy.shape(_m))
@@ -1048,112 +1048,119 @@ def learn(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c
         _r0_t_start = numpy.where(_m2, n_t_start, _r0_t_start)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
     dt = numpy.where(_live, t - c_t_prev, dt)
-    thrusting = numpy.where(_live, numpy.logical_or(c_mode == MODE_HOLD, c_mode == MODE_BRAKE), thrusting)
-    tau = numpy.where(_live, numpy.where(thrusting, TAU_D_HOLD, numpy.where(c_assist == ASSIST_THRUSTER, TAU_D_ASSIST, TAU_D)), tau)
-    _t3, _t4, _t5, _t6, _t7, _t8, _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35, _t36, _t37, _t38, _t39, _t40, _t41, _t42, _t43, _t44, _t45, _t46, _t47, _t48, _t49, _t50, _t51, _t52 = _on_lanes(fit, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, dt, w, fb)
-    n_a = numpy.where(_live, _t3, n_a)
-    n_b = numpy.where(_live, _t4, n_b)
-    n_f_max = numpy.where(_live, _t5, n_f_max)
-    n_f_min = numpy.where(_live, _t6, n_f_min)
-    n_c_up = numpy.where(_live, _t7, n_c_up)
-    n_c_down = numpy.where(_live, _t8, n_c_down)
-    n_lam = numpy.where(_live, _t9, n_lam)
-    n_phi = numpy.where(_live, _t10, n_phi)
-    n_D = numpy.where(_live, _t11, n_D)
-    n_eta = numpy.where(_live, _t12, n_eta)
-    n_z_target = numpy.where(_live, _t13, n_z_target)
-    n_assist = numpy.where(_live, _t14, n_assist)
-    n_mode = numpy.where(_live, _t15, n_mode)
-    n_steps = numpy.where(_live, _t16, n_steps)
-    n_z_start = numpy.where(_live, _t17, n_z_start)
-    n_t_prev = numpy.where(_live, _t18, n_t_prev)
-    n_w_prev = numpy.where(_live, _t19, n_w_prev)
-    n_fb_prev = numpy.where(_live, _t20, n_fb_prev)
-    n_fb_cmd = numpy.where(_live, _t21, n_fb_cmd)
-    n_ft_cmd = numpy.where(_live, _t22, n_ft_cmd)
-    n_d_hat = numpy.where(_live, _t23, n_d_hat)
-    n_d_seen = numpy.where(_live, _t24, n_d_seen)
-    n_f_max_eff = numpy.where(_live, _t25, n_f_max_eff)
-    n_c_up_eff = numpy.where(_live, _t26, n_c_up_eff)
-    n_c_down_eff = numpy.where(_live, _t27, n_c_down_eff)
-    n_rate_seen = numpy.where(_live, _t28, n_rate_seen)
-    n_fit_W = numpy.where(_live, _t29, n_fit_W)
-    n_fit_m1 = numpy.where(_live, _t30, n_fit_m1)
-    n_fit_m2 = numpy.where(_live, _t31, n_fit_m2)
-    n_fit_my = numpy.where(_live, _t32, n_fit_my)
-    n_fit_S11 = numpy.where(_live, _t33, n_fit_S11)
-    n_fit_S12 = numpy.where(_live, _t34, n_fit_S12)
-    n_fit_S22 = numpy.where(_live, _t35, n_fit_S22)
-    n_fit_S1y = numpy.where(_live, _t36, n_fit_S1y)
-    n_fit_S2y = numpy.where(_live, _t37, n_fit_S2y)
-    n_fit_Syy = numpy.where(_live, _t38, n_fit_Syy)
-    n_fit_p = numpy.where(_live, _t39, n_fit_p)
-    n_fit_q = numpy.where(_live, _t40, n_fit_q)
-    n_fit_doubt = numpy.where(_live, _t41, n_fit_doubt)
-    n_d_slow = numpy.where(_live, _t42, n_d_slow)
-    n_d_fast_seen = numpy.where(_live, _t43, n_d_fast_seen)
-    n_help_seen = numpy.where(_live, _t44, n_help_seen)
-    n_sched_t = numpy.where(_live, _t45, n_sched_t)
-    n_sched_z = numpy.where(_live, _t46, n_sched_z)
-    n_sched_w = numpy.where(_live, _t47, n_sched_w)
-    n_sched_fb = numpy.where(_live, _t48, n_sched_fb)
-    n_ft_push = numpy.where(_live, _t49, n_ft_push)
-    n_fit_p0 = numpy.where(_live, _t50, n_fit_p0)
-    n_fit_q0 = numpy.where(_live, _t51, n_fit_q0)
-    n_t_start = numpy.where(_live, _t52, n_t_start)
-    _, _t54 = _on_lanes(B.observer_step, False, _live, _on_lanes(mass, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen, n_sched_t, n_sched_z, n_sched_w, n_sched_fb, n_ft_push, n_fit_p0, n_fit_q0, n_t_start), _on_lanes(drag, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen, n_sched_t, n_sched_z, n_sched_w, n_sched_fb, n_ft_push, n_fit_p0, n_fit_q0, n_t_start), dt, tau, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, c_d_hat)
-    d_hat = numpy.where(_live, _t54, d_hat)
-    _c55 = numpy.isfinite(d_hat)
-    _m56 = numpy.logical_and(_live, _c55)
-    if _m56.any():
-        n_d_hat = numpy.where(_m56, d_hat, n_d_hat)
-        n_d_seen = numpy.where(_m56, numpy.fmax(numpy.abs(d_hat), c_d_seen * numpy.exp(-dt / MARGIN_MEMORY)), n_d_seen)
-        rate = numpy.where(_m56, numpy.fmin(c_c_up_eff, c_c_down_eff) * dt, rate)
-        starting = numpy.where(_m56, t - c_t_start < OBSERVER_START * tau, starting)
-        n_d_slow = numpy.where(_m56, numpy.where(starting, d_hat, c_d_slow + numpy.fmin(numpy.fmax(d_hat - c_d_slow, -rate), rate)), n_d_slow)
-        n_d_fast_seen = numpy.where(_m56, numpy.fmax(numpy.abs(d_hat - n_d_slow), c_d_fast_seen * numpy.exp(-dt / MARGIN_MEMORY)), n_d_fast_seen)
-        s = numpy.where(_m56, numpy.where(c_z_target > z, 1.0, -1.0), s)
-        help_now = numpy.where(_m56, numpy.where(c_mode != MODE_HOLD, numpy.fmax(-s * d_hat, 0.0), 0.0), help_now)
-        n_help_seen = numpy.where(_m56, numpy.fmax(help_now, c_help_seen * numpy.exp(-dt / MARGIN_MEMORY)), n_help_seen)
+    tau = numpy.where(_live, numpy.where(c_assist == ASSIST_THRUSTER, TAU_D_ASSIST, TAU_D), tau)
+    _c3 = c_mode == MODE_BRAKE
+    _m4 = numpy.logical_and(_live, _c3)
+    if _m4.any():
+        tau = numpy.where(_m4, TAU_D_BRAKE, tau)
+    _c5 = c_mode == MODE_HOLD
+    _m6 = numpy.logical_and(_live, _c5)
+    if _m6.any():
+        tau = numpy.where(_m6, TAU_D_HOLD, tau)
+    _t7, _t8, _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23, _t24, _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35, _t36, _t37, _t38, _t39, _t40, _t41, _t42, _t43, _t44, _t45, _t46, _t47, _t48, _t49, _t50, _t51, _t52, _t53, _t54, _t55, _t56 = _on_lanes(fit, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, dt, w, fb)
+    n_a = numpy.where(_live, _t7, n_a)
+    n_b = numpy.where(_live, _t8, n_b)
+    n_f_max = numpy.where(_live, _t9, n_f_max)
+    n_f_min = numpy.where(_live, _t10, n_f_min)
+    n_c_up = numpy.where(_live, _t11, n_c_up)
+    n_c_down = numpy.where(_live, _t12, n_c_down)
+    n_lam = numpy.where(_live, _t13, n_lam)
+    n_phi = numpy.where(_live, _t14, n_phi)
+    n_D = numpy.where(_live, _t15, n_D)
+    n_eta = numpy.where(_live, _t16, n_eta)
+    n_z_target = numpy.where(_live, _t17, n_z_target)
+    n_assist = numpy.where(_live, _t18, n_assist)
+    n_mode = numpy.where(_live, _t19, n_mode)
+    n_steps = numpy.where(_live, _t20, n_steps)
+    n_z_start = numpy.where(_live, _t21, n_z_start)
+    n_t_prev = numpy.where(_live, _t22, n_t_prev)
+    n_w_prev = numpy.where(_live, _t23, n_w_prev)
+    n_fb_prev = numpy.where(_live, _t24, n_fb_prev)
+    n_fb_cmd = numpy.where(_live, _t25, n_fb_cmd)
+    n_ft_cmd = numpy.where(_live, _t26, n_ft_cmd)
+    n_d_hat = numpy.where(_live, _t27, n_d_hat)
+    n_d_seen = numpy.where(_live, _t28, n_d_seen)
+    n_f_max_eff = numpy.where(_live, _t29, n_f_max_eff)
+    n_c_up_eff = numpy.where(_live, _t30, n_c_up_eff)
+    n_c_down_eff = numpy.where(_live, _t31, n_c_down_eff)
+    n_rate_seen = numpy.where(_live, _t32, n_rate_seen)
+    n_fit_W = numpy.where(_live, _t33, n_fit_W)
+    n_fit_m1 = numpy.where(_live, _t34, n_fit_m1)
+    n_fit_m2 = numpy.where(_live, _t35, n_fit_m2)
+    n_fit_my = numpy.where(_live, _t36, n_fit_my)
+    n_fit_S11 = numpy.where(_live, _t37, n_fit_S11)
+    n_fit_S12 = numpy.where(_live, _t38, n_fit_S12)
+    n_fit_S22 = numpy.where(_live, _t39, n_fit_S22)
+    n_fit_S1y = numpy.where(_live, _t40, n_fit_S1y)
+    n_fit_S2y = numpy.where(_live, _t41, n_fit_S2y)
+    n_fit_Syy = numpy.where(_live, _t42, n_fit_Syy)
+    n_fit_p = numpy.where(_live, _t43, n_fit_p)
+    n_fit_q = numpy.where(_live, _t44, n_fit_q)
+    n_fit_doubt = numpy.where(_live, _t45, n_fit_doubt)
+    n_d_slow = numpy.where(_live, _t46, n_d_slow)
+    n_d_fast_seen = numpy.where(_live, _t47, n_d_fast_seen)
+    n_help_seen = numpy.where(_live, _t48, n_help_seen)
+    n_sched_t = numpy.where(_live, _t49, n_sched_t)
+    n_sched_z = numpy.where(_live, _t50, n_sched_z)
+    n_sched_w = numpy.where(_live, _t51, n_sched_w)
+    n_sched_fb = numpy.where(_live, _t52, n_sched_fb)
+    n_ft_push = numpy.where(_live, _t53, n_ft_push)
+    n_fit_p0 = numpy.where(_live, _t54, n_fit_p0)
+    n_fit_q0 = numpy.where(_live, _t55, n_fit_q0)
+    n_t_start = numpy.where(_live, _t56, n_t_start)
+    _, _t58 = _on_lanes(B.observer_step, False, _live, _on_lanes(mass, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen, n_sched_t, n_sched_z, n_sched_w, n_sched_fb, n_ft_push, n_fit_p0, n_fit_q0, n_t_start), _on_lanes(drag, True, _live, n_a, n_b, n_f_max, n_f_min, n_c_up, n_c_down, n_lam, n_phi, n_D, n_eta, n_z_target, n_assist, n_mode, n_steps, n_z_start, n_t_prev, n_w_prev, n_fb_prev, n_fb_cmd, n_ft_cmd, n_d_hat, n_d_seen, n_f_max_eff, n_c_up_eff, n_c_down_eff, n_rate_seen, n_fit_W, n_fit_m1, n_fit_m2, n_fit_my, n_fit_S11, n_fit_S12, n_fit_S22, n_fit_S1y, n_fit_S2y, n_fit_Syy, n_fit_p, n_fit_q, n_fit_doubt, n_d_slow, n_d_fast_seen, n_help_seen, n_sched_t, n_sched_z, n_sched_w, n_sched_fb, n_ft_push, n_fit_p0, n_fit_q0, n_t_start), dt, tau, c_w_prev, w, c_fb_prev, fb, c_ft_cmd, c_d_hat)
+    d_hat = numpy.where(_live, _t58, d_hat)
+    _c59 = numpy.isfinite(d_hat)
+    _m60 = numpy.logical_and(_live, _c59)
+    if _m60.any():
+        n_d_hat = numpy.where(_m60, d_hat, n_d_hat)
+        n_d_seen = numpy.where(_m60, numpy.fmax(numpy.abs(d_hat), c_d_seen * numpy.exp(-dt / MARGIN_MEMORY)), n_d_seen)
+        rate = numpy.where(_m60, numpy.fmin(c_c_up_eff, c_c_down_eff) * dt, rate)
+        starting = numpy.where(_m60, t - c_t_start < OBSERVER_START * tau, starting)
+        n_d_slow = numpy.where(_m60, numpy.where(starting, d_hat, c_d_slow + numpy.fmin(numpy.fmax(d_hat - c_d_slow, -rate), rate)), n_d_slow)
+        n_d_fast_seen = numpy.where(_m60, numpy.fmax(numpy.abs(d_hat - n_d_slow), c_d_fast_seen * numpy.exp(-dt / MARGIN_MEMORY)), n_d_fast_seen)
+        s = numpy.where(_m60, numpy.where(c_z_target > z, 1.0, -1.0), s)
+        help_now = numpy.where(_m60, numpy.where(c_mode != MODE_HOLD, numpy.fmax(-s * d_hat, 0.0), 0.0), help_now)
+        n_help_seen = numpy.where(_m60, numpy.fmax(help_now, c_help_seen * numpy.exp(-dt / MARGIN_MEMORY)), n_help_seen)
     moved = numpy.where(_live, fb - c_fb_prev, moved)
     lag = numpy.where(_live, c_fb_cmd - fb, lag)
     n_rate_seen = numpy.where(_live, 0.0, n_rate_seen)
-    _c57 = lag > LAG_TOL * c_f_max
-    _m58 = numpy.logical_and(_live, _c57)
-    if _m58.any():
-        _c59 = moved > 1e-06 * c_c_up_eff * dt
-        _m60 = numpy.logical_and(_m58, _c59)
-        if _m60.any():
-            _c61 = c_rate_seen > 0.0
-            _m62 = numpy.logical_and(_m60, _c61)
-            if _m62.any():
-                n_c_up_eff = numpy.where(_m62, numpy.fmax(numpy.fmin(c_c_up_eff, numpy.fmax(c_rate_seen, moved / dt)), 0.001 * c_c_up), n_c_up_eff)
-            n_rate_seen = numpy.where(_m60, moved / dt, n_rate_seen)
-        _m63 = numpy.logical_and(_m58, numpy.logical_not(_c59))
-        if _m63.any():
-            _c64 = numpy.logical_and(fb > 0.0, moved <= 0.0)
-            _m65 = numpy.logical_and(_m63, _c64)
-            if _m65.any():
-                n_f_max_eff = numpy.where(_m65, numpy.fmax(numpy.fmin(c_f_max_eff, fb), 0.001 * c_f_max), n_f_max_eff)
-    _m66 = numpy.logical_and(_live, numpy.logical_not(_c57))
-    if _m66.any():
-        _c67 = lag < -LAG_TOL * c_f_max
-        _m68 = numpy.logical_and(_m66, _c67)
-        if _m68.any():
-            _c69 = -moved > 1e-06 * c_c_down_eff * dt
-            _m70 = numpy.logical_and(_m68, _c69)
-            if _m70.any():
-                _c71 = c_rate_seen < 0.0
-                _m72 = numpy.logical_and(_m70, _c71)
-                if _m72.any():
-                    n_c_down_eff = numpy.where(_m72, numpy.fmax(numpy.fmin(c_c_down_eff, numpy.fmax(-c_rate_seen, -moved / dt)), 0.001 * c_c_down), n_c_down_eff)
-                n_rate_seen = numpy.where(_m70, moved / dt, n_rate_seen)
-            _m73 = numpy.logical_and(_m68, numpy.logical_not(_c69))
-            if _m73.any():
-                _c74 = numpy.logical_and(fb < 0.0, moved >= 0.0)
-                _m75 = numpy.logical_and(_m73, _c74)
-                if _m75.any():
-                    n_f_max_eff = numpy.where(_m75, numpy.fmax(numpy.fmin(c_f_max_eff, -fb), 0.001 * c_f_max), n_f_max_eff)
+    _c61 = lag > LAG_TOL * c_f_max
+    _m62 = numpy.logical_and(_live, _c61)
+    if _m62.any():
+        _c63 = moved > 1e-06 * c_c_up_eff * dt
+        _m64 = numpy.logical_and(_m62, _c63)
+        if _m64.any():
+            _c65 = c_rate_seen > 0.0
+            _m66 = numpy.logical_and(_m64, _c65)
+            if _m66.any():
+                n_c_up_eff = numpy.where(_m66, numpy.fmax(numpy.fmin(c_c_up_eff, numpy.fmax(c_rate_seen, moved / dt)), 0.001 * c_c_up), n_c_up_eff)
+            n_rate_seen = numpy.where(_m64, moved / dt, n_rate_seen)
+        _m67 = numpy.logical_and(_m62, numpy.logical_not(_c63))
+        if _m67.any():
+            _c68 = numpy.logical_and(fb > 0.0, moved <= 0.0)
+            _m69 = numpy.logical_and(_m67, _c68)
+            if _m69.any():
+                n_f_max_eff = numpy.where(_m69, numpy.fmax(numpy.fmin(c_f_max_eff, fb), 0.001 * c_f_max), n_f_max_eff)
+    _m70 = numpy.logical_and(_live, numpy.logical_not(_c61))
+    if _m70.any():
+        _c71 = lag < -LAG_TOL * c_f_max
+        _m72 = numpy.logical_and(_m70, _c71)
+        if _m72.any():
+            _c73 = -moved > 1e-06 * c_c_down_eff * dt
+            _m74 = numpy.logical_and(_m72, _c73)
+            if _m74.any():
+                _c75 = c_rate_seen < 0.0
+                _m76 = numpy.logical_and(_m74, _c75)
+                if _m76.any():
+                    n_c_down_eff = numpy.where(_m76, numpy.fmax(numpy.fmin(c_c_down_eff, numpy.fmax(-c_rate_seen, -moved / dt)), 0.001 * c_c_down), n_c_down_eff)
+                n_rate_seen = numpy.where(_m74, moved / dt, n_rate_seen)
+            _m77 = numpy.logical_and(_m72, numpy.logical_not(_c73))
+            if _m77.any():
+                _c78 = numpy.logical_and(fb < 0.0, moved >= 0.0)
+                _m79 = numpy.logical_and(_m77, _c78)
+                if _m79.any():
+                    n_f_max_eff = numpy.where(_m79, numpy.fmax(numpy.fmin(c_f_max_eff, -fb), 0.001 * c_f_max), n_f_max_eff)
     k = numpy.where(_live, numpy.fmin(n_c_up_eff / c_c_up, n_c_down_eff / c_c_down), k)
     n_c_up_eff = numpy.where(_live, numpy.fmin(n_c_up_eff, numpy.fmax(k, 0.001) * c_c_up), n_c_up_eff)
     n_c_down_eff = numpy.where(_live, numpy.fmin(n_c_down_eff, numpy.fmax(k, 0.001) * c_c_down), n_c_down_eff)
