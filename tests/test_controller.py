@@ -938,6 +938,27 @@ def test_buoyancy_first_the_engine_brakes_past_neutral_ahead_of_the_zone(loop_ex
 HELPED_ASCENT = "vehicle 2 slow current- -5 m"
 
 
+def test_buoyancy_first_an_estimate_falling_faster_than_the_engine_is_no_cruise_thrust(loop_exe):
+    """Buoyancy first, a 40 m dive of seed 1's vehicle 2 (a thruster of 0.22 f_max) on a strong engine under a
+    200 s swell: the fit reads part of the swell as model error, and as the engine ramps down 3.6 m out the
+    estimate falls faster than the engine can rise after it, so the engine and the estimate push away from the
+    target for a few seconds while the vehicle moves on toward it at 0.1 m/s. The thruster does not cancel that
+    push there (it did: 0.41 N s of thrust in the cruise, past the bar): it leaves it to the plan from the next
+    measured state, and every bar holds."""
+    sc, = scenarios.named(1, "none", "vehicle 2 strong engine sin200 40 m")
+    r = hugtot.simulate(sc.nominal, hugtot.plan(sc.nominal, sc.z0, sc.z_to), disturbance=sc.dist,
+                        actuators="limited", plant=sc.plant, assist="none", dt=sc.dt, t_end=scenarios.t_end(sc),
+                        backend="c")
+    far = np.abs(r.z - sc.z_to) > closed_loop.cruise_zone(sc.z0, sc.z_to)
+    pushed_away = far & (r.mode == "cruise") & (r.w > 0.1 * math.sqrt(sc.nominal.f_max / sc.nominal.b)) & (
+        r.f_buoyancy + r.d_hat < -0.005 * sc.nominal.f_max)
+    assert pushed_away.sum() * sc.dt > 1.0  # the premise: moving on while the engine and estimate push away
+    assert r.metrics["cruise_thruster_impulse"] <= montecarlo.CRUISE_IMPULSE_MAX, r.metrics["cruise_thruster_impulse"]
+    (o,) = scenarios.run(loop_exe, [sc])
+    ok, line = scenarios.verdict(sc, o)
+    assert ok, line
+
+
 def test_a_disturbance_toward_the_target_fades_with_the_engine_under_the_brake():
     """Under the brake the engine ramps to cancel a disturbance toward the target (engine_base), so the brake
     counts the net push fb + d_hat as fading with the engine (brake_thrust). Counted as a constant d_hat beside an

@@ -983,9 +983,14 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
         # with the engine already pushing back, as a current against the move gives before the engine has
         # grown past it, is left to the engine: buoyancy first)
         ft = -s * c.f_min
-    elif away:
+    elif away and (assist or s * w <= AWAY_SPEED * math.sqrt(c.f_max / drag(c))):
         # at rest or moving on with the engine still pushing away (a move reversed): the thruster cancels that
-        # push until the engine's plan has turned it, so that the vehicle does not creep away from the target
+        # push until the engine's plan has turned it, so that the vehicle does not creep away from the target.
+        # Buoyancy first, not once the vehicle moves on toward the target faster than that creep: a push away of
+        # a few hundredths of f_max there is an estimate falling faster than the engine follows (a ramp down
+        # after a 200 s swell read into the fit), slows the vehicle by little, and the plan from the next
+        # measured state counts it; cancelled, it was thrust in the cruise (0.41 N s on seed 1's vehicle 2,
+        # 3.6 m out of a 40 m dive under a 200 s swell)
         ft = s * min(-s * (fb + c.d_hat), -c.f_min)
     now = State(z, s * ws, 0.0, s * Fs * k, 0.0)
     code, p = plan_from(mk, now, c.z_target)

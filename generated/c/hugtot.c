@@ -2089,7 +2089,7 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
     away = s * fb < 0.0 && s * (fb + c->d_hat) < 0.0;
     if (s * w < 0.0 && (away || s * w < -AWAY_SPEED * sqrt(c->f_max / drag(c)))) {
         ft = -s * c->f_min;
-    } else if (away) {
+    } else if (away && (assist || s * w <= AWAY_SPEED * sqrt(c->f_max / drag(c)))) {
         ft = s * fmin(-s * (fb + c->d_hat), -c->f_min);
     }
     now = (hugtot_state){z, s * ws, 0.0, s * Fs * k, 0.0};

@@ -2663,7 +2663,7 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
         ft = numpy.where(_m34, -s * c_f_min, ft)
     _m35 = numpy.logical_and(_live, numpy.logical_not(_c33))
     if _m35.any():
-        _c36 = away
+        _c36 = numpy.logical_and(away, numpy.logical_or(assist, s * w <= AWAY_SPEED * numpy.sqrt(c_f_max / _on_lanes(drag, True, _m35, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start))))
         _m37 = numpy.logical_and(_m35, _c36)
         if _m37.any():
             ft = numpy.where(_m37, s * numpy.fmin(-s * (fb + c_d_hat), -c_f_min), ft)
