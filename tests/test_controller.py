@@ -707,6 +707,30 @@ def test_a_light_quick_vehicle_holds_its_target_under_a_fast_swell(assist, perio
     assert r.metrics["settle_time"] is not None and r.metrics["overshoot"] <= montecarlo.OVERSHOOT_MAX
 
 
+def test_buoyancy_first_a_drag_bound_vehicle_ramps_down_before_the_thrust_brakes():
+    """Buoyancy first, the quick vehicle 16 % heavier and 9 % draggier than believed, its engine 8 % slower, 90 m
+    down under a swell of 31 s: it runs at its drag's speed for the engine's force, so that ramped down it stops on
+    the drag, while the doubted model (heavier, slicker) says that even ramping down now it passes the target.
+    The thruster's brake waits for the fitted model to say so too (fitted_late): the brake starts once, inside the
+    cruise zone, no thrust is spent in the cruise, and it settles within the buoyancy-first bar. (Braking at once,
+    on the brake's stop that counts the fading push as a constant force beside the drag, the thruster braked 49 m
+    out, slowed the vehicle short of the target, gave way to a new plan and braked again: 1.11 times the reference,
+    20 N s of cruise thrust.)"""
+    plant = hugtot.Vehicle(QUICK.a * 1.16, QUICK.b * 1.09, QUICK.f_max * 1.03, QUICK.f_min, QUICK.c_up * 0.92,
+                           QUICK.c_down * 0.92)
+    amp, z0, z_to = 0.05 * QUICK.f_max, 5.0, 95.0
+    tr = hugtot.plan(QUICK, z0, z_to)
+    r = hugtot.simulate(QUICK, tr, disturbance=lambda t: amp * np.sin(2.0 * np.pi * t / 31.0), actuators="limited",
+                        plant=plant, assist="none", t_end=1.5 * tr.t5 + 30.0, backend="c")
+    first_brake = int(np.argmax(r.mode == "brake"))
+    assert r.mode[first_brake] == "brake" and not np.any(r.mode[first_brake:] == "cruise")
+    assert abs(z_to - r.z[first_brake]) <= closed_loop.cruise_zone(z0, z_to), r.z[first_brake]
+    assert r.metrics["cruise_thruster_impulse"] <= montecarlo.CRUISE_IMPULSE_MAX, r.metrics["cruise_thruster_impulse"]
+    t_ref, _ = montecarlo.reference(QUICK, plant, z0, z_to, "none", amp)
+    assert r.metrics["settle_time"] is not None and r.metrics["settle_time"] <= montecarlo.BARS["none"] * t_ref, (
+        r.metrics["settle_time"], t_ref)
+
+
 #: 1 m ascents of a vehicle whose engine ramps down in 118 s against a thruster of 0.42 f_max (matrix seed 3):
 #: with the engine's fading push counted as constant they settled 1.41-1.59 times their reference
 FADING_PUSH = ("vehicle 2 light, draggy none -1 m", "vehicle 2 light, draggy step- -1 m",

@@ -961,6 +961,7 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
     margin = min(c.d_fast_seen, c.d_seen) if assist else c.d_seen
     fitted = move_vehicle(c, s, c.f_max_eff + ds, f_brake + min(margin, 0.5 * abs(f_brake)))
     mv = fitted
+    doubting = False
     if not assist:
         # buoyancy first on the heavier, slicker model the doubt allows (with the thruster assisting, whose bar
         # is the exact plan itself, the fitted one: the heavier made more of the matrix late); the fitted one
@@ -968,6 +969,7 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
         heavy = doubted(c, fitted)
         if plannable(heavy):
             mv = heavy
+            doubting = True
     k = force_scale(mv)
     mk = scaled(mv, k)
     if validate_vehicle(mk) != 0:  # the shifted limits would leave the tested range: the nominal ones
@@ -1002,6 +1004,8 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
         # an engine already neutral (within NEUTRAL of f_max: it follows the estimate's wander there, and a
         # force of a thousandth of f_max that never quite reaches 0 must not hold the brake back) brakes now
         late = Fs <= NEUTRAL * c.f_max or s * (p.z4 - c.z_target) > brake_reserve(c) * d_brake
+        if late and doubting and Fs > NEUTRAL * c.f_max:
+            late = fitted_late(c, fitted, z, ws, s * fb + ds, dt, d_brake)
         return s * (max(Fs - mv.c_down * dt, 0.0) - ds), ft, late, 0.0
     if code != 0 or p.regime == Regime.NONE:
         return -s * ds, ft, True, 0.0
@@ -1017,6 +1021,28 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
         push = s * min(min(max(schedule_lag(c, t, s, p.t5) * free, was - rate), was + rate), free)
         ft = ft + push
     return s * (F - ds), ft, dt >= p.t4, push
+
+
+def fitted_late(c: Controller, fitted: Vehicle, z: float, ws: float, force: float, dt: float, d_brake: float) -> bool:
+    """Buoyancy first, whether the thruster's brake is due where the doubted model (heavier, slicker: doubted)
+    cannot stop by ramping down from here: only if the fitted model cannot either (its plan from here overshoots
+    by more than the brake's reserve of the stop, d_brake m, or brakes now). The engine ramps down meanwhile. A
+    light, quick vehicle whose engine fades for 23 s (seed 42's first random vehicle, 21 kg, drag 2.4 kg/m) is drag
+    bound: ramped down 49 m out at 2.1 m/s its fitted model stops short of the target on the engine alone, while
+    the doubted one, 25 % slicker, passed it by 1 m; the brake, counting the fading push as a constant force beside
+    the drag, asked for 84 % of the thrust at once, slowed it to 0.9 m/s 14 m short, planned again and arrived
+    1.14 times late with 22 N s of thrust in the cruise."""
+    s = 1.0 if c.z_target > z else -1.0
+    k = force_scale(fitted)
+    mk = scaled(fitted, k)
+    if validate_vehicle(mk) != 0:
+        return True
+    F = min(max(force, 0.0), fitted.f_max)
+    now = State(z, s * ws, 0.0, s * F * k, 0.0)
+    code, p = plan_from(mk, now, c.z_target)
+    if code == E.OVERSHOOT:
+        return s * (p.z4 - c.z_target) > brake_reserve(c) * d_brake
+    return code != 0 or p.regime == Regime.NONE or dt >= p.t4
 
 
 def schedule_lag(c: Controller, t: float, s: float, t_left: float) -> float:

@@ -909,6 +909,7 @@ static double engine_help(const hugtot_controller *c, const double s, const doub
 static double engine_brake(const hugtot_controller *c, const double z, const double w, const double fb, const double fb_base);
 static double brake_command(const hugtot_controller *c, const double z, const double w, const double fb, const double ft_stop);
 static void cruise(const hugtot_controller *c, const double t, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2, double *out_3);
+static int fitted_late(const hugtot_controller *c, const hugtot_vehicle *fitted, const double z, const double ws, const double force, const double dt, const double d_brake);
 static double schedule_lag(const hugtot_controller *c, const double t, const double s, const double t_left);
 static hugtot_vehicle move_vehicle(const hugtot_controller *c, const double s, const double f_max, const double f_brake);
 static hugtot_vehicle doubted(const hugtot_controller *c, const hugtot_vehicle *v);
@@ -2039,6 +2040,7 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
     double margin = 0.0;
     hugtot_vehicle fitted = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     hugtot_vehicle mv = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    int doubting = 0;
     hugtot_vehicle heavy = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double k = 0.0;
     hugtot_vehicle mk = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
@@ -2071,10 +2073,12 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
     margin = assist ? fmin(c->d_fast_seen, c->d_seen) : c->d_seen;
     fitted = move_vehicle(c, s, c->f_max_eff + ds, f_brake + fmin(margin, 0.5 * fabs(f_brake)));
     mv = fitted;
+    doubting = 0;
     if (!assist) {
         heavy = doubted(c, &fitted);
         if (plannable(&heavy)) {
             mv = heavy;
+            doubting = 1;
         }
     }
     k = force_scale(&mv);
@@ -2097,6 +2101,9 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
     if (code == HUGTOT_E_OVERSHOOT) {
         brake_stop(brake_mass(c), drag(c), c->f_min, ws, &unused_0, &d_brake);
         late = Fs <= NEUTRAL * c->f_max || s * (p.z4 - c->z_target) > brake_reserve(c) * d_brake;
+        if (late && doubting && Fs > NEUTRAL * c->f_max) {
+            late = fitted_late(c, &fitted, z, ws, s * fb + ds, dt, d_brake);
+        }
         *out_0 = s * (fmax(Fs - mv.c_down * dt, 0.0) - ds);
         *out_1 = ft;
         *out_2 = late;
@@ -2124,6 +2131,38 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
     *out_2 = dt >= p.t4;
     *out_3 = push;
     return;
+}
+
+/* Buoyancy first, whether the thruster's brake is due where the doubted model (heavier, slicker: doubted)
+ * cannot stop by ramping down from here: only if the fitted model cannot either (its plan from here overshoots
+ * by more than the brake's reserve of the stop, d_brake m, or brakes now). The engine ramps down meanwhile. A
+ * light, quick vehicle whose engine fades for 23 s (seed 42's first random vehicle, 21 kg, drag 2.4 kg/m) is drag
+ * bound: ramped down 49 m out at 2.1 m/s its fitted model stops short of the target on the engine alone, while
+ * the doubted one, 25 % slicker, passed it by 1 m; the brake, counting the fading push as a constant force beside
+ * the drag, asked for 84 % of the thrust at once, slowed it to 0.9 m/s 14 m short, planned again and arrived
+ * 1.14 times late with 22 N s of thrust in the cruise. */
+static int fitted_late(const hugtot_controller *c, const hugtot_vehicle *fitted, const double z, const double ws, const double force, const double dt, const double d_brake)
+{
+    double s = 0.0;
+    double k = 0.0;
+    hugtot_vehicle mk = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double F = 0.0;
+    hugtot_state now = {0.0, 0.0, 0.0, 0.0, 0.0};
+    int code = 0;
+    hugtot_trajectory p = {0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    s = c->z_target > z ? 1.0 : -1.0;
+    k = force_scale(fitted);
+    mk = scaled(fitted, k);
+    if (validate_vehicle(&mk) != 0) {
+        return 1;
+    }
+    F = fmin(fmax(force, 0.0), fitted->f_max);
+    now = (hugtot_state){z, s * ws, 0.0, s * F * k, 0.0};
+    plan_from(&mk, &now, c->z_target, &code, &p);
+    if (code == HUGTOT_E_OVERSHOOT) {
+        return s * (p.z4 - c->z_target) > brake_reserve(c) * d_brake;
+    }
+    return code != 0 || p.regime == HUGTOT_NONE || dt >= p.t4;
 }
 
 /* The share (0..1) of the free thrust the thruster pushes toward the target with (with the thruster assisting,

@@ -2550,6 +2550,7 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     mv_f_min = numpy.zeros(numpy.shape(_m))
     mv_c_up = numpy.zeros(numpy.shape(_m))
     mv_c_down = numpy.zeros(numpy.shape(_m))
+    doubting = numpy.zeros(numpy.shape(_m), dtype=bool)
     heavy_a = numpy.zeros(numpy.shape(_m))
     heavy_b = numpy.zeros(numpy.shape(_m))
     heavy_f_max = numpy.zeros(numpy.shape(_m))
@@ -2614,6 +2615,7 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     margin = numpy.where(assist, numpy.fmin(c_d_fast_seen, c_d_seen), c_d_seen)
     fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down = move_vehicle(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, s, c_f_max_eff + ds, f_brake + numpy.fmin(margin, 0.5 * numpy.abs(f_brake)))
     mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down
+    doubting = False
     _c3 = numpy.logical_not(assist)
     _m4 = numpy.logical_and(_live, _c3)
     if _m4.any():
@@ -2634,6 +2636,7 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
             mv_f_min = numpy.where(_m12, _t16, mv_f_min)
             mv_c_up = numpy.where(_m12, _t17, mv_c_up)
             mv_c_down = numpy.where(_m12, _t18, mv_c_down)
+            doubting = numpy.where(_m12, True, doubting)
     k = force_scale(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down)
     mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, k)
     _c19 = validate_vehicle(_live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0
@@ -2675,34 +2678,121 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
         _, _t41 = _on_lanes(B.brake_stop, False, _m39, _on_lanes(brake_mass, True, _m39, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start), _on_lanes(drag, True, _m39, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start), c_f_min, ws)
         d_brake = numpy.where(_m39, _t41, d_brake)
         late = numpy.where(_m39, numpy.logical_or(Fs <= NEUTRAL * c_f_max, s * (p_z4 - c_z_target) > _on_lanes(brake_reserve, True, _m39, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start) * d_brake), late)
+        _c42 = numpy.logical_and(numpy.logical_and(late, doubting), Fs > NEUTRAL * c_f_max)
+        _m43 = numpy.logical_and(_m39, _c42)
+        if _m43.any():
+            late = numpy.where(_m43, _on_lanes(fitted_late, True, _m43, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down, z, ws, s * fb + ds, dt, d_brake), late)
         _r0 = numpy.where(_m39, s * (numpy.fmax(Fs - mv_c_down * dt, 0.0) - ds), _r0)
         _r1 = numpy.where(_m39, ft, _r1)
         _r2 = numpy.where(_m39, late, _r2)
         _r3 = numpy.where(_m39, 0.0, _r3)
         _live = numpy.logical_and(_live, numpy.logical_not(_m39))
-    _c42 = numpy.logical_or(code != 0, p_regime == NONE)
-    _m43 = numpy.logical_and(_live, _c42)
-    if _m43.any():
-        _r0 = numpy.where(_m43, -s * ds, _r0)
-        _r1 = numpy.where(_m43, ft, _r1)
-        _r2 = numpy.where(_m43, True, _r2)
-        _r3 = numpy.where(_m43, 0.0, _r3)
-        _live = numpy.logical_and(_live, numpy.logical_not(_m43))
-    F = numpy.where(_live, _on_lanes(force_at, True, _live, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, Fs * k, mv_c_up * k, mv_c_down * k, dt) / k, F)
-    push = numpy.where(_live, 0.0, push)
-    _c44 = numpy.logical_and(numpy.logical_or(assist, _on_lanes(in_end_zone, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, z)), dt < p_t3)
+    _c44 = numpy.logical_or(code != 0, p_regime == NONE)
     _m45 = numpy.logical_and(_live, _c44)
     if _m45.any():
-        rate = numpy.where(_m45, numpy.fmin(c_c_up_eff, c_c_down_eff) * dt, rate)
-        was = numpy.where(_m45, numpy.fmax(s * c_ft_push, 0.0), was)
-        free = numpy.where(_m45, numpy.fmax(-c_f_min - s * ft, 0.0), free)
-        push = numpy.where(_m45, s * numpy.fmin(numpy.fmin(numpy.fmax(_on_lanes(schedule_lag, True, _m45, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, t, s, p_t5) * free, was - rate), was + rate), free), push)
-        ft = numpy.where(_m45, ft + push, ft)
+        _r0 = numpy.where(_m45, -s * ds, _r0)
+        _r1 = numpy.where(_m45, ft, _r1)
+        _r2 = numpy.where(_m45, True, _r2)
+        _r3 = numpy.where(_m45, 0.0, _r3)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m45))
+    F = numpy.where(_live, _on_lanes(force_at, True, _live, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, Fs * k, mv_c_up * k, mv_c_down * k, dt) / k, F)
+    push = numpy.where(_live, 0.0, push)
+    _c46 = numpy.logical_and(numpy.logical_or(assist, _on_lanes(in_end_zone, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, z)), dt < p_t3)
+    _m47 = numpy.logical_and(_live, _c46)
+    if _m47.any():
+        rate = numpy.where(_m47, numpy.fmin(c_c_up_eff, c_c_down_eff) * dt, rate)
+        was = numpy.where(_m47, numpy.fmax(s * c_ft_push, 0.0), was)
+        free = numpy.where(_m47, numpy.fmax(-c_f_min - s * ft, 0.0), free)
+        push = numpy.where(_m47, s * numpy.fmin(numpy.fmin(numpy.fmax(_on_lanes(schedule_lag, True, _m47, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, t, s, p_t5) * free, was - rate), was + rate), free), push)
+        ft = numpy.where(_m47, ft + push, ft)
     _r0 = numpy.where(_live, s * (F - ds), _r0)
     _r1 = numpy.where(_live, ft, _r1)
     _r2 = numpy.where(_live, dt >= p_t4, _r2)
     _r3 = numpy.where(_live, push, _r3)
     return _r0, _r1, _r2, _r3
+
+
+def fitted_late(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down, z, ws, force, dt, d_brake):
+    """Buoyancy first, whether the thruster's brake is due where the doubted model (heavier, slicker: doubted)
+    cannot stop by ramping down from here: only if the fitted model cannot either (its plan from here overshoots
+    by more than the brake's reserve of the stop, d_brake m, or brakes now). The engine ramps down meanwhile. A
+    light, quick vehicle whose engine fades for 23 s (seed 42's first random vehicle, 21 kg, drag 2.4 kg/m) is drag
+    bound: ramped down 49 m out at 2.1 m/s its fitted model stops short of the target on the engine alone, while
+    the doubted one, 25 % slicker, passed it by 1 m; the brake, counting the fading push as a constant force beside
+    the drag, asked for 84 % of the thrust at once, slowed it to 0.9 m/s 14 m short, planned again and arrived
+    1.14 times late with 22 N s of thrust in the cruise.
+    """
+    _live = _m
+    s = numpy.zeros(numpy.shape(_m))
+    k = numpy.zeros(numpy.shape(_m))
+    mk_a = numpy.zeros(numpy.shape(_m))
+    mk_b = numpy.zeros(numpy.shape(_m))
+    mk_f_max = numpy.zeros(numpy.shape(_m))
+    mk_f_min = numpy.zeros(numpy.shape(_m))
+    mk_c_up = numpy.zeros(numpy.shape(_m))
+    mk_c_down = numpy.zeros(numpy.shape(_m))
+    F = numpy.zeros(numpy.shape(_m))
+    now_z = numpy.zeros(numpy.shape(_m))
+    now_w = numpy.zeros(numpy.shape(_m))
+    now_w_dot = numpy.zeros(numpy.shape(_m))
+    now_f_buoyancy = numpy.zeros(numpy.shape(_m))
+    now_f_thrust = numpy.zeros(numpy.shape(_m))
+    code = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    p_regime = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    p_direction = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    p_z0 = numpy.zeros(numpy.shape(_m))
+    p_z5 = numpy.zeros(numpy.shape(_m))
+    p_t1 = numpy.zeros(numpy.shape(_m))
+    p_t3 = numpy.zeros(numpy.shape(_m))
+    p_t4 = numpy.zeros(numpy.shape(_m))
+    p_t5 = numpy.zeros(numpy.shape(_m))
+    p_z1 = numpy.zeros(numpy.shape(_m))
+    p_z3 = numpy.zeros(numpy.shape(_m))
+    p_z4 = numpy.zeros(numpy.shape(_m))
+    p_w1 = numpy.zeros(numpy.shape(_m))
+    p_w3 = numpy.zeros(numpy.shape(_m))
+    p_w4 = numpy.zeros(numpy.shape(_m))
+    p_peak_force = numpy.zeros(numpy.shape(_m))
+    _r0 = numpy.zeros(numpy.shape(_m), dtype=bool)
+    s = numpy.where(c_z_target > z, 1.0, -1.0)
+    k = force_scale(_live, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down)
+    mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(_live, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down, k)
+    _c1 = validate_vehicle(_live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0
+    _m2 = numpy.logical_and(_live, _c1)
+    if _m2.any():
+        _r0 = numpy.where(_m2, True, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m2))
+    F = numpy.where(_live, numpy.fmin(numpy.fmax(force, 0.0), fitted_f_max), F)
+    _t3, _t4, _t5, _t6, _t7 = z, s * ws, 0.0, s * F * k, 0.0
+    now_z = numpy.where(_live, _t3, now_z)
+    now_w = numpy.where(_live, _t4, now_w)
+    now_w_dot = numpy.where(_live, _t5, now_w_dot)
+    now_f_buoyancy = numpy.where(_live, _t6, now_f_buoyancy)
+    now_f_thrust = numpy.where(_live, _t7, now_f_thrust)
+    _t8, _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23 = _on_lanes(plan_from, True, _live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down, now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust, c_z_target)
+    code = numpy.where(_live, _t8, code)
+    p_regime = numpy.where(_live, _t9, p_regime)
+    p_direction = numpy.where(_live, _t10, p_direction)
+    p_z0 = numpy.where(_live, _t11, p_z0)
+    p_z5 = numpy.where(_live, _t12, p_z5)
+    p_t1 = numpy.where(_live, _t13, p_t1)
+    p_t3 = numpy.where(_live, _t14, p_t3)
+    p_t4 = numpy.where(_live, _t15, p_t4)
+    p_t5 = numpy.where(_live, _t16, p_t5)
+    p_z1 = numpy.where(_live, _t17, p_z1)
+    p_z3 = numpy.where(_live, _t18, p_z3)
+    p_z4 = numpy.where(_live, _t19, p_z4)
+    p_w1 = numpy.where(_live, _t20, p_w1)
+    p_w3 = numpy.where(_live, _t21, p_w3)
+    p_w4 = numpy.where(_live, _t22, p_w4)
+    p_peak_force = numpy.where(_live, _t23, p_peak_force)
+    _c24 = code == E_OVERSHOOT
+    _m25 = numpy.logical_and(_live, _c24)
+    if _m25.any():
+        _r0 = numpy.where(_m25, s * (p_z4 - c_z_target) > _on_lanes(brake_reserve, True, _m25, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start) * d_brake, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m25))
+    _r0 = numpy.where(_live, numpy.logical_or(numpy.logical_or(code != 0, p_regime == NONE), dt >= p_t4), _r0)
+    return _r0
 
 
 def schedule_lag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, t, s, t_left):
