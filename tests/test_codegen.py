@@ -41,10 +41,11 @@ def printed_c():
     return [emit.print_block(b, "c") for b in specs.blocks().values() if "c" in b.targets]
 
 
-def _fly(v, z0, z5, steps=500):
+def _fly(v, z0, z5, assist, steps=500):
     """The online controller over a move against its nominal plant (Euler, the engine at its rates, a current of
-    5 % of f_max): its observer, brake and hold blocks with the arguments a flight gives them."""
-    code, ctl = hugtot_gen.controller_init(v, (2.0, 0.1, 2.0, 0.01), z5, 0)
+    5 % of f_max): its observer, brake and hold blocks with the arguments a flight gives them (assist: 0 buoyancy
+    first, 1 the thruster assisting, whose brake counts the engine's reach outside the hold zone too)."""
+    code, ctl = hugtot_gen.controller_init(v, (2.0, 0.1, 2.0, 0.01), z5, assist)
     assert code == 0
     a, b, f_max, f_min, c_up, c_down = v
     dt = max(0.05, 1.3 * hugtot_gen.plan(v, z0, z5)[1][hugtot_gen.FIELDS.index("t5")] / steps)
@@ -92,7 +93,8 @@ def recorded_calls():
                     _scalar.paper_sample(*v, z0, z5, float(t))
             hugtot_gen.smc(v, (2.0, 0.1, 2.0, 0.01), (z0, 0.05, 0.001), z0 + 0.01, 0.1)
         for v, z0, z5 in moves[:4]:
-            _fly(v, z0, z5)
+            for assist in (0, 1):
+                _fly(v, z0, z5, assist)
     finally:
         for name, f in originals.items():
             setattr(_blocks_py, name, f)
