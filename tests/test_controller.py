@@ -680,7 +680,7 @@ def test_a_vehicle_knocked_off_its_hold_keeps_a_new_schedule(backend):
 
 
 #: a light, quick vehicle of the tested range (matrix vehicles are drawn like it: 21 kg, an engine of 18 N, hold
-#: speed 2.7 m/s, time constant a / sqrt(b f_max) 3.2 s); a swell of 10 % of f_max moves it 10 mm at a period of 2 s
+#: speed 2.7 m/s, time constant a / sqrt(b f_max) 3.2 s); a swell of 10 % of f_max moves it 9 mm at a period of 2 s
 #: with nothing to answer it (D / (a omega^2)), against the paper's vehicle's 0.7 mm
 QUICK = hugtot.Vehicle(a=21.0, b=2.4, f_max=18.0, f_min=-7.4, c_up=0.44, c_down=0.57)
 
@@ -708,13 +708,14 @@ def test_a_light_quick_vehicle_holds_its_target_under_a_fast_swell(assist, perio
 
 
 def test_buoyancy_first_a_drag_bound_vehicle_ramps_down_before_the_thrust_brakes():
-    """Buoyancy first, the quick vehicle 16 % heavier and 9 % draggier than believed, its engine 8 % slower, 90 m
-    down under a swell of 31 s: it runs at its drag's speed for the engine's force, so that ramped down it stops on
-    the drag, while the doubted model (heavier, slicker) says that even ramping down now it passes the target.
+    """Buoyancy first, the quick vehicle 16 % heavier and 9 % draggier than believed, its engine 3 % stronger and 8 %
+    slower, 90 m down under a swell of 31 s: it runs at its drag's speed for the engine's force, so that ramped down
+    it stops on the drag, while the doubted model (heavier, slicker) says that even ramping down now it passes the
+    target.
     The thruster's brake waits for the fitted model to say so too (fitted_late): the brake starts once, inside the
     cruise zone, no thrust is spent in the cruise, and it settles within the buoyancy-first bar. (Braking at once,
-    on the brake's stop that counts the fading push as a constant force beside the drag, the thruster braked 49 m
-    out, slowed the vehicle short of the target, gave way to a new plan and braked again: 1.11 times the reference,
+    on the brake's stop that counts the fading push as a constant force beside the drag, the thruster braked 47 m
+    out, slowed the vehicle short of the target, gave way to a new plan and braked again: 1.12 times the reference,
     20 N s of cruise thrust.)"""
     plant = hugtot.Vehicle(QUICK.a * 1.16, QUICK.b * 1.09, QUICK.f_max * 1.03, QUICK.f_min, QUICK.c_up * 0.92,
                            QUICK.c_down * 0.92)
@@ -967,7 +968,7 @@ def test_buoyancy_first_an_estimate_falling_faster_than_the_engine_is_no_cruise_
     200 s swell: the fit reads part of the swell as model error, and as the engine ramps down 3.6 m out the
     estimate falls faster than the engine can rise after it, so the engine and the estimate push away from the
     target for a few seconds while the vehicle moves on toward it at 0.1 m/s. The thruster does not cancel that
-    push there (it did: 0.41 N s of thrust in the cruise, past the bar): it leaves it to the plan from the next
+    push there (it did: 0.405 N s of thrust in the cruise, past the bar): it leaves it to the plan from the next
     measured state, and every bar holds."""
     sc, = scenarios.named(1, "none", "vehicle 2 strong engine sin200 40 m")
     r = hugtot.simulate(sc.nominal, hugtot.plan(sc.nominal, sc.z0, sc.z_to), disturbance=sc.dist,

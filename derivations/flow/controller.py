@@ -28,9 +28,10 @@ TAU_D_ASSIST = 1.0
 #: braking, shorter still: the thruster answers at once, and under the brake's deceleration a mass error shows
 #: as a force (a 20 % heavier vehicle at 0.5 m/s^2: 0.1 a) that the brake must see before it ends
 TAU_D_BRAKE = 0.1
-#: holding the target, a tenth of the hold's own time (1 / lambda, 0.5 s with the paper's gains): a swell of 10 %
-#: of f_max of period 2-5 s moves a light, quick vehicle (21 kg, an engine of 18 N) 10 mm with nothing to answer
-#: it, and the hold, answering an estimate lagging by 0.5 s, swung 5-8 mm (by 2 mm at 0.1 s, 1 mm at 0.05 s)
+#: holding the target, a tenth of the hold's own time 1 / lambda at the paper's gains (lambda 2 1/s): a swell of
+#: 10 % of f_max of period 2 s moves a light, quick vehicle (21 kg, an engine of 18 N) 9 mm with nothing to answer
+#: it (D / (a omega^2)), and the hold, answering an estimate lagging by 0.5 s, swung 5-8 mm under swells of 2-5 s
+#: (by 2 mm at 0.1 s, 1 mm at 0.05 s)
 TAU_D_HOLD = 0.05
 #: the estimate starts from zero and converges in its own time: over its first this many time constants (95 % of
 #: the way; the present mode's: 3 s cruising with the thruster assisting, 15 s buoyancy first, 0.3 s braking,
@@ -988,11 +989,11 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
     elif away and (assist or s * w <= AWAY_SPEED * math.sqrt(c.f_max / drag(c))):
         # at rest or moving on with the engine still pushing away (a move reversed): the thruster cancels that
         # push until the engine's plan has turned it, so that the vehicle does not creep away from the target.
-        # Buoyancy first, not once the vehicle moves on toward the target faster than that creep: a push away of
-        # a few hundredths of f_max there is an estimate falling faster than the engine follows (a ramp down
-        # after a 200 s swell read into the fit), slows the vehicle by little, and the plan from the next
-        # measured state counts it; cancelled, it was thrust in the cruise (0.41 N s on seed 1's vehicle 2,
-        # 3.6 m out of a 40 m dive under a 200 s swell)
+        # Buoyancy first, not once the vehicle moves on toward the target faster than that creep: it slows under
+        # the push, which the plan from the next measured state sees in the speed (the plan takes the net force
+        # as zero, not negative); the push met there was a few hundredths of f_max, an estimate falling faster
+        # than the engine follows (a ramp down after a 200 s swell read into the fit), and cancelled it was thrust
+        # in the cruise (0.405 N s on seed 1's vehicle 2, 3.6 m out of a 40 m dive under a 200 s swell)
         ft = s * min(-s * (fb + c.d_hat), -c.f_min)
     now = State(z, s * ws, 0.0, s * Fs * k, 0.0)
     code, p = plan_from(mk, now, c.z_target)
@@ -1031,7 +1032,8 @@ def fitted_late(c: Controller, fitted: Vehicle, z: float, ws: float, force: floa
     bound: ramped down 49 m out at 2.1 m/s its fitted model stops short of the target on the engine alone, while
     the doubted one, 25 % slicker, passed it by 1 m; the brake, counting the fading push as a constant force beside
     the drag, asked for 84 % of the thrust at once, slowed it to 0.9 m/s 14 m short, planned again and arrived
-    1.14 times late with 22 N s of thrust in the cruise."""
+    1.14 times late with 22 N s of thrust in the cruise (under its campaign's disturbance; the test's dive under a
+    31 s swell, the engine 3 % stronger too, braked 47 m out and arrived 1.12 times late with 20 N s)."""
     s = 1.0 if c.z_target > z else -1.0
     k = force_scale(fitted)
     mk = scaled(fitted, k)
@@ -1041,8 +1043,8 @@ def fitted_late(c: Controller, fitted: Vehicle, z: float, ws: float, force: floa
     now = State(z, s * ws, 0.0, s * F * k, 0.0)
     code, p = plan_from(mk, now, c.z_target)
     if code == E.OVERSHOOT:
-        return s * (p.z4 - c.z_target) > brake_reserve(c) * d_brake
-    return code != 0 or p.regime == Regime.NONE or dt >= p.t4
+        return not (s * (p.z4 - c.z_target) <= brake_reserve(c) * d_brake)  # a stop it cannot tell brakes
+    return code != 0 or p.regime == Regime.NONE or not (dt < p.t4)
 
 
 def schedule_lag(c: Controller, t: float, s: float, t_left: float) -> float:

@@ -2140,7 +2140,8 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
  * bound: ramped down 49 m out at 2.1 m/s its fitted model stops short of the target on the engine alone, while
  * the doubted one, 25 % slicker, passed it by 1 m; the brake, counting the fading push as a constant force beside
  * the drag, asked for 84 % of the thrust at once, slowed it to 0.9 m/s 14 m short, planned again and arrived
- * 1.14 times late with 22 N s of thrust in the cruise. */
+ * 1.14 times late with 22 N s of thrust in the cruise (under its campaign's disturbance; the test's dive under a
+ * 31 s swell, the engine 3 % stronger too, braked 47 m out and arrived 1.12 times late with 20 N s). */
 static int fitted_late(const hugtot_controller *c, const hugtot_vehicle *fitted, const double z, const double ws, const double force, const double dt, const double d_brake)
 {
     double s = 0.0;
@@ -2160,9 +2161,9 @@ static int fitted_late(const hugtot_controller *c, const hugtot_vehicle *fitted,
     now = (hugtot_state){z, s * ws, 0.0, s * F * k, 0.0};
     plan_from(&mk, &now, c->z_target, &code, &p);
     if (code == HUGTOT_E_OVERSHOOT) {
-        return s * (p.z4 - c->z_target) > brake_reserve(c) * d_brake;
+        return !(s * (p.z4 - c->z_target) <= brake_reserve(c) * d_brake);
     }
-    return code != 0 || p.regime == HUGTOT_NONE || dt >= p.t4;
+    return code != 0 || p.regime == HUGTOT_NONE || !(dt < p.t4);
 }
 
 /* The share (0..1) of the free thrust the thruster pushes toward the target with (with the thruster assisting,

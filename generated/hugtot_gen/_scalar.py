@@ -945,7 +945,8 @@ def fitted_late(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     bound: ramped down 49 m out at 2.1 m/s its fitted model stops short of the target on the engine alone, while
     the doubted one, 25 % slicker, passed it by 1 m; the brake, counting the fading push as a constant force beside
     the drag, asked for 84 % of the thrust at once, slowed it to 0.9 m/s 14 m short, planned again and arrived
-    1.14 times late with 22 N s of thrust in the cruise.
+    1.14 times late with 22 N s of thrust in the cruise (under its campaign's disturbance; the test's dive under a
+    31 s swell, the engine 3 % stronger too, braked 47 m out and arrived 1.12 times late with 20 N s).
     """
     s = 1.0 if c_z_target > z else -1.0
     k = force_scale(fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down)
@@ -956,8 +957,8 @@ def fitted_late(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust = z, s * ws, 0.0, s * F * k, 0.0
     code, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = plan_from(mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down, now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust, c_z_target)
     if code == E_OVERSHOOT:
-        return s * (p_z4 - c_z_target) > brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start) * d_brake
-    return code != 0 or p_regime == NONE or dt >= p_t4
+        return not s * (p_z4 - c_z_target) <= brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start) * d_brake
+    return code != 0 or p_regime == NONE or not dt < p_t4
 
 
 def schedule_lag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, t, s, t_left):

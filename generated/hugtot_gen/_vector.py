@@ -2720,7 +2720,8 @@ def fitted_late(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, 
     bound: ramped down 49 m out at 2.1 m/s its fitted model stops short of the target on the engine alone, while
     the doubted one, 25 % slicker, passed it by 1 m; the brake, counting the fading push as a constant force beside
     the drag, asked for 84 % of the thrust at once, slowed it to 0.9 m/s 14 m short, planned again and arrived
-    1.14 times late with 22 N s of thrust in the cruise.
+    1.14 times late with 22 N s of thrust in the cruise (under its campaign's disturbance; the test's dive under a
+    31 s swell, the engine 3 % stronger too, braked 47 m out and arrived 1.12 times late with 20 N s).
     """
     _live = _m
     s = numpy.zeros(numpy.shape(_m))
@@ -2789,9 +2790,9 @@ def fitted_late(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, 
     _c24 = code == E_OVERSHOOT
     _m25 = numpy.logical_and(_live, _c24)
     if _m25.any():
-        _r0 = numpy.where(_m25, s * (p_z4 - c_z_target) > _on_lanes(brake_reserve, True, _m25, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start) * d_brake, _r0)
+        _r0 = numpy.where(_m25, numpy.logical_not(s * (p_z4 - c_z_target) <= _on_lanes(brake_reserve, True, _m25, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start) * d_brake), _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m25))
-    _r0 = numpy.where(_live, numpy.logical_or(numpy.logical_or(code != 0, p_regime == NONE), dt >= p_t4), _r0)
+    _r0 = numpy.where(_live, numpy.logical_or(numpy.logical_or(code != 0, p_regime == NONE), numpy.logical_not(dt < p_t4)), _r0)
     return _r0
 
 
