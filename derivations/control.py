@@ -413,3 +413,56 @@ def hold_rate_bounds() -> dict[str, sp.Expr]:
              note=r"Not in the paper. The hold runs at $\min(\lambda, \lambda_e, \lambda_w)$: a weak thruster "
                   r"holds with a slower, unsaturated loop instead of a bang-bang limit cycle.")
     return {"lam_e": lam_e, "lam_w": lam_w}
+
+
+x_swell = sp.Symbol("x", positive=True)
+
+
+@supports("control.swell")
+def swell_bound() -> dict[str, sp.Expr]:
+    """What a swell A sin(omega t + phi) can do to a brake of T seconds, against a constant force A: the
+    displacement it adds, from no speed of its own at the brake's start, is (A/m) int_0^T (T - s) sin(omega s +
+    phi) ds = (A/m) (alpha sin phi + beta cos phi), alpha = (1 - cos x)/omega^2, beta = (x - sin x)/omega^2, x =
+    omega T; at its worst phase sqrt(alpha^2 + beta^2), against the constant's A T^2/(2 m): the share rho(x) =
+    2 sqrt((1 - cos x)^2 + (x - sin x)^2)/x^2, 1 for a swell slow against the brake, about 2/x for a fast one (its
+    push turns before it adds up). |sin| <= 1 under the integral makes rho <= 1. The brake's reserve keeps rho of
+    a swell's share (the controller's swell_reserve_share); drag and the brake's own changing force are left out,
+    as a bound of what the swell adds to the brake's distance, not a model of the brake."""
+    t_s, s_s, om, amp, mass = sp.symbols("T s omega A m", positive=True)
+    phi = sp.Symbol("phi", real=True)
+    alpha = (1 - sp.cos(om * t_s)) / om**2
+    beta = (om * t_s - sp.sin(om * t_s)) / om**2
+    delta = amp / mass * (alpha * sp.sin(phi) + beta * sp.cos(phi))
+    # the displacement's own ODE: the swell's acceleration, from no displacement and no speed at the brake's start
+    check_zero(delta.diff(t_s, 2) - amp / mass * sp.sin(om * t_s + phi),
+               r"$\ddot\delta=\frac{A}{m}\sin(\omega T+\phi)$")
+    check_zero(delta.subs(t_s, 0), r"$\delta(0)=0$")
+    check_zero(delta.diff(t_s).subs(t_s, 0), r"$\dot\delta(0)=0$")
+    const = amp * t_s**2 / (2 * mass)
+    check_zero(const.diff(t_s, 2) - amp / mass, r"a constant $A$: $\delta_c=\frac{AT^2}{2m}$")
+    # the worst phase: sin(phi*) = alpha/R, cos(phi*) = beta/R reaches R = sqrt(alpha^2 + beta^2), the most
+    # alpha sin(phi) + beta cos(phi) can be (Cauchy-Schwarz)
+    big_r = sp.sqrt(alpha**2 + beta**2)
+    check_zero(alpha * (alpha / big_r) + beta * (beta / big_r) - big_r, r"$\phi^*$ reaches $\sqrt{\alpha^2+\beta^2}$")
+    rho = (amp / mass * big_r / const).subs(om, x_swell / t_s)
+    plain = 2 * sp.sqrt((1 - sp.cos(x_swell))**2 + (x_swell - sp.sin(x_swell))**2) / x_swell**2
+    check_zero(rho - plain, r"$\rho=2\sqrt{(1-\cos x)^2+(x-\sin x)^2}/x^2$, $x=\omega T$")
+    # printed with 1 - cos x = 2 sin^2(x/2): no cancellation for a short brake, where cos x is near 1
+    printed = 2 * sp.sqrt(4 * sp.sin(x_swell / 2)**4 + (x_swell - sp.sin(x_swell))**2) / x_swell**2
+    check_zero(4 * sp.sin(x_swell / 2)**4 - (1 - sp.cos(x_swell))**2, r"$4\sin^4(x/2)=(1-\cos x)^2$",
+               how=lambda e: sp.simplify(sp.expand_trig(e.subs(x_swell, 2 * sp.Symbol("h", positive=True)))))
+    if sp.limit(printed, x_swell, 0) != 1:
+        raise DerivationError("the swell's share is not 1 for a swell slow against the brake")
+    rho_s = sp.Symbol("rho")
+    register("control.swell", "A swell's share of the brake's reserve",
+             solution=((rho_s, printed),),
+             symbols=((x_swell, r"the swell's phase over the brake, $\omega T$ (rad)"),
+                      (rho_s, "the swell's worst added distance over the brake, against a constant force of its "
+                              "amplitude's")),
+             substituted=r"$\delta=\frac{A}{m}(\alpha\sin\phi+\beta\cos\phi)$ into $\ddot\delta=\frac{A}{m}"
+                         r"\sin(\omega T+\phi)$ and its start; the worst phase into $\alpha\sin\phi+\beta\cos\phi$; "
+                         r"the printed form against $\sqrt{\alpha^2+\beta^2}$ over $\frac{T^2}{2}$, and its limit 1 "
+                         r"at $x\to0$.",
+             note=r"Not in the paper. A bound: drag and the brake's own force are left out, and $\rho\le1$ since "
+                  r"$|\sin|\le1$ under the integral.")
+    return {"rho": printed}

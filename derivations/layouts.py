@@ -141,6 +141,11 @@ CONTROLLER = Layout("Controller", "hugtot_controller",
     Field("fit_p0", "double", "", "the force-gain error the fit's ridge returns to (0, or a slicker model learnt)"),
     Field("fit_q0", "double", "", "the drag error the fit's ridge returns to (0, or a slicker model learnt)"),
     Field("t_start", "double", "s", "time of the first step (the estimate converges from zero after it)"),
+    Field("fast_side", "double", "", "the side (+1, -1; 0 none yet) the estimate's fast part was last seen beyond"),
+    Field("fast_flip_t", "double", "s", "when the fast part last crossed to that side"),
+    Field("swell_half", "double", "s", "the time between its last two crossings: the swell's half period (0: none)"),
+    Field("swell_rho", "double", "", "a swell's share of the brake's reserve at the present speed (1: all of it)"),
+    Field("help_slow", "double", "N", "the part of the disturbance against the move an engine at its rates follows"),
 ))
 
 LAYOUTS = (VEHICLE, TRAJECTORY, STATE, GAINS, CONTROLLER)

@@ -41,6 +41,7 @@ def derive_all(oracles: bool = True) -> dict:
     out["control_fade"] = control.engine_fade()
     out["control_reach"] = control.engine_reach()
     out["control_slow"] = control.brake_speed()
+    out["control_swell"] = control.swell_bound()
     out["paper"] = paper.paper_recipe()
     out["paper_segments"] = paper.paper_segments()
     if oracles:

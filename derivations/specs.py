@@ -484,7 +484,9 @@ def control_blocks() -> tuple[Block, ...]:
     slow = Block("brake_speed",
                  "the speed squared a distance x on under the constant decelerating force F (< 0: a push)",
                  (a, b, C.w0, C.F_s, C.x_s), (("u", res["control_slow"]),))
-    return stop, hold, observe, update, solve, fitted, errors, hold_rate, engine, reach, slow
+    swell = Block("swell_bound", "a swell's worst added distance over a brake of phase x = omega T, against a "
+                  "constant force of its amplitude", (C.x_swell,), (("rho", res["control_swell"]["rho"]),))
+    return stop, hold, observe, update, solve, fitted, errors, hold_rate, engine, reach, slow, swell
 
 
 def paper_block() -> Block:

@@ -3,6 +3,7 @@ the state unchanged, commands inside the nominal limits for any measurement, a t
 without overshoot braked for at once, and the scenario matrix over the envelope holding the bars."""
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import pathlib
@@ -1146,3 +1147,48 @@ def test_many_controllers_at_once_step_as_one_does():
                                    rtol=1e-9, atol=1e-12)
         states = [r[1] for r in one]
         t += rng.choice((0.01, 0.1))
+
+
+#: with the thruster assisting, a 1 m ascent of the matrix's seed 1 vehicle 2 (a thruster of 0.22 f_max), the plant
+#: 20 % lighter and 30 % draggier than believed, under a 2 s swell of 10 % of f_max (46 % of the thrust)
+FAST_SWELL_ASCENT = "vehicle 2 light, draggy sin2 -1 m"
+#: its heavy twin: seed 3's vehicle 3 20 % heavier than believed (its engine 10 % weaker, 20 % slower), 5 m down
+#: under a 10 s swell of 31 % of its thrust
+HEAVY_SWELL_DIVE = "vehicle 3 slow sin10 5 m"
+
+
+def _reserve_with_the_whole_swell(ctl: hugtot.Controller) -> float:
+    """The brake's reserve (share of the thrust) had it kept the swell's whole share (swell_rho 1)."""
+    fields = [1.0 if k == "swell_rho" else ctl.state[k] for k in hugtot_gen.CONTROLLER_FIELDS]
+    return float(_scalar.brake_reserve(*fields))
+
+
+def test_with_the_thruster_assisting_a_fast_swell_keeps_only_what_it_adds_up_to_over_the_brake(loop_exe):
+    """A swell's push turns before it adds up over a brake longer than its half period: the brake keeps in reserve
+    only its share over the brake (swell_rho, block swell_bound), timed from the crossings of the estimate's fast
+    part. On the fast-swell ascent the half period the controller measured is the swell's (1 s), the share at the
+    brake's start is below a third, the reserve below the whole swell's, and the ascent holds every bar (1.072
+    times its reference with the whole share). A step of the same size crosses to one side only: the brake keeps
+    the whole share. And where the brake stops the fitted mass (a vehicle read heavier than believed), the swell's
+    share stays whole as the margin for the mass the fit may hide: the heavy twin (15.7 cm past its target on the
+    swell's share over the brake) holds every bar."""
+    sc, = scenarios.named(1, "thruster", FAST_SWELL_ASCENT)
+    ctl = _at_brake(sc)
+    fields = [ctl.state[k] for k in hugtot_gen.CONTROLLER_FIELDS]
+    assert ctl.state["swell_half"] == pytest.approx(0.5 * sc.dist.p1, rel=0.1), ctl.state["swell_half"]
+    assert ctl.state["swell_rho"] < 1.0 / 3.0, ctl.state["swell_rho"]
+    assert float(_scalar.brake_mass(*fields)) > float(_scalar.mass(*fields))
+    kept, whole = float(_scalar.brake_reserve(*fields)), _reserve_with_the_whole_swell(ctl)
+    assert kept < whole - 0.05, (kept, whole)
+    stepped = dataclasses.replace(sc, dist=scenarios.Disturbance(step=sc.dist.s1, t_step=0.5 * sc.dist.p1))
+    twin = _at_brake(stepped)
+    assert twin.state["swell_half"] == 0.0 and twin.state["swell_rho"] == 1.0, twin.state
+    heavy, = scenarios.named(3, "thruster", HEAVY_SWELL_DIVE)
+    braking = _at_brake(heavy)
+    heavy_fields = [braking.state[k] for k in hugtot_gen.CONTROLLER_FIELDS]
+    assert braking.state["swell_rho"] < 0.5  # the premise: a swell the share over the brake would cut
+    assert float(_scalar.brake_mass(*heavy_fields)) == float(_scalar.mass(*heavy_fields))
+    assert float(_scalar.brake_reserve(*heavy_fields)) == _reserve_with_the_whole_swell(braking)
+    for case, o in zip((sc, heavy), scenarios.run(loop_exe, [sc, heavy])):
+        ok, line = scenarios.verdict(case, o)
+        assert ok, line

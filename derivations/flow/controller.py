@@ -139,6 +139,12 @@ FIT_DOUBT_MAX = 1.0
 #: the thruster pushes with all the thrust it has free once the vehicle is this share of its schedule late
 #: (schedule_lag), in proportion below
 PUSH_LAG = 0.01
+#: the swell's half period is timed between crossings of its fast part beyond this share of its recent largest
+#: (d_fast_seen), on either side, and beyond SWELL_FLOOR of the thrust (swell_crossing)
+SWELL_LEVEL = 0.5
+SWELL_FLOOR = 0.01
+#: a brake shorter than this phase of the swell (rad) keeps all of its share (rho within 1e-7 of 1 below it)
+SWELL_SHORT = 1e-3
 #: steps saturate here (only 0, 1 and "more" matter)
 STEP_COUNT_MAX = 1000000
 
@@ -157,13 +163,14 @@ def controller_init(v: Vehicle, g: Gains, z_target: float, assist: int) -> tuple
     return 0, Controller(v.a, v.b, v.f_max, v.f_min, v.c_up, v.c_down, g.lam, g.phi, g.D, g.eta, z_target, assist,
                          Mode.CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v.f_max, v.c_up, v.c_down, 0.0,
                          0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN, 0.0, 0.0, 0.0,
-                         0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+                         0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0)
 
 
 def blank_controller() -> Controller:
     return Controller(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, Assist.NONE, Mode.CRUISE, 0, 0.0, 0.0,
                       0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-                      0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+                      0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+                      0.0, 0.0)
 
 
 def nominal(c: Controller) -> Vehicle:
@@ -189,6 +196,10 @@ def valid_controller(c: Controller) -> bool:
             and math.isfinite(c.d_hat) and math.isfinite(c.d_seen) and math.isfinite(c.rate_seen)
             and math.isfinite(c.d_slow) and math.isfinite(c.d_fast_seen) and c.d_fast_seen >= 0.0
             and math.isfinite(c.help_seen) and c.help_seen >= 0.0):
+        return False
+    if not ((c.fast_side == -1.0 or c.fast_side == 0.0 or c.fast_side == 1.0) and math.isfinite(c.fast_flip_t)
+            and math.isfinite(c.swell_half) and c.swell_half >= 0.0 and c.swell_rho >= 0.0 and c.swell_rho <= 1.0
+            and math.isfinite(c.help_slow) and c.help_slow >= 0.0):
         return False
     if not (math.isfinite(c.fit_W) and c.fit_W >= 0.0 and math.isfinite(c.fit_m1) and math.isfinite(c.fit_m2)
             and math.isfinite(c.fit_my) and math.isfinite(c.fit_S11) and c.fit_S11 >= 0.0
@@ -278,6 +289,13 @@ def learn(c: Controller, t: float, z: float, w: float, fb: float) -> Controller:
         s = 1.0 if c.z_target > z else -1.0
         help_now = max(-s * d_hat, 0.0) if c.mode != Mode.HOLD else 0.0
         n.help_seen = max(help_now, c.help_seen * math.exp(-dt / MARGIN_MEMORY))
+        n.help_slow = max(-s * n.d_slow, 0.0) if c.mode != Mode.HOLD else 0.0
+        if not starting:
+            side, crossed, half = swell_crossing(c, t, d_hat - n.d_slow, n.d_fast_seen)
+            n.fast_side = side
+            n.fast_flip_t = crossed
+            n.swell_half = half
+        n.swell_rho = swell_reserve_share(n, t, s * w)
     # an engine short of its command moved at its rate, unless it met its largest force during the step: a
     # step's move is taken as the rate only once the engine is seen still moving the same way in the next
     # step (it did not stop at a limit), and an engine that stands short of its command stands at its limit
@@ -421,6 +439,41 @@ def drag(c: Controller) -> float:
     return b_fit
 
 
+def swell_crossing(c: Controller, t: float, fast: float, fast_seen: float) -> tuple[float, float, float]:
+    """The swell's half period from the estimate's fast part fast (N, d_hat - d_slow) at time t (s): the time
+    between its last two crossings from beyond SWELL_LEVEL of its recent largest (fast_seen, N) on one side to
+    beyond it on the other; (side, time of the last crossing, half period). A step's fast part rises once and
+    fades as the engine's part catches up: it crosses to no second side, and a move with no swell keeps the
+    whole reserve."""
+    level = max(SWELL_LEVEL * fast_seen, SWELL_FLOOR * abs(c.f_min))
+    side = 0.0
+    if fast > level:
+        side = 1.0
+    if fast < -level:
+        side = -1.0
+    if side == 0.0 or side == c.fast_side:
+        return c.fast_side, c.fast_flip_t, c.swell_half
+    half = t - c.fast_flip_t if c.fast_side != 0.0 else c.swell_half
+    return side, t, half
+
+
+def swell_reserve_share(c: Controller, t: float, ws: float) -> float:
+    """The share of a swell's force the brake keeps in reserve at time t (s) and the speed ws (m/s) toward the
+    target: over a brake of T seconds a swell of half period h adds at most rho(pi T / h) of what a constant
+    force of its amplitude would to the distance the brake needs (block swell_bound: its push turns before it
+    adds up). T is the shortest brake from ws, on all the thrust and the drag at ws; h is at least the time since
+    the last crossing (a swell that has died away is slow). All of it (1) before a swell is seen, and at rest."""
+    if not (c.swell_half > 0.0 and ws > 0.0):
+        return 1.0
+    half = max(c.swell_half, t - c.fast_flip_t)
+    t_brake = mass(c) * ws / (abs(c.f_min) + drag(c) * ws * ws)
+    x = math.pi * t_brake / half
+    if not (x > SWELL_SHORT):
+        return 1.0
+    rho = B.swell_bound(x)
+    return min(max(rho, 0.0), 1.0) if math.isfinite(rho) else 1.0
+
+
 def brake_reserve(c: Controller) -> float:
     """The share of the thrust the brake keeps back for what the model misses (the plans': plan_reserve):
     BRAKE_RESERVE_SURE plus BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier
@@ -456,8 +509,10 @@ def plan_reserve(c: Controller) -> float:
     may turn against its brake stays: cruise.) With the share kept in the plan too, a 40 m ascent against a
     current, the plant 30 % draggier than believed (the estimate takes the drag), kept half the thrust back,
     ramped the engine down 13 m out and coasted; with the thruster assisting, seeds 1 and 3 hold every bar in 755
-    of 800 scenarios against 749; buoyancy first the same scenarios fail as before."""
-    return reserve_rule(c, swell_share(c, c.d_fast_seen))
+    of 800 scenarios against 749; buoyancy first the same scenarios fail as before. Of a swell, the brake's share
+    over the brake (swell_kept), as the brake keeps it; the plan's margin keeps the whole swell (cut there too, seed
+    1's 40 m ascent of vehicle 1 under a 2 s swell arrived 1.029 times its reference, 1.019 without)."""
+    return reserve_rule(c, swell_share(c, swell_kept(c) * c.d_fast_seen))
 
 
 def reserve_rule(c: Controller, for_swell: float) -> float:
@@ -474,8 +529,25 @@ def reserve_rule(c: Controller, for_swell: float) -> float:
 def reserve_for_swell(c: Controller) -> float:
     """The share of the thrust brake_reserve keeps for what the engine cannot take from the brake: the part of the
     estimate faster than its learnt rates follow (d_fast_seen) and the help of a disturbance against the move that
-    may go (help_seen)."""
-    return swell_share(c, max(c.d_fast_seen, c.help_seen))
+    may go (help_seen). Of a swell, only what it can add up to over the brake (swell_rho: a 2 s swell under a brake
+    of several seconds turns before its push adds up), but all the help the engine's part of the estimate gives (a
+    current, a slow swell: help_slow), which stays over the brake; and only where the brake stops a mass above the
+    fitted one (brake_mass: the fit reads the vehicle lighter than believed, and the brake stops the nominal or the
+    doubt's heavier one), whose margin covers a mass the fit misreads. Where the brake stops the fitted mass, the
+    swell's whole share is the margin for the mass the fit may still hide: on a plant 20 % heavier than believed
+    (its engine 10 % weaker, 20 % slower) under a 10 s swell of 31 % of its thrust, read 9 % heavier with the doubt
+    at its cap, a 5 m dive braked on the shared reserve passed its target by 15.7 cm (seed 3's "vehicle 3 slow sin10
+    5 m"), by 9.3 cm with half the swell's share kept. Measured on the matrix with the thruster assisting (seeds
+    1-5, the plans' reserve keeping the same share): three more scenarios hold every bar (light, draggy and fast
+    plants under 2 s swells, 1.03-1.07 times their reference before), none lost, the worst overshoot the same."""
+    whole = max(c.d_fast_seen, c.help_seen)
+    return swell_share(c, max(swell_kept(c) * whole, min(c.help_slow, whole)))
+
+
+def swell_kept(c: Controller) -> float:
+    """The share of a swell's force the brake and the plans keep for it (swell_rho where the brake stops a mass
+    above the fitted one, all of it elsewhere: reserve_for_swell)."""
+    return c.swell_rho if brake_mass(c) > mass(c) else 1.0
 
 
 def swell_share(c: Controller, force: float) -> float:

@@ -74,6 +74,9 @@
 #define SLOW_STEPS 16
 #define STATE_TERMS 26
 #define STEP_COUNT_MAX 1000000
+#define SWELL_FLOOR 0.01
+#define SWELL_LEVEL 0.5
+#define SWELL_SHORT 0.001
 #define TAU_D 5.0
 #define TAU_D_ASSIST 1.0
 #define TAU_D_BRAKE 0.1
@@ -725,6 +728,12 @@ static double stop_force(const double a, const double b, const double w_0, const
     return b*(w_0*w_0)/expm1(2.0*D*b/a);
 }
 
+/* a swell's worst added distance over a brake of phase x = omega T, against a constant force of its amplitude (0 temporaries, 13 operations). */
+static double swell_bound(const double x)
+{
+    return 2.0*sqrt(((x - sin(x))*(x - sin(x))) + 4.0*((sin((0.5)*x))*(sin((0.5)*x))*(sin((0.5)*x))*(sin((0.5)*x))))/(x*x);
+}
+
 /* (n+2)(n+1) c_{n+2} = x0 c_n + c_{n-1} (0 temporaries, 6 operations). */
 static double taylor_step(const double n, const double x0, const double c_n, const double c_nm1)
 {
@@ -880,10 +889,13 @@ static double doubt(const double rss, const double P11, const double P12, const 
 static double mass(const hugtot_controller *c);
 static double brake_mass(const hugtot_controller *c);
 static double drag(const hugtot_controller *c);
+static void swell_crossing(const hugtot_controller *c, const double t, const double fast, const double fast_seen, double *out_0, double *out_1, double *out_2);
+static double swell_reserve_share(const hugtot_controller *c, const double t, const double ws);
 static double brake_reserve(const hugtot_controller *c);
 static double plan_reserve(const hugtot_controller *c);
 static double reserve_rule(const hugtot_controller *c, const double for_swell);
 static double reserve_for_swell(const hugtot_controller *c);
+static double swell_kept(const hugtot_controller *c);
 static double swell_share(const hugtot_controller *c, const double force);
 static double brake_due(const hugtot_controller *c, const double z);
 static double brake_due_shared(const hugtot_controller *c, const double z, const double w, const double fb);
@@ -992,14 +1004,14 @@ static void controller_init(const hugtot_vehicle *v, const hugtot_smc_gains *g, 
         return;
     }
     *out_0 = 0;
-    *out_1 = (hugtot_controller){v->a, v->b, v->f_max, v->f_min, v->c_up, v->c_down, g->lambda, g->phi, g->D, g->eta, z_target, assist, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v->f_max, v->c_up, v->c_down, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    *out_1 = (hugtot_controller){v->a, v->b, v->f_max, v->f_min, v->c_up, v->c_down, g->lambda, g->phi, g->D, g->eta, z_target, assist, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, v->f_max, v->c_up, v->c_down, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FIT_DOUBT_SPAN, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0};
     return;
 }
 
 /*  */
 static hugtot_controller blank_controller(void)
 {
-    return (hugtot_controller){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, HUGTOT_ASSIST_NONE, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    return (hugtot_controller){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, HUGTOT_ASSIST_NONE, HUGTOT_MODE_CRUISE, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
 }
 
 /*  */
@@ -1028,6 +1040,9 @@ static int valid_controller(const hugtot_controller *c)
     if (!(isfinite(c->z_start) && isfinite(c->t_prev) && isfinite(c->w_prev) && isfinite(c->fb_prev) && isfinite(c->fb_cmd) && isfinite(c->ft_cmd) && isfinite(c->ft_push) && isfinite(c->t_start) && isfinite(c->sched_t) && isfinite(c->sched_z) && isfinite(c->sched_w) && isfinite(c->sched_fb) && isfinite(c->d_hat) && isfinite(c->d_seen) && isfinite(c->rate_seen) && isfinite(c->d_slow) && isfinite(c->d_fast_seen) && c->d_fast_seen >= 0.0 && isfinite(c->help_seen) && c->help_seen >= 0.0)) {
         return 0;
     }
+    if (!((c->fast_side == -1.0 || c->fast_side == 0.0 || c->fast_side == 1.0) && isfinite(c->fast_flip_t) && isfinite(c->swell_half) && c->swell_half >= 0.0 && c->swell_rho >= 0.0 && c->swell_rho <= 1.0 && isfinite(c->help_slow) && c->help_slow >= 0.0)) {
+        return 0;
+    }
     if (!(isfinite(c->fit_W) && c->fit_W >= 0.0 && isfinite(c->fit_m1) && isfinite(c->fit_m2) && isfinite(c->fit_my) && isfinite(c->fit_S11) && c->fit_S11 >= 0.0 && isfinite(c->fit_S12) && isfinite(c->fit_S22) && c->fit_S22 >= 0.0 && isfinite(c->fit_S1y) && isfinite(c->fit_S2y) && isfinite(c->fit_Syy) && c->fit_Syy >= 0.0 && isfinite(c->fit_doubt) && c->fit_doubt >= 0.0 && c->fit_doubt <= FIT_DOUBT_MAX)) {
         return 0;
     }
@@ -1041,7 +1056,7 @@ static int valid_controller(const hugtot_controller *c)
  * (0, the new state, buoyancy command N, thrust command N), or (code, c unchanged, NaN, NaN). */
 static void controller_step(const hugtot_controller *c, const double t, const double z, const double w, const double fb, int *out_0, hugtot_controller *out_1, double *out_2, double *out_3)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dt = 0.0;
     double fb_cmd = 0.0;
     double ft_cmd = 0.0;
@@ -1103,7 +1118,7 @@ static void controller_step(const hugtot_controller *c, const double t, const do
  * largest force). */
 static hugtot_controller learn(const hugtot_controller *c, const double t, const double z, const double w, const double fb)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double dt = 0.0;
     double tau = 0.0;
     double d_hat = 0.0;
@@ -1111,6 +1126,9 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
     int starting = 0;
     double s = 0.0;
     double help_now = 0.0;
+    double side = 0.0;
+    double crossed = 0.0;
+    double half = 0.0;
     double moved = 0.0;
     double lag = 0.0;
     double k = 0.0;
@@ -1139,6 +1157,14 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
         s = c->z_target > z ? 1.0 : -1.0;
         help_now = c->mode != HUGTOT_MODE_HOLD ? fmax(-s * d_hat, 0.0) : 0.0;
         n.help_seen = fmax(help_now, c->help_seen * exp(-dt / MARGIN_MEMORY));
+        n.help_slow = c->mode != HUGTOT_MODE_HOLD ? fmax(-s * n.d_slow, 0.0) : 0.0;
+        if (!starting) {
+            swell_crossing(c, t, d_hat - n.d_slow, n.d_fast_seen, &side, &crossed, &half);
+            n.fast_side = side;
+            n.fast_flip_t = crossed;
+            n.swell_half = half;
+        }
+        n.swell_rho = swell_reserve_share(&n, t, s * w);
     }
     moved = fb - c->fb_prev;
     lag = c->fb_cmd - fb;
@@ -1190,7 +1216,7 @@ static hugtot_controller learn(const hugtot_controller *c, const double t, const
  * numbers are not finite leaves the fit as it was. */
 static hugtot_controller fit(const hugtot_controller *c, const double dt, const double w, const double fb)
 {
-    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_controller n = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     int assist = 0;
     double d = 0.0;
     double memory = 0.0;
@@ -1315,6 +1341,61 @@ static double drag(const hugtot_controller *c)
     return b_fit;
 }
 
+/* The swell's half period from the estimate's fast part fast (N, d_hat - d_slow) at time t (s): the time
+ * between its last two crossings from beyond SWELL_LEVEL of its recent largest (fast_seen, N) on one side to
+ * beyond it on the other; (side, time of the last crossing, half period). A step's fast part rises once and
+ * fades as the engine's part catches up: it crosses to no second side, and a move with no swell keeps the
+ * whole reserve. */
+static void swell_crossing(const hugtot_controller *c, const double t, const double fast, const double fast_seen, double *out_0, double *out_1, double *out_2)
+{
+    double level = 0.0;
+    double side = 0.0;
+    double half = 0.0;
+    level = fmax(SWELL_LEVEL * fast_seen, SWELL_FLOOR * fabs(c->f_min));
+    side = 0.0;
+    if (fast > level) {
+        side = 1.0;
+    }
+    if (fast < -level) {
+        side = -1.0;
+    }
+    if (side == 0.0 || side == c->fast_side) {
+        *out_0 = c->fast_side;
+        *out_1 = c->fast_flip_t;
+        *out_2 = c->swell_half;
+        return;
+    }
+    half = c->fast_side != 0.0 ? t - c->fast_flip_t : c->swell_half;
+    *out_0 = side;
+    *out_1 = t;
+    *out_2 = half;
+    return;
+}
+
+/* The share of a swell's force the brake keeps in reserve at time t (s) and the speed ws (m/s) toward the
+ * target: over a brake of T seconds a swell of half period h adds at most rho(pi T / h) of what a constant
+ * force of its amplitude would to the distance the brake needs (block swell_bound: its push turns before it
+ * adds up). T is the shortest brake from ws, on all the thrust and the drag at ws; h is at least the time since
+ * the last crossing (a swell that has died away is slow). All of it (1) before a swell is seen, and at rest. */
+static double swell_reserve_share(const hugtot_controller *c, const double t, const double ws)
+{
+    double half = 0.0;
+    double t_brake = 0.0;
+    double x = 0.0;
+    double rho = 0.0;
+    if (!(c->swell_half > 0.0 && ws > 0.0)) {
+        return 1.0;
+    }
+    half = fmax(c->swell_half, t - c->fast_flip_t);
+    t_brake = mass(c) * ws / (fabs(c->f_min) + drag(c) * ws * ws);
+    x = 3.141592653589793 * t_brake / half;
+    if (!(x > SWELL_SHORT)) {
+        return 1.0;
+    }
+    rho = swell_bound(x);
+    return isfinite(rho) ? fmin(fmax(rho, 0.0), 1.0) : 1.0;
+}
+
 /* The share of the thrust the brake keeps back for what the model misses (the plans': plan_reserve):
  * BRAKE_RESERVE_SURE plus BRAKE_RESERVE_DOUBT of the mass error the fit may hide (fit_doubt: a vehicle heavier
  * than its fit needs that much more force to stop in the same distance), joined to the share of what the engine
@@ -1350,10 +1431,12 @@ static double brake_reserve(const hugtot_controller *c)
  * may turn against its brake stays: cruise.) With the share kept in the plan too, a 40 m ascent against a
  * current, the plant 30 % draggier than believed (the estimate takes the drag), kept half the thrust back,
  * ramped the engine down 13 m out and coasted; with the thruster assisting, seeds 1 and 3 hold every bar in 755
- * of 800 scenarios against 749; buoyancy first the same scenarios fail as before. */
+ * of 800 scenarios against 749; buoyancy first the same scenarios fail as before. Of a swell, the brake's share
+ * over the brake (swell_kept), as the brake keeps it; the plan's margin keeps the whole swell (cut there too, seed
+ * 1's 40 m ascent of vehicle 1 under a 2 s swell arrived 1.029 times its reference, 1.019 without). */
 static double plan_reserve(const hugtot_controller *c)
 {
-    return reserve_rule(c, swell_share(c, c->d_fast_seen));
+    return reserve_rule(c, swell_share(c, swell_kept(c) * c->d_fast_seen));
 }
 
 /* brake_reserve's rule, from the swell's share for_swell (of the thrust) and the fit's doubt. */
@@ -1374,10 +1457,29 @@ static double reserve_rule(const hugtot_controller *c, const double for_swell)
 
 /* The share of the thrust brake_reserve keeps for what the engine cannot take from the brake: the part of the
  * estimate faster than its learnt rates follow (d_fast_seen) and the help of a disturbance against the move that
- * may go (help_seen). */
+ * may go (help_seen). Of a swell, only what it can add up to over the brake (swell_rho: a 2 s swell under a brake
+ * of several seconds turns before its push adds up), but all the help the engine's part of the estimate gives (a
+ * current, a slow swell: help_slow), which stays over the brake; and only where the brake stops a mass above the
+ * fitted one (brake_mass: the fit reads the vehicle lighter than believed, and the brake stops the nominal or the
+ * doubt's heavier one), whose margin covers a mass the fit misreads. Where the brake stops the fitted mass, the
+ * swell's whole share is the margin for the mass the fit may still hide: on a plant 20 % heavier than believed
+ * (its engine 10 % weaker, 20 % slower) under a 10 s swell of 31 % of its thrust, read 9 % heavier with the doubt
+ * at its cap, a 5 m dive braked on the shared reserve passed its target by 15.7 cm (seed 3's "vehicle 3 slow sin10
+ * 5 m"), by 9.3 cm with half the swell's share kept. Measured on the matrix with the thruster assisting (seeds
+ * 1-5, the plans' reserve keeping the same share): three more scenarios hold every bar (light, draggy and fast
+ * plants under 2 s swells, 1.03-1.07 times their reference before), none lost, the worst overshoot the same. */
 static double reserve_for_swell(const hugtot_controller *c)
 {
-    return swell_share(c, fmax(c->d_fast_seen, c->help_seen));
+    double whole = 0.0;
+    whole = fmax(c->d_fast_seen, c->help_seen);
+    return swell_share(c, fmax(swell_kept(c) * whole, fmin(c->help_slow, whole)));
+}
+
+/* The share of a swell's force the brake and the plans keep for it (swell_rho where the brake stops a mass
+ * above the fitted one, all of it elsewhere: reserve_for_swell). */
+static double swell_kept(const hugtot_controller *c)
+{
+    return brake_mass(c) > mass(c) ? c->swell_rho : 1.0;
 }
 
 /* The reserve's share (of the thrust) for a force (N) the engine cannot take from the brake. */

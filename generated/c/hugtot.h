@@ -36,7 +36,7 @@ extern "C" {
 #define HUGTOT_VERSION_MINOR 1
 #define HUGTOT_VERSION_PATCH 0
 /* A digest of the derivations and flow program this code was printed from (hugtot_gen.BUILD_ID is the same). */
-#define HUGTOT_BUILD_ID "c2d272f7fe830fd1"
+#define HUGTOT_BUILD_ID "5b78c3ad5c56fdcf"
 
 /* The tested range: inputs outside are refused with the code of the parameter. */
 #define HUGTOT_RANGE_A_LO 1.0 /* a, kg */
@@ -204,6 +204,11 @@ typedef struct {
     double fit_p0; /* the force-gain error the fit's ridge returns to (0, or a slicker model learnt) */
     double fit_q0; /* the drag error the fit's ridge returns to (0, or a slicker model learnt) */
     double t_start; /* s: time of the first step (the estimate converges from zero after it) */
+    double fast_side; /* the side (+1, -1; 0 none yet) the estimate's fast part was last seen beyond */
+    double fast_flip_t; /* s: when the fast part last crossed to that side */
+    double swell_half; /* s: the time between its last two crossings: the swell's half period (0: none) */
+    double swell_rho; /* a swell's share of the brake's reserve at the present speed (1: all of it) */
+    double help_slow; /* N: the part of the disturbance against the move an engine at its rates follows */
 } hugtot_controller;
 
 /* The exact time-optimal plan from rest at depth z0 to rest at z5 (m): 0, or a negative HUGTOT_E_* code. */

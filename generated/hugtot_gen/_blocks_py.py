@@ -615,6 +615,11 @@ def stop_force(a, b, w_0, D):
     return b*(w_0*w_0)/math.expm1(2.0*D*b/a)
 
 
+def swell_bound(x):
+    """a swell's worst added distance over a brake of phase x = omega T, against a constant force of its amplitude (0 temporaries, 13 operations)."""
+    return 2.0*math.sqrt(((x - math.sin(x))*(x - math.sin(x))) + 4.0*((math.sin((0.5)*x))*(math.sin((0.5)*x))*(math.sin((0.5)*x))*(math.sin((0.5)*x))))/(x*x)
+
+
 def taylor_step(n, x0, c_n, c_nm1):
     """(n+2)(n+1) c_{n+2} = x0 c_n + c_{n-1} (0 temporaries, 6 operations)."""
     return (c_n*x0 + c_nm1)/((n + 1.0)*(n + 2.0))
