@@ -1192,3 +1192,67 @@ def test_with_the_thruster_assisting_a_fast_swell_keeps_only_what_it_adds_up_to_
     for case, o in zip((sc, heavy), scenarios.run(loop_exe, [sc, heavy])):
         ok, line = scenarios.verdict(case, o)
         assert ok, line
+
+
+def _fly_noisy(sc: scenarios.Scenario, sigma_z: float, sigma_w: float, seed: int) -> scenarios.Outcome:
+    """The scenario flown (the C controller against _fly's plant) with the measured depth and velocity off the
+    true ones by white noise of sigma_z (m) and sigma_w (m/s) at every step, the engine's force measured exactly;
+    the outcome from the true motion, as the C loop's (scenarios.run) is: the settle time (within 1 cm of the target
+    from then on), the overshoot, the final error, the thrust spent in the cruise and the commands' limits."""
+    rng = random.Random(seed)
+    v, p, h = sc.nominal, sc.plant, sc.dt
+    ctl = hugtot.Controller(v, sc.z_to, assist=sc.assist, backend="c")
+    z, w, fb = sc.z0, 0.0, 0.0
+    s = 1.0 if sc.z_to > sc.z0 else -1.0
+    zone = closed_loop.cruise_zone(sc.z0, sc.z_to)
+    settle, overshoot, cruise, inside = None, 0.0, 0.0, True
+
+    def accel(tt, ww, f):
+        return (f + sc.dist(tt) - p.b * abs(ww) * ww) / p.a
+
+    n = int(scenarios.t_end(sc) / h)
+    for k in range(n):
+        t = k * h
+        fb_prev = fb
+        fb_c, ft_c = ctl.step(t, z + rng.gauss(0.0, sigma_z), w + rng.gauss(0.0, sigma_w), fb)
+        inside = inside and abs(ft_c) <= -v.f_min and abs(fb_c) <= v.f_max and (
+            -v.c_down * h - 1e-12 <= fb_c - fb_prev <= v.c_up * h + 1e-12)
+        if abs(z - sc.z_to) > zone:
+            cruise += abs(ft_c) * h
+        ft = min(max(ft_c, p.f_min), -p.f_min)
+        fb1 = min(max(fb + min(max(fb_c - fb, -p.c_down * h), p.c_up * h), -p.f_max), p.f_max)
+        fm = 0.5 * (fb + fb1)
+        k1w = accel(t, w, fb + ft)
+        k2w = accel(t + 0.5 * h, w + 0.5 * h * k1w, fm + ft)
+        k3w = accel(t + 0.5 * h, w + 0.5 * h * k2w, fm + ft)
+        k4w = accel(t + h, w + h * k3w, fb1 + ft)
+        z += h / 6.0 * (w + 2.0 * (w + 0.5 * h * k1w) + 2.0 * (w + 0.5 * h * k2w) + w + h * k3w)
+        w += h / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w)
+        fb = fb1
+        overshoot = max(overshoot, s * (z - sc.z_to))
+        if abs(z - sc.z_to) > montecarlo.SETTLE_BAND:
+            settle = None
+        elif settle is None:
+            settle = t + h
+    return scenarios.Outcome(0, settle, overshoot, abs(z - sc.z_to), cruise, 0.0, not inside)
+
+
+#: the paper's vehicle, as believed and off it, under a swell, a current, none (dives and ascents of 1-40 m)
+NOISY_MOVES = (("nominal", 0.0, 40.0, scenarios.Disturbance(s1=0.343, p1=10.0)),
+               ("heavy, slick", 40.0, 35.0, scenarios.Disturbance(d0=-0.343)),
+               ("light, draggy", 10.0, 11.0, scenarios.Disturbance()))
+
+
+@pytest.mark.parametrize("assist", ["none", "thruster"])
+@pytest.mark.parametrize("plant, z0, z_to, dist", NOISY_MOVES, ids=[m[0] for m in NOISY_MOVES])
+def test_the_paper_vehicle_arrives_and_stays_with_noisy_depth_and_velocity(assist, plant, z0, z_to, dist):
+    """Measured depth and velocity off by white noise of 2 mm and 2 mm/s at every step (a pressure sensor's and a
+    Doppler log's order): the controller still holds every bar on the true motion (the disturbance estimate, 0.05 s
+    holding, passes a velocity noise of sigma_w as about a sigma_w / sqrt(dt tau) of force, which the thruster
+    answers: docs/controller.md gives its cost)."""
+    v = hugtot.PAPER_VEHICLE
+    k_a, k_b = {"nominal": (1.0, 1.0), "heavy, slick": (1.2, 0.7), "light, draggy": (0.8, 1.3)}[plant]
+    truth = dataclasses.replace(v, a=k_a * v.a, b=k_b * v.b)
+    sc = scenarios.Scenario(f"paper {plant} {z0:g} -> {z_to:g} m", v, truth, z0, z_to, dist, assist)
+    ok, line = scenarios.verdict(sc, _fly_noisy(sc, 0.002, 0.002, seed=7))
+    assert ok, line
