@@ -1078,7 +1078,7 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
         # force of a thousandth of f_max that never quite reaches 0 must not hold the brake back) brakes now
         late = Fs <= NEUTRAL * c.f_max or s * (p.z4 - c.z_target) > brake_reserve(c) * d_brake
         if late and doubting and Fs > NEUTRAL * c.f_max:
-            late = fitted_late(c, fitted, z, ws, s * fb + ds, dt, d_brake)
+            late = fitted_late(c, fitted, z, s, ws, s * fb + ds, dt, d_brake)
         return s * (max(Fs - mv.c_down * dt, 0.0) - ds), ft, late, 0.0
     if code != 0 or p.regime == Regime.NONE:
         return -s * ds, ft, True, 0.0
@@ -1096,7 +1096,8 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
     return s * (F - ds), ft, dt >= p.t4, push
 
 
-def fitted_late(c: Controller, fitted: Vehicle, z: float, ws: float, force: float, dt: float, d_brake: float) -> bool:
+def fitted_late(c: Controller, fitted: Vehicle, z: float, s: float, ws: float, force: float, dt: float,
+                d_brake: float) -> bool:
     """Buoyancy first, whether the thruster's brake is due where the doubted model (heavier, slicker: doubted)
     cannot stop by ramping down from here: only if the fitted model cannot either (its plan from here overshoots
     by more than the brake's reserve of the stop, d_brake m, or brakes now). The engine ramps down meanwhile. A
@@ -1105,8 +1106,8 @@ def fitted_late(c: Controller, fitted: Vehicle, z: float, ws: float, force: floa
     the doubted one, 25 % slicker, passed it by 1 m; the brake, counting the fading push as a constant force beside
     the drag, asked for 84 % of the thrust at once, slowed it to 0.9 m/s 14 m short, planned again and arrived
     1.14 times late with 22 N s of thrust in the cruise (under its campaign's disturbance; the test's dive under a
-    31 s swell, the engine 3 % stronger too, braked 47 m out and arrived 1.12 times late with 20 N s)."""
-    s = 1.0 if c.z_target > z else -1.0
+    31 s swell, the engine 3 % stronger too, braked 47 m out and arrived 1.12 times late with 20 N s). The move's
+    direction s, speed ws (m/s) toward the target and net force (N) along it are the cruise's."""
     k = force_scale(fitted)
     mk = scaled(fitted, k)
     if validate_vehicle(mk) != 0:

@@ -921,7 +921,7 @@ static double engine_help(const hugtot_controller *c, const double s, const doub
 static double engine_brake(const hugtot_controller *c, const double z, const double w, const double fb, const double fb_base);
 static double brake_command(const hugtot_controller *c, const double z, const double w, const double fb, const double ft_stop);
 static void cruise(const hugtot_controller *c, const double t, const double dt, const double z, const double w, const double fb, double *out_0, double *out_1, int *out_2, double *out_3);
-static int fitted_late(const hugtot_controller *c, const hugtot_vehicle *fitted, const double z, const double ws, const double force, const double dt, const double d_brake);
+static int fitted_late(const hugtot_controller *c, const hugtot_vehicle *fitted, const double z, const double s, const double ws, const double force, const double dt, const double d_brake);
 static double schedule_lag(const hugtot_controller *c, const double t, const double s, const double t_left);
 static hugtot_vehicle move_vehicle(const hugtot_controller *c, const double s, const double f_max, const double f_brake);
 static hugtot_vehicle doubted(const hugtot_controller *c, const hugtot_vehicle *v);
@@ -2204,7 +2204,7 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
         brake_stop(brake_mass(c), drag(c), c->f_min, ws, &unused_0, &d_brake);
         late = Fs <= NEUTRAL * c->f_max || s * (p.z4 - c->z_target) > brake_reserve(c) * d_brake;
         if (late && doubting && Fs > NEUTRAL * c->f_max) {
-            late = fitted_late(c, &fitted, z, ws, s * fb + ds, dt, d_brake);
+            late = fitted_late(c, &fitted, z, s, ws, s * fb + ds, dt, d_brake);
         }
         *out_0 = s * (fmax(Fs - mv.c_down * dt, 0.0) - ds);
         *out_1 = ft;
@@ -2243,17 +2243,16 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
  * the doubted one, 25 % slicker, passed it by 1 m; the brake, counting the fading push as a constant force beside
  * the drag, asked for 84 % of the thrust at once, slowed it to 0.9 m/s 14 m short, planned again and arrived
  * 1.14 times late with 22 N s of thrust in the cruise (under its campaign's disturbance; the test's dive under a
- * 31 s swell, the engine 3 % stronger too, braked 47 m out and arrived 1.12 times late with 20 N s). */
-static int fitted_late(const hugtot_controller *c, const hugtot_vehicle *fitted, const double z, const double ws, const double force, const double dt, const double d_brake)
+ * 31 s swell, the engine 3 % stronger too, braked 47 m out and arrived 1.12 times late with 20 N s). The move's
+ * direction s, speed ws (m/s) toward the target and net force (N) along it are the cruise's. */
+static int fitted_late(const hugtot_controller *c, const hugtot_vehicle *fitted, const double z, const double s, const double ws, const double force, const double dt, const double d_brake)
 {
-    double s = 0.0;
     double k = 0.0;
     hugtot_vehicle mk = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double F = 0.0;
     hugtot_state now = {0.0, 0.0, 0.0, 0.0, 0.0};
     int code = 0;
     hugtot_trajectory p = {0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    s = c->z_target > z ? 1.0 : -1.0;
     k = force_scale(fitted);
     mk = scaled(fitted, k);
     if (validate_vehicle(&mk) != 0) {

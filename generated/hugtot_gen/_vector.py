@@ -2901,7 +2901,7 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
         _c42 = numpy.logical_and(numpy.logical_and(late, doubting), Fs > NEUTRAL * c_f_max)
         _m43 = numpy.logical_and(_m39, _c42)
         if _m43.any():
-            late = numpy.where(_m43, _on_lanes(fitted_late, True, _m43, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down, z, ws, s * fb + ds, dt, d_brake), late)
+            late = numpy.where(_m43, _on_lanes(fitted_late, True, _m43, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down, z, s, ws, s * fb + ds, dt, d_brake), late)
         _r0 = numpy.where(_m39, s * (numpy.fmax(Fs - mv_c_down * dt, 0.0) - ds), _r0)
         _r1 = numpy.where(_m39, ft, _r1)
         _r2 = numpy.where(_m39, late, _r2)
@@ -2932,7 +2932,7 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     return _r0, _r1, _r2, _r3
 
 
-def fitted_late(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down, z, ws, force, dt, d_brake):
+def fitted_late(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down, z, s, ws, force, dt, d_brake):
     """Buoyancy first, whether the thruster's brake is due where the doubted model (heavier, slicker: doubted)
     cannot stop by ramping down from here: only if the fitted model cannot either (its plan from here overshoots
     by more than the brake's reserve of the stop, d_brake m, or brakes now). The engine ramps down meanwhile. A
@@ -2941,10 +2941,10 @@ def fitted_late(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, 
     the doubted one, 25 % slicker, passed it by 1 m; the brake, counting the fading push as a constant force beside
     the drag, asked for 84 % of the thrust at once, slowed it to 0.9 m/s 14 m short, planned again and arrived
     1.14 times late with 22 N s of thrust in the cruise (under its campaign's disturbance; the test's dive under a
-    31 s swell, the engine 3 % stronger too, braked 47 m out and arrived 1.12 times late with 20 N s).
+    31 s swell, the engine 3 % stronger too, braked 47 m out and arrived 1.12 times late with 20 N s). The move's
+    direction s, speed ws (m/s) toward the target and net force (N) along it are the cruise's.
     """
     _live = _m
-    s = numpy.zeros(numpy.shape(_m))
     k = numpy.zeros(numpy.shape(_m))
     mk_a = numpy.zeros(numpy.shape(_m))
     mk_b = numpy.zeros(numpy.shape(_m))
@@ -2975,7 +2975,6 @@ def fitted_late(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, 
     p_w4 = numpy.zeros(numpy.shape(_m))
     p_peak_force = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m), dtype=bool)
-    s = numpy.where(c_z_target > z, 1.0, -1.0)
     k = force_scale(_live, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down)
     mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(_live, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down, k)
     _c1 = validate_vehicle(_live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0
