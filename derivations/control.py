@@ -440,16 +440,17 @@ def swell_bound() -> dict[str, sp.Expr]:
     check_zero(delta.diff(t_s).subs(t_s, 0), r"$\dot\delta(0)=0$")
     const = amp * t_s**2 / (2 * mass)
     check_zero(const.diff(t_s, 2) - amp / mass, r"a constant $A$: $\delta_c=\frac{AT^2}{2m}$")
-    # the worst phase: sin(phi*) = alpha/R, cos(phi*) = beta/R reaches R = sqrt(alpha^2 + beta^2), the most
-    # alpha sin(phi) + beta cos(phi) can be (Cauchy-Schwarz)
+    # the worst phase: (alpha sin phi + beta cos phi)^2 + (alpha cos phi - beta sin phi)^2 = alpha^2 + beta^2 for
+    # every phi, so R = sqrt(alpha^2 + beta^2) bounds the first and is reached where the second vanishes
     big_r = sp.sqrt(alpha**2 + beta**2)
-    check_zero(alpha * (alpha / big_r) + beta * (beta / big_r) - big_r, r"$\phi^*$ reaches $\sqrt{\alpha^2+\beta^2}$")
+    check_zero((alpha * sp.sin(phi) + beta * sp.cos(phi))**2 + (alpha * sp.cos(phi) - beta * sp.sin(phi))**2
+               - big_r**2, r"$(\alpha\sin\phi+\beta\cos\phi)^2\le\alpha^2+\beta^2$, with equality at one $\phi$")
     rho = (amp / mass * big_r / const).subs(om, x_swell / t_s)
     plain = 2 * sp.sqrt((1 - sp.cos(x_swell))**2 + (x_swell - sp.sin(x_swell))**2) / x_swell**2
     check_zero(rho - plain, r"$\rho=2\sqrt{(1-\cos x)^2+(x-\sin x)^2}/x^2$, $x=\omega T$")
     # printed with 1 - cos x = 2 sin^2(x/2): no cancellation for a short brake, where cos x is near 1
     printed = 2 * sp.sqrt(4 * sp.sin(x_swell / 2)**4 + (x_swell - sp.sin(x_swell))**2) / x_swell**2
-    check_zero(4 * sp.sin(x_swell / 2)**4 - (1 - sp.cos(x_swell))**2, r"$4\sin^4(x/2)=(1-\cos x)^2$",
+    check_zero(printed - plain, r"printed with $4\sin^4(x/2)=(1-\cos x)^2$: the same $\rho$",
                how=lambda e: sp.simplify(sp.expand_trig(e.subs(x_swell, 2 * sp.Symbol("h", positive=True)))))
     if sp.limit(printed, x_swell, 0) != 1:
         raise DerivationError("the swell's share is not 1 for a swell slow against the brake")

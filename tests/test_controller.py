@@ -387,28 +387,36 @@ def _fly(sc: scenarios.Scenario, stop) -> hugtot.Controller:
     force, the thrust held) up to the first step at which stop(controller, t, measured depth) is true. The
     scenario's outcome itself is the C loop's (scenarios.run)."""
     ctl = hugtot.Controller(sc.nominal, sc.z_to, assist=sc.assist, backend="c")
+    z, w, fb = sc.z0, 0.0, 0.0
+    for k in range(int(scenarios.t_end(sc) / sc.dt)):
+        t = k * sc.dt
+        fb_c, ft_c = ctl.step(t, z, w, fb)
+        if stop(ctl, t, z):
+            return ctl
+        z, w, fb, _ = _plant_step(sc, t, z, w, fb, fb_c, ft_c)
+    raise AssertionError(f"{sc.name}: the flight ended before the awaited step")
+
+
+def _plant_step(sc: scenarios.Scenario, t: float, z: float, w: float, fb: float, fb_c: float,
+                ft_c: float) -> tuple[float, float, float, float]:
+    """One step of sc.dt of the scenario's true plant from (z m, w m/s, fb N) under the commands (fb_c, ft_c N), as
+    src/hugtot/csrc/hugtot_sim.c steps it (RK4, the engine's force linear over the step within its rates and force,
+    the thrust held within the thruster's): (z, w, fb, the true thrust) at its end."""
     p, h = sc.plant, sc.dt
-    z, w, fb, t = sc.z0, 0.0, 0.0, 0.0
 
     def accel(tt, ww, f):
         return (f + sc.dist(tt) - p.b * abs(ww) * ww) / p.a
 
-    for k in range(int(scenarios.t_end(sc) / h)):
-        t = k * h
-        fb_c, ft_c = ctl.step(t, z, w, fb)
-        if stop(ctl, t, z):
-            return ctl
-        ft = min(max(ft_c, p.f_min), -p.f_min)
-        fb1 = min(max(fb + min(max(fb_c - fb, -p.c_down * h), p.c_up * h), -p.f_max), p.f_max)
-        fm = 0.5 * (fb + fb1)
-        k1w = accel(t, w, fb + ft)
-        k2w = accel(t + 0.5 * h, w + 0.5 * h * k1w, fm + ft)
-        k3w = accel(t + 0.5 * h, w + 0.5 * h * k2w, fm + ft)
-        k4w = accel(t + h, w + h * k3w, fb1 + ft)
-        z += h / 6.0 * (w + 2.0 * (w + 0.5 * h * k1w) + 2.0 * (w + 0.5 * h * k2w) + w + h * k3w)
-        w += h / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w)
-        fb = fb1
-    raise AssertionError(f"{sc.name}: the flight ended before the awaited step")
+    ft = min(max(ft_c, p.f_min), -p.f_min)
+    fb1 = min(max(fb + min(max(fb_c - fb, -p.c_down * h), p.c_up * h), -p.f_max), p.f_max)
+    fm = 0.5 * (fb + fb1)
+    k1w = accel(t, w, fb + ft)
+    k2w = accel(t + 0.5 * h, w + 0.5 * h * k1w, fm + ft)
+    k3w = accel(t + 0.5 * h, w + 0.5 * h * k2w, fm + ft)
+    k4w = accel(t + h, w + h * k3w, fb1 + ft)
+    z_end = z + h / 6.0 * (w + 2.0 * (w + 0.5 * h * k1w) + 2.0 * (w + 0.5 * h * k2w) + w + h * k3w)
+    w_end = w + h / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w)
+    return z_end, w_end, fb1, ft
 
 
 def _brake_figures(ctl: hugtot.Controller) -> tuple[float, float, float]:
@@ -1180,8 +1188,9 @@ def test_with_the_thruster_assisting_a_fast_swell_keeps_only_what_it_adds_up_to_
     assert float(_scalar.brake_mass(*fields)) > float(_scalar.mass(*fields))
     kept, whole = float(_scalar.brake_reserve(*fields)), _reserve_with_the_whole_swell(ctl)
     assert kept < whole - 0.05, (kept, whole)
-    stepped = dataclasses.replace(sc, dist=scenarios.Disturbance(step=sc.dist.s1, t_step=0.5 * sc.dist.p1))
+    stepped = dataclasses.replace(sc, dist=scenarios.Disturbance(step=sc.dist.s1, t_step=5.0))
     twin = _at_brake(stepped)
+    assert twin.state["fast_side"] != 0.0  # the premise: past the estimate's start-up, the step's fast part seen
     assert twin.state["swell_half"] == 0.0 and twin.state["swell_rho"] == 1.0, twin.state
     heavy, = scenarios.named(3, "thruster", HEAVY_SWELL_DIVE)
     braking = _at_brake(heavy)
@@ -1195,46 +1204,36 @@ def test_with_the_thruster_assisting_a_fast_swell_keeps_only_what_it_adds_up_to_
 
 
 def _fly_noisy(sc: scenarios.Scenario, sigma_z: float, sigma_w: float, seed: int) -> scenarios.Outcome:
-    """The scenario flown (the C controller against _fly's plant) with the measured depth and velocity off the
-    true ones by white noise of sigma_z (m) and sigma_w (m/s) at every step, the engine's force measured exactly;
-    the outcome from the true motion, as the C loop's (scenarios.run) is: the settle time (within 1 cm of the target
-    from then on), the overshoot, the final error, the thrust spent in the cruise and the commands' limits."""
+    """The scenario flown (the C controller against the true plant, _plant_step) with the measured depth and
+    velocity off the true ones by white noise of sigma_z (m) and sigma_w (m/s) at every step, the engine's force
+    measured exactly; the outcome from the true motion as the C loop (scenarios.run) takes it: its steps, the settle
+    time (within 1 cm of the target from then on), the overshoot, the final error, the true thrust's impulse in
+    all and in the cruise, and whether every command kept the nominal limits."""
     rng = random.Random(seed)
-    v, p, h = sc.nominal, sc.plant, sc.dt
+    v, h = sc.nominal, sc.dt
     ctl = hugtot.Controller(v, sc.z_to, assist=sc.assist, backend="c")
     z, w, fb = sc.z0, 0.0, 0.0
     s = 1.0 if sc.z_to > sc.z0 else -1.0
     zone = closed_loop.cruise_zone(sc.z0, sc.z_to)
-    settle, overshoot, cruise, inside = None, 0.0, 0.0, True
-
-    def accel(tt, ww, f):
-        return (f + sc.dist(tt) - p.b * abs(ww) * ww) / p.a
-
-    n = int(scenarios.t_end(sc) / h)
-    for k in range(n):
+    settle, overshoot, impulse, cruise, inside = None, 0.0, 0.0, 0.0, True
+    n = math.ceil(scenarios.t_end(sc) / h - 1e-9)
+    for k in range(n + 1):
         t = k * h
-        fb_prev = fb
         fb_c, ft_c = ctl.step(t, z + rng.gauss(0.0, sigma_z), w + rng.gauss(0.0, sigma_w), fb)
         inside = inside and abs(ft_c) <= -v.f_min and abs(fb_c) <= v.f_max and (
-            -v.c_down * h - 1e-12 <= fb_c - fb_prev <= v.c_up * h + 1e-12)
-        if abs(z - sc.z_to) > zone:
-            cruise += abs(ft_c) * h
-        ft = min(max(ft_c, p.f_min), -p.f_min)
-        fb1 = min(max(fb + min(max(fb_c - fb, -p.c_down * h), p.c_up * h), -p.f_max), p.f_max)
-        fm = 0.5 * (fb + fb1)
-        k1w = accel(t, w, fb + ft)
-        k2w = accel(t + 0.5 * h, w + 0.5 * h * k1w, fm + ft)
-        k3w = accel(t + 0.5 * h, w + 0.5 * h * k2w, fm + ft)
-        k4w = accel(t + h, w + h * k3w, fb1 + ft)
-        z += h / 6.0 * (w + 2.0 * (w + 0.5 * h * k1w) + 2.0 * (w + 0.5 * h * k2w) + w + h * k3w)
-        w += h / 6.0 * (k1w + 2.0 * k2w + 2.0 * k3w + k4w)
-        fb = fb1
+            -v.c_down * h - 1e-12 <= fb_c - fb <= v.c_up * h + 1e-12)
+        if k == n:
+            break
+        far = abs(z - sc.z_to) > zone
+        z, w, fb, ft = _plant_step(sc, t, z, w, fb, fb_c, ft_c)
+        impulse += abs(ft) * h
+        cruise += abs(ft) * h if far else 0.0
         overshoot = max(overshoot, s * (z - sc.z_to))
         if abs(z - sc.z_to) > montecarlo.SETTLE_BAND:
             settle = None
         elif settle is None:
             settle = t + h
-    return scenarios.Outcome(0, settle, overshoot, abs(z - sc.z_to), cruise, 0.0, not inside)
+    return scenarios.Outcome(0, settle, overshoot, abs(z - sc.z_to), cruise, impulse, not inside)
 
 
 #: the paper's vehicle, as believed and off it, under a swell, a current, none (dives and ascents of 1-40 m)
@@ -1249,10 +1248,26 @@ def test_the_paper_vehicle_arrives_and_stays_with_noisy_depth_and_velocity(assis
     """Measured depth and velocity off by white noise of 2 mm and 2 mm/s at every step (a pressure sensor's and a
     Doppler log's order): the controller still holds every bar on the true motion (the disturbance estimate, 0.05 s
     holding, passes a velocity noise of sigma_w as about a sigma_w / sqrt(dt tau) of force, which the thruster
-    answers: docs/controller.md gives its cost)."""
+    answers: docs/controller.md gives its cost). Noise of 1 cm and 1 cm/s breaks buoyancy first (4.7 cm past the
+    ascent's target): the bars there are the sensors', which the docs say. The estimate's fast part, which times a
+    swell for the brake's reserve (swell_crossing), crosses every few steps under that noise: the crossings closer
+    than any swell's leave the whole share."""
     v = hugtot.PAPER_VEHICLE
     k_a, k_b = {"nominal": (1.0, 1.0), "heavy, slick": (1.2, 0.7), "light, draggy": (0.8, 1.3)}[plant]
     truth = dataclasses.replace(v, a=k_a * v.a, b=k_b * v.b)
     sc = scenarios.Scenario(f"paper {plant} {z0:g} -> {z_to:g} m", v, truth, z0, z_to, dist, assist)
     ok, line = scenarios.verdict(sc, _fly_noisy(sc, 0.002, 0.002, seed=7))
     assert ok, line
+
+
+def test_braking_the_estimate_answers_within_a_tenth_of_a_second(loop_exe):
+    """Under the brake's deceleration a mass the model misses shows as a force (20 % more mass: a fifth of the
+    braking force), and a swell moves on beside it: the estimate braking answers in 0.1 s (TAU_D_BRAKE), so that
+    the brake's stopping thrust sees both within the stop. Seed 4's vehicle 3 (2.6 kg, a thruster of 0.97 N that
+    brakes it at up to 0.38 m/s^2, an engine of 0.25 N ramping at 4 mN/s), the plant 20 % heavier and 30 % slicker
+    than believed, 5 m up under a 10 s swell of a tenth of the engine's force, passes its target by at most 0.5 cm
+    (0.14 cm; 0.98 cm with the estimate braking in 0.5 s, as it did before: the matrix's worst on seed 4 then)."""
+    sc, = scenarios.named(4, "thruster", "vehicle 3 heavy, slick sin10 -5 m")
+    (o,) = scenarios.run(loop_exe, [sc])
+    ok, line = scenarios.verdict(sc, o)
+    assert ok and o.overshoot <= 0.005, line

@@ -143,7 +143,11 @@ PUSH_LAG = 0.01
 #: (d_fast_seen), on either side, and beyond SWELL_FLOOR of the thrust (swell_crossing)
 SWELL_LEVEL = 0.5
 SWELL_FLOOR = 0.01
-#: a brake shorter than this phase of the swell (rad) keeps all of its share (rho within 1e-7 of 1 below it)
+#: crossings closer than this (s) are not a swell's: the envelope's fastest swell (2 s) crosses every second, and
+#: the estimate's fast part under a noisy velocity crosses every few steps (2 mm/s at 100 Hz: every 0.03 s), where
+#: timed as a swell it would take the share of a slower swell under it (swell_crossing)
+SWELL_HALF_MIN = 0.5
+#: a brake shorter than this phase of the swell (rad) keeps all of its share (rho within 3e-8 of 1 below it)
 SWELL_SHORT = 1e-3
 #: steps saturate here (only 0, 1 and "more" matter)
 STEP_COUNT_MAX = 1000000
@@ -444,7 +448,8 @@ def swell_crossing(c: Controller, t: float, fast: float, fast_seen: float) -> tu
     between its last two crossings from beyond SWELL_LEVEL of its recent largest (fast_seen, N) on one side to
     beyond it on the other; (side, time of the last crossing, half period). A step's fast part rises once and
     fades as the engine's part catches up: it crosses to no second side, and a move with no swell keeps the
-    whole reserve."""
+    whole reserve. A crossing sooner than SWELL_HALF_MIN after the last is noise, and leaves no half period (the
+    whole share) until two crossings far enough apart time one again."""
     level = max(SWELL_LEVEL * fast_seen, SWELL_FLOOR * abs(c.f_min))
     side = 0.0
     if fast > level:
@@ -454,6 +459,8 @@ def swell_crossing(c: Controller, t: float, fast: float, fast_seen: float) -> tu
     if side == 0.0 or side == c.fast_side:
         return c.fast_side, c.fast_flip_t, c.swell_half
     half = t - c.fast_flip_t if c.fast_side != 0.0 else c.swell_half
+    if half < SWELL_HALF_MIN:
+        half = 0.0
     return side, t, half
 
 
@@ -461,8 +468,9 @@ def swell_reserve_share(c: Controller, t: float, ws: float) -> float:
     """The share of a swell's force the brake keeps in reserve at time t (s) and the speed ws (m/s) toward the
     target: over a brake of T seconds a swell of half period h adds at most rho(pi T / h) of what a constant
     force of its amplitude would to the distance the brake needs (block swell_bound: its push turns before it
-    adds up). T is the shortest brake from ws, on all the thrust and the drag at ws; h is at least the time since
-    the last crossing (a swell that has died away is slow). All of it (1) before a swell is seen, and at rest."""
+    adds up). T is the thruster's brake from ws on all the thrust and the drag at ws (an engine braking beside it
+    shortens the brake, and the share is then a little short of the bound's); h is at least the time since the
+    last crossing (a swell that has died away is slow). All of it (1) before a swell is timed, and at rest."""
     if not (c.swell_half > 0.0 and ws > 0.0):
         return 1.0
     half = max(c.swell_half, t - c.fast_flip_t)
@@ -1048,7 +1056,6 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
     if validate_vehicle(mk) != 0:  # the shifted limits would leave the tested range: the nominal ones
         mv = Vehicle(c.a, c.b, c.f_max, c.f_min, c.c_up if s > 0.0 else c.c_down, c.c_down if s > 0.0 else c.c_up)
         k = 1.0
-        mk = mv
     ws = max(s * w, 0.0)
     Fs = min(max(s * fb + ds, 0.0), mv.f_max)
     away = s * fb < 0.0 and s * (fb + c.d_hat) < 0.0  # the engine pushes away, beyond cancelling the estimate
@@ -1067,8 +1074,7 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
         # than the engine follows (a ramp down after a 200 s swell read into the fit), and cancelled it was thrust
         # in the cruise (0.405 N s on seed 1's vehicle 2, 3.6 m out of a 40 m dive under a 200 s swell)
         ft = s * min(-s * (fb + c.d_hat), -c.f_min)
-    now = State(z, s * ws, 0.0, s * Fs * k, 0.0)
-    code, p = plan_from(mk, now, c.z_target)
+    code, p = plan_scaled(mv, k, z, s, ws, Fs, c.z_target)
     if code == E.OVERSHOOT:
         # too close to stop on the buoyancy alone: ramp down now; the thruster brakes at once unless the
         # overshoot is within what the brake's reserve absorbs at the end (the brake's, brake_reserve: the
@@ -1107,14 +1113,10 @@ def fitted_late(c: Controller, fitted: Vehicle, z: float, s: float, ws: float, f
     the drag, asked for 84 % of the thrust at once, slowed it to 0.9 m/s 14 m short, planned again and arrived
     1.14 times late with 22 N s of thrust in the cruise (under its campaign's disturbance; the test's dive under a
     31 s swell, the engine 3 % stronger too, braked 47 m out and arrived 1.12 times late with 20 N s). The move's
-    direction s, speed ws (m/s) toward the target and net force (N) along it are the cruise's."""
-    k = force_scale(fitted)
-    mk = scaled(fitted, k)
-    if validate_vehicle(mk) != 0:
-        return True
+    direction s, speed ws (m/s) toward the target and net force (N) along it are the cruise's; a fitted model the
+    planner refuses (scaled out of the tested range) brakes."""
     F = min(max(force, 0.0), fitted.f_max)
-    now = State(z, s * ws, 0.0, s * F * k, 0.0)
-    code, p = plan_from(mk, now, c.z_target)
+    code, p = plan_scaled(fitted, force_scale(fitted), z, s, ws, F, c.z_target)
     if code == E.OVERSHOOT:
         return not (s * (p.z4 - c.z_target) <= brake_reserve(c) * d_brake)  # a stop it cannot tell brakes
     return code != 0 or p.regime == Regime.NONE or not (dt < p.t4)
@@ -1147,15 +1149,10 @@ def schedule_lag(c: Controller, t: float, s: float, t_left: float) -> float:
         slick = Vehicle(mv.a, doubted_drag(c, mv), mv.f_max, mv.f_min, mv.c_up, mv.c_down)
         if plannable(slick):
             mv = slick
-    k = force_scale(mv)
-    mk = scaled(mv, k)
-    if validate_vehicle(mk) != 0:
-        return 0.0
     ws0 = max(s * c.sched_w, 0.0)
     F0 = min(max(s * c.sched_fb, 0.0), c.f_max_eff)
-    start = State(c.sched_z, s * ws0, 0.0, s * F0 * k, 0.0)
-    code, due = plan_from(mk, start, c.z_target)
-    if code != 0 or not (due.t5 > 0.0):
+    code, due = plan_scaled(mv, force_scale(mv), c.sched_z, s, ws0, F0, c.z_target)
+    if code != 0 or not (due.t5 > 0.0):  # a model the planner refuses (scaled out of the tested range) too
         return 0.0
     lag = (t + t_left) - (c.sched_t + due.t5)
     return min(max(lag / (PUSH_LAG * due.t5), 0.0), 1.0)
@@ -1213,6 +1210,16 @@ def force_scale(v: Vehicle) -> float:
     if not (v.f_max > 0.0 and v.f_min < 0.0):
         return 1.0
     return 2.0 * max(RANGE_F_MAX_LO / v.f_max, RANGE_F_MIN_HI / v.f_min)
+
+
+def plan_scaled(v: Vehicle, k: float, z: float, s: float, ws: float, force: float,
+                z_target: float) -> tuple[int, Trajectory]:
+    """The plan (code, trajectory) of v scaled by k (force_scale) from depth z (m), moving at ws (m/s) along the
+    move's direction s with the net force force (N) along it, to z_target (m); its times and depths are v's, its
+    forces k times v's. A scaled vehicle out of the tested range is the planner's error code."""
+    mk = scaled(v, k)
+    now = State(z, s * ws, 0.0, s * force * k, 0.0)
+    return plan_from(mk, now, z_target)
 
 
 def plannable(v: Vehicle) -> bool:

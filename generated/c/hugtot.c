@@ -75,6 +75,7 @@
 #define STATE_TERMS 26
 #define STEP_COUNT_MAX 1000000
 #define SWELL_FLOOR 0.01
+#define SWELL_HALF_MIN 0.5
 #define SWELL_LEVEL 0.5
 #define SWELL_SHORT 0.001
 #define TAU_D 5.0
@@ -928,6 +929,7 @@ static hugtot_vehicle doubted(const hugtot_controller *c, const hugtot_vehicle *
 static double doubt_share(const hugtot_controller *c);
 static double doubted_drag(const hugtot_controller *c, const hugtot_vehicle *v);
 static double force_scale(const hugtot_vehicle *v);
+static void plan_scaled(const hugtot_vehicle *v, const double k, const double z, const double s, const double ws, const double force, const double z_target, int *out_0, hugtot_trajectory *out_1);
 static int plannable(const hugtot_vehicle *v);
 static hugtot_vehicle scaled(const hugtot_vehicle *v, const double k);
 static double force_at(const hugtot_trajectory *p, const double F0, const double c_up, const double c_down, const double t);
@@ -1345,7 +1347,8 @@ static double drag(const hugtot_controller *c)
  * between its last two crossings from beyond SWELL_LEVEL of its recent largest (fast_seen, N) on one side to
  * beyond it on the other; (side, time of the last crossing, half period). A step's fast part rises once and
  * fades as the engine's part catches up: it crosses to no second side, and a move with no swell keeps the
- * whole reserve. */
+ * whole reserve. A crossing sooner than SWELL_HALF_MIN after the last is noise, and leaves no half period (the
+ * whole share) until two crossings far enough apart time one again. */
 static void swell_crossing(const hugtot_controller *c, const double t, const double fast, const double fast_seen, double *out_0, double *out_1, double *out_2)
 {
     double level = 0.0;
@@ -1366,6 +1369,9 @@ static void swell_crossing(const hugtot_controller *c, const double t, const dou
         return;
     }
     half = c->fast_side != 0.0 ? t - c->fast_flip_t : c->swell_half;
+    if (half < SWELL_HALF_MIN) {
+        half = 0.0;
+    }
     *out_0 = side;
     *out_1 = t;
     *out_2 = half;
@@ -1375,8 +1381,9 @@ static void swell_crossing(const hugtot_controller *c, const double t, const dou
 /* The share of a swell's force the brake keeps in reserve at time t (s) and the speed ws (m/s) toward the
  * target: over a brake of T seconds a swell of half period h adds at most rho(pi T / h) of what a constant
  * force of its amplitude would to the distance the brake needs (block swell_bound: its push turns before it
- * adds up). T is the shortest brake from ws, on all the thrust and the drag at ws; h is at least the time since
- * the last crossing (a swell that has died away is slow). All of it (1) before a swell is seen, and at rest. */
+ * adds up). T is the thruster's brake from ws on all the thrust and the drag at ws (an engine braking beside it
+ * shortens the brake, and the share is then a little short of the bound's); h is at least the time since the
+ * last crossing (a swell that has died away is slow). All of it (1) before a swell is timed, and at rest. */
 static double swell_reserve_share(const hugtot_controller *c, const double t, const double ws)
 {
     double half = 0.0;
@@ -2149,7 +2156,6 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
     double ws = 0.0;
     double Fs = 0.0;
     int away = 0;
-    hugtot_state now = {0.0, 0.0, 0.0, 0.0, 0.0};
     int code = 0;
     hugtot_trajectory p = {0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double d_brake = 0.0;
@@ -2188,7 +2194,6 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
     if (validate_vehicle(&mk) != 0) {
         mv = (hugtot_vehicle){c->a, c->b, c->f_max, c->f_min, s > 0.0 ? c->c_up : c->c_down, s > 0.0 ? c->c_down : c->c_up};
         k = 1.0;
-        mk = mv;
     }
     ws = fmax(s * w, 0.0);
     Fs = fmin(fmax(s * fb + ds, 0.0), mv.f_max);
@@ -2198,8 +2203,7 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
     } else if (away && (assist || s * w <= AWAY_SPEED * sqrt(c->f_max / drag(c)))) {
         ft = s * fmin(-s * (fb + c->d_hat), -c->f_min);
     }
-    now = (hugtot_state){z, s * ws, 0.0, s * Fs * k, 0.0};
-    plan_from(&mk, &now, c->z_target, &code, &p);
+    plan_scaled(&mv, k, z, s, ws, Fs, c->z_target, &code, &p);
     if (code == HUGTOT_E_OVERSHOOT) {
         brake_stop(brake_mass(c), drag(c), c->f_min, ws, &unused_0, &d_brake);
         late = Fs <= NEUTRAL * c->f_max || s * (p.z4 - c->z_target) > brake_reserve(c) * d_brake;
@@ -2244,23 +2248,15 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
  * the drag, asked for 84 % of the thrust at once, slowed it to 0.9 m/s 14 m short, planned again and arrived
  * 1.14 times late with 22 N s of thrust in the cruise (under its campaign's disturbance; the test's dive under a
  * 31 s swell, the engine 3 % stronger too, braked 47 m out and arrived 1.12 times late with 20 N s). The move's
- * direction s, speed ws (m/s) toward the target and net force (N) along it are the cruise's. */
+ * direction s, speed ws (m/s) toward the target and net force (N) along it are the cruise's; a fitted model the
+ * planner refuses (scaled out of the tested range) brakes. */
 static int fitted_late(const hugtot_controller *c, const hugtot_vehicle *fitted, const double z, const double s, const double ws, const double force, const double dt, const double d_brake)
 {
-    double k = 0.0;
-    hugtot_vehicle mk = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double F = 0.0;
-    hugtot_state now = {0.0, 0.0, 0.0, 0.0, 0.0};
     int code = 0;
     hugtot_trajectory p = {0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    k = force_scale(fitted);
-    mk = scaled(fitted, k);
-    if (validate_vehicle(&mk) != 0) {
-        return 1;
-    }
     F = fmin(fmax(force, 0.0), fitted->f_max);
-    now = (hugtot_state){z, s * ws, 0.0, s * F * k, 0.0};
-    plan_from(&mk, &now, c->z_target, &code, &p);
+    plan_scaled(fitted, force_scale(fitted), z, s, ws, F, c->z_target, &code, &p);
     if (code == HUGTOT_E_OVERSHOOT) {
         return !(s * (p.z4 - c->z_target) <= brake_reserve(c) * d_brake);
     }
@@ -2289,11 +2285,8 @@ static double schedule_lag(const hugtot_controller *c, const double t, const dou
 {
     hugtot_vehicle mv = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     hugtot_vehicle slick = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    double k = 0.0;
-    hugtot_vehicle mk = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double ws0 = 0.0;
     double F0 = 0.0;
-    hugtot_state start = {0.0, 0.0, 0.0, 0.0, 0.0};
     int code = 0;
     hugtot_trajectory due = {0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double lag = 0.0;
@@ -2307,15 +2300,9 @@ static double schedule_lag(const hugtot_controller *c, const double t, const dou
             mv = slick;
         }
     }
-    k = force_scale(&mv);
-    mk = scaled(&mv, k);
-    if (validate_vehicle(&mk) != 0) {
-        return 0.0;
-    }
     ws0 = fmax(s * c->sched_w, 0.0);
     F0 = fmin(fmax(s * c->sched_fb, 0.0), c->f_max_eff);
-    start = (hugtot_state){c->sched_z, s * ws0, 0.0, s * F0 * k, 0.0};
-    plan_from(&mk, &start, c->z_target, &code, &due);
+    plan_scaled(&mv, force_scale(&mv), c->sched_z, s, ws0, F0, c->z_target, &code, &due);
     if (code != 0 || !(due.t5 > 0.0)) {
         return 0.0;
     }
@@ -2387,6 +2374,19 @@ static double force_scale(const hugtot_vehicle *v)
         return 1.0;
     }
     return 2.0 * fmax(RANGE_F_MAX_LO / v->f_max, RANGE_F_MIN_HI / v->f_min);
+}
+
+/* The plan (code, trajectory) of v scaled by k (force_scale) from depth z (m), moving at ws (m/s) along the
+ * move's direction s with the net force force (N) along it, to z_target (m); its times and depths are v's, its
+ * forces k times v's. A scaled vehicle out of the tested range is the planner's error code. */
+static void plan_scaled(const hugtot_vehicle *v, const double k, const double z, const double s, const double ws, const double force, const double z_target, int *out_0, hugtot_trajectory *out_1)
+{
+    hugtot_vehicle mk = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    hugtot_state now = {0.0, 0.0, 0.0, 0.0, 0.0};
+    mk = scaled(v, k);
+    now = (hugtot_state){z, s * ws, 0.0, s * force * k, 0.0};
+    plan_from(&mk, &now, z_target, out_0, out_1);
+    return;
 }
 
 /* v, brought back into the tested range's forces (force_scale), is a vehicle the planner takes. */

@@ -77,6 +77,7 @@ SLOW_STEPS = 16
 STATE_TERMS = 26
 STEP_COUNT_MAX = 1000000
 SWELL_FLOOR = 0.01
+SWELL_HALF_MIN = 0.5
 SWELL_LEVEL = 0.5
 SWELL_SHORT = 0.001
 TAU_D = 5.0
@@ -397,7 +398,8 @@ def swell_crossing(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c
     between its last two crossings from beyond SWELL_LEVEL of its recent largest (fast_seen, N) on one side to
     beyond it on the other; (side, time of the last crossing, half period). A step's fast part rises once and
     fades as the engine's part catches up: it crosses to no second side, and a move with no swell keeps the
-    whole reserve.
+    whole reserve. A crossing sooner than SWELL_HALF_MIN after the last is noise, and leaves no half period (the
+    whole share) until two crossings far enough apart time one again.
     """
     level = _fmax(SWELL_LEVEL * fast_seen, SWELL_FLOOR * abs(c_f_min))
     side = 0.0
@@ -408,6 +410,8 @@ def swell_crossing(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c
     if side == 0.0 or side == c_fast_side:
         return c_fast_side, c_fast_flip_t, c_swell_half
     half = t - c_fast_flip_t if c_fast_side != 0.0 else c_swell_half
+    if half < SWELL_HALF_MIN:
+        half = 0.0
     return side, t, half
 
 
@@ -415,8 +419,9 @@ def swell_reserve_share(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
     """The share of a swell's force the brake keeps in reserve at time t (s) and the speed ws (m/s) toward the
     target: over a brake of T seconds a swell of half period h adds at most rho(pi T / h) of what a constant
     force of its amplitude would to the distance the brake needs (block swell_bound: its push turns before it
-    adds up). T is the shortest brake from ws, on all the thrust and the drag at ws; h is at least the time since
-    the last crossing (a swell that has died away is slow). All of it (1) before a swell is seen, and at rest.
+    adds up). T is the thruster's brake from ws on all the thrust and the drag at ws (an engine braking beside it
+    shortens the brake, and the share is then a little short of the bound's); h is at least the time since the
+    last crossing (a swell that has died away is slow). All of it (1) before a swell is timed, and at rest.
     """
     if not (c_swell_half > 0.0 and ws > 0.0):
         return 1.0
@@ -977,7 +982,6 @@ def cruise(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_et
     if validate_vehicle(mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0:
         mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = c_a, c_b, c_f_max, c_f_min, c_c_up if s > 0.0 else c_c_down, c_c_down if s > 0.0 else c_c_up
         k = 1.0
-        mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down
     ws = _fmax(s * w, 0.0)
     Fs = _fmin(_fmax(s * fb + ds, 0.0), mv_f_max)
     away = s * fb < 0.0 and s * (fb + c_d_hat) < 0.0
@@ -985,8 +989,7 @@ def cruise(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_et
         ft = -s * c_f_min
     elif away and (assist or s * w <= AWAY_SPEED * math.sqrt(c_f_max / drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow))):
         ft = s * _fmin(-s * (fb + c_d_hat), -c_f_min)
-    now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust = z, s * ws, 0.0, s * Fs * k, 0.0
-    code, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = plan_from(mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down, now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust, c_z_target)
+    code, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = plan_scaled(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, k, z, s, ws, Fs, c_z_target)
     if code == E_OVERSHOOT:
         _, d_brake = B.brake_stop(brake_mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow), drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow), c_f_min, ws)
         late = Fs <= NEUTRAL * c_f_max or s * (p_z4 - c_z_target) > brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow) * d_brake
@@ -1016,15 +1019,11 @@ def fitted_late(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D,
     the drag, asked for 84 % of the thrust at once, slowed it to 0.9 m/s 14 m short, planned again and arrived
     1.14 times late with 22 N s of thrust in the cruise (under its campaign's disturbance; the test's dive under a
     31 s swell, the engine 3 % stronger too, braked 47 m out and arrived 1.12 times late with 20 N s). The move's
-    direction s, speed ws (m/s) toward the target and net force (N) along it are the cruise's.
+    direction s, speed ws (m/s) toward the target and net force (N) along it are the cruise's; a fitted model the
+    planner refuses (scaled out of the tested range) brakes.
     """
-    k = force_scale(fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down)
-    mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down, k)
-    if validate_vehicle(mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0:
-        return True
     F = _fmin(_fmax(force, 0.0), fitted_f_max)
-    now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust = z, s * ws, 0.0, s * F * k, 0.0
-    code, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = plan_from(mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down, now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust, c_z_target)
+    code, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = plan_scaled(fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down, force_scale(fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down), z, s, ws, F, c_z_target)
     if code == E_OVERSHOOT:
         return not s * (p_z4 - c_z_target) <= brake_reserve(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow) * d_brake
     return code != 0 or p_regime == NONE or not dt < p_t4
@@ -1057,14 +1056,9 @@ def schedule_lag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D
         slick_a, slick_b, slick_f_max, slick_f_min, slick_c_up, slick_c_down = mv_a, doubted_drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down), mv_f_max, mv_f_min, mv_c_up, mv_c_down
         if plannable(slick_a, slick_b, slick_f_max, slick_f_min, slick_c_up, slick_c_down):
             mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = slick_a, slick_b, slick_f_max, slick_f_min, slick_c_up, slick_c_down
-    k = force_scale(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down)
-    mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, k)
-    if validate_vehicle(mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0:
-        return 0.0
     ws0 = _fmax(s * c_sched_w, 0.0)
     F0 = _fmin(_fmax(s * c_sched_fb, 0.0), c_f_max_eff)
-    start_z, start_w, start_w_dot, start_f_buoyancy, start_f_thrust = c_sched_z, s * ws0, 0.0, s * F0 * k, 0.0
-    code, due_regime, due_direction, due_z0, due_z5, due_t1, due_t3, due_t4, due_t5, due_z1, due_z3, due_z4, due_w1, due_w3, due_w4, due_peak_force = plan_from(mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down, start_z, start_w, start_w_dot, start_f_buoyancy, start_f_thrust, c_z_target)
+    code, due_regime, due_direction, due_z0, due_z5, due_t1, due_t3, due_t4, due_t5, due_z1, due_z3, due_z4, due_w1, due_w3, due_w4, due_peak_force = plan_scaled(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, force_scale(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down), c_sched_z, s, ws0, F0, c_z_target)
     if code != 0 or not due_t5 > 0.0:
         return 0.0
     lag = t + t_left - (c_sched_t + due_t5)
@@ -1127,6 +1121,16 @@ def force_scale(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down):
     if not (v_f_max > 0.0 and v_f_min < 0.0):
         return 1.0
     return 2.0 * _fmax(RANGE_F_MAX_LO / v_f_max, RANGE_F_MIN_HI / v_f_min)
+
+
+def plan_scaled(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k, z, s, ws, force, z_target):
+    """The plan (code, trajectory) of v scaled by k (force_scale) from depth z (m), moving at ws (m/s) along the
+    move's direction s with the net force force (N) along it, to z_target (m); its times and depths are v's, its
+    forces k times v's. A scaled vehicle out of the tested range is the planner's error code.
+    """
+    mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k)
+    now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust = z, s * ws, 0.0, s * force * k, 0.0
+    return plan_from(mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down, now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust, z_target)
 
 
 def plannable(v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down):

@@ -79,6 +79,7 @@ SLOW_STEPS = 16
 STATE_TERMS = 26
 STEP_COUNT_MAX = 1000000
 SWELL_FLOOR = 0.01
+SWELL_HALF_MIN = 0.5
 SWELL_LEVEL = 0.5
 SWELL_SHORT = 0.001
 TAU_D = 5.0
@@ -1776,7 +1777,8 @@ def swell_crossing(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_ph
     between its last two crossings from beyond SWELL_LEVEL of its recent largest (fast_seen, N) on one side to
     beyond it on the other; (side, time of the last crossing, half period). A step's fast part rises once and
     fades as the engine's part catches up: it crosses to no second side, and a move with no swell keeps the
-    whole reserve.
+    whole reserve. A crossing sooner than SWELL_HALF_MIN after the last is noise, and leaves no half period (the
+    whole share) until two crossings far enough apart time one again.
     """
     _live = _m
     level = numpy.zeros(numpy.shape(_m))
@@ -1803,6 +1805,10 @@ def swell_crossing(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_ph
         _r2 = numpy.where(_m6, c_swell_half, _r2)
         _live = numpy.logical_and(_live, numpy.logical_not(_m6))
     half = numpy.where(_live, numpy.where(c_fast_side != 0.0, t - c_fast_flip_t, c_swell_half), half)
+    _c7 = half < SWELL_HALF_MIN
+    _m8 = numpy.logical_and(_live, _c7)
+    if _m8.any():
+        half = numpy.where(_m8, 0.0, half)
     _r0 = numpy.where(_live, side, _r0)
     _r1 = numpy.where(_live, t, _r1)
     _r2 = numpy.where(_live, half, _r2)
@@ -1813,8 +1819,9 @@ def swell_reserve_share(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam,
     """The share of a swell's force the brake keeps in reserve at time t (s) and the speed ws (m/s) toward the
     target: over a brake of T seconds a swell of half period h adds at most rho(pi T / h) of what a constant
     force of its amplitude would to the distance the brake needs (block swell_bound: its push turns before it
-    adds up). T is the shortest brake from ws, on all the thrust and the drag at ws; h is at least the time since
-    the last crossing (a swell that has died away is slow). All of it (1) before a swell is seen, and at rest.
+    adds up). T is the thruster's brake from ws on all the thrust and the drag at ws (an engine braking beside it
+    shortens the brake, and the share is then a little short of the bound's); h is at least the time since the
+    last crossing (a swell that has died away is slow). All of it (1) before a swell is timed, and at rest.
     """
     _live = _m
     half = numpy.zeros(numpy.shape(_m))
@@ -2787,11 +2794,6 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     ws = numpy.zeros(numpy.shape(_m))
     Fs = numpy.zeros(numpy.shape(_m))
     away = numpy.zeros(numpy.shape(_m), dtype=bool)
-    now_z = numpy.zeros(numpy.shape(_m))
-    now_w = numpy.zeros(numpy.shape(_m))
-    now_w_dot = numpy.zeros(numpy.shape(_m))
-    now_f_buoyancy = numpy.zeros(numpy.shape(_m))
-    now_f_thrust = numpy.zeros(numpy.shape(_m))
     code = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     p_regime = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     p_direction = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
@@ -2870,61 +2872,53 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
         mv_c_up = numpy.where(_m20, _t25, mv_c_up)
         mv_c_down = numpy.where(_m20, _t26, mv_c_down)
         k = numpy.where(_m20, 1.0, k)
-        _t27, _t28, _t29, _t30, _t31, _t32 = mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down
-        mk_a = numpy.where(_m20, _t27, mk_a)
-        mk_b = numpy.where(_m20, _t28, mk_b)
-        mk_f_max = numpy.where(_m20, _t29, mk_f_max)
-        mk_f_min = numpy.where(_m20, _t30, mk_f_min)
-        mk_c_up = numpy.where(_m20, _t31, mk_c_up)
-        mk_c_down = numpy.where(_m20, _t32, mk_c_down)
     ws = numpy.fmax(s * w, 0.0)
     Fs = numpy.fmin(numpy.fmax(s * fb + ds, 0.0), mv_f_max)
     away = numpy.logical_and(s * fb < 0.0, s * (fb + c_d_hat) < 0.0)
-    _c33 = numpy.logical_and(s * w < 0.0, numpy.logical_or(away, s * w < -AWAY_SPEED * numpy.sqrt(c_f_max / drag(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow))))
-    _m34 = numpy.logical_and(_live, _c33)
-    if _m34.any():
-        ft = numpy.where(_m34, -s * c_f_min, ft)
-    _m35 = numpy.logical_and(_live, numpy.logical_not(_c33))
-    if _m35.any():
-        _c36 = numpy.logical_and(away, numpy.logical_or(assist, s * w <= AWAY_SPEED * numpy.sqrt(c_f_max / _on_lanes(drag, True, _m35, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow))))
-        _m37 = numpy.logical_and(_m35, _c36)
+    _c27 = numpy.logical_and(s * w < 0.0, numpy.logical_or(away, s * w < -AWAY_SPEED * numpy.sqrt(c_f_max / drag(_live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow))))
+    _m28 = numpy.logical_and(_live, _c27)
+    if _m28.any():
+        ft = numpy.where(_m28, -s * c_f_min, ft)
+    _m29 = numpy.logical_and(_live, numpy.logical_not(_c27))
+    if _m29.any():
+        _c30 = numpy.logical_and(away, numpy.logical_or(assist, s * w <= AWAY_SPEED * numpy.sqrt(c_f_max / _on_lanes(drag, True, _m29, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow))))
+        _m31 = numpy.logical_and(_m29, _c30)
+        if _m31.any():
+            ft = numpy.where(_m31, s * numpy.fmin(-s * (fb + c_d_hat), -c_f_min), ft)
+    code, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = plan_scaled(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, k, z, s, ws, Fs, c_z_target)
+    _c32 = code == E_OVERSHOOT
+    _m33 = numpy.logical_and(_live, _c32)
+    if _m33.any():
+        _, _t35 = _on_lanes(B.brake_stop, False, _m33, _on_lanes(brake_mass, True, _m33, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow), _on_lanes(drag, True, _m33, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow), c_f_min, ws)
+        d_brake = numpy.where(_m33, _t35, d_brake)
+        late = numpy.where(_m33, numpy.logical_or(Fs <= NEUTRAL * c_f_max, s * (p_z4 - c_z_target) > _on_lanes(brake_reserve, True, _m33, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow) * d_brake), late)
+        _c36 = numpy.logical_and(numpy.logical_and(late, doubting), Fs > NEUTRAL * c_f_max)
+        _m37 = numpy.logical_and(_m33, _c36)
         if _m37.any():
-            ft = numpy.where(_m37, s * numpy.fmin(-s * (fb + c_d_hat), -c_f_min), ft)
-    now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust = z, s * ws, 0.0, s * Fs * k, 0.0
-    code, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = plan_from(_live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down, now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust, c_z_target)
-    _c38 = code == E_OVERSHOOT
+            late = numpy.where(_m37, _on_lanes(fitted_late, True, _m37, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down, z, s, ws, s * fb + ds, dt, d_brake), late)
+        _r0 = numpy.where(_m33, s * (numpy.fmax(Fs - mv_c_down * dt, 0.0) - ds), _r0)
+        _r1 = numpy.where(_m33, ft, _r1)
+        _r2 = numpy.where(_m33, late, _r2)
+        _r3 = numpy.where(_m33, 0.0, _r3)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m33))
+    _c38 = numpy.logical_or(code != 0, p_regime == NONE)
     _m39 = numpy.logical_and(_live, _c38)
     if _m39.any():
-        _, _t41 = _on_lanes(B.brake_stop, False, _m39, _on_lanes(brake_mass, True, _m39, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow), _on_lanes(drag, True, _m39, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow), c_f_min, ws)
-        d_brake = numpy.where(_m39, _t41, d_brake)
-        late = numpy.where(_m39, numpy.logical_or(Fs <= NEUTRAL * c_f_max, s * (p_z4 - c_z_target) > _on_lanes(brake_reserve, True, _m39, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow) * d_brake), late)
-        _c42 = numpy.logical_and(numpy.logical_and(late, doubting), Fs > NEUTRAL * c_f_max)
-        _m43 = numpy.logical_and(_m39, _c42)
-        if _m43.any():
-            late = numpy.where(_m43, _on_lanes(fitted_late, True, _m43, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down, z, s, ws, s * fb + ds, dt, d_brake), late)
-        _r0 = numpy.where(_m39, s * (numpy.fmax(Fs - mv_c_down * dt, 0.0) - ds), _r0)
+        _r0 = numpy.where(_m39, -s * ds, _r0)
         _r1 = numpy.where(_m39, ft, _r1)
-        _r2 = numpy.where(_m39, late, _r2)
+        _r2 = numpy.where(_m39, True, _r2)
         _r3 = numpy.where(_m39, 0.0, _r3)
         _live = numpy.logical_and(_live, numpy.logical_not(_m39))
-    _c44 = numpy.logical_or(code != 0, p_regime == NONE)
-    _m45 = numpy.logical_and(_live, _c44)
-    if _m45.any():
-        _r0 = numpy.where(_m45, -s * ds, _r0)
-        _r1 = numpy.where(_m45, ft, _r1)
-        _r2 = numpy.where(_m45, True, _r2)
-        _r3 = numpy.where(_m45, 0.0, _r3)
-        _live = numpy.logical_and(_live, numpy.logical_not(_m45))
     F = numpy.where(_live, _on_lanes(force_at, True, _live, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force, Fs * k, mv_c_up * k, mv_c_down * k, dt) / k, F)
     push = numpy.where(_live, 0.0, push)
-    _c46 = numpy.logical_and(numpy.logical_or(assist, _on_lanes(in_end_zone, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow, z)), dt < p_t3)
-    _m47 = numpy.logical_and(_live, _c46)
-    if _m47.any():
-        rate = numpy.where(_m47, numpy.fmin(c_c_up_eff, c_c_down_eff) * dt, rate)
-        was = numpy.where(_m47, numpy.fmax(s * c_ft_push, 0.0), was)
-        free = numpy.where(_m47, numpy.fmax(-c_f_min - s * ft, 0.0), free)
-        push = numpy.where(_m47, s * numpy.fmin(numpy.fmin(numpy.fmax(_on_lanes(schedule_lag, True, _m47, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow, t, s, p_t5) * free, was - rate), was + rate), free), push)
-        ft = numpy.where(_m47, ft + push, ft)
+    _c40 = numpy.logical_and(numpy.logical_or(assist, _on_lanes(in_end_zone, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow, z)), dt < p_t3)
+    _m41 = numpy.logical_and(_live, _c40)
+    if _m41.any():
+        rate = numpy.where(_m41, numpy.fmin(c_c_up_eff, c_c_down_eff) * dt, rate)
+        was = numpy.where(_m41, numpy.fmax(s * c_ft_push, 0.0), was)
+        free = numpy.where(_m41, numpy.fmax(-c_f_min - s * ft, 0.0), free)
+        push = numpy.where(_m41, s * numpy.fmin(numpy.fmin(numpy.fmax(_on_lanes(schedule_lag, True, _m41, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow, t, s, p_t5) * free, was - rate), was + rate), free), push)
+        ft = numpy.where(_m41, ft + push, ft)
     _r0 = numpy.where(_live, s * (F - ds), _r0)
     _r1 = numpy.where(_live, ft, _r1)
     _r2 = numpy.where(_live, dt >= p_t4, _r2)
@@ -2942,22 +2936,11 @@ def fitted_late(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, 
     the drag, asked for 84 % of the thrust at once, slowed it to 0.9 m/s 14 m short, planned again and arrived
     1.14 times late with 22 N s of thrust in the cruise (under its campaign's disturbance; the test's dive under a
     31 s swell, the engine 3 % stronger too, braked 47 m out and arrived 1.12 times late with 20 N s). The move's
-    direction s, speed ws (m/s) toward the target and net force (N) along it are the cruise's.
+    direction s, speed ws (m/s) toward the target and net force (N) along it are the cruise's; a fitted model the
+    planner refuses (scaled out of the tested range) brakes.
     """
     _live = _m
-    k = numpy.zeros(numpy.shape(_m))
-    mk_a = numpy.zeros(numpy.shape(_m))
-    mk_b = numpy.zeros(numpy.shape(_m))
-    mk_f_max = numpy.zeros(numpy.shape(_m))
-    mk_f_min = numpy.zeros(numpy.shape(_m))
-    mk_c_up = numpy.zeros(numpy.shape(_m))
-    mk_c_down = numpy.zeros(numpy.shape(_m))
     F = numpy.zeros(numpy.shape(_m))
-    now_z = numpy.zeros(numpy.shape(_m))
-    now_w = numpy.zeros(numpy.shape(_m))
-    now_w_dot = numpy.zeros(numpy.shape(_m))
-    now_f_buoyancy = numpy.zeros(numpy.shape(_m))
-    now_f_thrust = numpy.zeros(numpy.shape(_m))
     code = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     p_regime = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     p_direction = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
@@ -2975,42 +2958,13 @@ def fitted_late(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, 
     p_w4 = numpy.zeros(numpy.shape(_m))
     p_peak_force = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m), dtype=bool)
-    k = force_scale(_live, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down)
-    mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(_live, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down, k)
-    _c1 = validate_vehicle(_live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0
+    F = numpy.fmin(numpy.fmax(force, 0.0), fitted_f_max)
+    code, p_regime, p_direction, p_z0, p_z5, p_t1, p_t3, p_t4, p_t5, p_z1, p_z3, p_z4, p_w1, p_w3, p_w4, p_peak_force = plan_scaled(_live, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down, force_scale(_live, fitted_a, fitted_b, fitted_f_max, fitted_f_min, fitted_c_up, fitted_c_down), z, s, ws, F, c_z_target)
+    _c1 = code == E_OVERSHOOT
     _m2 = numpy.logical_and(_live, _c1)
     if _m2.any():
-        _r0 = numpy.where(_m2, True, _r0)
+        _r0 = numpy.where(_m2, numpy.logical_not(s * (p_z4 - c_z_target) <= _on_lanes(brake_reserve, True, _m2, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow) * d_brake), _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
-    F = numpy.where(_live, numpy.fmin(numpy.fmax(force, 0.0), fitted_f_max), F)
-    _t3, _t4, _t5, _t6, _t7 = z, s * ws, 0.0, s * F * k, 0.0
-    now_z = numpy.where(_live, _t3, now_z)
-    now_w = numpy.where(_live, _t4, now_w)
-    now_w_dot = numpy.where(_live, _t5, now_w_dot)
-    now_f_buoyancy = numpy.where(_live, _t6, now_f_buoyancy)
-    now_f_thrust = numpy.where(_live, _t7, now_f_thrust)
-    _t8, _t9, _t10, _t11, _t12, _t13, _t14, _t15, _t16, _t17, _t18, _t19, _t20, _t21, _t22, _t23 = _on_lanes(plan_from, True, _live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down, now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust, c_z_target)
-    code = numpy.where(_live, _t8, code)
-    p_regime = numpy.where(_live, _t9, p_regime)
-    p_direction = numpy.where(_live, _t10, p_direction)
-    p_z0 = numpy.where(_live, _t11, p_z0)
-    p_z5 = numpy.where(_live, _t12, p_z5)
-    p_t1 = numpy.where(_live, _t13, p_t1)
-    p_t3 = numpy.where(_live, _t14, p_t3)
-    p_t4 = numpy.where(_live, _t15, p_t4)
-    p_t5 = numpy.where(_live, _t16, p_t5)
-    p_z1 = numpy.where(_live, _t17, p_z1)
-    p_z3 = numpy.where(_live, _t18, p_z3)
-    p_z4 = numpy.where(_live, _t19, p_z4)
-    p_w1 = numpy.where(_live, _t20, p_w1)
-    p_w3 = numpy.where(_live, _t21, p_w3)
-    p_w4 = numpy.where(_live, _t22, p_w4)
-    p_peak_force = numpy.where(_live, _t23, p_peak_force)
-    _c24 = code == E_OVERSHOOT
-    _m25 = numpy.logical_and(_live, _c24)
-    if _m25.any():
-        _r0 = numpy.where(_m25, numpy.logical_not(s * (p_z4 - c_z_target) <= _on_lanes(brake_reserve, True, _m25, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow) * d_brake), _r0)
-        _live = numpy.logical_and(_live, numpy.logical_not(_m25))
     _r0 = numpy.where(_live, numpy.logical_or(numpy.logical_or(code != 0, p_regime == NONE), numpy.logical_not(dt < p_t4)), _r0)
     return _r0
 
@@ -3048,20 +3002,8 @@ def schedule_lag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
     slick_f_min = numpy.zeros(numpy.shape(_m))
     slick_c_up = numpy.zeros(numpy.shape(_m))
     slick_c_down = numpy.zeros(numpy.shape(_m))
-    k = numpy.zeros(numpy.shape(_m))
-    mk_a = numpy.zeros(numpy.shape(_m))
-    mk_b = numpy.zeros(numpy.shape(_m))
-    mk_f_max = numpy.zeros(numpy.shape(_m))
-    mk_f_min = numpy.zeros(numpy.shape(_m))
-    mk_c_up = numpy.zeros(numpy.shape(_m))
-    mk_c_down = numpy.zeros(numpy.shape(_m))
     ws0 = numpy.zeros(numpy.shape(_m))
     F0 = numpy.zeros(numpy.shape(_m))
-    start_z = numpy.zeros(numpy.shape(_m))
-    start_w = numpy.zeros(numpy.shape(_m))
-    start_w_dot = numpy.zeros(numpy.shape(_m))
-    start_f_buoyancy = numpy.zeros(numpy.shape(_m))
-    start_f_thrust = numpy.zeros(numpy.shape(_m))
     code = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     due_regime = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
     due_direction = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
@@ -3112,49 +3054,30 @@ def schedule_lag(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi,
             mv_f_min = numpy.where(_m18, _t22, mv_f_min)
             mv_c_up = numpy.where(_m18, _t23, mv_c_up)
             mv_c_down = numpy.where(_m18, _t24, mv_c_down)
-    k = numpy.where(_live, _on_lanes(force_scale, True, _live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down), k)
-    _t25, _t26, _t27, _t28, _t29, _t30 = _on_lanes(scaled, True, _live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, k)
-    mk_a = numpy.where(_live, _t25, mk_a)
-    mk_b = numpy.where(_live, _t26, mk_b)
-    mk_f_max = numpy.where(_live, _t27, mk_f_max)
-    mk_f_min = numpy.where(_live, _t28, mk_f_min)
-    mk_c_up = numpy.where(_live, _t29, mk_c_up)
-    mk_c_down = numpy.where(_live, _t30, mk_c_down)
-    _c31 = _on_lanes(validate_vehicle, True, _live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0
-    _m32 = numpy.logical_and(_live, _c31)
-    if _m32.any():
-        _r0 = numpy.where(_m32, 0.0, _r0)
-        _live = numpy.logical_and(_live, numpy.logical_not(_m32))
     ws0 = numpy.where(_live, numpy.fmax(s * c_sched_w, 0.0), ws0)
     F0 = numpy.where(_live, numpy.fmin(numpy.fmax(s * c_sched_fb, 0.0), c_f_max_eff), F0)
-    _t33, _t34, _t35, _t36, _t37 = c_sched_z, s * ws0, 0.0, s * F0 * k, 0.0
-    start_z = numpy.where(_live, _t33, start_z)
-    start_w = numpy.where(_live, _t34, start_w)
-    start_w_dot = numpy.where(_live, _t35, start_w_dot)
-    start_f_buoyancy = numpy.where(_live, _t36, start_f_buoyancy)
-    start_f_thrust = numpy.where(_live, _t37, start_f_thrust)
-    _t38, _t39, _t40, _t41, _t42, _t43, _t44, _t45, _t46, _t47, _t48, _t49, _t50, _t51, _t52, _t53 = _on_lanes(plan_from, True, _live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down, start_z, start_w, start_w_dot, start_f_buoyancy, start_f_thrust, c_z_target)
-    code = numpy.where(_live, _t38, code)
-    due_regime = numpy.where(_live, _t39, due_regime)
-    due_direction = numpy.where(_live, _t40, due_direction)
-    due_z0 = numpy.where(_live, _t41, due_z0)
-    due_z5 = numpy.where(_live, _t42, due_z5)
-    due_t1 = numpy.where(_live, _t43, due_t1)
-    due_t3 = numpy.where(_live, _t44, due_t3)
-    due_t4 = numpy.where(_live, _t45, due_t4)
-    due_t5 = numpy.where(_live, _t46, due_t5)
-    due_z1 = numpy.where(_live, _t47, due_z1)
-    due_z3 = numpy.where(_live, _t48, due_z3)
-    due_z4 = numpy.where(_live, _t49, due_z4)
-    due_w1 = numpy.where(_live, _t50, due_w1)
-    due_w3 = numpy.where(_live, _t51, due_w3)
-    due_w4 = numpy.where(_live, _t52, due_w4)
-    due_peak_force = numpy.where(_live, _t53, due_peak_force)
-    _c54 = numpy.logical_or(code != 0, numpy.logical_not(due_t5 > 0.0))
-    _m55 = numpy.logical_and(_live, _c54)
-    if _m55.any():
-        _r0 = numpy.where(_m55, 0.0, _r0)
-        _live = numpy.logical_and(_live, numpy.logical_not(_m55))
+    _t25, _t26, _t27, _t28, _t29, _t30, _t31, _t32, _t33, _t34, _t35, _t36, _t37, _t38, _t39, _t40 = _on_lanes(plan_scaled, True, _live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, _on_lanes(force_scale, True, _live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down), c_sched_z, s, ws0, F0, c_z_target)
+    code = numpy.where(_live, _t25, code)
+    due_regime = numpy.where(_live, _t26, due_regime)
+    due_direction = numpy.where(_live, _t27, due_direction)
+    due_z0 = numpy.where(_live, _t28, due_z0)
+    due_z5 = numpy.where(_live, _t29, due_z5)
+    due_t1 = numpy.where(_live, _t30, due_t1)
+    due_t3 = numpy.where(_live, _t31, due_t3)
+    due_t4 = numpy.where(_live, _t32, due_t4)
+    due_t5 = numpy.where(_live, _t33, due_t5)
+    due_z1 = numpy.where(_live, _t34, due_z1)
+    due_z3 = numpy.where(_live, _t35, due_z3)
+    due_z4 = numpy.where(_live, _t36, due_z4)
+    due_w1 = numpy.where(_live, _t37, due_w1)
+    due_w3 = numpy.where(_live, _t38, due_w3)
+    due_w4 = numpy.where(_live, _t39, due_w4)
+    due_peak_force = numpy.where(_live, _t40, due_peak_force)
+    _c41 = numpy.logical_or(code != 0, numpy.logical_not(due_t5 > 0.0))
+    _m42 = numpy.logical_and(_live, _c41)
+    if _m42.any():
+        _r0 = numpy.where(_m42, 0.0, _r0)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m42))
     lag = numpy.where(_live, t + t_left - (c_sched_t + due_t5), lag)
     _r0 = numpy.where(_live, numpy.fmin(numpy.fmax(lag / (PUSH_LAG * due_t5), 0.0), 1.0), _r0)
     return _r0
@@ -3247,6 +3170,44 @@ def force_scale(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down):
         _live = numpy.logical_and(_live, numpy.logical_not(_m4))
     _r0 = numpy.where(_live, 2.0 * numpy.fmax(RANGE_F_MAX_LO / v_f_max, RANGE_F_MIN_HI / v_f_min), _r0)
     return _r0
+
+
+def plan_scaled(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k, z, s, ws, force, z_target):
+    """The plan (code, trajectory) of v scaled by k (force_scale) from depth z (m), moving at ws (m/s) along the
+    move's direction s with the net force force (N) along it, to z_target (m); its times and depths are v's, its
+    forces k times v's. A scaled vehicle out of the tested range is the planner's error code.
+    """
+    _live = _m
+    mk_a = numpy.zeros(numpy.shape(_m))
+    mk_b = numpy.zeros(numpy.shape(_m))
+    mk_f_max = numpy.zeros(numpy.shape(_m))
+    mk_f_min = numpy.zeros(numpy.shape(_m))
+    mk_c_up = numpy.zeros(numpy.shape(_m))
+    mk_c_down = numpy.zeros(numpy.shape(_m))
+    now_z = numpy.zeros(numpy.shape(_m))
+    now_w = numpy.zeros(numpy.shape(_m))
+    now_w_dot = numpy.zeros(numpy.shape(_m))
+    now_f_buoyancy = numpy.zeros(numpy.shape(_m))
+    now_f_thrust = numpy.zeros(numpy.shape(_m))
+    _r0 = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r1_regime = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r1_direction = numpy.zeros(numpy.shape(_m), dtype=numpy.int64)
+    _r1_z0 = numpy.zeros(numpy.shape(_m))
+    _r1_z5 = numpy.zeros(numpy.shape(_m))
+    _r1_t1 = numpy.zeros(numpy.shape(_m))
+    _r1_t3 = numpy.zeros(numpy.shape(_m))
+    _r1_t4 = numpy.zeros(numpy.shape(_m))
+    _r1_t5 = numpy.zeros(numpy.shape(_m))
+    _r1_z1 = numpy.zeros(numpy.shape(_m))
+    _r1_z3 = numpy.zeros(numpy.shape(_m))
+    _r1_z4 = numpy.zeros(numpy.shape(_m))
+    _r1_w1 = numpy.zeros(numpy.shape(_m))
+    _r1_w3 = numpy.zeros(numpy.shape(_m))
+    _r1_w4 = numpy.zeros(numpy.shape(_m))
+    _r1_peak_force = numpy.zeros(numpy.shape(_m))
+    mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(_live, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down, k)
+    now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust = z, s * ws, 0.0, s * force * k, 0.0
+    return plan_from(_live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down, now_z, now_w, now_w_dot, now_f_buoyancy, now_f_thrust, z_target)
 
 
 def plannable(_m, v_a, v_b, v_f_max, v_f_min, v_c_up, v_c_down):
