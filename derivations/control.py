@@ -444,7 +444,7 @@ def swell_bound() -> dict[str, sp.Expr]:
     # every phi, so R = sqrt(alpha^2 + beta^2) bounds the first and is reached where the second vanishes
     big_r = sp.sqrt(alpha**2 + beta**2)
     check_zero((alpha * sp.sin(phi) + beta * sp.cos(phi))**2 + (alpha * sp.cos(phi) - beta * sp.sin(phi))**2
-               - big_r**2, r"$(\alpha\sin\phi+\beta\cos\phi)^2\le\alpha^2+\beta^2$, with equality at one $\phi$")
+               - big_r**2, r"$(\alpha\sin\phi+\beta\cos\phi)^2\le\alpha^2+\beta^2$, reached at the worst phase")
     rho = (amp / mass * big_r / const).subs(om, x_swell / t_s)
     plain = 2 * sp.sqrt((1 - sp.cos(x_swell))**2 + (x_swell - sp.sin(x_swell))**2) / x_swell**2
     check_zero(rho - plain, r"$\rho=2\sqrt{(1-\cos x)^2+(x-\sin x)^2}/x^2$, $x=\omega T$")

@@ -1208,7 +1208,8 @@ def _fly_noisy(sc: scenarios.Scenario, sigma_z: float, sigma_w: float, seed: int
     velocity off the true ones by white noise of sigma_z (m) and sigma_w (m/s) at every step, the engine's force
     measured exactly; the outcome from the true motion as the C loop (scenarios.run) takes it: its steps, the settle
     time (within 1 cm of the target from then on), the overshoot, the final error, the true thrust's impulse in
-    all and in the cruise, and whether every command kept the nominal limits."""
+    all and in the cruise, and whether every command kept the nominal limits (checked a little more strictly than
+    the C loop does: the engine's rate at the first step too, and to 1e-12 N)."""
     rng = random.Random(seed)
     v, h = sc.nominal, sc.dt
     ctl = hugtot.Controller(v, sc.z_to, assist=sc.assist, backend="c")
@@ -1250,8 +1251,8 @@ def test_the_paper_vehicle_arrives_and_stays_with_noisy_depth_and_velocity(assis
     holding, passes a velocity noise of sigma_w as about a sigma_w / sqrt(dt tau) of force, which the thruster
     answers: docs/controller.md gives its cost). Noise of 1 cm and 1 cm/s breaks buoyancy first (4.7 cm past the
     ascent's target): the bars there are the sensors', which the docs say. The estimate's fast part, which times a
-    swell for the brake's reserve (swell_crossing), crosses every few steps under that noise: the crossings closer
-    than any swell's leave the whole share."""
+    swell for the brake's reserve (swell_crossing), crosses every few steps under noise (every 0.03 s at 2 mm/s):
+    the crossings closer than any swell's leave the whole share."""
     v = hugtot.PAPER_VEHICLE
     k_a, k_b = {"nominal": (1.0, 1.0), "heavy, slick": (1.2, 0.7), "light, draggy": (0.8, 1.3)}[plant]
     truth = dataclasses.replace(v, a=k_a * v.a, b=k_b * v.b)
@@ -1260,10 +1261,10 @@ def test_the_paper_vehicle_arrives_and_stays_with_noisy_depth_and_velocity(assis
     assert ok, line
 
 
-def test_braking_the_estimate_answers_within_a_tenth_of_a_second(loop_exe):
-    """Under the brake's deceleration a mass the model misses shows as a force (20 % more mass: a fifth of the
+def test_a_brake_sees_a_mass_heavier_than_believed_in_time_to_stop_at_the_target(loop_exe):
+    """Under the brake's deceleration a mass the model misses shows as a force (20 % more mass: a sixth of the
     braking force), and a swell moves on beside it: the estimate braking answers in 0.1 s (TAU_D_BRAKE), so that
-    the brake's stopping thrust sees both within the stop. Seed 4's vehicle 3 (2.6 kg, a thruster of 0.97 N that
+    the brake's stopping thrust sees both within the stop; the test measures what that buys, the overshoot. Seed 4's vehicle 3 (2.6 kg, a thruster of 0.97 N that
     brakes it at up to 0.38 m/s^2, an engine of 0.25 N ramping at 4 mN/s), the plant 20 % heavier and 30 % slicker
     than believed, 5 m up under a 10 s swell of a tenth of the engine's force, passes its target by at most 0.5 cm
     (0.14 cm; 0.98 cm with the estimate braking in 0.5 s, as it did before: the matrix's worst on seed 4 then)."""

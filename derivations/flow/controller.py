@@ -448,8 +448,8 @@ def swell_crossing(c: Controller, t: float, fast: float, fast_seen: float) -> tu
     between its last two crossings from beyond SWELL_LEVEL of its recent largest (fast_seen, N) on one side to
     beyond it on the other; (side, time of the last crossing, half period). A step's fast part rises once and
     fades as the engine's part catches up: it crosses to no second side, and a move with no swell keeps the
-    whole reserve. A crossing sooner than SWELL_HALF_MIN after the last is noise, and leaves no half period (the
-    whole share) until two crossings far enough apart time one again."""
+    whole reserve. A crossing sooner than SWELL_HALF_MIN after the last is noise: it leaves no side and no half
+    period (the whole share), and a swell is timed again from its next two crossings."""
     level = max(SWELL_LEVEL * fast_seen, SWELL_FLOOR * abs(c.f_min))
     side = 0.0
     if fast > level:
@@ -458,10 +458,11 @@ def swell_crossing(c: Controller, t: float, fast: float, fast_seen: float) -> tu
         side = -1.0
     if side == 0.0 or side == c.fast_side:
         return c.fast_side, c.fast_flip_t, c.swell_half
-    half = t - c.fast_flip_t if c.fast_side != 0.0 else c.swell_half
-    if half < SWELL_HALF_MIN:
-        half = 0.0
-    return side, t, half
+    if c.fast_side == 0.0:
+        return side, t, c.swell_half  # the first crossing since the start (or since noise): nothing to time yet
+    if t - c.fast_flip_t < SWELL_HALF_MIN:
+        return 0.0, t, 0.0  # noise: as if nothing had crossed, so that no later crossing is timed from this one
+    return side, t, t - c.fast_flip_t
 
 
 def swell_reserve_share(c: Controller, t: float, ws: float) -> float:

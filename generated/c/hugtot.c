@@ -1347,13 +1347,12 @@ static double drag(const hugtot_controller *c)
  * between its last two crossings from beyond SWELL_LEVEL of its recent largest (fast_seen, N) on one side to
  * beyond it on the other; (side, time of the last crossing, half period). A step's fast part rises once and
  * fades as the engine's part catches up: it crosses to no second side, and a move with no swell keeps the
- * whole reserve. A crossing sooner than SWELL_HALF_MIN after the last is noise, and leaves no half period (the
- * whole share) until two crossings far enough apart time one again. */
+ * whole reserve. A crossing sooner than SWELL_HALF_MIN after the last is noise: it leaves no side and no half
+ * period (the whole share), and a swell is timed again from its next two crossings. */
 static void swell_crossing(const hugtot_controller *c, const double t, const double fast, const double fast_seen, double *out_0, double *out_1, double *out_2)
 {
     double level = 0.0;
     double side = 0.0;
-    double half = 0.0;
     level = fmax(SWELL_LEVEL * fast_seen, SWELL_FLOOR * fabs(c->f_min));
     side = 0.0;
     if (fast > level) {
@@ -1368,13 +1367,21 @@ static void swell_crossing(const hugtot_controller *c, const double t, const dou
         *out_2 = c->swell_half;
         return;
     }
-    half = c->fast_side != 0.0 ? t - c->fast_flip_t : c->swell_half;
-    if (half < SWELL_HALF_MIN) {
-        half = 0.0;
+    if (c->fast_side == 0.0) {
+        *out_0 = side;
+        *out_1 = t;
+        *out_2 = c->swell_half;
+        return;
+    }
+    if (t - c->fast_flip_t < SWELL_HALF_MIN) {
+        *out_0 = 0.0;
+        *out_1 = t;
+        *out_2 = 0.0;
+        return;
     }
     *out_0 = side;
     *out_1 = t;
-    *out_2 = half;
+    *out_2 = t - c->fast_flip_t;
     return;
 }
 

@@ -398,8 +398,8 @@ def swell_crossing(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c
     between its last two crossings from beyond SWELL_LEVEL of its recent largest (fast_seen, N) on one side to
     beyond it on the other; (side, time of the last crossing, half period). A step's fast part rises once and
     fades as the engine's part catches up: it crosses to no second side, and a move with no swell keeps the
-    whole reserve. A crossing sooner than SWELL_HALF_MIN after the last is noise, and leaves no half period (the
-    whole share) until two crossings far enough apart time one again.
+    whole reserve. A crossing sooner than SWELL_HALF_MIN after the last is noise: it leaves no side and no half
+    period (the whole share), and a swell is timed again from its next two crossings.
     """
     level = _fmax(SWELL_LEVEL * fast_seen, SWELL_FLOOR * abs(c_f_min))
     side = 0.0
@@ -409,10 +409,11 @@ def swell_crossing(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c
         side = -1.0
     if side == 0.0 or side == c_fast_side:
         return c_fast_side, c_fast_flip_t, c_swell_half
-    half = t - c_fast_flip_t if c_fast_side != 0.0 else c_swell_half
-    if half < SWELL_HALF_MIN:
-        half = 0.0
-    return side, t, half
+    if c_fast_side == 0.0:
+        return side, t, c_swell_half
+    if t - c_fast_flip_t < SWELL_HALF_MIN:
+        return 0.0, t, 0.0
+    return side, t, t - c_fast_flip_t
 
 
 def swell_reserve_share(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow, t, ws):

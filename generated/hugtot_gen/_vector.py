@@ -1777,13 +1777,12 @@ def swell_crossing(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_ph
     between its last two crossings from beyond SWELL_LEVEL of its recent largest (fast_seen, N) on one side to
     beyond it on the other; (side, time of the last crossing, half period). A step's fast part rises once and
     fades as the engine's part catches up: it crosses to no second side, and a move with no swell keeps the
-    whole reserve. A crossing sooner than SWELL_HALF_MIN after the last is noise, and leaves no half period (the
-    whole share) until two crossings far enough apart time one again.
+    whole reserve. A crossing sooner than SWELL_HALF_MIN after the last is noise: it leaves no side and no half
+    period (the whole share), and a swell is timed again from its next two crossings.
     """
     _live = _m
     level = numpy.zeros(numpy.shape(_m))
     side = numpy.zeros(numpy.shape(_m))
-    half = numpy.zeros(numpy.shape(_m))
     _r0 = numpy.zeros(numpy.shape(_m))
     _r1 = numpy.zeros(numpy.shape(_m))
     _r2 = numpy.zeros(numpy.shape(_m))
@@ -1804,14 +1803,23 @@ def swell_crossing(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_ph
         _r1 = numpy.where(_m6, c_fast_flip_t, _r1)
         _r2 = numpy.where(_m6, c_swell_half, _r2)
         _live = numpy.logical_and(_live, numpy.logical_not(_m6))
-    half = numpy.where(_live, numpy.where(c_fast_side != 0.0, t - c_fast_flip_t, c_swell_half), half)
-    _c7 = half < SWELL_HALF_MIN
+    _c7 = c_fast_side == 0.0
     _m8 = numpy.logical_and(_live, _c7)
     if _m8.any():
-        half = numpy.where(_m8, 0.0, half)
+        _r0 = numpy.where(_m8, side, _r0)
+        _r1 = numpy.where(_m8, t, _r1)
+        _r2 = numpy.where(_m8, c_swell_half, _r2)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m8))
+    _c9 = t - c_fast_flip_t < SWELL_HALF_MIN
+    _m10 = numpy.logical_and(_live, _c9)
+    if _m10.any():
+        _r0 = numpy.where(_m10, 0.0, _r0)
+        _r1 = numpy.where(_m10, t, _r1)
+        _r2 = numpy.where(_m10, 0.0, _r2)
+        _live = numpy.logical_and(_live, numpy.logical_not(_m10))
     _r0 = numpy.where(_live, side, _r0)
     _r1 = numpy.where(_live, t, _r1)
-    _r2 = numpy.where(_live, half, _r2)
+    _r2 = numpy.where(_live, t - c_fast_flip_t, _r2)
     return _r0, _r1, _r2
 
 
