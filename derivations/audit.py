@@ -38,7 +38,7 @@ SECTIONS = (
     ("The online controller", "The laws of the controller that replans from the measured state every step, for "
      "rate-limited actuators, model errors and currents (the paper's future work, its Sec. 7).",
      ("control.hold", "control.hold_rate", "control.observer", "control.fit", "control.fit_model", "control.stop", "control.fade",
-      "control.reach", "control.slow", "control.swell")),
+      "control.reach", "control.slow", "control.swell", "control.brake_time")),
     ("The paper's recipe", "The paper's own method, computed as it prints it (with the corrections listed), so "
      "that its approximations can be measured.", ("paper.recipe", "paper.segments")),
 )
@@ -62,7 +62,7 @@ EMITTED = {
     "control.fit": ("fit_update", "fit_solve"), "control.fit_model": ("fit_model", "fit_errors"),
     "control.hold_rate": ("hold_rate_bounds",),
     "control.fade": ("engine_fade",), "control.reach": ("engine_reach",),
-    "control.slow": ("brake_speed",), "control.swell": ("swell_bound",), "paper.recipe": ("paper_recipe",),
+    "control.slow": ("brake_speed",), "control.swell": ("swell_bound",), "control.brake_time": ("brake_time_lo",), "paper.recipe": ("paper_recipe",),
     "paper.segments": tuple(f"paper_seg{i}" for i in range(1, 6)),
 }
 

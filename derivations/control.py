@@ -467,3 +467,35 @@ def swell_bound() -> dict[str, sp.Expr]:
              note=r"Not in the paper. A bound: drag and the brake's own force are left out, and $\rho\le1$ since "
                   r"$|\sin|\le1$ under the integral.")
     return {"rho": printed}
+
+
+@supports("control.brake_time")
+def brake_time_bound() -> sp.Expr:
+    """The shortest a brake on the constant force F (the drag's besides) can last from w0: a w0 / (F + b w0^2),
+    the time the start's deceleration, the largest of the brake's (the drag falls with the speed), takes to stop
+    it. The stop's own time, a atan(r) / sqrt(b F) with r = w0 sqrt(b / F), exceeds it by a / sqrt(b F) times the
+    integral over (0, r) of 1/(1 + u^2) - 1/(1 + r^2), which is >= 0. The controller times a swell's share of the
+    brake over it (swell_reserve_share): the shorter the brake, the more of the swell adds up over it."""
+    t_lo = a * w0 / (F_s + b * w0**2)
+    check_zero(w0 - (F_s + b * w0**2) / a * t_lo, r"the start's deceleration stops $w_0$ in $T_{lo}$")
+    t_var = sp.Symbol("t", positive=True)
+    r = w0 * sp.sqrt(b / F_s)
+    w_t = sp.sqrt(F_s / b) * sp.tan(sp.atan(r) - sp.sqrt(b * F_s) / a * t_var)
+    t_stop = a / sp.sqrt(b * F_s) * sp.atan(r)
+    check_zero(a * w_t.diff(t_var) + F_s + b * w_t**2, r"$w(t)$ solves $a\dot w=-F-bw^2$")
+    check_zero(w_t.subs(t_var, 0) - w0, r"$w(0)=w_0$")
+    check_zero(w_t.subs(t_var, t_stop), r"$w(T)=0$ at $T=\frac{a}{\sqrt{bF}}\arctan r$")
+    u, r_s = sp.symbols("u r", positive=True)
+    gap = a / sp.sqrt(b * F_s) * sp.integrate(1 / (1 + u**2) - 1 / (1 + r_s**2), (u, 0, r_s))
+    check_zero(gap.subs(r_s, r) - (t_stop - t_lo), r"$T-T_{lo}=\frac{a}{\sqrt{bF}}\int_0^r\left(\frac{1}{1+u^2}"
+               r"-\frac{1}{1+r^2}\right)\mathrm{d}u\ge0$")
+    register("control.brake_time", "The shortest brake",
+             solution=((sp.Symbol("T_lo"), t_lo),),
+             symbols=((w0, "the speed toward the target at the brake's start (m/s)"),
+                      (F_s, "the constant decelerating force (N), the drag's besides"),
+                      (sp.Symbol("T_lo"), "the least time the brake takes to stop (s)")),
+             substituted=r"$T_{lo}$ into the start's deceleration; $w(t)=\sqrt{F/b}\tan(\arctan r-\sqrt{bF}t/a)$ "
+                         r"into the ODE, its start and its stop at $T$; $T-T_{lo}$ against the integral of a "
+                         r"non-negative integrand.",
+             note=r"Not in the paper. The controller times a swell's share of the brake's reserve over $T_{lo}$.")
+    return t_lo

@@ -42,6 +42,7 @@ def derive_all(oracles: bool = True) -> dict:
     out["control_reach"] = control.engine_reach()
     out["control_slow"] = control.brake_speed()
     out["control_swell"] = control.swell_bound()
+    out["control_brake_time"] = control.brake_time_bound()
     out["paper"] = paper.paper_recipe()
     out["paper_segments"] = paper.paper_segments()
     if oracles:

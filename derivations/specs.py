@@ -486,7 +486,9 @@ def control_blocks() -> tuple[Block, ...]:
                  (a, b, C.w0, C.F_s, C.x_s), (("u", res["control_slow"]),))
     swell = Block("swell_bound", "a swell's worst added distance over a brake of phase x = omega T, against a "
                   "constant force of its amplitude", (C.x_swell,), (("rho", res["control_swell"]["rho"]),))
-    return stop, hold, observe, update, solve, fitted, errors, hold_rate, engine, reach, slow, swell
+    shortest = Block("brake_time_lo", "the least time a brake on the constant force F (the drag's besides) takes to "
+                     "stop from w0", (a, b, C.w0, C.F_s), (("T_lo", res["control_brake_time"]),))
+    return stop, hold, observe, update, solve, fitted, errors, hold_rate, engine, reach, slow, swell, shortest
 
 
 def paper_block() -> Block:

@@ -469,13 +469,14 @@ def swell_reserve_share(c: Controller, t: float, ws: float) -> float:
     """The share of a swell's force the brake keeps in reserve at time t (s) and the speed ws (m/s) toward the
     target: over a brake of T seconds a swell of half period h adds at most rho(pi T / h) of what a constant
     force of its amplitude would to the distance the brake needs (block swell_bound: its push turns before it
-    adds up). T is the thruster's brake from ws on all the thrust and the drag at ws (an engine braking beside it
-    shortens the brake, and the share is then a little short of the bound's); h is at least the time since the
+    adds up). T is the least time the thruster's brake from ws on all the thrust can take (block brake_time_lo:
+    the deceleration at its start, drag included, held; an engine braking beside it shortens the brake, and the
+    share is then a little short of the bound's); h is at least the time since the
     last crossing (a swell that has died away is slow). All of it (1) before a swell is timed, and at rest."""
     if not (c.swell_half > 0.0 and ws > 0.0):
         return 1.0
     half = max(c.swell_half, t - c.fast_flip_t)
-    t_brake = mass(c) * ws / (abs(c.f_min) + drag(c) * ws * ws)
+    t_brake = B.brake_time_lo(mass(c), drag(c), ws, abs(c.f_min))
     x = math.pi * t_brake / half
     if not (x > SWELL_SHORT):
         return 1.0
@@ -1053,8 +1054,7 @@ def cruise(c: Controller, t: float, dt: float, z: float, w: float,
             mv = heavy
             doubting = True
     k = force_scale(mv)
-    mk = scaled(mv, k)
-    if validate_vehicle(mk) != 0:  # the shifted limits would leave the tested range: the nominal ones
+    if not plannable(mv):  # the shifted limits would leave the tested range: the nominal ones
         mv = Vehicle(c.a, c.b, c.f_max, c.f_min, c.c_up if s > 0.0 else c.c_down, c.c_down if s > 0.0 else c.c_up)
         k = 1.0
     ws = max(s * w, 0.0)

@@ -209,6 +209,12 @@ static double brake_time(const double V_t, const double k_t, const double w4)
     return atan(w4/V_t)/k_t;
 }
 
+/* the least time a brake on the constant force F (the drag's besides) takes to stop from w0 (0 temporaries, 5 operations). */
+static double brake_time_lo(const double a, const double b, const double w_0, const double F)
+{
+    return a*w_0/(F + b*(w_0*w_0));
+}
+
 /* the share of the engine's fading push that does its work over the stop (0 temporaries, 6 operations). */
 static void engine_fade(const double r, double *out_g_short, double *out_g_long)
 {
@@ -1388,8 +1394,9 @@ static void swell_crossing(const hugtot_controller *c, const double t, const dou
 /* The share of a swell's force the brake keeps in reserve at time t (s) and the speed ws (m/s) toward the
  * target: over a brake of T seconds a swell of half period h adds at most rho(pi T / h) of what a constant
  * force of its amplitude would to the distance the brake needs (block swell_bound: its push turns before it
- * adds up). T is the thruster's brake from ws on all the thrust and the drag at ws (an engine braking beside it
- * shortens the brake, and the share is then a little short of the bound's); h is at least the time since the
+ * adds up). T is the least time the thruster's brake from ws on all the thrust can take (block brake_time_lo:
+ * the deceleration at its start, drag included, held; an engine braking beside it shortens the brake, and the
+ * share is then a little short of the bound's); h is at least the time since the
  * last crossing (a swell that has died away is slow). All of it (1) before a swell is timed, and at rest. */
 static double swell_reserve_share(const hugtot_controller *c, const double t, const double ws)
 {
@@ -1401,7 +1408,7 @@ static double swell_reserve_share(const hugtot_controller *c, const double t, co
         return 1.0;
     }
     half = fmax(c->swell_half, t - c->fast_flip_t);
-    t_brake = mass(c) * ws / (fabs(c->f_min) + drag(c) * ws * ws);
+    t_brake = brake_time_lo(mass(c), drag(c), ws, fabs(c->f_min));
     x = 3.141592653589793 * t_brake / half;
     if (!(x > SWELL_SHORT)) {
         return 1.0;
@@ -2159,7 +2166,6 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
     int doubting = 0;
     hugtot_vehicle heavy = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double k = 0.0;
-    hugtot_vehicle mk = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double ws = 0.0;
     double Fs = 0.0;
     int away = 0;
@@ -2197,8 +2203,7 @@ static void cruise(const hugtot_controller *c, const double t, const double dt, 
         }
     }
     k = force_scale(&mv);
-    mk = scaled(&mv, k);
-    if (validate_vehicle(&mk) != 0) {
+    if (!plannable(&mv)) {
         mv = (hugtot_vehicle){c->a, c->b, c->f_max, c->f_min, s > 0.0 ? c->c_up : c->c_down, s > 0.0 ? c->c_down : c->c_up};
         k = 1.0;
     }

@@ -36,7 +36,7 @@ extern "C" {
 #define HUGTOT_VERSION_MINOR 1
 #define HUGTOT_VERSION_PATCH 0
 /* A digest of the derivations and flow program this code was printed from (hugtot_gen.BUILD_ID is the same). */
-#define HUGTOT_BUILD_ID "b54dcb89307c6c2c"
+#define HUGTOT_BUILD_ID "d98ccf217f145532"
 
 /* The tested range: inputs outside are refused with the code of the parameter. */
 #define HUGTOT_RANGE_A_LO 1.0 /* a, kg */

@@ -21,7 +21,7 @@ from . import _blocks_np, _blocks_py, _scalar, _vector
 
 VERSION = "0.1.0"
 #: a digest of the derivations and flow program these modules were printed from (hugtot.h's HUGTOT_BUILD_ID)
-BUILD_ID = "b54dcb89307c6c2c"
+BUILD_ID = "d98ccf217f145532"
 #: Heave model a w' + b |w| w = f + d and actuator limits (eq. 2).
 VEHICLE_FIELDS = ("a", "b", "f_max", "f_min", "c_up", "c_down",)
 VEHICLE_C_FIELDS = ("a", "b", "f_max", "f_min", "c_up", "c_down",)

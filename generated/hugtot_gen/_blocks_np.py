@@ -102,6 +102,11 @@ def brake_time(V_t, k_t, w4):
     return numpy.arctan(w4/V_t)/k_t
 
 
+def brake_time_lo(a, b, w_0, F):
+    """the least time a brake on the constant force F (the drag's besides) takes to stop from w0 (0 temporaries, 5 operations)."""
+    return a*w_0/(F + b*(w_0*w_0))
+
+
 def engine_fade(r):
     """the share of the engine's fading push that does its work over the stop (0 temporaries, 6 operations)."""
     _g_short = -0.3333333333333333*(r*r) + r

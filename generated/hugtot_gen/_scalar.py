@@ -420,14 +420,15 @@ def swell_reserve_share(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_p
     """The share of a swell's force the brake keeps in reserve at time t (s) and the speed ws (m/s) toward the
     target: over a brake of T seconds a swell of half period h adds at most rho(pi T / h) of what a constant
     force of its amplitude would to the distance the brake needs (block swell_bound: its push turns before it
-    adds up). T is the thruster's brake from ws on all the thrust and the drag at ws (an engine braking beside it
-    shortens the brake, and the share is then a little short of the bound's); h is at least the time since the
+    adds up). T is the least time the thruster's brake from ws on all the thrust can take (block brake_time_lo:
+    the deceleration at its start, drag included, held; an engine braking beside it shortens the brake, and the
+    share is then a little short of the bound's); h is at least the time since the
     last crossing (a swell that has died away is slow). All of it (1) before a swell is timed, and at rest.
     """
     if not (c_swell_half > 0.0 and ws > 0.0):
         return 1.0
     half = _fmax(c_swell_half, t - c_fast_flip_t)
-    t_brake = mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow) * ws / (abs(c_f_min) + drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow) * ws * ws)
+    t_brake = B.brake_time_lo(mass(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow), drag(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow), ws, abs(c_f_min))
     x = math.pi * t_brake / half
     if not x > SWELL_SHORT:
         return 1.0
@@ -979,8 +980,7 @@ def cruise(c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_et
             mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = heavy_a, heavy_b, heavy_f_max, heavy_f_min, heavy_c_up, heavy_c_down
             doubting = True
     k = force_scale(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down)
-    mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, k)
-    if validate_vehicle(mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0:
+    if not plannable(mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down):
         mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down = c_a, c_b, c_f_max, c_f_min, c_c_up if s > 0.0 else c_c_down, c_c_down if s > 0.0 else c_c_up
         k = 1.0
     ws = _fmax(s * w, 0.0)

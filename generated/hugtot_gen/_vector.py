@@ -1827,8 +1827,9 @@ def swell_reserve_share(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam,
     """The share of a swell's force the brake keeps in reserve at time t (s) and the speed ws (m/s) toward the
     target: over a brake of T seconds a swell of half period h adds at most rho(pi T / h) of what a constant
     force of its amplitude would to the distance the brake needs (block swell_bound: its push turns before it
-    adds up). T is the thruster's brake from ws on all the thrust and the drag at ws (an engine braking beside it
-    shortens the brake, and the share is then a little short of the bound's); h is at least the time since the
+    adds up). T is the least time the thruster's brake from ws on all the thrust can take (block brake_time_lo:
+    the deceleration at its start, drag included, held; an engine braking beside it shortens the brake, and the
+    share is then a little short of the bound's); h is at least the time since the
     last crossing (a swell that has died away is slow). All of it (1) before a swell is timed, and at rest.
     """
     _live = _m
@@ -1843,7 +1844,7 @@ def swell_reserve_share(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam,
         _r0 = numpy.where(_m2, 1.0, _r0)
         _live = numpy.logical_and(_live, numpy.logical_not(_m2))
     half = numpy.where(_live, numpy.fmax(c_swell_half, t - c_fast_flip_t), half)
-    t_brake = numpy.where(_live, _on_lanes(mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow) * ws / (numpy.abs(c_f_min) + _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow) * ws * ws), t_brake)
+    t_brake = numpy.where(_live, _on_lanes(B.brake_time_lo, False, _live, _on_lanes(mass, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow), _on_lanes(drag, True, _live, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, c_eta, c_z_target, c_assist, c_mode, c_steps, c_z_start, c_t_prev, c_w_prev, c_fb_prev, c_fb_cmd, c_ft_cmd, c_d_hat, c_d_seen, c_f_max_eff, c_c_up_eff, c_c_down_eff, c_rate_seen, c_fit_W, c_fit_m1, c_fit_m2, c_fit_my, c_fit_S11, c_fit_S12, c_fit_S22, c_fit_S1y, c_fit_S2y, c_fit_Syy, c_fit_p, c_fit_q, c_fit_doubt, c_d_slow, c_d_fast_seen, c_help_seen, c_sched_t, c_sched_z, c_sched_w, c_sched_fb, c_ft_push, c_fit_p0, c_fit_q0, c_t_start, c_fast_side, c_fast_flip_t, c_swell_half, c_swell_rho, c_help_slow), ws, numpy.abs(c_f_min)), t_brake)
     x = numpy.where(_live, numpy.pi * t_brake / half, x)
     _c3 = numpy.logical_not(x > SWELL_SHORT)
     _m4 = numpy.logical_and(_live, _c3)
@@ -2793,12 +2794,6 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
     heavy_c_up = numpy.zeros(numpy.shape(_m))
     heavy_c_down = numpy.zeros(numpy.shape(_m))
     k = numpy.zeros(numpy.shape(_m))
-    mk_a = numpy.zeros(numpy.shape(_m))
-    mk_b = numpy.zeros(numpy.shape(_m))
-    mk_f_max = numpy.zeros(numpy.shape(_m))
-    mk_f_min = numpy.zeros(numpy.shape(_m))
-    mk_c_up = numpy.zeros(numpy.shape(_m))
-    mk_c_down = numpy.zeros(numpy.shape(_m))
     ws = numpy.zeros(numpy.shape(_m))
     Fs = numpy.zeros(numpy.shape(_m))
     away = numpy.zeros(numpy.shape(_m), dtype=bool)
@@ -2868,8 +2863,7 @@ def cruise(_m, c_a, c_b, c_f_max, c_f_min, c_c_up, c_c_down, c_lam, c_phi, c_D, 
             mv_c_down = numpy.where(_m12, _t18, mv_c_down)
             doubting = numpy.where(_m12, True, doubting)
     k = force_scale(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down)
-    mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down = scaled(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down, k)
-    _c19 = validate_vehicle(_live, mk_a, mk_b, mk_f_max, mk_f_min, mk_c_up, mk_c_down) != 0
+    _c19 = numpy.logical_not(plannable(_live, mv_a, mv_b, mv_f_max, mv_f_min, mv_c_up, mv_c_down))
     _m20 = numpy.logical_and(_live, _c19)
     if _m20.any():
         _t21, _t22, _t23, _t24, _t25, _t26 = c_a, c_b, c_f_max, c_f_min, numpy.where(s > 0.0, c_c_up, c_c_down), numpy.where(s > 0.0, c_c_down, c_c_up)
